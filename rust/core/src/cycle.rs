@@ -1,0 +1,264 @@
+//! Drive cycles: speed traces (t_i, v_i) and the per-step quantities of MODEL.md section 3.
+
+use crate::error::{Error, Result};
+
+/// A validated drive cycle: time strictly increasing, speed finite and non-negative,
+/// at least two samples; optional road grade ψ in radians (default level).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cycle {
+    pub name: String,
+    pub time_s: Vec<f64>,
+    pub speed_mps: Vec<f64>,
+    pub grade_rad: Vec<f64>,
+}
+
+/// The step quantities of MODEL.md section 3, one entry per step i = 1..N, structure of
+/// arrays so a kernel streams them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Steps {
+    /// dt_i = t_i − t_{i−1}
+    pub dt_s: Vec<f64>,
+    /// a_i = (v_i − v_{i−1}) / dt_i
+    pub accel_mps2: Vec<f64>,
+    /// Δx_i = ½ (v_i + v_{i−1}) dt_i
+    pub dx_m: Vec<f64>,
+    /// v̄_i = Δx_i / dt_i
+    pub vbar_mps: Vec<f64>,
+    /// ψ_i, the grade of the step (that of its end sample)
+    pub grade_rad: Vec<f64>,
+}
+
+impl Steps {
+    pub fn len(&self) -> usize {
+        self.dt_s.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.dt_s.is_empty()
+    }
+}
+
+/// Units a speed column may come in; the value is the factor to m/s.
+const SPEED_COLUMNS: [(&str, f64); 3] = [
+    ("speed_mps", 1.0),
+    ("speed_kmh", 1.0 / 3.6),
+    // 1 mph = 0.44704 m/s exactly (NIST SP 811).
+    ("speed_mph", 0.44704),
+];
+
+impl Cycle {
+    /// Builds a cycle from arrays, checking the rules of MODEL.md section 3.
+    pub fn new(
+        name: &str,
+        time_s: Vec<f64>,
+        speed_mps: Vec<f64>,
+        grade_rad: Option<Vec<f64>>,
+    ) -> Result<Self> {
+        let bad = |message: String| Error::InvalidCycle {
+            source_name: name.to_string(),
+            message,
+        };
+        if time_s.len() != speed_mps.len() {
+            return Err(bad(format!(
+                "time_s has {} samples but speed_mps has {}",
+                time_s.len(),
+                speed_mps.len()
+            )));
+        }
+        if time_s.len() < 2 {
+            return Err(bad(format!(
+                "needs at least two samples, got {}",
+                time_s.len()
+            )));
+        }
+        let grade_rad = grade_rad.unwrap_or_else(|| vec![0.0; time_s.len()]);
+        if grade_rad.len() != time_s.len() {
+            return Err(bad(format!(
+                "grade_rad has {} samples but time_s has {}",
+                grade_rad.len(),
+                time_s.len()
+            )));
+        }
+        for (i, (&t, (&v, &g))) in time_s
+            .iter()
+            .zip(speed_mps.iter().zip(grade_rad.iter()))
+            .enumerate()
+        {
+            if !t.is_finite() {
+                return Err(bad(format!("sample {i}: time_s {t} is not finite")));
+            }
+            if i > 0 && t <= time_s[i - 1] {
+                return Err(bad(format!(
+                    "sample {i}: time_s {t} does not increase (previous {})",
+                    time_s[i - 1]
+                )));
+            }
+            if !v.is_finite() || v < 0.0 {
+                return Err(bad(format!(
+                    "sample {i}: speed {v} m/s must be finite and >= 0"
+                )));
+            }
+            if !g.is_finite() || g.abs() >= std::f64::consts::FRAC_PI_2 {
+                return Err(bad(format!(
+                    "sample {i}: grade_rad {g} must be finite and within ±π/2"
+                )));
+            }
+        }
+        Ok(Cycle {
+            name: name.to_string(),
+            time_s,
+            speed_mps,
+            grade_rad,
+        })
+    }
+
+    /// Parses CSV text with a header naming `time_s` and one of `speed_mps`, `speed_kmh`,
+    /// `speed_mph`, and optionally `grade_rad`. Errors name the file line and the value.
+    pub fn from_csv_str(name: &str, text: &str) -> Result<Self> {
+        let bad = |message: String| Error::InvalidCycle {
+            source_name: name.to_string(),
+            message,
+        };
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        let headers = reader
+            .headers()
+            .map_err(|e| bad(format!("cannot read the header: {e}")))?
+            .clone();
+        let col = |n: &str| headers.iter().position(|h| h == n);
+        let t_col = col("time_s").ok_or_else(|| {
+            bad(format!(
+                "missing column time_s (header: {})",
+                headers.iter().collect::<Vec<_>>().join(",")
+            ))
+        })?;
+        let (v_col, factor) = SPEED_COLUMNS
+            .iter()
+            .find_map(|(n, f)| col(n).map(|c| (c, *f)))
+            .ok_or_else(|| {
+                bad(format!(
+                    "missing speed column: one of speed_mps, speed_kmh, speed_mph (header: {})",
+                    headers.iter().collect::<Vec<_>>().join(",")
+                ))
+            })?;
+        let g_col = col("grade_rad");
+        let (mut t, mut v, mut g) = (Vec::new(), Vec::new(), Vec::new());
+        for record in reader.records() {
+            let record = record.map_err(|e| bad(format!("malformed CSV: {e}")))?;
+            let line = record.position().map_or(0, |p| p.line());
+            let field = |c: usize, what: &str| -> Result<f64> {
+                let raw = record.get(c).unwrap_or("");
+                raw.parse::<f64>()
+                    .map_err(|_| bad(format!("line {line}: {what} {raw:?} is not a number")))
+            };
+            let ti = field(t_col, "time_s")?;
+            let vi = field(v_col, headers.get(v_col).unwrap_or("speed"))?;
+            if !ti.is_finite() {
+                return Err(bad(format!("line {line}: time_s {ti} is not finite")));
+            }
+            if let Some(&prev) = t.last() {
+                if ti <= prev {
+                    return Err(bad(format!(
+                        "line {line}: time_s {ti} does not increase (previous {prev})"
+                    )));
+                }
+            }
+            if !vi.is_finite() || vi < 0.0 {
+                return Err(bad(format!(
+                    "line {line}: {} {vi} must be finite and >= 0",
+                    headers.get(v_col).unwrap_or("speed")
+                )));
+            }
+            t.push(ti);
+            v.push(vi * factor);
+            if let Some(gc) = g_col {
+                g.push(field(gc, "grade_rad")?);
+            }
+        }
+        Cycle::new(name, t, v, g_col.map(|_| g))
+    }
+
+    pub fn duration_s(&self) -> f64 {
+        self.time_s[self.time_s.len() - 1] - self.time_s[0]
+    }
+
+    /// Trapezoidal distance Σ ½ (v_i + v_{i−1}) dt_i (MODEL.md section 3).
+    pub fn distance_m(&self) -> f64 {
+        self.steps().dx_m.iter().sum()
+    }
+
+    /// The per-step quantities of MODEL.md section 3.
+    pub fn steps(&self) -> Steps {
+        let n = self.time_s.len() - 1;
+        let mut s = Steps {
+            dt_s: Vec::with_capacity(n),
+            accel_mps2: Vec::with_capacity(n),
+            dx_m: Vec::with_capacity(n),
+            vbar_mps: Vec::with_capacity(n),
+            grade_rad: Vec::with_capacity(n),
+        };
+        for i in 1..=n {
+            let dt = self.time_s[i] - self.time_s[i - 1];
+            let (v0, v1) = (self.speed_mps[i - 1], self.speed_mps[i]);
+            let dx = 0.5 * (v0 + v1) * dt;
+            s.dt_s.push(dt);
+            s.accel_mps2.push((v1 - v0) / dt);
+            s.dx_m.push(dx);
+            s.vbar_mps.push(dx / dt);
+            s.grade_rad.push(self.grade_rad[i]);
+        }
+        s
+    }
+
+    /// Kinetic energy per kg the engine must add, Σ ½ max(0, v_i² − v_{i−1}²)
+    /// (thesis eq. 5.3 divided by the mass), J/kg.
+    pub fn positive_ke_per_kg(&self) -> f64 {
+        self.speed_mps
+            .windows(2)
+            .map(|w| 0.5 * (w[1] * w[1] - w[0] * w[0]).max(0.0))
+            .sum()
+    }
+
+    /// Kinetic energy per kg thrown away in braking, Σ ½ max(0, v_{i−1}² − v_i²)
+    /// (thesis eq. 5.4 divided by the mass), J/kg.
+    pub fn braking_ke_per_kg(&self) -> f64 {
+        self.speed_mps
+            .windows(2)
+            .map(|w| 0.5 * (w[0] * w[0] - w[1] * w[1]).max(0.0))
+            .sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_units_and_rejects_bad_rows() {
+        let c = Cycle::from_csv_str("t", "time_s,speed_kmh\n0,0\n1,36\n2,0\n").unwrap();
+        assert!((c.speed_mps[1] - 10.0).abs() < 1e-12);
+        let e = Cycle::from_csv_str("t", "time_s,speed_mps\n0,0\n0,1\n").unwrap_err();
+        assert!(e.to_string().contains("line 3"), "{e}");
+        let e = Cycle::from_csv_str("t", "time_s,speed_mps\n0,0\n1,-1\n").unwrap_err();
+        assert!(e.to_string().contains("-1"), "{e}");
+        let e = Cycle::from_csv_str("t", "time_s,speed_mps\n0,0\n1,nan\n").unwrap_err();
+        assert!(e.to_string().contains("NaN"), "{e}");
+        let e = Cycle::from_csv_str("t", "time_s,v\n0,0\n1,1\n").unwrap_err();
+        assert!(e.to_string().contains("missing speed column"), "{e}");
+        let e = Cycle::from_csv_str("t", "time_s,speed_mps\n0,0\n").unwrap_err();
+        assert!(e.to_string().contains("at least two"), "{e}");
+    }
+
+    #[test]
+    fn steps_follow_section_3() {
+        let c = Cycle::new("t", vec![0.0, 2.0, 3.0], vec![0.0, 4.0, 2.0], None).unwrap();
+        let s = c.steps();
+        assert_eq!(s.dt_s, vec![2.0, 1.0]);
+        assert_eq!(s.accel_mps2, vec![2.0, -2.0]);
+        assert_eq!(s.dx_m, vec![4.0, 3.0]);
+        assert_eq!(s.vbar_mps, vec![2.0, 3.0]);
+        assert_eq!(c.positive_ke_per_kg(), 8.0);
+        assert_eq!(c.braking_ke_per_kg(), 6.0);
+    }
+}

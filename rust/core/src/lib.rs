@@ -1,0 +1,21 @@
+//! rbla-core: the physics and the kernels of rbla-sweep, with no Python in them.
+//!
+//! The model is J. E. Nieman's spring regenerative brake / launch assist (MS thesis,
+//! University of Dayton, 2014) as restated in the project's MODEL.md; each module names
+//! the section it implements.
+
+pub mod cycle;
+pub mod design;
+pub mod error;
+pub mod kernel;
+pub mod launch;
+pub mod material;
+pub mod mechanism;
+pub mod spring;
+pub mod vehicle;
+
+pub use cycle::{Cycle, Steps};
+pub use design::{Design, DesignOptions, Evaluated};
+pub use error::{Error, Result};
+pub use kernel::{KernelCycle, Mechanism, MechanismBatch, Outcome, Outcomes, Policy, RoadLoad};
+pub use vehicle::Vehicle;

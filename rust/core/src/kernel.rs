@@ -341,6 +341,13 @@ fn step<const IDEAL: bool>(
     (new, rb, la)
 }
 
+/// A step is *engaged* when it moves the countershaft by more than this (MODEL.md
+/// section 4 says θ' ≠ θ). At a clutch-release tie (θ already at θ_cap, or the spring
+/// just balancing the demand) two correct evaluations of the same formula can differ by an
+/// ulp; a nanoradian threshold keeps such rounding moves from counting as engagements,
+/// while any physical engagement moves the shaft by orders of magnitude more.
+pub const ENGAGE_TOL_RAD: f64 = 1e-9;
+
 /// Designs per block: four AVX2 registers of f64.
 pub const LANES: usize = 16;
 
@@ -369,7 +376,7 @@ fn run_block<const IDEAL: bool, const ROAD: bool>(
             let th = theta[j];
             let (new, rb, la) = step::<IDEAL>(&c[j], th, a, dx, road, aero);
             let d = new * new - th * th;
-            let engaged = new != th;
+            let engaged = (new - th).abs() > ENGAGE_TOL_RAD;
             s_rb[j] += if rb { d } else { 0.0 };
             s_la[j] -= if la { d } else { 0.0 };
             let mode = if engaged {
@@ -562,7 +569,7 @@ pub fn trace(
             Policy::Lockup => step::<false>(&c, args.0, args.1, args.2, args.3, args.4),
             Policy::Ideal => step::<true>(&c, args.0, args.1, args.2, args.3, args.4),
         };
-        let mode = match (new != theta, rb) {
+        let mode = match ((new - theta).abs() > ENGAGE_TOL_RAD, rb) {
             (false, _) => MODE_IDLE,
             (true, true) => MODE_RB,
             (true, false) => MODE_LA,

@@ -1,0 +1,35 @@
+"""rbla_sweep: design-space sweeps of spring regenerative brake and launch assist (RBLA)
+mechanisms, after J. E. Nieman's 2014 MS thesis (University of Dayton).
+
+Examples
+--------
+>>> import rbla_sweep as rs
+>>> rs.Cycle.builtin("udds").duration_s
+1369.0
+"""
+
+from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
+from .cycles import Cycle, cycles
+from .design import DEFAULT_DESIGN, ExtensionDesign, evaluate_design, vehicle, vehicles
+from .launch import integrate_launch, pure_launch
+from .simulate import POLICIES, simulate_mechanism, trace_mechanism
+
+__all__ = [
+    "__version__",
+    "ArgumentError",
+    "CHECKS",
+    "Cycle",
+    "CycleError",
+    "DEFAULT_DESIGN",
+    "ExtensionDesign",
+    "POLICIES",
+    "RblaError",
+    "cycles",
+    "evaluate_design",
+    "integrate_launch",
+    "pure_launch",
+    "simulate_mechanism",
+    "trace_mechanism",
+    "vehicle",
+    "vehicles",
+]

@@ -1,0 +1,144 @@
+"""Drive cycles: the built-in regulatory traces and user CSV files (MODEL.md section 3)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _core
+from ._core import CycleError
+
+__all__ = ["Cycle", "cycles"]
+
+_DATA = "data/cycles"
+
+
+def cycles() -> list[str]:
+    """Names of the built-in drive cycles.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> "udds" in rs.cycles()
+    True
+    """
+    root = resources.files("rbla_sweep").joinpath(_DATA)
+    return sorted(p.name[:-4] for p in root.iterdir() if p.name.endswith(".csv"))
+
+
+@dataclass(frozen=True, eq=False)
+class Cycle:
+    """A validated speed trace: time strictly increasing, speeds finite and >= 0.
+
+    Build one with :meth:`builtin`, :meth:`from_csv` or :meth:`from_arrays`.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> udds = rs.Cycle.builtin("udds")
+    >>> round(udds.distance_m / 1000, 2), udds.duration_s
+    (11.99, 1369.0)
+    """
+
+    name: str
+    time_s: npt.NDArray[np.float64]
+    speed_mps: npt.NDArray[np.float64]
+    grade_rad: npt.NDArray[np.float64] = field(repr=False)
+
+    @classmethod
+    def from_arrays(
+        cls,
+        name: str,
+        time_s: npt.ArrayLike,
+        speed_mps: npt.ArrayLike,
+        grade_rad: npt.ArrayLike | None = None,
+    ) -> Cycle:
+        """A cycle from arrays (grade in radians, default level road)."""
+        t = _as_f64("time_s", time_s)
+        v = _as_f64("speed_mps", speed_mps)
+        g = np.zeros_like(t) if grade_rad is None else _as_f64("grade_rad", grade_rad)
+        _core.validate_cycle(name, t, v, g)
+        for a in (t, v, g):
+            a.setflags(write=False)
+        return cls(name, t, v, g)
+
+    @classmethod
+    def builtin(cls, name: str) -> Cycle:
+        """One of the shipped cycles (see :func:`cycles` and PROVENANCE.md)."""
+        known = cycles()
+        if name not in known:
+            raise CycleError(f"cycle {name!r}: unknown built-in cycle; known: {', '.join(known)}")
+        text = resources.files("rbla_sweep").joinpath(f"{_DATA}/{name}.csv").read_text()
+        return cls._parse(name, text)
+
+    @classmethod
+    def from_csv(cls, path: str | Path) -> Cycle:
+        """A user's trace: header ``time_s`` and one of ``speed_mps``, ``speed_kmh``,
+        ``speed_mph``, optionally ``grade_rad``. Bad rows raise :class:`CycleError`
+        naming the line and the value."""
+        p = Path(path)
+        try:
+            text = p.read_text()
+        except (OSError, UnicodeDecodeError) as e:
+            raise CycleError(f"cycle file {str(p)!r}: cannot be read ({e.__class__.__name__})") from None
+        return cls._parse(p.stem, text)
+
+    @classmethod
+    def _parse(cls, name: str, text: str) -> Cycle:
+        t, v, g = _core.parse_cycle_csv(name, text)
+        for a in (t, v, g):
+            a.setflags(write=False)
+        return cls(name, t, v, g)
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.time_s[-1] - self.time_s[0])
+
+    @property
+    def distance_m(self) -> float:
+        """Trapezoidal distance Σ ½ (v_i + v_{i−1}) dt_i."""
+        return float(np.sum(0.5 * (self.speed_mps[1:] + self.speed_mps[:-1]) * np.diff(self.time_s)))
+
+    @property
+    def positive_ke_per_kg(self) -> float:
+        """Σ ½ max(0, v_i² − v_{i−1}²), J/kg: E_r of thesis eq. 5.3 per kg."""
+        return float(0.5 * np.sum(np.maximum(0.0, np.diff(self.speed_mps**2))))
+
+    @property
+    def braking_ke_per_kg(self) -> float:
+        """Σ ½ max(0, v_{i−1}² − v_i²), J/kg: E_w of thesis eq. 5.4 per kg."""
+        return float(0.5 * np.sum(np.maximum(0.0, -np.diff(self.speed_mps**2))))
+
+    def __len__(self) -> int:
+        return len(self.time_s)
+
+    def __repr__(self) -> str:
+        return (
+            f"Cycle({self.name!r}, {len(self)} samples, {self.duration_s:.0f} s, "
+            f"{self.distance_m / 1000:.3f} km)"
+        )
+
+
+def _as_f64(name: str, x: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    try:
+        a = np.ascontiguousarray(x, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise CycleError(f"{name}: not an array of numbers") from None
+    if a.ndim != 1:
+        raise CycleError(f"{name}: must be one-dimensional (got shape {a.shape})")
+    return a
+
+
+def resolve(cycle: Cycle | str) -> Cycle:
+    """A Cycle from a Cycle, a built-in name or a CSV path."""
+    if isinstance(cycle, Cycle):
+        return cycle
+    if isinstance(cycle, (str, Path)) and str(cycle).endswith(".csv"):
+        return Cycle.from_csv(cycle)
+    if isinstance(cycle, str):
+        return Cycle.builtin(cycle)
+    raise CycleError(f"cycle: expected a Cycle, a built-in name or a .csv path (got {cycle!r})")

@@ -1,0 +1,93 @@
+"""A plain-numpy reference of the cycle kernel, written from MODEL.md section 4 line by
+line (vectorised over designs, looping over steps). The Rust kernel is held to it."""
+
+from __future__ import annotations
+
+import numpy as np
+
+G = 9.80665
+
+
+def reference_kernel(
+    time_s, speed_mps, grade_rad, *, wheel_radius_m, mass_kg, kappa, theta_max,
+    ratio_rb, ratio_la, inertia_rb, inertia_la, policy="lockup", road_load=None,
+):
+    arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (
+        mass_kg, kappa, theta_max, ratio_rb, ratio_la, inertia_rb, inertia_la)))
+    m, k, tmax, r_rb, r_la, j_rb, j_la = (np.atleast_1d(a) for a in arrays)
+    rw = wheel_radius_m
+    m_rb = m + j_rb / rw**2  # section 2: m_M = m + J_M / r_w²
+    m_la = m + j_la / rw**2
+    n = m.shape[0]
+    theta = np.zeros(n)
+    e_rb = np.zeros(n)
+    e_la = np.zeros(n)
+    n_rb = np.zeros(n, dtype=np.int64)
+    n_la = np.zeros(n, dtype=np.int64)
+    prev = np.zeros(n, dtype=np.int64)  # 0 none, 1 RB, 2 LA engaged in the previous step
+    t = np.asarray(time_s, dtype=float)
+    v = np.asarray(speed_mps, dtype=float)
+    g = np.asarray(grade_rad, dtype=float)
+    for i in range(1, len(t)):
+        dt = t[i] - t[i - 1]
+        a = (v[i] - v[i - 1]) / dt
+        dx = 0.5 * (v[i] + v[i - 1]) * dt
+        vbar = dx / dt
+        if road_load is None:
+            f_road = 0.0
+        else:
+            psi = g[i]
+            f_road = (road_load["crr"] * m * G * np.cos(psi)
+                      + 0.5 * road_load["air_density_kgm3"] * road_load["cda_m2"] * vbar**2
+                      + m * G * np.sin(psi))
+        f_rb = m_rb * a + f_road
+        f_la = m_la * a + f_road
+        rb = (f_rb < 0) & (theta < tmax)
+        la = ~rb & (f_la > 0) & (theta > 0)
+        new = theta.copy()
+        # RB step
+        full = theta + r_rb * dx / rw
+        if policy == "lockup":
+            with np.errstate(divide="ignore", invalid="ignore"):
+                cap = np.abs(f_rb) * rw / (r_rb * k)
+            cand = np.maximum(theta, np.minimum(np.minimum(full, tmax), cap))
+        else:
+            e_b = np.abs(f_rb) * dx
+            cand = np.minimum(np.minimum(full, tmax), np.sqrt(theta**2 + 2 * e_b / k))
+        new = np.where(rb, cand, new)
+        # LA step
+        full = np.maximum(0.0, theta - r_la * dx / rw)
+        if policy == "lockup":
+            cand = np.where(r_la * k * theta / rw <= f_la, full, theta)
+        else:
+            e_d = f_la * dx
+            cand = np.maximum(full, np.sqrt(np.maximum(0.0, theta**2 - 2 * e_d / k)))
+        new = np.where(la, cand, new)
+        e_rb += np.where(rb, 0.5 * k * (new**2 - theta**2), 0.0)
+        e_la += np.where(la, 0.5 * k * (theta**2 - new**2), 0.0)
+        engaged = np.abs(new - theta) > 1e-9  # kernel.rs ENGAGE_TOL_RAD
+        mode = np.where(engaged, np.where(rb, 1, 2), 0)
+        n_rb += (mode == 1) & (prev != 1)
+        n_la += (mode == 2) & (prev != 2)
+        prev = mode
+        theta = new
+    return {
+        "e_rb_j": e_rb,
+        "e_la_j": e_la,
+        "theta_end_rad": theta,
+        "n_rb_engagements": n_rb,
+        "n_la_engagements": n_la,
+    }
+
+
+def random_mechanisms(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
+    """Random mechanisms spanning the thesis design space and beyond."""
+    return {
+        "mass_kg": rng.uniform(800.0, 3000.0, n),
+        "kappa": np.exp(rng.uniform(np.log(0.1), np.log(2000.0), n)),
+        "theta_max": rng.uniform(0.0, 150.0, n),
+        "ratio_rb": np.exp(rng.uniform(np.log(0.1), np.log(10.0), n)),
+        "ratio_la": np.exp(rng.uniform(np.log(0.1), np.log(10.0), n)),
+        "inertia_rb": rng.uniform(0.0, 20.0, n),
+        "inertia_la": rng.uniform(0.0, 20.0, n),
+    }

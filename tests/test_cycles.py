@@ -1,0 +1,99 @@
+"""Built-in cycles against PROVENANCE.md, and user CSV files."""
+
+from __future__ import annotations
+
+import hashlib
+from importlib import resources
+
+import numpy as np
+import pytest
+
+import rbla_sweep as rs
+
+# (samples, duration s, distance km, braking KE J/kg, stops) from PROVENANCE.md
+PUBLISHED = {
+    "udds": (1370, 1369, 11.990, 2098.4, 17),
+    "ftp75": (1875, 1874, 17.769, 3090.8, 22),
+    "hwfet": (766, 765, 16.507, 1164.9, 1),
+    "us06": (601, 600, 12.888, 2711.7, 5),
+    "sc03": (601, 600, 5.761, 1187.5, 6),
+    "nycc": (599, 598, 1.898, 585.7, 18),
+    "la92": (1436, 1435, 15.797, 3583.0, 16),
+    "wltc_class3b": (1801, 1800, 23.266, 3578.2, 8),
+    "nedc": (1181, 1180, 11.013, 1226.7, 13),
+}
+
+
+def test_all_cycles_shipped():
+    assert rs.cycles() == sorted(PUBLISHED)
+
+
+@pytest.mark.parametrize("name", sorted(PUBLISHED))
+def test_cycle_statistics(name):
+    c = rs.Cycle.builtin(name)
+    samples, duration, km, ke, stops = PUBLISHED[name]
+    assert len(c) == samples
+    assert c.duration_s == duration
+    assert round(c.distance_m / 1000, 3) == km
+    assert round(c.braking_ke_per_kg, 1) == ke
+    v = c.speed_mps
+    assert int(np.sum((v[:-1] > 0) & (v[1:] == 0))) == stops
+
+
+def test_udds_step_counts(udds):
+    dv = np.diff(udds.speed_mps)
+    assert (int((dv > 0).sum()), int((dv < 0).sum()), int((dv == 0).sum())) == (544, 475, 350)
+    assert round(udds.speed_mps.max() * 3.6, 2) == 91.25
+
+
+def test_shipped_files_match_provenance_hashes():
+    text = resources.files("rbla_sweep").joinpath("data/cycles/PROVENANCE.md").read_text()
+    for name in PUBLISHED:
+        data = resources.files("rbla_sweep").joinpath(f"data/cycles/{name}.csv").read_bytes()
+        assert f"{hashlib.sha256(data).hexdigest()}  {name}.csv" in text
+
+
+def test_from_csv_units(tmp_path):
+    p = tmp_path / "mine.csv"
+    p.write_text("time_s,speed_kmh\n0,0\n1,36\n3,0\n")
+    c = rs.Cycle.from_csv(p)
+    assert c.name == "mine" and c.speed_mps.tolist() == [0.0, 10.0, 0.0]
+    p.write_text("time_s,speed_mph\n0,0\n1,10\n")
+    assert rs.Cycle.from_csv(p).speed_mps[1] == pytest.approx(4.4704)
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        ("time_s,speed_mps\n0,0\n1,2\n1,3\n", "line 4"),
+        ("time_s,speed_mps\n0,0\n2,1\n1,3\n", "does not increase"),
+        ("time_s,speed_mps\n0,0\n1,-0.5\n", "-0.5"),
+        ("time_s,speed_mps\n0,0\n1,nan\n", "NaN"),
+        ("time_s,speed_mps\n0,0\n1,inf\n", "inf"),
+        ("time_s,speed_mps\n0,0\n1,fast\n", "'fast'" if False else "fast"),
+        ("time_s,speed_mps\n0,0\n", "at least two"),
+        ("speed_mps\n0\n1\n", "missing column time_s"),
+        ("time_s,velocity\n0,0\n1,1\n", "missing speed column"),
+        ("", "missing column"),
+    ],
+)
+def test_bad_csv_rejected_with_row_and_value(tmp_path, text, fragment):
+    p = tmp_path / "bad.csv"
+    p.write_text(text)
+    with pytest.raises(rs.CycleError, match=fragment) as e:
+        rs.Cycle.from_csv(p)
+    assert isinstance(e.value, ValueError)
+
+
+def test_missing_file_and_unknown_builtin(tmp_path):
+    with pytest.raises(rs.CycleError, match="cannot be read"):
+        rs.Cycle.from_csv(tmp_path / "nope.csv")
+    with pytest.raises(rs.CycleError, match="unknown built-in"):
+        rs.Cycle.builtin("jc08")
+
+
+def test_from_arrays_validates():
+    with pytest.raises(rs.CycleError, match="does not increase"):
+        rs.Cycle.from_arrays("x", [0, 1, 1], [0, 1, 0])
+    with pytest.raises(rs.CycleError, match="time_s has 3 samples but speed_mps has 2"):
+        rs.Cycle.from_arrays("x", [0, 1, 2], [0, 1])

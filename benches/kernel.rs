@@ -1,1 +1,93 @@
-fn main() {}
+//! Criterion benchmarks of the cycle kernel, in designs per second.
+//!
+//! `cargo bench --bench kernel`; groups: "one design, one cycle" and "kernel throughput"
+//! (100,000 mechanisms over UDDS, thesis model and road load, both policies).
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use rbla_core::kernel::{simulate, simulate_into, trace, MechanismBatch, Outcomes, Policy, RoadLoad};
+use rbla_core::{Cycle, KernelCycle};
+
+const RW: f64 = 0.3048;
+
+fn udds() -> Cycle {
+    let path = format!("{}/python/rbla_sweep/data/cycles/udds.csv", env!("CARGO_MANIFEST_DIR"));
+    Cycle::from_csv_str("udds", &std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Deterministic spread of mechanisms over the thesis design space (a small LCG, so the
+/// bench needs no RNG crate).
+fn mechanisms(n: usize) -> [Vec<f64>; 7] {
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut u = || {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut cols: [Vec<f64>; 7] = Default::default();
+    for _ in 0..n {
+        let row = [
+            950.0 + 200.0 * u(),
+            (0.5f64.ln() + u() * (200f64 / 0.5).ln()).exp(),
+            10.0 + 90.0 * u(),
+            (0.1f64.ln() + u() * 100f64.ln()).exp(),
+            (0.1f64.ln() + u() * 100f64.ln()).exp(),
+            1.7 + 5.0 * u(),
+            1.7 + 5.0 * u(),
+        ];
+        for (c, v) in cols.iter_mut().zip(row) {
+            c.push(v);
+        }
+    }
+    cols
+}
+
+fn batch(c: &[Vec<f64>; 7]) -> MechanismBatch<'_> {
+    MechanismBatch {
+        mass_kg: &c[0],
+        kappa: &c[1],
+        theta_max: &c[2],
+        ratio_rb: &c[3],
+        ratio_la: &c[4],
+        inertia_rb: &c[5],
+        inertia_la: &c[6],
+    }
+}
+
+fn one_design(cr: &mut Criterion) {
+    let steps = udds().steps();
+    let kc = KernelCycle::new(&steps, None).unwrap();
+    let cols = mechanisms(1);
+    let b = batch(&cols);
+    let mut g = cr.benchmark_group("one design, one cycle");
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("batch of 1, lockup, udds", |bn| {
+        bn.iter(|| simulate(&kc, &b, RW, Policy::Lockup).unwrap())
+    });
+    let m = b.get(0);
+    g.bench_function("trace, lockup, udds", |bn| bn.iter(|| trace(&kc, &m, RW, Policy::Lockup).unwrap()));
+    g.finish();
+}
+
+fn throughput(cr: &mut Criterion) {
+    const N: usize = 100_000;
+    let steps = udds().steps();
+    let road = RoadLoad { crr: 0.009, cda_m2: 0.65, air_density_kgm3: 1.2 };
+    let cols = mechanisms(N);
+    let b = batch(&cols);
+    let mut out = Outcomes::zeros(N);
+    let mut g = cr.benchmark_group("kernel throughput");
+    g.throughput(Throughput::Elements(N as u64));
+    g.sample_size(10);
+    for (model, rl) in [("thesis", None), ("road", Some(road))] {
+        let kc = KernelCycle::new(&steps, rl).unwrap();
+        for policy in [Policy::Lockup, Policy::Ideal] {
+            let id = BenchmarkId::new(format!("{model}, {policy:?}, udds"), N);
+            g.bench_with_input(id, &policy, |bn, &p| {
+                bn.iter(|| simulate_into(&kc, &b, RW, p, out.as_mut()).unwrap())
+            });
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, one_design, throughput);
+criterion_main!(benches);

@@ -282,6 +282,25 @@ impl Coeffs {
     }
 }
 
+/// min and max as plain selects (they vectorise to minpd/maxpd; std's f64::min carries
+/// NaN handling that inputs here never need: they are validated finite).
+#[inline(always)]
+fn fmin(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+#[inline(always)]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
 /// Mode codes of a step: what the mechanism did.
 pub const MODE_IDLE: u8 = 0;
 pub const MODE_RB: u8 = 1;
@@ -311,19 +330,19 @@ fn step<const IDEAL: bool>(
     let theta_rb = if IDEAL {
         // E_b = |F_RB| Δx; θ' = min(θ_full, θmax, √(θ² + 2 E_b / κ))
         let lim = (theta * theta - c.two_over_kappa * f_rb * dx).sqrt();
-        full_rb.min(c.theta_max).min(lim)
+        fmin(fmin(full_rb, c.theta_max), lim)
     } else {
         // θ' = max(θ, min(θ_full, θmax, θ_cap)), θ_cap = |F_RB| r_w / (R_RB κ)
         let cap = -f_rb * c.cap_rb;
-        full_rb.min(c.theta_max).min(cap).max(theta)
+        fmax(fmin(fmin(full_rb, c.theta_max), cap), theta)
     };
 
     // LA: θ_full = max(0, θ − R_LA Δx / r_w)
-    let full_la = (theta - c.g_la * dx).max(0.0);
+    let full_la = fmax(theta - c.g_la * dx, 0.0);
     let theta_la = if IDEAL {
         // E_d = F_LA Δx; θ' = max(θ_full, √(max(0, θ² − 2 E_d / κ)))
-        let lim = (theta * theta - c.two_over_kappa * f_la * dx).max(0.0).sqrt();
-        full_la.max(lim)
+        let lim = fmax(theta * theta - c.two_over_kappa * f_la * dx, 0.0).sqrt();
+        fmax(full_la, lim)
     } else if c.force_la * theta <= f_la {
         // the clutch locks only if R_LA κ θ / r_w ≤ F_LA
         full_la
@@ -358,6 +377,12 @@ fn run_block<const IDEAL: bool, const ROAD: bool>(
     c: &[Coeffs; LANES],
     out: &mut [Outcome; LANES],
 ) {
+    // transpose to structure of arrays so each field loads as contiguous lanes
+    let field = |f: fn(&Coeffs) -> f64| -> [f64; LANES] { std::array::from_fn(|j| f(&c[j])) };
+    let (m, m_rb, m_la) = (field(|c| c.m), field(|c| c.m_rb), field(|c| c.m_la));
+    let (g_rb, g_la, theta_max) = (field(|c| c.g_rb), field(|c| c.g_la), field(|c| c.theta_max));
+    let (cap_rb, force_la, two_over_kappa) =
+        (field(|c| c.cap_rb), field(|c| c.force_la), field(|c| c.two_over_kappa));
     let mut theta = [0.0f64; LANES];
     let mut s_rb = [0.0f64; LANES]; // Σ (θ'² − θ²) over RB steps
     let mut s_la = [0.0f64; LANES]; // Σ (θ² − θ'²) over LA steps
@@ -374,7 +399,18 @@ fn run_block<const IDEAL: bool, const ROAD: bool>(
         };
         for j in 0..LANES {
             let th = theta[j];
-            let (new, rb, la) = step::<IDEAL>(&c[j], th, a, dx, road, aero);
+            let cj = Coeffs {
+                m: m[j],
+                m_rb: m_rb[j],
+                m_la: m_la[j],
+                g_rb: g_rb[j],
+                g_la: g_la[j],
+                theta_max: theta_max[j],
+                cap_rb: cap_rb[j],
+                force_la: force_la[j],
+                two_over_kappa: two_over_kappa[j],
+            };
+            let (new, rb, la) = step::<IDEAL>(&cj, th, a, dx, road, aero);
             let d = new * new - th * th;
             let engaged = (new - th).abs() > ENGAGE_TOL_RAD;
             s_rb[j] += if rb { d } else { 0.0 };

@@ -1,0 +1,173 @@
+//! Property tests of MODEL.md section 4's invariants on the Rust kernel, over random
+//! mechanisms and random valid cycles, and its independence of threads and batching.
+
+use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+use rbla_core::kernel::{simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad};
+use rbla_core::{Cycle, KernelCycle};
+
+const RW: f64 = 0.3048;
+const ROAD: RoadLoad = RoadLoad {
+    crr: 0.009,
+    cda_m2: 0.65,
+    air_density_kgm3: 1.2,
+};
+
+fn builtin(name: &str) -> Cycle {
+    let path = format!(
+        "{}/python/rbla_sweep/data/cycles/{name}.csv",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Cycle::from_csv_str(name, &std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[derive(Debug, Clone)]
+struct Mechs {
+    cols: [Vec<f64>; 7],
+}
+
+impl Mechs {
+    fn batch(&self) -> MechanismBatch<'_> {
+        let c = &self.cols;
+        MechanismBatch {
+            mass_kg: &c[0],
+            kappa: &c[1],
+            theta_max: &c[2],
+            ratio_rb: &c[3],
+            ratio_la: &c[4],
+            inertia_rb: &c[5],
+            inertia_la: &c[6],
+        }
+    }
+}
+
+fn mechs(n: usize) -> impl Strategy<Value = Mechs> {
+    let one = (
+        800.0..3000.0f64,
+        (0.1f64.ln()..2000f64.ln()).prop_map(f64::exp),
+        0.0..150.0f64,
+        (0.1f64.ln()..10f64.ln()).prop_map(f64::exp),
+        (0.1f64.ln()..10f64.ln()).prop_map(f64::exp),
+        0.0..20.0f64,
+        0.0..20.0f64,
+    );
+    prop::collection::vec(one, 1..n).prop_map(|rows| {
+        let mut cols: [Vec<f64>; 7] = Default::default();
+        for r in rows {
+            for (c, v) in cols.iter_mut().zip([r.0, r.1, r.2, r.3, r.4, r.5, r.6]) {
+                c.push(v);
+            }
+        }
+        Mechs { cols }
+    })
+}
+
+fn cycles() -> impl Strategy<Value = Cycle> {
+    (2usize..80).prop_flat_map(|n| {
+        (
+            prop::collection::vec(0.2..3.0f64, n - 1),
+            prop::collection::vec(0.0..35.0f64, n),
+            prop::collection::vec(-0.08..0.08f64, n),
+        )
+            .prop_map(|(dts, v, g)| {
+                let mut t = vec![0.0];
+                for dt in dts {
+                    t.push(t.last().unwrap() + dt);
+                }
+                Cycle::new("random", t, v, Some(g)).unwrap()
+            })
+    })
+}
+
+fn check_invariants(c: &Cycle, m: &Mechs, out: &Outcomes, road: bool) {
+    let b = m.batch();
+    for i in 0..b.len() {
+        let (e_rb, e_la, th) = (out.e_rb_j[i], out.e_la_j[i], out.theta_end_rad[i]);
+        let tol = 1e-9 * e_rb.max(1.0);
+        assert!(th >= 0.0 && th <= b.theta_max[i], "θ out of bounds: {th}");
+        assert!(e_la >= -tol && e_la <= e_rb + tol, "E_LA {e_la} vs E_RB {e_rb}");
+        let stored = 0.5 * b.kappa[i] * th * th;
+        assert!((e_rb - e_la - stored).abs() <= tol + 1e-6, "{e_rb} − {e_la} ≠ {stored}");
+        if !road {
+            let m_rb = b.mass_kg[i] + b.inertia_rb[i] / (RW * RW);
+            assert!(e_rb <= m_rb * c.braking_ke_per_kg() * (1.0 + 1e-9) + 1e-9);
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn invariants_hold(c in cycles(), m in mechs(40), ideal in any::<bool>(), road in any::<bool>()) {
+        let policy = if ideal { Policy::Ideal } else { Policy::Lockup };
+        let kc = KernelCycle::new(&c.steps(), road.then_some(ROAD)).unwrap();
+        let out = simulate(&kc, &m.batch(), RW, policy).unwrap();
+        check_invariants(&c, &m, &out, road);
+        // the single-design trace follows the same steps
+        let tr = trace(&kc, &m.batch().get(0), RW, policy).unwrap();
+        prop_assert_eq!(*tr.theta_rad.last().unwrap(), out.theta_end_rad[0]);
+        prop_assert!(tr.theta_rad.iter().all(|&t| t >= 0.0 && t <= m.batch().theta_max[0]));
+    }
+
+    #[test]
+    fn zero_travel_recovers_nothing(c in cycles(), m in mechs(20)) {
+        let mut m = m;
+        m.cols[2].iter_mut().for_each(|t| *t = 0.0);
+        let kc = KernelCycle::new(&c.steps(), Some(ROAD)).unwrap();
+        let out = simulate(&kc, &m.batch(), RW, Policy::Ideal).unwrap();
+        prop_assert!(out.e_rb_j.iter().chain(&out.e_la_j).all(|&e| e == 0.0));
+    }
+}
+
+#[test]
+fn identical_for_any_thread_count_and_batch_split() {
+    let c = builtin("udds");
+    let kc = KernelCycle::new(&c.steps(), Some(ROAD)).unwrap();
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let m = mechs(5000).new_tree(&mut runner).unwrap().current();
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| simulate(&kc, &m.batch(), RW, Policy::Lockup).unwrap())
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+    // a split batch gives the same rows
+    let n = m.batch().len();
+    let cut = n / 3 + 5;
+    let part = |lo: usize, hi: usize| {
+        let cols = m.cols.clone().map(|c| c[lo..hi].to_vec());
+        simulate(&kc, &Mechs { cols }.batch(), RW, Policy::Lockup).unwrap()
+    };
+    let (a, b) = (part(0, cut), part(cut, n));
+    assert_eq!([a.e_la_j, b.e_la_j].concat(), one.e_la_j);
+    assert_eq!([a.n_rb_engagements, b.n_rb_engagements].concat(), one.n_rb_engagements);
+}
+
+#[test]
+fn bad_batches_are_errors_not_panics() {
+    let c = builtin("udds");
+    let kc = KernelCycle::new(&c.steps(), None).unwrap();
+    let good = vec![1.0; 3];
+    let short = vec![1.0; 2];
+    let neg = vec![1.0, -1.0, 1.0];
+    fn b<'a>(good: &'a [f64], k: &'a [f64], t: &'a [f64]) -> MechanismBatch<'a> {
+        MechanismBatch {
+            mass_kg: good,
+            kappa: k,
+            theta_max: t,
+            ratio_rb: good,
+            ratio_la: good,
+            inertia_rb: good,
+            inertia_la: good,
+        }
+    }
+    let e = simulate(&kc, &b(&good, &neg, &good), RW, Policy::Lockup).unwrap_err();
+    assert!(e.to_string().contains("kappa[1]"), "{e}");
+    let e = simulate(&kc, &b(&good, &good, &short), RW, Policy::Lockup).unwrap_err();
+    assert!(e.to_string().contains("theta_max"), "{e}");
+}

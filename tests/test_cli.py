@@ -1,0 +1,36 @@
+"""The command line: exit codes and messages."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+
+def cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
+
+
+def test_cycles_lists_udds():
+    r = cli("cycles")
+    assert r.returncode == 0 and "udds" in r.stdout
+
+
+def test_simulate_default_design():
+    r = cli("simulate")
+    assert r.returncode == 0, r.stderr
+    assert "e_la_j" in r.stdout
+
+
+def test_bad_cycle_exits_2_without_traceback(tmp_path):
+    p = tmp_path / "bad.csv"
+    p.write_text("time_s,speed_mps\n0,0\n1,-3\n")
+    r = cli("simulate", "--cycle", str(p))
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr and "-3" in r.stderr
+    r = cli("simulate", "--cycle", "nowhere")
+    assert r.returncode == 2 and "unknown built-in" in r.stderr
+
+
+def test_unknown_option_exits_2():
+    r = cli("simulate", "--bogus")
+    assert r.returncode == 2 and "Traceback" not in r.stderr

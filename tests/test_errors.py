@@ -1,0 +1,48 @@
+"""Bad arguments raise ArgumentError (a ValueError) naming the argument; no panic."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import rbla_sweep as rs
+
+GOOD = dict(mass_kg=1000.0, base_mass_kg=907.2, wheel_radius_m=0.3048, kappa=10.0, theta_max=30.0,
+            ratio_rb=1.0, ratio_la=1.0, inertia_rb=2.0, inertia_la=2.0)
+
+
+@pytest.mark.parametrize(
+    ("change", "fragment"),
+    [
+        (dict(kappa=-1.0), "kappa"),
+        (dict(kappa=0.0), "kappa"),
+        (dict(ratio_rb=0.0), "ratio_rb"),
+        (dict(ratio_la=[1.0, float("nan")]), r"ratio_la\[1\]"),
+        (dict(theta_max=float("inf")), "theta_max"),
+        (dict(inertia_la=-0.1), "inertia_la"),
+        (dict(mass_kg="heavy"), "mass_kg"),
+        (dict(kappa=[1.0, 2.0], theta_max=[1.0, 2.0, 3.0]), "mismatched lengths"),
+        (dict(kappa=np.ones((2, 2))), "1-D"),
+        (dict(wheel_radius_m=0.0), "wheel_radius_m"),
+        (dict(base_mass_kg=-5.0), "base_mass_kg"),
+        (dict(policy="greedy"), "policy"),
+        (dict(road_load={"crr": 0.01, "drag": 1.0}), "road_load"),
+        (dict(road_load={"crr": -0.01}), "crr"),
+    ],
+)
+def test_bad_arguments(change, fragment):
+    with pytest.raises(rs.ArgumentError, match=fragment) as e:
+        rs.simulate_mechanism("udds", **{**GOOD, **change})
+    assert isinstance(e.value, ValueError)
+
+
+def test_error_hierarchy():
+    assert issubclass(rs.ArgumentError, rs.RblaError)
+    assert issubclass(rs.CycleError, rs.RblaError)
+    assert issubclass(rs.RblaError, ValueError)
+
+
+def test_non_contiguous_arrays_are_accepted():
+    k = np.linspace(1, 20, 20)[::2]
+    df = rs.simulate_mechanism("udds", **{**GOOD, "kappa": k})
+    assert df.height == 10

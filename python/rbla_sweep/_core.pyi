@@ -1,0 +1,89 @@
+"""Type stub of the Rust extension module (rust/python/src/lib.rs)."""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'RblaError', '__version__', 'evaluate_extension', 'launch', 'materials', 'parse_cycle_csv', 'simulate', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+
+__version__: str
+CHECKS: list[str]
+
+class RblaError(ValueError): ...
+class ArgumentError(RblaError): ...
+class CycleError(RblaError): ...
+
+_F64 = npt.NDArray[np.float64]
+
+def parse_cycle_csv(name: str, text: str) -> tuple[_F64, _F64, _F64]: ...
+def validate_cycle(name: str, time_s: _F64, speed_mps: _F64, grade_rad: _F64 | None = None) -> None: ...
+def simulate(
+    name: str,
+    time_s: _F64,
+    speed_mps: _F64,
+    grade_rad: _F64,
+    *,
+    wheel_radius_m: float,
+    mass_kg: _F64,
+    kappa: _F64,
+    theta_max: _F64,
+    ratio_rb: _F64,
+    ratio_la: _F64,
+    inertia_rb: _F64,
+    inertia_la: _F64,
+    policy: str,
+    road_load: tuple[float, float, float] | None = None,
+) -> dict[str, npt.NDArray[Any]]: ...
+def trace(
+    name: str,
+    time_s: _F64,
+    speed_mps: _F64,
+    grade_rad: _F64,
+    *,
+    wheel_radius_m: float,
+    mass_kg: float,
+    kappa: float,
+    theta_max: float,
+    ratio_rb: float,
+    ratio_la: float,
+    inertia_rb: float,
+    inertia_la: float,
+    policy: str,
+    road_load: tuple[float, float, float] | None = None,
+) -> dict[str, npt.NDArray[Any]]: ...
+def launch(
+    *,
+    mass_kg: float,
+    wheel_radius_m: float,
+    inertia_kgm2: float,
+    stiffness_n_per_m: float,
+    drum_radius_m: float,
+    ratio: float,
+    deflection_m: float,
+    integrate: bool = False,
+    crr: float = 0.0,
+    cda_m2: float = 0.0,
+    air_density_kgm3: float = 1.2,
+    grade_rad: float = 0.0,
+    steps: int = 2000,
+) -> dict[str, float]: ...
+def vehicle_preset(name: str) -> dict[str, Any]: ...
+def vehicle_presets() -> list[str]: ...
+def materials() -> list[str]: ...
+def evaluate_extension(
+    *,
+    vehicle: dict[str, Any],
+    wire_d_m: float,
+    coil_d_m: float,
+    active_coils: float,
+    material: str,
+    n_springs: int,
+    drum_radius_m: float,
+    ratio_rb: float,
+    ratio_la: float,
+    axle_gear_rb_m: float,
+    axle_gear_la_m: float,
+    stress_model: str = "thesis",
+) -> dict[str, Any]: ...
+def thesis_mpg(vehicle: dict[str, Any], e_la_j: float, e_r_j: float, rbla_mass_kg: float) -> float: ...

@@ -322,8 +322,8 @@ fn step<const IDEAL: bool>(
     // F_M,i = m_M a_i + F_road (section 4)
     let f_rb = c.m_rb * accel + road;
     let f_la = c.m_la * accel + road;
-    let rb = f_rb < 0.0 && theta < c.theta_max;
-    let la = !rb && f_la > 0.0 && theta > 0.0;
+    let rb = (f_rb < 0.0) & (theta < c.theta_max);
+    let la = !rb & (f_la > 0.0) & (theta > 0.0);
 
     // RB: θ_full = θ + R_RB Δx / r_w
     let full_rb = theta + c.g_rb * dx;
@@ -367,8 +367,8 @@ fn step<const IDEAL: bool>(
 /// while any physical engagement moves the shaft by orders of magnitude more.
 pub const ENGAGE_TOL_RAD: f64 = 1e-9;
 
-/// Designs per block: four AVX2 registers of f64.
-pub const LANES: usize = 16;
+/// Designs per block (measured best of 4, 8, 16, 64 with the criterion throughput bench).
+pub const LANES: usize = 8;
 
 /// Runs `LANES` designs (a block) over the cycle; `n_valid` ≤ LANES of them are real.
 #[inline(always)]
@@ -424,8 +424,8 @@ fn run_block<const IDEAL: bool, const ROAD: bool>(
             } else {
                 0.0
             };
-            n_rb[j] += if mode == 1.0 && prev[j] != 1.0 { 1.0 } else { 0.0 };
-            n_la[j] += if mode == 2.0 && prev[j] != 2.0 { 1.0 } else { 0.0 };
+            n_rb[j] += if (mode == 1.0) & (prev[j] != 1.0) { 1.0 } else { 0.0 };
+            n_la[j] += if (mode == 2.0) & (prev[j] != 2.0) { 1.0 } else { 0.0 };
             prev[j] = mode;
             theta[j] = new;
         }

@@ -33,12 +33,128 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _objectives(text: str | None) -> list[tuple[str, str]] | None:
+    """``mpg_gain_pct:max,rbla_mass_kg:min`` -> [(col, sense), ...]."""
+    if text is None:
+        return None
+    out = []
+    for item in text.split(","):
+        col, _, sense = item.strip().partition(":")
+        out.append((col, sense or "min"))
+    return out
+
+
+def _cmd_grid(args: argparse.Namespace) -> int:
+    import json
+
+    from .space import DEFAULT_SPACE, parse_param
+    from .sweep import grid
+
+    params = dict(parse_param(p, DEFAULT_SPACE) for p in args.param)
+    console = _console(args)
+    with _progress(console, quiet=args.quiet or args.json) as update:
+        result = grid(
+            args.n,
+            params=params,
+            cycle=args.cycle,
+            vehicle=args.vehicle,
+            policy=args.policy,
+            stress_model=args.stress_model,
+            objectives=_objectives(args.objectives),
+            out=args.out,
+            keep=args.keep,
+            progress=update,
+        )
+    s = result.summary
+    if args.json:
+        print(json.dumps({**s, "out": str(args.out)}, default=str))
+    elif not args.quiet:
+        _print_summary(console, s, args.out)
+    return 0
+
+
+def _console(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    from rich.console import Console
+
+    return Console(stderr=True)
+
+
+class _progress:
+    """A rich progress bar (designs/s, ETA) on stderr, or nothing when quiet."""
+
+    def __init__(self, console, quiet: bool) -> None:  # type: ignore[no-untyped-def]
+        self.console, self.quiet = console, quiet
+
+    def __enter__(self):  # type: ignore[no-untyped-def]
+        if self.quiet:
+            return None
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self.bar = Progress(
+            TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(),
+            TextColumn("{task.speed} designs/s"), TimeRemainingColumn(),
+            console=self.console, transient=True,
+        )
+        self.bar.__enter__()
+        self.task = None
+
+        def update(done: int, total: int) -> None:
+            if self.task is None:
+                self.task = self.bar.add_task("sweep", total=total)
+            self.bar.update(self.task, completed=done)
+
+        return update
+
+    def __exit__(self, *exc: object) -> None:
+        if not self.quiet:
+            self.bar.__exit__(*exc)  # type: ignore[arg-type]
+
+
+def _print_summary(console, s: dict, out) -> None:  # type: ignore[no-untyped-def]
+    from rich.table import Table
+
+    lv = " × ".join(f"{k} {v}" for k, v in s["levels"].items() if v > 1)
+    console.print(f"grid: {s['designs']:,} designs (asked {s['requested']:,}): {lv}")
+    console.print(
+        f"[bold]{s['designs']:,}[/] designs, [bold]{s['feasible']:,}[/] feasible, "
+        f"front [bold]{s['front']:,}[/]; {s['wall_s']:.2f} s, {s['designs_per_s']:,.0f} designs/s"
+    )
+    failing = {k: v for k, v in s["failing_checks"].items() if v}
+    if failing:
+        console.print("failing checks: " + ", ".join(f"{k} {v:,}" for k, v in failing.items()))
+    t = Table(title="best feasible designs by objective")
+    for col in ("objective", "design_id", "mpg_gain_pct", "rbla_mass_kg", "spring_length_m"):
+        t.add_column(col)
+    for obj, row in s["best"].items():
+        if row:
+            t.add_row(obj, str(row["design_id"]), f"{row['mpg_gain_pct']:.2f}", f"{row['rbla_mass_kg']:.1f}", f"{row['spring_length_m']:.3f}")
+    console.print(t)
+    if out is not None:
+        console.print(f"wrote {out}/designs.parquet and {out}/pareto.parquet")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbla-sweep", description="Design sweeps of spring regenerative brake / launch assist mechanisms.")
     p.add_argument("--version", action="version", version=f"rbla-sweep {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     c = sub.add_parser("cycles", help="list the built-in drive cycles")
     c.set_defaults(func=_cmd_cycles)
+    g = sub.add_parser("grid", help="evaluate a full-factorial grid of about N designs")
+    g.add_argument("--n", default="1e6", help="about how many designs (default 1e6)")
+    g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
+    g.add_argument("--cycle", default="udds", help="built-in name or PATH.csv (default udds)")
+    g.add_argument("--vehicle", default="thesis-sedan")
+    g.add_argument("--policy", default="lockup", choices=["lockup", "ideal"])
+    g.add_argument("--stress-model", default="thesis", choices=["thesis", "static"])
+    g.add_argument("--param", action="append", default=[], metavar="NAME=SPEC",
+                   help="narrow, widen or fix a dimension: NAME=LO:HI[:N], NAME=VALUE or NAME=A,B,C")
+    g.add_argument("--keep", default="all", choices=["all", "feasible", "pareto"],
+                   help="which rows go to designs.parquet (default all)")
+    g.add_argument("--objectives", default=None,
+                   help="COL:max|min,... (default mpg_gain_pct:max,rbla_mass_kg:min,spring_length_m:min)")
+    g.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    g.add_argument("--json", action="store_true", help="print the summary as one JSON line")
+    g.set_defaults(func=_cmd_grid)
     s = sub.add_parser("simulate", help="simulate the default design over a cycle")
     s.add_argument("--cycle", default="udds", help="built-in name or PATH.csv (default udds)")
     s.add_argument("--vehicle", default="thesis-sedan")

@@ -12,6 +12,7 @@ pub mod launch;
 pub mod material;
 pub mod mechanism;
 pub mod spring;
+pub mod sweep;
 pub mod vehicle;
 
 pub use cycle::{Cycle, Steps};

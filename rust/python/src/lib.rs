@@ -12,7 +12,7 @@ use rbla_core::launch::{LaunchResistance, LaunchResult, LaunchSetup};
 use rbla_core::material::{Material, StressModel, MATERIALS};
 use rbla_core::mechanism::Drivetrain;
 use rbla_core::spring::ExtensionSpring;
-use rbla_core::{kernel, Cycle, Error, KernelCycle, MechanismBatch, Policy, RoadLoad, Vehicle};
+use rbla_core::{kernel, sweep, Cycle, Error, KernelCycle, MechanismBatch, Policy, RoadLoad, Vehicle};
 
 create_exception!(_core, RblaError, PyValueError, "Base class of rbla_sweep's errors (a ValueError).");
 create_exception!(_core, ArgumentError, RblaError, "An argument outside its domain; the message names it.");
@@ -344,6 +344,59 @@ fn thesis_mpg(vehicle: &Bound<'_, PyDict>, e_la_j: f64, e_r_j: f64, rbla_mass_kg
     Ok(vehicle_from(vehicle)?.thesis_mpg(e_la_j, e_r_j, rbla_mass_kg))
 }
 
+/// Evaluates designs start..end of a grid (one level list per sweep::DIMENSIONS entry).
+#[pyfunction]
+#[pyo3(signature = (levels, *, vehicle, name, time_s, speed_mps, grade_rad, policy, stress_model, start, end))]
+#[allow(clippy::too_many_arguments)]
+fn sweep_chunk<'py>(
+    py: Python<'py>,
+    levels: Vec<Vec<f64>>,
+    vehicle: &Bound<'py, PyDict>,
+    name: &str,
+    time_s: PyReadonlyArray1<'py, f64>,
+    speed_mps: PyReadonlyArray1<'py, f64>,
+    grade_rad: PyReadonlyArray1<'py, f64>,
+    policy: &str,
+    stress_model: &str,
+    start: u64,
+    end: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let veh = vehicle_from(vehicle)?;
+    let policy: Policy = policy.parse().map_err(to_py)?;
+    let options = DesignOptions { stress_model: stress_model.parse().map_err(to_py)?, ..Default::default() };
+    let (t, v, g) = (slice("time_s", &time_s)?, slice("speed_mps", &speed_mps)?, slice("grade_rad", &grade_rad)?);
+    let chunk = detached(py, || {
+        let grid = sweep::Grid::new(levels)?;
+        let c = Cycle::new(name, t.to_vec(), v.to_vec(), Some(g.to_vec()))?;
+        let e_r_j = veh.mass_kg * c.positive_ke_per_kg();
+        let ctx = sweep::SweepContext {
+            vehicle: veh,
+            options,
+            cycle: KernelCycle::new(&c.steps(), None)?,
+            policy,
+            e_r_j,
+        };
+        sweep::evaluate_range(&grid, &ctx, start, end)
+    })?;
+    let d = PyDict::new(py);
+    d.set_item("design_id", chunk.design_id.into_pyarray(py))?;
+    d.set_item("material", chunk.material.into_pyarray(py))?;
+    d.set_item("n_springs", chunk.n_springs.into_pyarray(py))?;
+    for (name, col) in sweep::FLOAT_COLUMNS.iter().zip(chunk.floats) {
+        d.set_item(*name, col.into_pyarray(py))?;
+    }
+    d.set_item("n_rb_engagements", chunk.n_rb_engagements.into_pyarray(py))?;
+    d.set_item("n_la_engagements", chunk.n_la_engagements.into_pyarray(py))?;
+    d.set_item("violations", chunk.violations.into_pyarray(py))?;
+    Ok(d)
+}
+
+/// Number of designs of a grid; validates the levels.
+#[pyfunction]
+fn grid_size(levels: Vec<Vec<f64>>) -> PyResult<u64> {
+    sweep::Grid::new(levels).and_then(|g| g.size()).map_err(to_py)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -362,5 +415,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(materials, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_extension, m)?)?;
     m.add_function(wrap_pyfunction!(thesis_mpg, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(grid_size, m)?)?;
+    m.add("DIMENSIONS", sweep::DIMENSIONS.to_vec())?;
     Ok(())
 }

@@ -1,0 +1,290 @@
+"""Sweeps: evaluate a design grid chunk by chunk in Rust, merge the Pareto front as chunks
+arrive, stream the rows to Parquet (written to a temporary name, renamed on success)."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import polars as pl
+import pyarrow.parquet as pq
+
+from . import _core
+from ._core import ArgumentError
+from .cycles import Cycle, resolve
+from .design import _vehicle
+from .space import DEFAULT_SPACE, Dimension, build_grid, core_levels
+
+__all__ = ["grid", "SweepResult", "DEFAULT_OBJECTIVES", "pareto_mask", "KEEP"]
+
+DEFAULT_OBJECTIVES: tuple[tuple[str, str], ...] = (
+    ("mpg_gain_pct", "max"),
+    ("rbla_mass_kg", "min"),
+    ("spring_length_m", "min"),
+)
+KEEP = ("all", "feasible", "pareto")
+CHUNK = 1 << 17
+
+
+@dataclass
+class SweepResult:
+    """What a sweep produced: the Pareto front, the kept designs (in memory when no
+    output folder was given), and the run's summary."""
+
+    pareto: pl.DataFrame
+    designs: pl.DataFrame | None
+    summary: dict[str, Any]
+    metadata: dict[str, Any] = field(repr=False, default_factory=dict)
+
+
+def pareto_mask(df: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
+    """Non-dominated rows of ``df`` (NaN rows never are); duplicates in objective space
+    all stay, since they are distinct designs. moocore's O(n log n) dimension sweep."""
+    import moocore
+
+    if df.height == 0:
+        return np.zeros(0, dtype=bool)
+    pts = np.column_stack([df[c].to_numpy().astype(np.float64) for c, _ in objectives])
+    finite = np.isfinite(pts).all(axis=1)
+    mask = np.zeros(df.height, dtype=bool)
+    if finite.any():
+        maximise = [sense == "max" for _, sense in objectives]
+        mask[finite] = moocore.is_nondominated(pts[finite], maximise=maximise, keep_weakly=True)
+    return mask
+
+
+def _objectives(objectives: Sequence[tuple[str, str]] | None) -> list[tuple[str, str]]:
+    objs = list(objectives or DEFAULT_OBJECTIVES)
+    known = set(_core.DIMENSIONS) | set(FLOAT_COLUMNS) | {"n_rb_engagements", "n_la_engagements"}
+    for col, sense in objs:
+        if col not in known:
+            raise ArgumentError(f"objectives: unknown column {col!r}")
+        if sense not in ("min", "max"):
+            raise ArgumentError(f"objectives: sense of {col} must be 'min' or 'max' (got {sense!r})")
+    if len(objs) < 2:
+        raise ArgumentError("objectives: need at least two")
+    return objs
+
+
+FLOAT_COLUMNS = (
+    "wire_d_m", "coil_d_m", "spring_index", "active_coils", "drum_radius_m", "axle_gear_rb_m",
+    "axle_gear_la_m", "ratio_rb", "ratio_la", "kappa", "theta_max", "inertia_rb", "inertia_la",
+    "spring_rate_n_per_m", "travel_m", "spring_mass_kg", "rbla_mass_kg", "peak_stress_pa",
+    "spring_length_m", "peak_accel_rb_mps2", "peak_accel_la_mps2", "e_rb_j", "e_la_j", "gain",
+    "mpg", "mpg_gain_pct",
+)
+
+
+def _frame(raw: dict[str, np.ndarray], materials: list[str]) -> pl.DataFrame:
+    """A chunk's arrays as the output table: names for codes, violation names."""
+    viol = raw.pop("violations")
+    codes, inverse = np.unique(viol, return_inverse=True)
+    names = np.array([_violation_names(int(c)) for c in codes], dtype=object)[inverse]
+    df = pl.DataFrame(raw)
+    return df.with_columns(
+        pl.lit("extension").alias("spring_type"),
+        pl.Series("material", np.array(materials, dtype=object)[raw["material"]], dtype=pl.String),
+        pl.Series("feasible", viol == 0),
+        pl.Series("violations", names, dtype=pl.String),
+        pl.Series("violation_bits", viol),
+    ).select(
+        "design_id", "spring_type", "feasible", "violations", "material", "n_springs",
+        *FLOAT_COLUMNS, "n_rb_engagements", "n_la_engagements", "violation_bits",
+    )
+
+
+def _violation_names(bits: int) -> str:
+    return ",".join(name for i, name in enumerate(_core.CHECKS) if bits >> i & 1)
+
+
+def grid(
+    n: int | float = 1e6,
+    *,
+    params: dict[str, Dimension] | None = None,
+    cycle: Cycle | str = "udds",
+    vehicle: str | dict[str, Any] = "thesis-sedan",
+    policy: str = "lockup",
+    stress_model: str = "thesis",
+    objectives: Sequence[tuple[str, str]] | None = None,
+    out: str | Path | None = None,
+    keep: str = "all",
+    chunk_size: int = CHUNK,
+    progress: Callable[[int, int], None] | None = None,
+) -> SweepResult:
+    """A full-factorial sweep of about ``n`` designs over the design space.
+
+    ``params`` overrides dimensions of :data:`rbla_sweep.space.DEFAULT_SPACE`. With ``out``
+    the kept rows stream to ``out/designs.parquet`` and the front to ``out/pareto.parquet``
+    (each written to a temporary name and renamed on success); without it, the kept
+    designs come back in memory.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> r = rs.grid(2000)
+    >>> r.summary["designs"] > 1800, r.pareto.height > 0
+    (True, True)
+    """
+    n_target = _count(n)
+    if keep not in KEEP:
+        raise ArgumentError(f"keep: must be one of {', '.join(KEEP)} (got {keep!r})")
+    if chunk_size < 1:
+        raise ArgumentError(f"chunk_size: must be >= 1 (got {chunk_size})")
+    objs = _objectives(objectives)
+    space = {**DEFAULT_SPACE, **(params or {})}
+    unknown = set(space) - set(DEFAULT_SPACE)
+    if unknown:
+        raise ArgumentError(f"params: unknown parameter(s) {', '.join(sorted(unknown))}; known: {', '.join(DEFAULT_SPACE)}")
+    levels = build_grid(n_target, space)
+    clevels = core_levels(levels)
+    total = int(_core.grid_size(clevels))
+    cyc = resolve(cycle)
+    veh = _vehicle(vehicle)
+    materials = _core.materials()
+    metadata = {
+        "tool": "rbla-sweep",
+        "version": _core.__version__,
+        "cycle": cyc.name,
+        "vehicle": veh,
+        "model": {"model": "thesis", "policy": policy, "stress_model": stress_model},
+        "grid": {"requested": n_target, "designs": total, "dimensions": list(_core.DIMENSIONS), "levels": levels},
+        "objectives": objs,
+        "keep": keep,
+    }
+    writer = _Writer(Path(out), metadata) if out is not None else None
+    kept: list[pl.DataFrame] = []
+    front: pl.DataFrame | None = None
+    feasible = 0
+    fail_counts = np.zeros(len(_core.CHECKS), dtype=np.int64)
+    t0 = time.perf_counter()
+    try:
+        for start in range(0, total, chunk_size):
+            end = min(total, start + chunk_size)
+            raw = _core.sweep_chunk(
+                clevels, vehicle=veh, name=cyc.name, time_s=cyc.time_s, speed_mps=cyc.speed_mps,
+                grade_rad=cyc.grade_rad, policy=policy, stress_model=stress_model, start=start, end=end,
+            )
+            bits = raw["violations"]
+            fail_counts += np.array([np.count_nonzero(bits >> i & 1) for i in range(len(_core.CHECKS))])
+            df = _frame(raw, materials)
+            ok = df.filter(pl.col("feasible"))
+            feasible += ok.height
+            merged = ok if front is None else pl.concat([front, ok])
+            front = merged.filter(pareto_mask(merged, objs))
+            rows = df if keep == "all" else ok if keep == "feasible" else None
+            if rows is not None:
+                if writer is not None:
+                    writer.write(rows)
+                else:
+                    kept.append(rows)
+            if progress is not None:
+                progress(end, total)
+        assert front is not None or total == 0
+        front = (front if front is not None else _frame_empty(materials)).sort("design_id")
+        wall = time.perf_counter() - t0
+        summary = {
+            "designs": total,
+            "requested": n_target,
+            "feasible": feasible,
+            "front": front.height,
+            "failing_checks": {name: int(c) for name, c in zip(_core.CHECKS, fail_counts)},
+            "wall_s": wall,
+            "designs_per_s": total / wall if wall > 0 else float("inf"),
+            "levels": {k: len(v) for k, v in levels.items()},
+            "best": {f"{c} ({s})": _best(front, c, s) for c, s in objs},
+        }
+        designs = None
+        if writer is not None:
+            if keep == "pareto":
+                writer.write(front)
+            writer.finish(front, summary)
+        else:
+            designs = front if keep == "pareto" else pl.concat(kept) if kept else front.clear()
+        return SweepResult(pareto=front, designs=designs, summary=summary, metadata=metadata)
+    except BaseException:
+        if writer is not None:
+            writer.abort()
+        raise
+
+
+def _best(front: pl.DataFrame, col: str, sense: str) -> dict[str, Any] | None:
+    if front.height == 0:
+        return None
+    row = front.sort(col, descending=sense == "max").row(0, named=True)
+    return {k: row[k] for k in ("design_id", "mpg_gain_pct", "rbla_mass_kg", "spring_length_m", col)}
+
+
+def _frame_empty(materials: list[str]) -> pl.DataFrame:
+    empty = {k: np.zeros(0) for k in FLOAT_COLUMNS}
+    empty.update(design_id=np.zeros(0, np.int64), material=np.zeros(0, np.uint8), n_springs=np.zeros(0, np.uint32),
+                 n_rb_engagements=np.zeros(0, np.uint32), n_la_engagements=np.zeros(0, np.uint32),
+                 violations=np.zeros(0, np.uint32))
+    return _frame(empty, materials)
+
+
+def _count(n: int | float | str) -> int:
+    try:
+        x = float(n)
+    except (TypeError, ValueError):
+        raise ArgumentError(f"n: not a number ({n!r})") from None
+    if not np.isfinite(x) or x < 1 or x != int(x):
+        raise ArgumentError(f"n: must be a whole number >= 1 (got {n!r})")
+    return int(x)
+
+
+class _Writer:
+    """Streams tables to DIR/designs.parquet and DIR/pareto.parquet through temporary
+    files; nothing appears under the final names unless the run finishes."""
+
+    def __init__(self, out: Path, metadata: dict[str, Any]) -> None:
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+            probe = out / f".rbla-write-test-{os.getpid()}"
+            probe.touch()
+            probe.unlink()
+        except OSError as e:
+            raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
+        self.out = out
+        self.meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
+        self.tmp_designs = out / f".designs.parquet.tmp-{os.getpid()}"
+        self.tmp_pareto = out / f".pareto.parquet.tmp-{os.getpid()}"
+        self.writer: pq.ParquetWriter | None = None
+
+    def write(self, df: pl.DataFrame) -> None:
+        table = df.to_arrow()
+        if self.writer is None:
+            self.writer = pq.ParquetWriter(self.tmp_designs, table.schema.with_metadata(self.meta))
+        self.writer.write_table(table.replace_schema_metadata(self.meta))
+
+    def finish(self, front: pl.DataFrame, summary: dict[str, Any]) -> None:
+        if self.writer is None:  # nothing kept: still a valid, empty designs file
+            self.write(front.clear())
+        assert self.writer is not None
+        self.writer.close()
+        meta = {**self.meta, b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
+        table = front.to_arrow()
+        pq.write_table(table.replace_schema_metadata(meta), self.tmp_pareto)
+        os.replace(self.tmp_designs, self.out / "designs.parquet")
+        os.replace(self.tmp_pareto, self.out / "pareto.parquet")
+
+    def abort(self) -> None:
+        if self.writer is not None:
+            try:
+                self.writer.close()
+            except Exception:  # noqa: BLE001 - cleanup of a failed run must not mask its error
+                pass
+        for p in (self.tmp_designs, self.tmp_pareto):
+            p.unlink(missing_ok=True)
+
+
+def read_metadata(path: str | Path) -> dict[str, Any]:
+    """The run metadata stored in a designs or pareto Parquet file."""
+    meta = pq.read_schema(path).metadata or {}
+    return json.loads(meta[b"rbla_sweep"])
+

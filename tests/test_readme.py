@@ -17,7 +17,7 @@ def shell_blocks() -> list[str]:
 
 def test_readme_starts_with_the_two_setup_commands():
     blocks = shell_blocks()
-    assert "rbla-sweep" in blocks[0] and "pip install ." in blocks[0]
+    assert "rbla-sweep grid --n 1e6" in blocks[0] and "pip install ." in blocks[0]
     assert "pytest" in blocks[1] and "cargo test" in blocks[1]
 
 

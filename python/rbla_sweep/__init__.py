@@ -13,6 +13,8 @@ from .cycles import Cycle, cycles
 from .design import DEFAULT_DESIGN, ExtensionDesign, evaluate_design, vehicle, vehicles
 from .launch import integrate_launch, pure_launch
 from .simulate import POLICIES, simulate_mechanism, trace_mechanism
+from .space import DEFAULT_SPACE, Dimension
+from .sweep import SweepResult, grid, read_metadata
 
 __all__ = [
     "__version__",
@@ -21,13 +23,18 @@ __all__ = [
     "Cycle",
     "CycleError",
     "DEFAULT_DESIGN",
+    "DEFAULT_SPACE",
+    "Dimension",
     "ExtensionDesign",
     "POLICIES",
     "RblaError",
+    "SweepResult",
     "cycles",
     "evaluate_design",
+    "grid",
     "integrate_launch",
     "pure_launch",
+    "read_metadata",
     "simulate_mechanism",
     "trace_mechanism",
     "vehicle",

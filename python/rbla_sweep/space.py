@@ -88,22 +88,22 @@ def parse_param(text: str, space: dict[str, Dimension]) -> tuple[str, Dimension]
             raise ArgumentError(f"--param {name}: unknown {what} {', '.join(bad) or repr(spec)}; known: {', '.join(allowed)}")
         return name, Dimension(values=chosen)
     try:
-        if ":" in spec:
-            parts = spec.split(":")
-            if len(parts) not in (2, 3):
-                raise ValueError
-            lo, hi = float(parts[0]), float(parts[1])
-            count = int(parts[2]) if len(parts) == 3 else None
-            if count is not None and count < 1:
-                raise ArgumentError(f"--param {name}: level count must be >= 1 (got {count})")
-            if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
-                raise ArgumentError(f"--param {name}: range {lo}:{hi} is empty or reversed")
-            if lo <= 0:
-                raise ArgumentError(f"--param {name}: values must be > 0 (got {lo})")
-            return name, Dimension(lo, hi, log=base.log, integer=base.integer, count=count, weight=base.weight)
-        values = tuple(float(v) for v in spec.split(","))
+        parts = [float(x) for x in spec.split(":")] if ":" in spec else None
+        values = tuple(float(v) for v in spec.split(",")) if parts is None else ()
     except ValueError:
         raise ArgumentError(f"--param {name}: cannot parse {spec!r}; expected LO:HI[:N], VALUE or A,B,C") from None
+    if parts is not None:
+        if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] != int(parts[2])):
+            raise ArgumentError(f"--param {name}: cannot parse {spec!r}; expected LO:HI[:N]")
+        lo, hi = parts[0], parts[1]
+        count = int(parts[2]) if len(parts) == 3 else None
+        if count is not None and count < 1:
+            raise ArgumentError(f"--param {name}: level count must be >= 1 (got {count})")
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
+            raise ArgumentError(f"--param {name}: range {lo:g}:{hi:g} is empty or reversed")
+        if lo <= 0:
+            raise ArgumentError(f"--param {name}: values must be > 0 (got {lo:g})")
+        return name, Dimension(lo, hi, log=base.log, integer=base.integer, count=count, weight=base.weight)
     bad = [v for v in values if not (math.isfinite(v) and v > 0) or (base.integer and v != int(v))]
     if bad:
         raise ArgumentError(f"--param {name}: value {bad[0]} outside the dimension's domain")

@@ -127,8 +127,8 @@ def grid(
     Examples
     --------
     >>> import rbla_sweep as rs
-    >>> r = rs.grid(2000)
-    >>> r.summary["designs"] > 1800, r.pareto.height > 0
+    >>> r = rs.grid(20_000)
+    >>> r.summary["designs"] > 18_000, r.pareto.height > 0
     (True, True)
     """
     n_target = _count(n)

@@ -1,0 +1,160 @@
+"""The sweep: grid sizing, index decoding, determinism, Pareto correctness, output files
+and bad input."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import polars as pl
+import pytest
+
+import rbla_sweep as rs
+from rbla_sweep.space import DEFAULT_SPACE, allocate, build_grid, parse_param
+from rbla_sweep.sweep import DEFAULT_OBJECTIVES, pareto_mask, read_metadata
+
+
+@pytest.mark.parametrize("n", [1_000, 10_000, 100_000, 1_000_000, 10_000_000])
+def test_grid_size_within_ten_percent(n):
+    counts = allocate(DEFAULT_SPACE, n)
+    assert abs(np.prod(list(counts.values())) / n - 1) <= 0.10
+
+
+def test_fixed_and_explicit_levels_are_respected():
+    space = {**DEFAULT_SPACE, **dict([parse_param("ratio_la=0.1:2:12", DEFAULT_SPACE)]),
+             **dict([parse_param("material=music_wire_a228", DEFAULT_SPACE)])}
+    levels = build_grid(50_000, space)
+    assert len(levels["ratio_la"]) == 12 and levels["ratio_la"][0] == pytest.approx(0.1)
+    assert levels["ratio_la"][-1] == pytest.approx(2.0)
+    assert levels["material"] == ["music_wire_a228"]
+
+
+def test_design_ids_decode_to_the_same_design():
+    r = rs.grid(3000, params=dict([parse_param("ratio_rb=0.5:2:3", DEFAULT_SPACE)]))
+    df = r.designs
+    assert df is not None and df["design_id"].to_list() == list(range(df.height))
+    # the last dimension varies fastest: consecutive ids step ratio_la
+    n_la = len(r.metadata["grid"]["levels"]["ratio_la"])
+    assert df["ratio_la"][0] != df["ratio_la"][1] and df["ratio_rb"][0] == df["ratio_rb"][n_la - 1]
+    # every row equals evaluating that design on its own
+    row = df.row(int(df.height * 0.37), named=True)
+    design = rs.ExtensionDesign(**{k: row[k] for k in ("wire_d_m", "coil_d_m", "active_coils", "material", "n_springs",
+                                                      "drum_radius_m", "ratio_rb", "ratio_la", "axle_gear_rb_m", "axle_gear_la_m")})
+    one = rs.evaluate_design(design)
+    for k in ("kappa", "theta_max", "rbla_mass_kg", "e_la_j", "mpg", "spring_length_m"):
+        assert row[k] == pytest.approx(one[k], rel=1e-12), k
+    assert row["feasible"] == one["feasible"] and row["violations"] == one["violations"]
+
+
+def test_chunk_size_does_not_change_results():
+    a = rs.grid(5000, chunk_size=1 << 17)
+    b = rs.grid(5000, chunk_size=777)
+    assert a.designs is not None and b.designs is not None
+    assert a.designs.equals(b.designs)
+    assert a.pareto.equals(b.pareto)
+
+
+def test_thread_count_does_not_change_results(tmp_path):
+    outs = []
+    for threads in ("1", "2"):
+        env = {**os.environ, "RAYON_NUM_THREADS": threads}
+        d = tmp_path / threads
+        subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "4000", "--out", str(d), "--quiet"],
+                       check=True, env=env)
+        outs.append((pl.read_parquet(d / "designs.parquet"), pl.read_parquet(d / "pareto.parquet")))
+    assert outs[0][0].equals(outs[1][0]) and outs[0][1].equals(outs[1][1])
+
+
+def brute_front(pts: np.ndarray, maximise: list[bool]) -> np.ndarray:
+    p = np.where(maximise, -pts, pts)  # all minimised
+    keep = np.ones(len(p), dtype=bool)
+    for i in range(len(p)):
+        dominated = np.all(p <= p[i], axis=1) & np.any(p < p[i], axis=1)
+        keep[i] = not dominated.any()
+    return keep
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_pareto_mask_matches_brute_force(seed):
+    rng = np.random.default_rng(seed)
+    pts = rng.integers(0, 6, size=(300, 3)).astype(float)  # many ties and duplicates
+    pts[rng.integers(0, 300, 5), 1] = np.nan
+    df = pl.DataFrame({c: pts[:, i] for i, (c, _) in enumerate(DEFAULT_OBJECTIVES)})
+    got = pareto_mask(df, DEFAULT_OBJECTIVES)
+    finite = np.isfinite(pts).all(axis=1)
+    want = np.zeros(300, dtype=bool)
+    want[finite] = brute_front(pts[finite], [s == "max" for _, s in DEFAULT_OBJECTIVES])
+    assert np.array_equal(got, want)
+
+
+def test_front_merged_by_chunks_equals_front_of_all():
+    r = rs.grid(20_000, chunk_size=3000)
+    assert r.designs is not None
+    feas = r.designs.filter(pl.col("feasible"))
+    whole = feas.filter(pareto_mask(feas, DEFAULT_OBJECTIVES)).sort("design_id")
+    assert whole["design_id"].to_list() == r.pareto["design_id"].to_list()
+    assert r.pareto["feasible"].all()
+
+
+def test_output_files_and_metadata(tmp_path):
+    r = rs.grid(3000, out=tmp_path / "o", keep="feasible")
+    d = pl.read_parquet(tmp_path / "o" / "designs.parquet")
+    p = pl.read_parquet(tmp_path / "o" / "pareto.parquet")
+    assert d["feasible"].all() and d.height == r.summary["feasible"]
+    assert p.height == r.summary["front"]
+    needed = {"design_id", "spring_type", "feasible", "violations", "kappa", "theta_max", "ratio_rb", "ratio_la",
+              "drum_radius_m", "spring_mass_kg", "rbla_mass_kg", "e_rb_j", "e_la_j", "gain", "mpg", "mpg_gain_pct",
+              "spring_length_m"}
+    assert needed <= set(d.columns) and d["design_id"].dtype == pl.Int64
+    meta = read_metadata(tmp_path / "o" / "pareto.parquet")
+    assert meta["cycle"] == "udds" and meta["vehicle"]["name"] == "thesis-sedan"
+    assert meta["version"] == rs.__version__ and meta["grid"]["designs"] == r.summary["designs"]
+    assert not [f for f in os.listdir(tmp_path / "o") if f.startswith(".")]
+
+
+def cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
+
+
+def test_cli_json_summary(tmp_path):
+    r = cli("grid", "--n", "20000", "--out", str(tmp_path / "o"), "--json", "--param", "spring_type=extension")
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert abs(s["designs"] / 20000 - 1) <= 0.1 and s["front"] >= 1
+
+
+@pytest.mark.parametrize(
+    ("args", "fragment"),
+    [
+        (["--n", "0"], "n"),
+        (["--n", "lots"], "not a number"),
+        (["--param", "bogus=1:2"], "unknown parameter"),
+        (["--param", "spring_type=helium"], "unknown spring type"),
+        (["--param", "ratio_rb=2:1"], "reversed"),
+        (["--param", "ratio_rb=1:2:0"], "level count"),
+        (["--param", "ratio_rb"], "expected NAME"),
+        (["--objectives", "mpg:max,rbla_mass_kg:up"], "sense"),
+        (["--cycle", "nowhere"], "unknown built-in"),
+    ],
+)
+def test_cli_bad_input_exits_2(tmp_path, args, fragment):
+    out = tmp_path / "o"
+    r = cli("grid", "--out", str(out), *args)
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert fragment in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_cli_bad_cycle_file_and_unwritable_out(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,speed_mps\n0,0\n1,nan\n")
+    r = cli("grid", "--n", "100", "--out", str(tmp_path / "o"), "--cycle", str(bad))
+    assert r.returncode == 2 and "NaN" in r.stderr
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    r = cli("grid", "--n", "100", "--out", str(blocker / "sub"))
+    assert r.returncode == 2 and "out" in r.stderr and "Traceback" not in r.stderr

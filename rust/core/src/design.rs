@@ -96,8 +96,11 @@ pub struct Evaluated {
     pub violations: u32,
 }
 
+/// lo ≤ x ≤ hi up to rounding: a bound given exactly (C = 12 as coil_d = 12 d, then
+/// C = coil_d / d) must not fail by an ulp.
 fn within(x: f64, (lo, hi): (f64, f64)) -> bool {
-    x >= lo && x <= hi
+    const REL: f64 = 1e-12;
+    x >= lo * (1.0 - REL) && x <= hi * (1.0 + REL)
 }
 
 impl Design {
@@ -193,4 +196,17 @@ pub fn violation_names(violations: u32) -> String {
         .map(|(_, n)| *n)
         .collect::<Vec<_>>()
         .join(",")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bounds_hold_up_to_rounding() {
+        // a spring index one ulp above its bound passes
+        assert!(within(12.0 * (1.0 + f64::EPSILON), bounds::SPRING_INDEX));
+        assert!(!within(12.001, bounds::SPRING_INDEX));
+        assert!(!within(3.999, bounds::SPRING_INDEX));
+    }
 }

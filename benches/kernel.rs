@@ -40,23 +40,11 @@ fn mechanisms(n: usize) -> [Vec<f64>; 7] {
     cols
 }
 
-fn batch(c: &[Vec<f64>; 7]) -> MechanismBatch<'_> {
-    MechanismBatch {
-        mass_kg: &c[0],
-        kappa: &c[1],
-        theta_max: &c[2],
-        ratio_rb: &c[3],
-        ratio_la: &c[4],
-        inertia_rb: &c[5],
-        inertia_la: &c[6],
-    }
-}
-
 fn one_design(cr: &mut Criterion) {
     let steps = udds().steps();
     let kc = KernelCycle::new(&steps, None).unwrap();
     let cols = mechanisms(1);
-    let b = batch(&cols);
+    let b = MechanismBatch::from_columns(&cols);
     let mut g = cr.benchmark_group("one design, one cycle");
     g.throughput(Throughput::Elements(1));
     g.bench_function("batch of 1, lockup, udds", |bn| {
@@ -72,7 +60,7 @@ fn throughput(cr: &mut Criterion) {
     let steps = udds().steps();
     let road = RoadLoad { crr: 0.009, cda_m2: 0.65, air_density_kgm3: 1.2 };
     let cols = mechanisms(N);
-    let b = batch(&cols);
+    let b = MechanismBatch::from_columns(&cols);
     let mut out = Outcomes::zeros(N);
     let mut g = cr.benchmark_group("kernel throughput");
     g.throughput(Throughput::Elements(N as u64));

@@ -28,16 +28,7 @@ struct Mechs {
 
 impl Mechs {
     fn batch(&self) -> MechanismBatch<'_> {
-        let c = &self.cols;
-        MechanismBatch {
-            mass_kg: &c[0],
-            kappa: &c[1],
-            theta_max: &c[2],
-            ratio_rb: &c[3],
-            ratio_la: &c[4],
-            inertia_rb: &c[5],
-            inertia_la: &c[6],
-        }
+        MechanismBatch::from_columns(&self.cols)
     }
 }
 

@@ -130,6 +130,20 @@ pub struct MechanismBatch<'a> {
 }
 
 impl<'a> MechanismBatch<'a> {
+    /// A batch over seven columns in field order (mass_kg, kappa, theta_max, ratio_rb,
+    /// ratio_la, inertia_rb, inertia_la).
+    pub fn from_columns(c: &'a [Vec<f64>; 7]) -> Self {
+        MechanismBatch {
+            mass_kg: &c[0],
+            kappa: &c[1],
+            theta_max: &c[2],
+            ratio_rb: &c[3],
+            ratio_la: &c[4],
+            inertia_rb: &c[5],
+            inertia_la: &c[6],
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.kappa.len()
     }

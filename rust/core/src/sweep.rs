@@ -177,15 +177,7 @@ pub fn evaluate_range(grid: &Grid, ctx: &SweepContext, start: u64, end: u64) -> 
         col(|r| r.1.mechanism.inertia_rb),
         col(|r| r.1.mechanism.inertia_la),
     ];
-    let batch = MechanismBatch {
-        mass_kg: &mech[0],
-        kappa: &mech[1],
-        theta_max: &mech[2],
-        ratio_rb: &mech[3],
-        ratio_la: &mech[4],
-        inertia_rb: &mech[5],
-        inertia_la: &mech[6],
-    };
+    let batch = MechanismBatch::from_columns(&mech);
     let mut out = Outcomes::zeros(n);
     simulate_into(&ctx.cycle, &batch, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut())
         .map_err(|e| Error::arg("design", start, &e.to_string()))?;

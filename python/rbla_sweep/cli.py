@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from rich.console import Console
 
 from . import __version__
 from ._core import RblaError
@@ -48,11 +53,23 @@ def _cmd_grid(args: argparse.Namespace) -> int:
     import json
 
     from .space import DEFAULT_SPACE, parse_param
-    from .sweep import grid
+    from rich.console import Console
+
+    from .sweep import grid, plan
 
     params = dict(parse_param(p, DEFAULT_SPACE) for p in args.param)
-    console = _console(args)
-    with _progress(console, quiet=args.quiet or args.json) as update:
+    console = Console(stderr=True)
+    quiet = args.quiet or args.json
+
+    def announce(done: int, total: int) -> None:
+        if done == 0 and not quiet:  # called once validation passed, before the first chunk
+            levels = plan(args.n, params)
+            lv = " × ".join(f"{k} {len(v)}" for k, v in levels.items() if len(v) > 1)
+            console.print(f"grid: {total:,} designs (asked {float(args.n):,.0f}): {lv}")
+        if bar is not None:
+            bar(done, total)
+
+    with _progress(console, quiet=quiet) as bar:
         result = grid(
             args.n,
             params=params,
@@ -63,7 +80,7 @@ def _cmd_grid(args: argparse.Namespace) -> int:
             objectives=_objectives(args.objectives),
             out=args.out,
             keep=args.keep,
-            progress=update,
+            progress=announce,
         )
     s = result.summary
     if args.json:
@@ -73,19 +90,13 @@ def _cmd_grid(args: argparse.Namespace) -> int:
     return 0
 
 
-def _console(args: argparse.Namespace):  # type: ignore[no-untyped-def]
-    from rich.console import Console
-
-    return Console(stderr=True)
-
-
 class _progress:
     """A rich progress bar (designs/s, ETA) on stderr, or nothing when quiet."""
 
-    def __init__(self, console, quiet: bool) -> None:  # type: ignore[no-untyped-def]
+    def __init__(self, console: Console, quiet: bool) -> None:
         self.console, self.quiet = console, quiet
 
-    def __enter__(self):  # type: ignore[no-untyped-def]
+    def __enter__(self) -> Callable[[int, int], None] | None:
         if self.quiet:
             return None
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
@@ -110,11 +121,9 @@ class _progress:
             self.bar.__exit__(*exc)  # type: ignore[arg-type]
 
 
-def _print_summary(console, s: dict, out) -> None:  # type: ignore[no-untyped-def]
+def _print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
     from rich.table import Table
 
-    lv = " × ".join(f"{k} {v}" for k, v in s["levels"].items() if v > 1)
-    console.print(f"grid: {s['designs']:,} designs (asked {s['requested']:,}): {lv}")
     console.print(
         f"[bold]{s['designs']:,}[/] designs, [bold]{s['feasible']:,}[/] feasible, "
         f"front [bold]{s['front']:,}[/]; {s['wall_s']:.2f} s, {s['designs_per_s']:,.0f} designs/s"

@@ -132,16 +132,12 @@ def grid(
     (True, True)
     """
     n_target = _count(n)
+    levels = plan(n_target, params)
     if keep not in KEEP:
         raise ArgumentError(f"keep: must be one of {', '.join(KEEP)} (got {keep!r})")
     if chunk_size < 1:
         raise ArgumentError(f"chunk_size: must be >= 1 (got {chunk_size})")
     objs = _objectives(objectives)
-    space = {**DEFAULT_SPACE, **(params or {})}
-    unknown = set(space) - set(DEFAULT_SPACE)
-    if unknown:
-        raise ArgumentError(f"params: unknown parameter(s) {', '.join(sorted(unknown))}; known: {', '.join(DEFAULT_SPACE)}")
-    levels = build_grid(n_target, space)
     clevels = core_levels(levels)
     total = int(_core.grid_size(clevels))
     cyc = resolve(cycle)
@@ -164,6 +160,8 @@ def grid(
     fail_counts = np.zeros(len(_core.CHECKS), dtype=np.int64)
     t0 = time.perf_counter()
     try:
+        if progress is not None:
+            progress(0, total)  # everything is validated: the run starts
         for start in range(0, total, chunk_size):
             end = min(total, start + chunk_size)
             raw = _core.sweep_chunk(
@@ -211,6 +209,15 @@ def grid(
         if writer is not None:
             writer.abort()
         raise
+
+
+def plan(n: int | float, params: dict[str, Dimension] | None = None) -> dict[str, list[Any]]:
+    """The levels of each dimension that a grid of about ``n`` designs will use."""
+    space = {**DEFAULT_SPACE, **(params or {})}
+    unknown = set(space) - set(DEFAULT_SPACE)
+    if unknown:
+        raise ArgumentError(f"params: unknown parameter(s) {', '.join(sorted(unknown))}; known: {', '.join(DEFAULT_SPACE)}")
+    return build_grid(_count(n), space)
 
 
 def _best(front: pl.DataFrame, col: str, sense: str) -> dict[str, Any] | None:

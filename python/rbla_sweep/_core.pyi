@@ -5,11 +5,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'DIMENSIONS', 'RblaError', '__version__', 'evaluate_extension', 'grid_size', 'launch', 'materials', 'parse_cycle_csv', 'simulate', 'sweep_chunk', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'DIMENSIONS', 'FLOAT_COLUMNS', 'RblaError', '__version__', 'evaluate_extension', 'grid_size', 'launch', 'materials', 'parse_cycle_csv', 'simulate', 'sweep_chunk', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
 
 __version__: str
 CHECKS: list[str]
 DIMENSIONS: list[str]
+FLOAT_COLUMNS: list[str]
 
 class RblaError(ValueError): ...
 class ArgumentError(RblaError): ...

@@ -81,7 +81,7 @@ def evaluate_design(
     >>> r["feasible"], r["e_la_j"] <= r["e_rb_j"]
     (True, True)
     """
-    veh = _vehicle(vehicle)
+    veh = resolve_vehicle(vehicle)
     cyc = resolve(cycle)
     mech = dict(_core.evaluate_extension(vehicle=veh, stress_model=stress_model, **asdict(design)))
     sim = simulate_mechanism(
@@ -105,7 +105,8 @@ def evaluate_design(
     }
 
 
-def _vehicle(v: str | dict[str, Any]) -> dict[str, Any]:
+def resolve_vehicle(v: str | dict[str, Any]) -> dict[str, Any]:
+    """A vehicle dict from a preset name or a dict of overrides of the default preset."""
     if isinstance(v, str):
         return vehicle(v)
     if isinstance(v, dict):

@@ -33,12 +33,8 @@ def pure_launch(
     """
     return dict(
         _core.launch(
-            mass_kg=mass_kg,
-            wheel_radius_m=wheel_radius_m,
-            inertia_kgm2=inertia_kgm2,
-            stiffness_n_per_m=stiffness_n_per_m,
-            drum_radius_m=drum_radius_m,
-            ratio=ratio,
+            mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
+            stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
             deflection_m=deflection_m,
         )
     )
@@ -74,18 +70,9 @@ def integrate_launch(
     """
     return dict(
         _core.launch(
-            mass_kg=mass_kg,
-            wheel_radius_m=wheel_radius_m,
-            inertia_kgm2=inertia_kgm2,
-            stiffness_n_per_m=stiffness_n_per_m,
-            drum_radius_m=drum_radius_m,
-            ratio=ratio,
-            deflection_m=deflection_m,
-            integrate=True,
-            crr=crr,
-            cda_m2=cda_m2,
-            air_density_kgm3=air_density_kgm3,
-            grade_rad=grade_rad,
-            steps=steps,
+            mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
+            stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
+            deflection_m=deflection_m, integrate=True, crr=crr, cda_m2=cda_m2,
+            air_density_kgm3=air_density_kgm3, grade_rad=grade_rad, steps=steps,
         )
     )

@@ -18,7 +18,7 @@ import pyarrow.parquet as pq
 from . import _core
 from ._core import ArgumentError
 from .cycles import Cycle, resolve
-from .design import _vehicle
+from .design import resolve_vehicle
 from .space import DEFAULT_SPACE, Dimension, build_grid, core_levels
 
 __all__ = ["grid", "SweepResult", "DEFAULT_OBJECTIVES", "pareto_mask", "KEEP"]
@@ -72,13 +72,7 @@ def _objectives(objectives: Sequence[tuple[str, str]] | None) -> list[tuple[str,
     return objs
 
 
-FLOAT_COLUMNS = (
-    "wire_d_m", "coil_d_m", "spring_index", "active_coils", "drum_radius_m", "axle_gear_rb_m",
-    "axle_gear_la_m", "ratio_rb", "ratio_la", "kappa", "theta_max", "inertia_rb", "inertia_la",
-    "spring_rate_n_per_m", "travel_m", "spring_mass_kg", "rbla_mass_kg", "peak_stress_pa",
-    "spring_length_m", "peak_accel_rb_mps2", "peak_accel_la_mps2", "e_rb_j", "e_la_j", "gain",
-    "mpg", "mpg_gain_pct",
-)
+FLOAT_COLUMNS = tuple(_core.FLOAT_COLUMNS)  # the Rust chunk's float columns, in order
 
 
 def _frame(raw: dict[str, np.ndarray], materials: list[str]) -> pl.DataFrame:
@@ -141,7 +135,7 @@ def grid(
     clevels = core_levels(levels)
     total = int(_core.grid_size(clevels))
     cyc = resolve(cycle)
-    veh = _vehicle(vehicle)
+    veh = resolve_vehicle(vehicle)
     materials = _core.materials()
     metadata = {
         "tool": "rbla-sweep",

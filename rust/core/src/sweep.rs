@@ -79,8 +79,12 @@ impl Grid {
     }
 
     pub fn design(&self, index: u64) -> Design {
-        let [material, n_springs, wire_d, index_c, coils, drum, da_rb, da_la, r_rb, r_la] =
-            self.decode(index);
+        Grid::design_at(self.decode(index))
+    }
+
+    /// The design at decoded levels (one per [`DIMENSIONS`] entry).
+    pub fn design_at(levels: [f64; 10]) -> Design {
+        let [material, n_springs, wire_d, index_c, coils, drum, da_rb, da_la, r_rb, r_la] = levels;
         Design {
             spring: ExtensionSpring {
                 wire_d_m: wire_d,
@@ -159,15 +163,17 @@ pub fn evaluate_range(grid: &Grid, ctx: &SweepContext, start: u64, end: u64) -> 
     if start > end || end > size {
         return Err(Error::arg("range", format!("{start}..{end}"), &format!("must lie within 0..{size}")));
     }
-    let rows: Vec<(Design, Evaluated)> = (start..end)
+    // (design, its evaluation, its material code)
+    let rows: Vec<(Design, Evaluated, u8)> = (start..end)
         .into_par_iter()
         .map(|i| {
-            let d = grid.design(i);
-            (d, d.evaluate(&ctx.vehicle, &ctx.options))
+            let levels = grid.decode(i);
+            let d = Grid::design_at(levels);
+            (d, d.evaluate(&ctx.vehicle, &ctx.options), levels[0] as u8)
         })
         .collect();
     let n = rows.len();
-    let col = |f: fn(&(Design, Evaluated)) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
+    let col = |f: fn(&(Design, Evaluated, u8)) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
     let mech = [
         col(|r| r.1.mechanism.mass_kg),
         col(|r| r.1.mechanism.kappa),
@@ -188,6 +194,8 @@ pub fn evaluate_range(grid: &Grid, ctx: &SweepContext, start: u64, end: u64) -> 
         .map(|(r, &e_la)| v.thesis_mpg(e_la, ctx.e_r_j, r.1.rbla_mass_kg))
         .collect();
     let mpg_gain_pct: Vec<f64> = mpg.iter().map(|&m| 100.0 * (m / v.base_mpg - 1.0)).collect();
+    let gain: Vec<f64> = out.e_la_j.iter().map(|e| e / ctx.e_r_j).collect();
+    let [_, kappa, theta_max, ratio_rb, ratio_la, inertia_rb, inertia_la] = mech;
     let floats = vec![
         col(|r| r.0.spring.wire_d_m),
         col(|r| r.0.spring.coil_d_m),
@@ -196,12 +204,12 @@ pub fn evaluate_range(grid: &Grid, ctx: &SweepContext, start: u64, end: u64) -> 
         col(|r| r.0.drivetrain.drum_radius_m),
         col(|r| r.0.drivetrain.axle_gear_rb_m),
         col(|r| r.0.drivetrain.axle_gear_la_m),
-        mech[3].clone(),
-        mech[4].clone(),
-        mech[1].clone(),
-        mech[2].clone(),
-        mech[5].clone(),
-        mech[6].clone(),
+        ratio_rb,
+        ratio_la,
+        kappa,
+        theta_max,
+        inertia_rb,
+        inertia_la,
         col(|r| r.1.spring_rate_n_per_m),
         col(|r| r.1.travel_m),
         col(|r| r.1.spring_mass_kg),
@@ -210,16 +218,16 @@ pub fn evaluate_range(grid: &Grid, ctx: &SweepContext, start: u64, end: u64) -> 
         col(|r| r.1.spring_length_m),
         col(|r| r.1.peak_accel_rb_mps2),
         col(|r| r.1.peak_accel_la_mps2),
-        out.e_rb_j.clone(),
-        out.e_la_j.clone(),
-        out.e_la_j.iter().map(|e| e / ctx.e_r_j).collect(),
+        out.e_rb_j,
+        out.e_la_j,
+        gain,
         mpg,
         mpg_gain_pct,
     ];
     debug_assert_eq!(floats.len(), FLOAT_COLUMNS.len());
     Ok(Chunk {
         design_id: (start..end).map(|i| i as i64).collect(),
-        material: (start..end).map(|i| grid.decode(i)[0] as u8).collect(),
+        material: rows.iter().map(|r| r.2).collect(),
         n_springs: rows.iter().map(|r| r.0.n_springs).collect(),
         violations: rows.iter().map(|r| r.1.violations).collect(),
         n_rb_engagements: out.n_rb_engagements,

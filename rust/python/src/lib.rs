@@ -418,5 +418,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(grid_size, m)?)?;
     m.add("DIMENSIONS", sweep::DIMENSIONS.to_vec())?;
+    m.add("FLOAT_COLUMNS", sweep::FLOAT_COLUMNS.to_vec())?;
     Ok(())
 }

@@ -10,6 +10,9 @@ use rayon::prelude::*;
 
 use crate::cycle::Steps;
 use crate::error::{check_finite, Error, Result};
+#[cfg(target_arch = "x86_64")]
+use crate::lane::F64x4;
+use crate::lane::Lane;
 
 /// Standard gravity, m/s² (CGPM 1901).
 pub const G_MPS2: f64 = 9.80665;
@@ -61,6 +64,12 @@ pub struct KernelCycle {
     pub road_n_per_kg: Vec<f64>,
     pub aero_n: Vec<f64>,
     pub road_load: bool,
+    /// Steps the batched kernel runs. In the thesis model a step with a_i = 0 demands no
+    /// force, so it is idle for every design (section 3) and is skipped.
+    pub active: Vec<usize>,
+    /// Per active step: one or more skipped (idle) steps came just before it, which ends any
+    /// run of engaged steps (for the engagement count).
+    pub after_idle: Vec<bool>,
 }
 
 impl KernelCycle {
@@ -83,12 +92,17 @@ impl KernelCycle {
                 (road, aero)
             }
         };
+        let can_act = |i: usize| road_load.is_some() || steps.accel_mps2[i] != 0.0;
+        let active: Vec<usize> = (0..n).filter(|&i| can_act(i)).collect();
+        let after_idle = active.iter().map(|&i| i > 0 && !can_act(i - 1)).collect();
         Ok(KernelCycle {
             accel_mps2: steps.accel_mps2.clone(),
             dx_m: steps.dx_m.clone(),
             road_n_per_kg: road,
             aero_n: aero,
             road_load: road_load.is_some(),
+            active,
+            after_idle,
         })
     }
 
@@ -175,8 +189,10 @@ impl<'a> MechanismBatch<'a> {
                     expected: n,
                 });
             }
-            for (i, &v) in values.iter().enumerate() {
-                check_finite(&format!("{name}[{i}]"), v, positive)?;
+            let ok = |v: f64| v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
+            if let Some(i) = values.iter().position(|&v| !ok(v)) {
+                // name the first bad element (formatting only on failure: this is a hot path)
+                check_finite(&format!("{name}[{i}]"), values[i], positive)?;
             }
         }
         Ok(())
@@ -296,22 +312,42 @@ impl Coeffs {
     }
 }
 
-/// min and max as plain selects (they vectorise to minpd/maxpd; std's f64::min carries
-/// NaN handling that inputs here never need: they are validated finite).
-#[inline(always)]
-fn fmin(a: f64, b: f64) -> f64 {
-    if a < b {
-        a
-    } else {
-        b
-    }
+/// The per-design constants of `Lane::WIDTH` designs, one lane each.
+#[derive(Clone, Copy)]
+struct CoeffLanes<L> {
+    m: L,
+    m_rb: L,
+    m_la: L,
+    g_rb: L,
+    g_la: L,
+    theta_max: L,
+    cap_rb: L,
+    force_la: L,
+    two_over_kappa: L,
 }
-#[inline(always)]
-fn fmax(a: f64, b: f64) -> f64 {
-    if a > b {
-        a
-    } else {
-        b
+
+impl<L: Lane> CoeffLanes<L> {
+    /// Lanes from the first `L::WIDTH` designs of `c`.
+    #[inline(always)]
+    fn load(c: &[Coeffs]) -> Self {
+        let field = |f: fn(&Coeffs) -> f64| {
+            let mut buf = [0.0; 4];
+            for (b, cj) in buf.iter_mut().zip(&c[..L::WIDTH]) {
+                *b = f(cj);
+            }
+            L::load(&buf)
+        };
+        CoeffLanes {
+            m: field(|c| c.m),
+            m_rb: field(|c| c.m_rb),
+            m_la: field(|c| c.m_la),
+            g_rb: field(|c| c.g_rb),
+            g_la: field(|c| c.g_la),
+            theta_max: field(|c| c.theta_max),
+            cap_rb: field(|c| c.cap_rb),
+            force_la: field(|c| c.force_la),
+            two_over_kappa: field(|c| c.two_over_kappa),
+        }
     }
 }
 
@@ -320,57 +356,52 @@ pub const MODE_IDLE: u8 = 0;
 pub const MODE_RB: u8 = 1;
 pub const MODE_LA: u8 = 2;
 
-/// One step of MODEL.md section 4 for one design: returns the new θ and whether the
-/// step was RB-possible (else LA-possible if `la`). `IDEAL` selects the policy.
-/// Written branch-free (selects, no early returns) so a loop over lanes vectorises.
+/// One step of MODEL.md section 4 for `L::WIDTH` designs: returns the new θ and the
+/// masks "RB possible" and "LA possible". `IDEAL` selects the policy, `ROAD` the road-load
+/// model. Branch-free (selects only), so the same code serves scalar and SIMD lanes.
 #[inline(always)]
-fn step<const IDEAL: bool>(
-    c: &Coeffs,
-    theta: f64,
-    accel: f64,
-    dx: f64,
-    road_n_per_kg: f64,
-    aero_n: f64,
-) -> (f64, bool, bool) {
-    let road = c.m * road_n_per_kg + aero_n;
-    // F_M,i = m_M a_i + F_road (section 4)
-    let f_rb = c.m_rb * accel + road;
-    let f_la = c.m_la * accel + road;
-    let rb = (f_rb < 0.0) & (theta < c.theta_max);
-    let la = !rb & (f_la > 0.0) & (theta > 0.0);
+fn step<L: Lane, const IDEAL: bool, const ROAD: bool>(
+    c: &CoeffLanes<L>,
+    theta: L,
+    accel: L,
+    dx: L,
+    road_n_per_kg: L,
+    aero_n: L,
+) -> (L, L::Mask, L::Mask) {
+    let zero = L::splat(0.0);
+    // F_M,i = m_M a_i + F_road (section 4); F_road = 0 in the thesis model
+    let (f_rb, f_la) = if ROAD {
+        let road = c.m.mul(road_n_per_kg).add(aero_n);
+        (c.m_rb.mul(accel).add(road), c.m_la.mul(accel).add(road))
+    } else {
+        (c.m_rb.mul(accel), c.m_la.mul(accel))
+    };
+    let rb = L::and(f_rb.lt(zero), theta.lt(c.theta_max));
+    let la = L::andnot(rb, L::and(f_la.gt(zero), theta.gt(zero)));
 
     // RB: θ_full = θ + R_RB Δx / r_w
-    let full_rb = theta + c.g_rb * dx;
+    let full_rb = theta.add(c.g_rb.mul(dx));
     let theta_rb = if IDEAL {
         // E_b = |F_RB| Δx; θ' = min(θ_full, θmax, √(θ² + 2 E_b / κ))
-        let lim = (theta * theta - c.two_over_kappa * f_rb * dx).sqrt();
-        fmin(fmin(full_rb, c.theta_max), lim)
+        let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_rb).mul(dx)).sqrt();
+        full_rb.min(c.theta_max).min(lim)
     } else {
         // θ' = max(θ, min(θ_full, θmax, θ_cap)), θ_cap = |F_RB| r_w / (R_RB κ)
-        let cap = -f_rb * c.cap_rb;
-        fmax(fmin(fmin(full_rb, c.theta_max), cap), theta)
+        let cap = zero.sub(f_rb).mul(c.cap_rb);
+        full_rb.min(c.theta_max).min(cap).max(theta)
     };
 
     // LA: θ_full = max(0, θ − R_LA Δx / r_w)
-    let full_la = fmax(theta - c.g_la * dx, 0.0);
+    let full_la = theta.sub(c.g_la.mul(dx)).max(zero);
     let theta_la = if IDEAL {
         // E_d = F_LA Δx; θ' = max(θ_full, √(max(0, θ² − 2 E_d / κ)))
-        let lim = fmax(theta * theta - c.two_over_kappa * f_la * dx, 0.0).sqrt();
-        fmax(full_la, lim)
-    } else if c.force_la * theta <= f_la {
+        let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_la).mul(dx)).max(zero).sqrt();
+        full_la.max(lim)
+    } else {
         // the clutch locks only if R_LA κ θ / r_w ≤ F_LA
-        full_la
-    } else {
-        theta
+        L::select(c.force_la.mul(theta).le(f_la), full_la, theta)
     };
-
-    let new = if rb {
-        theta_rb
-    } else if la {
-        theta_la
-    } else {
-        theta
-    };
+    let new = L::select(rb, theta_rb, L::select(la, theta_la, theta));
     (new, rb, la)
 }
 
@@ -381,69 +412,69 @@ fn step<const IDEAL: bool>(
 /// while any physical engagement moves the shaft by orders of magnitude more.
 pub const ENGAGE_TOL_RAD: f64 = 1e-9;
 
-/// Designs per block (measured best of 4, 8, 16, 64 with the criterion throughput bench).
-pub const LANES: usize = 8;
+/// Designs per block: four AVX registers of four f64 (K = 4 lanes of `F64x4`), or sixteen
+/// scalar lanes where AVX2 is missing. Measured with the criterion throughput bench: 8 gave
+/// 0.45 M designs/s, 16 gave 0.65 M, 32 gave 0.66 M (more independent chains hide the
+/// latency of the θ update; 16 keeps the block's state near the register file).
+pub const LANES: usize = 16;
 
-/// Runs `LANES` designs (a block) over the cycle; `n_valid` ≤ LANES of them are real.
+/// Runs a block of `LANES` = `K · L::WIDTH` designs over the cycle.
 #[inline(always)]
-fn run_block<const IDEAL: bool, const ROAD: bool>(
+fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
     cyc: &KernelCycle,
     c: &[Coeffs; LANES],
     out: &mut [Outcome; LANES],
 ) {
-    // transpose to structure of arrays so each field loads as contiguous lanes
-    let field = |f: fn(&Coeffs) -> f64| -> [f64; LANES] { std::array::from_fn(|j| f(&c[j])) };
-    let (m, m_rb, m_la) = (field(|c| c.m), field(|c| c.m_rb), field(|c| c.m_la));
-    let (g_rb, g_la, theta_max) = (field(|c| c.g_rb), field(|c| c.g_la), field(|c| c.theta_max));
-    let (cap_rb, force_la, two_over_kappa) =
-        (field(|c| c.cap_rb), field(|c| c.force_la), field(|c| c.two_over_kappa));
-    let mut theta = [0.0f64; LANES];
-    let mut s_rb = [0.0f64; LANES]; // Σ (θ'² − θ²) over RB steps
-    let mut s_la = [0.0f64; LANES]; // Σ (θ² − θ'²) over LA steps
-    let mut prev = [0.0f64; LANES]; // engaged mode of the previous step (0, 1, 2)
-    let mut n_rb = [0.0f64; LANES];
-    let mut n_la = [0.0f64; LANES];
-    for i in 0..cyc.len() {
-        let a = cyc.accel_mps2[i];
-        let dx = cyc.dx_m[i];
+    debug_assert_eq!(K * L::WIDTH, LANES);
+    let cl: [CoeffLanes<L>; K] = std::array::from_fn(|k| CoeffLanes::load(&c[k * L::WIDTH..]));
+    let (zero, one, tol) = (L::splat(0.0), L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
+    let mut theta = [zero; K];
+    let mut theta2 = [zero; K]; // θ²
+    let mut s_rb = [zero; K]; // Σ (θ'² − θ²) over RB steps
+    let mut s_la = [zero; K]; // Σ (θ² − θ'²) over LA steps
+    let mut prev_rb = [L::none(); K]; // the previous step was an engaged RB step
+    let mut prev_la = [L::none(); K];
+    let mut n_rb = [zero; K];
+    let mut n_la = [zero; K];
+    for (&i, &after_idle) in cyc.active.iter().zip(&cyc.after_idle) {
+        if after_idle {
+            prev_rb = [L::none(); K];
+            prev_la = [L::none(); K];
+        }
+        let a = L::splat(cyc.accel_mps2[i]);
+        let dx = L::splat(cyc.dx_m[i]);
         let (road, aero) = if ROAD {
-            (cyc.road_n_per_kg[i], cyc.aero_n[i])
+            (L::splat(cyc.road_n_per_kg[i]), L::splat(cyc.aero_n[i]))
         } else {
-            (0.0, 0.0)
+            (zero, zero)
         };
-        for j in 0..LANES {
-            let th = theta[j];
-            let cj = Coeffs {
-                m: m[j],
-                m_rb: m_rb[j],
-                m_la: m_la[j],
-                g_rb: g_rb[j],
-                g_la: g_la[j],
-                theta_max: theta_max[j],
-                cap_rb: cap_rb[j],
-                force_la: force_la[j],
-                two_over_kappa: two_over_kappa[j],
-            };
-            let (new, rb, la) = step::<IDEAL>(&cj, th, a, dx, road, aero);
-            let d = new * new - th * th;
-            let engaged = (new - th).abs() > ENGAGE_TOL_RAD;
-            s_rb[j] += if rb { d } else { 0.0 };
-            s_la[j] -= if la { d } else { 0.0 };
-            let mode = if engaged {
-                if rb {
-                    1.0
-                } else {
-                    2.0
-                }
-            } else {
-                0.0
-            };
-            n_rb[j] += if (mode == 1.0) & (prev[j] != 1.0) { 1.0 } else { 0.0 };
-            n_la[j] += if (mode == 2.0) & (prev[j] != 2.0) { 1.0 } else { 0.0 };
-            prev[j] = mode;
-            theta[j] = new;
+        for k in 0..K {
+            let th = theta[k];
+            let (new, rb, la) = step::<L, IDEAL, ROAD>(&cl[k], th, a, dx, road, aero);
+            let new2 = new.mul(new);
+            let d = new2.sub(theta2[k]);
+            s_rb[k] = s_rb[k].add(L::keep(rb, d));
+            s_la[k] = s_la[k].sub(L::keep(la, d));
+            // engaged: |θ' − θ| > tol; an engaged step that is not RB is LA
+            let engaged = new.sub(th).abs().gt(tol);
+            let eng_rb = L::and(engaged, rb);
+            let eng_la = L::andnot(rb, engaged);
+            n_rb[k] = n_rb[k].add(L::keep(L::andnot(prev_rb[k], eng_rb), one));
+            n_la[k] = n_la[k].add(L::keep(L::andnot(prev_la[k], eng_la), one));
+            prev_rb[k] = eng_rb;
+            prev_la[k] = eng_la;
+            theta[k] = new;
+            theta2[k] = new2;
         }
     }
+    let mut buf = [[0.0f64; LANES]; 5];
+    for k in 0..K {
+        let at = k * L::WIDTH;
+        for (b, v) in buf.iter_mut().zip([theta[k], s_rb[k], s_la[k], n_rb[k], n_la[k]]) {
+            v.store(&mut b[at..]);
+        }
+    }
+    let [theta, s_rb, s_la, n_rb, n_la] = buf;
     for j in 0..LANES {
         // E = ½ κ Σ(θ'² − θ²); κ = 2 / two_over_kappa
         let half_kappa = 1.0 / c[j].two_over_kappa;
@@ -457,6 +488,7 @@ fn run_block<const IDEAL: bool, const ROAD: bool>(
     }
 }
 
+/// Runs one block with the widest lanes the CPU has.
 fn run_block_dispatch(
     cyc: &KernelCycle,
     policy: Policy,
@@ -471,25 +503,25 @@ fn run_block_dispatch(
             return;
         }
     }
-    run_block_generic(cyc, policy, c, out);
+    run_block_policy::<f64, LANES>(cyc, policy, c, out);
 }
 
 #[inline(always)]
-fn run_block_generic(
+fn run_block_policy<L: Lane, const K: usize>(
     cyc: &KernelCycle,
     policy: Policy,
     c: &[Coeffs; LANES],
     out: &mut [Outcome; LANES],
 ) {
     match (policy, cyc.road_load) {
-        (Policy::Lockup, false) => run_block::<false, false>(cyc, c, out),
-        (Policy::Lockup, true) => run_block::<false, true>(cyc, c, out),
-        (Policy::Ideal, false) => run_block::<true, false>(cyc, c, out),
-        (Policy::Ideal, true) => run_block::<true, true>(cyc, c, out),
+        (Policy::Lockup, false) => run_block::<L, K, false, false>(cyc, c, out),
+        (Policy::Lockup, true) => run_block::<L, K, false, true>(cyc, c, out),
+        (Policy::Ideal, false) => run_block::<L, K, true, false>(cyc, c, out),
+        (Policy::Ideal, true) => run_block::<L, K, true, true>(cyc, c, out),
     }
 }
 
-/// The same code compiled for AVX2 (no FMA: results equal the generic build bit for bit).
+/// The block on AVX lanes (no FMA: results equal the scalar lanes bit for bit).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn run_block_avx2(
@@ -498,7 +530,7 @@ unsafe fn run_block_avx2(
     c: &[Coeffs; LANES],
     out: &mut [Outcome; LANES],
 ) {
-    run_block_generic(cyc, policy, c, out)
+    run_block_policy::<F64x4, { LANES / 4 }>(cyc, policy, c, out)
 }
 
 /// Designs per rayon task: large enough to amortise scheduling, small enough to balance.
@@ -604,7 +636,7 @@ pub fn trace(
         inertia_la: one(&mech.inertia_la),
     }
     .validate()?;
-    let c = Coeffs::new(mech, wheel_radius_m);
+    let c = CoeffLanes::<f64>::load(&[Coeffs::new(mech, wheel_radius_m)]);
     let mut t = Trace::default();
     let mut theta = 0.0;
     for i in 0..cyc.len() {
@@ -615,9 +647,11 @@ pub fn trace(
             cyc.road_n_per_kg[i],
             cyc.aero_n[i],
         );
-        let (new, rb, _) = match policy {
-            Policy::Lockup => step::<false>(&c, args.0, args.1, args.2, args.3, args.4),
-            Policy::Ideal => step::<true>(&c, args.0, args.1, args.2, args.3, args.4),
+        let (new, rb, _) = match (policy, cyc.road_load) {
+            (Policy::Lockup, false) => step::<f64, false, false>(&c, args.0, args.1, args.2, args.3, args.4),
+            (Policy::Lockup, true) => step::<f64, false, true>(&c, args.0, args.1, args.2, args.3, args.4),
+            (Policy::Ideal, false) => step::<f64, true, false>(&c, args.0, args.1, args.2, args.3, args.4),
+            (Policy::Ideal, true) => step::<f64, true, true>(&c, args.0, args.1, args.2, args.3, args.4),
         };
         let mode = match ((new - theta).abs() > ENGAGE_TOL_RAD, rb) {
             (false, _) => MODE_IDLE,

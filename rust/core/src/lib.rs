@@ -8,6 +8,7 @@ pub mod cycle;
 pub mod design;
 pub mod error;
 pub mod kernel;
+pub mod lane;
 pub mod launch;
 pub mod material;
 pub mod mechanism;

@@ -1,0 +1,226 @@
+//! SIMD lanes for the kernel: one trait, a scalar implementation (`f64`) and, on x86_64,
+//! four f64 in an AVX register. The physics is written once, generic over [`Lane`], and
+//! compiled for each. Only plain IEEE operations are used (no FMA), so every
+//! implementation gives the same bits.
+
+/// A vector of `WIDTH` f64 with comparisons yielding masks and a select.
+pub trait Lane: Copy {
+    type Mask: Copy;
+    const WIDTH: usize;
+    fn splat(x: f64) -> Self;
+    /// Loads `WIDTH` values from the front of `s`.
+    fn load(s: &[f64]) -> Self;
+    /// Stores `WIDTH` values to the front of `s`.
+    fn store(self, s: &mut [f64]);
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
+    fn mul(self, o: Self) -> Self;
+    fn sqrt(self) -> Self;
+    fn abs(self) -> Self;
+    /// min and max as selects (inputs are finite; a NaN on the left gives the right)
+    fn min(self, o: Self) -> Self;
+    fn max(self, o: Self) -> Self;
+    fn lt(self, o: Self) -> Self::Mask;
+    fn le(self, o: Self) -> Self::Mask;
+    fn gt(self, o: Self) -> Self::Mask;
+    /// the all-false mask
+    fn none() -> Self::Mask;
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// (not a) and b
+    fn andnot(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// `if m { a } else { b }` per lane
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// `if m { x } else { 0 }` per lane
+    fn keep(m: Self::Mask, x: Self) -> Self;
+}
+
+impl Lane for f64 {
+    type Mask = bool;
+    const WIDTH: usize = 1;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        x
+    }
+    #[inline(always)]
+    fn load(s: &[f64]) -> Self {
+        s[0]
+    }
+    #[inline(always)]
+    fn store(self, s: &mut [f64]) {
+        s[0] = self;
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self + o
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        self - o
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        self * o
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        if self < o {
+            self
+        } else {
+            o
+        }
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        if self > o {
+            self
+        } else {
+            o
+        }
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> bool {
+        self < o
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> bool {
+        self <= o
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> bool {
+        self > o
+    }
+    #[inline(always)]
+    fn none() -> bool {
+        false
+    }
+    #[inline(always)]
+    fn and(a: bool, b: bool) -> bool {
+        a & b
+    }
+    #[inline(always)]
+    fn andnot(a: bool, b: bool) -> bool {
+        !a & b
+    }
+    #[inline(always)]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn keep(m: bool, x: Self) -> Self {
+        if m {
+            x
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub use avx::F64x4;
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::Lane;
+    use std::arch::x86_64::*;
+
+    /// Four f64 in an AVX register. Construct and use it only inside functions compiled
+    /// with `#[target_feature(enable = "avx2")]` after checking the CPU has AVX2: its
+    /// methods are inlined there, and the intrinsics with them.
+    #[derive(Clone, Copy)]
+    pub struct F64x4(__m256d);
+
+    // SAFETY (every block below): the intrinsics need AVX; F64x4 values exist only in
+    // code reached after `is_x86_feature_detected!("avx2")` (see kernel::run_block_dispatch).
+    impl Lane for F64x4 {
+        type Mask = F64x4;
+        const WIDTH: usize = 4;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            unsafe { F64x4(_mm256_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn load(s: &[f64]) -> Self {
+            assert!(s.len() >= 4);
+            unsafe { F64x4(_mm256_loadu_pd(s.as_ptr())) }
+        }
+        #[inline(always)]
+        fn store(self, s: &mut [f64]) {
+            assert!(s.len() >= 4);
+            unsafe { _mm256_storeu_pd(s.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            unsafe { F64x4(_mm256_add_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            unsafe { F64x4(_mm256_sub_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            unsafe { F64x4(_mm256_mul_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            unsafe { F64x4(_mm256_sqrt_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            unsafe { F64x4(_mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0)) }
+        }
+        #[inline(always)]
+        fn min(self, o: Self) -> Self {
+            // vminpd(a, b) = a < b ? a : b (Intel SDM), the scalar select above
+            unsafe { F64x4(_mm256_min_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn max(self, o: Self) -> Self {
+            // vmaxpd(a, b) = a > b ? a : b
+            unsafe { F64x4(_mm256_max_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> Self {
+            unsafe { F64x4(_mm256_cmp_pd::<_CMP_LT_OQ>(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> Self {
+            unsafe { F64x4(_mm256_cmp_pd::<_CMP_LE_OQ>(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> Self {
+            unsafe { F64x4(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn none() -> Self {
+            unsafe { F64x4(_mm256_setzero_pd()) }
+        }
+        #[inline(always)]
+        fn and(a: Self, b: Self) -> Self {
+            unsafe { F64x4(_mm256_and_pd(a.0, b.0)) }
+        }
+        #[inline(always)]
+        fn andnot(a: Self, b: Self) -> Self {
+            unsafe { F64x4(_mm256_andnot_pd(a.0, b.0)) }
+        }
+        #[inline(always)]
+        fn select(m: Self, a: Self, b: Self) -> Self {
+            unsafe { F64x4(_mm256_blendv_pd(b.0, a.0, m.0)) }
+        }
+        #[inline(always)]
+        fn keep(m: Self, x: Self) -> Self {
+            unsafe { F64x4(_mm256_and_pd(m.0, x.0)) }
+        }
+    }
+}

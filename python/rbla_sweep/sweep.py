@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import time
+from concurrent.futures import Future, ThreadPoolExecutor
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -239,9 +240,21 @@ def _count(n: int | float | str) -> int:
     return int(x)
 
 
+# Columns with few distinct values (the swept levels, names, flags, counts): dictionary
+# encoding shrinks them. The computed float columns are nearly all distinct, and trying a
+# dictionary on them doubled the write time of a 1e6-row table (0.95 s vs 0.59 s here).
+_DICTIONARY_COLUMNS = [
+    "spring_type", "violations", "material", "n_springs", "wire_d_m", "coil_d_m", "spring_index",
+    "active_coils", "drum_radius_m", "axle_gear_rb_m", "axle_gear_la_m", "ratio_rb", "ratio_la",
+    "feasible", "violation_bits", "n_rb_engagements", "n_la_engagements",
+]
+
+
 class _Writer:
     """Streams tables to DIR/designs.parquet and DIR/pareto.parquet through temporary
-    files; nothing appears under the final names unless the run finishes."""
+    files; nothing appears under the final names unless the run finishes. Writes run on a
+    background thread (pyarrow releases the GIL) while Rust evaluates the next chunk; at
+    most one write is pending, so memory stays bounded."""
 
     def __init__(self, out: Path, metadata: dict[str, Any]) -> None:
         try:
@@ -256,17 +269,29 @@ class _Writer:
         self.tmp_designs = out / f".designs.parquet.tmp-{os.getpid()}"
         self.tmp_pareto = out / f".pareto.parquet.tmp-{os.getpid()}"
         self.writer: pq.ParquetWriter | None = None
+        self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-parquet")
+        self.pending: Future[None] | None = None
 
     def write(self, df: pl.DataFrame) -> None:
         table = df.to_arrow()
         if self.writer is None:
-            self.writer = pq.ParquetWriter(self.tmp_designs, table.schema.with_metadata(self.meta))
-        self.writer.write_table(table.replace_schema_metadata(self.meta))
+            self.writer = pq.ParquetWriter(
+                self.tmp_designs, table.schema.with_metadata(self.meta), use_dictionary=_DICTIONARY_COLUMNS
+            )
+        self._wait()
+        self.pending = self.pool.submit(self.writer.write_table, table.replace_schema_metadata(self.meta))
+
+    def _wait(self) -> None:
+        if self.pending is not None:
+            pending, self.pending = self.pending, None
+            pending.result()  # re-raises a failed write here
 
     def finish(self, front: pl.DataFrame, summary: dict[str, Any]) -> None:
         if self.writer is None:  # nothing kept: still a valid, empty designs file
             self.write(front.clear())
         assert self.writer is not None
+        self._wait()
+        self.pool.shutdown()
         self.writer.close()
         meta = {**self.meta, b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
         table = front.to_arrow()
@@ -275,6 +300,11 @@ class _Writer:
         os.replace(self.tmp_pareto, self.out / "pareto.parquet")
 
     def abort(self) -> None:
+        try:
+            self._wait()
+        except Exception:  # noqa: BLE001 - cleanup of a failed run must not mask its error
+            pass
+        self.pool.shutdown()
         if self.writer is not None:
             try:
                 self.writer.close()

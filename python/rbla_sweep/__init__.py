@@ -14,7 +14,7 @@ from .design import DEFAULT_DESIGN, ExtensionDesign, evaluate_design, vehicle, v
 from .launch import integrate_launch, pure_launch
 from .simulate import POLICIES, simulate_mechanism, trace_mechanism
 from .space import DEFAULT_SPACE, Dimension
-from .sweep import SweepResult, grid, read_metadata
+from .sweep import SweepResult, grid, read_metadata, sample
 
 __all__ = [
     "__version__",
@@ -35,6 +35,7 @@ __all__ = [
     "integrate_launch",
     "pure_launch",
     "read_metadata",
+    "sample",
     "simulate_mechanism",
     "trace_mechanism",
     "vehicle",

@@ -5,7 +5,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'DIMENSIONS', 'FLOAT_COLUMNS', 'RblaError', '__version__', 'evaluate_extension', 'grid_size', 'launch', 'materials', 'parse_cycle_csv', 'simulate', 'sweep_chunk', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'DIMENSIONS', 'FLOAT_COLUMNS', 'RblaError', '__version__', 'evaluate_extension', 'grid_chunk', 'grid_size', 'launch', 'materials', 'parse_cycle_csv', 'sample_chunk', 'simulate', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
 
 __version__: str
 CHECKS: list[str]
@@ -89,8 +89,24 @@ def evaluate_extension(
     stress_model: str = "thesis",
 ) -> dict[str, Any]: ...
 def thesis_mpg(vehicle: dict[str, Any], e_la_j: float, e_r_j: float, rbla_mass_kg: float) -> float: ...
-def sweep_chunk(
+def grid_chunk(
     levels: list[list[float]],
+    *,
+    vehicle: dict[str, Any],
+    name: str,
+    time_s: _F64,
+    speed_mps: _F64,
+    grade_rad: _F64,
+    policy: str,
+    stress_model: str,
+    start: int,
+    end: int,
+) -> dict[str, npt.NDArray[Any]]: ...
+def sample_chunk(
+    ranges: list[tuple[Any, ...]],
+    n: int,
+    method: str,
+    seed: int,
     *,
     vehicle: dict[str, Any],
     name: str,

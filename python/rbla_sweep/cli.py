@@ -11,7 +11,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
 from . import __version__
-from ._core import RblaError
+from ._core import ArgumentError, RblaError
 from .cycles import cycles
 from .design import DEFAULT_DESIGN, evaluate_design
 
@@ -49,45 +49,71 @@ def _objectives(text: str | None) -> list[tuple[str, str]] | None:
     return out
 
 
-def _cmd_grid(args: argparse.Namespace) -> int:
+# Settings of a sweep: CLI flag (dest) → default when neither the flag nor --spec gives it.
+_SWEEP_DEFAULTS = {
+    "n": "1e6", "cycle": "udds", "vehicle": "thesis-sedan", "policy": "lockup",
+    "stress_model": "thesis", "keep": "all", "objectives": None, "seed": 0,
+}
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    """`grid` and `sample`: merge --spec, flags and defaults (flags win), run, report."""
     import json
 
-    from .space import DEFAULT_SPACE, parse_param
     from rich.console import Console
 
-    from .sweep import grid, plan
+    from .space import DEFAULT_SPACE, parse_param
+    from .spec import load_spec
+    from .sweep import METHODS, grid, plan, sample
 
-    params = dict(parse_param(p, DEFAULT_SPACE) for p in args.param)
+    spec = load_spec(args.spec) if args.spec else {}
+    settings = {k: spec.get(k, default) for k, default in _SWEEP_DEFAULTS.items()}
+    settings.update({k: getattr(args, k) for k in _SWEEP_DEFAULTS if getattr(args, k, None) is not None})
+    if isinstance(settings["objectives"], str):
+        settings["objectives"] = _objectives(settings["objectives"])
+    params = {**spec.get("params", {}), **dict(parse_param(p, DEFAULT_SPACE) for p in args.param)}
+    method = args.method or spec.get("method") or ("grid" if args.command == "grid" else "sobol")
+    if args.command == "grid" and method != "grid":
+        raise ArgumentError(f"--spec: method {method!r} is a sample; run `rbla-sweep sample --spec ...`")
+    if args.command == "sample" and method not in METHODS:
+        raise ArgumentError(f"method: must be one of {', '.join(METHODS)} (got {method!r})")
     console = Console(stderr=True)
     quiet = args.quiet or args.json
 
     def announce(done: int, total: int) -> None:
         if done == 0 and not quiet:  # called once validation passed, before the first chunk
-            levels = plan(args.n, params)
-            lv = " × ".join(f"{k} {len(v)}" for k, v in levels.items() if len(v) > 1)
-            console.print(f"grid: {total:,} designs (asked {float(args.n):,.0f}): {lv}")
+            if method == "grid":
+                levels = plan(settings["n"], params)
+                lv = " × ".join(f"{k} {len(v)}" for k, v in levels.items() if len(v) > 1)
+                console.print(f"grid: {total:,} designs (asked {float(settings['n']):,.0f}): {lv}")
+            else:
+                console.print(f"sample: {total:,} designs, {method}, seed {settings['seed']}")
         if bar is not None:
             bar(done, total)
 
+    options = dict(
+        params=params, cycle=settings["cycle"], vehicle=settings["vehicle"], policy=settings["policy"],
+        stress_model=settings["stress_model"], objectives=settings["objectives"], out=args.out,
+        keep=settings["keep"], progress=announce,
+    )
     with _progress(console, quiet=quiet) as bar:
-        result = grid(
-            args.n,
-            params=params,
-            cycle=args.cycle,
-            vehicle=args.vehicle,
-            policy=args.policy,
-            stress_model=args.stress_model,
-            objectives=_objectives(args.objectives),
-            out=args.out,
-            keep=args.keep,
-            progress=announce,
-        )
+        if method == "grid":
+            result = grid(settings["n"], **options)
+        else:
+            result = sample(settings["n"], method=method, seed=_seed(settings["seed"]), **options)
     s = result.summary
     if args.json:
         print(json.dumps({**s, "out": str(args.out)}, default=str))
     elif not args.quiet:
         _print_summary(console, s, args.out)
     return 0
+
+
+def _seed(x: object) -> int:
+    try:
+        return int(str(x), 10)
+    except ValueError:
+        raise ArgumentError(f"seed: must be a whole number (got {x!r})") from None
 
 
 class _progress:
@@ -148,22 +174,33 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     c = sub.add_parser("cycles", help="list the built-in drive cycles")
     c.set_defaults(func=_cmd_cycles)
-    g = sub.add_parser("grid", help="evaluate a full-factorial grid of about N designs")
-    g.add_argument("--n", default="1e6", help="about how many designs (default 1e6)")
-    g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
-    g.add_argument("--cycle", default="udds", help="built-in name or PATH.csv (default udds)")
-    g.add_argument("--vehicle", default="thesis-sedan")
-    g.add_argument("--policy", default="lockup", choices=["lockup", "ideal"])
-    g.add_argument("--stress-model", default="thesis", choices=["thesis", "static"])
-    g.add_argument("--param", action="append", default=[], metavar="NAME=SPEC",
-                   help="narrow, widen or fix a dimension: NAME=LO:HI[:N], NAME=VALUE or NAME=A,B,C")
-    g.add_argument("--keep", default="all", choices=["all", "feasible", "pareto"],
-                   help="which rows go to designs.parquet (default all)")
-    g.add_argument("--objectives", default=None,
-                   help="COL:max|min,... (default mpg_gain_pct:max,rbla_mass_kg:min,spring_length_m:min)")
-    g.add_argument("--quiet", action="store_true", help="no progress bar or summary")
-    g.add_argument("--json", action="store_true", help="print the summary as one JSON line")
-    g.set_defaults(func=_cmd_grid)
+    for name, help_text in (
+        ("grid", "evaluate a full-factorial grid of about N designs"),
+        ("sample", "evaluate a space-filling sample of N designs (sobol, lhs or random)"),
+    ):
+        g = sub.add_parser(name, help=help_text)
+        g.add_argument("--n", default=None, help="how many designs (default 1e6; a grid comes within 10%%)")
+        g.add_argument("--spec", default=None, metavar="SWEEP.toml",
+                       help="settings and params from a TOML file; flags override it")
+        if name == "sample":
+            g.add_argument("--method", default=None, choices=["sobol", "lhs", "random"], help="default sobol")
+            g.add_argument("--seed", default=None, help="default 0")
+        else:
+            g.set_defaults(method=None, seed=None)
+        g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
+        g.add_argument("--cycle", default=None, help="built-in name or PATH.csv (default udds)")
+        g.add_argument("--vehicle", default=None, help="default thesis-sedan")
+        g.add_argument("--policy", default=None, choices=["lockup", "ideal"], help="default lockup")
+        g.add_argument("--stress-model", default=None, choices=["thesis", "static"], help="default thesis")
+        g.add_argument("--param", action="append", default=[], metavar="NAME=SPEC",
+                       help="narrow, widen or fix a dimension: NAME=LO:HI[:N], NAME=VALUE or NAME=A,B,C")
+        g.add_argument("--keep", default=None, choices=["all", "feasible", "pareto"],
+                       help="which rows go to designs.parquet (default all)")
+        g.add_argument("--objectives", default=None,
+                       help="COL:max|min,... (default mpg_gain_pct:max,rbla_mass_kg:min,spring_length_m:min)")
+        g.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+        g.add_argument("--json", action="store_true", help="print the summary as one JSON line")
+        g.set_defaults(func=_cmd_sweep)
     s = sub.add_parser("simulate", help="simulate the default design over a cycle")
     s.add_argument("--cycle", default="udds", help="built-in name or PATH.csv (default udds)")
     s.add_argument("--vehicle", default="thesis-sedan")

@@ -156,3 +156,20 @@ def core_levels(levels: dict[str, list[Any]]) -> list[list[float]]:
         lv = levels[name]
         out.append([float(materials.index(m)) for m in lv] if name == "material" else [float(x) for x in lv])
     return out
+
+
+def core_ranges(space: dict[str, Dimension]) -> list[tuple[Any, ...]]:
+    """Sample ranges in the Rust dimension order: ("range", lo, hi, log),
+    ("integer", lo, hi) or ("choice", values); materials as indices."""
+    materials = _core.materials()
+    out: list[tuple[Any, ...]] = []
+    for name in _core.DIMENSIONS:
+        d = space[name]
+        if d.values is not None or d.count is not None:
+            lv = d.levels()
+            out.append(("choice", [float(materials.index(x)) if name == "material" else float(x) for x in lv]))
+        elif d.integer:
+            out.append(("integer", float(d.lo), float(d.hi)))
+        else:
+            out.append(("range", float(d.lo), float(d.hi), d.log))
+    return out

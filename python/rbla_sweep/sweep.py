@@ -20,9 +20,9 @@ from . import _core
 from ._core import ArgumentError
 from .cycles import Cycle, resolve
 from .design import resolve_vehicle
-from .space import DEFAULT_SPACE, Dimension, build_grid, core_levels
+from .space import DEFAULT_SPACE, Dimension, build_grid, core_levels, core_ranges
 
-__all__ = ["grid", "SweepResult", "DEFAULT_OBJECTIVES", "pareto_mask", "KEEP"]
+__all__ = ["grid", "sample", "plan", "METHODS", "SweepResult", "DEFAULT_OBJECTIVES", "pareto_mask", "KEEP"]
 
 DEFAULT_OBJECTIVES: tuple[tuple[str, str], ...] = (
     ("mpg_gain_pct", "max"),
@@ -102,22 +102,17 @@ def grid(
     n: int | float = 1e6,
     *,
     params: dict[str, Dimension] | None = None,
-    cycle: Cycle | str = "udds",
-    vehicle: str | dict[str, Any] = "thesis-sedan",
-    policy: str = "lockup",
-    stress_model: str = "thesis",
-    objectives: Sequence[tuple[str, str]] | None = None,
-    out: str | Path | None = None,
-    keep: str = "all",
-    chunk_size: int = CHUNK,
-    progress: Callable[[int, int], None] | None = None,
+    **options: Any,
 ) -> SweepResult:
-    """A full-factorial sweep of about ``n`` designs over the design space.
+    """A full-factorial sweep of about ``n`` designs over the design space (within 10%:
+    the engine chooses the levels of each dimension; see :func:`plan`).
 
-    ``params`` overrides dimensions of :data:`rbla_sweep.space.DEFAULT_SPACE`. With ``out``
-    the kept rows stream to ``out/designs.parquet`` and the front to ``out/pareto.parquet``
-    (each written to a temporary name and renamed on success); without it, the kept
-    designs come back in memory.
+    ``params`` overrides dimensions of :data:`rbla_sweep.space.DEFAULT_SPACE`. Options
+    (keyword): cycle, vehicle, policy, stress_model, objectives, keep ("all", "feasible" or
+    "pareto"), chunk_size, progress (a callable (done, total)), and out: with it the kept
+    rows stream to ``out/designs.parquet`` and the front to ``out/pareto.parquet`` (each
+    written to a temporary name and renamed on success); without it, the kept designs come
+    back in memory.
 
     Examples
     --------
@@ -128,13 +123,81 @@ def grid(
     """
     n_target = _count(n)
     levels = plan(n_target, params)
-    if keep not in KEEP:
-        raise ArgumentError(f"keep: must be one of {', '.join(KEEP)} (got {keep!r})")
-    if chunk_size < 1:
-        raise ArgumentError(f"chunk_size: must be >= 1 (got {chunk_size})")
-    objs = _objectives(objectives)
     clevels = core_levels(levels)
     total = int(_core.grid_size(clevels))
+
+    def evaluate(start: int, end: int, **ctx: Any) -> dict[str, np.ndarray]:
+        return _core.grid_chunk(clevels, start=start, end=end, **ctx)
+
+    spec = {"kind": "grid", "requested": n_target, "designs": total,
+            "dimensions": list(_core.DIMENSIONS), "levels": levels}
+    result = _sweep(evaluate, total, spec, **options)
+    result.summary["levels"] = {k: len(v) for k, v in levels.items()}
+    return result
+
+
+def sample(
+    n: int | float = 1e6,
+    *,
+    method: str = "sobol",
+    seed: int = 0,
+    params: dict[str, Dimension] | None = None,
+    **options: Any,
+) -> SweepResult:
+    """A space-filling sample of exactly ``n`` designs: ``method`` "sobol" (Owen-scrambled
+    Sobol), "lhs" (Latin hypercube) or "random", reproducible from ``seed``. Design i is
+    computed in Rust from (i, seed) alone, so ``design_id`` is stable for a given spec.
+    Ranges come from the space's dimensions; a dimension with explicit values or a level
+    count is sampled among those levels. Options as for :func:`grid`.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> r = rs.sample(5_000, method="lhs", seed=1)
+    >>> r.summary["designs"]
+    5000
+    """
+    n_target = _count(n)
+    if method not in METHODS:
+        raise ArgumentError(f"method: must be one of {', '.join(METHODS)} (got {method!r})")
+    if not (isinstance(seed, int) and 0 <= seed < 2**32):
+        raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
+    if method != "random" and n_target > 2**32:
+        raise ArgumentError(f"n: {method} takes at most 2^32 designs (got {n_target})")
+    ranges = core_ranges(_space(params))
+
+    def evaluate(start: int, end: int, **ctx: Any) -> dict[str, np.ndarray]:
+        return _core.sample_chunk(ranges, n_target, method, seed, start=start, end=end, **ctx)
+
+    spec = {"kind": "sample", "method": method, "seed": seed, "designs": n_target,
+            "dimensions": list(_core.DIMENSIONS), "ranges": ranges}
+    return _sweep(evaluate, n_target, spec, **options)
+
+
+METHODS = ("sobol", "lhs", "random")
+
+
+def _sweep(
+    evaluate: Callable[..., dict[str, np.ndarray]],
+    total: int,
+    spec: dict[str, Any],
+    *,
+    cycle: Cycle | str = "udds",
+    vehicle: str | dict[str, Any] = "thesis-sedan",
+    policy: str = "lockup",
+    stress_model: str = "thesis",
+    objectives: Sequence[tuple[str, str]] | None = None,
+    out: str | Path | None = None,
+    keep: str = "all",
+    chunk_size: int = CHUNK,
+    progress: Callable[[int, int], None] | None = None,
+) -> SweepResult:
+    """Evaluates designs 0..total chunk by chunk, merges the front, streams the rows."""
+    if keep not in KEEP:
+        raise ArgumentError(f"keep: must be one of {', '.join(KEEP)} (got {keep!r})")
+    if not (isinstance(chunk_size, int) and chunk_size >= 1):
+        raise ArgumentError(f"chunk_size: must be a whole number >= 1 (got {chunk_size!r})")
+    objs = _objectives(objectives)
     cyc = resolve(cycle)
     veh = resolve_vehicle(vehicle)
     materials = _core.materials()
@@ -144,10 +207,12 @@ def grid(
         "cycle": cyc.name,
         "vehicle": veh,
         "model": {"model": "thesis", "policy": policy, "stress_model": stress_model},
-        "grid": {"requested": n_target, "designs": total, "dimensions": list(_core.DIMENSIONS), "levels": levels},
+        spec["kind"]: spec,
         "objectives": objs,
         "keep": keep,
     }
+    ctx = dict(vehicle=veh, name=cyc.name, time_s=cyc.time_s, speed_mps=cyc.speed_mps,
+               grade_rad=cyc.grade_rad, policy=policy, stress_model=stress_model)
     writer = _Writer(Path(out), metadata) if out is not None else None
     kept: list[pl.DataFrame] = []
     front: pl.DataFrame | None = None
@@ -159,10 +224,7 @@ def grid(
             progress(0, total)  # everything is validated: the run starts
         for start in range(0, total, chunk_size):
             end = min(total, start + chunk_size)
-            raw = _core.sweep_chunk(
-                clevels, vehicle=veh, name=cyc.name, time_s=cyc.time_s, speed_mps=cyc.speed_mps,
-                grade_rad=cyc.grade_rad, policy=policy, stress_model=stress_model, start=start, end=end,
-            )
+            raw = evaluate(start, end, **ctx)
             bits = raw["violations"]
             fail_counts += np.array([np.count_nonzero(bits >> i & 1) for i in range(len(_core.CHECKS))])
             df = _frame(raw, materials)
@@ -178,18 +240,16 @@ def grid(
                     kept.append(rows)
             if progress is not None:
                 progress(end, total)
-        assert front is not None or total == 0
         front = (front if front is not None else _frame_empty(materials)).sort("design_id")
         wall = time.perf_counter() - t0
         summary = {
             "designs": total,
-            "requested": n_target,
+            "requested": spec.get("requested", total),
             "feasible": feasible,
             "front": front.height,
             "failing_checks": {name: int(c) for name, c in zip(_core.CHECKS, fail_counts)},
             "wall_s": wall,
             "designs_per_s": total / wall if wall > 0 else float("inf"),
-            "levels": {k: len(v) for k, v in levels.items()},
             "best": {f"{c} ({s})": _best(front, c, s) for c, s in objs},
         }
         designs = None
@@ -206,13 +266,17 @@ def grid(
         raise
 
 
-def plan(n: int | float, params: dict[str, Dimension] | None = None) -> dict[str, list[Any]]:
-    """The levels of each dimension that a grid of about ``n`` designs will use."""
+def _space(params: dict[str, Dimension] | None) -> dict[str, Dimension]:
     space = {**DEFAULT_SPACE, **(params or {})}
     unknown = set(space) - set(DEFAULT_SPACE)
     if unknown:
         raise ArgumentError(f"params: unknown parameter(s) {', '.join(sorted(unknown))}; known: {', '.join(DEFAULT_SPACE)}")
-    return build_grid(_count(n), space)
+    return space
+
+
+def plan(n: int | float, params: dict[str, Dimension] | None = None) -> dict[str, list[Any]]:
+    """The levels of each dimension that a grid of about ``n`` designs will use."""
+    return build_grid(_count(n), _space(params))
 
 
 def _best(front: pl.DataFrame, col: str, sense: str) -> dict[str, Any] | None:

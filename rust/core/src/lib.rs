@@ -12,6 +12,7 @@ pub mod lane;
 pub mod launch;
 pub mod material;
 pub mod mechanism;
+pub mod sample;
 pub mod spring;
 pub mod sweep;
 pub mod vehicle;

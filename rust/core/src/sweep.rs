@@ -1,4 +1,5 @@
-//! Full-factorial design sweeps addressed by index (mixed radix), evaluated in chunks.
+//! Design sweeps addressed by index, evaluated in chunks: full-factorial grids (mixed
+//! radix, here) and space-filling samples (the `sample` module) behind one [`Space`] trait.
 //!
 //! A design is never materialised outside the chunk being evaluated: index → levels →
 //! [`Design`] → [`Evaluated`] → kernel → objectives, all in Rust. Every design is
@@ -28,6 +29,29 @@ pub const DIMENSIONS: [&str; 10] = [
     "ratio_la",
 ];
 
+/// Checks one value of a dimension: a material index, a whole number of springs ≥ 1, or a
+/// finite positive quantity.
+pub fn check_level(name: &str, x: f64) -> Result<()> {
+    let ok = match name {
+        "material" => x >= 0.0 && (x as usize) < MATERIALS.len() && x.fract() == 0.0,
+        "n_springs" => x >= 1.0 && x.fract() == 0.0,
+        _ => x.is_finite() && x > 0.0,
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(Error::arg(name, x, "level outside the dimension's domain"))
+    }
+}
+
+/// A design space addressed by index: a grid (mixed radix) or a sample (a sequence).
+pub trait Space: Sync {
+    /// Number of designs.
+    fn size(&self) -> Result<u64>;
+    /// The value of every [`DIMENSIONS`] entry for design `index`.
+    fn decode(&self, index: u64) -> [f64; 10];
+}
+
 /// Levels of each dimension of [`DIMENSIONS`] (material as an index into [`MATERIALS`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {
@@ -44,14 +68,7 @@ impl Grid {
                 return Err(Error::arg(name, "[]", "needs at least one level"));
             }
             for &x in lv {
-                let ok = match *name {
-                    "material" => x >= 0.0 && (x as usize) < MATERIALS.len() && x.fract() == 0.0,
-                    "n_springs" => x >= 1.0 && x.fract() == 0.0,
-                    _ => x.is_finite() && x > 0.0,
-                };
-                if !ok {
-                    return Err(Error::arg(name, x, "level outside the dimension's domain"));
-                }
+                check_level(name, x)?;
             }
         }
         let g = Grid { levels };
@@ -59,8 +76,11 @@ impl Grid {
         Ok(g)
     }
 
+}
+
+impl Space for Grid {
     /// Number of designs, the product of the level counts.
-    pub fn size(&self) -> Result<u64> {
+    fn size(&self) -> Result<u64> {
         self.levels.iter().try_fold(1u64, |acc, l| {
             acc.checked_mul(l.len() as u64)
                 .ok_or_else(|| Error::arg("grid", "overflow", "more than 2^64 designs"))
@@ -68,7 +88,7 @@ impl Grid {
     }
 
     /// Mixed-radix decode of a design index into one level per dimension.
-    pub fn decode(&self, mut index: u64) -> [f64; 10] {
+    fn decode(&self, mut index: u64) -> [f64; 10] {
         let mut out = [0.0; 10];
         for d in (0..DIMENSIONS.len()).rev() {
             let n = self.levels[d].len() as u64;
@@ -77,30 +97,26 @@ impl Grid {
         }
         out
     }
+}
 
-    pub fn design(&self, index: u64) -> Design {
-        Grid::design_at(self.decode(index))
-    }
-
-    /// The design at decoded levels (one per [`DIMENSIONS`] entry).
-    pub fn design_at(levels: [f64; 10]) -> Design {
-        let [material, n_springs, wire_d, index_c, coils, drum, da_rb, da_la, r_rb, r_la] = levels;
-        Design {
-            spring: ExtensionSpring {
-                wire_d_m: wire_d,
-                coil_d_m: index_c * wire_d,
-                active_coils: coils,
-                material: &MATERIALS[material as usize],
-            },
-            n_springs: n_springs as u32,
-            drivetrain: Drivetrain {
-                ratio_rb: r_rb,
-                ratio_la: r_la,
-                axle_gear_rb_m: da_rb,
-                axle_gear_la_m: da_la,
-                drum_radius_m: drum,
-            },
-        }
+/// The design at decoded values (one per [`DIMENSIONS`] entry).
+pub fn design_at(levels: [f64; 10]) -> Design {
+    let [material, n_springs, wire_d, index_c, coils, drum, da_rb, da_la, r_rb, r_la] = levels;
+    Design {
+        spring: ExtensionSpring {
+            wire_d_m: wire_d,
+            coil_d_m: index_c * wire_d,
+            active_coils: coils,
+            material: &MATERIALS[material as usize],
+        },
+        n_springs: n_springs as u32,
+        drivetrain: Drivetrain {
+            ratio_rb: r_rb,
+            ratio_la: r_la,
+            axle_gear_rb_m: da_rb,
+            axle_gear_la_m: da_la,
+            drum_radius_m: drum,
+        },
     }
 }
 
@@ -157,9 +173,9 @@ pub struct Chunk {
     pub floats: Vec<Vec<f64>>,
 }
 
-/// Evaluates designs `start..end` of `grid`.
-pub fn evaluate_range(grid: &Grid, ctx: &SweepContext, start: u64, end: u64) -> Result<Chunk> {
-    let size = grid.size()?;
+/// Evaluates designs `start..end` of a design space.
+pub fn evaluate_range(space: &dyn Space, ctx: &SweepContext, start: u64, end: u64) -> Result<Chunk> {
+    let size = space.size()?;
     if start > end || end > size {
         return Err(Error::arg("range", format!("{start}..{end}"), &format!("must lie within 0..{size}")));
     }
@@ -167,8 +183,8 @@ pub fn evaluate_range(grid: &Grid, ctx: &SweepContext, start: u64, end: u64) -> 
     let rows: Vec<(Design, Evaluated, u8)> = (start..end)
         .into_par_iter()
         .map(|i| {
-            let levels = grid.decode(i);
-            let d = Grid::design_at(levels);
+            let levels = space.decode(i);
+            let d = design_at(levels);
             (d, d.evaluate(&ctx.vehicle, &ctx.options), levels[0] as u8)
         })
         .collect();

@@ -12,7 +12,8 @@ use rbla_core::launch::{LaunchResistance, LaunchResult, LaunchSetup};
 use rbla_core::material::{Material, StressModel, MATERIALS};
 use rbla_core::mechanism::Drivetrain;
 use rbla_core::spring::ExtensionSpring;
-use rbla_core::{kernel, sweep, Cycle, Error, KernelCycle, MechanismBatch, Policy, RoadLoad, Vehicle};
+use rbla_core::sweep::Space as _;
+use rbla_core::{kernel, sample, sweep, Cycle, Error, KernelCycle, MechanismBatch, Policy, RoadLoad, Vehicle};
 
 create_exception!(_core, RblaError, PyValueError, "Base class of rbla_sweep's errors (a ValueError).");
 create_exception!(_core, ArgumentError, RblaError, "An argument outside its domain; the message names it.");
@@ -344,11 +345,66 @@ fn thesis_mpg(vehicle: &Bound<'_, PyDict>, e_la_j: f64, e_r_j: f64, rbla_mass_kg
     Ok(vehicle_from(vehicle)?.thesis_mpg(e_la_j, e_r_j, rbla_mass_kg))
 }
 
+/// What every sweep chunk shares: vehicle, model options, the prepared cycle.
+fn sweep_context(
+    vehicle: &Bound<'_, PyDict>,
+    cycle: (&str, &[f64], &[f64], &[f64]),
+    policy: &str,
+    stress_model: &str,
+) -> PyResult<sweep::SweepContext> {
+    let veh = vehicle_from(vehicle)?;
+    let (name, t, v, g) = cycle;
+    let c = Cycle::new(name, t.to_vec(), v.to_vec(), Some(g.to_vec())).map_err(to_py)?;
+    let e_r_j = veh.mass_kg * c.positive_ke_per_kg();
+    Ok(sweep::SweepContext {
+        vehicle: veh,
+        options: DesignOptions { stress_model: stress_model.parse().map_err(to_py)?, ..Default::default() },
+        cycle: KernelCycle::new(&c.steps(), None).map_err(to_py)?,
+        policy: policy.parse().map_err(to_py)?,
+        e_r_j,
+    })
+}
+
+/// Evaluates designs start..end of a space, GIL released, as a dict of arrays.
+fn chunk_dict<'py>(
+    py: Python<'py>,
+    space: &dyn sweep::Space,
+    ctx: &sweep::SweepContext,
+    start: u64,
+    end: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let chunk = detached(py, || sweep::evaluate_range(space, ctx, start, end))?;
+    let d = PyDict::new(py);
+    d.set_item("design_id", chunk.design_id.into_pyarray(py))?;
+    d.set_item("material", chunk.material.into_pyarray(py))?;
+    d.set_item("n_springs", chunk.n_springs.into_pyarray(py))?;
+    for (name, col) in sweep::FLOAT_COLUMNS.iter().zip(chunk.floats) {
+        d.set_item(*name, col.into_pyarray(py))?;
+    }
+    d.set_item("n_rb_engagements", chunk.n_rb_engagements.into_pyarray(py))?;
+    d.set_item("n_la_engagements", chunk.n_la_engagements.into_pyarray(py))?;
+    d.set_item("violations", chunk.violations.into_pyarray(py))?;
+    Ok(d)
+}
+
+/// A sample dimension from Python: ("range", lo, hi, log), ("integer", lo, hi) or
+/// ("choice", [values]).
+fn sample_range(name: &str, spec: &Bound<'_, PyAny>) -> PyResult<sample::Range> {
+    let kind: String = spec.get_item(0)?.extract()?;
+    let num = |i: usize| -> PyResult<f64> { spec.get_item(i)?.extract() };
+    match kind.as_str() {
+        "range" => Ok(sample::Range::Continuous { lo: num(1)?, hi: num(2)?, log: spec.get_item(3)?.extract()? }),
+        "integer" => Ok(sample::Range::Integer { lo: num(1)?, hi: num(2)? }),
+        "choice" => Ok(sample::Range::Choice(spec.get_item(1)?.extract()?)),
+        _ => Err(ArgumentError::new_err(format!("{name}: unknown sample dimension kind {kind:?}"))),
+    }
+}
+
 /// Evaluates designs start..end of a grid (one level list per sweep::DIMENSIONS entry).
 #[pyfunction]
 #[pyo3(signature = (levels, *, vehicle, name, time_s, speed_mps, grade_rad, policy, stress_model, start, end))]
 #[allow(clippy::too_many_arguments)]
-fn sweep_chunk<'py>(
+fn grid_chunk<'py>(
     py: Python<'py>,
     levels: Vec<Vec<f64>>,
     vehicle: &Bound<'py, PyDict>,
@@ -361,34 +417,42 @@ fn sweep_chunk<'py>(
     start: u64,
     end: u64,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let veh = vehicle_from(vehicle)?;
-    let policy: Policy = policy.parse().map_err(to_py)?;
-    let options = DesignOptions { stress_model: stress_model.parse().map_err(to_py)?, ..Default::default() };
-    let (t, v, g) = (slice("time_s", &time_s)?, slice("speed_mps", &speed_mps)?, slice("grade_rad", &grade_rad)?);
-    let chunk = detached(py, || {
-        let grid = sweep::Grid::new(levels)?;
-        let c = Cycle::new(name, t.to_vec(), v.to_vec(), Some(g.to_vec()))?;
-        let e_r_j = veh.mass_kg * c.positive_ke_per_kg();
-        let ctx = sweep::SweepContext {
-            vehicle: veh,
-            options,
-            cycle: KernelCycle::new(&c.steps(), None)?,
-            policy,
-            e_r_j,
-        };
-        sweep::evaluate_range(&grid, &ctx, start, end)
-    })?;
-    let d = PyDict::new(py);
-    d.set_item("design_id", chunk.design_id.into_pyarray(py))?;
-    d.set_item("material", chunk.material.into_pyarray(py))?;
-    d.set_item("n_springs", chunk.n_springs.into_pyarray(py))?;
-    for (name, col) in sweep::FLOAT_COLUMNS.iter().zip(chunk.floats) {
-        d.set_item(*name, col.into_pyarray(py))?;
-    }
-    d.set_item("n_rb_engagements", chunk.n_rb_engagements.into_pyarray(py))?;
-    d.set_item("n_la_engagements", chunk.n_la_engagements.into_pyarray(py))?;
-    d.set_item("violations", chunk.violations.into_pyarray(py))?;
-    Ok(d)
+    let cyc = (name, slice("time_s", &time_s)?, slice("speed_mps", &speed_mps)?, slice("grade_rad", &grade_rad)?);
+    let ctx = sweep_context(vehicle, cyc, policy, stress_model)?;
+    let grid = sweep::Grid::new(levels).map_err(to_py)?;
+    chunk_dict(py, &grid, &ctx, start, end)
+}
+
+/// Evaluates designs start..end of an n-design sample (one range per DIMENSIONS entry).
+#[pyfunction]
+#[pyo3(signature = (ranges, n, method, seed, *, vehicle, name, time_s, speed_mps, grade_rad,
+    policy, stress_model, start, end))]
+#[allow(clippy::too_many_arguments)]
+fn sample_chunk<'py>(
+    py: Python<'py>,
+    ranges: Vec<Bound<'py, PyAny>>,
+    n: u64,
+    method: &str,
+    seed: u32,
+    vehicle: &Bound<'py, PyDict>,
+    name: &str,
+    time_s: PyReadonlyArray1<'py, f64>,
+    speed_mps: PyReadonlyArray1<'py, f64>,
+    grade_rad: PyReadonlyArray1<'py, f64>,
+    policy: &str,
+    stress_model: &str,
+    start: u64,
+    end: u64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cyc = (name, slice("time_s", &time_s)?, slice("speed_mps", &speed_mps)?, slice("grade_rad", &grade_rad)?);
+    let ctx = sweep_context(vehicle, cyc, policy, stress_model)?;
+    let ranges = sweep::DIMENSIONS
+        .iter()
+        .zip(&ranges)
+        .map(|(d, r)| sample_range(d, r))
+        .collect::<PyResult<Vec<_>>>()?;
+    let s = sample::Sample::new(ranges, n, method.parse().map_err(to_py)?, seed).map_err(to_py)?;
+    chunk_dict(py, &s, &ctx, start, end)
 }
 
 /// Number of designs of a grid; validates the levels.
@@ -415,7 +479,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(materials, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate_extension, m)?)?;
     m.add_function(wrap_pyfunction!(thesis_mpg, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(grid_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(sample_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(grid_size, m)?)?;
     m.add("DIMENSIONS", sweep::DIMENSIONS.to_vec())?;
     m.add("FLOAT_COLUMNS", sweep::FLOAT_COLUMNS.to_vec())?;

@@ -1,0 +1,80 @@
+"""Sweep specification files (TOML): everything `rbla-sweep grid|sample` takes, in a file.
+
+    n = 1_000_000
+    method = "grid"              # grid | sobol | lhs | random
+    seed = 0                     # samples only
+    cycle = "udds"
+    vehicle = "thesis-sedan"
+    policy = "lockup"            # lockup | ideal
+    stress_model = "thesis"      # thesis | static
+    keep = "all"                 # all | feasible | pareto
+    objectives = ["mpg_gain_pct:max", "rbla_mass_kg:min", "spring_length_m:min"]
+
+    [params]                     # as --param NAME=SPEC
+    ratio_la = "0.1:2:12"
+    material = ["music_wire_a228", "chrome_silicon_a401"]
+    n_springs = 4
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Any
+
+from ._core import ArgumentError
+from .space import DEFAULT_SPACE, Dimension, parse_param
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python 3.10 only
+    import tomli as tomllib
+
+__all__ = ["load_spec", "SPEC_KEYS"]
+
+SPEC_KEYS = {"n", "method", "seed", "cycle", "vehicle", "policy", "stress_model", "keep", "objectives", "params"}
+
+
+def load_spec(path: str | Path) -> dict[str, Any]:
+    """Reads a sweep spec; returns its settings with ``params`` as Dimensions and
+    ``objectives`` as (column, sense) pairs. Errors name the file and the key.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs, tempfile, pathlib
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "s.toml"
+    >>> _ = p.write_text('n = 5000\\nmethod = "lhs"\\n[params]\\nratio_la = "0.2:2"\\n')
+    >>> sorted(rs.load_spec(p))
+    ['method', 'n', 'params']
+    """
+    p = Path(path)
+    try:
+        raw = tomllib.loads(p.read_text())
+    except OSError as e:
+        raise ArgumentError(f"spec {str(p)!r}: cannot be read ({e.strerror or e})") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise ArgumentError(f"spec {str(p)!r}: not valid TOML ({e})") from None
+    unknown = set(raw) - SPEC_KEYS
+    if unknown:
+        raise ArgumentError(f"spec {str(p)!r}: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(sorted(SPEC_KEYS))}")
+    out = {k: v for k, v in raw.items() if k not in ("params", "objectives")}
+    if "params" in raw:
+        if not isinstance(raw["params"], dict):
+            raise ArgumentError(f"spec {str(p)!r}: params must be a table")
+        out["params"] = dict(_param(name, value) for name, value in raw["params"].items())
+    if "objectives" in raw:
+        objs = raw["objectives"]
+        if not (isinstance(objs, list) and all(isinstance(o, str) for o in objs)):
+            raise ArgumentError(f"spec {str(p)!r}: objectives must be a list of 'COL:max|min' strings")
+        out["objectives"] = [tuple(o.split(":", 1)) if ":" in o else (o, "min") for o in objs]
+    return out
+
+
+def _param(name: str, value: Any) -> tuple[str, Dimension]:
+    if isinstance(value, list):
+        text = ",".join(str(v) for v in value)
+    elif isinstance(value, (str, int, float)) and not isinstance(value, bool):
+        text = str(value)
+    else:
+        raise ArgumentError(f"params.{name}: expected 'LO:HI[:N]', a value or a list (got {value!r})")
+    return parse_param(f"{name}={text}", DEFAULT_SPACE)

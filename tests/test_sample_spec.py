@@ -1,0 +1,125 @@
+"""Samples (sobol, lhs, random) and TOML sweep specs."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import polars as pl
+import pytest
+
+import rbla_sweep as rs
+from rbla_sweep.space import DEFAULT_SPACE
+
+DESIGN_FIELDS = ("wire_d_m", "coil_d_m", "active_coils", "material", "n_springs", "drum_radius_m",
+                 "ratio_rb", "ratio_la", "axle_gear_rb_m", "axle_gear_la_m")
+
+
+@pytest.mark.parametrize("method", rs.sweep.METHODS)
+def test_sample_is_reproducible_and_seeded(method):
+    a = rs.sample(3000, method=method, seed=7)
+    b = rs.sample(3000, method=method, seed=7, chunk_size=451)
+    c = rs.sample(3000, method=method, seed=8)
+    assert a.designs is not None and b.designs is not None and c.designs is not None
+    assert a.designs.height == 3000 and a.designs.equals(b.designs)
+    assert not a.designs["ratio_rb"].equals(c.designs["ratio_rb"])
+
+
+@pytest.mark.parametrize("method", rs.sweep.METHODS)
+def test_sample_values_lie_in_their_ranges(method):
+    d = rs.sample(4000, method=method, seed=1).designs
+    assert d is not None
+    for name in ("wire_d_m", "spring_index", "active_coils", "drum_radius_m", "ratio_rb", "ratio_la"):
+        dim = DEFAULT_SPACE[name]
+        col = d[name].to_numpy()
+        assert col.min() >= dim.lo * (1 - 1e-12) and col.max() <= dim.hi * (1 + 1e-12), name
+    assert set(d["n_springs"].unique()) <= set(range(1, 9))
+    assert set(d["material"].unique()) <= set(DEFAULT_SPACE["material"].values or ())
+    # log-spaced dimensions are sampled uniformly in log: the median is near the geometric mean
+    med = np.median(np.log(d["ratio_rb"].to_numpy()))
+    assert abs(med - 0.5 * (np.log(0.1) + np.log(10.0))) < 0.25
+
+
+def test_lhs_fills_every_stratum():
+    d = rs.sample(1000, method="lhs", seed=2).designs
+    assert d is not None
+    u = (d["spring_index"].to_numpy() - 4.0) / 8.0
+    assert np.array_equal(np.sort(np.floor(u * 1000).astype(int)), np.arange(1000))
+
+
+def test_sample_rows_equal_single_design_evaluation():
+    d = rs.sample(500, method="sobol", seed=3).designs
+    assert d is not None
+    row = d.row(123, named=True)
+    one = rs.evaluate_design(rs.ExtensionDesign(**{k: row[k] for k in DESIGN_FIELDS}))
+    for k in ("kappa", "theta_max", "rbla_mass_kg", "e_la_j", "mpg"):
+        assert row[k] == pytest.approx(one[k], rel=1e-12), k
+
+
+def test_fixed_dimensions_in_a_sample():
+    params = dict([rs.space.parse_param("ratio_la=0.5", DEFAULT_SPACE), rs.space.parse_param("material=chrome_silicon_a401", DEFAULT_SPACE)])
+    d = rs.sample(500, method="random", params=params).designs
+    assert d is not None
+    assert d["ratio_la"].unique().to_list() == [0.5] and d["material"].unique().to_list() == ["chrome_silicon_a401"]
+
+
+@pytest.mark.parametrize(("kwargs", "fragment"), [
+    (dict(method="halton"), "method"), (dict(seed=-1), "seed"), (dict(method="sobol", n=2**33), r"2\^32"),
+])
+def test_bad_samples(kwargs, fragment):
+    n = kwargs.pop("n", 100)
+    with pytest.raises(rs.ArgumentError, match=fragment):
+        rs.sample(n, **kwargs)
+
+
+def cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
+
+
+def test_spec_file_drives_a_run_and_flags_override(tmp_path):
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(
+        'n = 3000\nmethod = "lhs"\nseed = 5\nkeep = "feasible"\n'
+        'objectives = ["mpg_gain_pct:max", "rbla_mass_kg:min"]\n'
+        '[params]\nratio_la = "0.2:2"\nmaterial = ["music_wire_a228"]\nn_springs = 4\n'
+    )
+    r = cli("sample", "--spec", str(spec), "--out", str(tmp_path / "o"), "--json", "--n", "2000")
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert s["designs"] == 2000  # the flag wins over n = 3000
+    meta = rs.read_metadata(tmp_path / "o" / "designs.parquet")
+    assert meta["sample"]["method"] == "lhs" and meta["sample"]["seed"] == 5 and meta["keep"] == "feasible"
+    d = pl.read_parquet(tmp_path / "o" / "designs.parquet")
+    assert d["feasible"].all() and d["n_springs"].unique().to_list() == [4]
+    assert d["ratio_la"].min() >= 0.2 and d["ratio_la"].max() <= 2.0
+
+
+def test_grid_from_spec(tmp_path):
+    spec = tmp_path / "g.toml"
+    spec.write_text('n = 4000\n[params]\nratio_rb = "0.5:2:4"\n')
+    r = cli("grid", "--spec", str(spec), "--out", str(tmp_path / "o"), "--json")
+    assert r.returncode == 0, r.stderr
+    meta = rs.read_metadata(tmp_path / "o" / "pareto.parquet")
+    assert len(meta["grid"]["levels"]["ratio_rb"]) == 4
+
+
+@pytest.mark.parametrize(("text", "fragment"), [
+    ('n = 100\ncolour = "red"\n', "unknown key"),
+    ('n = \n', "not valid TOML"),
+    ('[params]\nbogus = "1:2"\n', "unknown parameter"),
+    ('[params]\nratio_rb = "3:1"\n', "reversed"),
+    ('method = "sobol"\n', "is a sample"),
+])
+def test_bad_spec_files_exit_2(tmp_path, text, fragment):
+    spec = tmp_path / "bad.toml"
+    spec.write_text(text)
+    r = cli("grid", "--spec", str(spec), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and fragment in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
+
+
+def test_missing_spec_file_exits_2(tmp_path):
+    r = cli("sample", "--spec", str(tmp_path / "none.toml"))
+    assert r.returncode == 2 and "cannot be read" in r.stderr

@@ -123,3 +123,10 @@ def test_bad_spec_files_exit_2(tmp_path, text, fragment):
 def test_missing_spec_file_exits_2(tmp_path):
     r = cli("sample", "--spec", str(tmp_path / "none.toml"))
     assert r.returncode == 2 and "cannot be read" in r.stderr
+
+
+def test_large_sobol_sample_has_no_repeated_designs():
+    # sobol_burley, tried first, repeats after 2^16 points; this sequence must not
+    d = rs.sample(200_000, method="sobol", seed=0, keep="all").designs
+    assert d is not None
+    assert d.select("wire_d_m", "ratio_rb", "ratio_la", "drum_radius_m").unique().height == 200_000

@@ -1,8 +1,12 @@
 //! Space-filling samples of the design space, addressed by index like a grid: design i
 //! is computed from (i, dimension, seed) alone, so no sample is ever stored.
 //!
-//! - `sobol`: Owen-scrambled Sobol points (Burley, "Practical Hash-based Owen Scrambling",
-//!   JCGT 2020, via the `sobol_burley` crate), up to 2^32 points.
+//! - `sobol`: Sobol points (Sobol' 1967; direction numbers of Joe and Kuo, "Constructing
+//!   Sobol sequences with better two-dimensional projections", SIAM J. Sci. Comput. 30,
+//!   2008, file new-joe-kuo-6.21201), Owen-scrambled per seed with the hash-based nested
+//!   uniform scramble of Laine and Karras (2011) as refined by Burley ("Practical
+//!   Hash-based Owen Scrambling", JCGT 9(4), 2020); up to 2^32 points. (The
+//!   `sobol_burley` crate stops at 2^16 points, too few for a sweep.)
 //! - `lhs`: Latin hypercube: in each dimension, design i falls in stratum π_d(i) of n, π_d a
 //!   pseudo-random permutation computed on the fly (Kensler, "Correlated Multi-Jittered
 //!   Sampling", Pixar TM 13-01, 2013), jittered within the stratum.
@@ -94,7 +98,10 @@ impl Sample {
     /// u ∈ [0, 1) of design `index` in dimension `dim`.
     pub fn unit(&self, index: u64, dim: u32) -> f64 {
         match self.method {
-            Method::Sobol => sobol_burley::sample(index as u32, dim, self.seed) as f64,
+            Method::Sobol => {
+                let x = sobol_u32(index as u32, dim as usize);
+                owen_scramble(x, mix32(self.seed, dim)) as f64 / 4_294_967_296.0
+            }
             Method::Lhs => {
                 let n = self.n as u32; // n ≤ 2^32 checked in new; n = 2^32 wraps to 0 below
                 let p = mix32(self.seed, dim);
@@ -116,6 +123,77 @@ impl Space for Sample {
     fn decode(&self, index: u64) -> [f64; 10] {
         std::array::from_fn(|d| self.ranges[d].at(self.unit(index, d as u32)))
     }
+}
+
+/// (s, a, m_1..m_s) of dimensions 2..10 (Joe and Kuo, new-joe-kuo-6.21201): degree and
+/// coefficients of a primitive polynomial and the initial direction numbers.
+const JOE_KUO: [(u32, u32, [u32; 5]); 9] = [
+    (1, 0, [1, 0, 0, 0, 0]),
+    (2, 1, [1, 3, 0, 0, 0]),
+    (3, 1, [1, 3, 1, 0, 0]),
+    (3, 2, [1, 1, 1, 0, 0]),
+    (4, 1, [1, 1, 3, 3, 0]),
+    (4, 4, [1, 3, 5, 13, 0]),
+    (5, 2, [1, 1, 5, 5, 17]),
+    (5, 4, [1, 1, 5, 5, 5]),
+    (5, 7, [1, 1, 7, 11, 19]),
+];
+
+/// Direction numbers V_1..V_32 of every dimension (scaled by 2^32), computed once.
+fn directions() -> &'static [[u32; 32]; 10] {
+    static V: std::sync::OnceLock<[[u32; 32]; 10]> = std::sync::OnceLock::new();
+    V.get_or_init(|| {
+        let mut v = [[0u32; 32]; 10];
+        for (i, vi) in v[0].iter_mut().enumerate() {
+            *vi = 1 << (31 - i); // dimension 1: van der Corput
+        }
+        for (d, &(s, a, m0)) in JOE_KUO.iter().enumerate() {
+            let s = s as usize;
+            let mut m = [0u64; 33];
+            m[1..=s].copy_from_slice(&m0.map(u64::from)[..s]);
+            for i in s + 1..=32 {
+                // m_i = 2 a_1 m_{i−1} ⊕ 4 a_2 m_{i−2} ⊕ … ⊕ 2^{s−1} a_{s−1} m_{i−s+1} ⊕ 2^s m_{i−s} ⊕ m_{i−s}
+                let mut x = (m[i - s] << s) ^ m[i - s];
+                for k in 1..s {
+                    let a_k = (a >> (s - 1 - k)) & 1;
+                    x ^= u64::from(a_k) * (m[i - k] << k);
+                }
+                m[i] = x;
+            }
+            for i in 1..=32 {
+                v[d + 1][i - 1] = (m[i] << (32 - i)) as u32;
+            }
+        }
+        v
+    })
+}
+
+/// The unscrambled Sobol point `index` in dimension `dim`, as a 32-bit fraction.
+fn sobol_u32(index: u32, dim: usize) -> u32 {
+    let v = &directions()[dim];
+    let mut x = 0u32;
+    let mut i = index;
+    let mut b = 0;
+    while i != 0 {
+        if i & 1 == 1 {
+            x ^= v[b];
+        }
+        i >>= 1;
+        b += 1;
+    }
+    x
+}
+
+/// Nested uniform (Owen) scramble of a 32-bit fraction: each output bit depends only on
+/// the input bits above it, so Sobol's stratification survives (Burley 2020, listing 2).
+fn owen_scramble(x: u32, seed: u32) -> u32 {
+    let mut x = x.reverse_bits();
+    x ^= x.wrapping_mul(0x3d20_adea);
+    x = x.wrapping_add(seed);
+    x = x.wrapping_mul((seed >> 16) | 1);
+    x ^= x.wrapping_mul(0x0552_6c56);
+    x ^= x.wrapping_mul(0x53a2_2864);
+    x.reverse_bits()
 }
 
 /// SplitMix64's output function (Steele, Lea, Flood 2014).
@@ -196,6 +274,48 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn sobol_is_stratified_in_one_and_two_dimensions() {
+        let s = Sample::new(unit_ranges(), 1 << 12, Method::Sobol, 9).unwrap();
+        // every dimension: the first 2^k points put one point in each interval of 1/2^k
+        for dim in 0..10u32 {
+            for k in [4u32, 8, 10] {
+                let n = 1usize << k;
+                let mut hit = vec![0u32; n];
+                for i in 0..n as u64 {
+                    hit[(s.unit(i, dim) * n as f64) as usize] += 1;
+                }
+                assert!(hit.iter().all(|&h| h == 1), "dimension {dim}, 2^{k} points");
+            }
+        }
+        // dimensions 1 and 2 form a (0, 2)-sequence: 2^12 points, one per cell of 64 × 64
+        let mut hit = vec![0u32; 4096];
+        for i in 0..4096u64 {
+            let (x, y) = ((s.unit(i, 0) * 64.0) as usize, (s.unit(i, 1) * 64.0) as usize);
+            hit[x * 64 + y] += 1;
+        }
+        assert!(hit.iter().all(|&h| h == 1));
+        // no two of a million points coincide in a dimension pair (the 2^16 limit is gone)
+        let big = Sample::new(unit_ranges(), 1 << 20, Method::Sobol, 0).unwrap();
+        let mut pts: Vec<(u64, u64)> = (0..1u64 << 20)
+            .map(|i| (big.unit(i, 2).to_bits(), big.unit(i, 7).to_bits()))
+            .collect();
+        pts.sort_unstable();
+        pts.dedup();
+        assert_eq!(pts.len(), 1 << 20);
+    }
+
+    #[test]
+    fn direction_numbers_follow_the_recurrence() {
+        // dimension 2 (s = 1, a = 0, m_1 = 1): m_i = 2 m_{i−1} ⊕ m_{i−1}: 1, 3, 5, 15, 17
+        let v = &directions()[1];
+        let m: Vec<u32> = (1..=5).map(|i| v[i - 1] >> (32 - i)).collect();
+        assert_eq!(m, vec![1, 3, 5, 15, 17]);
+        // dimension 3 (s = 2, a = 1, m = 1, 3): m_3 = 4 m_1 ⊕ m_1 ⊕ 2 m_2 = 4 ⊕ 1 ⊕ 6 = 3
+        let v = &directions()[2];
+        assert_eq!(v[2] >> 29, 3);
     }
 
     #[test]

@@ -1,0 +1,47 @@
+"""Reproduce Nieman's (2014) study: the thesis sedan on UDDS, one steel extension spring on
+a drum, the thesis model (no road load, lossless gears, tau <= 500 MPa, the mpg metric of
+eqs. 5.5-5.6), searched over the thesis bounds, and compared with the thesis' +8.4%
+(27.4 -> 29.7 mpg).
+
+    python examples/thesis_study.py [N]      # N designs per study, default 1e6
+
+Prints one line per study: the best feasible design by mpg gain and what it weighs.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import rbla_sweep as rs
+
+THESIS_GAIN_PCT = 100 * (29.7 / 27.4 - 1)  # +8.4 %
+
+
+def best(n: int, label: str, **kw: object) -> dict:
+    r = rs.sample(n, method="sobol", seed=0, keep="pareto", **kw)
+    top = r.pareto.sort("mpg_gain_pct", descending=True).row(0, named=True)
+    print(
+        f"{label:44s} {top['mpg_gain_pct']:+6.2f} %  {top['mpg']:5.2f} mpg  "
+        f"RBLA {top['rbla_mass_kg']:6.1f} kg (springs {top['spring_mass_kg']:6.1f} kg)  "
+        f"E_LA/E_r {top['gain']:.3f}  ({r.summary['feasible']:,} feasible of {r.summary['designs']:,})"
+    )
+    return top
+
+
+def main() -> None:
+    n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
+    p = rs.space.parse_param
+    one_spring = dict([p("n_springs=1", rs.DEFAULT_SPACE)])
+    print(f"thesis: {THESIS_GAIN_PCT:+.2f} % (27.4 -> 29.7 mpg), thesis-sedan on UDDS\n")
+    top = best(n, "one spring, lockup (the thesis' device)", params=one_spring)
+    best(n, "one spring, ideal torque modulation", params=one_spring, policy="ideal")
+    best(n, "up to eight springs on the drum, lockup")
+    print("\nbest one-spring design:")
+    for k in ("material", "wire_d_m", "coil_d_m", "active_coils", "drum_radius_m", "ratio_rb", "ratio_la",
+              "axle_gear_rb_m", "axle_gear_la_m", "kappa", "theta_max", "spring_length_m", "e_rb_j", "e_la_j"):
+        v = top[k]
+        print(f"  {k:16s} {v:.5g}" if isinstance(v, float) else f"  {k:16s} {v}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,17 @@
+"""The example scripts run as the README says."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).parent.parent
+
+
+def test_thesis_study_runs():
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "thesis_study.py"), "20000"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    lines = [line for line in r.stdout.splitlines() if "%" in line]
+    assert lines[0].startswith("thesis: +8.39 %") and len(lines) == 4

@@ -356,11 +356,19 @@ pub const MODE_IDLE: u8 = 0;
 pub const MODE_RB: u8 = 1;
 pub const MODE_LA: u8 = 2;
 
+/// Which halves of the step update to evaluate: both (road load: the sign of the demand
+/// differs between designs), or, in the thesis model where F_M = m_M a_i has the sign of
+/// a_i for every design, only the RB half (a_i < 0) or only the LA half (a_i > 0).
+const BOTH: u8 = 0;
+const RB_ONLY: u8 = 1;
+const LA_ONLY: u8 = 2;
+
 /// One step of MODEL.md section 4 for `L::WIDTH` designs: returns the new θ and the
 /// masks "RB possible" and "LA possible". `IDEAL` selects the policy, `ROAD` the road-load
-/// model. Branch-free (selects only), so the same code serves scalar and SIMD lanes.
+/// model, `SIDE` which halves can act (see [`BOTH`]). Branch-free (selects only), so the
+/// same code serves scalar and SIMD lanes.
 #[inline(always)]
-fn step<L: Lane, const IDEAL: bool, const ROAD: bool>(
+fn step<L: Lane, const IDEAL: bool, const ROAD: bool, const SIDE: u8>(
     c: &CoeffLanes<L>,
     theta: L,
     accel: L,
@@ -370,38 +378,54 @@ fn step<L: Lane, const IDEAL: bool, const ROAD: bool>(
 ) -> (L, L::Mask, L::Mask) {
     let zero = L::splat(0.0);
     // F_M,i = m_M a_i + F_road (section 4); F_road = 0 in the thesis model
-    let (f_rb, f_la) = if ROAD {
-        let road = c.m.mul(road_n_per_kg).add(aero_n);
-        (c.m_rb.mul(accel).add(road), c.m_la.mul(accel).add(road))
+    let road = if ROAD {
+        c.m.mul(road_n_per_kg).add(aero_n)
     } else {
-        (c.m_rb.mul(accel), c.m_la.mul(accel))
+        zero
     };
-    let rb = L::and(f_rb.lt(zero), theta.lt(c.theta_max));
-    let la = L::andnot(rb, L::and(f_la.gt(zero), theta.gt(zero)));
+    let force = |m_mode: L| if ROAD { m_mode.mul(accel).add(road) } else { m_mode.mul(accel) };
 
-    // RB: θ_full = θ + R_RB Δx / r_w
-    let full_rb = theta.add(c.g_rb.mul(dx));
-    let theta_rb = if IDEAL {
-        // E_b = |F_RB| Δx; θ' = min(θ_full, θmax, √(θ² + 2 E_b / κ))
-        let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_rb).mul(dx)).sqrt();
-        full_rb.min(c.theta_max).min(lim)
+    let (rb, theta_rb) = if SIDE == LA_ONLY {
+        (L::none(), theta)
     } else {
-        // θ' = max(θ, min(θ_full, θmax, θ_cap)), θ_cap = |F_RB| r_w / (R_RB κ)
-        let cap = zero.sub(f_rb).mul(c.cap_rb);
-        full_rb.min(c.theta_max).min(cap).max(theta)
+        let f_rb = force(c.m_rb);
+        let rb = L::and(f_rb.lt(zero), theta.lt(c.theta_max));
+        // RB: θ_full = θ + R_RB Δx / r_w
+        let full_rb = theta.add(c.g_rb.mul(dx));
+        let theta_rb = if IDEAL {
+            // E_b = |F_RB| Δx; θ' = min(θ_full, θmax, √(θ² + 2 E_b / κ))
+            let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_rb).mul(dx)).sqrt();
+            full_rb.min(c.theta_max).min(lim)
+        } else {
+            // θ' = max(θ, min(θ_full, θmax, θ_cap)), θ_cap = |F_RB| r_w / (R_RB κ)
+            let cap = zero.sub(f_rb).mul(c.cap_rb);
+            full_rb.min(c.theta_max).min(cap).max(theta)
+        };
+        (rb, theta_rb)
     };
 
-    // LA: θ_full = max(0, θ − R_LA Δx / r_w)
-    let full_la = theta.sub(c.g_la.mul(dx)).max(zero);
-    let theta_la = if IDEAL {
-        // E_d = F_LA Δx; θ' = max(θ_full, √(max(0, θ² − 2 E_d / κ)))
-        let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_la).mul(dx)).max(zero).sqrt();
-        full_la.max(lim)
+    let (la, theta_la) = if SIDE == RB_ONLY {
+        (L::none(), theta)
     } else {
-        // the clutch locks only if R_LA κ θ / r_w ≤ F_LA
-        L::select(c.force_la.mul(theta).le(f_la), full_la, theta)
+        let f_la = force(c.m_la);
+        let la = L::andnot(rb, L::and(f_la.gt(zero), theta.gt(zero)));
+        // LA: θ_full = max(0, θ − R_LA Δx / r_w)
+        let full_la = theta.sub(c.g_la.mul(dx)).max(zero);
+        let theta_la = if IDEAL {
+            // E_d = F_LA Δx; θ' = max(θ_full, √(max(0, θ² − 2 E_d / κ)))
+            let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_la).mul(dx)).max(zero).sqrt();
+            full_la.max(lim)
+        } else {
+            // the clutch locks only if R_LA κ θ / r_w ≤ F_LA
+            L::select(c.force_la.mul(theta).le(f_la), full_la, theta)
+        };
+        (la, theta_la)
     };
-    let new = L::select(rb, theta_rb, L::select(la, theta_la, theta));
+    let new = match SIDE {
+        RB_ONLY => L::select(rb, theta_rb, theta),
+        LA_ONLY => L::select(la, theta_la, theta),
+        _ => L::select(rb, theta_rb, L::select(la, theta_la, theta)),
+    };
     (new, rb, la)
 }
 
@@ -418,6 +442,57 @@ pub const ENGAGE_TOL_RAD: f64 = 1e-9;
 /// latency of the θ update; 16 keeps the block's state near the register file).
 pub const LANES: usize = 16;
 
+/// The running state of a block: K lanes of each quantity.
+struct BlockState<L: Lane, const K: usize> {
+    theta: [L; K],
+    theta2: [L; K], // θ²
+    s_rb: [L; K],   // Σ (θ'² − θ²) over RB steps
+    s_la: [L; K],   // Σ (θ² − θ'²) over LA steps
+    prev_rb: [L::Mask; K], // the previous step was an engaged RB step
+    prev_la: [L::Mask; K],
+    n_rb: [L; K],
+    n_la: [L; K],
+}
+
+/// Advances every lane of a block by one step.
+#[inline(always)]
+fn advance<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool, const SIDE: u8>(
+    st: &mut BlockState<L, K>,
+    cl: &[CoeffLanes<L>; K],
+    (a, dx, road, aero): (L, L, L, L),
+) {
+    let (one, tol) = (L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
+    for k in 0..K {
+        let th = st.theta[k];
+        let (new, rb, la) = step::<L, IDEAL, ROAD, SIDE>(&cl[k], th, a, dx, road, aero);
+        let new2 = new.mul(new);
+        let d = new2.sub(st.theta2[k]);
+        // engaged: |θ' − θ| > tol; an engaged step is RB or LA, by its side
+        let engaged = new.sub(th).abs().gt(tol);
+        if SIDE != LA_ONLY {
+            st.s_rb[k] = st.s_rb[k].add(L::keep(rb, d));
+        }
+        if SIDE != RB_ONLY {
+            st.s_la[k] = st.s_la[k].sub(L::keep(la, d));
+        }
+        let (eng_rb, eng_la) = match SIDE {
+            RB_ONLY => (engaged, L::none()),
+            LA_ONLY => (L::none(), engaged),
+            _ => (L::and(engaged, rb), L::andnot(rb, engaged)),
+        };
+        if SIDE != LA_ONLY {
+            st.n_rb[k] = st.n_rb[k].add(L::keep(L::andnot(st.prev_rb[k], eng_rb), one));
+        }
+        if SIDE != RB_ONLY {
+            st.n_la[k] = st.n_la[k].add(L::keep(L::andnot(st.prev_la[k], eng_la), one));
+        }
+        st.prev_rb[k] = eng_rb;
+        st.prev_la[k] = eng_la;
+        st.theta[k] = new;
+        st.theta2[k] = new2;
+    }
+}
+
 /// Runs a block of `LANES` = `K · L::WIDTH` designs over the cycle.
 #[inline(always)]
 fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
@@ -427,50 +502,38 @@ fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
 ) {
     debug_assert_eq!(K * L::WIDTH, LANES);
     let cl: [CoeffLanes<L>; K] = std::array::from_fn(|k| CoeffLanes::load(&c[k * L::WIDTH..]));
-    let (zero, one, tol) = (L::splat(0.0), L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
-    let mut theta = [zero; K];
-    let mut theta2 = [zero; K]; // θ²
-    let mut s_rb = [zero; K]; // Σ (θ'² − θ²) over RB steps
-    let mut s_la = [zero; K]; // Σ (θ² − θ'²) over LA steps
-    let mut prev_rb = [L::none(); K]; // the previous step was an engaged RB step
-    let mut prev_la = [L::none(); K];
-    let mut n_rb = [zero; K];
-    let mut n_la = [zero; K];
+    let zero = L::splat(0.0);
+    let mut st = BlockState::<L, K> {
+        theta: [zero; K],
+        theta2: [zero; K],
+        s_rb: [zero; K],
+        s_la: [zero; K],
+        prev_rb: [L::none(); K],
+        prev_la: [L::none(); K],
+        n_rb: [zero; K],
+        n_la: [zero; K],
+    };
     for (&i, &after_idle) in cyc.active.iter().zip(&cyc.after_idle) {
         if after_idle {
-            prev_rb = [L::none(); K];
-            prev_la = [L::none(); K];
+            st.prev_rb = [L::none(); K];
+            st.prev_la = [L::none(); K];
         }
-        let a = L::splat(cyc.accel_mps2[i]);
-        let dx = L::splat(cyc.dx_m[i]);
-        let (road, aero) = if ROAD {
-            (L::splat(cyc.road_n_per_kg[i]), L::splat(cyc.aero_n[i]))
+        let accel = cyc.accel_mps2[i];
+        let (a, dx) = (L::splat(accel), L::splat(cyc.dx_m[i]));
+        if ROAD {
+            let (road, aero) = (L::splat(cyc.road_n_per_kg[i]), L::splat(cyc.aero_n[i]));
+            advance::<L, K, IDEAL, ROAD, BOTH>(&mut st, &cl, (a, dx, road, aero));
+        } else if accel < 0.0 {
+            advance::<L, K, IDEAL, ROAD, RB_ONLY>(&mut st, &cl, (a, dx, zero, zero));
         } else {
-            (zero, zero)
-        };
-        for k in 0..K {
-            let th = theta[k];
-            let (new, rb, la) = step::<L, IDEAL, ROAD>(&cl[k], th, a, dx, road, aero);
-            let new2 = new.mul(new);
-            let d = new2.sub(theta2[k]);
-            s_rb[k] = s_rb[k].add(L::keep(rb, d));
-            s_la[k] = s_la[k].sub(L::keep(la, d));
-            // engaged: |θ' − θ| > tol; an engaged step that is not RB is LA
-            let engaged = new.sub(th).abs().gt(tol);
-            let eng_rb = L::and(engaged, rb);
-            let eng_la = L::andnot(rb, engaged);
-            n_rb[k] = n_rb[k].add(L::keep(L::andnot(prev_rb[k], eng_rb), one));
-            n_la[k] = n_la[k].add(L::keep(L::andnot(prev_la[k], eng_la), one));
-            prev_rb[k] = eng_rb;
-            prev_la[k] = eng_la;
-            theta[k] = new;
-            theta2[k] = new2;
+            // a_i > 0: zero-acceleration steps are not active in the thesis model
+            advance::<L, K, IDEAL, ROAD, LA_ONLY>(&mut st, &cl, (a, dx, zero, zero));
         }
     }
     let mut buf = [[0.0f64; LANES]; 5];
     for k in 0..K {
         let at = k * L::WIDTH;
-        for (b, v) in buf.iter_mut().zip([theta[k], s_rb[k], s_la[k], n_rb[k], n_la[k]]) {
+        for (b, v) in buf.iter_mut().zip([st.theta[k], st.s_rb[k], st.s_la[k], st.n_rb[k], st.n_la[k]]) {
             v.store(&mut b[at..]);
         }
     }
@@ -648,10 +711,10 @@ pub fn trace(
             cyc.aero_n[i],
         );
         let (new, rb, _) = match (policy, cyc.road_load) {
-            (Policy::Lockup, false) => step::<f64, false, false>(&c, args.0, args.1, args.2, args.3, args.4),
-            (Policy::Lockup, true) => step::<f64, false, true>(&c, args.0, args.1, args.2, args.3, args.4),
-            (Policy::Ideal, false) => step::<f64, true, false>(&c, args.0, args.1, args.2, args.3, args.4),
-            (Policy::Ideal, true) => step::<f64, true, true>(&c, args.0, args.1, args.2, args.3, args.4),
+            (Policy::Lockup, false) => step::<f64, false, false, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
+            (Policy::Lockup, true) => step::<f64, false, true, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
+            (Policy::Ideal, false) => step::<f64, true, false, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
+            (Policy::Ideal, true) => step::<f64, true, true, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
         };
         let mode = match ((new - theta).abs() > ENGAGE_TOL_RAD, rb) {
             (false, _) => MODE_IDLE,

@@ -176,3 +176,21 @@ def test_ctrl_c_stops_quickly_and_leaves_no_files(tmp_path):
     assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err
     assert time.monotonic() - t0 < 3.0
     assert list(out.iterdir()) == []
+
+
+def test_memory_stays_bounded_as_the_sweep_grows(tmp_path):
+    """Peak RSS of a 10x larger streamed run grows far less than its table would take."""
+    script = (
+        "import resource, sys, rbla_sweep as rs\n"
+        "rs.grid(float(sys.argv[1]), out=sys.argv[2], keep='pareto', chunk_size=16384)\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+    )
+
+    def peak_kb(n: float) -> int:
+        out = tmp_path / str(int(n))
+        r = subprocess.run([sys.executable, "-c", script, str(n), str(out)], capture_output=True, text=True, check=True)
+        return int(r.stdout.strip().splitlines()[-1])
+
+    small, large = peak_kb(4e4), peak_kb(4e5)
+    # 4e5 rows × 35 columns would be ~110 MB in memory; streaming adds far less
+    assert large - small < 40_000, (small, large)

@@ -67,9 +67,10 @@ pub struct KernelCycle {
     /// Steps the batched kernel runs. In the thesis model a step with a_i = 0 demands no
     /// force, so it is idle for every design (section 3) and is skipped.
     pub active: Vec<usize>,
-    /// Per active step: one or more skipped (idle) steps came just before it, which ends any
-    /// run of engaged steps (for the engagement count).
-    pub after_idle: Vec<bool>,
+    /// Per active step: no run of engaged steps of this step's side can continue into it,
+    /// because the step before it was skipped (idle) or, in the thesis model, acted on the
+    /// other side (a different sign of a_i). Used by the engagement count.
+    pub reset: Vec<bool>,
 }
 
 impl KernelCycle {
@@ -94,7 +95,11 @@ impl KernelCycle {
         };
         let can_act = |i: usize| road_load.is_some() || steps.accel_mps2[i] != 0.0;
         let active: Vec<usize> = (0..n).filter(|&i| can_act(i)).collect();
-        let after_idle = active.iter().map(|&i| i > 0 && !can_act(i - 1)).collect();
+        let sign = |i: usize| steps.accel_mps2[i] < 0.0;
+        let reset = active
+            .iter()
+            .map(|&i| i == 0 || !can_act(i - 1) || (road_load.is_none() && sign(i) != sign(i - 1)))
+            .collect();
         Ok(KernelCycle {
             accel_mps2: steps.accel_mps2.clone(),
             dx_m: steps.dx_m.clone(),
@@ -102,7 +107,7 @@ impl KernelCycle {
             aero_n: aero,
             road_load: road_load.is_some(),
             active,
-            after_idle,
+            reset,
         })
     }
 
@@ -291,6 +296,12 @@ struct Coeffs {
     force_la: f64,
     /// ideal policy: 2 / κ
     two_over_kappa: f64,
+    /// thesis model (F_M = m_M a): θ_cap = a · cap_a_rb, lock-up iff θ ≤ a · lock_a_la,
+    /// 2 E_b / κ = a Δx · ideal_a_rb, 2 E_d / κ = a Δx · ideal_a_la
+    cap_a_rb: f64,
+    lock_a_la: f64,
+    ideal_a_rb: f64,
+    ideal_a_la: f64,
 }
 
 impl Coeffs {
@@ -298,16 +309,24 @@ impl Coeffs {
         let rw2 = wheel_radius_m * wheel_radius_m;
         let g_rb = m.ratio_rb / wheel_radius_m;
         let g_la = m.ratio_la / wheel_radius_m;
+        let m_rb = m.mass_kg + m.inertia_rb / rw2;
+        let m_la = m.mass_kg + m.inertia_la / rw2;
         Coeffs {
             m: m.mass_kg,
-            m_rb: m.mass_kg + m.inertia_rb / rw2,
-            m_la: m.mass_kg + m.inertia_la / rw2,
+            m_rb,
+            m_la,
             g_rb,
             g_la,
             theta_max: m.theta_max,
             cap_rb: 1.0 / (g_rb * m.kappa),
             force_la: g_la * m.kappa,
             two_over_kappa: 2.0 / m.kappa,
+            // |F_RB| r_w / (R_RB κ) with F_RB = m_RB a < 0
+            cap_a_rb: -m_rb / (g_rb * m.kappa),
+            // R_LA κ θ / r_w ≤ m_LA a
+            lock_a_la: m_la / (g_la * m.kappa),
+            ideal_a_rb: -2.0 * m_rb / m.kappa,
+            ideal_a_la: 2.0 * m_la / m.kappa,
         }
     }
 }
@@ -324,6 +343,10 @@ struct CoeffLanes<L> {
     cap_rb: L,
     force_la: L,
     two_over_kappa: L,
+    cap_a_rb: L,
+    lock_a_la: L,
+    ideal_a_rb: L,
+    ideal_a_la: L,
 }
 
 impl<L: Lane> CoeffLanes<L> {
@@ -347,6 +370,10 @@ impl<L: Lane> CoeffLanes<L> {
             cap_rb: field(|c| c.cap_rb),
             force_la: field(|c| c.force_la),
             two_over_kappa: field(|c| c.two_over_kappa),
+            cap_a_rb: field(|c| c.cap_a_rb),
+            lock_a_la: field(|c| c.lock_a_la),
+            ideal_a_rb: field(|c| c.ideal_a_rb),
+            ideal_a_la: field(|c| c.ideal_a_la),
         }
     }
 }
@@ -356,19 +383,13 @@ pub const MODE_IDLE: u8 = 0;
 pub const MODE_RB: u8 = 1;
 pub const MODE_LA: u8 = 2;
 
-/// Which halves of the step update to evaluate: both (road load: the sign of the demand
-/// differs between designs), or, in the thesis model where F_M = m_M a_i has the sign of
-/// a_i for every design, only the RB half (a_i < 0) or only the LA half (a_i > 0).
-const BOTH: u8 = 0;
-const RB_ONLY: u8 = 1;
-const LA_ONLY: u8 = 2;
-
 /// One step of MODEL.md section 4 for `L::WIDTH` designs: returns the new θ and the
 /// masks "RB possible" and "LA possible". `IDEAL` selects the policy, `ROAD` the road-load
-/// model, `SIDE` which halves can act (see [`BOTH`]). Branch-free (selects only), so the
-/// same code serves scalar and SIMD lanes.
+/// model. Branch-free (selects only), so the same code serves scalar and SIMD lanes. This
+/// is the general form, used with road load and for single-design traces; the thesis
+/// model's batch path uses [`thesis_step`], the same update specialised.
 #[inline(always)]
-fn step<L: Lane, const IDEAL: bool, const ROAD: bool, const SIDE: u8>(
+fn step<L: Lane, const IDEAL: bool, const ROAD: bool>(
     c: &CoeffLanes<L>,
     theta: L,
     accel: L,
@@ -378,55 +399,72 @@ fn step<L: Lane, const IDEAL: bool, const ROAD: bool, const SIDE: u8>(
 ) -> (L, L::Mask, L::Mask) {
     let zero = L::splat(0.0);
     // F_M,i = m_M a_i + F_road (section 4); F_road = 0 in the thesis model
-    let road = if ROAD {
-        c.m.mul(road_n_per_kg).add(aero_n)
+    let (f_rb, f_la) = if ROAD {
+        let road = c.m.mul(road_n_per_kg).add(aero_n);
+        (c.m_rb.mul(accel).add(road), c.m_la.mul(accel).add(road))
     } else {
-        zero
+        (c.m_rb.mul(accel), c.m_la.mul(accel))
     };
-    let force = |m_mode: L| if ROAD { m_mode.mul(accel).add(road) } else { m_mode.mul(accel) };
+    let rb = L::and(f_rb.lt(zero), theta.lt(c.theta_max));
+    let la = L::andnot(rb, L::and(f_la.gt(zero), theta.gt(zero)));
 
-    let (rb, theta_rb) = if SIDE == LA_ONLY {
-        (L::none(), theta)
+    // RB: θ_full = θ + R_RB Δx / r_w
+    let full_rb = theta.add(c.g_rb.mul(dx));
+    let theta_rb = if IDEAL {
+        // E_b = |F_RB| Δx; θ' = min(θ_full, θmax, √(θ² + 2 E_b / κ))
+        let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_rb).mul(dx)).sqrt();
+        full_rb.min(c.theta_max).min(lim)
     } else {
-        let f_rb = force(c.m_rb);
-        let rb = L::and(f_rb.lt(zero), theta.lt(c.theta_max));
-        // RB: θ_full = θ + R_RB Δx / r_w
-        let full_rb = theta.add(c.g_rb.mul(dx));
-        let theta_rb = if IDEAL {
-            // E_b = |F_RB| Δx; θ' = min(θ_full, θmax, √(θ² + 2 E_b / κ))
-            let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_rb).mul(dx)).sqrt();
-            full_rb.min(c.theta_max).min(lim)
-        } else {
-            // θ' = max(θ, min(θ_full, θmax, θ_cap)), θ_cap = |F_RB| r_w / (R_RB κ)
-            let cap = zero.sub(f_rb).mul(c.cap_rb);
-            full_rb.min(c.theta_max).min(cap).max(theta)
-        };
-        (rb, theta_rb)
+        // θ' = max(θ, min(θ_full, θmax, θ_cap)), θ_cap = |F_RB| r_w / (R_RB κ)
+        let cap = zero.sub(f_rb).mul(c.cap_rb);
+        full_rb.min(c.theta_max).min(cap).max(theta)
     };
 
-    let (la, theta_la) = if SIDE == RB_ONLY {
-        (L::none(), theta)
+    // LA: θ_full = max(0, θ − R_LA Δx / r_w)
+    let full_la = theta.sub(c.g_la.mul(dx)).max(zero);
+    let theta_la = if IDEAL {
+        // E_d = F_LA Δx; θ' = max(θ_full, √(max(0, θ² − 2 E_d / κ)))
+        let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_la).mul(dx)).max(zero).sqrt();
+        full_la.max(lim)
     } else {
-        let f_la = force(c.m_la);
-        let la = L::andnot(rb, L::and(f_la.gt(zero), theta.gt(zero)));
-        // LA: θ_full = max(0, θ − R_LA Δx / r_w)
-        let full_la = theta.sub(c.g_la.mul(dx)).max(zero);
-        let theta_la = if IDEAL {
-            // E_d = F_LA Δx; θ' = max(θ_full, √(max(0, θ² − 2 E_d / κ)))
-            let lim = theta.mul(theta).sub(c.two_over_kappa.mul(f_la).mul(dx)).max(zero).sqrt();
-            full_la.max(lim)
-        } else {
-            // the clutch locks only if R_LA κ θ / r_w ≤ F_LA
-            L::select(c.force_la.mul(theta).le(f_la), full_la, theta)
-        };
-        (la, theta_la)
+        // the clutch locks only if R_LA κ θ / r_w ≤ F_LA
+        L::select(c.force_la.mul(theta).le(f_la), full_la, theta)
     };
-    let new = match SIDE {
-        RB_ONLY => L::select(rb, theta_rb, theta),
-        LA_ONLY => L::select(la, theta_la, theta),
-        _ => L::select(rb, theta_rb, L::select(la, theta_la, theta)),
-    };
+    let new = L::select(rb, theta_rb, L::select(la, theta_la, theta));
     (new, rb, la)
+}
+
+/// [`step`] in the thesis model (no road load), where F_M = m_M a_i has the sign of a_i
+/// for every design: a braking step (`RB`, a_i < 0) can only wind, an accelerating one only
+/// unwind. The masks drop out: where RB cannot act (θ = θmax) the update below already
+/// returns θ, and so does the LA update where θ = 0. `theta2` is θ², `adx` is a_i Δx_i.
+#[inline(always)]
+fn thesis_step<L: Lane, const IDEAL: bool, const RB: bool>(
+    c: &CoeffLanes<L>,
+    theta: L,
+    theta2: L,
+    (a, dx, adx): (L, L, L),
+) -> L {
+    let zero = L::splat(0.0);
+    match (RB, IDEAL) {
+        // θ' = max(θ, min(θ + R_RB Δx / r_w, θmax, θ_cap))
+        (true, false) => theta.add(c.g_rb.mul(dx)).min(c.theta_max).min(a.mul(c.cap_a_rb)).max(theta),
+        // θ' = min(θ + R_RB Δx / r_w, θmax, √(θ² + 2 E_b / κ))
+        (true, true) => {
+            let lim = theta2.add(adx.mul(c.ideal_a_rb)).sqrt();
+            theta.add(c.g_rb.mul(dx)).min(c.theta_max).min(lim)
+        }
+        // lock-up iff R_LA κ θ / r_w ≤ F_LA; then θ' = max(0, θ − R_LA Δx / r_w)
+        (false, false) => {
+            let full = theta.sub(c.g_la.mul(dx)).max(zero);
+            L::select(theta.le(a.mul(c.lock_a_la)), full, theta)
+        }
+        // θ' = max(θ − R_LA Δx / r_w, √(max(0, θ² − 2 E_d / κ)), 0)
+        (false, true) => {
+            let full = theta.sub(c.g_la.mul(dx)).max(zero);
+            full.max(theta2.sub(adx.mul(c.ideal_a_la)).max(zero).sqrt())
+        }
+    }
 }
 
 /// A step is *engaged* when it moves the countershaft by more than this (MODEL.md
@@ -454,9 +492,9 @@ struct BlockState<L: Lane, const K: usize> {
     n_la: [L; K],
 }
 
-/// Advances every lane of a block by one step.
+/// Advances every lane of a block by one step, general form (road load).
 #[inline(always)]
-fn advance<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool, const SIDE: u8>(
+fn advance<L: Lane, const K: usize, const IDEAL: bool>(
     st: &mut BlockState<L, K>,
     cl: &[CoeffLanes<L>; K],
     (a, dx, road, aero): (L, L, L, L),
@@ -464,30 +502,47 @@ fn advance<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool, const S
     let (one, tol) = (L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
     for k in 0..K {
         let th = st.theta[k];
-        let (new, rb, la) = step::<L, IDEAL, ROAD, SIDE>(&cl[k], th, a, dx, road, aero);
+        let (new, rb, la) = step::<L, IDEAL, true>(&cl[k], th, a, dx, road, aero);
         let new2 = new.mul(new);
         let d = new2.sub(st.theta2[k]);
-        // engaged: |θ' − θ| > tol; an engaged step is RB or LA, by its side
+        st.s_rb[k] = st.s_rb[k].add(L::keep(rb, d));
+        st.s_la[k] = st.s_la[k].sub(L::keep(la, d));
+        // engaged: |θ' − θ| > tol; an engaged step that is not RB is LA
         let engaged = new.sub(th).abs().gt(tol);
-        if SIDE != LA_ONLY {
-            st.s_rb[k] = st.s_rb[k].add(L::keep(rb, d));
-        }
-        if SIDE != RB_ONLY {
-            st.s_la[k] = st.s_la[k].sub(L::keep(la, d));
-        }
-        let (eng_rb, eng_la) = match SIDE {
-            RB_ONLY => (engaged, L::none()),
-            LA_ONLY => (L::none(), engaged),
-            _ => (L::and(engaged, rb), L::andnot(rb, engaged)),
-        };
-        if SIDE != LA_ONLY {
-            st.n_rb[k] = st.n_rb[k].add(L::keep(L::andnot(st.prev_rb[k], eng_rb), one));
-        }
-        if SIDE != RB_ONLY {
-            st.n_la[k] = st.n_la[k].add(L::keep(L::andnot(st.prev_la[k], eng_la), one));
-        }
+        let eng_rb = L::and(engaged, rb);
+        let eng_la = L::andnot(rb, engaged);
+        st.n_rb[k] = st.n_rb[k].add(L::keep(L::andnot(st.prev_rb[k], eng_rb), one));
+        st.n_la[k] = st.n_la[k].add(L::keep(L::andnot(st.prev_la[k], eng_la), one));
         st.prev_rb[k] = eng_rb;
         st.prev_la[k] = eng_la;
+        st.theta[k] = new;
+        st.theta2[k] = new2;
+    }
+}
+
+/// Advances every lane by one thesis-model step of one side (`RB`: a_i < 0). A lane that
+/// cannot act keeps θ, so its θ'² − θ² is exactly 0 and needs no mask.
+#[inline(always)]
+fn advance_thesis<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
+    st: &mut BlockState<L, K>,
+    cl: &[CoeffLanes<L>; K],
+    args: (L, L, L),
+) {
+    let (one, tol) = (L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
+    let (s, n, prev) = if RB {
+        (&mut st.s_rb, &mut st.n_rb, &mut st.prev_rb)
+    } else {
+        (&mut st.s_la, &mut st.n_la, &mut st.prev_la)
+    };
+    for k in 0..K {
+        let th = st.theta[k];
+        let new = thesis_step::<L, IDEAL, RB>(&cl[k], th, st.theta2[k], args);
+        let new2 = new.mul(new);
+        let d = new2.sub(st.theta2[k]);
+        s[k] = if RB { s[k].add(d) } else { s[k].sub(d) };
+        let engaged = new.sub(th).abs().gt(tol);
+        n[k] = n[k].add(L::keep(L::andnot(prev[k], engaged), one));
+        prev[k] = engaged;
         st.theta[k] = new;
         st.theta2[k] = new2;
     }
@@ -513,21 +568,30 @@ fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
         n_rb: [zero; K],
         n_la: [zero; K],
     };
-    for (&i, &after_idle) in cyc.active.iter().zip(&cyc.after_idle) {
-        if after_idle {
-            st.prev_rb = [L::none(); K];
-            st.prev_la = [L::none(); K];
-        }
+    for (&i, &reset) in cyc.active.iter().zip(&cyc.reset) {
         let accel = cyc.accel_mps2[i];
         let (a, dx) = (L::splat(accel), L::splat(cyc.dx_m[i]));
         if ROAD {
+            if reset {
+                st.prev_rb = [L::none(); K];
+                st.prev_la = [L::none(); K];
+            }
             let (road, aero) = (L::splat(cyc.road_n_per_kg[i]), L::splat(cyc.aero_n[i]));
-            advance::<L, K, IDEAL, ROAD, BOTH>(&mut st, &cl, (a, dx, road, aero));
-        } else if accel < 0.0 {
-            advance::<L, K, IDEAL, ROAD, RB_ONLY>(&mut st, &cl, (a, dx, zero, zero));
+            advance::<L, K, IDEAL>(&mut st, &cl, (a, dx, road, aero));
         } else {
-            // a_i > 0: zero-acceleration steps are not active in the thesis model
-            advance::<L, K, IDEAL, ROAD, LA_ONLY>(&mut st, &cl, (a, dx, zero, zero));
+            // zero-acceleration steps are not active in the thesis model
+            let adx = L::splat(accel * cyc.dx_m[i]);
+            if accel < 0.0 {
+                if reset {
+                    st.prev_rb = [L::none(); K];
+                }
+                advance_thesis::<L, K, IDEAL, true>(&mut st, &cl, (a, dx, adx));
+            } else {
+                if reset {
+                    st.prev_la = [L::none(); K];
+                }
+                advance_thesis::<L, K, IDEAL, false>(&mut st, &cl, (a, dx, adx));
+            }
         }
     }
     let mut buf = [[0.0f64; LANES]; 5];
@@ -703,18 +767,28 @@ pub fn trace(
     let mut t = Trace::default();
     let mut theta = 0.0;
     for i in 0..cyc.len() {
-        let args = (
-            theta,
-            cyc.accel_mps2[i],
-            cyc.dx_m[i],
-            cyc.road_n_per_kg[i],
-            cyc.aero_n[i],
-        );
-        let (new, rb, _) = match (policy, cyc.road_load) {
-            (Policy::Lockup, false) => step::<f64, false, false, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
-            (Policy::Lockup, true) => step::<f64, false, true, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
-            (Policy::Ideal, false) => step::<f64, true, false, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
-            (Policy::Ideal, true) => step::<f64, true, true, BOTH>(&c, args.0, args.1, args.2, args.3, args.4),
+        let (a, dx) = (cyc.accel_mps2[i], cyc.dx_m[i]);
+        let ideal = policy == Policy::Ideal;
+        // the same updates as the batch kernel takes for this model and step
+        let (new, rb) = if cyc.road_load {
+            let (road, aero) = (cyc.road_n_per_kg[i], cyc.aero_n[i]);
+            let (new, rb, _) = if ideal {
+                step::<f64, true, true>(&c, theta, a, dx, road, aero)
+            } else {
+                step::<f64, false, true>(&c, theta, a, dx, road, aero)
+            };
+            (new, rb)
+        } else {
+            let args = (a, dx, a * dx);
+            let t2 = theta * theta;
+            let new = match (a < 0.0, ideal) {
+                _ if a == 0.0 => theta, // no force demanded: idle
+                (true, false) => thesis_step::<f64, false, true>(&c, theta, t2, args),
+                (true, true) => thesis_step::<f64, true, true>(&c, theta, t2, args),
+                (false, false) => thesis_step::<f64, false, false>(&c, theta, t2, args),
+                (false, true) => thesis_step::<f64, true, false>(&c, theta, t2, args),
+            };
+            (new, a < 0.0)
         };
         let mode = match ((new - theta).abs() > ENGAGE_TOL_RAD, rb) {
             (false, _) => MODE_IDLE,

@@ -144,3 +144,38 @@ def test_broadcasting_and_gain(udds):
     assert df.height == 3
     e_r = 907.2 * udds.positive_ke_per_kg
     np.testing.assert_allclose(df["gain"].to_numpy(), df["e_la_j"].to_numpy() / e_r)
+
+
+@pytest.mark.parametrize("policy", ["lockup", "ideal"])
+def test_every_lane_implementation_gives_the_same_bits(tmp_path, policy):
+    """RBLA_SIMD=scalar|avx2|avx512 (where the CPU has it) must agree to the last bit."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    import polars as pl
+
+    script = (
+        "import numpy as np, sys; sys.path.insert(0, %r)\n"
+        "from reference import random_mechanisms\n"
+        "import polars as pl, rbla_sweep as rs\n"
+        "m = random_mechanisms(np.random.default_rng(9), 3001)\n"
+        "a = rs.simulate_mechanism('udds', base_mass_kg=907.2, wheel_radius_m=0.3048, policy=%r, **m)\n"
+        "b = rs.simulate_mechanism('udds', base_mass_kg=907.2, wheel_radius_m=0.3048, policy=%r,\n"
+        "    road_load={'crr': 0.009, 'cda_m2': 0.65}, **m)\n"
+        "pl.concat([a, b]).write_parquet(sys.argv[1])\n"
+        "print(rs._core.simd())\n" % (str(Path(__file__).parent), policy, policy)
+    )
+    outs = {}
+    for simd in ("scalar", "avx2", "avx512"):
+        out = tmp_path / f"{simd}.parquet"
+        r = subprocess.run([sys.executable, "-c", script, str(out)], check=True, capture_output=True, text=True,
+                           env={**os.environ, "RBLA_SIMD": simd})
+        used = r.stdout.strip()
+        outs[used] = pl.read_parquet(out)
+    assert "scalar" in outs  # always available
+    if rs._core.simd() != "scalar":
+        assert len(outs) >= 2  # and at least one SIMD implementation was compared with it
+    first = next(iter(outs.values()))
+    assert all(first.equals(o) for o in outs.values()), sorted(outs)

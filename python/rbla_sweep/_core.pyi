@@ -5,7 +5,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'DIMENSIONS', 'FLOAT_COLUMNS', 'RblaError', '__version__', 'evaluate_extension', 'grid_chunk', 'grid_size', 'launch', 'materials', 'parse_cycle_csv', 'sample_chunk', 'simulate', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'DIMENSIONS', 'FLOAT_COLUMNS', 'RblaError', '__version__', 'evaluate_extension', 'grid_chunk', 'grid_size', 'launch', 'materials', 'parse_cycle_csv', 'sample_chunk', 'simd', 'simulate', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
 
 __version__: str
 CHECKS: list[str]
@@ -119,3 +119,4 @@ def sample_chunk(
     end: int,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def grid_size(levels: list[list[float]]) -> int: ...
+def simd() -> str: ...

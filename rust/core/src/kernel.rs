@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use crate::cycle::Steps;
 use crate::error::{check_finite, Error, Result};
 #[cfg(target_arch = "x86_64")]
-use crate::lane::F64x4;
+use crate::lane::{F64x4, F64x8};
 use crate::lane::Lane;
 
 /// Standard gravity, m/s² (CGPM 1901).
@@ -354,7 +354,7 @@ impl<L: Lane> CoeffLanes<L> {
     #[inline(always)]
     fn load(c: &[Coeffs]) -> Self {
         let field = |f: fn(&Coeffs) -> f64| {
-            let mut buf = [0.0; 4];
+            let mut buf = [0.0; 8]; // the widest lane
             for (b, cj) in buf.iter_mut().zip(&c[..L::WIDTH]) {
                 *b = f(cj);
             }
@@ -505,14 +505,14 @@ fn advance<L: Lane, const K: usize, const IDEAL: bool>(
         let (new, rb, la) = step::<L, IDEAL, true>(&cl[k], th, a, dx, road, aero);
         let new2 = new.mul(new);
         let d = new2.sub(st.theta2[k]);
-        st.s_rb[k] = st.s_rb[k].add(L::keep(rb, d));
+        st.s_rb[k] = st.s_rb[k].add_where(rb, d);
         st.s_la[k] = st.s_la[k].sub(L::keep(la, d));
         // engaged: |θ' − θ| > tol; an engaged step that is not RB is LA
         let engaged = new.sub(th).abs().gt(tol);
         let eng_rb = L::and(engaged, rb);
         let eng_la = L::andnot(rb, engaged);
-        st.n_rb[k] = st.n_rb[k].add(L::keep(L::andnot(st.prev_rb[k], eng_rb), one));
-        st.n_la[k] = st.n_la[k].add(L::keep(L::andnot(st.prev_la[k], eng_la), one));
+        st.n_rb[k] = st.n_rb[k].add_where(L::andnot(st.prev_rb[k], eng_rb), one);
+        st.n_la[k] = st.n_la[k].add_where(L::andnot(st.prev_la[k], eng_la), one);
         st.prev_rb[k] = eng_rb;
         st.prev_la[k] = eng_la;
         st.theta[k] = new;
@@ -540,8 +540,9 @@ fn advance_thesis<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
         let new2 = new.mul(new);
         let d = new2.sub(st.theta2[k]);
         s[k] = if RB { s[k].add(d) } else { s[k].sub(d) };
-        let engaged = new.sub(th).abs().gt(tol);
-        n[k] = n[k].add(L::keep(L::andnot(prev[k], engaged), one));
+        // engaged: |θ' − θ| > tol, and θ' − θ has the sign of the side
+        let engaged = if RB { new.sub(th) } else { th.sub(new) }.gt(tol);
+        n[k] = n[k].add_where(L::andnot(prev[k], engaged), one);
         prev[k] = engaged;
         st.theta[k] = new;
         st.theta2[k] = new2;
@@ -615,22 +616,53 @@ fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
     }
 }
 
-/// Runs one block with the widest lanes the CPU has.
+/// Lane implementations the kernel can run on, widest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Simd {
+    Avx512,
+    Avx2,
+    Scalar,
+}
+
+/// The lanes in use: the widest the CPU has, or the one `RBLA_SIMD` (avx512, avx2,
+/// scalar) asks for if the CPU has it, read once. All give identical results; the variable
+/// lets tests and users check that, or step around a CPU's AVX-512 down-clocking.
+pub fn simd() -> Simd {
+    static CHOICE: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
+    *CHOICE.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let has512 = std::arch::is_x86_feature_detected!("avx512f");
+            let has2 = std::arch::is_x86_feature_detected!("avx2");
+            let best = if has512 { Simd::Avx512 } else if has2 { Simd::Avx2 } else { Simd::Scalar };
+            match std::env::var("RBLA_SIMD").as_deref() {
+                Ok("scalar") => Simd::Scalar,
+                Ok("avx2") if has2 => Simd::Avx2,
+                _ => best,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            Simd::Scalar
+        }
+    })
+}
+
+/// Runs one block on the lanes [`simd`] chose.
 fn run_block_dispatch(
     cyc: &KernelCycle,
     policy: Policy,
     c: &[Coeffs; LANES],
     out: &mut [Outcome; LANES],
 ) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            unsafe { run_block_avx2(cyc, policy, c, out) };
-            return;
-        }
+    match simd() {
+        // SAFETY: simd() picks these only where the CPU has the feature.
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx512 => unsafe { run_block_avx512(cyc, policy, c, out) },
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx2 => unsafe { run_block_avx2(cyc, policy, c, out) },
+        _ => run_block_policy::<f64, LANES>(cyc, policy, c, out),
     }
-    run_block_policy::<f64, LANES>(cyc, policy, c, out);
 }
 
 #[inline(always)]
@@ -658,6 +690,18 @@ unsafe fn run_block_avx2(
     out: &mut [Outcome; LANES],
 ) {
     run_block_policy::<F64x4, { LANES / 4 }>(cyc, policy, c, out)
+}
+
+/// The block on AVX-512 lanes (no FMA: results equal the scalar lanes bit for bit).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn run_block_avx512(
+    cyc: &KernelCycle,
+    policy: Policy,
+    c: &[Coeffs; LANES],
+    out: &mut [Outcome; LANES],
+) {
+    run_block_policy::<F64x8, { LANES / 8 }>(cyc, policy, c, out)
 }
 
 /// Designs per rayon task: large enough to amortise scheduling, small enough to balance.

@@ -1,5 +1,5 @@
 //! SIMD lanes for the kernel: one trait, a scalar implementation (`f64`) and, on x86_64,
-//! four f64 in an AVX register. The physics is written once, generic over [`Lane`], and
+//! four f64 in an AVX register and eight in an AVX-512 register. The physics is written once, generic over [`Lane`], and
 //! compiled for each. Only plain IEEE operations are used (no FMA), so every
 //! implementation gives the same bits.
 
@@ -32,6 +32,11 @@ pub trait Lane: Copy {
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
     /// `if m { x } else { 0 }` per lane
     fn keep(m: Self::Mask, x: Self) -> Self;
+    /// `self + o` where `m`, else `self`, per lane (a masked add on AVX-512)
+    #[inline(always)]
+    fn add_where(self, m: Self::Mask, o: Self) -> Self {
+        self.add(Self::keep(m, o))
+    }
 }
 
 impl Lane for f64 {
@@ -129,6 +134,8 @@ impl Lane for f64 {
 
 #[cfg(target_arch = "x86_64")]
 pub use avx::F64x4;
+#[cfg(target_arch = "x86_64")]
+pub use avx512::F64x8;
 
 #[cfg(target_arch = "x86_64")]
 mod avx {
@@ -221,6 +228,105 @@ mod avx {
         #[inline(always)]
         fn keep(m: Self, x: Self) -> Self {
             unsafe { F64x4(_mm256_and_pd(m.0, x.0)) }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::Lane;
+    use std::arch::x86_64::*;
+
+    /// Eight f64 in an AVX-512 register, masks in a k register. As [`super::F64x4`]: use
+    /// it only inside `#[target_feature(enable = "avx512f")]` code reached after checking
+    /// the CPU.
+    #[derive(Clone, Copy)]
+    pub struct F64x8(__m512d);
+
+    // SAFETY (every block below): the intrinsics need AVX-512F; F64x8 values exist only in
+    // code reached after `is_x86_feature_detected!("avx512f")` (kernel::run_block_dispatch).
+    impl Lane for F64x8 {
+        type Mask = __mmask8;
+        const WIDTH: usize = 8;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            unsafe { F64x8(_mm512_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn load(s: &[f64]) -> Self {
+            assert!(s.len() >= 8);
+            unsafe { F64x8(_mm512_loadu_pd(s.as_ptr())) }
+        }
+        #[inline(always)]
+        fn store(self, s: &mut [f64]) {
+            assert!(s.len() >= 8);
+            unsafe { _mm512_storeu_pd(s.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            unsafe { F64x8(_mm512_add_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            unsafe { F64x8(_mm512_sub_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            unsafe { F64x8(_mm512_mul_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            unsafe { F64x8(_mm512_sqrt_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            unsafe { F64x8(_mm512_abs_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn min(self, o: Self) -> Self {
+            // vminpd(a, b) = a < b ? a : b (Intel SDM), the scalar select
+            unsafe { F64x8(_mm512_min_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn max(self, o: Self) -> Self {
+            unsafe { F64x8(_mm512_max_pd(self.0, o.0)) }
+        }
+        #[inline(always)]
+        fn lt(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_LT_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn le(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_LE_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn none() -> __mmask8 {
+            0
+        }
+        #[inline(always)]
+        fn and(a: __mmask8, b: __mmask8) -> __mmask8 {
+            a & b
+        }
+        #[inline(always)]
+        fn andnot(a: __mmask8, b: __mmask8) -> __mmask8 {
+            !a & b
+        }
+        #[inline(always)]
+        fn select(m: __mmask8, a: Self, b: Self) -> Self {
+            // mask_blend(k, x, y) takes y where k is set
+            unsafe { F64x8(_mm512_mask_blend_pd(m, b.0, a.0)) }
+        }
+        #[inline(always)]
+        fn keep(m: __mmask8, x: Self) -> Self {
+            unsafe { F64x8(_mm512_maskz_mov_pd(m, x.0)) }
+        }
+        #[inline(always)]
+        fn add_where(self, m: __mmask8, o: Self) -> Self {
+            unsafe { F64x8(_mm512_mask_add_pd(self.0, m, self.0, o.0)) }
         }
     }
 }

@@ -461,6 +461,16 @@ fn grid_size(levels: Vec<Vec<f64>>) -> PyResult<u64> {
     sweep::Grid::new(levels).and_then(|g| g.size()).map_err(to_py)
 }
 
+/// The SIMD lanes the kernel runs on: "avx512", "avx2" or "scalar" (see RBLA_SIMD).
+#[pyfunction]
+fn simd() -> &'static str {
+    match kernel::simd() {
+        kernel::Simd::Avx512 => "avx512",
+        kernel::Simd::Avx2 => "avx2",
+        kernel::Simd::Scalar => "scalar",
+    }
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -482,6 +492,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grid_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(sample_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(grid_size, m)?)?;
+    m.add_function(wrap_pyfunction!(simd, m)?)?;
     m.add("DIMENSIONS", sweep::DIMENSIONS.to_vec())?;
     m.add("FLOAT_COLUMNS", sweep::FLOAT_COLUMNS.to_vec())?;
     Ok(())

@@ -1,10 +1,11 @@
 //! The drive-cycle kernel of MODEL.md section 4: many mechanisms over one cycle.
 //!
-//! Designs are processed in blocks of `LANES` (structure of arrays, branch-free lane
-//! updates that LLVM vectorises), blocks are spread over rayon threads. Each design is
-//! independent, so results are bit-identical for any thread count, batch size or order.
-//! The physics of one step lives in one place, [`step`], shared by the batched kernel and
-//! the single-design trace.
+//! Designs are processed in blocks of `LANES` (structure of arrays, branch-free updates on
+//! explicit SIMD lanes, see `lane.rs`), blocks are spread over rayon threads. Each design is
+//! independent, so results are bit-identical for any thread count, batch size, order or
+//! lane width. The physics of a step lives in [`step`] (the general form, with road load)
+//! and [`thesis_step`] (the same update specialised to the thesis model); the batched
+//! kernel and the single-design trace call the same two.
 
 use rayon::prelude::*;
 
@@ -474,10 +475,10 @@ fn thesis_step<L: Lane, const IDEAL: bool, const RB: bool>(
 /// while any physical engagement moves the shaft by orders of magnitude more.
 pub const ENGAGE_TOL_RAD: f64 = 1e-9;
 
-/// Designs per block: four AVX registers of four f64 (K = 4 lanes of `F64x4`), or sixteen
-/// scalar lanes where AVX2 is missing. Measured with the criterion throughput bench: 8 gave
-/// 0.45 M designs/s, 16 gave 0.65 M, 32 gave 0.66 M (more independent chains hide the
-/// latency of the θ update; 16 keeps the block's state near the register file).
+/// Designs per block: two AVX-512 registers (K = 2 lanes of `F64x8`), four AVX registers
+/// (K = 4 of `F64x4`), or sixteen scalar lanes. Chosen with the criterion throughput bench
+/// (noisy machine; same-session comparisons): on AVX2 lanes 8 gave 1.54 M designs/s, 16 gave
+/// 1.72–2.08 M, 32 gave 1.55–1.62 M (spills); on AVX-512 16 and 32 were within noise.
 pub const LANES: usize = 16;
 
 /// The running state of a block: K lanes of each quantity.

@@ -34,3 +34,8 @@ def test_bad_cycle_exits_2_without_traceback(tmp_path):
 def test_unknown_option_exits_2():
     r = cli("simulate", "--bogus")
     assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_vehicles_lists_the_thesis_sedan():
+    r = cli("vehicles")
+    assert r.returncode == 0 and "thesis-sedan" in r.stdout and "907.2 kg" in r.stdout

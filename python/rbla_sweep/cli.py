@@ -30,6 +30,18 @@ def _cmd_cycles(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_vehicles(args: argparse.Namespace) -> int:
+    from .design import vehicle, vehicles
+
+    for name in vehicles():
+        v = vehicle(name)
+        print(
+            f"{name:14s} {v['mass_kg']:8.1f} kg  wheel radius {v['wheel_radius_m']:.4f} m  "
+            f"base {v['base_mpg']:.1f} mpg  penalty {v['mpg_penalty_per_lb']:.4f} mpg/lb"
+        )
+    return 0
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     r = evaluate_design(DEFAULT_DESIGN, cycle=args.cycle, vehicle=args.vehicle, policy=args.policy)
     for k in ("cycle", "vehicle", "kappa", "theta_max", "rbla_mass_kg", "e_rb_j", "e_la_j", "gain", "mpg", "mpg_gain_pct", "feasible", "violations"):
@@ -174,6 +186,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     c = sub.add_parser("cycles", help="list the built-in drive cycles")
     c.set_defaults(func=_cmd_cycles)
+    v = sub.add_parser("vehicles", help="list the vehicle presets")
+    v.set_defaults(func=_cmd_vehicles)
     for name, help_text in (
         ("grid", "evaluate a full-factorial grid of about N designs"),
         ("sample", "evaluate a space-filling sample of N designs (sobol, lhs or random)"),

@@ -6,8 +6,8 @@ from __future__ import annotations
 import json
 import os
 import time
-from concurrent.futures import Future, ThreadPoolExecutor
 from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -62,10 +62,10 @@ def pareto_mask(df: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> np.n
 
 def _objectives(objectives: Sequence[tuple[str, str]] | None) -> list[tuple[str, str]]:
     objs = list(objectives or DEFAULT_OBJECTIVES)
-    known = set(_core.DIMENSIONS) | set(FLOAT_COLUMNS) | {"n_rb_engagements", "n_la_engagements"}
+    known = set(FLOAT_COLUMNS) | {"n_springs", "n_rb_engagements", "n_la_engagements"}
     for col, sense in objs:
         if col not in known:
-            raise ArgumentError(f"objectives: unknown column {col!r}")
+            raise ArgumentError(f"objectives: unknown or non-numeric column {col!r}; known: {', '.join(sorted(known))}")
         if sense not in ("min", "max"):
             raise ArgumentError(f"objectives: sense of {col} must be 'min' or 'max' (got {sense!r})")
     if len(objs) < 2:

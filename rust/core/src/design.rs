@@ -142,7 +142,7 @@ impl Design {
         let failing = [
             !within(lin.index, bounds::SPRING_INDEX),
             stress > lin.allowable_stress_pa * (1.0 + 1e-12),
-            !(travel > 0.0) || travel < bounds::MIN_TRAVEL_M,
+            travel < bounds::MIN_TRAVEL_M, // travel ≥ 0 here (clamped above)
             body_length > opts.max_spring_length_m,
             clear_rb < 0.0,
             clear_la < 0.0,

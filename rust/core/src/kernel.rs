@@ -268,15 +268,6 @@ impl Outcomes {
             n_la_engagements: &mut self.n_la_engagements,
         }
     }
-    pub fn get(&self, i: usize) -> Outcome {
-        Outcome {
-            e_rb_j: self.e_rb_j[i],
-            e_la_j: self.e_la_j[i],
-            theta_end_rad: self.theta_end_rad[i],
-            n_rb_engagements: self.n_rb_engagements[i],
-            n_la_engagements: self.n_la_engagements[i],
-        }
-    }
 }
 
 /// Per-design constants of the step update, derived once from a [`Mechanism`].
@@ -495,6 +486,7 @@ struct BlockState<L: Lane, const K: usize> {
 
 /// Advances every lane of a block by one step, general form (road load).
 #[inline(always)]
+#[allow(clippy::needless_range_loop)] // k indexes several per-lane arrays at once
 fn advance<L: Lane, const K: usize, const IDEAL: bool>(
     st: &mut BlockState<L, K>,
     cl: &[CoeffLanes<L>; K],

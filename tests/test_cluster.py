@@ -82,22 +82,26 @@ def test_a_killed_worker_changes_nothing(client, tmp_path):
 
 def test_resume_after_an_interrupted_run(client, tmp_path):
     want = rs.grid(50_000, fatigue=False)
-    calls = []
 
-    def stop_half_way(done, total):
-        calls.append(done)
-        if done >= total // 2:
+    def stop_after_two_shards(done, total):
+        if done >= 2 * 5_000:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        rs.grid(50_000, fatigue=False, out=tmp_path, client=client, shard_size=5_000, progress=stop_half_way)
+        rs.grid(50_000, fatigue=False, out=tmp_path, client=client, shard_size=5_000, progress=stop_after_two_shards)
     assert not (tmp_path / "pareto.parquet").exists()  # the run did not finish
-    # tasks already running when the run stopped still finish their parts: wait for them
-    deadline = time.time() + 30
-    while any(client.processing().values()) and time.time() < deadline:
-        time.sleep(0.05)
-    kept = {p.name: p.stat().st_mtime_ns for p in (tmp_path / "designs").glob("part-*.parquet")}
-    assert 0 < len(kept) < 10
+    # tasks already running when the run stopped may still finish their parts: let them, then
+    # keep exactly two finished parts, whichever they are, so the state resumed from does not
+    # depend on how many tasks the machine's load let through
+    for _ in range(6000):  # a guard only: the loop ends as soon as the workers are idle
+        if not any(client.processing().values()):
+            break
+        time.sleep(0.01)
+    finished = sorted((tmp_path / "designs").glob("part-*.parquet"))
+    assert len(finished) >= 2
+    for extra in finished[2:]:
+        extra.unlink()
+    kept = {p.name: p.stat().st_mtime_ns for p in finished[:2]}
     got = rs.grid(50_000, fatigue=False, out=tmp_path, client=client, shard_size=5_000, resume=True)
     for name, mtime in kept.items():  # finished shards were read, not run again
         assert (tmp_path / "designs" / name).stat().st_mtime_ns == mtime

@@ -1,0 +1,107 @@
+"""Compare two sweep output folders row for row, bit for bit.
+
+    python benches/compare_outputs.py BEFORE_DIR AFTER_DIR
+
+Every Parquet file of BEFORE (``designs.parquet``, ``pareto.parquet``, ``designs/part-*``)
+must exist in AFTER with the same columns, the same dtypes and the same values: floats are
+compared by their bit patterns (so NaN equals NaN and -0.0 differs from 0.0), nulls by
+position. The run metadata is compared too, except what a run cannot repeat (wall time,
+designs/s, the tool version). Columns AFTER adds are listed, not failed. Exits 0 when the
+folders agree, 1 with the first differences otherwise.
+
+Used to prove a refactor changes no result: run the same command on two builds, then
+compare (see the README's "Checking a change").
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import polars as pl
+import pyarrow.parquet as pq
+
+# metadata a repeated run cannot reproduce
+VOLATILE = {"wall_s", "designs_per_s", "version", "elapsed_s", "started", "finished"}
+
+
+def _files(folder: Path) -> list[Path]:
+    return sorted(p.relative_to(folder) for p in folder.rglob("*.parquet") if not p.name.startswith("."))
+
+
+def _strip(x: Any) -> Any:
+    if isinstance(x, dict):
+        return {k: _strip(v) for k, v in x.items() if k not in VOLATILE}
+    if isinstance(x, list):
+        return [_strip(v) for v in x]
+    return x
+
+
+def _metadata(path: Path) -> dict[str, Any]:
+    meta = pq.read_schema(path).metadata or {}
+    return {k.decode(): _strip(json.loads(v)) for k, v in meta.items() if k.startswith(b"rbla_sweep")}
+
+
+def _same_column(a: pl.Series, b: pl.Series) -> bool:
+    if a.dtype != b.dtype or a.len() != b.len():
+        return False
+    if not a.is_null().equals(b.is_null()):
+        return False
+    if a.dtype.is_float():
+        unsigned = "u8" if a.dtype == pl.Float64 else "u4"
+        x = a.fill_null(0).to_numpy().view(unsigned)
+        y = b.fill_null(0).to_numpy().view(unsigned)
+        return bool(np.array_equal(x, y))
+    return bool(a.equals(b, check_names=False, check_dtypes=True))
+
+
+def compare(before: Path, after: Path) -> list[str]:
+    """Differences between two output folders, one line each (empty: identical)."""
+    problems: list[str] = []
+    files = _files(before)
+    if not files:
+        return [f"{before}: no Parquet files"]
+    for rel in files:
+        a_path, b_path = before / rel, after / rel
+        if not b_path.exists():
+            problems.append(f"{rel}: missing in {after}")
+            continue
+        a, b = pl.read_parquet(a_path), pl.read_parquet(b_path)
+        if a.height != b.height:
+            problems.append(f"{rel}: {a.height} rows before, {b.height} after")
+            continue
+        missing = [c for c in a.columns if c not in b.columns]
+        if missing:
+            problems.append(f"{rel}: columns missing after: {', '.join(missing)}")
+        added = [c for c in b.columns if c not in a.columns]
+        if added:
+            print(f"{rel}: columns added (not compared): {', '.join(added)}")
+        for c in a.columns:
+            if c in b.columns and not _same_column(a[c], b[c]):
+                problems.append(f"{rel}: column {c} differs ({a[c].dtype} vs {b[c].dtype})")
+        ma, mb = _metadata(a_path), _metadata(b_path)
+        if ma != mb:
+            keys = sorted({k for m in (ma, mb) for v in m.values() if isinstance(v, dict) for k in v})
+            diff = [k for k in keys if any(ma.get(m, {}).get(k) != mb.get(m, {}).get(k) for m in ma)]
+            problems.append(f"{rel}: metadata differs ({', '.join(diff) or 'keys'})")
+    return problems
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 2:
+        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        return 2
+    before, after = Path(argv[0]), Path(argv[1])
+    problems = compare(before, after)
+    for p in problems:
+        print(p)
+    n = len(_files(before))
+    print(f"{'identical' if not problems else 'DIFFERENT'}: {n} file(s) of {before} against {after}")
+    return 0 if not problems else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -2,9 +2,11 @@
 //! feasibility checks (MODEL.md sections 5, 6 and 9).
 
 use crate::fatigue::{rainflow, Counted};
-use crate::kernel::{Mechanism, G_MPS2};
-use crate::material::{Material, StressModel, MATERIALS};
-use crate::mechanism::{Drivetrain, Hardware};
+use crate::feasibility::{bounds, Check, Feasibility, Violations, BOUND_TOLERANCE};
+use crate::kernel::Mechanism;
+use crate::material::{Material, MATERIALS};
+use crate::mechanism::Drivetrain;
+use crate::options::DesignOptions;
 use crate::spring::{Elastomer, Helical, Spiral, Spring, SpringType, ThetaLimit};
 use crate::vehicle::Vehicle;
 
@@ -15,85 +17,6 @@ pub struct Design {
     /// springs in parallel: side by side on the drum, stacked along the countershaft
     pub n_springs: u32,
     pub drivetrain: Drivetrain,
-}
-
-/// Model options that are not swept.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DesignOptions {
-    pub stress_model: StressModel,
-    /// design factor n ≥ 1: every stress limit is divided by it
-    pub safety_factor: f64,
-    pub hardware: Hardware,
-    /// spring package length limit (thesis upper bound 170 in = 4.318 m)
-    pub max_spring_length_m: f64,
-    /// spring travel limit of a strap on the drum (thesis upper bound 130 in = 3.302 m)
-    pub max_travel_m: f64,
-    /// a_comfort, largest acceleration the spring alone may give, m/s² (0.25 g)
-    pub comfort_accel_mps2: f64,
-    /// η_mesh, efficiency of one gear mesh (MODEL.md section 4, losses): the RB train has
-    /// one mesh, the LA train two (through its idler); 1 in the thesis model
-    pub mesh_efficiency: f64,
-}
-
-impl Default for DesignOptions {
-    fn default() -> Self {
-        DesignOptions {
-            stress_model: StressModel::Material,
-            safety_factor: 1.0,
-            hardware: Hardware::default(),
-            max_spring_length_m: 4.318,
-            max_travel_m: 3.302,
-            comfort_accel_mps2: 0.25 * G_MPS2,
-            mesh_efficiency: 1.0,
-        }
-    }
-}
-
-/// Efficiency of one spur gear mesh in the physical model (well-made spur gears lose 1–2%
-/// per mesh); the thesis model's gears are lossless.
-pub const PHYSICAL_MESH_EFFICIENCY: f64 = 0.98;
-
-/// The feasibility checks of MODEL.md section 9 and of the spring types (section 6), in
-/// bit order of `violations`.
-pub const CHECKS: [&str; 13] = [
-    "spring_index",
-    "stress",
-    "travel",
-    "spring_length",
-    "clearance_rb",
-    "clearance_la",
-    "accel_rb",
-    "accel_la",
-    "bounds",
-    "rate",
-    "hook_stress",
-    "buckling",
-    "material",
-];
-pub const CHECK_INDEX: u32 = 0;
-pub const CHECK_STRESS: u32 = 1;
-pub const CHECK_TRAVEL: u32 = 2;
-pub const CHECK_LENGTH: u32 = 3;
-pub const CHECK_CLEARANCE_RB: u32 = 4;
-pub const CHECK_CLEARANCE_LA: u32 = 5;
-pub const CHECK_ACCEL_RB: u32 = 6;
-pub const CHECK_ACCEL_LA: u32 = 7;
-pub const CHECK_BOUNDS: u32 = 8;
-pub const CHECK_RATE: u32 = 9;
-pub const CHECK_HOOK: u32 = 10;
-pub const CHECK_BUCKLING: u32 = 11;
-pub const CHECK_MATERIAL: u32 = 12;
-
-/// Thesis bounds of MODEL.md section 9 (SI).
-pub mod bounds {
-    pub const AXLE_GEAR_M: (f64, f64) = (0.0508, 0.1524);
-    pub const RATIO: (f64, f64) = (0.1, 10.0);
-    pub const DRUM_RADIUS_M: (f64, f64) = (0.0254, 0.1524);
-    pub const MIN_TRAVEL_M: f64 = 0.0762;
-    pub const WIRE_D_M: (f64, f64) = (0.0008, 0.0203);
-    pub const COIL_D_M: (f64, f64) = (0.0012, 0.096);
-    pub const RATE_N_PER_M: (f64, f64) = (570.0, 22_600.0);
-    pub const SPRING_INDEX: (f64, f64) = (4.0, 12.0);
 }
 
 /// Every parameter a design of some type is swept over (the union of
@@ -153,11 +76,16 @@ pub struct Evaluated {
     /// a_s at θmax in each mode, R (τ0 + κ θmax) / (r_w m_M), m/s²
     pub peak_accel_rb_mps2: f64,
     pub peak_accel_la_mps2: f64,
-    /// bit i set: CHECKS[i] fails
-    pub violations: u32,
+    /// every check's value, limit and margin
+    pub checks: Feasibility,
 }
 
-pub(crate) use crate::spring::within;
+impl Evaluated {
+    /// The failing checks.
+    pub fn violations(&self) -> Violations {
+        self.checks.violations()
+    }
+}
 
 impl Design {
     /// The design of type `t` at parameter values indexed like [`PARAMETERS`] (those the
@@ -230,23 +158,24 @@ impl Design {
         let peak_accel_rb = accel(t.ratio_rb, mp.inertia_rb);
         let peak_accel_la = accel(t.ratio_la, mp.inertia_la);
         let (clear_rb, clear_la) = t.clearance_margins_m(hw, lim.outer_radius_m);
-        let bit = |check: u32, fails: bool| (fails as u32) << check;
-        let violations = lim.violations
-            | bit(
-                CHECK_LENGTH,
-                spring_length > opts.max_spring_length_m * (1.0 + 1e-12),
-            )
-            | bit(CHECK_CLEARANCE_RB, clear_rb < 0.0)
-            | bit(CHECK_CLEARANCE_LA, clear_la < 0.0)
-            | bit(CHECK_ACCEL_RB, peak_accel_rb > opts.comfort_accel_mps2)
-            | bit(CHECK_ACCEL_LA, peak_accel_la > opts.comfort_accel_mps2)
-            | bit(
-                CHECK_BOUNDS,
-                !(within(t.ratio_rb, bounds::RATIO)
-                    && within(t.ratio_la, bounds::RATIO)
-                    && within(t.axle_gear_rb_m, bounds::AXLE_GEAR_M)
-                    && within(t.axle_gear_la_m, bounds::AXLE_GEAR_M)),
-            );
+        // MODEL.md section 9: package length, the trains' clearance (beyond the gap, in
+        // units of the gap), the comfort acceleration, the trains' thesis bounds
+        let mut checks = lim.checks;
+        let max_length = opts.max_spring_length_m;
+        checks.at_most(Check::SpringLength, spring_length, max_length * (1.0 + BOUND_TOLERANCE), max_length);
+        checks.at_least(Check::ClearanceRb, clear_rb, 0.0, hw.clearance_gap_m);
+        checks.at_least(Check::ClearanceLa, clear_la, 0.0, hw.clearance_gap_m);
+        let comfort = opts.comfort_accel_mps2;
+        checks.at_most(Check::AccelRb, peak_accel_rb, comfort, comfort);
+        checks.at_most(Check::AccelLa, peak_accel_la, comfort, comfort);
+        for (x, range) in [
+            (t.ratio_rb, bounds::RATIO),
+            (t.ratio_la, bounds::RATIO),
+            (t.axle_gear_rb_m, bounds::AXLE_GEAR_M),
+            (t.axle_gear_la_m, bounds::AXLE_GEAR_M),
+        ] {
+            checks.within(Check::Bounds, x, range);
+        }
         let capacity = preload * theta_max + 0.5 * kappa * theta_max * theta_max;
         Evaluated {
             mechanism: Mechanism {
@@ -280,7 +209,7 @@ impl Design {
             clearance_la_m: clear_la,
             peak_accel_rb_mps2: peak_accel_rb,
             peak_accel_la_mps2: peak_accel_la,
-            violations,
+            checks,
         }
     }
 }
@@ -328,29 +257,5 @@ impl Design {
             }
         }
         out
-    }
-}
-
-/// Names of the failing checks of a `violations` bit set, comma-separated.
-pub fn violation_names(violations: u32) -> String {
-    CHECKS
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| violations & (1 << i) != 0)
-        .map(|(_, n)| *n)
-        .collect::<Vec<_>>()
-        .join(",")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bounds_hold_up_to_rounding() {
-        // a spring index one ulp above its bound passes
-        assert!(within(12.0 * (1.0 + f64::EPSILON), bounds::SPRING_INDEX));
-        assert!(!within(12.001, bounds::SPRING_INDEX));
-        assert!(!within(3.999, bounds::SPRING_INDEX));
     }
 }

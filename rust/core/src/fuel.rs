@@ -11,6 +11,7 @@
 //! with P_idle the Willans intercept (the engine's no-load idle fuel power) and e its
 //! marginal efficiency.
 
+use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::cycle::Steps;
 use crate::vehicle::Vehicle;
 
@@ -31,19 +32,16 @@ pub struct FuelUse {
     pub distance_m: f64,
 }
 
-/// Metres in a statute mile (exact).
-pub const M_PER_MILE: f64 = 1609.344;
-
 impl FuelUse {
     pub fn gallons(&self, v: &Vehicle) -> f64 {
-        self.fuel_j / (v.fuel_kwh_per_gal * 3.6e6)
+        self.fuel_j / (v.fuel_kwh_per_gal * J_PER_KWH)
     }
     pub fn mpg(&self, v: &Vehicle) -> f64 {
         self.distance_m / M_PER_MILE / self.gallons(v)
     }
     /// L/100 km of the vehicle's fuel (US gallon = 3.785411784 L)
     pub fn l_per_100km(&self, v: &Vehicle) -> f64 {
-        self.gallons(v) * 3.785_411_784 / (self.distance_m / 1e5)
+        self.gallons(v) * L_PER_GAL / (self.distance_m / 1e5)
     }
 }
 

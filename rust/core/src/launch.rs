@@ -6,7 +6,7 @@
 use nalgebra::Vector2;
 
 use crate::error::{check_finite, Result};
-use crate::kernel::G_MPS2;
+use crate::units::G_MPS2;
 
 /// A linear spring on a drum driving a vehicle through one gear train.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -168,13 +168,6 @@ impl Material {
         matches!(self.strength, Strength::Elastomer { .. })
     }
 
-    /// Whether `size_m` (wire diameter, strip thickness, cord diameter) is made in this
-    /// material (up to rounding).
-    pub fn makes(&self, size_m: f64) -> bool {
-        let (lo, hi) = self.size_range_m;
-        size_m >= lo * (1.0 - 1e-12) && size_m <= hi * (1.0 + 1e-12)
-    }
-
     /// S_ut = A / d^m with d in mm (Shigley Table 10-4), in Pa; the piece whose range
     /// holds d (the last one beyond the range). NaN for elastomers.
     pub fn tensile_strength_pa(&self, size_m: f64) -> f64 {

@@ -7,7 +7,8 @@
 
 use rayon::prelude::*;
 
-use crate::design::{Design, DesignOptions, Evaluated, PARAMETERS};
+use crate::design::{Design, Evaluated, PARAMETERS};
+use crate::options::DesignOptions;
 use crate::error::{Error, Result};
 use crate::fuel::FuelTable;
 use crate::kernel::{simulate_into, KernelCycle, MechanismBatch, Outcomes, Policy};
@@ -344,7 +345,7 @@ pub fn evaluate_range<S: Space>(
             .map(|j| {
                 let (t, p) = space.point(block + j as u64);
                 let e = Design::from_parameters(t, &p).evaluate(&ctx.vehicle, &ctx.options);
-                let codes = (e.spring_type.code(), p[0] as u8, p[1] as u32, limit_code(e.theta_limit), e.violations);
+                let codes = (e.spring_type.code(), p[0] as u8, p[1] as u32, limit_code(e.theta_limit), e.violations().bits());
                 Row { values: design_values(&p, &e), mass_kg: e.mechanism.mass_kg, codes }
             })
             .collect_into_vec(&mut rows);
@@ -403,9 +404,9 @@ pub fn evaluate_range<S: Space>(
                 let per_j = 1.0 / (v.drivetrain_efficiency * v.marginal_efficiency);
                 let fuel: Vec<f64> = (0..n).map(|i| table.fuel_at(v.mass_kg + rbla[i]) - net[i] * per_j).collect();
                 let base = table.base;
-                let gallons = |f: f64| f / (v.fuel_kwh_per_gal * 3.6e6);
-                let l_100 = fuel.iter().map(|&f| gallons(f) * 3.785_411_784 / (base.distance_m / 1e5)).collect();
-                let phys_mpg = fuel.iter().map(|&f| base.distance_m / crate::fuel::M_PER_MILE / gallons(f)).collect();
+                let gallons = |f: f64| f / (v.fuel_kwh_per_gal * crate::units::J_PER_KWH);
+                let l_100 = fuel.iter().map(|&f| gallons(f) * crate::units::L_PER_GAL / (base.distance_m / 1e5)).collect();
+                let phys_mpg = fuel.iter().map(|&f| base.distance_m / crate::units::M_PER_MILE / gallons(f)).collect();
                 let saved = fuel.iter().map(|&f| 100.0 * (1.0 - f / base.fuel_j)).collect();
                 cols.extend([loss, net, fuel, l_100, phys_mpg, saved]);
             }

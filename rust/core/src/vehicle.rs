@@ -1,10 +1,9 @@
 //! Vehicles: what the thesis metric and the physical model need of a car (MODEL.md
 //! sections 4 and 7), and the presets with their sources.
 
+use crate::units::{G_MPS2, J_PER_KWH, KG_PER_LB};
 use crate::error::{check_finite, Error, Result};
 
-/// One pound-mass in kg (exact, international avoirdupois pound).
-pub const KG_PER_LB: f64 = 0.453_592_37;
 /// Energy of a US gallon of gasoline for fuel economy, kWh (EPA's MPGe convention).
 pub const GASOLINE_KWH_PER_GAL: f64 = 33.7;
 /// Lower heating value of a US gallon of diesel, kWh (128,488 Btu, DOE Alternative Fuels
@@ -71,12 +70,12 @@ pub const VEHICLE_FIELDS: [&str; 18] = [
 /// sedan and 0.39 gal/h for a 4.6 L large sedan.
 pub fn gasoline_idle_fuel_w(litres: f64) -> f64 {
     let gal_per_h = 0.16 + (0.39 - 0.16) * (litres - 2.0) / (4.6 - 2.0);
-    gal_per_h * GASOLINE_KWH_PER_GAL * 3.6e6 / 3600.0
+    gal_per_h * GASOLINE_KWH_PER_GAL * J_PER_KWH / 3600.0
 }
 
 /// Fuel power at idle of a diesel engine burning `gal_per_h`, W.
 fn diesel_idle_fuel_w(gal_per_h: f64) -> f64 {
-    gal_per_h * DIESEL_KWH_PER_GAL * 3.6e6 / 3600.0
+    gal_per_h * DIESEL_KWH_PER_GAL * J_PER_KWH / 3600.0
 }
 
 /// Marginal (Willans) efficiency of a gasoline engine: 0.38 puts the line's efficiency at
@@ -324,7 +323,6 @@ impl Vehicle {
     /// Road load per step at total mass m: F_road = m · per_kg + fixed (MODEL.md section 4),
     /// from C_rr and C_d A or from the coast-down line (A scaled by m / m₀, plus grade).
     pub fn road_load(&self, grade_rad: &[f64], vbar_mps: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        use crate::kernel::G_MPS2;
         if self.has_coastdown() {
             let a_per_kg = self.coastdown_a_n / self.mass_kg;
             (

@@ -7,9 +7,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use rbla_core::design::{
-    parameter_index, violation_names, Design, DesignOptions, CHECKS, PARAMETERS,
-};
+use rbla_core::design::{parameter_index, Design, PARAMETERS};
+use rbla_core::feasibility::{check_names, Check};
+use rbla_core::options::{DesignOptions, Model};
 use rbla_core::launch::{LaunchResistance, LaunchResult, LaunchSetup};
 use rbla_core::material::{Material, Strength, StressModel, MATERIALS};
 use rbla_core::spring::{SpringType, ThetaLimit};
@@ -521,8 +521,16 @@ fn evaluate_design<'py>(
     }
     d.set_item("spring_type", t.name())?;
     d.set_item("theta_limit", e.theta_limit.name())?;
-    d.set_item("feasible", e.violations == 0)?;
-    d.set_item("violations", violation_names(e.violations))?;
+    d.set_item("feasible", e.violations().is_empty())?;
+    d.set_item("violations", e.violations().names())?;
+    // each check that applies to the design: (value, limit, margin), margin ≤ 0 passes
+    let checks = PyDict::new(py);
+    for (c, f) in Check::ALL.iter().zip(&e.checks.figures) {
+        if f.margin != f64::NEG_INFINITY {
+            checks.set_item(c.name(), (f.value, f.limit, f.margin))?;
+        }
+    }
+    d.set_item("checks", checks)?;
     Ok(d)
 }
 
@@ -552,18 +560,12 @@ fn sweep_context(
     safety_factor: f64,
 ) -> PyResult<sweep::SweepContext> {
     let veh = vehicle_from(vehicle)?;
-    let physical = match model {
-        "thesis" => false,
-        "physical" => true,
-        _ => return Err(ArgumentError::new_err(format!("model: must be 'thesis' or 'physical' (got {model:?})"))),
-    };
+    let model: Model = model.parse().map_err(to_py)?;
+    let physical = model == Model::Physical;
     if cycles.is_empty() {
         return Err(ArgumentError::new_err("cycle: at least one"));
     }
-    let mut options = design_options(stress_model, safety_factor)?;
-    if physical {
-        options.mesh_efficiency = rbla_core::design::PHYSICAL_MESH_EFFICIENCY;
-    }
+    let options = model.options(stress_model.parse().map_err(to_py)?, safety_factor).map_err(to_py)?;
     let contexts = cycles
         .iter()
         .map(|(name, t, v, g)| {
@@ -612,19 +614,26 @@ fn chunk_dict<'py, S: sweep::Space>(
 /// A sample dimension from Python: ("range", lo, hi, log), ("integer", lo, hi) or
 /// ("choice", [values]).
 fn sample_range(name: &str, spec: &Bound<'_, PyAny>) -> PyResult<sample::Range> {
-    let kind: String = spec.get_item(0)?.extract()?;
-    let num = |i: usize| -> PyResult<f64> { spec.get_item(i)?.extract() };
+    // any malformed spec (short, wrong types) is an ArgumentError naming the dimension
+    let bad = |_| {
+        ArgumentError::new_err(format!(
+            "{name}: a sample dimension is (\"range\", lo, hi, log), (\"integer\", lo, hi) or (\"choice\", [values])"
+        ))
+    };
+    let item = |i: usize| spec.get_item(i).map_err(bad);
+    let kind: String = item(0)?.extract().map_err(bad)?;
+    let num = |i: usize| -> PyResult<f64> { item(i)?.extract().map_err(bad) };
     match kind.as_str() {
         "range" => Ok(sample::Range::Continuous {
             lo: num(1)?,
             hi: num(2)?,
-            log: spec.get_item(3)?.extract()?,
+            log: item(3)?.extract().map_err(bad)?,
         }),
         "integer" => Ok(sample::Range::Integer {
             lo: num(1)?,
             hi: num(2)?,
         }),
-        "choice" => Ok(sample::Range::Choice(spec.get_item(1)?.extract()?)),
+        "choice" => Ok(sample::Range::Choice(item(1)?.extract().map_err(bad)?)),
         _ => Err(ArgumentError::new_err(format!(
             "{name}: unknown sample dimension kind {kind:?}"
         ))),
@@ -746,11 +755,20 @@ fn fatigue_batch<'py>(
         .as_array()
         .iter()
         .zip(p.rows())
-        .map(|(&code, row)| {
+        .enumerate()
+        .map(|(i, (&code, row))| {
             let t = *SpringType::ALL.get(code as usize).ok_or_else(|| {
-                ArgumentError::new_err(format!("spring_type: no type with code {code}"))
+                ArgumentError::new_err(format!("spring_type[{i}]: no type with code {code}"))
             })?;
-            Ok((t, std::array::from_fn(|i| row[i])))
+            let point: [f64; 15] = std::array::from_fn(|j| row[j]);
+            // the type's own parameters must lie in their domains (a material code indexes
+            // the material table)
+            for name in t.parameters() {
+                let x = point[parameter_index(name).expect("a parameter")];
+                rbla_core::sweep::check_level(name, x)
+                    .map_err(|e| ArgumentError::new_err(format!("params[{i}].{e}")))?;
+            }
+            Ok((t, point))
         })
         .collect::<PyResult<Vec<_>>>()?;
     let res = detached(py, || sweep::fatigue_of(&ctx, &designs))?;
@@ -864,7 +882,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RblaError", py.get_type::<RblaError>())?;
     m.add("ArgumentError", py.get_type::<ArgumentError>())?;
     m.add("CycleError", py.get_type::<CycleError>())?;
-    m.add("CHECKS", CHECKS.to_vec())?;
+    m.add("CHECKS", check_names())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(parse_cycle_csv, m)?)?;
     m.add_function(wrap_pyfunction!(validate_cycle, m)?)?;

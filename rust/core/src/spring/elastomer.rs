@@ -2,8 +2,9 @@
 
 use std::f64::consts::PI;
 
-use super::{bit, Elastic, StressLine, ThetaLimit};
-use crate::design::{DesignOptions, CHECK_BOUNDS, CHECK_MATERIAL};
+use super::{Elastic, StressLine, ThetaLimit};
+use crate::feasibility::{Check, Feasibility};
+use crate::options::DesignOptions;
 use crate::material::{Loading, Material};
 
 /// One cord of round section.
@@ -56,8 +57,12 @@ impl Elastomer {
             outer_radius_m: 0.0,
             index: f64::NAN,
             release_efficiency: 1.0 - m.hysteresis_loss(),
-            violations: bit(CHECK_MATERIAL, !m.is_elastomer())
-                | bit(CHECK_BOUNDS, !m.makes(self.cord_d_m)),
+            checks: {
+                let mut f = Feasibility::default();
+                f.require(Check::Material, m.is_elastomer());
+                f.within(Check::Bounds, self.cord_d_m, m.size_range_m);
+                f
+            },
         }
     }
 }
@@ -90,7 +95,7 @@ mod tests {
         assert!((energy / l.mass_kg - 8727.0).abs() < 1.0);
         assert!((l.release_efficiency - 0.85).abs() < 1e-15);
         assert!((l.length_m - 2.5).abs() < 1e-12);
-        assert_eq!(l.violations, 0);
+        assert!(l.checks.violations().is_empty());
         // fatigue strain in the material model: 100%
         let fat = DesignOptions {
             stress_model: StressModel::Material,

@@ -4,10 +4,9 @@
 
 use std::f64::consts::PI;
 
-use super::{bit, within, Elastic, StressLine, ThetaLimit};
-use crate::design::{
-    bounds, DesignOptions, CHECK_BOUNDS, CHECK_BUCKLING, CHECK_INDEX, CHECK_MATERIAL, CHECK_RATE,
-};
+use super::{Elastic, StressLine, ThetaLimit};
+use crate::feasibility::{bounds, Check, Feasibility};
+use crate::options::DesignOptions;
 use crate::material::{Loading, Material};
 
 /// Round wire wound into a helix.
@@ -81,17 +80,20 @@ impl Helical {
     }
 
     /// Checks every helical type shares: index 4 ≤ C ≤ 12, the thesis bounds of wire and
-    /// coil diameter, a wire material made in this diameter.
-    fn common_checks(&self) -> u32 {
+    /// coil diameter, a wire material made in this diameter, and the thesis' bounds of the
+    /// rate where `rate_n_per_m` is given (the springs on the drum).
+    fn common_checks(&self, rate_n_per_m: Option<f64>) -> Feasibility {
         let m = self.material;
-        bit(CHECK_INDEX, !within(self.index(), bounds::SPRING_INDEX))
-            | bit(
-                CHECK_BOUNDS,
-                !(within(self.wire_d_m, bounds::WIRE_D_M)
-                    && within(self.coil_d_m, bounds::COIL_D_M)),
-            )
-            | bit(CHECK_MATERIAL, m.is_elastomer() || !m.makes(self.wire_d_m))
-            | bit(CHECK_INDEX, self.coil_d_m <= self.wire_d_m)
+        let mut f = Feasibility::default();
+        f.within(Check::SpringIndex, self.index(), bounds::SPRING_INDEX);
+        f.within(Check::Bounds, self.wire_d_m, bounds::WIRE_D_M);
+        f.within(Check::Bounds, self.coil_d_m, bounds::COIL_D_M);
+        f.require(Check::Material, !m.is_elastomer());
+        f.within(Check::Material, self.wire_d_m, m.size_range_m);
+        if let Some(k) = rate_n_per_m {
+            f.within(Check::Rate, k, bounds::RATE_N_PER_M);
+        }
+        f
     }
 
     fn strength_pa(&self) -> f64 {
@@ -102,7 +104,7 @@ impl Helical {
     /// range (eq. 10-40), τ_i = 33 500 / e^(0.105 C) psi = 231 MPa · e^(−0.105 C), as the
     /// uncorrected stress of F_i = π d³ τ_i / (8 D).
     pub fn initial_tension_n(&self) -> f64 {
-        let tau_i = 33_500.0 * 6894.757 * (-0.105 * self.index()).exp();
+        let tau_i = 33_500.0 * crate::units::PA_PER_PSI * (-0.105 * self.index()).exp();
         tau_i / self.shear_per_newton()
     }
 
@@ -147,7 +149,7 @@ impl Helical {
             outer_radius_m: 0.0,
             index: self.index(),
             release_efficiency: 1.0,
-            violations: self.common_checks() | bit(CHECK_RATE, !within(k, bounds::RATE_N_PER_M)),
+            checks: self.common_checks(Some(k)),
         }
     }
 
@@ -194,9 +196,11 @@ impl Helical {
             outer_radius_m: 0.0,
             index: self.index(),
             release_efficiency: 1.0,
-            violations: self.common_checks()
-                | bit(CHECK_RATE, !within(k, bounds::RATE_N_PER_M))
-                | bit(CHECK_BUCKLING, solid >= critical),
+            checks: {
+                let mut f = self.common_checks(Some(k));
+                f.at_most(Check::Buckling, solid, critical, critical);
+                f
+            },
         }
     }
 
@@ -241,7 +245,7 @@ impl Helical {
             outer_radius_m: (dm + d) / 2.0,
             index: self.index(),
             release_efficiency: 1.0,
-            violations: self.common_checks(),
+            checks: self.common_checks(None),
         }
     }
 }
@@ -301,7 +305,7 @@ mod tests {
         );
         assert!((l.safety_factor - 1.0).abs() < 1e-9);
         // 43 mm of travel is below the thesis' 3 in minimum
-        assert_eq!(l.violations, 1 << crate::design::CHECK_TRAVEL);
+        assert_eq!(l.checks.violations().names(), "travel");
     }
 
     #[test]
@@ -322,7 +326,7 @@ mod tests {
         assert!((l.mass_kg - 7850.0 * PI * 4e-6 * PI * 0.032 * 14.0).abs() < 1e-9);
         // more coils: softer, longer solid, and buckling binds (N_a = 40: L_s = 0.168 > L_cr)
         let long = Spring::Compression(music(0.004, 0.032, 40.0)).limits(0.04, &thesis());
-        assert_ne!(long.violations & (1 << CHECK_BUCKLING), 0);
+        assert!(long.checks.violations().contains(Check::Buckling));
         let mid = Spring::Compression(music(0.004, 0.032, 25.0)).limits(0.04, &thesis());
         assert_eq!(mid.theta_limit, ThetaLimit::Buckling);
     }

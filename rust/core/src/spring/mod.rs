@@ -14,7 +14,8 @@ pub use elastomer::Elastomer;
 pub use helical::Helical;
 pub use spiral::Spiral;
 
-use crate::design::{DesignOptions, CHECK_BOUNDS, CHECK_HOOK, CHECK_STRESS, CHECK_TRAVEL};
+use crate::feasibility::{bounds, Check, Feasibility, BOUND_TOLERANCE};
+use crate::options::DesignOptions;
 use crate::error::{Error, Result};
 use crate::fatigue::SnCurve;
 use crate::material::{Loading, Material};
@@ -198,8 +199,8 @@ pub struct Limits {
     pub index: f64,
     /// η_h, share of released energy delivered (1 − hysteresis loss)
     pub release_efficiency: f64,
-    /// failing checks of the spring itself, bits of [`crate::design::CHECKS`]
-    pub violations: u32,
+    /// the checks of the spring itself
+    pub checks: Feasibility,
 }
 
 /// A stress that grows linearly with deflection u (m or rad): σ(u) = at_zero + per_unit u.
@@ -258,19 +259,9 @@ pub(crate) struct Elastic {
     pub outer_radius_m: f64,
     pub index: f64,
     pub release_efficiency: f64,
-    pub violations: u32,
-}
-
-/// lo ≤ x ≤ hi up to rounding: a bound given exactly (C = 12 as coil_d = 12 d, then
-/// C = coil_d / d) must not fail by an ulp.
-pub(crate) fn within(x: f64, (lo, hi): (f64, f64)) -> bool {
-    const REL: f64 = 1e-12;
-    x >= lo * (1.0 - REL) && x <= hi * (1.0 + REL)
-}
-
-/// The bit of `check` if `fails`.
-pub(crate) fn bit(check: u32, fails: bool) -> u32 {
-    (fails as u32) << check
+    /// the type's own checks (geometry, rate, material); [`Elastic::limits`] adds those of
+    /// stress and travel
+    pub checks: Feasibility,
 }
 
 impl Elastic {
@@ -302,21 +293,24 @@ impl Elastic {
             .flatten()
             .map(|s| s.limit / stress_at(s))
             .fold(f64::INFINITY, f64::min);
-        let over = |s: &StressLine| stress_at(s) > s.limit / n * (1.0 + 1e-12);
-        let hook_over = self.stresses[1].is_some_and(|s| over(&s));
         let length = self.body_length_m + self.growth * u;
         let scale = if self.on_drum { drum_radius_m } else { 1.0 };
-        let violations = self.violations
-            | bit(CHECK_STRESS, over(&body))
-            | bit(CHECK_HOOK, hook_over)
-            | bit(
-                CHECK_TRAVEL,
-                u <= 0.0 || (self.on_drum && u < crate::design::bounds::MIN_TRAVEL_M),
-            )
-            | bit(
-                CHECK_BOUNDS,
-                self.on_drum && !within(drum_radius_m, crate::design::bounds::DRUM_RADIUS_M),
-            );
+        let mut checks = self.checks;
+        // each stress within its allowable after the design factor
+        for (check, s) in [Check::Stress, Check::HookStress].into_iter().zip(&self.stresses) {
+            if let Some(s) = s {
+                let allowed = s.limit / n;
+                checks.at_most(check, stress_at(s), allowed * (1.0 + BOUND_TOLERANCE), allowed);
+            }
+        }
+        if self.on_drum {
+            // the thesis' smallest travel of a strap on the drum, and its drum radii
+            checks.at_least(Check::Travel, u, bounds::MIN_TRAVEL_M, bounds::MIN_TRAVEL_M);
+            checks.within(Check::Bounds, drum_radius_m, bounds::DRUM_RADIUS_M);
+        } else {
+            // some wind-up at all, margin in radians
+            checks.at_least(Check::Travel, u, f64::MIN_POSITIVE, 1.0);
+        }
         Limits {
             // strap on drum: κ = k r_d², τ0 = F_i r_d, θ = x / r_d (MODEL.md section 2)
             kappa: self.rate * scale * scale,
@@ -344,7 +338,7 @@ impl Elastic {
             },
             index: self.index,
             release_efficiency: self.release_efficiency,
-            violations,
+            checks,
         }
     }
 }

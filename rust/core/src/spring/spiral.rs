@@ -3,8 +3,9 @@
 
 use std::f64::consts::PI;
 
-use super::{bit, Elastic, StressLine, ThetaLimit};
-use crate::design::{DesignOptions, CHECK_MATERIAL};
+use super::{Elastic, StressLine, ThetaLimit};
+use crate::feasibility::{Check, Feasibility};
+use crate::options::DesignOptions;
 use crate::material::{Loading, Material};
 
 /// A strip of rectangular section.
@@ -78,10 +79,12 @@ impl Spiral {
             outer_radius_m: db / 2.0,
             index: f64::NAN,
             release_efficiency: 1.0,
-            violations: bit(
-                CHECK_MATERIAL,
-                self.material.is_elastomer() || !self.material.makes(t),
-            ),
+            checks: {
+                let mut f = Feasibility::default();
+                f.require(Check::Material, !self.material.is_elastomer());
+                f.within(Check::Material, t, self.material.size_range_m);
+                f
+            },
         }
     }
 }

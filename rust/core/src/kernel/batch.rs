@@ -1,0 +1,194 @@
+//! The kernel's inputs and outputs: one mechanism, a batch of them as structure of
+//! arrays, and what each did over the cycle.
+
+use crate::error::{check_finite, Error, Result};
+
+/// One mechanism as the kernel sees it (MODEL.md section 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mechanism {
+    /// m, total vehicle mass including the RBLA, kg
+    pub mass_kg: f64,
+    /// κ, countershaft stiffness, N·m/rad
+    pub kappa: f64,
+    /// θmax, largest wind-up, rad
+    pub theta_max: f64,
+    /// R_RB, R_LA: countershaft/axle speed ratios
+    pub ratio_rb: f64,
+    pub ratio_la: f64,
+    /// J_RB, J_LA: rotational inertia reflected to the axle in each mode, kg·m²
+    pub inertia_rb: f64,
+    pub inertia_la: f64,
+    /// τ0, the countershaft torque the spring already carries as it starts to wind (an
+    /// extension spring's initial tension), N·m: torque = τ0 + κ θ for θ > 0
+    pub preload_nm: f64,
+    /// η_LA, the share of the energy the spring releases in LA that reaches the wheel
+    /// (its hysteresis and the LA train's meshes; MODEL.md section 4, losses): torque at the
+    /// wheel from η_LA (τ0 + κ θ)
+    pub release_efficiency: f64,
+    /// η_RB, the share of the work taken from the wheel in RB that the spring stores (the
+    /// RB train's mesh): winding takes force R (τ0 + κ θ) / (η_RB r_w) at the wheel
+    pub rb_efficiency: f64,
+}
+
+/// A batch of mechanisms as structure of arrays, all of one length.
+#[derive(Debug, Clone, Copy)]
+pub struct MechanismBatch<'a> {
+    pub mass_kg: &'a [f64],
+    pub kappa: &'a [f64],
+    pub theta_max: &'a [f64],
+    pub ratio_rb: &'a [f64],
+    pub ratio_la: &'a [f64],
+    pub inertia_rb: &'a [f64],
+    pub inertia_la: &'a [f64],
+    pub preload_nm: &'a [f64],
+    pub release_efficiency: &'a [f64],
+    pub rb_efficiency: &'a [f64],
+}
+
+impl<'a> MechanismBatch<'a> {
+    /// A batch over the columns in field order (mass_kg, kappa, theta_max, ratio_rb,
+    /// ratio_la, inertia_rb, inertia_la, preload_nm, release_efficiency, rb_efficiency).
+    pub fn from_columns(c: &'a [Vec<f64>; 10]) -> Self {
+        MechanismBatch {
+            mass_kg: &c[0],
+            kappa: &c[1],
+            theta_max: &c[2],
+            ratio_rb: &c[3],
+            ratio_la: &c[4],
+            inertia_rb: &c[5],
+            inertia_la: &c[6],
+            preload_nm: &c[7],
+            release_efficiency: &c[8],
+            rb_efficiency: &c[9],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.kappa.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.kappa.is_empty()
+    }
+
+    fn columns(&self) -> [(&'static str, &'a [f64], bool); 10] {
+        // (name, values, strictly positive?)
+        [
+            ("mass_kg", self.mass_kg, true),
+            ("kappa", self.kappa, true),
+            ("theta_max", self.theta_max, false),
+            ("ratio_rb", self.ratio_rb, true),
+            ("ratio_la", self.ratio_la, true),
+            ("inertia_rb", self.inertia_rb, false),
+            ("inertia_la", self.inertia_la, false),
+            ("preload_nm", self.preload_nm, false),
+            ("release_efficiency", self.release_efficiency, true),
+            ("rb_efficiency", self.rb_efficiency, true),
+        ]
+    }
+
+    /// Checks lengths and domains; the error names the argument and the index.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.len();
+        for (name, values, positive) in self.columns() {
+            if values.len() != n {
+                return Err(Error::LengthMismatch {
+                    name: name.to_string(),
+                    len: values.len(),
+                    expected: n,
+                });
+            }
+            let ok = |v: f64| v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
+            if let Some(i) = values.iter().position(|&v| !ok(v)) {
+                // name the first bad element (formatting only on failure: this is a hot path)
+                check_finite(&format!("{name}[{i}]"), values[i], positive)?;
+            }
+        }
+        for (name, eff) in [("release_efficiency", self.release_efficiency), ("rb_efficiency", self.rb_efficiency)] {
+            if let Some(i) = eff.iter().position(|&e| e > 1.0) {
+                let name = format!("{name}[{i}]");
+                return Err(Error::arg(&name, eff[i], "must be <= 1 (a train creates no energy)"));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn get(&self, i: usize) -> Mechanism {
+        Mechanism {
+            mass_kg: self.mass_kg[i],
+            kappa: self.kappa[i],
+            theta_max: self.theta_max[i],
+            ratio_rb: self.ratio_rb[i],
+            ratio_la: self.ratio_la[i],
+            inertia_rb: self.inertia_rb[i],
+            inertia_la: self.inertia_la[i],
+            preload_nm: self.preload_nm[i],
+            release_efficiency: self.release_efficiency[i],
+            rb_efficiency: self.rb_efficiency[i],
+        }
+    }
+}
+
+/// What one design did over the cycle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outcome {
+    /// E_RB, energy stored in the spring while braking, J
+    pub e_rb_j: f64,
+    /// E_LA, energy the spring gave back while launching, J
+    pub e_la_j: f64,
+    /// θ at the end of the cycle, rad
+    pub theta_end_rad: f64,
+    pub n_rb_engagements: u32,
+    pub n_la_engagements: u32,
+    /// Σ v̄² over the steps that start an engagement of each mode, m²/s² (road load only;
+    /// the clutch lock-up loss of MODEL.md section 4 is ½ J_cs (R / r_w)² times it)
+    pub engage_v2_rb: f64,
+    pub engage_v2_la: f64,
+}
+
+/// Kernel outputs as structure of arrays (mutable slices the caller owns).
+pub struct OutcomesMut<'a> {
+    pub e_rb_j: &'a mut [f64],
+    pub e_la_j: &'a mut [f64],
+    pub theta_end_rad: &'a mut [f64],
+    pub n_rb_engagements: &'a mut [u32],
+    pub n_la_engagements: &'a mut [u32],
+    pub engage_v2_rb: &'a mut [f64],
+    pub engage_v2_la: &'a mut [f64],
+}
+
+/// Owned outputs of a batch run.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Outcomes {
+    pub e_rb_j: Vec<f64>,
+    pub e_la_j: Vec<f64>,
+    pub theta_end_rad: Vec<f64>,
+    pub n_rb_engagements: Vec<u32>,
+    pub n_la_engagements: Vec<u32>,
+    pub engage_v2_rb: Vec<f64>,
+    pub engage_v2_la: Vec<f64>,
+}
+
+impl Outcomes {
+    pub fn zeros(n: usize) -> Self {
+        Outcomes {
+            e_rb_j: vec![0.0; n],
+            e_la_j: vec![0.0; n],
+            theta_end_rad: vec![0.0; n],
+            n_rb_engagements: vec![0; n],
+            n_la_engagements: vec![0; n],
+            engage_v2_rb: vec![0.0; n],
+            engage_v2_la: vec![0.0; n],
+        }
+    }
+    pub fn as_mut(&mut self) -> OutcomesMut<'_> {
+        OutcomesMut {
+            e_rb_j: &mut self.e_rb_j,
+            e_la_j: &mut self.e_la_j,
+            theta_end_rad: &mut self.theta_end_rad,
+            n_rb_engagements: &mut self.n_rb_engagements,
+            n_la_engagements: &mut self.n_la_engagements,
+            engage_v2_rb: &mut self.engage_v2_rb,
+            engage_v2_la: &mut self.engage_v2_la,
+        }
+    }
+}

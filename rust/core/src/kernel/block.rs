@@ -1,0 +1,196 @@
+//! A block of [`LANES`] designs run over the cycle: the running state, the step of each
+//! kind the cycle asks for (general, or one side only), the outcome.
+
+use super::batch::Outcome;
+use super::coeffs::{CoeffLanes, Coeffs};
+use super::cycle::KernelCycle;
+use super::step::{la_update, rb_update, step, Demand, Road, Thesis, ENGAGE_TOL_RAD};
+use crate::lane::Lane;
+
+/// Designs per block: two AVX-512 registers (K = 2 lanes of `F64x8`), four AVX registers
+/// (K = 4 of `F64x4`), or sixteen scalar lanes. Chosen with the criterion throughput bench
+/// (noisy machine; same-session comparisons): on AVX2 lanes 8 gave 1.54 M designs/s, 16 gave
+/// 1.72–2.08 M, 32 gave 1.55–1.62 M (spills); on AVX-512 16 and 32 were within noise.
+pub const LANES: usize = 16;
+
+/// The running state of a block: K lanes of each quantity.
+struct BlockState<L: Lane, const K: usize> {
+    theta: [L; K],
+    theta2: [L; K],        // θ²
+    s_rb: [L; K],          // Σ (θ'² − θ²) over RB steps
+    s_la: [L; K],          // Σ (θ² − θ'²) over LA steps
+    prev_rb: [L::Mask; K], // the previous step was an engaged RB step
+    prev_la: [L::Mask; K],
+    n_rb: [L; K],
+    n_la: [L; K],
+    v2_rb: [L; K], // Σ v̄² at engagement starts (road load only)
+    v2_la: [L; K],
+}
+
+/// Advances every lane of a block by one step, general form (road load): either side may
+/// act, masked per lane.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // k indexes several per-lane arrays at once
+fn advance<L: Lane, const K: usize, const IDEAL: bool>(
+    st: &mut BlockState<L, K>,
+    cl: &[CoeffLanes<L>; K],
+    demand: &Road<L>,
+    dx: L,
+    vbar2: L,
+) {
+    let (one, tol) = (L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
+    for k in 0..K {
+        let th = st.theta[k];
+        let (new, rb, la) = step::<L, IDEAL>(&cl[k], demand, th, st.theta2[k], dx);
+        let new2 = new.mul(new);
+        let d = new2.sub(st.theta2[k]);
+        st.s_rb[k] = st.s_rb[k].add_where(rb, d);
+        st.s_la[k] = st.s_la[k].sub(L::keep(la, d));
+        // engaged: |θ' − θ| > tol; an engaged step that is not RB is LA
+        let engaged = new.sub(th).abs().gt(tol);
+        let eng_rb = L::and(engaged, rb);
+        let eng_la = L::andnot(rb, engaged);
+        let (start_rb, start_la) = (L::andnot(st.prev_rb[k], eng_rb), L::andnot(st.prev_la[k], eng_la));
+        st.n_rb[k] = st.n_rb[k].add_where(start_rb, one);
+        st.n_la[k] = st.n_la[k].add_where(start_la, one);
+        st.v2_rb[k] = st.v2_rb[k].add_where(start_rb, vbar2);
+        st.v2_la[k] = st.v2_la[k].add_where(start_la, vbar2);
+        st.prev_rb[k] = eng_rb;
+        st.prev_la[k] = eng_la;
+        st.theta[k] = new;
+        st.theta2[k] = new2;
+    }
+}
+
+/// Advances every lane by one step in which only one side can act (`RB`): a thesis-model
+/// step (the sign of a_i decides the side for every design) or a road-load step in which no
+/// design can brake (`KernelCycle::la_only`) or launch (`KernelCycle::rb_only`). The half
+/// update is that of [`step`], the same operations in the same order, so the result is the
+/// general step's bit for bit; the masks drop out, because a lane that cannot act keeps θ
+/// (its θ'² − θ² is exactly 0), and the side moves θ one way only, so θ' − θ (RB) or
+/// θ − θ' (LA) is |θ' − θ|. `vbar2` (road load) sums v̄² at engagement starts.
+#[inline(always)]
+fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
+    st: &mut BlockState<L, K>,
+    cl: &[CoeffLanes<L>; K],
+    demand: &impl Demand<L>,
+    dx: L,
+    vbar2: Option<L>,
+) {
+    let (one, tol) = (L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
+    let (s, n, prev, v2) = if RB {
+        (&mut st.s_rb, &mut st.n_rb, &mut st.prev_rb, &mut st.v2_rb)
+    } else {
+        (&mut st.s_la, &mut st.n_la, &mut st.prev_la, &mut st.v2_la)
+    };
+    for k in 0..K {
+        let (th, th2) = (st.theta[k], st.theta2[k]);
+        let new = if RB {
+            rb_update::<L, IDEAL>(&cl[k], demand, th, th2, dx)
+        } else {
+            la_update::<L, IDEAL>(&cl[k], demand, th, th2, dx)
+        };
+        let new2 = new.mul(new);
+        let d = new2.sub(th2);
+        s[k] = if RB { s[k].add(d) } else { s[k].sub(d) };
+        let engaged = if RB { new.sub(th) } else { th.sub(new) }.gt(tol);
+        let start = L::andnot(prev[k], engaged);
+        n[k] = n[k].add_where(start, one);
+        if let Some(v) = vbar2 {
+            v2[k] = v2[k].add_where(start, v);
+        }
+        prev[k] = engaged;
+        st.theta[k] = new;
+        st.theta2[k] = new2;
+    }
+}
+
+/// Runs a block of `LANES` = `K · L::WIDTH` designs over the cycle.
+#[inline(always)]
+pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
+    cyc: &KernelCycle,
+    c: &[Coeffs; LANES],
+    out: &mut [Outcome; LANES],
+) {
+    debug_assert_eq!(K * L::WIDTH, LANES);
+    let cl: [CoeffLanes<L>; K] = std::array::from_fn(|k| CoeffLanes::load(&c[k * L::WIDTH..]));
+    let zero = L::splat(0.0);
+    let mut st = BlockState::<L, K> {
+        // the spring starts the cycle empty: φ = θ0
+        theta: std::array::from_fn(|k| cl[k].theta0),
+        theta2: std::array::from_fn(|k| cl[k].theta0_sq),
+        s_rb: [zero; K],
+        s_la: [zero; K],
+        prev_rb: [L::none(); K],
+        prev_la: [L::none(); K],
+        n_rb: [zero; K],
+        n_la: [zero; K],
+        v2_rb: [zero; K],
+        v2_la: [zero; K],
+    };
+    for (j, (&i, &reset)) in cyc.active.iter().zip(&cyc.reset).enumerate() {
+        let accel = cyc.accel_mps2[i];
+        let (a, dx) = (L::splat(accel), L::splat(cyc.dx_m[i]));
+        if ROAD {
+            if reset {
+                st.prev_rb = [L::none(); K];
+                st.prev_la = [L::none(); K];
+            }
+            let demand = Road {
+                accel: a,
+                road_n_per_kg: L::splat(cyc.road_n_per_kg[i]),
+                aero_n: L::splat(cyc.aero_n[i]),
+            };
+            let vbar2 = L::splat(cyc.vbar2[i]);
+            // a one-sided step ends any run of engaged steps of the other side
+            if cyc.la_only[j] {
+                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, Some(vbar2));
+                st.prev_rb = [L::none(); K];
+            } else if cyc.rb_only[j] {
+                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, Some(vbar2));
+                st.prev_la = [L::none(); K];
+            } else {
+                advance::<L, K, IDEAL>(&mut st, &cl, &demand, dx, vbar2);
+            }
+        } else {
+            // zero-acceleration steps are not active in the thesis model
+            let demand = Thesis {
+                accel: a,
+                adx: L::splat(accel * cyc.dx_m[i]),
+            };
+            if accel < 0.0 {
+                if reset {
+                    st.prev_rb = [L::none(); K];
+                }
+                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, None);
+            } else {
+                if reset {
+                    st.prev_la = [L::none(); K];
+                }
+                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, None);
+            }
+        }
+    }
+    let mut buf = [[0.0f64; LANES]; 7];
+    for k in 0..K {
+        let at = k * L::WIDTH;
+        let lanes = [st.theta[k], st.s_rb[k], st.s_la[k], st.n_rb[k], st.n_la[k], st.v2_rb[k], st.v2_la[k]];
+        for (b, v) in buf.iter_mut().zip(lanes) {
+            v.store(&mut b[at..]);
+        }
+    }
+    let [theta, s_rb, s_la, n_rb, n_la, v2_rb, v2_la] = buf;
+    for j in 0..LANES {
+        // E = ½ κ Σ(φ'² − φ²); κ = 2 / two_over_kappa, κ_LA = 2 / two_over_kappa_la
+        out[j] = Outcome {
+            e_rb_j: s_rb[j] / c[j].two_over_kappa,
+            e_la_j: s_la[j] / c[j].two_over_kappa_la,
+            theta_end_rad: theta[j] - c[j].theta0,
+            n_rb_engagements: n_rb[j] as u32,
+            n_la_engagements: n_la[j] as u32,
+            engage_v2_rb: v2_rb[j],
+            engage_v2_la: v2_la[j],
+        };
+    }
+}
+

@@ -1,0 +1,105 @@
+//! The lanes the kernel runs on (AVX-512, AVX2 or scalar) and the dispatch of a block to
+//! them.
+
+use super::block::{run_block, LANES};
+use super::coeffs::Coeffs;
+use super::cycle::KernelCycle;
+use super::{Outcome, Policy};
+use crate::lane::Lane;
+#[cfg(target_arch = "x86_64")]
+use crate::lane::{F64x4, F64x8};
+
+/// Lane implementations the kernel can run on, widest first.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Simd {
+    Avx512,
+    Avx2,
+    Scalar,
+}
+
+/// The lanes in use: the widest the CPU has, or the one `RBLA_SIMD` (avx512, avx2,
+/// scalar) asks for if the CPU has it, read once. All give identical results; the variable
+/// lets tests and users check that, or step around a CPU's AVX-512 down-clocking.
+pub fn simd() -> Simd {
+    static CHOICE: std::sync::OnceLock<Simd> = std::sync::OnceLock::new();
+    *CHOICE.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        {
+            let has512 = std::arch::is_x86_feature_detected!("avx512f");
+            let has2 = std::arch::is_x86_feature_detected!("avx2");
+            let best = if has512 {
+                Simd::Avx512
+            } else if has2 {
+                Simd::Avx2
+            } else {
+                Simd::Scalar
+            };
+            match std::env::var("RBLA_SIMD").as_deref() {
+                Ok("scalar") => Simd::Scalar,
+                Ok("avx2") if has2 => Simd::Avx2,
+                _ => best,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            Simd::Scalar
+        }
+    })
+}
+
+/// Runs one block on the lanes [`simd`] chose.
+pub(super) fn run_block_dispatch(
+    cyc: &KernelCycle,
+    policy: Policy,
+    c: &[Coeffs; LANES],
+    out: &mut [Outcome; LANES],
+) {
+    match simd() {
+        // SAFETY: simd() picks these only where the CPU has the feature.
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx512 => unsafe { run_block_avx512(cyc, policy, c, out) },
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx2 => unsafe { run_block_avx2(cyc, policy, c, out) },
+        _ => run_block_policy::<f64, LANES>(cyc, policy, c, out),
+    }
+}
+
+#[inline(always)]
+fn run_block_policy<L: Lane, const K: usize>(
+    cyc: &KernelCycle,
+    policy: Policy,
+    c: &[Coeffs; LANES],
+    out: &mut [Outcome; LANES],
+) {
+    match (policy, cyc.road_load) {
+        (Policy::Lockup, false) => run_block::<L, K, false, false>(cyc, c, out),
+        (Policy::Lockup, true) => run_block::<L, K, false, true>(cyc, c, out),
+        (Policy::Ideal, false) => run_block::<L, K, true, false>(cyc, c, out),
+        (Policy::Ideal, true) => run_block::<L, K, true, true>(cyc, c, out),
+    }
+}
+
+/// The block on AVX lanes (no FMA: results equal the scalar lanes bit for bit).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_block_avx2(
+    cyc: &KernelCycle,
+    policy: Policy,
+    c: &[Coeffs; LANES],
+    out: &mut [Outcome; LANES],
+) {
+    run_block_policy::<F64x4, { LANES / 4 }>(cyc, policy, c, out)
+}
+
+/// The block on AVX-512 lanes (no FMA: results equal the scalar lanes bit for bit).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn run_block_avx512(
+    cyc: &KernelCycle,
+    policy: Policy,
+    c: &[Coeffs; LANES],
+    out: &mut [Outcome; LANES],
+) {
+    run_block_policy::<F64x8, { LANES / 8 }>(cyc, policy, c, out)
+}
+

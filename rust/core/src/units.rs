@@ -1,0 +1,14 @@
+//! Physical constants and unit conversions, in one place (SI inside, these at the edges).
+
+/// Standard gravity, m/s² (CGPM 1901).
+pub const G_MPS2: f64 = 9.80665;
+/// One international mile, m.
+pub const M_PER_MILE: f64 = 1609.344;
+/// One US liquid gallon, L (NIST Handbook 44).
+pub const L_PER_GAL: f64 = 3.785_411_784;
+/// One kilowatt-hour, J.
+pub const J_PER_KWH: f64 = 3.6e6;
+/// One avoirdupois pound, kg.
+pub const KG_PER_LB: f64 = 0.453_592_37;
+/// One pound per square inch, Pa.
+pub const PA_PER_PSI: f64 = 6894.757;

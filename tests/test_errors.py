@@ -46,3 +46,33 @@ def test_non_contiguous_arrays_are_accepted():
     k = np.linspace(1, 20, 20)[::2]
     df = rs.simulate_mechanism("udds", **{**GOOD, "kappa": k})
     assert df.height == 10
+
+
+def _fatigue_args(material_code: float) -> tuple[np.ndarray, np.ndarray]:
+    design = {**rs.DEFAULT_DESIGNS["torsion"], "material": material_code}
+    row = [float(design.get(p, np.nan)) for p in rs._core.PARAMETERS]
+    return np.array([rs.SPRING_TYPES.index("torsion")], dtype=np.uint8), np.array([row])
+
+
+def test_private_batch_functions_refuse_bad_codes_without_a_panic():
+    ctx = dict(vehicle=rs.vehicle(), cycles=[rs.Cycle.builtin("udds").arrays()], model="thesis", policy="lockup",
+               stress_model="material", safety_factor=1.0)
+    codes, params = _fatigue_args(1.0)
+    assert rs._core.fatigue_batch(codes, params, **ctx)["damage_per_run"].shape == (1,)
+    for bad in (7.0, -1.0, 0.5, float("nan")):  # a material code outside the table
+        codes, params = _fatigue_args(bad)
+        with pytest.raises(rs.ArgumentError, match=r"params\[0\]\.material"):
+            rs._core.fatigue_batch(codes, params, **ctx)
+    with pytest.raises(rs.ArgumentError, match=r"spring_type\[0\]"):
+        rs._core.fatigue_batch(np.array([9], dtype=np.uint8), params, **ctx)
+
+
+@pytest.mark.parametrize("spec", [("range", 0.01), ("range", "a", 0.02, False), (), ("choice",), (1, 2)])
+def test_a_malformed_sample_range_is_an_argument_error(spec):
+    parts = rs.sweep.core_ranges(rs.space.resolve_spaces(None), 10)
+    t, n, ranges = parts[0]
+    ranges = [spec, *ranges[1:]]
+    ctx = dict(vehicle=rs.vehicle(), cycles=[rs.Cycle.builtin("udds").arrays()], model="thesis", policy="lockup",
+               stress_model="material", safety_factor=1.0)
+    with pytest.raises(rs.ArgumentError, match="material"):
+        rs._core.sample_chunk([(t, n, ranges)], "sobol", 0, start=0, end=1, **ctx)

@@ -89,6 +89,6 @@ def test_inspect_checks_agree_with_the_violations(run):
     d = pl.read_parquet(out / "designs.parquet")
     for row in d.sample(40, seed=1).iter_rows(named=True):
         x = rs.inspect(out, design_id=row["design_id"])
-        failing = {c for c, m in zip(x.checks["check"], x.checks["margin"]) if m < -1e-12}
-        named = set(filter(None, row["violations"].split(","))) & set(x.checks["check"])
+        failing = {c for c, m in zip(x.checks["check"], x.checks["margin"]) if not m <= 0}
+        named = set(filter(None, row["violations"].split(",")))
         assert failing == named, (row["design_id"], failing, named)

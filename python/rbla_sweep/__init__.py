@@ -10,12 +10,15 @@ Examples
 
 from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
 from .cycles import Cycle, cycles
-from .detail import Inspection, inspect
-from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, ExtensionDesign, baseline, evaluate_design, load_vehicle, vehicle, vehicles
+from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, ExtensionDesign, evaluate_design
+from .inspection import Inspection, inspect
+from .io import read_metadata
 from .launch import integrate_launch, pure_launch
 from .simulate import POLICIES, simulate_mechanism, trace_mechanism
 from .space import DEFAULT_SPACE, SPRING_TYPES, TYPE_SPACES, Dimension
-from .sweep import SweepResult, grid, read_metadata, sample
+from .spec import load_spec
+from .sweep import SweepResult, grid, sample
+from .vehicles import baseline, load_vehicle, vehicle, vehicles
 
 __all__ = [
     "__version__",
@@ -41,6 +44,7 @@ __all__ = [
     "inspect",
     "inspect_figure",
     "integrate_launch",
+    "load_spec",
     "load_vehicle",
     "pareto_figure",
     "pure_launch",

@@ -33,7 +33,7 @@ def _cmd_cycles(args: argparse.Namespace) -> int:
 
 
 def _cmd_vehicles(args: argparse.Namespace) -> int:
-    from .design import baseline, vehicle, vehicles
+    from .vehicles import baseline, vehicle, vehicles
 
     for name in vehicles():
         v = vehicle(name)
@@ -265,7 +265,7 @@ def _cmd_inspect(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    from .detail import inspect
+    from .inspection import inspect
 
     x = inspect(args.dir, design_id=args.design_id, cycle=args.cycle, annual_km=_number("annual-km", args.annual_km))
     d, f = x.design, x.fatigue
@@ -290,11 +290,11 @@ def _cmd_inspect(args: argparse.Namespace) -> int:
         v = d[k]
         t.add_row(k, f"{v:.6g}" if isinstance(v, float) else str(v))
     console.print(t)
-    c = Table(title="checks (margin: share of the limit left; metres for clearances)")
+    c = Table(title="checks (margin: share of the limit over it, <= 0 passes)")
     for col in ("check", "value", "limit", "margin"):
         c.add_column(col)
     for name, value, limit, margin in x.checks.iter_rows():
-        c.add_row(name, f"{value:.4g}", f"{limit:.4g}", f"[{'red' if margin < 0 else 'green'}]{margin:+.3g}[/]")
+        c.add_row(name, f"{value:.4g}", f"{limit:.4g}", f"[{'green' if margin <= 0 else 'red'}]{margin:+.3g}[/]")
     console.print(c)
     life = "infinite (below the endurance limit)" if f["damage_per_run"] == 0 else (
         f"{f['life_runs']:,.0f} runs = {f['life_km']:,.0f} km = {f['life_years']:.3g} years at {f['annual_km']:,.0f} km/yr")
@@ -333,14 +333,10 @@ def _png(path: str) -> Path:
 
 def _save(fig: Any, out: Path) -> None:
     """Saves to a temporary name and renames: no partial picture is left behind."""
-    import os
+    from .io import atomic
 
-    tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}{out.suffix}")
-    try:
+    with atomic(out) as tmp:
         fig.savefig(tmp, dpi=120)
-        os.replace(tmp, out)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 def build_parser() -> argparse.ArgumentParser:

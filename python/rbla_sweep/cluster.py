@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +18,9 @@ import polars as pl
 import pyarrow.parquet as pq
 
 from ._core import ArgumentError
-from .table import frame
+from .columns import empty_raw, frame
+from .io import DICTIONARY_COLUMNS, atomic
+from .tally import Tally
 
 __all__ = ["Job", "run_shards", "local_cluster", "connect"]
 
@@ -52,52 +53,38 @@ def part_path(out: Path, index: int) -> Path:
 
 def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
     """One task: designs start..end to one part, atomically; returns its tally."""
-    from .sweep import Tally
-
     tally = Tally(job.objectives)
     path = part_path(Path(out), index)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     meta = {b"rbla_sweep": json.dumps(job.metadata, default=str).encode()}
     writer: pq.ParquetWriter | None = None
-    try:
-        for s in range(start, end, job.chunk_size):
-            df = frame(job.evaluate(s, min(end, s + job.chunk_size), **job.ctx), job.cycles, job.base_per_m)
-            ok = tally.add(df)
-            rows = df if job.keep == "all" else ok if job.keep == "feasible" else None
-            if rows is not None and rows.height:
-                writer = _write(writer, tmp, rows, meta)
-        if job.keep == "pareto" and tally.front is not None:
-            writer = _write(writer, tmp, tally.front, meta)
-        if writer is None:  # nothing kept: an empty part still marks the shard done
-            empty = frame(_empty(job), job.cycles, job.base_per_m)
-            writer = _write(writer, tmp, empty, meta)
-        # the part's own record, for --resume: which shard, of which run, and its tally
-        done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end, "tally": _summary(tally)}
-        writer.add_key_value_metadata({PART_KEY: json.dumps(done, default=str).encode()})
-        writer.close()
-        os.replace(tmp, path)
-        return tally
-    except BaseException:
-        if writer is not None:
-            writer.close()
-        tmp.unlink(missing_ok=True)
-        raise
+    with atomic(path) as tmp:
+        try:
+            for s in range(start, end, job.chunk_size):
+                df = frame(job.evaluate(s, min(end, s + job.chunk_size), **job.ctx), job.cycles, job.base_per_m)
+                ok = tally.add(df)
+                rows = df if job.keep == "all" else ok if job.keep == "feasible" else None
+                if rows is not None and rows.height:
+                    writer = _write(writer, tmp, rows, meta)
+            if job.keep == "pareto" and tally.front is not None:
+                writer = _write(writer, tmp, tally.front, meta)
+            if writer is None:  # nothing kept: an empty part still marks the shard done
+                empty = frame(empty_raw(len(job.cycles)), job.cycles, job.base_per_m)
+                writer = _write(writer, tmp, empty, meta)
+            # the part's own record, for --resume: which shard, of which run, and its tally
+            done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end, "tally": _summary(tally)}
+            writer.add_key_value_metadata({PART_KEY: json.dumps(done, default=str).encode()})
+        finally:
+            if writer is not None:
+                writer.close()
+    return tally
 
 
 def _write(writer: pq.ParquetWriter | None, tmp: Path, df: pl.DataFrame, meta: dict[bytes, bytes]) -> pq.ParquetWriter:
-    from .sweep import DICTIONARY_COLUMNS
-
     table = df.to_arrow()
     if writer is None:
         writer = pq.ParquetWriter(tmp, table.schema.with_metadata(meta), use_dictionary=DICTIONARY_COLUMNS)
     writer.write_table(table.replace_schema_metadata(meta))
     return writer
-
-
-def _empty(job: Job) -> dict[str, Any]:
-    from .table import empty_raw
-
-    return empty_raw(len(job.cycles))
 
 
 def _summary(t: Any) -> dict[str, Any]:
@@ -108,8 +95,6 @@ def _summary(t: Any) -> dict[str, Any]:
 def _resumed(job: Job, path: Path, index: int, start: int, end: int) -> Any | None:
     """The tally of a part written by this run for this shard, or None (missing, from
     another run or layout, or unreadable)."""
-    from .sweep import Tally
-
     try:
         done = json.loads((pq.read_metadata(path).metadata or {})[PART_KEY])
         if (done["fingerprint"], done["index"], done["start"], done["end"]) != (job.fingerprint(), index, start, end):
@@ -132,8 +117,6 @@ def run_shards(client: Any, job: Job, total: int, shard_size: int, out: Path, re
     """Runs every shard on the cluster (retried if a worker dies), merging tallies as they
     arrive; with ``resume``, shards whose parts validate are read instead of run."""
     from distributed import as_completed
-
-    from .sweep import Tally
 
     parts_dir = out / "designs"
     parts_dir.mkdir(parents=True, exist_ok=True)

@@ -10,34 +10,12 @@ from typing import Any
 
 from . import _core
 from ._core import ArgumentError
-from .cycles import Cycle, resolve, resolve_cycles
-from .space import Dimension
+from .columns import frame
+from .cycles import Cycle, resolve_cycles
+from .space import core_levels, materials_for
+from .vehicles import baseline, resolve_vehicle
 
-__all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "baseline", "design_parameters", "evaluate_design",
-           "load_vehicle", "vehicle", "vehicles"]
-
-
-def vehicles() -> list[str]:
-    """Names of the vehicle presets."""
-    return list(_core.vehicle_presets())
-
-
-def vehicle(name: str = "thesis-sedan", **overrides: float) -> dict[str, Any]:
-    """A vehicle preset as a dict (the keys of ``rbla_sweep._core.VEHICLE_FIELDS`` and its
-    name; coast-down coefficients None unless given), with any key overridden.
-
-    Examples
-    --------
-    >>> import rbla_sweep as rs
-    >>> rs.vehicle()["mass_kg"]
-    907.2
-    """
-    v = dict(_core.vehicle_preset(name))
-    unknown = set(overrides) - set(v)
-    if unknown:
-        raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}")
-    v.update(overrides)
-    return v
+__all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "design_parameters", "evaluate_design"]
 
 
 @dataclass(frozen=True)
@@ -127,23 +105,27 @@ def evaluate_design(
     >>> r = rs.evaluate_design()
     >>> r["feasible"], r["e_la_j"] <= r["e_rb_j"]
     (True, True)
-    >>> rs.evaluate_design({"spring_type": "torsion"}, model="physical")["fuel_saved_pct"] > 0
-    True
+    >>> p = rs.evaluate_design({"spring_type": "torsion"}, model="physical")
+    >>> p["fuel_j"] > 0, p["fuel_saved_pct"] < 0  # this steel spring's mass costs more than it returns
+    (True, True)
     """
-    from .sweep import grid
-
     params = design_parameters(design)
     veh = resolve_vehicle(vehicle)
     cycles = resolve_cycles(cycle)
     t = params.pop("spring_type")
+    if params.get("material") not in materials_for(t):  # as a sweep refuses it
+        raise ArgumentError(f"material: {params.get('material')} does not suit {t} springs; "
+                            f"they take {', '.join(materials_for(t))}")
     mech = dict(_core.evaluate_design(t, params, vehicle=veh, stress_model=stress_model, safety_factor=safety_factor))
-    # the outcome: a one-design grid, the sweep's own path
-    one = {"spring_type": Dimension(values=(t,)), **{k: Dimension(values=(v,)) for k, v in params.items()}}
-    r = grid(1, params=one, vehicle=veh, cycle=cycles, model=model, policy=policy, stress_model=stress_model,
-             safety_factor=safety_factor, fatigue=False)
-    assert r.designs is not None
+    # the outcome: a one-design grid chunk, the sweep's own path for its rows
+    parts = core_levels({t: {k: [params[k]] for k in _core.spring_parameters(t)}})
+    raw = _core.grid_chunk(parts, vehicle=veh, cycles=[c.arrays() for c in cycles], model=model, policy=policy,
+                           stress_model=stress_model, safety_factor=float(safety_factor), start=0, end=1)
+    base = [baseline(veh, c) for c in cycles] if model == "physical" else None
+    base_per_m = [b["fuel_j"] / b["distance_m"] for b in base] if base is not None else None
+    row = frame(raw, [c.name for c in cycles], base_per_m).row(0, named=True)
     return {
-        **r.designs.row(0, named=True),
+        **row,
         **params,
         **mech,
         "spring_type": t,
@@ -153,45 +135,3 @@ def evaluate_design(
     }
 
 
-def baseline(vehicle: str | dict[str, Any] = "midsize-sedan", cycle: Cycle | str = "udds",
-             mass_kg: float | None = None) -> dict[str, Any]:
-    """The base vehicle's own figures under the physical model (no RBLA): mpg,
-    l_per_100km, fuel_j, distance_m and the fuel bookkeeping (wheel_work_j, engine_work_j,
-    intercept_j, accessory_j, idle_s, traction_s); at ``mass_kg`` if given.
-
-    Examples
-    --------
-    >>> import rbla_sweep as rs
-    >>> round(rs.baseline("midsize-sedan", "hwfet")["mpg"], 1)
-    46.6
-    """
-    veh = resolve_vehicle(vehicle)
-    cyc = resolve(cycle)
-    return {**_core.baseline(veh, cyc.arrays(), mass_kg), "vehicle": veh["name"], "cycle": cyc.name}
-
-
-def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
-    """A vehicle dict from a preset name, a TOML file (``preset = NAME`` to start from, then
-    any of its keys), or a dict of overrides of the default preset."""
-    if isinstance(v, Path) or (isinstance(v, str) and v.endswith(".toml")):
-        return load_vehicle(v)
-    if isinstance(v, str):
-        return vehicle(v)
-    if isinstance(v, Mapping):
-        base = vehicle(str(v.get("preset", "thesis-sedan")))
-        unknown = set(v) - set(base) - {"preset", "name"}
-        if unknown:
-            raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(base)}")
-        return {**base, "name": "custom", **{k: x for k, x in v.items() if k != "preset"}}
-    raise ArgumentError(f"vehicle: expected a preset name, a .toml path or a dict (got {v!r})")
-
-
-def load_vehicle(path: str | Path) -> dict[str, Any]:
-    """A user vehicle from TOML: ``name``, optionally ``preset`` (the preset it modifies,
-    default thesis-sedan) and any vehicle keys (see ``rbla-sweep vehicles --keys``)."""
-    from .spec import read_toml
-
-    raw = read_toml(Path(path))
-    d = resolve_vehicle({**raw, "name": raw.get("name", Path(path).stem)})
-    _core.thesis_mpg(d, 0.0, 1.0, 0.0)  # validates every key in the core (names the field)
-    return d

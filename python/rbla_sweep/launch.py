@@ -29,7 +29,7 @@ def pure_launch(
     >>> r = rs.pure_launch(mass_kg=907.2, wheel_radius_m=0.3048, inertia_kgm2=2.0,
     ...     stiffness_n_per_m=5000.0, drum_radius_m=0.05, ratio=2.0, deflection_m=1.0)
     >>> round(r["top_speed_mps"], 3), r["peak_force_n"]
-    (0.714, 5000.0)
+    (2.32, 5000.0)
     """
     return dict(
         _core.launch(

@@ -17,7 +17,9 @@ import polars as pl  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from ._core import ArgumentError  # noqa: E402
+from .io import read_metadata  # noqa: E402
 from .space import SPRING_TYPES  # noqa: E402
+from .sweep import SweepResult  # noqa: E402
 
 __all__ = ["pareto_figure", "inspect_figure", "LABELS"]
 
@@ -44,7 +46,6 @@ def _label(col: str) -> str:
 
 def _load(source: Any) -> tuple[pl.DataFrame, pl.DataFrame | None, dict[str, Any]]:
     """(front, feasible cloud or None, metadata) from a SweepResult or an output folder."""
-    from .sweep import SweepResult, read_metadata
 
     if isinstance(source, SweepResult):
         cloud = source.designs.filter(pl.col("feasible")) if source.designs is not None else None
@@ -112,8 +113,8 @@ def inspect_figure(x: Any, *, zoom_s: float = 120.0) -> Figure:
     Examples
     --------
     >>> import rbla_sweep as rs
-    >>> len(rs.inspect_figure(rs.inspect({"spring_type": "spiral"})).axes)
-    4
+    >>> len(rs.inspect_figure(rs.inspect({"spring_type": "spiral"})).axes)  # 4 panels, one with a twin axis
+    5
     """
     tr = x.trace
     t = tr["time_s"].to_numpy()

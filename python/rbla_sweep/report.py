@@ -15,13 +15,15 @@ import html
 import io
 import json
 import math
-import os
 from pathlib import Path
 from typing import Any
 
 import polars as pl
 
 from ._core import ArgumentError
+from .inspection import inspect
+from .io import atomic, read_metadata
+from .plots import inspect_figure
 from .space import SPRING_TYPES
 
 __all__ = ["report_html", "write_report"]
@@ -41,10 +43,6 @@ def report_html(folder: str | Path) -> str:
     """The report of the sweep in ``folder`` as one HTML string."""
     import matplotlib.pyplot as plt
     from plotly.offline import get_plotlyjs
-
-    from .detail import inspect
-    from .plots import inspect_figure
-    from .sweep import read_metadata
 
     folder = Path(folder)
     pareto = folder / "pareto.parquet"
@@ -120,12 +118,8 @@ def write_report(folder: str | Path, output: str | Path) -> Path:
     if not out.parent.is_dir():
         raise ArgumentError(f"-o: folder {str(out.parent)!r} does not exist")
     text = report_html(folder)
-    tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
-    try:
+    with atomic(out) as tmp:
         tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, out)
-    finally:
-        tmp.unlink(missing_ok=True)
     return out
 
 

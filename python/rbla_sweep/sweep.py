@@ -18,13 +18,16 @@ import pyarrow.parquet as pq
 
 from . import _core
 from ._core import ArgumentError
+from .cluster import Job, run_shards
+from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
-from .design import baseline, resolve_vehicle
-from .detail import ANNUAL_KM, check_annual_km, fatigue_columns
-from .space import SPRING_TYPES, Dimension, build_grid, core_levels, core_ranges, resolve_spaces
-from .table import FLOAT_COLUMNS, empty_raw, frame
+from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
+from .io import DICTIONARY_COLUMNS, temporary
+from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
+from .tally import Tally
+from .vehicles import baseline, resolve_vehicle
 
-__all__ = ["grid", "sample", "plan", "METHODS", "SweepResult", "DEFAULT_OBJECTIVES", "pareto_mask", "KEEP"]
+__all__ = ["grid", "sample", "plan", "METHODS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP"]
 
 DEFAULT_OBJECTIVES: tuple[tuple[str, str], ...] = (
     ("mpg_gain_pct", "max"),
@@ -45,22 +48,6 @@ class SweepResult:
     designs: pl.DataFrame | None
     summary: dict[str, Any]
     metadata: dict[str, Any] = field(repr=False, default_factory=dict)
-
-
-def pareto_mask(df: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
-    """Non-dominated rows of ``df`` (NaN rows never are); duplicates in objective space
-    all stay, since they are distinct designs. moocore's O(n log n) dimension sweep."""
-    import moocore
-
-    if df.height == 0:
-        return np.zeros(0, dtype=bool)
-    pts = np.column_stack([df[c].to_numpy().astype(np.float64) for c, _ in objectives])
-    finite = np.isfinite(pts).all(axis=1)
-    mask = np.zeros(df.height, dtype=bool)
-    if finite.any():
-        maximise = [sense == "max" for _, sense in objectives]
-        mask[finite] = moocore.is_nondominated(pts[finite], maximise=maximise, keep_weakly=True)
-    return mask
 
 
 def _objectives(objectives: Sequence[tuple[str, str]] | None, empty: pl.DataFrame, model: str,
@@ -179,61 +166,6 @@ class Evaluator:
         return _core.sample_chunk(self.parts, self.method, self.seed, start=start, end=end, **ctx)
 
 
-class Tally:
-    """What a sweep keeps of the rows it has seen: the feasible front, counts per check and
-    per spring type, each type's best design. Two tallies merge (the front of a union is
-    the front of the fronts), so shards can be tallied apart."""
-
-    def __init__(self, objs: Sequence[tuple[str, str]]) -> None:
-        self.objs = list(objs)
-        self.front: pl.DataFrame | None = None
-        self.designs = 0
-        self.feasible = 0
-        self.fail_counts = np.zeros(len(_core.CHECKS), dtype=np.int64)
-        self.by_type = {t: {"designs": 0, "feasible": 0} for t in SPRING_TYPES}
-        self.best_by_type: dict[str, dict[str, Any]] = {}
-
-    def add(self, df: pl.DataFrame) -> pl.DataFrame:
-        """Counts a chunk's rows and merges its feasible ones into the front; returns them."""
-        bits = df["violation_bits"].to_numpy()
-        self.designs += df.height
-        self.fail_counts += np.array([np.count_nonzero(bits >> i & 1) for i in range(len(_core.CHECKS))])
-        ok = df.filter(pl.col("feasible"))
-        self.feasible += ok.height
-        for t, d, f in df.group_by("spring_type").agg(pl.len(), pl.col("feasible").sum()).iter_rows():
-            self.by_type[t]["designs"] += d
-            self.by_type[t]["feasible"] += f
-        first, sense = self.objs[0]
-        for row in ok.sort(first, descending=sense == "max", nulls_last=True).unique(
-                "spring_type", keep="first", maintain_order=True).iter_rows(named=True):
-            self._best(row)
-        self._front(ok)
-        return ok
-
-    def _best(self, row: dict[str, Any]) -> None:
-        first, sense = self.objs[0]
-        kept = self.best_by_type.get(row["spring_type"])
-        if kept is None or _better(row[first], kept[first], sense) or (
-                row[first] == kept[first] and row["design_id"] < kept["design_id"]):
-            self.best_by_type[row["spring_type"]] = row
-
-    def _front(self, ok: pl.DataFrame) -> None:
-        merged = ok if self.front is None else pl.concat([self.front, ok])
-        self.front = merged.filter(pareto_mask(merged, self.objs)).sort("design_id")
-
-    def merge(self, other: Tally) -> None:
-        self.designs += other.designs
-        self.feasible += other.feasible
-        self.fail_counts += other.fail_counts
-        for t, c in other.by_type.items():
-            self.by_type[t]["designs"] += c["designs"]
-            self.by_type[t]["feasible"] += c["feasible"]
-        for row in other.best_by_type.values():
-            self._best(row)
-        if other.front is not None:
-            self._front(other.front)
-
-
 def _sweep(
     evaluate: Evaluator,
     total: int,
@@ -305,8 +237,6 @@ def _sweep(
         if progress is not None:
             progress(0, total)  # everything is validated: the run starts
         if client is not None:
-            from .cluster import Job, run_shards
-
             job = Job(evaluate, ctx, names, base_per_m, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
         for start in range(0, total if client is None else 0, chunk_size):
@@ -357,14 +287,6 @@ def _safety(x: float) -> float:
     return float(x)
 
 
-def _better(x: Any, y: Any, sense: str) -> bool:
-    if x is None or (isinstance(x, float) and np.isnan(x)):
-        return False
-    if y is None or (isinstance(y, float) and np.isnan(y)):
-        return True
-    return bool(x > y) if sense == "max" else bool(x < y)
-
-
 def _by_type(counts: dict[str, dict[str, int]], best: dict[str, dict[str, Any]], front: pl.DataFrame,
              objs: Sequence[tuple[str, str]]) -> dict[str, Any]:
     """Per spring type swept: designs, feasible, designs on the front, and its feasible
@@ -404,15 +326,6 @@ def _count(n: int | float | str) -> int:
     return int(x)
 
 
-# Columns with few distinct values (the swept levels, names, flags, counts): dictionary
-# encoding shrinks them. The computed float columns are nearly all distinct, and trying a
-# dictionary on them doubled the write time of a 1e6-row table (0.95 s vs 0.59 s here).
-DICTIONARY_COLUMNS = [
-    "spring_type", "violations", "material", "n_springs", *(c for c in _core.PARAMETERS if c in FLOAT_COLUMNS),
-    "coil_d_m", "theta_limit", "feasible", "violation_bits", "n_rb_engagements", "n_la_engagements",
-]
-
-
 class _Writer:
     """Streams tables to DIR/designs.parquet and DIR/pareto.parquet through temporary
     files; nothing appears under the final names unless the run finishes. Writes run on a
@@ -429,8 +342,8 @@ class _Writer:
             raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
         self.out = out
         self.meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
-        self.tmp_designs = out / f".designs.parquet.tmp-{os.getpid()}"
-        self.tmp_pareto = out / f".pareto.parquet.tmp-{os.getpid()}"
+        self.tmp_designs = temporary(out / "designs.parquet")
+        self.tmp_pareto = temporary(out / "pareto.parquet")
         self.writer: pq.ParquetWriter | None = None
         self.designs_file = designs_file  # False: the rows are parts under out/designs/ (Dask)
         self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-parquet")
@@ -483,10 +396,3 @@ class _Writer:
                 pass
         for p in (self.tmp_designs, self.tmp_pareto):
             p.unlink(missing_ok=True)
-
-
-def read_metadata(path: str | Path) -> dict[str, Any]:
-    """The run metadata stored in a designs or pareto Parquet file."""
-    meta = pq.read_schema(path).metadata or {}
-    return json.loads(meta[b"rbla_sweep"])
-

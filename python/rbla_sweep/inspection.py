@@ -1,0 +1,138 @@
+"""One design in detail: its figures and checks, its history over the cycle and its
+fatigue life, for a design given directly or by its id in a sweep's output folder.
+
+(Named ``inspection`` for the :class:`Inspection` it holds; a module ``inspect`` would be
+shadowed by the ``rbla_sweep.inspect`` function.)"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import polars as pl
+
+from . import _core
+from ._core import ArgumentError
+from .cycles import Cycle, resolve
+from .design import ExtensionDesign, design_parameters, evaluate_design
+from .fatigue import ANNUAL_KM, check_annual_km, life
+from .io import read_metadata
+from .vehicles import resolve_vehicle
+
+__all__ = ["Inspection", "inspect"]
+
+
+@dataclass
+class Inspection:
+    """A design's figures (``design``: what :func:`rbla_sweep.evaluate_design` returns),
+    its fatigue (damage per run of the cycle, life in runs, km and years) and its history
+    (``trace``: one row per step with the spring's body stress)."""
+
+    design: dict[str, Any]
+    fatigue: dict[str, Any]
+    trace: pl.DataFrame = field(repr=False)
+    cycles: pl.DataFrame = field(repr=False)
+
+    @property
+    def checks(self) -> pl.DataFrame:
+        """Each feasibility check that applies to the design, as the core judges it: the
+        value and limit of its worst condition and its signed margin (value − limit over the
+        limit's size, sign set by the direction; clearances in units of the 5 mm gap):
+        ≤ 0 passes, 0.2 is 20% over the limit."""
+        rows = [(name, *figures) for name, figures in self.design["checks"].items()]
+        return pl.DataFrame(rows, schema=["check", "value", "limit", "margin"], orient="row")
+
+
+def inspect(
+    design: ExtensionDesign | Mapping[str, Any] | str | Path,
+    *,
+    design_id: int | None = None,
+    cycle: Cycle | str | None = None,
+    vehicle: str | dict[str, Any] | None = None,
+    model: str | None = None,
+    policy: str | None = None,
+    stress_model: str | None = None,
+    safety_factor: float | None = None,
+    annual_km: float = ANNUAL_KM,
+) -> Inspection:
+    """Evaluates one design in detail. ``design`` is a design (an ExtensionDesign or a dict
+    of parameters with ``spring_type``) or a sweep's output folder with ``design_id``; from
+    a folder the cycle, vehicle and model options default to the run's own.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> x = rs.inspect({"spring_type": "torsion"}, stress_model="static")
+    >>> x.fatigue["damage_per_run"] > 0, x.trace.height
+    (True, 1369)
+    """
+    run: dict[str, Any] = {}
+    if isinstance(design, (str, Path)):
+        if design_id is None:
+            raise ArgumentError("design_id: needed to pick a design from a sweep folder")
+        design, run = _from_folder(Path(design), design_id)
+    elif design_id is not None:
+        raise ArgumentError("design_id: only with a sweep folder")
+    params = design_parameters(design)
+    opts = {
+        "cycle": cycle if cycle is not None else run.get("cycle", "udds"),
+        "vehicle": vehicle if vehicle is not None else run.get("vehicle", "thesis-sedan"),
+        "policy": policy or run.get("policy", "lockup"),
+        "model": model or run.get("model", "thesis"),
+        "stress_model": stress_model or run.get("stress_model", "material"),
+        "safety_factor": safety_factor if safety_factor is not None else run.get("safety_factor", 1.0),
+    }
+    annual = check_annual_km(annual_km)
+    cyc = resolve(opts["cycle"])
+    veh = resolve_vehicle(opts["vehicle"])
+    figures = evaluate_design(params, cycle=cyc, vehicle=veh, model=opts["model"], policy=opts["policy"],
+                              stress_model=opts["stress_model"], safety_factor=opts["safety_factor"])
+    t = params["spring_type"]
+    own = {k: v for k, v in params.items() if k != "spring_type"}
+    f = _core.fatigue_detail(t, own, vehicle=veh, cycles=[cyc.arrays()], model=opts["model"], policy=opts["policy"],
+                             stress_model=opts["stress_model"], safety_factor=float(opts["safety_factor"]))
+    damage = f["damage"]
+    fatigue = {
+        **life(max(damage), cyc.distance_m, annual),
+        "body_damage_per_run": damage[0],
+        "hook_damage_per_run": damage[1] if len(damage) > 1 else None,
+        "annual_km": annual,
+        "cycle_distance_m": cyc.distance_m,
+        "counted_cycles": float(np.sum(f["cycles"]["count"])),
+        "max_stress_pa": float(np.max(f["stress_pa"], initial=0.0)),
+    }
+    # the same steps as the run's kernel (its road load, if the physical model)
+    trace = pl.DataFrame({
+        "time_s": cyc.time_s[1:], "speed_mps": cyc.speed_mps[1:], "theta_rad": f["theta_rad"],
+        "mode": np.array(["idle", "rb", "la"])[f["mode"]], "spring_energy_j": f["spring_energy_j"],
+        "stress_pa": f["stress_pa"],
+    })
+    cycles = pl.DataFrame({"range_pa": f["cycles"]["range"], "mean_pa": f["cycles"]["mean"], "count": f["cycles"]["count"]})
+    return Inspection(design={**figures, "spring_type": t, "design_id": run.get("design_id")},
+                      fatigue=fatigue, trace=trace, cycles=cycles)
+
+
+def _from_folder(folder: Path, design_id: int) -> tuple[dict[str, Any], dict[str, Any]]:
+    files = [folder / "designs.parquet", folder / "pareto.parquet"]
+    if not any(p.exists() for p in files):
+        raise ArgumentError(f"{str(folder)!r}: no designs.parquet or pareto.parquet (not a sweep output folder)")
+    for p in files:
+        if not p.exists():
+            continue
+        rows = pl.scan_parquet(p).filter(pl.col("design_id") == design_id).collect()
+        if rows.height:
+            meta = read_metadata(p)
+            row = rows.row(0, named=True)
+            t = row["spring_type"]
+            params = {"spring_type": t, **{k: row[k] for k in _core.spring_parameters(t)}}
+            model = meta.get("model", {})
+            run = {"cycle": meta.get("cycle"), "vehicle": meta.get("vehicle"), "policy": model.get("policy"),
+                   "model": model.get("model"),
+                   "stress_model": model.get("stress_model"), "safety_factor": model.get("safety_factor"),
+                   "design_id": design_id}
+            return params, {k: v for k, v in run.items() if v is not None}
+    raise ArgumentError(f"design_id: {design_id} is not in {str(folder)!r} (a run kept with --keep pareto or feasible "
+                        "holds only those designs)")

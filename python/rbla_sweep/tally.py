@@ -1,0 +1,95 @@
+"""What a sweep keeps of the rows it has seen: the Pareto front of the feasible designs,
+counts per check and per spring type, each type's best design. Tallies merge (the front of
+a union is the front of the fronts), so chunks and shards are tallied apart."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import polars as pl
+
+from . import _core
+from .space import SPRING_TYPES
+
+__all__ = ["Tally", "pareto_mask"]
+
+
+def pareto_mask(df: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
+    """Non-dominated rows of ``df`` (NaN rows never are); duplicates in objective space
+    all stay, since they are distinct designs. moocore's O(n log n) dimension sweep."""
+    import moocore
+
+    if df.height == 0:
+        return np.zeros(0, dtype=bool)
+    pts = np.column_stack([df[c].to_numpy().astype(np.float64) for c, _ in objectives])
+    finite = np.isfinite(pts).all(axis=1)
+    mask = np.zeros(df.height, dtype=bool)
+    if finite.any():
+        maximise = [sense == "max" for _, sense in objectives]
+        mask[finite] = moocore.is_nondominated(pts[finite], maximise=maximise, keep_weakly=True)
+    return mask
+
+
+class Tally:
+    """What a sweep keeps of the rows it has seen: the feasible front, counts per check and
+    per spring type, each type's best design. Two tallies merge (the front of a union is
+    the front of the fronts), so shards can be tallied apart."""
+
+    def __init__(self, objs: Sequence[tuple[str, str]]) -> None:
+        self.objs = list(objs)
+        self.front: pl.DataFrame | None = None
+        self.designs = 0
+        self.feasible = 0
+        self.fail_counts = np.zeros(len(_core.CHECKS), dtype=np.int64)
+        self.by_type = {t: {"designs": 0, "feasible": 0} for t in SPRING_TYPES}
+        self.best_by_type: dict[str, dict[str, Any]] = {}
+
+    def add(self, df: pl.DataFrame) -> pl.DataFrame:
+        """Counts a chunk's rows and merges its feasible ones into the front; returns them."""
+        bits = df["violation_bits"].to_numpy()
+        self.designs += df.height
+        self.fail_counts += np.array([np.count_nonzero(bits >> i & 1) for i in range(len(_core.CHECKS))])
+        ok = df.filter(pl.col("feasible"))
+        self.feasible += ok.height
+        for t, d, f in df.group_by("spring_type").agg(pl.len(), pl.col("feasible").sum()).iter_rows():
+            self.by_type[t]["designs"] += d
+            self.by_type[t]["feasible"] += f
+        first, sense = self.objs[0]
+        for row in ok.sort(first, descending=sense == "max", nulls_last=True).unique(
+                "spring_type", keep="first", maintain_order=True).iter_rows(named=True):
+            self._best(row)
+        self._front(ok)
+        return ok
+
+    def _best(self, row: dict[str, Any]) -> None:
+        first, sense = self.objs[0]
+        kept = self.best_by_type.get(row["spring_type"])
+        if kept is None or _better(row[first], kept[first], sense) or (
+                row[first] == kept[first] and row["design_id"] < kept["design_id"]):
+            self.best_by_type[row["spring_type"]] = row
+
+    def _front(self, ok: pl.DataFrame) -> None:
+        merged = ok if self.front is None else pl.concat([self.front, ok])
+        self.front = merged.filter(pareto_mask(merged, self.objs)).sort("design_id")
+
+    def merge(self, other: Tally) -> None:
+        self.designs += other.designs
+        self.feasible += other.feasible
+        self.fail_counts += other.fail_counts
+        for t, c in other.by_type.items():
+            self.by_type[t]["designs"] += c["designs"]
+            self.by_type[t]["feasible"] += c["feasible"]
+        for row in other.best_by_type.values():
+            self._best(row)
+        if other.front is not None:
+            self._front(other.front)
+
+
+def _better(x: Any, y: Any, sense: str) -> bool:
+    if x is None or (isinstance(x, float) and np.isnan(x)):
+        return False
+    if y is None or (isinstance(y, float) and np.isnan(y)):
+        return True
+    return bool(x > y) if sense == "max" else bool(x < y)

@@ -1,0 +1,80 @@
+"""Vehicles: the presets (defined in the core, with their sources), user vehicles from TOML
+or dicts, and the base vehicle's own fuel under the physical model (``baseline``)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from . import _core
+from ._core import ArgumentError
+from .cycles import Cycle, resolve
+from .spec import read_toml
+
+__all__ = ["baseline", "load_vehicle", "resolve_vehicle", "vehicle", "vehicles"]
+
+
+def vehicles() -> list[str]:
+    """Names of the vehicle presets."""
+    return list(_core.vehicle_presets())
+
+
+def vehicle(name: str = "thesis-sedan", **overrides: float) -> dict[str, Any]:
+    """A vehicle preset as a dict (the keys of ``rbla_sweep._core.VEHICLE_FIELDS`` and its
+    name; coast-down coefficients None unless given), with any key overridden.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> rs.vehicle()["mass_kg"]
+    907.2
+    """
+    v = dict(_core.vehicle_preset(name))
+    unknown = set(overrides) - set(v)
+    if unknown:
+        raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}")
+    v.update(overrides)
+    return v
+
+
+def baseline(vehicle: str | dict[str, Any] = "midsize-sedan", cycle: Cycle | str = "udds",
+             mass_kg: float | None = None) -> dict[str, Any]:
+    """The base vehicle's own figures under the physical model (no RBLA): mpg,
+    l_per_100km, fuel_j, distance_m and the fuel bookkeeping (wheel_work_j, engine_work_j,
+    intercept_j, accessory_j, idle_s, traction_s); at ``mass_kg`` if given.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> round(rs.baseline("midsize-sedan", "hwfet")["mpg"], 1)
+    46.6
+    """
+    veh = resolve_vehicle(vehicle)
+    cyc = resolve(cycle)
+    return {**_core.baseline(veh, cyc.arrays(), mass_kg), "vehicle": veh["name"], "cycle": cyc.name}
+
+
+def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
+    """A vehicle dict from a preset name, a TOML file (``preset = NAME`` to start from, then
+    any of its keys), or a dict of overrides of the default preset."""
+    if isinstance(v, Path) or (isinstance(v, str) and v.endswith(".toml")):
+        return load_vehicle(v)
+    if isinstance(v, str):
+        return vehicle(v)
+    if isinstance(v, Mapping):
+        base = vehicle(str(v.get("preset", "thesis-sedan")))
+        unknown = set(v) - set(base) - {"preset", "name"}
+        if unknown:
+            raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(base)}")
+        return {**base, "name": "custom", **{k: x for k, x in v.items() if k != "preset"}}
+    raise ArgumentError(f"vehicle: expected a preset name, a .toml path or a dict (got {v!r})")
+
+
+def load_vehicle(path: str | Path) -> dict[str, Any]:
+    """A user vehicle from TOML: ``name``, optionally ``preset`` (the preset it modifies,
+    default thesis-sedan) and any vehicle keys (see ``rbla-sweep vehicles --keys``)."""
+    raw = read_toml(Path(path))
+    d = resolve_vehicle({**raw, "name": raw.get("name", Path(path).stem)})
+    _core.thesis_mpg(d, 0.0, 1.0, 0.0)  # validates every key in the core (names the field)
+    return d

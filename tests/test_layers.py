@@ -1,0 +1,87 @@
+"""The package's modules import each other one way only: no import cycle, counting the
+imports inside functions too (a function-local import must not be a way round a cycle)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import rbla_sweep
+
+PACKAGE = Path(rbla_sweep.__file__).parent
+
+
+def _module(path: Path) -> str:
+    rel = path.relative_to(PACKAGE).with_suffix("")
+    parts = [p for p in rel.parts if p != "__init__"]
+    return ".".join(["rbla_sweep", *parts])
+
+
+def import_graph() -> dict[str, set[str]]:
+    """Each module of the package → the package modules it imports (anywhere in it)."""
+    modules = {_module(p): p for p in PACKAGE.rglob("*.py")}
+    known = set(modules) | {"rbla_sweep._core"}
+    graph: dict[str, set[str]] = {}
+    for name, path in modules.items():
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        edges: set[str] = set()
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import):
+                edges |= {a.name for a in node.names if a.name in known}
+            elif isinstance(node, ast.ImportFrom):
+                base = package.rsplit(".", node.level - 1)[0] if node.level else ""
+                target = ".".join(p for p in (base, node.module or "") if p)
+                for a in node.names:  # `from . import x` imports the submodule x if there is one
+                    sub = f"{target}.{a.name}"
+                    edges.add(sub if sub in known else target)
+        graph[name] = {e for e in edges if e in known and e != name}
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Every import cycle found by a depth-first walk (each reported once per back edge)."""
+    found, state, stack = [], {}, []
+
+    def visit(m: str) -> None:
+        state[m] = "open"
+        stack.append(m)
+        for n in sorted(graph.get(m, ())):
+            if state.get(n) == "open":
+                found.append(stack[stack.index(n):] + [n])
+            elif n not in state:
+                visit(n)
+        stack.pop()
+        state[m] = "done"
+
+    for m in sorted(graph):
+        if m not in state:
+            visit(m)
+    return found
+
+
+def test_the_walk_finds_a_cycle():
+    assert cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == [["a", "b", "c", "a"]]
+    assert cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_no_import_cycle_in_the_package():
+    graph = import_graph()
+    assert "rbla_sweep.sweep" in graph and "rbla_sweep.tally" in graph["rbla_sweep.sweep"]
+    assert cycles(graph) == []
+
+
+def test_lower_layers_do_not_reach_up():
+    graph = import_graph()
+    low = ["rbla_sweep.cycles", "rbla_sweep.vehicles", "rbla_sweep.space", "rbla_sweep.columns",
+           "rbla_sweep.io", "rbla_sweep.tally", "rbla_sweep.design", "rbla_sweep.fatigue", "rbla_sweep.inspection"]
+    high = {"rbla_sweep.sweep", "rbla_sweep.cluster", "rbla_sweep.cli", "rbla_sweep.plots", "rbla_sweep.report"}
+
+    def reach(m: str, seen: set[str]) -> set[str]:
+        for n in graph.get(m, ()):
+            if n not in seen:
+                seen.add(n)
+                reach(n, seen)
+        return seen
+
+    for m in low:
+        assert not reach(m, set()) & high, m

@@ -19,6 +19,8 @@ __all__ = ["ANNUAL_KM", "FATIGUE_COLUMNS", "check_annual_km", "fatigue_columns",
 # A stated annual mileage for fatigue life in years: 20,000 km, near the US average of
 # about 13,500 miles (FHWA); change it with `annual_km`.
 ANNUAL_KM = 20_000.0
+# the columns the second pass adds to a front
+FATIGUE_COLUMNS = ("fatigue_damage_per_run", "fatigue_life_km", "fatigue_life_years")
 
 
 def life(damage: float, distance_m: float, annual_km: float) -> dict[str, float]:
@@ -59,6 +61,3 @@ def fatigue_columns(front: pl.DataFrame, *, cycle: Cycle, vehicle: dict[str, Any
         pl.Series("fatigue_life_km", km),
         pl.Series("fatigue_life_years", km / annual),
     )
-
-
-FATIGUE_COLUMNS = ("fatigue_damage_per_run", "fatigue_life_km", "fatigue_life_years")

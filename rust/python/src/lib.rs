@@ -9,9 +9,9 @@ use pyo3::types::{PyDict, PyList};
 
 use rbla_core::design::{parameter_index, Design, PARAMETERS};
 use rbla_core::feasibility::{check_names, Check};
-use rbla_core::options::{DesignOptions, Model};
+use rbla_core::options::Model;
 use rbla_core::launch::{LaunchResistance, LaunchResult, LaunchSetup};
-use rbla_core::material::{Material, Strength, StressModel, MATERIALS};
+use rbla_core::material::{Material, Strength, MATERIALS};
 use rbla_core::spring::{SpringType, ThetaLimit};
 use rbla_core::vehicle::VEHICLE_FIELDS;
 use rbla_core::{
@@ -405,19 +405,6 @@ fn spring_parameters(spring_type: &str) -> PyResult<Vec<&'static str>> {
         .parameters())
 }
 
-fn design_options(stress_model: &str, safety_factor: f64) -> PyResult<DesignOptions> {
-    if !(safety_factor.is_finite() && safety_factor >= 1.0) {
-        return Err(ArgumentError::new_err(format!(
-            "safety_factor: must be a number >= 1 (got {safety_factor})"
-        )));
-    }
-    Ok(DesignOptions {
-        stress_model: stress_model.parse::<StressModel>().map_err(to_py)?,
-        safety_factor,
-        ..Default::default()
-    })
-}
-
 /// A design's parameters from a dict of its type's parameters (material by name), indexed
 /// like PARAMETERS; names the missing, unknown or bad one.
 fn design_point(t: SpringType, params: &Bound<'_, PyDict>) -> PyResult<[f64; 15]> {
@@ -477,7 +464,8 @@ fn evaluate_design<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let t: SpringType = spring_type.parse().map_err(to_py)?;
     let v = vehicle_from(vehicle)?;
-    let opts = design_options(stress_model, safety_factor)?;
+    // the design alone (no cycle): the thesis model's lossless trains
+    let opts = Model::Thesis.options(stress_model.parse().map_err(to_py)?, safety_factor).map_err(to_py)?;
     let p = design_point(t, params)?;
     let e = Design::from_parameters(t, &p).evaluate(&v, &opts);
     let d = PyDict::new(py);

@@ -10,8 +10,11 @@ use rbla_core::kernel::{
     simulate, simulate_into, trace, MechanismBatch, Outcomes, Policy, RoadLoad,
 };
 use rbla_core::spring::SpringType;
-use rbla_core::sweep::{evaluate_range, CycleContext, Grid, SweepContext, Typed};
-use rbla_core::{Cycle, DesignOptions, KernelCycle, Vehicle};
+use rbla_core::context::SweepContext;
+use rbla_core::space::{Grid, Typed};
+use rbla_core::sweep::evaluate_range;
+use rbla_core::material::StressModel;
+use rbla_core::{Cancel, Cycle, KernelCycle, Model, Vehicle};
 
 const RW: f64 = 0.3048;
 
@@ -135,12 +138,7 @@ fn sweep_chunk(cr: &mut Criterion) {
     const N: u64 = 1 << 17;
     let c = udds();
     let vehicle = Vehicle::preset("thesis-sedan").unwrap();
-    let ctx = SweepContext {
-            cycles: vec![CycleContext::thesis(&vehicle, &c)],
-            vehicle,
-            options: DesignOptions::default(),
-            policy: Policy::Lockup,
-        };
+    let ctx = SweepContext::new(vehicle, Model::Thesis, StressModel::Material, 1.0, &[c], Policy::Lockup).unwrap();
     let mut g = cr.benchmark_group("sweep chunk");
     g.sample_size(10);
     for t in SpringType::ALL {
@@ -148,7 +146,7 @@ fn sweep_chunk(cr: &mut Criterion) {
         let n = N.min(space.size());
         g.throughput(Throughput::Elements(n));
         g.bench_function(BenchmarkId::new(t.name(), n), |bn| {
-            bn.iter(|| evaluate_range(&space, &ctx, 0, n).unwrap())
+            bn.iter(|| evaluate_range(&space, &ctx, 0, n, &Cancel::new()).unwrap())
         });
     }
     g.finish();

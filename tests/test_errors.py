@@ -54,17 +54,43 @@ def _fatigue_args(material_code: float) -> tuple[np.ndarray, np.ndarray]:
     return np.array([rs.SPRING_TYPES.index("torsion")], dtype=np.uint8), np.array([row])
 
 
+def _context(**kw):
+    return rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()], **kw)
+
+
 def test_private_batch_functions_refuse_bad_codes_without_a_panic():
-    ctx = dict(vehicle=rs.vehicle(), cycles=[rs.Cycle.builtin("udds").arrays()], model="thesis", policy="lockup",
-               stress_model="material", safety_factor=1.0)
+    ctx = _context()
     codes, params = _fatigue_args(1.0)
-    assert rs._core.fatigue_batch(codes, params, **ctx)["damage_per_run"].shape == (1,)
+    assert rs._core.fatigue_batch(codes, params, ctx)["damage_per_run"].shape == (1,)
     for bad in (7.0, -1.0, 0.5, float("nan")):  # a material code outside the table
         codes, params = _fatigue_args(bad)
         with pytest.raises(rs.ArgumentError, match=r"params\[0\]\.material"):
-            rs._core.fatigue_batch(codes, params, **ctx)
+            rs._core.fatigue_batch(codes, params, ctx)
     with pytest.raises(rs.ArgumentError, match=r"spring_type\[0\]"):
-        rs._core.fatigue_batch(np.array([9], dtype=np.uint8), params, **ctx)
+        rs._core.fatigue_batch(np.array([9], dtype=np.uint8), params, ctx)
+
+
+def test_given_designs_are_checked_and_named():
+    ctx = _context()
+    t = "torsion"
+    good = rs.space.core_design(t, {k: v for k, v in rs.DEFAULT_DESIGNS[t].items() if k != "spring_type"})
+    assert rs._core.designs_chunk([(t, [good, good])], ctx)["design_id"].tolist() == [0, 1]
+    with pytest.raises(rs.ArgumentError, match=r"designs\[1\]: .*parameters"):
+        rs._core.designs_chunk([(t, [good, good[:-1]])], ctx)
+    with pytest.raises(rs.ArgumentError, match=r"designs\[0\]\.material"):
+        rs._core.designs_chunk([(t, [[99.0, *good[1:]]])], ctx)
+    n = rs._core.spring_parameters(t).index("n_springs")
+    with pytest.raises(rs.ArgumentError, match=r"designs\[0\]\.n_springs: must be a whole number"):
+        rs._core.designs_chunk([(t, [[*good[:n], 1.5, *good[n + 1:]]])], ctx)
+
+
+@pytest.mark.parametrize("kw, field", [({"model": "nope"}, "model"), ({"policy": "x"}, "policy"),
+                                       ({"stress_model": "x"}, "stress_model"), ({"safety_factor": 0.5}, "safety_factor")])
+def test_a_bad_context_argument_is_named(kw, field):
+    with pytest.raises(rs.ArgumentError, match=field):
+        _context(**kw)
+    with pytest.raises(rs.ArgumentError, match="cycle"):
+        rs._core.SweepContext(rs.vehicle(), [])
 
 
 @pytest.mark.parametrize("spec", [("range", 0.01), ("range", "a", 0.02, False), (), ("choice",), (1, 2)])
@@ -72,7 +98,5 @@ def test_a_malformed_sample_range_is_an_argument_error(spec):
     parts = rs.sweep.core_ranges(rs.space.resolve_spaces(None), 10)
     t, n, ranges = parts[0]
     ranges = [spec, *ranges[1:]]
-    ctx = dict(vehicle=rs.vehicle(), cycles=[rs.Cycle.builtin("udds").arrays()], model="thesis", policy="lockup",
-               stress_model="material", safety_factor=1.0)
     with pytest.raises(rs.ArgumentError, match="material"):
-        rs._core.sample_chunk([(t, n, ranges)], "sobol", 0, start=0, end=1, **ctx)
+        rs._core.sample_chunk([(t, n, ranges)], "sobol", 0, _context(), 0, 1)

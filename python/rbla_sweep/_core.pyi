@@ -1,17 +1,17 @@
 """Type stub of the Rust extension module (rust/python/src/lib.rs)."""
 
-from typing import Any
+from typing import Any, final
 
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'CycleError', 'DIMENSIONS', 'FLOAT_COLUMNS', 'OUTCOME_COLUMNS', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'THETA_LIMITS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'evaluate_design', 'fatigue_batch', 'fatigue_detail', 'grid_chunk', 'grid_size', 'launch', 'material_table', 'materials', 'parse_cycle_csv', 'rainflow', 'sample_chunk', 'simd', 'simulate', 'spring_parameters', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'DESIGN_COLUMNS', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'SweepContext', 'THETA_LIMITS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'designs_chunk', 'evaluate_design', 'fatigue_batch', 'fatigue_detail', 'grid_chunk', 'grid_size', 'launch', 'material_table', 'materials', 'parse_cycle_csv', 'rainflow', 'run_columns', 'sample_chunk', 'simd', 'simulate', 'spring_parameters', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
 
 __version__: str
 CHECKS: list[str]
-DIMENSIONS: list[str]
-FLOAT_COLUMNS: list[str]
-OUTCOME_COLUMNS: list[str]
+DESIGN_COLUMNS: list[str]
+CYCLE_COLUMNS: list[str]
+COMBINED_WEIGHTS: list[tuple[str, float]]
 VEHICLE_FIELDS: list[str]
 PARAMETERS: list[str]
 SPRING_TYPES: list[str]
@@ -20,6 +20,23 @@ THETA_LIMITS: list[str]
 class RblaError(ValueError): ...
 class ArgumentError(RblaError): ...
 class CycleError(RblaError): ...
+
+@final
+class SweepContext:
+    def __new__(
+        cls,
+        vehicle: dict[str, Any],
+        cycles: list[tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]],
+        *,
+        model: str = "thesis",
+        policy: str = "lockup",
+        stress_model: str = "material",
+        safety_factor: float = 1.0,
+    ) -> SweepContext: ...
+    @property
+    def cycles(self) -> list[str]: ...
+    @property
+    def model(self) -> str: ...
 
 _F64 = npt.NDArray[np.float64]
 
@@ -86,64 +103,20 @@ def vehicle_presets() -> list[str]: ...
 def materials() -> list[str]: ...
 def material_table() -> list[dict[str, Any]]: ...
 def spring_parameters(spring_type: str) -> list[str]: ...
-def evaluate_design(
-    spring_type: str,
-    params: dict[str, Any],
-    *,
-    vehicle: dict[str, Any],
-    stress_model: str = "material",
-    safety_factor: float = 1.0,
-) -> dict[str, Any]: ...
+def evaluate_design(spring_type: str, params: dict[str, Any], context: SweepContext) -> dict[str, Any]: ...
 def thesis_mpg(vehicle: dict[str, Any], e_la_j: float, e_r_j: float, rbla_mass_kg: float) -> float: ...
 def grid_chunk(
-    parts: list[tuple[str, list[list[float]]]],
-    *,
-    vehicle: dict[str, Any],
-    cycles: list[tuple[str, _F64, _F64, _F64]],
-    model: str,
-    policy: str,
-    stress_model: str,
-    safety_factor: float,
-    start: int,
-    end: int,
-) -> dict[str, npt.NDArray[Any]]: ...
-def sample_chunk(
-    parts: list[tuple[str, int, list[tuple[Any, ...]]]],
-    method: str,
-    seed: int,
-    *,
-    vehicle: dict[str, Any],
-    cycles: list[tuple[str, _F64, _F64, _F64]],
-    model: str,
-    policy: str,
-    stress_model: str,
-    safety_factor: float,
-    start: int,
-    end: int,
-) -> dict[str, npt.NDArray[Any]]: ...
-def grid_size(parts: list[tuple[str, list[list[float]]]]) -> list[int]: ...
-def simd() -> str: ...
-def fatigue_batch(
-    spring_type: npt.NDArray[np.uint8],
-    params: _F64,
-    *,
-    vehicle: dict[str, Any],
-    cycles: list[tuple[str, _F64, _F64, _F64]],
-    model: str,
-    policy: str,
-    stress_model: str,
-    safety_factor: float,
-) -> dict[str, _F64]: ...
-def fatigue_detail(
-    spring_type: str,
-    params: dict[str, Any],
-    *,
-    vehicle: dict[str, Any],
-    cycles: list[tuple[str, _F64, _F64, _F64]],
-    model: str,
-    policy: str,
-    stress_model: str,
-    safety_factor: float,
+    parts: list[tuple[str, list[list[float]]]], context: SweepContext, start: int, end: int
 ) -> dict[str, Any]: ...
+def sample_chunk(
+    parts: list[tuple[str, int, list[tuple[Any, ...]]]], method: str, seed: int, context: SweepContext, start: int, end: int
+) -> dict[str, Any]: ...
+def designs_chunk(parts: list[tuple[str, list[list[float]]]], context: SweepContext) -> dict[str, Any]: ...
+def grid_size(parts: list[tuple[str, list[list[float]]]]) -> list[int]: ...
+def run_columns(cycles: list[str]) -> list[str]: ...
+def column_table() -> list[dict[str, Any]]: ...
+def simd() -> str: ...
+def fatigue_batch(spring_type: npt.NDArray[np.uint8], params: _F64, context: SweepContext) -> dict[str, _F64]: ...
+def fatigue_detail(spring_type: str, params: dict[str, Any], context: SweepContext) -> dict[str, Any]: ...
 def rainflow(series: _F64) -> dict[str, _F64]: ...
 def baseline(vehicle: dict[str, Any], cycle: tuple[str, _F64, _F64, _F64], mass_kg: float | None = None) -> dict[str, float]: ...

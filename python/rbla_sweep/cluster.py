@@ -17,6 +17,7 @@ from typing import Any
 import polars as pl
 import pyarrow.parquet as pq
 
+from . import _core
 from ._core import ArgumentError
 from .columns import empty_raw, frame
 from .io import DICTIONARY_COLUMNS, atomic
@@ -32,9 +33,9 @@ class Job:
     """Everything a shard task needs, in plain picklable form."""
 
     evaluate: Any  # sweep.Evaluator
-    ctx: dict[str, Any]
+    ctx: dict[str, Any]  # the arguments of the run's _core.SweepContext
     cycles: list[str]
-    base_per_m: list[float] | None
+    model: str
     objectives: list[tuple[str, str]]
     keep: str
     chunk_size: int
@@ -57,10 +58,11 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
     path = part_path(Path(out), index)
     meta = {b"rbla_sweep": json.dumps(job.metadata, default=str).encode()}
     writer: pq.ParquetWriter | None = None
+    context = _core.SweepContext(**job.ctx)  # prepared once per shard
     with atomic(path) as tmp:
         try:
             for s in range(start, end, job.chunk_size):
-                df = frame(job.evaluate(s, min(end, s + job.chunk_size), **job.ctx), job.cycles, job.base_per_m)
+                df = frame(job.evaluate(s, min(end, s + job.chunk_size), context), job.cycles, job.model)
                 ok = tally.add(df)
                 rows = df if job.keep == "all" else ok if job.keep == "feasible" else None
                 if rows is not None and rows.height:
@@ -68,7 +70,7 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
             if job.keep == "pareto" and tally.front is not None:
                 writer = _write(writer, tmp, tally.front, meta)
             if writer is None:  # nothing kept: an empty part still marks the shard done
-                empty = frame(empty_raw(len(job.cycles)), job.cycles, job.base_per_m)
+                empty = frame(empty_raw(job.cycles), job.cycles, job.model)
                 writer = _write(writer, tmp, empty, meta)
             # the part's own record, for --resume: which shard, of which run, and its tally
             done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end, "tally": _summary(tally)}

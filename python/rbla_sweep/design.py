@@ -11,8 +11,8 @@ from . import _core
 from ._core import ArgumentError
 from .columns import frame
 from .cycles import Cycle, resolve_cycles
-from .space import core_levels, materials_for
-from .vehicles import baseline, resolve_vehicle
+from .space import core_design, materials_for
+from .vehicles import resolve_vehicle
 
 __all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "design_parameters", "evaluate_design"]
 
@@ -115,18 +115,19 @@ def evaluate_design(
     if params.get("material") not in materials_for(t):  # as a sweep refuses it
         raise ArgumentError(f"material: {params.get('material')} does not suit {t} springs; "
                             f"they take {', '.join(materials_for(t))}")
-    mech = dict(_core.evaluate_design(t, params, vehicle=veh, stress_model=stress_model, safety_factor=safety_factor))
-    # the outcome: a one-design grid chunk, the sweep's own path for its rows
-    parts = core_levels({t: {k: [params[k]] for k in _core.spring_parameters(t)}})
-    raw = _core.grid_chunk(parts, vehicle=veh, cycles=[c.arrays() for c in cycles], model=model, policy=policy,
-                           stress_model=stress_model, safety_factor=float(safety_factor), start=0, end=1)
-    base = [baseline(veh, c) for c in cycles] if model == "physical" else None
-    base_per_m = [b["fuel_j"] / b["distance_m"] for b in base] if base is not None else None
-    row = frame(raw, [c.name for c in cycles], base_per_m).row(0, named=True)
+    context = _core.SweepContext(veh, [c.arrays() for c in cycles], model=model, policy=policy,
+                                 stress_model=stress_model, safety_factor=float(safety_factor))
+    # the row a sweep writes, from the core's one-design entry point, and the design's checks
+    own = _core.evaluate_design(t, params, context)  # checks the parameters, naming a bad one
+    raw = _core.designs_chunk([(t, [core_design(t, params)])], context)
+    row = frame(raw, context.cycles, model).row(0, named=True)
     return {
         **row,
         **params,
-        **mech,
+        "checks": own["checks"],
+        "clearance_rb_m": own["clearance_rb_m"],
+        "clearance_la_m": own["clearance_la_m"],
+        "mass_kg": own["mass_kg"],
         "spring_type": t,
         "cycle": cycles[0].name,
         "vehicle": veh["name"],

@@ -51,8 +51,9 @@ def fatigue_columns(front: pl.DataFrame, *, cycle: Cycle, vehicle: dict[str, Any
             cols.append(np.array([materials.index(m) for m in front["material"]], dtype=np.float64))
         else:
             cols.append(front[name].cast(pl.Float64).fill_null(np.nan).to_numpy())
-    out = _core.fatigue_batch(codes, np.ascontiguousarray(np.column_stack(cols)), vehicle=vehicle, cycles=[cycle.arrays()],
-                              model=model, policy=policy, stress_model=stress_model, safety_factor=safety_factor)
+    context = _core.SweepContext(vehicle, [cycle.arrays()], model=model, policy=policy, stress_model=stress_model,
+                                 safety_factor=safety_factor)
+    out = _core.fatigue_batch(codes, np.ascontiguousarray(np.column_stack(cols)), context)
     damage = out["damage_per_run"]
     with np.errstate(divide="ignore"):
         km = np.where(damage > 0, 1.0 / damage, np.inf) * cycle.distance_m / 1e3

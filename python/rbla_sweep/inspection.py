@@ -92,8 +92,9 @@ def inspect(
                               stress_model=opts["stress_model"], safety_factor=opts["safety_factor"])
     t = params["spring_type"]
     own = {k: v for k, v in params.items() if k != "spring_type"}
-    f = _core.fatigue_detail(t, own, vehicle=veh, cycles=[cyc.arrays()], model=opts["model"], policy=opts["policy"],
-                             stress_model=opts["stress_model"], safety_factor=float(opts["safety_factor"]))
+    context = _core.SweepContext(veh, [cyc.arrays()], model=opts["model"], policy=opts["policy"],
+                                 stress_model=opts["stress_model"], safety_factor=float(opts["safety_factor"]))
+    f = _core.fatigue_detail(t, own, context)
     damage = f["damage"]
     fatigue = {
         **life(max(damage), cyc.distance_m, annual),

@@ -14,7 +14,7 @@ from typing import Any
 import pyarrow.parquet as pq
 
 from . import _core
-from .columns import FLOAT_COLUMNS
+from .columns import DESIGN_COLUMNS
 
 __all__ = ["temporary", "atomic", "read_metadata", "DICTIONARY_COLUMNS"]
 
@@ -22,7 +22,7 @@ __all__ = ["temporary", "atomic", "read_metadata", "DICTIONARY_COLUMNS"]
 # encoding shrinks them. The computed float columns are nearly all distinct, and trying a
 # dictionary on them doubled the write time of a 1e6-row table (0.95 s vs 0.59 s here).
 DICTIONARY_COLUMNS = [
-    "spring_type", "violations", "material", "n_springs", *(c for c in _core.PARAMETERS if c in FLOAT_COLUMNS),
+    "spring_type", "violations", "material", "n_springs", *(c for c in _core.PARAMETERS if c in DESIGN_COLUMNS),
     "coil_d_m", "theta_limit", "feasible", "violation_bits", "n_rb_engagements", "n_la_engagements",
 ]
 

@@ -252,6 +252,11 @@ def core_levels(levels: dict[str, dict[str, list[Any]]]) -> list[tuple[str, list
     return [(t, [[_code(name, x) for x in lv[name]] for name in _core.spring_parameters(t)]) for t, lv in levels.items()]
 
 
+def core_design(spring_type: str, params: dict[str, Any]) -> list[float]:
+    """One design for the Rust core: its type's parameters in order, the material as a code."""
+    return [_code(name, params[name]) for name in _core.spring_parameters(spring_type)]
+
+
 def core_ranges(spaces: dict[str, dict[str, Dimension]], n: int) -> list[tuple[str, int, list[tuple[Any, ...]]]]:
     """Sample parts for the Rust core: per type its design count and one range per
     parameter, ("range", lo, hi, log), ("integer", lo, hi) or ("choice", values)."""

@@ -154,16 +154,17 @@ METHODS = ("sobol", "lhs", "random")
 
 
 class Evaluator:
-    """Evaluates designs start..end of a grid or a sample in Rust, from the space's
-    description alone (plain lists: it pickles to a Dask worker as a few kB)."""
+    """Evaluates designs start..end of a grid or a sample in Rust under a run's
+    :class:`_core.SweepContext`, from the space's description alone (plain lists: it
+    pickles to a Dask worker as a few kB)."""
 
     def __init__(self, kind: str, parts: list[Any], method: str | None = None, seed: int | None = None) -> None:
         self.kind, self.parts, self.method, self.seed = kind, parts, method, seed
 
-    def __call__(self, start: int, end: int, **ctx: Any) -> dict[str, Any]:
+    def __call__(self, start: int, end: int, context: _core.SweepContext) -> dict[str, Any]:
         if self.kind == "grid":
-            return _core.grid_chunk(self.parts, start=start, end=end, **ctx)
-        return _core.sample_chunk(self.parts, self.method, self.seed, start=start, end=end, **ctx)
+            return _core.grid_chunk(self.parts, context, start, end)
+        return _core.sample_chunk(self.parts, self.method or "sobol", self.seed or 0, context, start, end)
 
 
 def _sweep(
@@ -201,12 +202,11 @@ def _sweep(
     names = [c.name for c in cycs]
     veh = resolve_vehicle(vehicle)
     base = [baseline(veh, c) for c in cycs] if model == "physical" else None
-    base_per_m = [b["fuel_j"] / b["distance_m"] for b in base] if base is not None else None
 
     def to_frame(raw: dict[str, Any]) -> pl.DataFrame:
-        return frame(raw, names, base_per_m)
+        return frame(raw, names, model)
 
-    objs = _objectives(objectives, to_frame(empty_raw(len(cycs))), model, names)
+    objs = _objectives(objectives, to_frame(empty_raw(names)), model, names)
     cyc = cycs[0]
     metadata = {
         "tool": "rbla-sweep",
@@ -223,6 +223,7 @@ def _sweep(
     }
     ctx = dict(vehicle=veh, cycles=[c.arrays() for c in cycs], model=model, policy=policy, stress_model=stress_model,
                safety_factor=_safety(safety_factor))
+    context = _core.SweepContext(**ctx)  # prepared once per run (and validated: a Dask shard prepares its own)
     if client is not None:
         if out is None:
             raise ArgumentError("out: a Dask run writes its rows as parts under out/designs/ (give an output folder)")
@@ -237,11 +238,11 @@ def _sweep(
         if progress is not None:
             progress(0, total)  # everything is validated: the run starts
         if client is not None:
-            job = Job(evaluate, ctx, names, base_per_m, objs, keep, chunk_size, metadata)
+            job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
         for start in range(0, total if client is None else 0, chunk_size):
             end = min(total, start + chunk_size)
-            df = to_frame(evaluate(start, end, **ctx))
+            df = to_frame(evaluate(start, end, context))
             ok = tally.add(df)
             rows = df if keep == "all" else ok if keep == "feasible" else None
             if rows is not None:
@@ -251,7 +252,7 @@ def _sweep(
                     kept.append(rows)
             if progress is not None:
                 progress(end, total)
-        front = (tally.front if tally.front is not None else to_frame(empty_raw(len(cycs)))).sort("design_id")
+        front = (tally.front if tally.front is not None else to_frame(empty_raw(names))).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, cycle=cyc, vehicle=veh, model=model, policy=policy,
                                     stress_model=stress_model, safety_factor=safety_factor, annual_km=annual_km)

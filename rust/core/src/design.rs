@@ -7,6 +7,7 @@ use crate::kernel::Mechanism;
 use crate::material::{Material, MATERIALS};
 use crate::mechanism::Drivetrain;
 use crate::options::DesignOptions;
+use crate::params::Params;
 use crate::spring::{Elastomer, Helical, Spiral, Spring, SpringType, ThetaLimit};
 use crate::vehicle::Vehicle;
 
@@ -17,31 +18,6 @@ pub struct Design {
     /// springs in parallel: side by side on the drum, stacked along the countershaft
     pub n_springs: u32,
     pub drivetrain: Drivetrain,
-}
-
-/// Every parameter a design of some type is swept over (the union of
-/// [`SpringType::parameters`]); material as an index into [`MATERIALS`].
-pub const PARAMETERS: [&str; 15] = [
-    "material",
-    "n_springs",
-    "wire_d_m",
-    "spring_index",
-    "active_coils",
-    "strip_thickness_m",
-    "strip_width_m",
-    "strip_length_m",
-    "cord_d_m",
-    "cord_length_m",
-    "drum_radius_m",
-    "axle_gear_rb_m",
-    "axle_gear_la_m",
-    "ratio_rb",
-    "ratio_la",
-];
-
-/// The position of a parameter in [`PARAMETERS`].
-pub fn parameter_index(name: &str) -> Option<usize> {
-    PARAMETERS.iter().position(|p| *p == name)
 }
 
 /// A design evaluated up to the cycle: the kernel's mechanism and the design's figures.
@@ -88,16 +64,14 @@ impl Evaluated {
 }
 
 impl Design {
-    /// The design of type `t` at parameter values indexed like [`PARAMETERS`] (those the
-    /// type does not use are ignored).
-    pub fn from_parameters(t: SpringType, p: &[f64; 15]) -> Design {
-        let [material, n_springs, wire_d, index_c, coils, strip_t, strip_b, strip_l, cord_d, cord_l, drum, da_rb, da_la, r_rb, r_la] =
-            *p;
-        let material: &'static Material = &MATERIALS[material as usize];
+    /// The design of type `t` at parameters `p` (those the type does not use are ignored;
+    /// `p.material` must index [`MATERIALS`]).
+    pub fn from_parameters(t: SpringType, p: &Params) -> Design {
+        let material: &'static Material = &MATERIALS[p.material as usize];
         let helical = Helical {
-            wire_d_m: wire_d,
-            coil_d_m: index_c * wire_d,
-            active_coils: coils,
+            wire_d_m: p.wire_d_m,
+            coil_d_m: p.spring_index * p.wire_d_m,
+            active_coils: p.active_coils,
             material,
         };
         let spring = match t {
@@ -105,26 +79,26 @@ impl Design {
             SpringType::Compression => Spring::Compression(helical),
             SpringType::Torsion => Spring::Torsion(helical),
             SpringType::Spiral => Spring::Spiral(Spiral {
-                thickness_m: strip_t,
-                width_m: strip_b,
-                length_m: strip_l,
+                thickness_m: p.strip_thickness_m,
+                width_m: p.strip_width_m,
+                length_m: p.strip_length_m,
                 material,
             }),
             SpringType::Elastomer => Spring::Elastomer(Elastomer {
-                cord_d_m: cord_d,
-                free_length_m: cord_l,
+                cord_d_m: p.cord_d_m,
+                free_length_m: p.cord_length_m,
                 material,
             }),
         };
         Design {
             spring,
-            n_springs: n_springs as u32,
+            n_springs: p.n_springs as u32,
             drivetrain: Drivetrain {
-                ratio_rb: r_rb,
-                ratio_la: r_la,
-                axle_gear_rb_m: da_rb,
-                axle_gear_la_m: da_la,
-                drum_radius_m: if t.on_drum() { drum } else { 0.0 },
+                ratio_rb: p.ratio_rb,
+                ratio_la: p.ratio_la,
+                axle_gear_rb_m: p.axle_gear_rb_m,
+                axle_gear_la_m: p.axle_gear_la_m,
+                drum_radius_m: if t.on_drum() { p.drum_radius_m } else { 0.0 },
             },
         }
     }

@@ -25,6 +25,9 @@ pub enum Error {
         len: usize,
         expected: usize,
     },
+    /// The work was cancelled (the binding's Ctrl-C) before it finished.
+    #[error("cancelled")]
+    Cancelled,
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
@@ -35,6 +38,38 @@ impl Error {
             name: name.to_string(),
             value: value.to_string(),
             reason: reason.to_string(),
+        }
+    }
+
+    /// The same error about the argument called `name` (for an argument inside another).
+    pub fn renamed(self, name: &str) -> Self {
+        match self {
+            Error::InvalidArgument { value, reason, .. } => Error::InvalidArgument { name: name.into(), value, reason },
+            other => other,
+        }
+    }
+}
+
+/// A flag long work checks between its blocks: once set, the work stops with
+/// [`Error::Cancelled`].
+#[derive(Debug, Default)]
+pub struct Cancel(std::sync::atomic::AtomicBool);
+
+impl Cancel {
+    pub fn new() -> Self {
+        Cancel::default()
+    }
+
+    pub fn set(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// `Err(Cancelled)` once set.
+    pub fn check(&self) -> Result<()> {
+        if self.0.load(std::sync::atomic::Ordering::Relaxed) {
+            Err(Error::Cancelled)
+        } else {
+            Ok(())
         }
     }
 }

@@ -4,6 +4,7 @@
 //! University of Dayton, 2014) as restated in the project's MODEL.md; each module names
 //! the section it implements.
 
+pub mod context;
 pub mod cycle;
 pub mod design;
 pub mod error;
@@ -15,8 +16,11 @@ pub mod lane;
 pub mod launch;
 pub mod material;
 pub mod mechanism;
+pub mod objectives;
 pub mod options;
+pub mod params;
 pub mod sample;
+pub mod space;
 pub mod spring;
 pub mod sweep;
 pub mod units;
@@ -26,6 +30,7 @@ pub use cycle::{Cycle, Steps};
 pub use design::{Design, Evaluated};
 pub use feasibility::{Check, Feasibility, Violations};
 pub use options::{DesignOptions, Model};
-pub use error::{Error, Result};
+pub use error::{Cancel, Error, Result};
+pub use params::{Params, PARAMETERS};
 pub use kernel::{KernelCycle, Mechanism, MechanismBatch, Outcome, Outcomes, Policy, RoadLoad};
 pub use vehicle::Vehicle;

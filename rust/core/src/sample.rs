@@ -15,7 +15,7 @@
 
 use crate::error::{Error, Result};
 use crate::spring::SpringType;
-use crate::sweep::{check_level, Space, MAX_DIMS};
+use crate::space::{check_level, Space, MAX_DIMS};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {

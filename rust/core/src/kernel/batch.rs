@@ -180,6 +180,18 @@ impl Outcomes {
             engage_v2_la: vec![0.0; n],
         }
     }
+    /// What design `i` did.
+    pub fn get(&self, i: usize) -> Outcome {
+        Outcome {
+            e_rb_j: self.e_rb_j[i],
+            e_la_j: self.e_la_j[i],
+            theta_end_rad: self.theta_end_rad[i],
+            n_rb_engagements: self.n_rb_engagements[i],
+            n_la_engagements: self.n_la_engagements[i],
+            engage_v2_rb: self.engage_v2_rb[i],
+            engage_v2_la: self.engage_v2_la[i],
+        }
+    }
     pub fn as_mut(&mut self) -> OutcomesMut<'_> {
         OutcomesMut {
             e_rb_j: &mut self.e_rb_j,

@@ -62,7 +62,7 @@ impl SpringType {
     }
 
     /// The parameters a design of this type is swept over, in the order of its grid index
-    /// (the last varies fastest); names from [`crate::design::PARAMETERS`].
+    /// (the last varies fastest); names from [`crate::params::PARAMETERS`].
     pub fn parameters(self) -> Vec<&'static str> {
         let own: &[&str] = match self {
             SpringType::Extension | SpringType::Compression => &[

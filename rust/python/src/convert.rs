@@ -1,0 +1,117 @@
+//! Arguments from Python to the core's types; each error names the argument.
+
+use numpy::PyReadonlyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use rbla_core::material::Material;
+use rbla_core::params::{parameter_index, Params};
+use rbla_core::sample;
+use rbla_core::space::check_level;
+use rbla_core::spring::SpringType;
+use rbla_core::vehicle::VEHICLE_FIELDS;
+use rbla_core::{Cycle, KernelCycle, RoadLoad, Vehicle};
+
+use crate::errors::{argument, Res};
+
+/// A contiguous float array's values.
+pub fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> Res<&'a [f64]> {
+    a.as_slice().map_err(|_| argument(format!("{name}: array must be C-contiguous")))
+}
+
+/// A cycle from Python: (name, time_s, speed_mps, grade_rad).
+pub type CycleArrays<'py> = (String, PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>);
+
+/// A checked cycle from its arrays.
+pub fn cycle(c: &CycleArrays<'_>) -> Res<Cycle> {
+    let (name, t, v, g) = c;
+    let grade = Some(slice("grade_rad", g)?.to_vec());
+    Ok(Cycle::new(name, slice("time_s", t)?.to_vec(), slice("speed_mps", v)?.to_vec(), grade)?)
+}
+
+/// A cycle prepared for the kernel, with the road load if given as (crr, cda_m2,
+/// air_density_kgm3).
+pub fn kernel_cycle(c: &Cycle, road_load: Option<(f64, f64, f64)>) -> rbla_core::Result<KernelCycle> {
+    let road = road_load.map(|(crr, cda_m2, air_density_kgm3)| RoadLoad { crr, cda_m2, air_density_kgm3 });
+    KernelCycle::new(&c.steps(), road)
+}
+
+/// A vehicle from a dict with every key of VEHICLE_FIELDS (None for "not given", the
+/// coast-down coefficients) and a name.
+pub fn vehicle(d: &Bound<'_, PyDict>) -> Res<Vehicle> {
+    let mut v = Vehicle::thesis_sedan();
+    v.name = match d.get_item("name")? {
+        Some(n) => n.extract().map_err(|_| argument("vehicle.name: must be a string"))?,
+        None => "custom".into(),
+    };
+    for k in VEHICLE_FIELDS {
+        let item = d.get_item(k)?.ok_or_else(|| argument(format!("vehicle: missing key {k}")))?;
+        let x = if item.is_none() {
+            f64::NAN
+        } else {
+            item.extract::<f64>().map_err(|_| argument(format!("vehicle.{k}: must be a number")))?
+        };
+        v.set_field(k, x);
+    }
+    v.validate()?;
+    Ok(v)
+}
+
+/// A design's parameters from a dict of its type's parameters (material by name); names
+/// the missing, unknown or bad one.
+pub fn design_params(t: SpringType, params: &Bound<'_, PyDict>) -> Res<Params> {
+    let names = t.parameters();
+    if let Some(extra) = params.keys().iter().map(|k| k.to_string()).find(|k| !names.contains(&k.as_str())) {
+        let msg = format!("{extra}: not a parameter of a {} spring; its parameters: {}", t.name(), names.join(", "));
+        return Err(argument(msg));
+    }
+    let mut p = Params::UNSET.values();
+    for name in &names {
+        let item = params
+            .get_item(name)?
+            .ok_or_else(|| argument(format!("{name}: missing (a {} spring needs it)", t.name())))?;
+        let x = if *name == "material" {
+            let m: String = item.extract().map_err(|_| argument("material: must be a name"))?;
+            Material::index(&m)? as f64
+        } else {
+            let x: f64 = item.extract().map_err(|_| argument(format!("{name}: must be a number")))?;
+            check_level(name, x)?;
+            x
+        };
+        p[parameter_index(name).expect("a parameter")] = x;
+    }
+    Ok(Params::from_values(&p))
+}
+
+/// A spring type by name.
+pub fn spring_type(name: &str) -> Res<SpringType> {
+    Ok(name.parse()?)
+}
+
+/// A sample dimension from Python: ("range", lo, hi, log), ("integer", lo, hi) or
+/// ("choice", [values]); any malformed spec is an ArgumentError naming the dimension.
+pub fn sample_range(name: &str, spec: &Bound<'_, PyAny>) -> Res<sample::Range> {
+    let bad = |_| {
+        argument(format!(
+            "{name}: a sample dimension is (\"range\", lo, hi, log), (\"integer\", lo, hi) or (\"choice\", [values])"
+        ))
+    };
+    let item = |i: usize| spec.get_item(i).map_err(bad);
+    let kind: String = item(0)?.extract().map_err(bad)?;
+    let num = |i: usize| -> Res<f64> { item(i)?.extract().map_err(bad) };
+    match kind.as_str() {
+        "range" => Ok(sample::Range::Continuous { lo: num(1)?, hi: num(2)?, log: item(3)?.extract().map_err(bad)? }),
+        "integer" => Ok(sample::Range::Integer { lo: num(1)?, hi: num(2)? }),
+        "choice" => Ok(sample::Range::Choice(item(1)?.extract().map_err(bad)?)),
+        _ => Err(argument(format!("{name}: unknown sample dimension kind {kind:?}"))),
+    }
+}
+
+/// A dict of named values.
+pub fn dict<'py, V: IntoPyObject<'py>>(py: Python<'py>, items: impl IntoIterator<Item = (&'static str, V)>) -> Res<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in items {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}

@@ -1,0 +1,201 @@
+//! The cycle kernel, the launch model and rainflow counting, for arrays from Python.
+
+use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use rbla_core::fatigue::Counted;
+use rbla_core::launch::{LaunchResistance, LaunchSetup};
+use rbla_core::{kernel, Cycle, MechanismBatch, Policy};
+
+use crate::convert::{dict, kernel_cycle, slice};
+use crate::errors::{detached, Res};
+
+type Arr<'py> = Bound<'py, PyArray1<f64>>;
+
+/// Parses a cycle CSV text; returns (time_s, speed_mps, grade_rad) arrays.
+#[pyfunction]
+pub fn parse_cycle_csv<'py>(py: Python<'py>, name: &str, text: &str) -> Res<(Arr<'py>, Arr<'py>, Arr<'py>)> {
+    let c = detached(py, |_| Cycle::from_csv_str(name, text))?;
+    Ok((c.time_s.into_pyarray(py), c.speed_mps.into_pyarray(py), c.grade_rad.into_pyarray(py)))
+}
+
+/// Validates cycle arrays (raises CycleError).
+#[pyfunction]
+#[pyo3(signature = (name, time_s, speed_mps, grade_rad=None))]
+pub fn validate_cycle(
+    name: &str,
+    time_s: PyReadonlyArray1<'_, f64>,
+    speed_mps: PyReadonlyArray1<'_, f64>,
+    grade_rad: Option<PyReadonlyArray1<'_, f64>>,
+) -> Res<()> {
+    let g = match &grade_rad {
+        Some(g) => Some(slice("grade_rad", g)?.to_vec()),
+        None => None,
+    };
+    Cycle::new(name, slice("time_s", &time_s)?.to_vec(), slice("speed_mps", &speed_mps)?.to_vec(), g)?;
+    Ok(())
+}
+
+/// The batched kernel: equal-length mechanism arrays in, a dict of result arrays out.
+#[pyfunction]
+#[pyo3(signature = (name, time_s, speed_mps, grade_rad, *, wheel_radius_m, mass_kg, kappa,
+    theta_max, ratio_rb, ratio_la, inertia_rb, inertia_la, preload_nm, release_efficiency,
+    rb_efficiency, policy, road_load=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn simulate<'py>(
+    py: Python<'py>,
+    name: &str,
+    time_s: PyReadonlyArray1<'py, f64>,
+    speed_mps: PyReadonlyArray1<'py, f64>,
+    grade_rad: PyReadonlyArray1<'py, f64>,
+    wheel_radius_m: f64,
+    mass_kg: PyReadonlyArray1<'py, f64>,
+    kappa: PyReadonlyArray1<'py, f64>,
+    theta_max: PyReadonlyArray1<'py, f64>,
+    ratio_rb: PyReadonlyArray1<'py, f64>,
+    ratio_la: PyReadonlyArray1<'py, f64>,
+    inertia_rb: PyReadonlyArray1<'py, f64>,
+    inertia_la: PyReadonlyArray1<'py, f64>,
+    preload_nm: PyReadonlyArray1<'py, f64>,
+    release_efficiency: PyReadonlyArray1<'py, f64>,
+    rb_efficiency: PyReadonlyArray1<'py, f64>,
+    policy: &str,
+    road_load: Option<(f64, f64, f64)>,
+) -> Res<Bound<'py, PyDict>> {
+    let policy: Policy = policy.parse()?;
+    let c = Cycle::new(name, slice("time_s", &time_s)?.to_vec(), slice("speed_mps", &speed_mps)?.to_vec(),
+                       Some(slice("grade_rad", &grade_rad)?.to_vec()))?;
+    let batch = MechanismBatch {
+        preload_nm: slice("preload_nm", &preload_nm)?,
+        release_efficiency: slice("release_efficiency", &release_efficiency)?,
+        rb_efficiency: slice("rb_efficiency", &rb_efficiency)?,
+        mass_kg: slice("mass_kg", &mass_kg)?,
+        kappa: slice("kappa", &kappa)?,
+        theta_max: slice("theta_max", &theta_max)?,
+        ratio_rb: slice("ratio_rb", &ratio_rb)?,
+        ratio_la: slice("ratio_la", &ratio_la)?,
+        inertia_rb: slice("inertia_rb", &inertia_rb)?,
+        inertia_la: slice("inertia_la", &inertia_la)?,
+    };
+    let out = detached(py, |_| kernel::simulate(&kernel_cycle(&c, road_load)?, &batch, wheel_radius_m, policy))?;
+    let d = PyDict::new(py);
+    d.set_item("e_rb_j", out.e_rb_j.into_pyarray(py))?;
+    d.set_item("e_la_j", out.e_la_j.into_pyarray(py))?;
+    d.set_item("theta_end_rad", out.theta_end_rad.into_pyarray(py))?;
+    d.set_item("n_rb_engagements", out.n_rb_engagements.into_pyarray(py))?;
+    d.set_item("n_la_engagements", out.n_la_engagements.into_pyarray(py))?;
+    d.set_item("engage_v2_rb", out.engage_v2_rb.into_pyarray(py))?;
+    d.set_item("engage_v2_la", out.engage_v2_la.into_pyarray(py))?;
+    Ok(d)
+}
+
+/// One mechanism's step-by-step history: dict of theta_rad, mode, spring_energy_j.
+#[pyfunction]
+#[pyo3(signature = (name, time_s, speed_mps, grade_rad, *, wheel_radius_m, mass_kg, kappa,
+    theta_max, ratio_rb, ratio_la, inertia_rb, inertia_la, preload_nm=0.0, release_efficiency=1.0,
+    rb_efficiency=1.0, policy="lockup", road_load=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn trace<'py>(
+    py: Python<'py>,
+    name: &str,
+    time_s: PyReadonlyArray1<'py, f64>,
+    speed_mps: PyReadonlyArray1<'py, f64>,
+    grade_rad: PyReadonlyArray1<'py, f64>,
+    wheel_radius_m: f64,
+    mass_kg: f64,
+    kappa: f64,
+    theta_max: f64,
+    ratio_rb: f64,
+    ratio_la: f64,
+    inertia_rb: f64,
+    inertia_la: f64,
+    preload_nm: f64,
+    release_efficiency: f64,
+    rb_efficiency: f64,
+    policy: &str,
+    road_load: Option<(f64, f64, f64)>,
+) -> Res<Bound<'py, PyDict>> {
+    let policy: Policy = policy.parse()?;
+    let c = Cycle::new(name, slice("time_s", &time_s)?.to_vec(), slice("speed_mps", &speed_mps)?.to_vec(),
+                       Some(slice("grade_rad", &grade_rad)?.to_vec()))?;
+    let mech = kernel::Mechanism {
+        mass_kg,
+        kappa,
+        theta_max,
+        ratio_rb,
+        ratio_la,
+        inertia_rb,
+        inertia_la,
+        preload_nm,
+        release_efficiency,
+        rb_efficiency,
+    };
+    let tr = detached(py, |_| kernel::trace(&kernel_cycle(&c, road_load)?, &mech, wheel_radius_m, policy))?;
+    trace_dict(py, tr)
+}
+
+/// A trace as a dict of theta_rad, mode, spring_energy_j.
+pub fn trace_dict(py: Python<'_>, tr: kernel::Trace) -> Res<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("theta_rad", tr.theta_rad.into_pyarray(py))?;
+    d.set_item("mode", tr.mode.into_pyarray(py))?;
+    d.set_item("spring_energy_j", tr.spring_energy_j.into_pyarray(py))?;
+    Ok(d)
+}
+
+/// Rainflow cycles as a dict of arrays range, mean, count.
+pub fn counted_dict<'py>(py: Python<'py>, c: &[Counted]) -> Res<Bound<'py, PyDict>> {
+    let col = |f: fn(&Counted) -> f64| c.iter().map(f).collect::<Vec<_>>().into_pyarray(py);
+    dict(py, [("range", col(|x| x.range)), ("mean", col(|x| x.mean)), ("count", col(|x| x.count))])
+}
+
+/// Rainflow counting (ASTM E1049-85) of a history: arrays range, mean, count.
+#[pyfunction]
+pub fn rainflow<'py>(py: Python<'py>, series: PyReadonlyArray1<'py, f64>) -> Res<Bound<'py, PyDict>> {
+    counted_dict(py, &rbla_core::fatigue::rainflow(slice("series", &series)?))
+}
+
+/// Pure launch: closed form, or RK4 with `integrate=True` (MODEL.md section 8).
+#[pyfunction]
+#[pyo3(signature = (*, mass_kg, wheel_radius_m, inertia_kgm2, stiffness_n_per_m, drum_radius_m,
+    ratio, deflection_m, integrate=false, crr=0.0, cda_m2=0.0, air_density_kgm3=1.2,
+    grade_rad=0.0, steps=2000))]
+#[allow(clippy::too_many_arguments)]
+pub fn launch<'py>(
+    py: Python<'py>,
+    mass_kg: f64,
+    wheel_radius_m: f64,
+    inertia_kgm2: f64,
+    stiffness_n_per_m: f64,
+    drum_radius_m: f64,
+    ratio: f64,
+    deflection_m: f64,
+    integrate: bool,
+    crr: f64,
+    cda_m2: f64,
+    air_density_kgm3: f64,
+    grade_rad: f64,
+    steps: usize,
+) -> Res<Bound<'py, PyDict>> {
+    let s = LaunchSetup { mass_kg, wheel_radius_m, inertia_kgm2, stiffness_n_per_m, drum_radius_m, ratio, deflection_m };
+    let res = LaunchResistance { crr, cda_m2, air_density_kgm3, grade_rad };
+    let r = detached(py, |_| if integrate { s.integrate(&res, steps) } else { s.closed_form() })?;
+    dict(py, [
+        ("top_speed_mps", r.top_speed_mps),
+        ("peak_accel_mps2", r.peak_accel_mps2),
+        ("peak_force_n", r.peak_force_n),
+        ("distance_m", r.distance_m),
+        ("duration_s", r.duration_s),
+    ])
+}
+
+/// The SIMD lanes the kernel runs on: "avx512", "avx2" or "scalar" (see RBLA_SIMD).
+#[pyfunction]
+pub fn simd() -> &'static str {
+    match kernel::simd() {
+        kernel::Simd::Avx512 => "avx512",
+        kernel::Simd::Avx2 => "avx2",
+        kernel::Simd::Scalar => "scalar",
+    }
+}

@@ -1,0 +1,195 @@
+//! Sweeps: the context built once per run (a Python object the chunks reuse), chunks of a
+//! grid, a sample or an explicit list of designs as dicts of arrays, and the column table.
+
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use rbla_core::context::SweepContext;
+use rbla_core::objectives::{run_columns as core_run_columns, CODE_COLUMNS, CYCLE_COLUMNS, DESIGN_COLUMNS, RUN_COLUMNS};
+use rbla_core::options::Model;
+use rbla_core::sample;
+use rbla_core::space::{Grid, Points, Space, Typed};
+use rbla_core::sweep::evaluate_range;
+use rbla_core::Cycle;
+
+use crate::convert::{self, dict, spring_type, CycleArrays};
+use crate::errors::{detached, Res};
+
+/// What every chunk of a run shares, prepared once: the vehicle, the model's options, each
+/// cycle ready for the kernel (with the base vehicle's fuel under the physical model).
+/// `model` is "thesis" (no road load, lossless, the thesis metric) or "physical" (the
+/// vehicle's road load, mesh and lock-up losses, the fuel model).
+#[pyclass(frozen, name = "SweepContext", module = "rbla_sweep._core")]
+pub struct Context(pub SweepContext);
+
+#[pymethods]
+impl Context {
+    #[new]
+    #[pyo3(signature = (vehicle, cycles, *, model="thesis", policy="lockup", stress_model="material", safety_factor=1.0))]
+    fn new(
+        py: Python<'_>,
+        vehicle: &Bound<'_, PyDict>,
+        cycles: Vec<CycleArrays<'_>>,
+        model: &str,
+        policy: &str,
+        stress_model: &str,
+        safety_factor: f64,
+    ) -> Res<Self> {
+        let v = convert::vehicle(vehicle)?;
+        let model: Model = model.parse()?;
+        let (policy, stress_model) = (policy.parse()?, stress_model.parse()?);
+        let cycles = cycles.iter().map(convert::cycle).collect::<Res<Vec<Cycle>>>()?;
+        let ctx = detached(py, |_| SweepContext::new(v, model, stress_model, safety_factor, &cycles, policy))?;
+        Ok(Context(ctx))
+    }
+
+    /// The names of the context's cycles, in order.
+    #[getter]
+    fn cycles(&self) -> Vec<String> {
+        self.0.cycles.iter().map(|c| c.name.clone()).collect()
+    }
+
+    /// "thesis" or "physical".
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.0.model.name()
+    }
+}
+
+/// Evaluates designs start..end of a space, GIL released, as a dict of arrays.
+fn chunk_dict<'py, S: Space>(py: Python<'py>, space: &Typed<S>, ctx: &Context, start: u64, end: u64) -> Res<Bound<'py, PyDict>> {
+    let chunk = detached(py, |cancel| evaluate_range(space, &ctx.0, start, end, cancel))?;
+    let d = PyDict::new(py);
+    d.set_item("design_id", chunk.design_id.into_pyarray(py))?;
+    d.set_item("spring_type", chunk.spring_type.into_pyarray(py))?;
+    d.set_item("theta_limit", chunk.theta_limit.into_pyarray(py))?;
+    d.set_item("material", chunk.material.into_pyarray(py))?;
+    d.set_item("n_springs", chunk.n_springs.into_pyarray(py))?;
+    for (c, col) in DESIGN_COLUMNS.iter().zip(chunk.floats) {
+        d.set_item(c.name, col.into_pyarray(py))?;
+    }
+    d.set_item("violations", chunk.violations.into_pyarray(py))?;
+    // per cycle, in the context's order: a dict of CYCLE_COLUMNS and the engagements
+    let per_cycle = PyList::empty(py);
+    for (cols, (n_rb, n_la)) in chunk.outcomes.into_iter().zip(chunk.engagements) {
+        let c = PyDict::new(py);
+        for (column, col) in CYCLE_COLUMNS.iter().zip(cols) {
+            c.set_item(column.name, col.into_pyarray(py))?;
+        }
+        c.set_item("n_rb_engagements", n_rb.into_pyarray(py))?;
+        c.set_item("n_la_engagements", n_la.into_pyarray(py))?;
+        per_cycle.append(c)?;
+    }
+    d.set_item("cycles", per_cycle)?;
+    let run = PyDict::new(py);
+    for (c, col) in core_run_columns(&ctx.0.cycle_names()).into_iter().zip(chunk.run) {
+        run.set_item(c.name, col.into_pyarray(py))?;
+    }
+    d.set_item("run", run)?;
+    Ok(d)
+}
+
+fn typed_grid(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Typed<Grid>> {
+    let parts = parts
+        .into_iter()
+        .map(|(t, levels)| {
+            let t = spring_type(&t)?;
+            Ok((t, Grid::new(t, levels)?))
+        })
+        .collect::<Res<Vec<_>>>()?;
+    Ok(Typed::new(parts)?)
+}
+
+/// Evaluates designs start..end of a grid: one (spring type, level lists) part per type,
+/// level lists in the type's parameter order.
+#[pyfunction]
+pub fn grid_chunk<'py>(
+    py: Python<'py>,
+    parts: Vec<(String, Vec<Vec<f64>>)>,
+    context: &Context,
+    start: u64,
+    end: u64,
+) -> Res<Bound<'py, PyDict>> {
+    chunk_dict(py, &typed_grid(parts)?, context, start, end)
+}
+
+/// Evaluates designs start..end of a sample: one (spring type, designs, ranges) part per
+/// type, ranges in the type's parameter order.
+#[pyfunction]
+pub fn sample_chunk<'py>(
+    py: Python<'py>,
+    parts: Vec<(String, u64, Vec<Bound<'py, PyAny>>)>,
+    method: &str,
+    seed: u32,
+    context: &Context,
+    start: u64,
+    end: u64,
+) -> Res<Bound<'py, PyDict>> {
+    let method: sample::Method = method.parse()?;
+    let parts = parts
+        .into_iter()
+        .map(|(t, n, ranges)| {
+            let t = spring_type(&t)?;
+            let names = t.parameters();
+            let ranges = names.iter().zip(&ranges).map(|(d, r)| convert::sample_range(d, r)).collect::<Res<Vec<_>>>()?;
+            Ok((t, sample::Sample::new(t, ranges, n, method, seed)?))
+        })
+        .collect::<Res<Vec<_>>>()?;
+    chunk_dict(py, &Typed::new(parts)?, context, start, end)
+}
+
+/// Evaluates given designs: one (spring type, designs) part per type, each design its
+/// type's parameters in their order (material as an index into the material table); the
+/// rows a sweep writes, design_id numbering the designs in the order given.
+#[pyfunction]
+pub fn designs_chunk<'py>(py: Python<'py>, parts: Vec<(String, Vec<Vec<f64>>)>, context: &Context) -> Res<Bound<'py, PyDict>> {
+    let parts = parts
+        .into_iter()
+        .map(|(t, designs)| {
+            let t = spring_type(&t)?;
+            Ok((t, Points::new(t, &designs)?))
+        })
+        .collect::<Res<Vec<_>>>()?;
+    let space = Typed::new(parts)?;
+    let n = space.size();
+    chunk_dict(py, &space, context, 0, n)
+}
+
+/// Number of designs of each part of a grid; validates the levels.
+#[pyfunction]
+pub fn grid_size(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Vec<u64>> {
+    Ok(typed_grid(parts)?.sizes().into_iter().map(|(_, n)| n).collect())
+}
+
+/// The run columns of a run over the cycles named (EPA combined, worst cycle).
+#[pyfunction]
+pub fn run_columns(cycles: Vec<String>) -> Vec<&'static str> {
+    let names: Vec<&str> = cycles.iter().map(String::as_str).collect();
+    core_run_columns(&names).iter().map(|c| c.name).collect()
+}
+
+/// Every output column the core defines, as dicts of name, unit, meaning, kind ("code",
+/// "design", "cycle" or "run") and physical_only (null under the thesis model).
+#[pyfunction]
+pub fn column_table(py: Python<'_>) -> Res<Vec<Bound<'_, PyDict>>> {
+    let row = |name: &'static str, unit: &'static str, meaning: &'static str, kind: &'static str, physical: bool| {
+        let d = dict(py, [("name", name), ("unit", unit), ("meaning", meaning), ("kind", kind)])?;
+        d.set_item("physical_only", physical)?;
+        Res::Ok(d)
+    };
+    let mut out = Vec::new();
+    for c in &CODE_COLUMNS {
+        out.push(row(c.name, c.unit, c.meaning, "code", false)?);
+    }
+    for c in &DESIGN_COLUMNS {
+        out.push(row(c.name, c.unit, c.meaning, "design", c.physical_only)?);
+    }
+    for c in &CYCLE_COLUMNS {
+        out.push(row(c.name, c.unit, c.meaning, "cycle", c.physical_only)?);
+    }
+    for c in &RUN_COLUMNS {
+        out.push(row(c.name, c.unit, c.meaning, "run", c.physical_only)?);
+    }
+    Ok(out)
+}

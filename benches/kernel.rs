@@ -96,7 +96,7 @@ fn throughput(cr: &mut Criterion) {
         for policy in [Policy::Lockup, Policy::Ideal] {
             let id = BenchmarkId::new(format!("{model}, {policy:?}, udds"), N);
             g.bench_with_input(id, &policy, |bn, &p| {
-                bn.iter(|| simulate_into(&kc, &b, RW, p, out.as_mut()).unwrap())
+                bn.iter(|| simulate_into(&kc, &b, RW, p, out.as_mut(), &Cancel::new()).unwrap())
             });
         }
     }

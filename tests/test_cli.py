@@ -51,3 +51,32 @@ def test_materials_lists_each_with_its_types():
     assert len(lines) == 7
     assert any("stainless_302" in line and "[extension, compression, torsion, spiral]" in line for line in lines)
     assert any("natural_rubber" in line and "[elastomer]" in line for line in lines)
+
+
+def test_every_column_a_run_writes_is_in_the_dictionary(tmp_path):
+    import pyarrow.parquet as pq
+
+    from rbla_sweep.columns import describe
+
+    out = tmp_path / "o"
+    r = cli("grid", "--n", "300", "--model", "physical", "--vehicle", "midsize-sedan", "--cycle", "udds,hwfet",
+            "--out", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    for name in ("designs", "pareto"):
+        schema = pq.read_schema(out / f"{name}.parquet")
+        for field in schema:
+            entry = describe(field.name)
+            assert entry is not None, field.name
+            assert field.metadata == {b"unit": entry["unit"].encode(), b"meaning": entry["meaning"].encode()}
+    listed = cli("columns")
+    assert listed.returncode == 0
+    assert all(f" {c} " in listed.stdout for c in ("fuel_saved_pct_combined", "fatigue_life_years", "kappa"))
+
+
+def test_the_column_document_is_generated_from_the_table():
+    from pathlib import Path
+
+    from rbla_sweep.cli import columns_markdown
+
+    doc = Path(__file__).parents[1] / "docs" / "COLUMNS.md"
+    assert doc.read_text() == columns_markdown(), "regenerate: rbla-sweep columns --markdown > docs/COLUMNS.md"

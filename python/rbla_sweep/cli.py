@@ -66,6 +66,50 @@ def _cmd_materials(args: argparse.Namespace) -> int:
     return 0
 
 
+_KINDS = {
+    "code": "Identity, codes and flags",
+    "design": "The design (parameters, mechanism, figures)",
+    "cycle": "Each cycle (with several cycles also as <column>_<cycle>)",
+    "run": "Over all the cycles of a run (with several cycles)",
+    "fatigue": "The second pass, on the Pareto front",
+}
+
+
+def columns_markdown() -> str:
+    """The column dictionary as Markdown (docs/COLUMNS.md is this text)."""
+    from .columns import dictionary
+
+    lines = ["# Output columns", "",
+             "Every column `rbla-sweep grid`, `sample` and `rs.evaluate_design` write, generated from the core's",
+             "column table (`rust/core/src/objectives.rs`) by `rbla-sweep columns --markdown`. Each Parquet",
+             "file carries the same unit and meaning as field metadata. Columns marked *physical* are null",
+             "under `--model thesis`.", ""]
+    table = dictionary()
+    for kind, title in _KINDS.items():
+        lines += [f"## {title}", "", "| column | unit | meaning |", "|---|---|---|"]
+        for c in table:
+            if c["kind"] == kind:
+                note = " *(physical)*" if c["physical_only"] else ""
+                lines.append(f"| `{c['name']}` | {c['unit'] or '-'} | {c['meaning']}{note} |")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _cmd_columns(args: argparse.Namespace) -> int:
+    from .columns import dictionary
+
+    if args.markdown:
+        print(columns_markdown(), end="")
+        return 0
+    for kind, title in _KINDS.items():
+        print(f"{title}:")
+        for c in dictionary():
+            if c["kind"] == kind:
+                note = "  [physical model]" if c["physical_only"] else ""
+                print(f"  {c['name']:28s} {c['unit'] or '-':9s} {c['meaning']}{note}")
+    return 0
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     r = evaluate_design({"spring_type": args.spring_type}, cycle=args.cycle, vehicle=args.vehicle, policy=args.policy,
                         model=args.model)
@@ -350,6 +394,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.set_defaults(func=_cmd_vehicles)
     m = sub.add_parser("materials", help="list the spring materials and the types they suit")
     m.set_defaults(func=_cmd_materials)
+    co = sub.add_parser("columns", help="every output column with its unit and meaning")
+    co.add_argument("--markdown", action="store_true", help="as Markdown (the text of docs/COLUMNS.md)")
+    co.set_defaults(func=_cmd_columns)
     for name, help_text in (
         ("grid", "evaluate a full-factorial grid of about N designs"),
         ("sample", "evaluate a space-filling sample of N designs (sobol, lhs or random)"),
@@ -434,6 +481,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("rbla-sweep: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as cat does
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 if __name__ == "__main__":

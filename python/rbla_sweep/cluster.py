@@ -20,7 +20,7 @@ import pyarrow.parquet as pq
 from . import _core
 from ._core import ArgumentError
 from .columns import empty_raw, frame
-from .io import DICTIONARY_COLUMNS, atomic
+from .io import DICTIONARY_COLUMNS, atomic, documented
 from .tally import Tally
 
 __all__ = ["Job", "run_shards", "local_cluster", "connect"]
@@ -84,7 +84,7 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
 def _write(writer: pq.ParquetWriter | None, tmp: Path, df: pl.DataFrame, meta: dict[bytes, bytes]) -> pq.ParquetWriter:
     table = df.to_arrow()
     if writer is None:
-        writer = pq.ParquetWriter(tmp, table.schema.with_metadata(meta), use_dictionary=DICTIONARY_COLUMNS)
+        writer = pq.ParquetWriter(tmp, documented(table.schema.with_metadata(meta)), use_dictionary=DICTIONARY_COLUMNS)
     writer.write_table(table.replace_schema_metadata(meta))
     return writer
 

@@ -12,7 +12,8 @@ import polars as pl
 from . import _core
 from .space import SPRING_TYPES
 
-__all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABLE", "frame", "empty_raw", "outcome_names"]
+__all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABLE", "frame", "empty_raw", "outcome_names",
+           "describe", "dictionary"]
 
 DESIGN_COLUMNS = tuple(_core.DESIGN_COLUMNS)  # the Rust chunk's design columns, in order
 OUTCOME_COLUMNS = (*_core.CYCLE_COLUMNS, "n_rb_engagements", "n_la_engagements")  # per cycle
@@ -30,6 +31,34 @@ _OPTIONAL = [c for c in _core.PARAMETERS if c in DESIGN_COLUMNS] + ["coil_d_m", 
                                                                     "spring_rate_nm_per_rad", "travel_m"]
 # what the thesis model does not compute: null in its table
 _PHYSICAL_ONLY = tuple(c["name"] for c in COLUMN_TABLE if c["physical_only"])
+
+
+_BY_NAME = {c["name"]: c for c in COLUMN_TABLE}
+
+
+def describe(name: str) -> dict[str, Any] | None:
+    """The dictionary entry of an output column (name, unit, meaning, kind, physical_only),
+    a cycle's own columns (``<column>_<cycle>``) included; None for an unknown name.
+
+    Examples
+    --------
+    >>> from rbla_sweep.columns import describe
+    >>> describe("fuel_saved_pct_hwfet")["meaning"]
+    'fuel saved against the base vehicle, on hwfet'
+    """
+    if name in _BY_NAME:
+        return dict(_BY_NAME[name])
+    for base in OUTCOME_COLUMNS:
+        if name.startswith(base + "_") and base in _BY_NAME:
+            cycle = name[len(base) + 1:]
+            return {**_BY_NAME[base], "name": name, "meaning": f"{_BY_NAME[base]['meaning']}, on {cycle}"}
+    return None
+
+
+def dictionary() -> list[dict[str, Any]]:
+    """Every output column the tool writes, in table order, with its unit and meaning
+    (a cycle's own columns are these with a ``_<cycle>`` suffix)."""
+    return [dict(c) for c in COLUMN_TABLE]
 
 
 def _violation_names(bits: int) -> str:

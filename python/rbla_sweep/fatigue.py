@@ -12,6 +12,7 @@ import polars as pl
 
 from . import _core
 from ._core import ArgumentError
+from .columns import COLUMN_TABLE
 from .cycles import Cycle
 
 __all__ = ["ANNUAL_KM", "FATIGUE_COLUMNS", "check_annual_km", "fatigue_columns", "life"]
@@ -19,8 +20,8 @@ __all__ = ["ANNUAL_KM", "FATIGUE_COLUMNS", "check_annual_km", "fatigue_columns",
 # A stated annual mileage for fatigue life in years: 20,000 km, near the US average of
 # about 13,500 miles (FHWA); change it with `annual_km`.
 ANNUAL_KM = 20_000.0
-# the columns the second pass adds to a front
-FATIGUE_COLUMNS = ("fatigue_damage_per_run", "fatigue_life_km", "fatigue_life_years")
+# the columns the second pass adds to a front (documented in the core's column table)
+FATIGUE_COLUMNS = tuple(c["name"] for c in COLUMN_TABLE if c["kind"] == "fatigue")
 
 
 def life(damage: float, distance_m: float, annual_km: float) -> dict[str, float]:

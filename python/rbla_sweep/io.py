@@ -11,12 +11,13 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+import pyarrow as pa
 import pyarrow.parquet as pq
 
 from . import _core
-from .columns import DESIGN_COLUMNS
+from .columns import DESIGN_COLUMNS, describe
 
-__all__ = ["temporary", "atomic", "read_metadata", "DICTIONARY_COLUMNS"]
+__all__ = ["temporary", "atomic", "read_metadata", "documented", "DICTIONARY_COLUMNS"]
 
 # Columns with few distinct values (the swept levels, names, flags, counts): dictionary
 # encoding shrinks them. The computed float columns are nearly all distinct, and trying a
@@ -62,3 +63,13 @@ def read_metadata(path: str | Path) -> dict[str, Any]:
     """The run metadata stored in a designs or pareto Parquet file."""
     meta = pq.read_schema(path).metadata or {}
     return json.loads(meta[b"rbla_sweep"])
+
+
+def documented(schema: pa.Schema) -> pa.Schema:
+    """``schema`` with each known column's unit and meaning as its field metadata (the
+    column dictionary travels with the file: ``pq.read_schema(path).field(name).metadata``)."""
+    fields = []
+    for f in schema:
+        d = describe(f.name)
+        fields.append(f.with_metadata({"unit": d["unit"], "meaning": d["meaning"]}) if d else f)
+    return pa.schema(fields, metadata=schema.metadata)

@@ -22,7 +22,7 @@ from .cluster import Job, run_shards
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import DICTIONARY_COLUMNS, temporary
+from .io import DICTIONARY_COLUMNS, documented, temporary
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .vehicles import baseline, resolve_vehicle
@@ -354,7 +354,7 @@ class _Writer:
         table = df.to_arrow()
         if self.writer is None:
             self.writer = pq.ParquetWriter(
-                self.tmp_designs, table.schema.with_metadata(self.meta), use_dictionary=DICTIONARY_COLUMNS
+                self.tmp_designs, documented(table.schema.with_metadata(self.meta)), use_dictionary=DICTIONARY_COLUMNS
             )
         self._wait()
         self.pending = self.pool.submit(self.writer.write_table, table.replace_schema_metadata(self.meta))
@@ -374,7 +374,7 @@ class _Writer:
         self.pool.shutdown()
         meta = {**self.meta, b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
         table = front.to_arrow()
-        pq.write_table(table.replace_schema_metadata(meta), self.tmp_pareto)
+        pq.write_table(table.cast(documented(table.schema.with_metadata(meta))), self.tmp_pareto)
         # a folder holds one run: the rows of an earlier run of the other kind go
         if self.designs_file:
             os.replace(self.tmp_designs, self.out / "designs.parquet")

@@ -7,7 +7,8 @@
 //! - [`CYCLE_COLUMNS`]: per cycle, from the kernel's outcome: energies, the thesis metric
 //!   (section 7, eqs. 5.3–5.6) and the physical fuel model (sections 4 and 7)
 //! - [`RUN_COLUMNS`]: over all the cycles of a run: EPA combined and the worst cycle
-//! - [`CODE_COLUMNS`]: the whole-number and name columns (documentation only)
+//! - [`CODE_COLUMNS`]: the whole-number and name columns, and [`FATIGUE_COLUMNS`], what the
+//!   second pass adds (documentation only)
 
 use crate::design::Evaluated;
 use crate::kernel::Outcome;
@@ -284,6 +285,13 @@ pub static CODE_COLUMNS: [Doc; 10] = [
     Doc { name: "n_la_engagements", unit: "", meaning: "times the LA clutch engaged over the cycle" },
 ];
 
+/// The columns the second pass (fatigue, over the first cycle) adds to a sweep's front.
+pub static FATIGUE_COLUMNS: [Doc; 3] = [
+    Doc { name: "fatigue_damage_per_run", unit: "1", meaning: "Miner's damage of the weakest stress per run of the first cycle" },
+    Doc { name: "fatigue_life_km", unit: "km", meaning: "distance to fatigue failure, driving the first cycle" },
+    Doc { name: "fatigue_life_years", unit: "year", meaning: "fatigue life at the run's annual mileage" },
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -294,6 +302,7 @@ mod tests {
         names.extend(CYCLE_COLUMNS.iter().map(|c| c.name));
         names.extend(RUN_COLUMNS.iter().map(|c| c.name));
         names.extend(CODE_COLUMNS.iter().map(|c| c.name));
+        names.extend(FATIGUE_COLUMNS.iter().map(|c| c.name));
         let n = names.len();
         names.sort();
         names.dedup();

@@ -128,10 +128,11 @@ pub fn evaluate_range<S: Space>(
     let mut cycle_rows: Vec<Vec<CycleRow>> = Vec::with_capacity(ctx.cycles.len());
     let (mut outcomes, mut engagements) = (Vec::new(), Vec::new());
     for cyc in &ctx.cycles {
-        cancel.check()?;
         let mut out = Outcomes::zeros(n);
-        simulate_into(&cyc.kernel, &batch, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut())
-            .map_err(|e| Error::arg("design", start, &e.to_string()))?;
+        simulate_into(&cyc.kernel, &batch, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
+            Error::Cancelled => e,
+            _ => Error::arg("design", start, &e.to_string()),
+        })?;
         let rows: Vec<CycleRow> =
             (0..n).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect();
         outcomes.push(CYCLE_COLUMNS.iter().map(|c| rows.iter().map(c.value).collect()).collect());

@@ -6,7 +6,7 @@ use pyo3::types::PyDict;
 
 use rbla_core::fatigue::Counted;
 use rbla_core::launch::{LaunchResistance, LaunchSetup};
-use rbla_core::{kernel, Cycle, MechanismBatch, Policy};
+use rbla_core::{kernel, Cycle, MechanismBatch, Outcomes, Policy};
 
 use crate::convert::{dict, kernel_cycle, slice};
 use crate::errors::{detached, Res};
@@ -78,7 +78,11 @@ pub fn simulate<'py>(
         inertia_rb: slice("inertia_rb", &inertia_rb)?,
         inertia_la: slice("inertia_la", &inertia_la)?,
     };
-    let out = detached(py, |_| kernel::simulate(&kernel_cycle(&c, road_load)?, &batch, wheel_radius_m, policy))?;
+    let out = detached(py, |cancel| {
+        let mut out = Outcomes::zeros(batch.len());
+        kernel::simulate_into(&kernel_cycle(&c, road_load)?, &batch, wheel_radius_m, policy, out.as_mut(), cancel)?;
+        Ok(out)
+    })?;
     let d = PyDict::new(py);
     d.set_item("e_rb_j", out.e_rb_j.into_pyarray(py))?;
     d.set_item("e_la_j", out.e_la_j.into_pyarray(py))?;

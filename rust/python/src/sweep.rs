@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use rbla_core::context::SweepContext;
-use rbla_core::objectives::{run_columns as core_run_columns, CODE_COLUMNS, CYCLE_COLUMNS, DESIGN_COLUMNS, RUN_COLUMNS};
+use rbla_core::objectives::{run_columns as core_run_columns, CODE_COLUMNS, CYCLE_COLUMNS, DESIGN_COLUMNS, FATIGUE_COLUMNS, RUN_COLUMNS};
 use rbla_core::options::Model;
 use rbla_core::sample;
 use rbla_core::space::{Grid, Points, Space, Typed};
@@ -170,7 +170,7 @@ pub fn run_columns(cycles: Vec<String>) -> Vec<&'static str> {
 }
 
 /// Every output column the core defines, as dicts of name, unit, meaning, kind ("code",
-/// "design", "cycle" or "run") and physical_only (null under the thesis model).
+/// "design", "cycle", "run" or "fatigue") and physical_only (null under the thesis model).
 #[pyfunction]
 pub fn column_table(py: Python<'_>) -> Res<Vec<Bound<'_, PyDict>>> {
     let row = |name: &'static str, unit: &'static str, meaning: &'static str, kind: &'static str, physical: bool| {
@@ -190,6 +190,9 @@ pub fn column_table(py: Python<'_>) -> Res<Vec<Bound<'_, PyDict>>> {
     }
     for c in &RUN_COLUMNS {
         out.push(row(c.name, c.unit, c.meaning, "run", c.physical_only)?);
+    }
+    for c in &FATIGUE_COLUMNS {
+        out.push(row(c.name, c.unit, c.meaning, "fatigue", false)?);
     }
     Ok(out)
 }

@@ -30,7 +30,7 @@ pub use simd::{simd, Simd};
 pub use step::{ENGAGE_TOL_RAD, MODE_IDLE, MODE_LA, MODE_RB};
 pub use trace::{trace, Trace};
 
-use crate::error::{check_finite, Error, Result};
+use crate::error::{check_finite, Cancel, Error, Result};
 use coeffs::Coeffs;
 use simd::run_block_dispatch;
 
@@ -76,13 +76,15 @@ impl RoadLoad {
 const TASK_DESIGNS: usize = 64 * LANES;
 
 /// Simulates every mechanism of `batch` over `cyc`, writing into `out` (all slices of the
-/// batch's length). Validates the batch first.
+/// batch's length). Validates the batch first; once `cancel` is set, the tasks not yet
+/// started are skipped and the result is [`Error::Cancelled`].
 pub fn simulate_into(
     cyc: &KernelCycle,
     batch: &MechanismBatch<'_>,
     wheel_radius_m: f64,
     policy: Policy,
     out: OutcomesMut<'_>,
+    cancel: &Cancel,
 ) -> Result<()> {
     check_finite("wheel_radius_m", wheel_radius_m, true)?;
     batch.validate()?;
@@ -117,6 +119,9 @@ pub fn simulate_into(
         .zip(out.engage_v2_la.par_chunks_mut(TASK_DESIGNS))
         .enumerate()
         .for_each(|(task, ((((((e_rb, e_la), th), n_rb), n_la), v2_rb), v2_la))| {
+            if cancel.check().is_err() {
+                return;
+            }
             let start = task * TASK_DESIGNS;
             let len = e_rb.len();
             for b in (0..len).step_by(LANES) {
@@ -140,7 +145,7 @@ pub fn simulate_into(
                 }
             }
         });
-    Ok(())
+    cancel.check()
 }
 
 /// Simulates a batch and returns owned outputs.
@@ -151,7 +156,7 @@ pub fn simulate(
     policy: Policy,
 ) -> Result<Outcomes> {
     let mut out = Outcomes::zeros(batch.len());
-    simulate_into(cyc, batch, wheel_radius_m, policy, out.as_mut())?;
+    simulate_into(cyc, batch, wheel_radius_m, policy, out.as_mut(), &Cancel::new())?;
     Ok(out)
 }
 

@@ -76,7 +76,7 @@ def test_every_column_a_run_writes_is_in_the_dictionary(tmp_path):
 def test_the_column_document_is_generated_from_the_table():
     from pathlib import Path
 
-    from rbla_sweep.cli import columns_markdown
+    from rbla_sweep.columns import markdown
 
     doc = Path(__file__).parents[1] / "docs" / "COLUMNS.md"
-    assert doc.read_text() == columns_markdown(), "regenerate: rbla-sweep columns --markdown > docs/COLUMNS.md"
+    assert doc.read_text() == markdown(), "regenerate: rbla-sweep columns --markdown > docs/COLUMNS.md"

@@ -13,6 +13,7 @@ if TYPE_CHECKING:
 
 from . import __version__, _core
 from ._core import ArgumentError, RblaError
+from .console import print_summary, progress
 from .cycles import cycles
 from .design import evaluate_design
 from .space import SPRING_TYPES
@@ -66,42 +67,13 @@ def _cmd_materials(args: argparse.Namespace) -> int:
     return 0
 
 
-_KINDS = {
-    "code": "Identity, codes and flags",
-    "design": "The design (parameters, mechanism, figures)",
-    "cycle": "Each cycle (with several cycles also as <column>_<cycle>)",
-    "run": "Over all the cycles of a run (with several cycles)",
-    "fatigue": "The second pass, on the Pareto front",
-}
-
-
-def columns_markdown() -> str:
-    """The column dictionary as Markdown (docs/COLUMNS.md is this text)."""
-    from .columns import dictionary
-
-    lines = ["# Output columns", "",
-             "Every column `rbla-sweep grid`, `sample` and `rs.evaluate_design` write, generated from the core's",
-             "column table (`rust/core/src/objectives.rs`) by `rbla-sweep columns --markdown`. Each Parquet",
-             "file carries the same unit and meaning as field metadata. Columns marked *physical* are null",
-             "under `--model thesis`.", ""]
-    table = dictionary()
-    for kind, title in _KINDS.items():
-        lines += [f"## {title}", "", "| column | unit | meaning |", "|---|---|---|"]
-        for c in table:
-            if c["kind"] == kind:
-                note = " *(physical)*" if c["physical_only"] else ""
-                lines.append(f"| `{c['name']}` | {c['unit'] or '-'} | {c['meaning']}{note} |")
-        lines.append("")
-    return "\n".join(lines)
-
-
 def _cmd_columns(args: argparse.Namespace) -> int:
-    from .columns import dictionary
+    from .columns import KINDS, dictionary, markdown
 
     if args.markdown:
-        print(columns_markdown(), end="")
+        print(markdown(), end="")
         return 0
-    for kind, title in _KINDS.items():
+    for kind, title in KINDS.items():
         print(f"{title}:")
         for c in dictionary():
             if c["kind"] == kind:
@@ -196,7 +168,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
         client = local_cluster(_count_arg("workers", args.workers)) if args.workers is not None else connect(args.scheduler)
     try:
-        with _progress(console, quiet=quiet) as bar:
+        with progress(console, quiet=quiet) as bar:
             if method == "grid":
                 result = grid(settings["n"], client=client, **options)
             else:
@@ -211,7 +183,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({**s, "out": str(args.out)}, default=str))
     elif not args.quiet:
-        _print_summary(console, s, args.out)
+        print_summary(console, s, args.out)
     return 0
 
 
@@ -237,69 +209,6 @@ def _seed(x: object) -> int:
         return int(str(x), 10)
     except ValueError:
         raise ArgumentError(f"seed: must be a whole number (got {x!r})") from None
-
-
-class _progress:
-    """A rich progress bar (designs/s, ETA) on stderr, or nothing when quiet."""
-
-    def __init__(self, console: Console, quiet: bool) -> None:
-        self.console, self.quiet = console, quiet
-
-    def __enter__(self) -> Callable[[int, int], None] | None:
-        if self.quiet:
-            return None
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
-        self.bar = Progress(
-            TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(),
-            TextColumn("{task.speed} designs/s"), TimeRemainingColumn(),
-            console=self.console, transient=True,
-        )
-        self.bar.__enter__()
-        self.task = None
-
-        def update(done: int, total: int) -> None:
-            if self.task is None:
-                self.task = self.bar.add_task("sweep", total=total)
-            self.bar.update(self.task, completed=done)
-
-        return update
-
-    def __exit__(self, *exc: object) -> None:
-        if not self.quiet:
-            self.bar.__exit__(*exc)  # type: ignore[arg-type]
-
-
-def _print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
-    from rich.table import Table
-
-    console.print(
-        f"[bold]{s['designs']:,}[/] designs, [bold]{s['feasible']:,}[/] feasible, "
-        f"front [bold]{s['front']:,}[/]; {s['wall_s']:.2f} s, {s['designs_per_s']:,.0f} designs/s"
-    )
-    failing = {k: v for k, v in s["failing_checks"].items() if v}
-    if failing:
-        console.print("failing checks: " + ", ".join(f"{k} {v:,}" for k, v in failing.items()))
-    t = Table(title="best feasible designs by objective")
-    for col in ("objective", "design_id", "value", "rbla_mass_kg", "spring_length_m"):
-        t.add_column(col)
-    for obj, row in s["best"].items():
-        if row:
-            col = obj.rsplit(" (", 1)[0]
-            t.add_row(obj, str(row["design_id"]), f"{row[col]:.4g}", f"{row['rbla_mass_kg']:.1f}", f"{row['spring_length_m']:.3f}")
-    console.print(t)
-    first = next(iter(s["best"]), "first objective").rsplit(" (", 1)[0]
-    types = Table(title=f"by spring type (on front: of the Pareto front; best: in {first})")
-    for col in ("spring type", "designs", "feasible", "on front", f"best {first}", "its rbla_mass_kg"):
-        types.add_column(col)
-    for name, row in s.get("by_type", {}).items():
-        best = row["best"] or {}
-        value = f"{best[first]:.4g}" if best else "–"
-        mass = f"{best['rbla_mass_kg']:.1f}" if best else "–"
-        types.add_row(name, f"{row['designs']:,}", f"{row['feasible']:,}", f"{row['front']:,}", value, mass)
-    console.print(types)
-    if out is not None:
-        console.print(f"wrote {out}/designs.parquet and {out}/pareto.parquet")
 
 
 def _cmd_inspect(args: argparse.Namespace) -> int:

@@ -13,7 +13,7 @@ from . import _core
 from .space import SPRING_TYPES
 
 __all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABLE", "frame", "empty_raw", "outcome_names",
-           "describe", "dictionary"]
+           "describe", "dictionary", "markdown", "KINDS"]
 
 DESIGN_COLUMNS = tuple(_core.DESIGN_COLUMNS)  # the Rust chunk's design columns, in order
 OUTCOME_COLUMNS = (*_core.CYCLE_COLUMNS, "n_rb_engagements", "n_la_engagements")  # per cycle
@@ -59,6 +59,33 @@ def dictionary() -> list[dict[str, Any]]:
     """Every output column the tool writes, in table order, with its unit and meaning
     (a cycle's own columns are these with a ``_<cycle>`` suffix)."""
     return [dict(c) for c in COLUMN_TABLE]
+
+
+KINDS = {
+    "code": "Identity, codes and flags",
+    "design": "The design (parameters, mechanism, figures)",
+    "cycle": "Each cycle (with several cycles also as <column>_<cycle>)",
+    "run": "Over all the cycles of a run (with several cycles)",
+    "fatigue": "The second pass, on the Pareto front",
+}
+
+
+def markdown() -> str:
+    """The column dictionary as Markdown (docs/COLUMNS.md is this text)."""
+    lines = ["# Output columns", "",
+             "Every column `rbla-sweep grid`, `sample` and `rs.evaluate_design` write, generated from the core's",
+             "column table (`rust/core/src/objectives.rs`) by `rbla-sweep columns --markdown`. Each Parquet",
+             "file carries the same unit and meaning as field metadata. Columns marked *physical* are null",
+             "under `--model thesis`.", ""]
+    table = dictionary()
+    for kind, title in KINDS.items():
+        lines += [f"## {title}", "", "| column | unit | meaning |", "|---|---|---|"]
+        for c in table:
+            if c["kind"] == kind:
+                note = " *(physical)*" if c["physical_only"] else ""
+                lines.append(f"| `{c['name']}` | {c['unit'] or '-'} | {c['meaning']}{note} |")
+        lines.append("")
+    return "\n".join(lines)
 
 
 def _violation_names(bits: int) -> str:

@@ -1,0 +1,74 @@
+"""What a run shows on the terminal: a progress bar on stderr and the run's summary."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+__all__ = ["progress", "print_summary"]
+
+
+class progress:
+    """A rich progress bar (designs/s, ETA) on stderr, or nothing when quiet."""
+
+    def __init__(self, console: Console, quiet: bool) -> None:
+        self.console, self.quiet = console, quiet
+
+    def __enter__(self) -> Callable[[int, int], None] | None:
+        if self.quiet:
+            return None
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+        self.bar = Progress(
+            TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(),
+            TextColumn("{task.speed} designs/s"), TimeRemainingColumn(),
+            console=self.console, transient=True,
+        )
+        self.bar.__enter__()
+        self.task = None
+
+        def update(done: int, total: int) -> None:
+            if self.task is None:
+                self.task = self.bar.add_task("sweep", total=total)
+            self.bar.update(self.task, completed=done)
+
+        return update
+
+    def __exit__(self, *exc: object) -> None:
+        if not self.quiet:
+            self.bar.__exit__(*exc)  # type: ignore[arg-type]
+
+
+def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
+    from rich.table import Table
+
+    console.print(
+        f"[bold]{s['designs']:,}[/] designs, [bold]{s['feasible']:,}[/] feasible, "
+        f"front [bold]{s['front']:,}[/]; {s['wall_s']:.2f} s, {s['designs_per_s']:,.0f} designs/s"
+    )
+    failing = {k: v for k, v in s["failing_checks"].items() if v}
+    if failing:
+        console.print("failing checks: " + ", ".join(f"{k} {v:,}" for k, v in failing.items()))
+    t = Table(title="best feasible designs by objective")
+    for col in ("objective", "design_id", "value", "rbla_mass_kg", "spring_length_m"):
+        t.add_column(col)
+    for obj, row in s["best"].items():
+        if row:
+            col = obj.rsplit(" (", 1)[0]
+            t.add_row(obj, str(row["design_id"]), f"{row[col]:.4g}", f"{row['rbla_mass_kg']:.1f}", f"{row['spring_length_m']:.3f}")
+    console.print(t)
+    first = next(iter(s["best"]), "first objective").rsplit(" (", 1)[0]
+    types = Table(title=f"by spring type (on front: of the Pareto front; best: in {first})")
+    for col in ("spring type", "designs", "feasible", "on front", f"best {first}", "its rbla_mass_kg"):
+        types.add_column(col)
+    for name, row in s.get("by_type", {}).items():
+        best = row["best"] or {}
+        value = f"{best[first]:.4g}" if best else "–"
+        mass = f"{best['rbla_mass_kg']:.1f}" if best else "–"
+        types.add_row(name, f"{row['designs']:,}", f"{row['feasible']:,}", f"{row['front']:,}", value, mass)
+    console.print(types)
+    if out is not None:
+        console.print(f"wrote {out}/designs.parquet and {out}/pareto.parquet")

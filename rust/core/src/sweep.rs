@@ -9,7 +9,7 @@ use crate::context::SweepContext;
 use crate::design::{Design, Evaluated};
 use crate::error::{Cancel, Error, Result};
 use crate::kernel::{simulate_into, MechanismBatch, Outcomes};
-use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, CYCLE_COLUMNS, DESIGN_COLUMNS};
+use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
 use crate::space::{Space, Typed};
 use crate::spring::{SpringType, ThetaLimit};
@@ -117,42 +117,54 @@ pub fn evaluate_range<S: Space>(
         release_efficiency: column("release_efficiency"),
         rb_efficiency: column("rb_efficiency"),
     };
+    let (rbla, j_cs) = (column("rbla_mass_kg"), column("countershaft_inertia_kgm2"));
     let for_cycle = |i: usize| ForCycle {
-        rbla_mass_kg: column("rbla_mass_kg")[i],
-        countershaft_inertia_kgm2: column("countershaft_inertia_kgm2")[i],
+        rbla_mass_kg: rbla[i],
+        countershaft_inertia_kgm2: j_cs[i],
         ratio_rb: batch.ratio_rb[i],
         ratio_la: batch.ratio_la[i],
         rb_efficiency: batch.rb_efficiency[i],
         release_efficiency: batch.release_efficiency[i],
     };
-    let mut cycle_rows: Vec<Vec<CycleRow>> = Vec::with_capacity(ctx.cycles.len());
-    let (mut outcomes, mut engagements) = (Vec::new(), Vec::new());
+    let mut outs = Vec::with_capacity(ctx.cycles.len());
     for cyc in &ctx.cycles {
         let mut out = Outcomes::zeros(n);
         simulate_into(&cyc.kernel, &batch, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
             Error::Cancelled => e,
             _ => Error::arg("design", start, &e.to_string()),
         })?;
-        let rows: Vec<CycleRow> =
-            (0..n).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect();
-        outcomes.push(CYCLE_COLUMNS.iter().map(|c| rows.iter().map(c.value).collect()).collect());
-        engagements.push((out.n_rb_engagements, out.n_la_engagements));
-        cycle_rows.push(rows);
+        outs.push(out);
     }
+    // the objectives block by block through reused row buffers, appended to the columns
     let runs = run_columns(&ctx.cycle_names());
-    if !runs.is_empty() {
-        let of_design: Vec<_> = (0..n)
-            .into_par_iter()
-            .map_init(Vec::new, |buf, i| {
-                buf.clear();
-                buf.extend(cycle_rows.iter().map(|rows| rows[i]));
-                run_row(&ctx.cycles, buf)
-            })
-            .collect();
-        chunk.run = runs.iter().map(|c| of_design.iter().map(c.value).collect()).collect();
+    let columns = |k: usize| (0..k).map(|_| Vec::with_capacity(n)).collect::<Vec<Vec<f64>>>();
+    let mut outcomes: Vec<Vec<Vec<f64>>> = ctx.cycles.iter().map(|_| columns(CYCLE_COLUMNS.len())).collect();
+    let mut run = columns(runs.len());
+    let mut rows: Vec<Vec<CycleRow>> = ctx.cycles.iter().map(|_| Vec::with_capacity(EVAL_BLOCK)).collect();
+    let mut run_rows: Vec<RunRow> = Vec::with_capacity(EVAL_BLOCK);
+    for b in (0..n).step_by(EVAL_BLOCK) {
+        let e = (b + EVAL_BLOCK).min(n);
+        for (k, cyc) in ctx.cycles.iter().enumerate() {
+            let out = &outs[k];
+            (b..e).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect_into_vec(&mut rows[k]);
+            let block = &rows[k];
+            outcomes[k].par_iter_mut().zip(CYCLE_COLUMNS.par_iter()).for_each(|(col, c)| col.extend(block.iter().map(c.value)));
+        }
+        if !runs.is_empty() {
+            (0..e - b)
+                .into_par_iter()
+                .map_init(Vec::new, |design, j| {
+                    design.clear();
+                    design.extend(rows.iter().map(|r| r[j]));
+                    run_row(&ctx.cycles, design)
+                })
+                .collect_into_vec(&mut run_rows);
+            run.par_iter_mut().zip(runs.par_iter()).for_each(|(col, c)| col.extend(run_rows.iter().map(c.value)));
+        }
     }
     chunk.outcomes = outcomes;
-    chunk.engagements = engagements;
+    chunk.engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements)).collect();
+    chunk.run = run;
     Ok(chunk)
 }
 

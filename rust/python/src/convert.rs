@@ -83,6 +83,12 @@ pub fn design_params(t: SpringType, params: &Bound<'_, PyDict>) -> Res<Params> {
     Ok(Params::from_values(&p))
 }
 
+/// A design given as its spring type's name and a dict of that type's parameters.
+pub fn design(spring_type: &str, params: &Bound<'_, PyDict>) -> Res<(SpringType, Params)> {
+    let t = self::spring_type(spring_type)?;
+    Ok((t, design_params(t, params)?))
+}
+
 /// A spring type by name.
 pub fn spring_type(name: &str) -> Res<SpringType> {
     Ok(name.parse()?)

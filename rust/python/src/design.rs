@@ -8,7 +8,7 @@ use rbla_core::material::{Strength, MATERIALS};
 use rbla_core::objectives::DESIGN_COLUMNS;
 use rbla_core::Design;
 
-use crate::convert::{self, spring_type};
+use crate::convert;
 use crate::errors::Res;
 use crate::sweep::Context;
 
@@ -67,8 +67,7 @@ pub fn evaluate_design<'py>(
     params: &Bound<'py, PyDict>,
     context: &Context,
 ) -> Res<Bound<'py, PyDict>> {
-    let t = self::spring_type(spring_type)?;
-    let p = convert::design_params(t, params)?;
+    let (t, p) = convert::design(spring_type, params)?;
     let ctx = &context.0;
     let e = Design::from_parameters(t, &p).evaluate(&ctx.vehicle, &ctx.options);
     let d = PyDict::new(py);

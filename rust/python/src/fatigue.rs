@@ -11,7 +11,7 @@ use rbla_core::spring::SpringType;
 use rbla_core::sweep::{fatigue_of, trace_of};
 use rbla_core::Design;
 
-use crate::convert::{self, spring_type};
+use crate::convert;
 use crate::errors::{argument, detached, Res};
 use crate::kernel::{counted_dict, trace_dict};
 use crate::sweep::Context;
@@ -66,8 +66,7 @@ pub fn fatigue_detail<'py>(
     params: &Bound<'py, PyDict>,
     context: &Context,
 ) -> Res<Bound<'py, PyDict>> {
-    let t = self::spring_type(spring_type)?;
-    let p = convert::design_params(t, params)?;
+    let (t, p) = convert::design(spring_type, params)?;
     let ctx = &context.0;
     let (f, tr) = detached(py, |_| {
         let tr = trace_of(ctx, t, &p)?;

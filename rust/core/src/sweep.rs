@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use crate::context::SweepContext;
 use crate::design::{Design, Evaluated};
 use crate::error::{Cancel, Error, Result};
+use crate::feasibility::Check;
 use crate::kernel::{simulate_into, MechanismBatch, Outcomes};
 use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
@@ -32,6 +33,9 @@ pub struct Chunk {
     pub engagements: Vec<(Vec<u32>, Vec<u32>)>,
     /// the columns of [`run_columns`] of the context's cycles, in that order
     pub run: Vec<Vec<f64>>,
+    /// if asked for: each check's signed margin (≤ 0 passes, −∞ where the check does not
+    /// apply), one column per [`crate::Check::ALL`]
+    pub margins: Vec<Vec<f64>>,
 }
 
 impl Chunk {
@@ -45,13 +49,14 @@ impl Chunk {
 /// the cancel flag).
 const EVAL_BLOCK: usize = 8192;
 
-/// Evaluates designs `start..end` of a design space; stops with [`Error::Cancelled`] between
-/// blocks once `cancel` is set.
+/// Evaluates designs `start..end` of a design space, with each check's margin if `margins`;
+/// stops with [`Error::Cancelled`] between blocks once `cancel` is set.
 pub fn evaluate_range<S: Space>(
     space: &Typed<S>,
     ctx: &SweepContext,
     start: u64,
     end: u64,
+    margins: bool,
     cancel: &Cancel,
 ) -> Result<Chunk> {
     let size = space.size();
@@ -76,6 +81,7 @@ pub fn evaluate_range<S: Space>(
     // chunk), then append each block to the columns, the columns in parallel
     struct Row {
         values: [f64; DESIGN_COLUMNS.len()],
+        margins: [f64; Check::ALL.len()],
         mass_kg: f64,
         codes: (u8, u8, u32, u8, u32), // spring type, material, n_springs, θ limit, violations
     }
@@ -83,13 +89,16 @@ pub fn evaluate_range<S: Space>(
     for block in (start..end).step_by(EVAL_BLOCK) {
         cancel.check()?;
         let len = (end - block).min(EVAL_BLOCK as u64) as usize;
+        if margins && chunk.margins.is_empty() {
+            chunk.margins = Check::ALL.iter().map(|_| Vec::with_capacity(n)).collect();
+        }
         (0..len)
             .into_par_iter()
             .map(|j| {
                 let (t, p) = space.point(block + j as u64);
                 let e = Design::from_parameters(t, &p).evaluate(&ctx.vehicle, &ctx.options);
                 let codes = (t.code(), p.material as u8, p.n_springs as u32, limit_code(e.theta_limit), e.violations().bits());
-                Row { values: design_values(&p, &e), mass_kg: e.mechanism.mass_kg, codes }
+                Row { values: design_values(&p, &e), margins: e.checks.margins(), mass_kg: e.mechanism.mass_kg, codes }
             })
             .collect_into_vec(&mut rows);
         floats
@@ -97,6 +106,9 @@ pub fn evaluate_range<S: Space>(
             .enumerate()
             .for_each(|(c, col)| col.extend(rows.iter().map(|r| r.values[c])));
         mass_kg.extend(rows.iter().map(|r| r.mass_kg));
+        for (c, col) in chunk.margins.iter_mut().enumerate() {
+            col.extend(rows.iter().map(|r| r.margins[c]));
+        }
         chunk.spring_type.extend(rows.iter().map(|r| r.codes.0));
         chunk.material.extend(rows.iter().map(|r| r.codes.1));
         chunk.n_springs.extend(rows.iter().map(|r| r.codes.2));
@@ -235,7 +247,7 @@ mod tests {
                 })
                 .collect();
             let space = Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap();
-            let chunk = evaluate_range(&space, &ctx, 0, space.size(), &Cancel::new()).unwrap();
+            let chunk = evaluate_range(&space, &ctx, 0, space.size(), false, &Cancel::new()).unwrap();
             let col = |name: &str| chunk.float(name).unwrap();
             for i in 0..space.size() as usize {
                 let (_, p) = space.point(i as u64);
@@ -270,9 +282,9 @@ mod tests {
         let levels = t.parameters().iter().map(|_| vec![1.0]).collect();
         let space = Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap();
         let cancel = Cancel::new();
-        assert!(evaluate_range(&space, &ctx, 0, 1, &cancel).is_ok());
+        assert!(evaluate_range(&space, &ctx, 0, 1, true, &cancel).is_ok());
         cancel.set();
-        assert_eq!(evaluate_range(&space, &ctx, 0, 1, &cancel), Err(Error::Cancelled));
+        assert_eq!(evaluate_range(&space, &ctx, 0, 1, true, &cancel), Err(Error::Cancelled));
         assert!(run_columns(&ctx.cycle_names()).is_empty());
     }
 }

@@ -1,7 +1,7 @@
 //! Sweeps: the context built once per run (a Python object the chunks reuse), chunks of a
 //! grid, a sample or an explicit list of designs as dicts of arrays, and the column table.
 
-use numpy::IntoPyArray;
+use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -11,7 +11,7 @@ use rbla_core::options::Model;
 use rbla_core::sample;
 use rbla_core::space::{Grid, Points, Space, Typed};
 use rbla_core::sweep::evaluate_range;
-use rbla_core::Cycle;
+use rbla_core::{Check, Cycle};
 
 use crate::convert::{self, dict, spring_type, CycleArrays};
 use crate::errors::{detached, Res};
@@ -58,8 +58,15 @@ impl Context {
 }
 
 /// Evaluates designs start..end of a space, GIL released, as a dict of arrays.
-fn chunk_dict<'py, S: Space>(py: Python<'py>, space: &Typed<S>, ctx: &Context, start: u64, end: u64) -> Res<Bound<'py, PyDict>> {
-    let chunk = detached(py, |cancel| evaluate_range(space, &ctx.0, start, end, cancel))?;
+fn chunk_dict<'py, S: Space>(
+    py: Python<'py>,
+    space: &Typed<S>,
+    ctx: &Context,
+    (start, end): (u64, u64),
+    margins: bool,
+) -> Res<Bound<'py, PyDict>> {
+    let chunk = detached(py, |cancel| evaluate_range(space, &ctx.0, start, end, margins, cancel))?;
+    let n = chunk.design_id.len();
     let d = PyDict::new(py);
     d.set_item("design_id", chunk.design_id.into_pyarray(py))?;
     d.set_item("spring_type", chunk.spring_type.into_pyarray(py))?;
@@ -87,6 +94,12 @@ fn chunk_dict<'py, S: Space>(py: Python<'py>, space: &Typed<S>, ctx: &Context, s
         run.set_item(c.name, col.into_pyarray(py))?;
     }
     d.set_item("run", run)?;
+    if margins {
+        // a (designs, checks) matrix, checks in CHECKS order
+        let flat: Vec<f64> = (0..n).flat_map(|i| chunk.margins.iter().map(move |c| c[i])).collect();
+        let m = numpy::PyArray1::from_vec(py, flat).reshape([n, Check::ALL.len()])?;
+        d.set_item("margins", m)?;
+    }
     Ok(d)
 }
 
@@ -111,7 +124,7 @@ pub fn grid_chunk<'py>(
     start: u64,
     end: u64,
 ) -> Res<Bound<'py, PyDict>> {
-    chunk_dict(py, &typed_grid(parts)?, context, start, end)
+    chunk_dict(py, &typed_grid(parts)?, context, (start, end), false)
 }
 
 /// Evaluates designs start..end of a sample: one (spring type, designs, ranges) part per
@@ -136,14 +149,22 @@ pub fn sample_chunk<'py>(
             Ok((t, sample::Sample::new(t, ranges, n, method, seed)?))
         })
         .collect::<Res<Vec<_>>>()?;
-    chunk_dict(py, &Typed::new(parts)?, context, start, end)
+    chunk_dict(py, &Typed::new(parts)?, context, (start, end), false)
 }
 
 /// Evaluates given designs: one (spring type, designs) part per type, each design its
 /// type's parameters in their order (material as an index into the material table); the
-/// rows a sweep writes, design_id numbering the designs in the order given.
+/// rows a sweep writes, design_id numbering the designs in the order given, and with
+/// `margins` a (designs, checks) matrix of each check's signed margin (≤ 0 passes, −inf
+/// where it does not apply).
 #[pyfunction]
-pub fn designs_chunk<'py>(py: Python<'py>, parts: Vec<(String, Vec<Vec<f64>>)>, context: &Context) -> Res<Bound<'py, PyDict>> {
+#[pyo3(signature = (parts, context, *, margins=false))]
+pub fn designs_chunk<'py>(
+    py: Python<'py>,
+    parts: Vec<(String, Vec<Vec<f64>>)>,
+    context: &Context,
+    margins: bool,
+) -> Res<Bound<'py, PyDict>> {
     let parts = parts
         .into_iter()
         .map(|(t, designs)| {
@@ -153,7 +174,7 @@ pub fn designs_chunk<'py>(py: Python<'py>, parts: Vec<(String, Vec<Vec<f64>>)>, 
         .collect::<Res<Vec<_>>>()?;
     let space = Typed::new(parts)?;
     let n = space.size();
-    chunk_dict(py, &space, context, 0, n)
+    chunk_dict(py, &space, context, (0, n), margins)
 }
 
 /// Number of designs of each part of a grid; validates the levels.

@@ -14,6 +14,7 @@ from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, ExtensionDesign, evaluate_d
 from .inspection import Inspection, inspect
 from .io import read_metadata
 from .launch import integrate_launch, pure_launch
+from .optimize import OptimizeResult, optimize
 from .simulate import POLICIES, simulate_mechanism, trace_mechanism
 from .space import DEFAULT_SPACE, SPRING_TYPES, TYPE_SPACES, Dimension
 from .spec import load_spec
@@ -21,6 +22,8 @@ from .sweep import SweepResult, grid, sample
 from .vehicles import baseline, load_vehicle, vehicle, vehicles
 
 __all__ = [
+    "optimize",
+    "OptimizeResult",
     "__version__",
     "ArgumentError",
     "CHECKS",

@@ -113,15 +113,10 @@ _SWEEP_DEFAULTS = {
 }
 
 
-def _cmd_sweep(args: argparse.Namespace) -> int:
-    """`grid` and `sample`: merge --spec, flags and defaults (flags win), run, report."""
-    import json
-
-    from rich.console import Console
-
+def _settings(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """A run's --spec, its settings (flags over the spec over the defaults) and its params."""
     from .space import DEFAULT_SPACE, parse_param
     from .spec import load_spec
-    from .sweep import METHODS, grid, plan, sample
 
     spec = load_spec(args.spec) if args.spec else {}
     settings = {k: spec.get(k, default) for k, default in _SWEEP_DEFAULTS.items()}
@@ -129,6 +124,50 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if isinstance(settings["objectives"], str):
         settings["objectives"] = _objectives(settings["objectives"])
     params = {**spec.get("params", {}), **dict(parse_param(p, DEFAULT_SPACE) for p in args.param)}
+    return spec, settings, params
+
+
+def _cmd_optimize(args: argparse.Namespace) -> int:
+    import json
+
+    from rich.console import Console
+
+    from .optimize import optimize
+
+    _, settings, params = _settings(args)
+    console = Console(stderr=True)
+    quiet = args.quiet or args.json
+    with progress(console, quiet=quiet) as bar:
+        r = optimize(
+            args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]), params=params,
+            cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"], policy=settings["policy"],
+            stress_model=settings["stress_model"], safety_factor=_number("safety-factor", settings["safety_factor"]),
+            objectives=settings["objectives"], out=args.out, progress=bar,
+        )
+    s = r.summary
+    if args.json:
+        print(json.dumps({**s, "out": str(args.out)}, default=str))
+    elif not args.quiet:
+        console.print(f"[bold]{s['evaluations']:,}[/] evaluations in {s['wall_s']:.1f} s "
+                      f"({s['evaluations_per_s']:,.0f}/s), {s['generations']} generations of {s['population']:,}")
+        console.print(f"hypervolume {s['hypervolume_start']:.4g} (start front) -> {s['hypervolume']:.4g} "
+                      f"({s['hypervolume_reference']})")
+        for c in s["best"]:
+            console.print(f"best {c}: {s['best_start'][c]} -> {s['best'][c]}")
+        console.print(f"front {s['front_start']} -> {s['front']} designs; wrote {args.out}/optimized.parquet "
+                      f"and {args.out}/history.parquet")
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    """`grid` and `sample`: merge --spec, flags and defaults (flags win), run, report."""
+    import json
+
+    from rich.console import Console
+
+    from .sweep import METHODS, grid, plan, sample
+
+    spec, settings, params = _settings(args)
     method = args.method or spec.get("method") or ("grid" if args.command == "grid" else "sobol")
     if args.command == "grid" and method != "grid":
         raise ArgumentError(f"--spec: method {method!r} is a sample; run `rbla-sweep sample --spec ...`")
@@ -292,6 +331,27 @@ def _save(fig: Any, out: Path) -> None:
         fig.savefig(tmp, dpi=120)
 
 
+def _run_options(g: argparse.ArgumentParser) -> None:
+    """The options every run takes: the problem (cycle, vehicle, model, space, objectives),
+    the output folder, --spec, and how much it says."""
+    g.add_argument("--spec", default=None, metavar="SWEEP.toml", help="settings and params from a TOML file; flags override it")
+    g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
+    g.add_argument("--cycle", default=None, help="built-in name or PATH.csv, or several separated by commas (default udds)")
+    g.add_argument("--vehicle", default=None, help="preset name or PATH.toml (default thesis-sedan)")
+    g.add_argument("--model", default=None, choices=["thesis", "physical"],
+                   help="thesis (no road load, lossless, thesis mpg; default) or physical (road load, losses, fuel model)")
+    g.add_argument("--policy", default=None, choices=["lockup", "ideal"], help="default lockup")
+    g.add_argument("--stress-model", default=None, choices=["thesis", "static", "material"],
+                   help="allowable stress: thesis (500 MPa), static, material (static and fatigue; default)")
+    g.add_argument("--safety-factor", default=None, help="design factor on every stress limit (default 1)")
+    g.add_argument("--param", action="append", default=[], metavar="NAME=SPEC",
+                   help="narrow, widen or fix a dimension: NAME=LO:HI[:N], NAME=VALUE or NAME=A,B,C")
+    g.add_argument("--objectives", default=None,
+                   help="COL:max|min,... (default mpg_gain_pct:max,rbla_mass_kg:min,spring_length_m:min)")
+    g.add_argument("--quiet", action="store_true", help="no progress bar or summary")
+    g.add_argument("--json", action="store_true", help="print the summary as one JSON line")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbla-sweep", description="Design sweeps of spring regenerative brake / launch assist mechanisms.")
     p.add_argument("--version", action="version", version=f"rbla-sweep {__version__}")
@@ -312,30 +372,14 @@ def build_parser() -> argparse.ArgumentParser:
     ):
         g = sub.add_parser(name, help=help_text)
         g.add_argument("--n", default=None, help="how many designs (default 1e6; a grid comes within 10%%)")
-        g.add_argument("--spec", default=None, metavar="SWEEP.toml",
-                       help="settings and params from a TOML file; flags override it")
         if name == "sample":
             g.add_argument("--method", default=None, choices=["sobol", "lhs", "random"], help="default sobol")
             g.add_argument("--seed", default=None, help="default 0")
         else:
             g.set_defaults(method=None, seed=None)
-        g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
-        g.add_argument("--cycle", default=None,
-                       help="built-in name or PATH.csv, or several separated by commas (default udds)")
-        g.add_argument("--vehicle", default=None, help="preset name or PATH.toml (default thesis-sedan)")
-        g.add_argument("--model", default=None, choices=["thesis", "physical"],
-                       help="thesis (no road load, lossless, thesis mpg; default) or physical (road load, "
-                            "losses, fuel model)")
-        g.add_argument("--policy", default=None, choices=["lockup", "ideal"], help="default lockup")
-        g.add_argument("--stress-model", default=None, choices=["thesis", "static", "material"],
-                       help="allowable stress: thesis (500 MPa), static, material (static and fatigue; default)")
-        g.add_argument("--safety-factor", default=None, help="design factor on every stress limit (default 1)")
-        g.add_argument("--param", action="append", default=[], metavar="NAME=SPEC",
-                       help="narrow, widen or fix a dimension: NAME=LO:HI[:N], NAME=VALUE or NAME=A,B,C")
+        _run_options(g)
         g.add_argument("--keep", default=None, choices=["all", "feasible", "pareto"],
                        help="which rows go to designs.parquet (default all)")
-        g.add_argument("--objectives", default=None,
-                       help="COL:max|min,... (default mpg_gain_pct:max,rbla_mass_kg:min,spring_length_m:min)")
         g.add_argument("--workers", default=None,
                        help="run on a local Dask cluster of N worker processes (one thread each)")
         g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
@@ -344,9 +388,13 @@ def build_parser() -> argparse.ArgumentParser:
                        help="designs per Dask task (default 1048576); rows go to DIR/designs/part-*.parquet")
         g.add_argument("--resume", action="store_true",
                        help="Dask runs: skip the shards whose parts exist and belong to this run")
-        g.add_argument("--quiet", action="store_true", help="no progress bar or summary")
-        g.add_argument("--json", action="store_true", help="print the summary as one JSON line")
         g.set_defaults(func=_cmd_sweep)
+    o = sub.add_parser("optimize", help="search beyond a sweep's grid: a constrained multi-objective search")
+    o.add_argument("--from", dest="start", default=None, metavar="DIR", help="start from a sweep's front (default: a Sobol sample)")
+    o.add_argument("--evals", default=None, help="evaluations in all, the start sample included (default 1e5)")
+    o.add_argument("--seed", default=None, help="default 0")
+    _run_options(o)
+    o.set_defaults(func=_cmd_optimize, n=None, method=None, keep=None)
     i = sub.add_parser("inspect", help="one design of a sweep in detail, with its fatigue life")
     i.add_argument("dir", help="a sweep's output folder")
     i.add_argument("--design-id", type=int, required=True, help="the design_id of the row")

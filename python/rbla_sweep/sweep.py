@@ -27,7 +27,7 @@ from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spac
 from .tally import Tally
 from .vehicles import baseline, resolve_vehicle
 
-__all__ = ["grid", "sample", "plan", "METHODS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP"]
+__all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]
 
 DEFAULT_OBJECTIVES: tuple[tuple[str, str], ...] = (
     ("mpg_gain_pct", "max"),
@@ -50,8 +50,10 @@ class SweepResult:
     metadata: dict[str, Any] = field(repr=False, default_factory=dict)
 
 
-def _objectives(objectives: Sequence[tuple[str, str]] | None, empty: pl.DataFrame, model: str,
-                cycles: list[str]) -> list[tuple[str, str]]:
+def resolve_objectives(objectives: Sequence[tuple[str, str]] | None, empty: pl.DataFrame,
+                       model: str) -> list[tuple[str, str]]:
+    """The objectives of a run (default: the model's figure of merit, combined over UDDS and
+    HWFET when both run, then mass and length), checked against the run's table ``empty``."""
     if objectives:
         objs = list(objectives)
     else:  # the model's own figure of merit, combined over UDDS and HWFET when both run
@@ -206,7 +208,7 @@ def _sweep(
     def to_frame(raw: dict[str, Any]) -> pl.DataFrame:
         return frame(raw, names, model)
 
-    objs = _objectives(objectives, to_frame(empty_raw(names)), model, names)
+    objs = resolve_objectives(objectives, to_frame(empty_raw(names)), model)
     cyc = cycs[0]
     metadata = {
         "tool": "rbla-sweep",

@@ -1,0 +1,418 @@
+"""A constrained multi-objective search beyond a sweep's grid: pymoo's NSGA-II (Deb et al.
+2002) through its ask/tell interface, one instance per sub-space (spring type × material,
+the categorical choices held fixed), every generation of every sub-space evaluated in one
+batch by the Rust core with each check's signed margin as a constraint G ≤ 0.
+
+The continuous parameters are searched in the unit cube (log-scaled where the space is
+log-spaced); ``n_springs`` and explicit level lists are repaired to their levels when
+decoded. The search starts from a sweep's front (``start=DIR``) or from a Sobol sample of
+the same space (a tenth of the budget), and the budget is split between sub-spaces by their
+share of that front (80%) and evenly (20%)."""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import polars as pl
+import pyarrow.parquet as pq
+
+from . import _core
+from ._core import ArgumentError
+from .columns import empty_raw, frame
+from .cycles import Cycle, resolve_cycles
+from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
+from .io import atomic, documented, read_metadata
+from .space import Dimension, materials_for, resolve_spaces
+from .sweep import MODELS, resolve_objectives, sample
+from .tally import pareto_mask
+from .vehicles import resolve_vehicle
+
+__all__ = ["optimize", "OptimizeResult", "ALGORITHM"]
+
+ALGORITHM = "pymoo NSGA-II (ask/tell), one per spring type x material"
+_EVEN_SHARE = 0.2  # of the budget split evenly between sub-spaces; the rest by front share
+
+
+@dataclass
+class OptimizeResult:
+    """The refined front (the sweep's columns plus ``origin`` and ``generation``), the
+    search's history per generation, and the run's summary."""
+
+    pareto: pl.DataFrame
+    history: pl.DataFrame
+    summary: dict[str, Any]
+    metadata: dict[str, Any] = field(repr=False, default_factory=dict)
+
+
+class _Sub:
+    """One sub-space: a spring type and material, its other parameters free in [0, 1]
+    (or fixed where the space gives one level)."""
+
+    def __init__(self, spring_type: str, material: str, space: dict[str, Dimension]) -> None:
+        self.spring_type, self.material = spring_type, material
+        self.names = list(_core.spring_parameters(spring_type))
+        self.code = float(_core.materials().index(material))
+        self.free: list[tuple[int, Dimension]] = []
+        self.fixed = np.zeros(len(self.names))
+        for i, name in enumerate(self.names):
+            if name == "material":
+                self.fixed[i] = self.code
+                continue
+            d = space[name]
+            levels = d.levels() if d.values is not None or d.count is not None else None
+            if levels is not None and len(levels) == 1:
+                self.fixed[i] = float(levels[0])
+            else:
+                self.free.append((i, d))
+
+    def decode(self, u: np.ndarray) -> np.ndarray:
+        """Unit-cube points (n, free) to the core's rows (n, parameters)."""
+        rows = np.tile(self.fixed, (len(u), 1))
+        for j, (i, d) in enumerate(self.free):
+            x = np.clip(u[:, j], 0.0, 1.0)
+            if d.values is not None or d.count is not None:
+                levels = np.asarray(d.levels(), dtype=np.float64)
+                rows[:, i] = levels[np.minimum((x * len(levels)).astype(int), len(levels) - 1)]
+            elif d.log:
+                rows[:, i] = d.lo * (d.hi / d.lo) ** x
+            else:
+                rows[:, i] = d.lo + x * (d.hi - d.lo)
+            if d.integer:
+                rows[:, i] = np.round(rows[:, i])
+        return rows
+
+    def encode(self, df: pl.DataFrame) -> np.ndarray:
+        """A table's designs of this sub-space as unit-cube points."""
+        u = np.zeros((df.height, len(self.free)))
+        for j, (i, d) in enumerate(self.free):
+            x = df[self.names[i]].cast(pl.Float64).to_numpy()
+            if d.values is not None or d.count is not None:
+                levels = np.asarray(d.levels(), dtype=np.float64)
+                u[:, j] = (np.abs(x[:, None] - levels[None, :]).argmin(axis=1) + 0.5) / len(levels)
+            elif d.log:
+                u[:, j] = np.log(x / d.lo) / np.log(d.hi / d.lo)
+            else:
+                u[:, j] = (x - d.lo) / (d.hi - d.lo)
+        return np.clip(u, 0.0, 1.0)
+
+    def rows_of(self, df: pl.DataFrame) -> pl.DataFrame:
+        return df.filter((pl.col("spring_type") == self.spring_type) & (pl.col("material") == self.material))
+
+
+def _column(raw: dict[str, Any], name: str, cycles: list[str]) -> np.ndarray:
+    """An objective's values from a raw chunk, without building the table."""
+    if name in raw["run"]:
+        return raw["run"][name]
+    if name in raw["cycles"][0]:
+        return raw["cycles"][0][name]
+    for i, cyc in enumerate(cycles):
+        base = name.removesuffix(f"_{cyc}")
+        if base != name and base in raw["cycles"][i]:
+            return raw["cycles"][i][base]
+    return raw[name]
+
+
+def _minimise(values: np.ndarray, objs: Sequence[tuple[str, str]]) -> np.ndarray:
+    """Objective columns (n, k) as pymoo minimises them; NaN (not computed) as +inf-like."""
+    f = np.where([s == "max" for _, s in objs], -values, values)
+    return np.where(np.isfinite(f), f, 1e30)
+
+
+def _constraints(margins: np.ndarray) -> np.ndarray:
+    """The core's margins as G ≤ 0: a check that does not apply passes, a NaN fails."""
+    g = np.where(np.isneginf(margins), -1.0, margins)
+    return np.clip(np.nan_to_num(g, nan=1e3), -1e6, 1e6)
+
+
+class _Evaluate:
+    """One batch of designs of several sub-spaces through the core: objectives, margins."""
+
+    def __init__(self, context: _core.SweepContext, objs: list[tuple[str, str]], cycles: list[str]) -> None:
+        self.context, self.objs, self.cycles = context, objs, cycles
+
+    def __call__(self, batches: list[tuple[_Sub, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        by_type: dict[str, list[np.ndarray]] = {}
+        for sub, rows in batches:
+            by_type.setdefault(sub.spring_type, []).append(rows)
+        parts = [(t, np.vstack(r).tolist()) for t, r in by_type.items()]
+        raw = _core.designs_chunk(parts, self.context, margins=True)
+        values = np.column_stack([_column(raw, c, self.cycles) for c, _ in self.objs])
+        feasible = raw["violations"] == 0
+        f, g = _minimise(values, self.objs), _constraints(raw["margins"])
+        # back to the batches, in the order the parts were given
+        start = {t: 0 for t in by_type}
+        offsets = {}
+        at = 0
+        for t, r in by_type.items():
+            offsets[t] = at
+            at += sum(len(x) for x in r)
+        out = []
+        for sub, rows in batches:
+            i = offsets[sub.spring_type] + start[sub.spring_type]
+            start[sub.spring_type] += len(rows)
+            out.append((f[i:i + len(rows)], g[i:i + len(rows)], feasible[i:i + len(rows)]))
+        return out
+
+
+def _hypervolume(f: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:
+    """Hypervolume of minimised points normalised to [lo, hi] -> [0, 1], reference 1.1."""
+    import moocore
+
+    if len(f) == 0:
+        return 0.0
+    z = (f - lo) / np.where(hi > lo, hi - lo, 1.0)
+    z = z[(z < 1.1).all(axis=1)]
+    return float(moocore.hypervolume(z, ref=np.full(f.shape[1], 1.1))) if len(z) else 0.0
+
+
+def optimize(
+    evals: int | float = 1e5,
+    *,
+    start: str | Path | None = None,
+    seed: int = 0,
+    params: dict[str, Dimension] | None = None,
+    objectives: Sequence[tuple[str, str]] | None = None,
+    cycle: Cycle | str | Sequence[Cycle | str] = "udds",
+    vehicle: str | dict[str, Any] = "thesis-sedan",
+    model: str = "thesis",
+    policy: str = "lockup",
+    stress_model: str = "material",
+    safety_factor: float = 1.0,
+    out: str | Path | None = None,
+    fatigue: bool = True,
+    annual_km: float = ANNUAL_KM,
+    progress: Callable[[int, int], None] | None = None,
+) -> OptimizeResult:
+    """Searches the design space for a better front than a sweep's, with at most ``evals``
+    evaluations in all (a start sample included). ``start``: a sweep's output folder whose
+    front seeds the search (without it, a Sobol sample of a tenth of the budget does).
+    Options as for :func:`rbla_sweep.grid`; with ``out`` the refined front goes to
+    ``out/optimized.parquet`` and the history to ``out/history.parquet``.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> r = rs.optimize(6_000, seed=1)
+    >>> r.summary["evaluations"] <= 6_000, r.summary["hypervolume"] >= r.summary["hypervolume_start"]
+    (True, True)
+    """
+    total = _evals(evals)
+    if not (isinstance(seed, int) and 0 <= seed < 2**32):
+        raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
+    if model not in MODELS:
+        raise ArgumentError(f"model: must be one of {', '.join(MODELS)} (got {model!r})")
+    annual = check_annual_km(annual_km)
+    cycs = resolve_cycles(cycle)
+    names = [c.name for c in cycs]
+    veh = resolve_vehicle(vehicle)
+    objs = resolve_objectives(objectives, frame(empty_raw(names), names, model), model)
+    spaces = resolve_spaces(params)
+    context = _core.SweepContext(veh, [c.arrays() for c in cycs], model=model, policy=policy,
+                                 stress_model=stress_model, safety_factor=float(safety_factor))
+    options = dict(cycle=cycs, vehicle=veh, model=model, policy=policy, stress_model=stress_model,
+                   safety_factor=safety_factor, objectives=objs)
+    t0 = time.perf_counter()
+    # the start: a sweep's front, or a Sobol sample's
+    if start is not None:
+        front0, used = _start_front(Path(start), spaces, objs, names, model), 0
+    else:
+        used = max(1, total // 10)
+        front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, **options).pareto
+    subs = [_Sub(t, m, sp) for t, sp in spaces.items() for m in sp["material"].levels() if m in materials_for(t)]
+    subs = [s for s in subs if s.free]
+    if not subs:
+        raise ArgumentError("params: every dimension is fixed; there is nothing to search")
+    counts = np.array([s.rows_of(front0).height for s in subs], dtype=float)
+    share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * (counts / counts.sum() if counts.sum() else 1 / len(subs))
+    budget = total - used
+    per_gen = int(np.clip(budget // 40, 50, 20_000))
+    pops = np.maximum(8, np.round(share * per_gen)).astype(int)
+    generations = max(1, budget // int(pops.sum()))
+    evaluate = _Evaluate(context, objs, names)
+    algos = [_algorithm(s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i) for i, s in enumerate(subs)]
+    f0 = _minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
+    kept: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # (sub, generation, rows, minimised objectives) of feasible designs
+    history = []
+    front_f = f0
+    lo = hi = None
+    done = used
+    if progress is not None:
+        progress(done, total)
+    for gen in range(1, generations + 1):
+        asked = [a.ask() for a in algos]
+        batches = [(s, s.decode(p.get("X"))) for s, p in zip(subs, asked)]
+        results = evaluate(batches)
+        for i, (a, p, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
+            _tell(a, p, f, g)
+            if ok.any():
+                kept.append((i, gen, rows[ok], f[ok]))
+        new = np.vstack([f[ok] for f, _, ok in results if ok.any()] or [np.zeros((0, len(objs)))])
+        front_f = _front(np.vstack([front_f, new]))
+        if lo is None and len(front_f):
+            ref = f0 if len(f0) else front_f
+            lo, hi = ref.min(axis=0), ref.max(axis=0)
+        n_gen = sum(len(f) for f, _, _ in results)
+        done += n_gen
+        history.append({
+            "generation": gen, "evaluations": done,
+            "feasible_share": float(sum(ok.sum() for _, _, ok in results) / n_gen),
+            "hypervolume": _hypervolume(front_f, lo, hi) if lo is not None else 0.0,
+            **{f"best_{c}": float(_best(front_f[:, k], s)) if len(front_f) else None for k, (c, s) in enumerate(objs)},
+        })
+        if progress is not None:
+            progress(done, total)
+    # the refined front: the start front and every feasible design searched, re-evaluated as rows
+    pareto = _refined(front0, kept, subs, context, names, model, objs)
+    if fatigue:
+        pareto = fatigue_columns(pareto, cycle=cycs[0], vehicle=veh, model=model, policy=policy,
+                                 stress_model=stress_model, safety_factor=safety_factor, annual_km=annual)
+    wall = time.perf_counter() - t0
+    searched = done - used
+    hv0 = _hypervolume(f0, lo, hi) if lo is not None else 0.0
+    summary = {
+        "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
+        "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
+        "hypervolume_start": hv0, "hypervolume": history[-1]["hypervolume"] if history else hv0,
+        "hypervolume_reference": "objectives minimised, scaled so the start front spans [0, 1]; reference point 1.1",
+        "front_start": front0.height, "front": pareto.height, "searched": searched,
+        "best_start": {c: _best_of(front0, c, s) for c, s in objs},
+        "best": {c: _best_of(pareto, c, s) for c, s in objs},
+        "subspaces": {f"{s.spring_type}/{s.material}": int(p) for s, p in zip(subs, pops)},
+    }
+    metadata = {
+        "tool": "rbla-sweep", "version": _core.__version__, "cycle": names[0], "cycles": names, "vehicle": veh,
+        "model": {"model": model, "policy": policy, "stress_model": stress_model, "safety_factor": safety_factor},
+        "objectives": objs,
+        "optimize": {"algorithm": ALGORITHM, "evals": total, "seed": seed, "start": str(start) if start else "sobol",
+                     "population_per_generation": int(pops.sum()), "generations": generations,
+                     "even_share": _EVEN_SHARE, "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
+    }
+    hist = pl.DataFrame(history) if history else pl.DataFrame({"generation": [], "evaluations": []})
+    if out is not None:
+        _write(Path(out), pareto, hist, metadata, summary)
+    return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
+
+
+def _evals(n: Any) -> int:
+    try:
+        x = float(n)
+    except (TypeError, ValueError):
+        raise ArgumentError(f"evals: not a number ({n!r})") from None
+    if not np.isfinite(x) or x < 100 or x != int(x):
+        raise ArgumentError(f"evals: must be a whole number >= 100 (got {n!r})")
+    return int(x)
+
+
+def _best(col: np.ndarray, sense: str) -> float:
+    return -col.min() if sense == "max" else col.min()
+
+
+def _best_of(df: pl.DataFrame, col: str, sense: str) -> float | None:
+    if df.height == 0:
+        return None
+    s = df[col].drop_nulls()
+    return None if s.len() == 0 else float(s.max() if sense == "max" else s.min())
+
+
+def _nondominated(f: np.ndarray) -> np.ndarray:
+    """Which minimised points no other dominates (moocore's dimension sweep)."""
+    import moocore
+
+    return moocore.is_nondominated(f, keep_weakly=True) if len(f) else np.zeros(0, dtype=bool)
+
+
+def _front(f: np.ndarray) -> np.ndarray:
+    return f[_nondominated(f)]
+
+
+def _algorithm(sub: _Sub, pop: int, start: np.ndarray, n_obj: int, seed: int) -> Any:
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.termination.max_gen import MaximumGenerationTermination
+
+    rng = np.random.default_rng(seed)
+    if len(start) > pop:
+        start = start[np.linspace(0, len(start) - 1, pop).astype(int)]
+    init = np.vstack([start, rng.random((pop - len(start), len(sub.free)))])
+    problem = Problem(n_var=len(sub.free), n_obj=n_obj, n_ieq_constr=len(_core.CHECKS), xl=0.0, xu=1.0)
+    algorithm = NSGA2(pop_size=pop, sampling=init, eliminate_duplicates=True)
+    algorithm.setup(problem, termination=MaximumGenerationTermination(10**9), seed=seed, verbose=False)
+    return algorithm
+
+
+def _tell(algorithm: Any, pop: Any, f: np.ndarray, g: np.ndarray) -> None:
+    from pymoo.core.evaluator import Evaluator
+    from pymoo.problems.static import StaticProblem
+
+    Evaluator().eval(StaticProblem(algorithm.problem, F=f, G=g), pop)
+    algorithm.tell(infills=pop)
+
+
+def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list[tuple[str, str]],
+                 cycles: list[str], model: str) -> pl.DataFrame:
+    """The feasible front of a sweep's output folder, checked to be of this problem."""
+    file = path / "pareto.parquet"
+    try:
+        meta = read_metadata(file)
+        front = pl.read_parquet(file)
+    except (OSError, KeyError, ValueError):
+        raise ArgumentError(f"start: {str(path)!r} is not a sweep's output folder (no readable pareto.parquet)") from None
+    if meta.get("cycles") != cycles or meta.get("model", {}).get("model") != model:
+        raise ArgumentError(f"start: {str(path)!r} is a sweep of model {meta.get('model', {}).get('model')} over "
+                            f"{meta.get('cycles')}, not of model {model} over {cycles}")
+    missing = [c for c, _ in objs if c not in front.columns]
+    if missing:
+        raise ArgumentError(f"start: {str(path)!r} has no column {missing[0]!r}")
+    front = front.filter(pl.col("spring_type").is_in(list(spaces)))
+    return front.select([c for c in frame(empty_raw(cycles), cycles, model).columns])
+
+
+def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.ndarray]], subs: list[_Sub],
+             context: _core.SweepContext, cycles: list[str], model: str, objs: list[tuple[str, str]]) -> pl.DataFrame:
+    """The front of the start front and every feasible design searched, as full rows."""
+    start = front0.with_columns(pl.lit("sweep").alias("origin"), pl.lit(0, pl.Int64).alias("generation"))
+    if kept:
+        f = np.vstack([k[3] for k in kept])
+        keep = _nondominated(f)
+        pieces = []
+        at = 0
+        for i, gen, rows, fk in kept:
+            m = keep[at:at + len(fk)]
+            at += len(fk)
+            if m.any():
+                pieces.append((subs[i].spring_type, gen, rows[m]))
+        by_type: dict[str, list[tuple[int, np.ndarray]]] = {}
+        for t, gen, rows in pieces:
+            by_type.setdefault(t, []).append((gen, rows))
+        parts = [(t, np.vstack([r for _, r in v]).tolist()) for t, v in by_type.items()]
+        gens = np.concatenate([np.full(len(r), g) for v in by_type.values() for g, r in v]) if parts else np.zeros(0)
+        if parts:
+            # a searched design has no index in a sweep: design_id is null, origin says where it came from
+            found = frame(_core.designs_chunk(parts, context), cycles, model).with_columns(
+                pl.lit(None, pl.Int64).alias("design_id"), pl.lit("search").alias("origin"),
+                pl.Series("generation", gens.astype(np.int64)))
+            start = pl.concat([start, found.select(start.columns)])
+    both = start.filter(pl.col("feasible"))
+    front = both.filter(pl.Series(pareto_mask(both, objs)))
+    return front.unique(subset=[c for c in front.columns if c not in ("design_id", "origin", "generation")],
+                        keep="first", maintain_order=True)
+
+
+def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any]) -> None:
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
+    meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode(),
+            b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
+    table = pareto.to_arrow()
+    with atomic(out / "history.parquet") as tmp:
+        pq.write_table(history.to_arrow().replace_schema_metadata(meta), tmp)
+    with atomic(out / "optimized.parquet") as tmp:
+        pq.write_table(table.cast(documented(table.schema.with_metadata(meta))), tmp)

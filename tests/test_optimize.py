@@ -1,0 +1,77 @@
+"""The constrained multi-objective search (rbla_sweep.optimize): deterministic, never worse
+than its start, feasible rows only, its files, its errors."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import polars as pl
+import pyarrow.parquet as pq
+import pytest
+
+import rbla_sweep as rs
+from rbla_sweep.optimize import ALGORITHM
+
+SMALL = dict(params={"spring_type": rs.Dimension(values=("extension", "torsion"))})
+
+
+def test_the_same_seed_gives_the_same_front():
+    a = rs.optimize(3000, seed=3, fatigue=False, **SMALL)
+    b = rs.optimize(3000, seed=3, fatigue=False, **SMALL)
+    assert a.pareto.equals(b.pareto) and a.history.equals(b.history)
+
+
+def test_the_refined_front_is_feasible_and_no_worse_than_its_start():
+    r = rs.optimize(4000, seed=0, fatigue=False, **SMALL)
+    s = r.summary
+    assert s["evaluations"] <= 4000 and s["front"] == r.pareto.height > 0
+    assert r.pareto["feasible"].all() and set(r.pareto["origin"]) <= {"sweep", "search"}
+    assert s["hypervolume"] >= s["hypervolume_start"]
+    assert s["best"]["mpg_gain_pct"] >= s["best_start"]["mpg_gain_pct"]
+    assert set(r.pareto["spring_type"]) <= {"extension", "torsion"}
+    # the history counts up to the evaluations and its hypervolume never falls
+    hv = r.history["hypervolume"].to_list()
+    assert all(b >= a - 1e-12 for a, b in zip(hv, hv[1:]))
+    assert r.history["evaluations"][-1] == s["evaluations"]
+    # a searched row is what evaluate_design says of that design
+    row = r.pareto.filter(pl.col("origin") == "search").row(0, named=True)
+    design = {k: row[k] for k in rs._core.spring_parameters(row["spring_type"])}
+    again = rs.evaluate_design({"spring_type": row["spring_type"], **design})
+    assert again["mpg_gain_pct"] == row["mpg_gain_pct"] and again["feasible"]
+
+
+def test_a_sweep_front_seeds_the_search_and_its_rows_stay(tmp_path):
+    out = tmp_path / "sweep"
+    rs.grid(3000, out=out, fatigue=False, **SMALL)
+    front = pl.read_parquet(out / "pareto.parquet")
+    r = rs.optimize(2000, start=out, seed=1, out=tmp_path / "opt", fatigue=False, **SMALL)
+    assert r.summary["start_evaluations"] == 0 and r.summary["front_start"] == front.height
+    ids = set(r.pareto.filter(pl.col("origin") == "sweep")["design_id"])
+    assert ids <= set(front["design_id"])
+    meta = rs.read_metadata(tmp_path / "opt" / "optimized.parquet")
+    assert meta["optimize"]["algorithm"] == ALGORITHM and meta["optimize"]["start"] == str(out)
+    assert pq.read_schema(tmp_path / "opt" / "optimized.parquet").field("kappa").metadata[b"unit"] == "N·m/rad".encode()
+    assert pl.read_parquet(tmp_path / "opt" / "history.parquet").height == r.history.height
+    with pytest.raises(rs.ArgumentError, match="start: .*model thesis"):
+        rs.optimize(2000, start=out, model="physical", vehicle="midsize-sedan")
+
+
+@pytest.mark.parametrize("kw, field", [({"evals": 50}, "evals"), ({"evals": "x"}, "evals"), ({"seed": -1}, "seed"),
+                                       ({"objectives": [("nope", "max"), ("rbla_mass_kg", "min")]}, "objectives"),
+                                       ({"model": "x"}, "model")])
+def test_bad_arguments_are_named(kw, field):
+    evals = kw.pop("evals", 1000)
+    with pytest.raises(rs.ArgumentError, match=field):
+        rs.optimize(evals, **kw)
+
+
+def test_the_command_line_writes_both_files_or_none(tmp_path):
+    cli = [sys.executable, "-m", "rbla_sweep.cli", "optimize"]
+    bad = subprocess.run([*cli, "--evals", "0", "--out", str(tmp_path / "bad")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "evals" in bad.stderr and "Traceback" not in bad.stderr
+    assert not (tmp_path / "bad").exists()
+    ok = subprocess.run([*cli, "--evals", "1500", "--param", "spring_type=torsion", "--out", str(tmp_path / "o"), "--json"],
+                        capture_output=True, text=True)
+    assert ok.returncode == 0, ok.stderr
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["history.parquet", "optimized.parquet"]

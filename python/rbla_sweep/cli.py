@@ -13,7 +13,7 @@ if TYPE_CHECKING:
 
 from . import __version__, _core
 from ._core import ArgumentError, RblaError
-from .console import print_summary, progress
+from .console import print_optimize_summary, print_summary, progress
 from .cycles import cycles
 from .design import evaluate_design
 from .space import SPRING_TYPES
@@ -148,14 +148,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({**s, "out": str(args.out)}, default=str))
     elif not args.quiet:
-        console.print(f"[bold]{s['evaluations']:,}[/] evaluations in {s['wall_s']:.1f} s "
-                      f"({s['evaluations_per_s']:,.0f}/s), {s['generations']} generations of {s['population']:,}")
-        console.print(f"hypervolume {s['hypervolume_start']:.4g} (start front) -> {s['hypervolume']:.4g} "
-                      f"({s['hypervolume_reference']})")
-        for c in s["best"]:
-            console.print(f"best {c}: {s['best_start'][c]} -> {s['best'][c]}")
-        console.print(f"front {s['front_start']} -> {s['front']} designs; wrote {args.out}/optimized.parquet "
-                      f"and {args.out}/history.parquet")
+        print_optimize_summary(console, s, args.out)
     return 0
 
 

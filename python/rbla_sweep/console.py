@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from rich.console import Console
 
-__all__ = ["progress", "print_summary"]
+__all__ = ["progress", "print_summary", "print_optimize_summary"]
 
 
 class progress:
@@ -72,3 +72,14 @@ def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
     console.print(types)
     if out is not None:
         console.print(f"wrote {out}/designs.parquet and {out}/pareto.parquet")
+
+
+def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
+    console.print(f"[bold]{s['evaluations']:,}[/] evaluations in {s['wall_s']:.1f} s "
+                  f"({s['evaluations_per_s']:,.0f}/s), {s['generations']} generations of {s['population']:,}")
+    console.print(f"hypervolume {s['hypervolume_start']:.4g} (start front) -> {s['hypervolume']:.4g} "
+                  f"({s['hypervolume_reference']})")
+    for c in s["best"]:
+        console.print(f"best {c}: {s['best_start'][c]} -> {s['best'][c]}")
+    wrote = f"; wrote {out}/optimized.parquet and {out}/history.parquet" if out is not None else ""
+    console.print(f"front {s['front_start']} -> {s['front']} designs{wrote}")

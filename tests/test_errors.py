@@ -74,14 +74,14 @@ def test_given_designs_are_checked_and_named():
     ctx = _context()
     t = "torsion"
     good = rs.space.core_design(t, {k: v for k, v in rs.DEFAULT_DESIGNS[t].items() if k != "spring_type"})
-    assert rs._core.designs_chunk([(t, [good, good])], ctx)["design_id"].tolist() == [0, 1]
-    with pytest.raises(rs.ArgumentError, match=r"designs\[1\]: .*parameters"):
-        rs._core.designs_chunk([(t, [good, good[:-1]])], ctx)
+    assert rs._core.designs_chunk([(t, np.array([good, good]))], ctx)["design_id"].tolist() == [0, 1]
+    with pytest.raises(rs.ArgumentError, match=r"designs\[0\]: .*parameters"):
+        rs._core.designs_chunk([(t, np.array([good[:-1]]))], ctx)
     with pytest.raises(rs.ArgumentError, match=r"designs\[0\]\.material"):
-        rs._core.designs_chunk([(t, [[99.0, *good[1:]]])], ctx)
+        rs._core.designs_chunk([(t, np.array([[99.0, *good[1:]]]))], ctx)
     n = rs._core.spring_parameters(t).index("n_springs")
-    with pytest.raises(rs.ArgumentError, match=r"designs\[0\]\.n_springs: must be a whole number"):
-        rs._core.designs_chunk([(t, [[*good[:n], 1.5, *good[n + 1:]]])], ctx)
+    with pytest.raises(rs.ArgumentError, match=r"designs\[1\]\.n_springs: must be a whole number"):
+        rs._core.designs_chunk([(t, np.array([good, [*good[:n], 1.5, *good[n + 1:]]]))], ctx)
 
 
 @pytest.mark.parametrize("kw, field", [({"model": "nope"}, "model"), ({"policy": "x"}, "policy"),

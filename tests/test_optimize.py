@@ -11,15 +11,21 @@ import pyarrow.parquet as pq
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.optimize import ALGORITHM
 
 SMALL = dict(params={"spring_type": rs.Dimension(values=("extension", "torsion"))})
 
 
-def test_the_same_seed_gives_the_same_front():
-    a = rs.optimize(3000, seed=3, fatigue=False, **SMALL)
-    b = rs.optimize(3000, seed=3, fatigue=False, **SMALL)
+@pytest.mark.parametrize("algorithm", ["nsga2", "pymoo-nsga2"])
+def test_the_same_seed_gives_the_same_front(algorithm):
+    a = rs.optimize(3000, seed=3, fatigue=False, algorithm=algorithm, **SMALL)
+    b = rs.optimize(3000, seed=3, fatigue=False, algorithm=algorithm, **SMALL)
     assert a.pareto.equals(b.pareto) and a.history.equals(b.history)
+    assert a.pareto["feasible"].all() and a.summary["hypervolume"] >= a.summary["hypervolume_start"]
+
+
+def test_nsga3_runs_as_the_alternative():
+    r = rs.optimize(2000, seed=0, fatigue=False, algorithm="pymoo-nsga3", **SMALL)
+    assert r.pareto["feasible"].all() and r.summary["hypervolume"] >= r.summary["hypervolume_start"]
 
 
 def test_the_refined_front_is_feasible_and_no_worse_than_its_start():
@@ -50,7 +56,7 @@ def test_a_sweep_front_seeds_the_search_and_its_rows_stay(tmp_path):
     ids = set(r.pareto.filter(pl.col("origin") == "sweep")["design_id"])
     assert ids <= set(front["design_id"])
     meta = rs.read_metadata(tmp_path / "opt" / "optimized.parquet")
-    assert meta["optimize"]["algorithm"] == ALGORITHM and meta["optimize"]["start"] == str(out)
+    assert meta["optimize"]["algorithm"] == "nsga2" and meta["optimize"]["start"] == str(out)
     assert pq.read_schema(tmp_path / "opt" / "optimized.parquet").field("kappa").metadata[b"unit"] == "N·m/rad".encode()
     assert pl.read_parquet(tmp_path / "opt" / "history.parquet").height == r.history.height
     with pytest.raises(rs.ArgumentError, match="start: .*model thesis"):
@@ -59,7 +65,7 @@ def test_a_sweep_front_seeds_the_search_and_its_rows_stay(tmp_path):
 
 @pytest.mark.parametrize("kw, field", [({"evals": 50}, "evals"), ({"evals": "x"}, "evals"), ({"seed": -1}, "seed"),
                                        ({"objectives": [("nope", "max"), ("rbla_mass_kg", "min")]}, "objectives"),
-                                       ({"model": "x"}, "model")])
+                                       ({"model": "x"}, "model"), ({"algorithm": "x"}, "algorithm")])
 def test_bad_arguments_are_named(kw, field):
     evals = kw.pop("evals", 1000)
     with pytest.raises(rs.ArgumentError, match=field):
@@ -75,3 +81,20 @@ def test_the_command_line_writes_both_files_or_none(tmp_path):
                         capture_output=True, text=True)
     assert ok.returncode == 0, ok.stderr
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["history.parquet", "optimized.parquet"]
+
+
+def test_crowding_matches_pymoo_front_by_front():
+    import numpy as np
+    from pymoo.operators.survival.rank_and_crowding.metrics import calc_crowding_distance
+
+    import moocore
+    from rbla_sweep.nsga2 import _crowding
+
+    rng = np.random.default_rng(5)
+    f = rng.random((300, 3))
+    rank = moocore.pareto_rank(f)
+    ours = _crowding(f, rank)
+    for r in np.unique(rank):
+        members = np.flatnonzero(rank == r)
+        want = np.full(len(members), np.inf) if len(members) <= 2 else calc_crowding_distance(f[members])
+        np.testing.assert_allclose(ours[members], want, rtol=1e-12)

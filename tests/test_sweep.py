@@ -201,3 +201,16 @@ def test_ctrl_c_stops_and_leaves_no_files(tmp_path):
     _, err = p.communicate(timeout=300)
     assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err
     assert list(out.iterdir()) == []
+
+
+def test_a_design_worse_than_no_rbla_makes_no_front():
+    from rbla_sweep.tally import eligible
+
+    r = rs.grid(20_000, fatigue=False)
+    assert (r.pareto["mpg_gain_pct"] > 0).all()
+    # it is still a row of the table, just not on the front
+    assert (r.designs.filter(pl.col("feasible"))["mpg_gain_pct"] <= 0).any()
+    objs = [("fuel_saved_pct_combined", "max"), ("rbla_mass_kg", "min")]
+    values = np.array([[1.0, 10.0], [0.0, 5.0], [-2.0, 1.0], [np.nan, 1.0]])
+    assert eligible(values, objs).tolist() == [True, False, False, False]
+    assert eligible(values, [("fuel_j", "min"), ("rbla_mass_kg", "min")]).tolist() == [True, True, True, False]

@@ -142,7 +142,7 @@ def _cmd_optimize(args: argparse.Namespace) -> int:
             args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]), params=params,
             cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"], policy=settings["policy"],
             stress_model=settings["stress_model"], safety_factor=_number("safety-factor", settings["safety_factor"]),
-            objectives=settings["objectives"], out=args.out, progress=bar,
+            objectives=settings["objectives"], out=args.out, algorithm=args.algorithm, progress=bar,
         )
     s = r.summary
     if args.json:
@@ -386,6 +386,8 @@ def build_parser() -> argparse.ArgumentParser:
     o.add_argument("--from", dest="start", default=None, metavar="DIR", help="start from a sweep's front (default: a Sobol sample)")
     o.add_argument("--evals", default=None, help="evaluations in all, the start sample included (default 1e5)")
     o.add_argument("--seed", default=None, help="default 0")
+    o.add_argument("--algorithm", default="nsga2", choices=["nsga2", "pymoo-nsga2", "pymoo-nsga3"],
+                   help="nsga2 (on arrays; default), or pymoo's NSGA2 or NSGA3 through ask/tell")
     _run_options(o)
     o.set_defaults(func=_cmd_optimize, n=None, method=None, keep=None)
     i = sub.add_parser("inspect", help="one design of a sweep in detail, with its fatigue life")

@@ -13,7 +13,7 @@ from . import _core
 from .space import SPRING_TYPES
 
 __all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABLE", "frame", "empty_raw", "outcome_names",
-           "describe", "dictionary", "markdown", "KINDS"]
+           "describe", "dictionary", "is_saving", "markdown", "KINDS"]
 
 DESIGN_COLUMNS = tuple(_core.DESIGN_COLUMNS)  # the Rust chunk's design columns, in order
 OUTCOME_COLUMNS = (*_core.CYCLE_COLUMNS, "n_rb_engagements", "n_la_engagements")  # per cycle
@@ -53,6 +53,12 @@ def describe(name: str) -> dict[str, Any] | None:
             cycle = name[len(base) + 1:]
             return {**_BY_NAME[base], "name": name, "meaning": f"{_BY_NAME[base]['meaning']}, on {cycle}"}
     return None
+
+
+def is_saving(name: str) -> bool:
+    """Whether a column measures a saving against the base vehicle (≤ 0: worse than none)."""
+    d = describe(name)
+    return bool(d and d.get("saving"))
 
 
 def dictionary() -> list[dict[str, Any]]:

@@ -7,6 +7,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
+import numpy as np
+
 from . import _core
 from ._core import ArgumentError
 from .columns import frame
@@ -119,7 +121,7 @@ def evaluate_design(
                                  stress_model=stress_model, safety_factor=float(safety_factor))
     # the row a sweep writes, from the core's one-design entry point, and the design's checks
     own = _core.evaluate_design(t, params, context)  # checks the parameters, naming a bad one
-    raw = _core.designs_chunk([(t, [core_design(t, params)])], context)
+    raw = _core.designs_chunk([(t, np.array([core_design(t, params)]))], context)
     row = frame(raw, context.cycles, model).row(0, named=True)
     return {
         **row,

@@ -1,7 +1,8 @@
-"""A constrained multi-objective search beyond a sweep's grid: pymoo's NSGA-II (Deb et al.
-2002) through its ask/tell interface, one instance per sub-space (spring type × material,
-the categorical choices held fixed), every generation of every sub-space evaluated in one
-batch by the Rust core with each check's signed margin as a constraint G ≤ 0.
+"""A constrained multi-objective search beyond a sweep's grid: NSGA-II (Deb et al. 2002) on
+arrays (``nsga2.py``, pymoo's operators), or pymoo's own NSGA-II or NSGA-III through their
+ask/tell interface, one instance per sub-space (spring type × material, the categorical
+choices held fixed), every generation of every sub-space evaluated in one batch by the Rust
+core with each check's signed margin as a constraint G ≤ 0.
 
 The continuous parameters are searched in the unit cube (log-scaled where the space is
 log-spaced); ``n_springs`` and explicit level lists are repaired to their levels when
@@ -28,14 +29,21 @@ from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .io import atomic, documented, read_metadata
+from .nsga2 import NSGA2
 from .space import Dimension, materials_for, resolve_spaces
 from .sweep import MODELS, resolve_objectives, sample
-from .tally import pareto_mask
+from .tally import eligible, pareto_mask
 from .vehicles import resolve_vehicle
 
-__all__ = ["optimize", "OptimizeResult", "ALGORITHM"]
+__all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
 
-ALGORITHM = "pymoo NSGA-II (ask/tell), one per spring type x material"
+ALGORITHMS = {
+    "nsga2": "NSGA-II on arrays (rbla_sweep.nsga2: pymoo's SBX, PM and crowding, moocore's ranks)",
+    "pymoo-nsga2": "pymoo's NSGA2 through ask/tell",
+    # not reproducible from the seed: pymoo 0.6.2's NSGA3 tournament breaks ties in violation
+    # with a generator it does not seed (pymoo.operators.selection.tournament.compare)
+    "pymoo-nsga3": "pymoo's NSGA3 through ask/tell (Riesz s-energy reference directions)",
+}
 _EVEN_SHARE = 0.2  # of the budget split evenly between sub-spaces; the rest by front share
 
 
@@ -135,15 +143,18 @@ class _Evaluate:
 
     def __init__(self, context: _core.SweepContext, objs: list[tuple[str, str]], cycles: list[str]) -> None:
         self.context, self.objs, self.cycles = context, objs, cycles
+        self.feasible = 0  # feasible designs evaluated so far
 
     def __call__(self, batches: list[tuple[_Sub, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
         by_type: dict[str, list[np.ndarray]] = {}
         for sub, rows in batches:
             by_type.setdefault(sub.spring_type, []).append(rows)
-        parts = [(t, np.vstack(r).tolist()) for t, r in by_type.items()]
+        parts = [(t, np.ascontiguousarray(np.vstack(r))) for t, r in by_type.items()]
         raw = _core.designs_chunk(parts, self.context, margins=True)
         values = np.column_stack([_column(raw, c, self.cycles) for c, _ in self.objs])
         feasible = raw["violations"] == 0
+        self.feasible += int(feasible.sum())
+        feasible &= eligible(values, self.objs)  # what may make a front
         f, g = _minimise(values, self.objs), _constraints(raw["margins"])
         # back to the batches, in the order the parts were given
         start = {t: 0 for t in by_type}
@@ -187,13 +198,15 @@ def optimize(
     out: str | Path | None = None,
     fatigue: bool = True,
     annual_km: float = ANNUAL_KM,
+    algorithm: str = "nsga2",
     progress: Callable[[int, int], None] | None = None,
 ) -> OptimizeResult:
     """Searches the design space for a better front than a sweep's, with at most ``evals``
     evaluations in all (a start sample included). ``start``: a sweep's output folder whose
     front seeds the search (without it, a Sobol sample of a tenth of the budget does).
-    Options as for :func:`rbla_sweep.grid`; with ``out`` the refined front goes to
-    ``out/optimized.parquet`` and the history to ``out/history.parquet``.
+    ``algorithm``: one of :data:`ALGORITHMS`. Options as for :func:`rbla_sweep.grid`; with
+    ``out`` the refined front goes to ``out/optimized.parquet`` and the history to
+    ``out/history.parquet``.
 
     Examples
     --------
@@ -207,6 +220,8 @@ def optimize(
         raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
     if model not in MODELS:
         raise ArgumentError(f"model: must be one of {', '.join(MODELS)} (got {model!r})")
+    if algorithm not in ALGORITHMS:
+        raise ArgumentError(f"algorithm: must be one of {', '.join(ALGORITHMS)} (got {algorithm!r})")
     annual = check_annual_km(annual_km)
     cycs = resolve_cycles(cycle)
     names = [c.name for c in cycs]
@@ -235,9 +250,10 @@ def optimize(
     pops = np.maximum(8, np.round(share * per_gen)).astype(int)
     generations = max(1, budget // int(pops.sum()))
     evaluate = _Evaluate(context, objs, names)
-    algos = [_algorithm(s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i) for i, s in enumerate(subs)]
+    algos = [_algorithm(algorithm, s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i)
+             for i, s in enumerate(subs)]
     f0 = _minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
-    kept: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # (sub, generation, rows, minimised objectives) of feasible designs
+    kept: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # (sub, generation, rows, minimised objectives) of the designs that may make a front
     history = []
     front_f = f0
     lo = hi = None
@@ -246,10 +262,10 @@ def optimize(
         progress(done, total)
     for gen in range(1, generations + 1):
         asked = [a.ask() for a in algos]
-        batches = [(s, s.decode(p.get("X"))) for s, p in zip(subs, asked)]
+        batches = [(s, s.decode(u)) for s, u in zip(subs, asked)]
         results = evaluate(batches)
-        for i, (a, p, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
-            _tell(a, p, f, g)
+        for i, (a, u, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
+            a.tell(u, f, g)
             if ok.any():
                 kept.append((i, gen, rows[ok], f[ok]))
         new = np.vstack([f[ok] for f, _, ok in results if ok.any()] or [np.zeros((0, len(objs)))])
@@ -258,10 +274,11 @@ def optimize(
             ref = f0 if len(f0) else front_f
             lo, hi = ref.min(axis=0), ref.max(axis=0)
         n_gen = sum(len(f) for f, _, _ in results)
+        n_feasible, evaluate.feasible = evaluate.feasible, 0
         done += n_gen
         history.append({
             "generation": gen, "evaluations": done,
-            "feasible_share": float(sum(ok.sum() for _, _, ok in results) / n_gen),
+            "feasible_share": n_feasible / n_gen,
             "hypervolume": _hypervolume(front_f, lo, hi) if lo is not None else 0.0,
             **{f"best_{c}": float(_best(front_f[:, k], s)) if len(front_f) else None for k, (c, s) in enumerate(objs)},
         })
@@ -289,7 +306,7 @@ def optimize(
         "tool": "rbla-sweep", "version": _core.__version__, "cycle": names[0], "cycles": names, "vehicle": veh,
         "model": {"model": model, "policy": policy, "stress_model": stress_model, "safety_factor": safety_factor},
         "objectives": objs,
-        "optimize": {"algorithm": ALGORITHM, "evals": total, "seed": seed, "start": str(start) if start else "sobol",
+        "optimize": {"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed, "start": str(start) if start else "sobol",
                      "population_per_generation": int(pops.sum()), "generations": generations,
                      "even_share": _EVEN_SHARE, "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
     }
@@ -331,27 +348,48 @@ def _front(f: np.ndarray) -> np.ndarray:
     return f[_nondominated(f)]
 
 
-def _algorithm(sub: _Sub, pop: int, start: np.ndarray, n_obj: int, seed: int) -> Any:
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.problem import Problem
-    from pymoo.termination.max_gen import MaximumGenerationTermination
-
+def _algorithm(name: str, sub: _Sub, pop: int, start: np.ndarray, n_obj: int, seed: int) -> Any:
+    """A search of one sub-space: its start designs (a subset if more than the population,
+    else filled with uniform random points) and the algorithm's state."""
     rng = np.random.default_rng(seed)
     if len(start) > pop:
         start = start[np.linspace(0, len(start) - 1, pop).astype(int)]
     init = np.vstack([start, rng.random((pop - len(start), len(sub.free)))])
-    problem = Problem(n_var=len(sub.free), n_obj=n_obj, n_ieq_constr=len(_core.CHECKS), xl=0.0, xu=1.0)
-    algorithm = NSGA2(pop_size=pop, sampling=init, eliminate_duplicates=True)
-    algorithm.setup(problem, termination=MaximumGenerationTermination(10**9), seed=seed, verbose=False)
-    return algorithm
+    if name == "nsga2":
+        return NSGA2(len(sub.free), pop, init, seed)
+    return _Pymoo(name, len(sub.free), n_obj, pop, init, seed)
 
 
-def _tell(algorithm: Any, pop: Any, f: np.ndarray, g: np.ndarray) -> None:
-    from pymoo.core.evaluator import Evaluator
-    from pymoo.problems.static import StaticProblem
+class _Pymoo:
+    """A pymoo algorithm behind the same ask/tell as :class:`NSGA2`."""
 
-    Evaluator().eval(StaticProblem(algorithm.problem, F=f, G=g), pop)
-    algorithm.tell(infills=pop)
+    def __init__(self, name: str, n_var: int, n_obj: int, pop: int, init: np.ndarray, seed: int) -> None:
+        from pymoo.core.problem import Problem
+        from pymoo.termination.max_gen import MaximumGenerationTermination
+
+        problem = Problem(n_var=n_var, n_obj=n_obj, n_ieq_constr=len(_core.CHECKS), xl=0.0, xu=1.0)
+        if name == "pymoo-nsga2":
+            from pymoo.algorithms.moo.nsga2 import NSGA2 as Algorithm
+
+            self.algorithm = Algorithm(pop_size=pop, sampling=init, eliminate_duplicates=True)
+        else:
+            from pymoo.algorithms.moo.nsga3 import NSGA3
+            from pymoo.util.ref_dirs import get_reference_directions
+
+            dirs = get_reference_directions("energy", n_obj, max(pop, n_obj + 1), seed=1)
+            self.algorithm = NSGA3(ref_dirs=dirs, pop_size=pop, sampling=init, eliminate_duplicates=True)
+        self.algorithm.setup(problem, termination=MaximumGenerationTermination(10**9), seed=seed, verbose=False)
+        self.pop: Any = None
+    def ask(self) -> np.ndarray:
+        self.pop = self.algorithm.ask()
+        return np.asarray(self.pop.get("X"))
+
+    def tell(self, x: np.ndarray, f: np.ndarray, g: np.ndarray) -> None:
+        from pymoo.core.evaluator import Evaluator
+        from pymoo.problems.static import StaticProblem
+
+        Evaluator().eval(StaticProblem(self.algorithm.problem, F=f, G=g), self.pop)
+        self.algorithm.tell(infills=self.pop)
 
 
 def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list[tuple[str, str]],
@@ -390,7 +428,7 @@ def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.nda
         by_type: dict[str, list[tuple[int, np.ndarray]]] = {}
         for t, gen, rows in pieces:
             by_type.setdefault(t, []).append((gen, rows))
-        parts = [(t, np.vstack([r for _, r in v]).tolist()) for t, v in by_type.items()]
+        parts = [(t, np.ascontiguousarray(np.vstack([r for _, r in v]))) for t, v in by_type.items()]
         gens = np.concatenate([np.full(len(r), g) for v in by_type.values() for g, r in v]) if parts else np.zeros(0)
         if parts:
             # a searched design has no index in a sweep: design_id is null, origin says where it came from

@@ -11,24 +11,37 @@ import numpy as np
 import polars as pl
 
 from . import _core
+from .columns import is_saving
 from .space import SPRING_TYPES
 
-__all__ = ["Tally", "pareto_mask"]
+__all__ = ["Tally", "pareto_mask", "eligible"]
+
+
+def eligible(values: np.ndarray, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
+    """Which rows of objective values (n, k) may make a front: every value finite, and every
+    maximised saving (``mpg_gain_pct``, ``fuel_saved_pct``, ...) above 0: a design that does
+    worse than no RBLA at all is dominated by not fitting one."""
+    ok = np.isfinite(values).all(axis=1)
+    for k, (col, sense) in enumerate(objectives):
+        if sense == "max" and is_saving(col):
+            ok &= values[:, k] > 0
+    return ok
 
 
 def pareto_mask(df: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
-    """Non-dominated rows of ``df`` (NaN rows never are); duplicates in objective space
-    all stay, since they are distinct designs. moocore's O(n log n) dimension sweep."""
+    """Non-dominated rows of ``df`` among the :func:`eligible` ones; duplicates in
+    objective space all stay, since they are distinct designs. moocore's O(n log n)
+    dimension sweep."""
     import moocore
 
     if df.height == 0:
         return np.zeros(0, dtype=bool)
     pts = np.column_stack([df[c].to_numpy().astype(np.float64) for c, _ in objectives])
-    finite = np.isfinite(pts).all(axis=1)
+    ok = eligible(pts, objectives)
     mask = np.zeros(df.height, dtype=bool)
-    if finite.any():
+    if ok.any():
         maximise = [sense == "max" for _, sense in objectives]
-        mask[finite] = moocore.is_nondominated(pts[finite], maximise=maximise, keep_weakly=True)
+        mask[ok] = moocore.is_nondominated(pts[ok], maximise=maximise, keep_weakly=True)
     return mask
 
 

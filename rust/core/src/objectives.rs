@@ -26,20 +26,25 @@ pub struct Column<F> {
     pub value: F,
     /// NaN (null in the table) under the thesis model
     pub physical_only: bool,
+    /// a saving against the base vehicle: ≤ 0 means the RBLA does worse than none
+    pub saving: bool,
 }
 
 macro_rules! columns {
-    ($t:ty; $($name:literal, $unit:literal, $meaning:literal, $value:expr $(, $phys:ident)?;)*) => {
+    ($t:ty; $($name:literal, $unit:literal, $meaning:literal, $value:expr $(, $flag:ident)*;)*) => {
         [$(Column::<$t> {
             name: $name,
             unit: $unit,
             meaning: $meaning,
             value: $value,
-            physical_only: columns!(@phys $($phys)?),
+            physical_only: columns!(@has physical $($flag)*),
+            saving: columns!(@has saving $($flag)*),
         }),*]
     };
-    (@phys) => { false };
-    (@phys physical) => { true };
+    (@has $want:ident) => { false };
+    (@has physical physical $($rest:ident)*) => { true };
+    (@has saving saving $($rest:ident)*) => { true };
+    (@has $want:ident $other:ident $($rest:ident)*) => { columns!(@has $want $($rest)*) };
 }
 
 /// A design column's value from the design's parameters and its evaluation.
@@ -192,15 +197,15 @@ pub static CYCLE_COLUMNS: [Column<CycleValue>; 13] = columns![CycleValue;
     "e_la_j", "J", "E_LA, energy the spring returned to the wheel while launching", |r| r.e_la_j;
     "e_rb_wheel_j", "J", "braking work taken at the wheel, E_RB / η_RB", |r| r.e_rb_wheel_j;
     "e_la_spring_j", "J", "energy released by the spring, E_LA / η_LA", |r| r.e_la_spring_j;
-    "gain", "1", "E_LA / E_r, the share of the cycle's traction energy returned (thesis eq. 5.3)", |r| r.gain;
+    "gain", "1", "E_LA / E_r, the share of the cycle's traction energy returned (thesis eq. 5.3)", |r| r.gain, saving;
     "mpg", "mpg", "the thesis fuel-economy metric with the RBLA (eqs. 5.5-5.6)", |r| r.mpg;
-    "mpg_gain_pct", "%", "the thesis metric's gain over the base vehicle", |r| r.mpg_gain_pct;
+    "mpg_gain_pct", "%", "the thesis metric's gain over the base vehicle", |r| r.mpg_gain_pct, saving;
     "clutch_loss_j", "J", "clutch lock-up losses, ½ J_cs (R v̄ / r_w)² per engagement", |r| r.clutch_loss_j, physical;
     "e_la_net_j", "J", "E_LA at the wheel after the LA lock-up losses", |r| r.e_la_net_j, physical;
     "fuel_j", "J", "fuel energy over the cycle with the RBLA", |r| r.fuel_j, physical;
     "fuel_l_per_100km", "L/100 km", "fuel consumption with the RBLA", |r| r.fuel_l_per_100km, physical;
     "phys_mpg", "mpg", "fuel economy with the RBLA (physical model)", |r| r.phys_mpg, physical;
-    "fuel_saved_pct", "%", "fuel saved against the base vehicle", |r| r.fuel_saved_pct, physical;
+    "fuel_saved_pct", "%", "fuel saved against the base vehicle", |r| r.fuel_saved_pct, physical, saving;
 ];
 
 /// EPA combined fuel economy: 55% city (UDDS), 45% highway (HWFET), weighted by fuel per
@@ -249,9 +254,9 @@ pub fn run_row(cycles: &[CycleContext], rows: &[CycleRow]) -> RunRow {
 /// The run columns, in output order.
 pub static RUN_COLUMNS: [Column<RunValue>; 4] = columns![RunValue;
     "phys_mpg_combined", "mpg", "EPA combined fuel economy (55% UDDS, 45% HWFET by fuel per distance)", |r| r.phys_mpg_combined, physical;
-    "fuel_saved_pct_combined", "%", "fuel saved, EPA combined", |r| r.fuel_saved_pct_combined, physical;
-    "gain_worst", "1", "the least gain over the cycles", |r| r.gain_worst;
-    "fuel_saved_pct_worst", "%", "the least fuel saved over the cycles", |r| r.fuel_saved_pct_worst, physical;
+    "fuel_saved_pct_combined", "%", "fuel saved, EPA combined", |r| r.fuel_saved_pct_combined, physical, saving;
+    "gain_worst", "1", "the least gain over the cycles", |r| r.gain_worst, saving;
+    "fuel_saved_pct_worst", "%", "the least fuel saved over the cycles", |r| r.fuel_saved_pct_worst, physical, saving;
 ];
 
 /// The run columns of a run over cycles named `names`: none for one cycle; the combined
@@ -316,6 +321,18 @@ mod tests {
         assert!(names(&["udds"]).is_empty());
         assert_eq!(names(&["udds", "us06"]), ["gain_worst", "fuel_saved_pct_worst"]);
         assert_eq!(names(&["hwfet", "udds"]).len(), 4);
+    }
+
+    #[test]
+    fn flags_are_read() {
+        let flags = |name: &str| {
+            let c = CYCLE_COLUMNS.iter().find(|c| c.name == name).unwrap();
+            (c.physical_only, c.saving)
+        };
+        assert_eq!(flags("fuel_saved_pct"), (true, true));
+        assert_eq!(flags("mpg_gain_pct"), (false, true));
+        assert_eq!(flags("fuel_j"), (true, false));
+        assert_eq!(flags("e_la_j"), (false, false));
     }
 
     #[test]

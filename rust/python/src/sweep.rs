@@ -1,7 +1,7 @@
 //! Sweeps: the context built once per run (a Python object the chunks reuse), chunks of a
 //! grid, a sample or an explicit list of designs as dicts of arrays, and the column table.
 
-use numpy::{IntoPyArray, PyArrayMethods};
+use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -152,8 +152,8 @@ pub fn sample_chunk<'py>(
     chunk_dict(py, &Typed::new(parts)?, context, (start, end), false)
 }
 
-/// Evaluates given designs: one (spring type, designs) part per type, each design its
-/// type's parameters in their order (material as an index into the material table); the
+/// Evaluates given designs: one (spring type, designs matrix) part per type, each row a design's
+/// parameters in its type's order (material as an index into the material table); the
 /// rows a sweep writes, design_id numbering the designs in the order given, and with
 /// `margins` a (designs, checks) matrix of each check's signed margin (≤ 0 passes, −inf
 /// where it does not apply).
@@ -161,7 +161,7 @@ pub fn sample_chunk<'py>(
 #[pyo3(signature = (parts, context, *, margins=false))]
 pub fn designs_chunk<'py>(
     py: Python<'py>,
-    parts: Vec<(String, Vec<Vec<f64>>)>,
+    parts: Vec<(String, PyReadonlyArray2<'py, f64>)>,
     context: &Context,
     margins: bool,
 ) -> Res<Bound<'py, PyDict>> {
@@ -169,7 +169,8 @@ pub fn designs_chunk<'py>(
         .into_iter()
         .map(|(t, designs)| {
             let t = spring_type(&t)?;
-            Ok((t, Points::new(t, &designs)?))
+            let rows: Vec<Vec<f64>> = designs.as_array().rows().into_iter().map(|r| r.to_vec()).collect();
+            Ok((t, Points::new(t, &rows)?))
         })
         .collect::<Res<Vec<_>>>()?;
     let space = Typed::new(parts)?;
@@ -191,29 +192,31 @@ pub fn run_columns(cycles: Vec<String>) -> Vec<&'static str> {
 }
 
 /// Every output column the core defines, as dicts of name, unit, meaning, kind ("code",
-/// "design", "cycle", "run" or "fatigue") and physical_only (null under the thesis model).
+/// "design", "cycle", "run" or "fatigue"), physical_only (null under the thesis model) and
+/// saving (a saving against the base vehicle: ≤ 0 is worse than no RBLA).
 #[pyfunction]
 pub fn column_table(py: Python<'_>) -> Res<Vec<Bound<'_, PyDict>>> {
-    let row = |name: &'static str, unit: &'static str, meaning: &'static str, kind: &'static str, physical: bool| {
+    let row = |name: &'static str, unit: &'static str, meaning: &'static str, kind: &'static str, (physical, saving)| {
         let d = dict(py, [("name", name), ("unit", unit), ("meaning", meaning), ("kind", kind)])?;
         d.set_item("physical_only", physical)?;
+        d.set_item("saving", saving)?;
         Res::Ok(d)
     };
     let mut out = Vec::new();
     for c in &CODE_COLUMNS {
-        out.push(row(c.name, c.unit, c.meaning, "code", false)?);
+        out.push(row(c.name, c.unit, c.meaning, "code", (false, false))?);
     }
     for c in &DESIGN_COLUMNS {
-        out.push(row(c.name, c.unit, c.meaning, "design", c.physical_only)?);
+        out.push(row(c.name, c.unit, c.meaning, "design", (c.physical_only, c.saving))?);
     }
     for c in &CYCLE_COLUMNS {
-        out.push(row(c.name, c.unit, c.meaning, "cycle", c.physical_only)?);
+        out.push(row(c.name, c.unit, c.meaning, "cycle", (c.physical_only, c.saving))?);
     }
     for c in &RUN_COLUMNS {
-        out.push(row(c.name, c.unit, c.meaning, "run", c.physical_only)?);
+        out.push(row(c.name, c.unit, c.meaning, "run", (c.physical_only, c.saving))?);
     }
     for c in &FATIGUE_COLUMNS {
-        out.push(row(c.name, c.unit, c.meaning, "fatigue", false)?);
+        out.push(row(c.name, c.unit, c.meaning, "fatigue", (false, false))?);
     }
     Ok(out)
 }

@@ -98,3 +98,17 @@ def test_crowding_matches_pymoo_front_by_front():
         members = np.flatnonzero(rank == r)
         want = np.full(len(members), np.inf) if len(members) <= 2 else calc_crowding_distance(f[members])
         np.testing.assert_allclose(ours[members], want, rtol=1e-12)
+
+
+def test_one_objective_is_polished_and_says_what_binds():
+    thesis = dict(params={"spring_type": rs.Dimension(values=("extension",)), "n_springs": rs.Dimension(values=(1,))},
+                  stress_model="thesis", objectives=[("mpg_gain_pct", "max")], fatigue=False)
+    r = rs.optimize(6000, seed=2, **thesis)
+    s = r.summary
+    assert s["evaluations"] <= 6000 and s["polish"]
+    for p in s["polish"]:
+        assert p["end"] is None or p["end"] >= p["start"] - 1e-9  # never worse than where it started
+        assert set(p["active_checks"]) <= set(rs.CHECKS)
+    assert r.pareto.height >= 1 and r.pareto["feasible"].all()
+    best = max(p["end"] for p in s["polish"] if p["end"] is not None)
+    assert s["best"]["mpg_gain_pct"] >= best - 1e-9

@@ -81,5 +81,9 @@ def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None)
                   f"({s['hypervolume_reference']})")
     for c in s["best"]:
         console.print(f"best {c}: {s['best_start'][c]} -> {s['best'][c]}")
+    for p in s.get("polish", []):
+        end = f"{p['end']:.6g}" if p["end"] is not None else "no feasible iterate"
+        console.print(f"polish {p['subspace']}: {p['start']:.6g} -> {end}; active checks: "
+                      f"{', '.join(p['active_checks']) or 'none'}; binding bounds: {', '.join(p['binding_bounds']) or 'none'}")
     wrote = f"; wrote {out}/optimized.parquet and {out}/history.parquet" if out is not None else ""
     console.print(f"front {s['front_start']} -> {s['front']} designs{wrote}")

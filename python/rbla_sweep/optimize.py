@@ -30,6 +30,7 @@ from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .io import atomic, documented, read_metadata
 from .nsga2 import NSGA2
+from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
 from .sweep import MODELS, resolve_objectives, sample
 from .tally import eligible, pareto_mask
@@ -245,7 +246,9 @@ def optimize(
         raise ArgumentError("params: every dimension is fixed; there is nothing to search")
     counts = np.array([s.rows_of(front0).height for s in subs], dtype=float)
     share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * (counts / counts.sum() if counts.sum() else 1 / len(subs))
-    budget = total - used
+    # one objective: 5% of the budget for the local polish of the best designs found
+    reserve = total // 20 if len(objs) == 1 else 0
+    budget = total - used - reserve
     per_gen = int(np.clip(budget // 40, 50, 20_000))
     pops = np.maximum(8, np.round(share * per_gen)).astype(int)
     generations = max(1, budget // int(pops.sum()))
@@ -253,7 +256,8 @@ def optimize(
     algos = [_algorithm(algorithm, s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i)
              for i, s in enumerate(subs)]
     f0 = _minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
-    kept: list[tuple[int, int, np.ndarray, np.ndarray]] = []  # (sub, generation, rows, minimised objectives) of the designs that may make a front
+    # (sub, generation, rows, minimised objectives, unit-cube points) of the designs that may make a front
+    kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]] = []
     history = []
     front_f = f0
     lo = hi = None
@@ -267,7 +271,7 @@ def optimize(
         for i, (a, u, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
             a.tell(u, f, g)
             if ok.any():
-                kept.append((i, gen, rows[ok], f[ok]))
+                kept.append((i, gen, rows[ok], f[ok], u[ok]))
         new = np.vstack([f[ok] for f, _, ok in results if ok.any()] or [np.zeros((0, len(objs)))])
         front_f = _front(np.vstack([front_f, new]))
         if lo is None and len(front_f):
@@ -284,8 +288,12 @@ def optimize(
         })
         if progress is not None:
             progress(done, total)
+    polished = []
+    if reserve and kept:
+        polished, spent = _polish_best(kept, subs, evaluate, reserve, generations + 1)
+        done += spent
     # the refined front: the start front and every feasible design searched, re-evaluated as rows
-    pareto = _refined(front0, kept, subs, context, names, model, objs)
+    pareto = _refined(front0, kept, subs, context, names, model, objs, generations)
     if fatigue:
         pareto = fatigue_columns(pareto, cycle=cycs[0], vehicle=veh, model=model, policy=policy,
                                  stress_model=stress_model, safety_factor=safety_factor, annual_km=annual)
@@ -301,6 +309,7 @@ def optimize(
         "best_start": {c: _best_of(front0, c, s) for c, s in objs},
         "best": {c: _best_of(pareto, c, s) for c, s in objs},
         "subspaces": {f"{s.spring_type}/{s.material}": int(p) for s, p in zip(subs, pops)},
+        "polish": polished,
     }
     metadata = {
         "tool": "rbla-sweep", "version": _core.__version__, "cycle": names[0], "cycles": names, "vehicle": veh,
@@ -314,6 +323,30 @@ def optimize(
     if out is not None:
         _write(Path(out), pareto, hist, metadata, summary)
     return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
+
+
+def _polish_best(kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[_Sub],
+                 evaluate: _Evaluate, budget: int, generation: int, starts: int = 3) -> tuple[list[dict[str, Any]], int]:
+    """Polishes the best ``starts`` designs of distinct sub-spaces; their results join
+    ``kept`` as ``generation``. Returns what each polish reports and the evaluations spent."""
+    best: dict[int, tuple[float, np.ndarray]] = {}
+    for i, _, _, f, u in kept:
+        j = int(np.argmin(f[:, 0]))
+        if i not in best or f[j, 0] < best[i][0]:
+            best[i] = (float(f[j, 0]), u[j])
+    order = sorted(best, key=lambda i: best[i][0])[:starts]
+    reports, spent = [], 0
+    for n, i in enumerate(order):
+        p = polish(subs[i], best[i][1], evaluate, (budget - spent) // (len(order) - n))
+        spent += p.evaluations
+        if p.feasible:
+            kept.append((i, generation, p.row[None, :], np.array([[p.f]]), p.u[None, :]))
+        sense = evaluate.objs[0][1]
+        value = (lambda v: -v if sense == "max" else v)
+        reports.append({"subspace": f"{subs[i].spring_type}/{subs[i].material}", "start": value(best[i][0]),
+                        "end": value(p.f) if p.feasible else None, "active_checks": p.active,
+                        "binding_bounds": p.binding, "evaluations": p.evaluations})
+    return reports, spent
 
 
 def _evals(n: Any) -> int:
@@ -411,16 +444,18 @@ def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list
     return front.select([c for c in frame(empty_raw(cycles), cycles, model).columns])
 
 
-def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.ndarray]], subs: list[_Sub],
-             context: _core.SweepContext, cycles: list[str], model: str, objs: list[tuple[str, str]]) -> pl.DataFrame:
-    """The front of the start front and every feasible design searched, as full rows."""
+def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[_Sub],
+             context: _core.SweepContext, cycles: list[str], model: str, objs: list[tuple[str, str]],
+             last: int) -> pl.DataFrame:
+    """The front of the start front and every feasible design searched or polished (after
+    generation ``last``), as full rows."""
     start = front0.with_columns(pl.lit("sweep").alias("origin"), pl.lit(0, pl.Int64).alias("generation"))
     if kept:
         f = np.vstack([k[3] for k in kept])
         keep = _nondominated(f)
         pieces = []
         at = 0
-        for i, gen, rows, fk in kept:
+        for i, gen, rows, fk, _ in kept:
             m = keep[at:at + len(fk)]
             at += len(fk)
             if m.any():
@@ -431,10 +466,12 @@ def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.nda
         parts = [(t, np.ascontiguousarray(np.vstack([r for _, r in v]))) for t, v in by_type.items()]
         gens = np.concatenate([np.full(len(r), g) for v in by_type.values() for g, r in v]) if parts else np.zeros(0)
         if parts:
-            # a searched design has no index in a sweep: design_id is null, origin says where it came from
+            # a searched design has no index in a sweep: design_id is null, origin says where it came
+            # from (the polish's generation is the one after the search's last)
             found = frame(_core.designs_chunk(parts, context), cycles, model).with_columns(
-                pl.lit(None, pl.Int64).alias("design_id"), pl.lit("search").alias("origin"),
-                pl.Series("generation", gens.astype(np.int64)))
+                pl.lit(None, pl.Int64).alias("design_id"), pl.Series("generation", gens.astype(np.int64)))
+            found = found.with_columns(origin=pl.when(pl.col("generation") > last).then(pl.lit("polish"))
+                                       .otherwise(pl.lit("search")))
             start = pl.concat([start, found.select(start.columns)])
     both = start.filter(pl.col("feasible"))
     front = both.filter(pl.Series(pareto_mask(both, objs)))

@@ -53,7 +53,8 @@ class SweepResult:
 def resolve_objectives(objectives: Sequence[tuple[str, str]] | None, empty: pl.DataFrame,
                        model: str) -> list[tuple[str, str]]:
     """The objectives of a run (default: the model's figure of merit, combined over UDDS and
-    HWFET when both run, then mass and length), checked against the run's table ``empty``."""
+    HWFET when both run, then mass and length), checked against the run's table ``empty``.
+    One objective is allowed: its front is the best design (and its ties)."""
     if objectives:
         objs = list(objectives)
     else:  # the model's own figure of merit, combined over UDDS and HWFET when both run
@@ -66,8 +67,8 @@ def resolve_objectives(objectives: Sequence[tuple[str, str]] | None, empty: pl.D
             raise ArgumentError(f"objectives: unknown or non-numeric column {col!r}; known: {', '.join(sorted(known))}")
         if sense not in ("min", "max"):
             raise ArgumentError(f"objectives: sense of {col} must be 'min' or 'max' (got {sense!r})")
-    if len(objs) < 2:
-        raise ArgumentError("objectives: need at least two")
+    if len({c for c, _ in objs}) < len(objs):
+        raise ArgumentError(f"objectives: a column given twice ({', '.join(c for c, _ in objs)})")
     return objs
 
 

@@ -112,3 +112,14 @@ def test_one_objective_is_polished_and_says_what_binds():
     assert r.pareto.height >= 1 and r.pareto["feasible"].all()
     best = max(p["end"] for p in s["polish"] if p["end"] is not None)
     assert s["best"]["mpg_gain_pct"] >= best - 1e-9
+
+
+def test_report_and_plot_read_an_optimize_output(tmp_path):
+    out = tmp_path / "o"
+    rs.optimize(1500, seed=0, out=out, fatigue=False, **SMALL)
+    cli = [sys.executable, "-m", "rbla_sweep.cli"]
+    for args in (["report", str(out), "-o", str(tmp_path / "r.html")], ["plot", "pareto", str(out), "-o", str(tmp_path / "f.png")]):
+        r = subprocess.run([*cli, *args], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+    assert "search" in (tmp_path / "r.html").read_text() or (tmp_path / "r.html").stat().st_size > 0
+    assert (tmp_path / "f.png").stat().st_size > 0

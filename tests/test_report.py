@@ -82,5 +82,5 @@ def test_report_in_a_real_browser(report, tmp_path):
 def test_report_errors(tmp_path):
     r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(tmp_path), "-o", str(tmp_path / "r.html")],
                        capture_output=True, text=True)
-    assert r.returncode == 2 and "not a finished sweep output folder" in r.stderr
+    assert r.returncode == 2 and "not a finished sweep or optimize output folder" in r.stderr
     assert not (tmp_path / "r.html").exists()

@@ -17,7 +17,7 @@ import pyarrow.parquet as pq
 from . import _core
 from .columns import DESIGN_COLUMNS, describe
 
-__all__ = ["temporary", "atomic", "read_metadata", "documented", "DICTIONARY_COLUMNS"]
+__all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "DICTIONARY_COLUMNS"]
 
 # Columns with few distinct values (the swept levels, names, flags, counts): dictionary
 # encoding shrinks them. The computed float columns are nearly all distinct, and trying a
@@ -57,6 +57,17 @@ def atomic(path: Path) -> Iterator[Path]:
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def front_file(folder: str | Path) -> Path:
+    """The front an output folder holds: a sweep's pareto.parquet, else an optimize run's
+    optimized.parquet; an ArgumentError names the folder when it has neither."""
+    folder = Path(folder)
+    for name in ("pareto.parquet", "optimized.parquet"):
+        if (folder / name).exists():
+            return folder / name
+    raise _core.ArgumentError(f"{str(folder)!r}: no pareto.parquet or optimized.parquet "
+                              "(not a finished sweep or optimize output folder)")
 
 
 def read_metadata(path: str | Path) -> dict[str, Any]:

@@ -245,7 +245,8 @@ def optimize(
     if not subs:
         raise ArgumentError("params: every dimension is fixed; there is nothing to search")
     counts = np.array([s.rows_of(front0).height for s in subs], dtype=float)
-    share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * (counts / counts.sum() if counts.sum() else 1 / len(subs))
+    by_front = counts / counts.sum() if counts.sum() else np.full(len(subs), 1 / len(subs))
+    share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * by_front
     # one objective: 5% of the budget for the local polish of the best designs found
     reserve = total // 20 if len(objs) == 1 else 0
     budget = total - used - reserve

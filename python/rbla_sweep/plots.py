@@ -17,7 +17,7 @@ import polars as pl  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from ._core import ArgumentError  # noqa: E402
-from .io import read_metadata  # noqa: E402
+from .io import front_file, read_metadata  # noqa: E402
 from .space import SPRING_TYPES  # noqa: E402
 from .sweep import SweepResult  # noqa: E402
 
@@ -45,15 +45,14 @@ def _label(col: str) -> str:
 
 
 def _load(source: Any) -> tuple[pl.DataFrame, pl.DataFrame | None, dict[str, Any]]:
-    """(front, feasible cloud or None, metadata) from a SweepResult or an output folder."""
+    """(front, feasible cloud or None, metadata) from a SweepResult or an output folder (a
+    sweep's, or an optimize run's: its refined front, no cloud)."""
 
     if isinstance(source, SweepResult):
         cloud = source.designs.filter(pl.col("feasible")) if source.designs is not None else None
         return source.pareto, cloud, source.metadata
     folder = Path(source)
-    pareto = folder / "pareto.parquet"
-    if not pareto.exists():
-        raise ArgumentError(f"{str(folder)!r}: no pareto.parquet (not a finished sweep output folder)")
+    pareto = front_file(folder)
     files = [str(folder / "designs.parquet")] if (folder / "designs.parquet").exists() else (
         [str(p) for p in sorted((folder / "designs").glob("part-*.parquet"))])
     cloud = None

@@ -22,7 +22,7 @@ import polars as pl
 
 from ._core import ArgumentError
 from .inspection import inspect
-from .io import atomic, read_metadata
+from .io import atomic, front_file, read_metadata
 from .plots import inspect_figure
 from .space import SPRING_TYPES
 
@@ -39,15 +39,20 @@ def _png(fig: Any) -> str:
     return base64.b64encode(buf.getvalue()).decode()
 
 
+def _name(row: dict) -> str:
+    """How the report names a design: its sweep index, or where an optimize run found it."""
+    if row.get("design_id") is not None:
+        return f"design {row['design_id']}"
+    return f"{row.get('origin', 'searched')} design, generation {row.get('generation')}"
+
+
 def report_html(folder: str | Path) -> str:
     """The report of the sweep in ``folder`` as one HTML string."""
     import matplotlib.pyplot as plt
     from plotly.offline import get_plotlyjs
 
     folder = Path(folder)
-    pareto = folder / "pareto.parquet"
-    if not pareto.exists():
-        raise ArgumentError(f"{str(folder)!r}: no pareto.parquet (not a finished sweep output folder)")
+    pareto = front_file(folder)  # a sweep's front or an optimize run's refined front
     front = pl.read_parquet(pareto)
     meta = read_metadata(pareto)
     import pyarrow.parquet as pq
@@ -60,17 +65,19 @@ def report_html(folder: str | Path) -> str:
     cols = [c for c in _TABLE_COLUMNS if c in front.columns and (front.height == 0 or front[c].null_count() < front.height)]
     if y_col not in cols:
         cols.insert(4, y_col)
+    if "origin" in front.columns:  # an optimize run's front: where each design came from
+        cols[1:1] = ["origin", "generation"]
     # JSON has no NaN or infinity: a non-finite figure (an infinite fatigue life) shows as null
-    rows = [{k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in r.items()}
-            for r in front.select(cols).to_dicts()]
+    rows = [{"key": i, **{k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in r.items()}}
+            for i, r in enumerate(front.select(cols).to_dicts())]
     traces = []
     for t in SPRING_TYPES:
         mine = [r for r in rows if r["spring_type"] == t]
         if mine:
             traces.append({"type": "scatter", "mode": "markers", "name": t,
                            "x": [r[x_col] for r in mine], "y": [r[y_col] for r in mine],
-                           "customdata": [r["design_id"] for r in mine],
-                           "text": [f"design {r['design_id']}<br>{t}, {r['material']}" for r in mine],
+                           "customdata": [r["key"] for r in mine],
+                           "text": [f"{_name(r)}<br>{t}, {r['material']}" for r in mine],
                            "hovertemplate": "%{text}<br>" + x_col + " %{x:.4g}<br>" + y_col + " %{y:.4g}<extra></extra>",
                            "marker": {"size": 8, "line": {"width": 0.5, "color": "#333"}}})
     layout = {"xaxis": {"title": {"text": x_col}}, "yaxis": {"title": {"text": y_col}}, "hovermode": "closest",
@@ -78,7 +85,7 @@ def report_html(folder: str | Path) -> str:
     pictures = []
     best = summary.get("best", {})
     for objective, row in best.items():
-        if not row:
+        if not isinstance(row, dict):  # none, or an optimize run's best value (no sweep row to inspect)
             continue
         fig = inspect_figure(inspect(folder, design_id=int(row["design_id"])))
         pictures.append((objective, int(row["design_id"]), _png(fig)))
@@ -150,16 +157,16 @@ figure { display: inline-block; margin: 0.5em; } img { max-width: 560px; }
 <script>
 "use strict";
 const data = JSON.parse(document.getElementById("data").textContent);
-const byId = new Map(data.rows.map(r => [r.design_id, r]));
+const byKey = new Map(data.rows.map(r => [r.key, r]));
 const fmt = v => v === null ? "–" : (typeof v === "number" && !Number.isInteger(v)) ? v.toPrecision(5) : String(v);
-function select(id) {
-  const r = byId.get(id);
+function select(key) {
+  const r = byKey.get(key);
   if (!r) return;
   document.getElementById("detail").innerHTML = "<table>" + data.columns.map(
     c => "<tr><th>" + c + "</th><td>" + fmt(r[c]) + "</td></tr>").join("") + "</table>";
-  document.getElementById("detail").dataset.designId = String(id);
+  document.getElementById("detail").dataset.designId = String(r.design_id);
   for (const tr of document.querySelectorAll("#front-table tbody tr"))
-    tr.classList.toggle("selected", tr.dataset.id === String(id));
+    tr.classList.toggle("selected", tr.dataset.key === String(key));
 }
 let sortKey = data.columns[0], ascending = true;
 function renderTable() {
@@ -170,14 +177,14 @@ function renderTable() {
   });
   const head = "<thead><tr>" + data.columns.map(c => "<th data-col='" + c + "'>" + c +
     (c === sortKey ? (ascending ? " ▲" : " ▼") : "") + "</th>").join("") + "</tr></thead>";
-  const body = "<tbody>" + rows.map(r => "<tr data-id='" + r.design_id + "'>" +
+  const body = "<tbody>" + rows.map(r => "<tr data-key='" + r.key + "' data-id='" + r.design_id + "'>" +
     data.columns.map(c => "<td>" + fmt(r[c]) + "</td>").join("") + "</tr>").join("") + "</tbody>";
   const t = document.getElementById("front-table");
   t.innerHTML = head + body;
   for (const th of t.querySelectorAll("th")) th.onclick = () => {
     ascending = th.dataset.col === sortKey ? !ascending : true; sortKey = th.dataset.col; renderTable();
   };
-  for (const tr of t.querySelectorAll("tbody tr")) tr.onclick = () => select(Number(tr.dataset.id));
+  for (const tr of t.querySelectorAll("tbody tr")) tr.onclick = () => select(Number(tr.dataset.key));
 }
 renderTable();
 const plot = document.getElementById("front");

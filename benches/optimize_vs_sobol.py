@@ -1,0 +1,78 @@
+"""The optimiser against space-filling samples, the targets of issue 12, in one process:
+
+1. the thesis problem (thesis sedan, UDDS, thesis model, one extension spring, lockup,
+   --stress-model thesis, maximise mpg_gain_pct): the best of `optimize` at 1e6 evaluations
+   against the best of a 1e7-design Sobol sample;
+2. the default three-objective problem: the hypervolume of the refined front at 1e6
+   evaluations against a 1e7-design Sobol sample's front (objectives normalised over the
+   union of the fronts compared, reference point 1.1 in each);
+3. the search's evaluations/s against the sweep's designs/s on the same problem;
+each for the default algorithm and the alternatives.
+
+    python benches/optimize_vs_sobol.py [--evals 1e6] [--sobol 1e7] [--alternatives pymoo-nsga2,pymoo-nsga3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import moocore
+import numpy as np
+
+import rbla_sweep as rs
+
+THESIS = dict(params={"spring_type": rs.Dimension(values=("extension",)), "n_springs": rs.Dimension(values=(1,))},
+              stress_model="thesis", objectives=[("mpg_gain_pct", "max")])
+
+
+def minimised(df, objs):
+    return np.column_stack([(-1 if s == "max" else 1) * df[c].to_numpy() for c, s in objs])
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--evals", type=float, default=1e6)
+    p.add_argument("--sobol", type=float, default=1e7)
+    p.add_argument("--alternatives", default="pymoo-nsga2,pymoo-nsga3")
+    a = p.parse_args()
+    evals, n_sobol = int(a.evals), int(a.sobol)
+    algorithms = ["nsga2", *[x for x in a.alternatives.split(",") if x]]
+
+    print(f"1. thesis problem, best mpg_gain_pct: Sobol {n_sobol:.0e} vs optimize {evals:.0e}")
+    t = time.perf_counter()
+    s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False, **THESIS)
+    ts = time.perf_counter() - t
+    sobol_best = s.pareto["mpg_gain_pct"].max()
+    print(f"   sobol          {sobol_best:8.4f} %   {ts:7.1f} s   {n_sobol / ts:12,.0f} designs/s")
+    for alg in algorithms:
+        t = time.perf_counter()
+        o = rs.optimize(evals, seed=0, fatigue=False, algorithm=alg, **THESIS)
+        to = time.perf_counter() - t
+        best = o.summary["best"]["mpg_gain_pct"]
+        print(f"   {alg:14s} {best:8.4f} %   {to:7.1f} s   {o.summary['evaluations'] / to:12,.0f} evals/s"
+              f"   ({'beats' if best > sobol_best else 'does not beat'} Sobol by {best - sobol_best:+.4f} points;"
+              f" evals/s {o.summary['evaluations'] / to / (n_sobol / ts):.2f}x the sample's designs/s)")
+
+    print(f"2. default problem, hypervolume: Sobol {n_sobol:.0e} vs optimize {evals:.0e}")
+    t = time.perf_counter()
+    s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False)
+    ts = time.perf_counter() - t
+    objs = s.metadata["objectives"]
+    fronts = {"sobol": (minimised(s.pareto, objs), ts, n_sobol)}
+    for alg in algorithms:
+        t = time.perf_counter()
+        o = rs.optimize(evals, seed=0, fatigue=False, algorithm=alg)
+        fronts[alg] = (minimised(o.pareto, objs), time.perf_counter() - t, o.summary["evaluations"])
+    union = np.vstack([f for f, _, _ in fronts.values()])
+    lo, hi = union.min(axis=0), union.max(axis=0)
+    ref = np.full(len(objs), 1.1)
+    for name, (f, w, n) in fronts.items():
+        hv = moocore.hypervolume((f - lo) / (hi - lo), ref=ref)
+        print(f"   {name:14s} hypervolume {hv:.4f}   front {len(f):6d}   {w:7.1f} s   {n / w:12,.0f} per s"
+              f"   ({n / w / (n_sobol / ts):.2f}x the sample's rate)")
+    print("   (normalised over the union of the fronts; reference point 1.1 in each objective)")
+
+
+if __name__ == "__main__":
+    main()

@@ -7,9 +7,11 @@
    evaluations against a 1e7-design Sobol sample's front (objectives normalised over the
    union of the fronts compared, reference point 1.1 in each);
 3. the search's evaluations/s against the sweep's designs/s on the same problem;
-each for the default algorithm and the alternatives.
+each for the default algorithm and the alternatives (pymoo's own algorithms are ~100x slower
+per evaluation, so they get --alt-evals, a tenth of the budget by default).
 
-    python benches/optimize_vs_sobol.py [--evals 1e6] [--sobol 1e7] [--alternatives pymoo-nsga2,pymoo-nsga3]
+    python benches/optimize_vs_sobol.py [--evals 1e6] [--alt-evals 1e5] [--sobol 1e7]
+                                        [--alternatives pymoo-nsga2,pymoo-nsga3] [--only 1|2]
 """
 
 from __future__ import annotations
@@ -34,12 +36,22 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--evals", type=float, default=1e6)
     p.add_argument("--sobol", type=float, default=1e7)
+    p.add_argument("--alt-evals", type=float, default=None)
     p.add_argument("--alternatives", default="pymoo-nsga2,pymoo-nsga3")
+    p.add_argument("--only", choices=["1", "2"], default=None)
     a = p.parse_args()
     evals, n_sobol = int(a.evals), int(a.sobol)
-    algorithms = ["nsga2", *[x for x in a.alternatives.split(",") if x]]
+    budget = {"nsga2": evals, **{x: int(a.alt_evals or evals // 10) for x in a.alternatives.split(",") if x}}
+    algorithms = list(budget)
+    if a.only != "2":
+        thesis(algorithms, budget, n_sobol)
+    if a.only != "1":
+        default(algorithms, budget, n_sobol)
 
-    print(f"1. thesis problem, best mpg_gain_pct: Sobol {n_sobol:.0e} vs optimize {evals:.0e}")
+
+def thesis(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
+
+    print(f"1. thesis problem, best mpg_gain_pct: Sobol {n_sobol:.0e} vs optimize")
     t = time.perf_counter()
     s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False, **THESIS)
     ts = time.perf_counter() - t
@@ -47,14 +59,17 @@ def main() -> None:
     print(f"   sobol          {sobol_best:8.4f} %   {ts:7.1f} s   {n_sobol / ts:12,.0f} designs/s")
     for alg in algorithms:
         t = time.perf_counter()
-        o = rs.optimize(evals, seed=0, fatigue=False, algorithm=alg, **THESIS)
+        o = rs.optimize(budget[alg], seed=0, fatigue=False, algorithm=alg, **THESIS)
         to = time.perf_counter() - t
         best = o.summary["best"]["mpg_gain_pct"]
-        print(f"   {alg:14s} {best:8.4f} %   {to:7.1f} s   {o.summary['evaluations'] / to:12,.0f} evals/s"
+        print(f"   {alg:14s} {budget[alg]:.0e} evals {best:8.4f} %   {to:7.1f} s   {o.summary['evaluations'] / to:12,.0f} evals/s"
               f"   ({'beats' if best > sobol_best else 'does not beat'} Sobol by {best - sobol_best:+.4f} points;"
               f" evals/s {o.summary['evaluations'] / to / (n_sobol / ts):.2f}x the sample's designs/s)")
 
-    print(f"2. default problem, hypervolume: Sobol {n_sobol:.0e} vs optimize {evals:.0e}")
+
+
+def default(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
+    print(f"2. default problem, hypervolume: Sobol {n_sobol:.0e} vs optimize")
     t = time.perf_counter()
     s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False)
     ts = time.perf_counter() - t
@@ -62,14 +77,14 @@ def main() -> None:
     fronts = {"sobol": (minimised(s.pareto, objs), ts, n_sobol)}
     for alg in algorithms:
         t = time.perf_counter()
-        o = rs.optimize(evals, seed=0, fatigue=False, algorithm=alg)
-        fronts[alg] = (minimised(o.pareto, objs), time.perf_counter() - t, o.summary["evaluations"])
+        o = rs.optimize(budget[alg], seed=0, fatigue=False, algorithm=alg)
+        fronts[f"{alg} {budget[alg]:.0e}"] = (minimised(o.pareto, objs), time.perf_counter() - t, o.summary["evaluations"])
     union = np.vstack([f for f, _, _ in fronts.values()])
     lo, hi = union.min(axis=0), union.max(axis=0)
     ref = np.full(len(objs), 1.1)
     for name, (f, w, n) in fronts.items():
         hv = moocore.hypervolume((f - lo) / (hi - lo), ref=ref)
-        print(f"   {name:14s} hypervolume {hv:.4f}   front {len(f):6d}   {w:7.1f} s   {n / w:12,.0f} per s"
+        print(f"   {name:20s} hypervolume {hv:.4f}   front {len(f):6d}   {w:7.1f} s   {n / w:12,.0f} per s"
               f"   ({n / w / (n_sobol / ts):.2f}x the sample's rate)")
     print("   (normalised over the union of the fronts; reference point 1.1 in each objective)")
 

@@ -6,7 +6,10 @@ limit 500 / 0.577 MPa) and initial tension, which the thesis did not model.
 
     python examples/thesis_study.py [N]      # N designs per study, default 1e6
 
-Prints one line per study: the best feasible design by mpg gain and what it weighs.
+Prints one line per study: the best feasible design by mpg gain and what it weighs; then
+the thesis' own method, a constrained optimiser (here `rs.optimize` with N evaluations and
+its SLSQP polish, where the thesis used fmincon) on the one-spring lockup problem, with the
+checks active at its optimum.
 """
 
 from __future__ import annotations
@@ -31,6 +34,22 @@ def best(n: int, label: str, params: dict, **kw: object) -> dict:
     return top
 
 
+def optimised(n: int, params: dict) -> None:
+    extension = dict([rs.space.parse_param("spring_type=extension", rs.DEFAULT_SPACE)])
+    r = rs.optimize(n, seed=0, stress_model="thesis", fatigue=False, objectives=[("mpg_gain_pct", "max")],
+                    params={**extension, **params})
+    top = r.pareto.sort("mpg_gain_pct", descending=True).row(0, named=True)
+    print(
+        f"{'one spring, lockup, optimised':44s} {top['mpg_gain_pct']:+6.2f} %  "
+        f"{top['mpg']:5.2f} mpg  RBLA {top['rbla_mass_kg']:6.1f} kg (springs {top['spring_mass_kg']:6.1f} kg)  "
+        f"E_LA/E_r {top['gain']:.3f}  ({n:,} evaluations, found by {top['origin']}, {r.summary['wall_s']:.1f} s)"
+    )
+    for p in r.summary["polish"]:
+        end = f"{p['end']:+.3f} %" if p["end"] is not None else "-"
+        print(f"  polish {p['subspace']:32s} {p['start']:+.3f} % -> {end}; active: "
+              f"{', '.join(p['active_checks']) or 'none'}; bounds: {', '.join(p['binding_bounds']) or 'none'}")
+
+
 def main() -> None:
     n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
     p = rs.space.parse_param
@@ -39,6 +58,7 @@ def main() -> None:
     top = best(n, "one spring, lockup (the thesis' device)", params=one_spring)
     best(n, "one spring, ideal torque modulation", params=one_spring, policy="ideal")
     best(n, "up to eight springs on the drum, lockup", params={})
+    optimised(n, params=one_spring)
     print("\nbest one-spring design:")
     for k in ("material", "wire_d_m", "coil_d_m", "active_coils", "drum_radius_m", "ratio_rb", "ratio_la",
               "axle_gear_rb_m", "axle_gear_la_m", "kappa", "theta_max", "theta_limit", "preload_nm",

@@ -14,4 +14,7 @@ def test_thesis_study_runs():
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     lines = [line for line in r.stdout.splitlines() if "%" in line]
-    assert lines[0].startswith("thesis: +8.39 %") and len(lines) == 4
+    assert lines[0].startswith("thesis: +8.39 %") and len(lines) >= 5
+    gain = {line[:44].strip(): float(line[44:].split("%")[0]) for line in lines[1:5]}
+    # the optimiser's best beats the sample's on the same problem
+    assert gain["one spring, lockup, optimised"] > gain["one spring, lockup (the thesis' device)"]

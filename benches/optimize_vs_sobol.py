@@ -59,7 +59,11 @@ def thesis(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
     print(f"   sobol          {sobol_best:8.4f} %   {ts:7.1f} s   {n_sobol / ts:12,.0f} designs/s")
     for alg in algorithms:
         t = time.perf_counter()
-        o = rs.optimize(budget[alg], seed=0, fatigue=False, algorithm=alg, **THESIS)
+        try:
+            o = rs.optimize(budget[alg], seed=0, fatigue=False, algorithm=alg, **THESIS)
+        except rs.ArgumentError as e:  # an algorithm that cannot take one objective
+            print(f"   {alg:14s} {e}")
+            continue
         to = time.perf_counter() - t
         best = o.summary["best"]["mpg_gain_pct"]
         print(f"   {alg:14s} {budget[alg]:.0e} evals {best:8.4f} %   {to:7.1f} s   {o.summary['evaluations'] / to:12,.0f} evals/s"

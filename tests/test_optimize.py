@@ -61,11 +61,16 @@ def test_a_sweep_front_seeds_the_search_and_its_rows_stay(tmp_path):
     assert pl.read_parquet(tmp_path / "opt" / "history.parquet").height == r.history.height
     with pytest.raises(rs.ArgumentError, match="start: .*model thesis"):
         rs.optimize(2000, start=out, model="physical", vehicle="midsize-sedan")
+    with pytest.raises(rs.ArgumentError, match="start: .*vehicle 'thesis-sedan'"):
+        rs.optimize(2000, start=out, vehicle="midsize-sedan")
+    with pytest.raises(rs.ArgumentError, match=r"start: no design .* \(spiral\)"):
+        rs.optimize(2000, start=out, params={"spring_type": rs.Dimension(values=("spiral",))})
 
 
 @pytest.mark.parametrize("kw, field", [({"evals": 50}, "evals"), ({"evals": "x"}, "evals"), ({"seed": -1}, "seed"),
                                        ({"objectives": [("nope", "max"), ("rbla_mass_kg", "min")]}, "objectives"),
-                                       ({"model": "x"}, "model"), ({"algorithm": "x"}, "algorithm")])
+                                       ({"model": "x"}, "model"), ({"algorithm": "x"}, "algorithm"),
+                                       ({"algorithm": "pymoo-nsga3", "objectives": [("mpg_gain_pct", "max")]}, "objectives")])
 def test_bad_arguments_are_named(kw, field):
     evals = kw.pop("evals", 1000)
     with pytest.raises(rs.ArgumentError, match=field):

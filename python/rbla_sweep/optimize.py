@@ -1,13 +1,13 @@
 """A constrained multi-objective search beyond a sweep's grid: NSGA-II (Deb et al. 2002) on
 arrays (``nsga2.py``, pymoo's operators), or pymoo's own NSGA-II or NSGA-III through their
-ask/tell interface, one instance per sub-space (spring type × material, the categorical
-choices held fixed), every generation of every sub-space evaluated in one batch by the Rust
-core with each check's signed margin as a constraint G ≤ 0.
+ask/tell interface, one instance per spring type (the material a categorical variable of
+it), every generation of every type evaluated in one batch by the Rust core with each
+check's signed margin as a constraint G ≤ 0.
 
 The continuous parameters are searched in the unit cube (log-scaled where the space is
 log-spaced); ``n_springs`` and explicit level lists are repaired to their levels when
 decoded. The search starts from a sweep's front (``start=DIR``) or from a Sobol sample of
-the same space (a tenth of the budget), and the budget is split between sub-spaces by their
+the same space (a tenth of the budget), and the budget is split between the types by their
 share of that front (80%) and evenly (20%)."""
 
 from __future__ import annotations
@@ -60,33 +60,45 @@ class OptimizeResult:
 
 
 class _Sub:
-    """One sub-space: a spring type and material, its other parameters free in [0, 1]
-    (or fixed where the space gives one level)."""
+    """One sub-space: a spring type and its materials (one, or several as a categorical
+    variable), its other parameters free in [0, 1] (or fixed where the space gives one
+    level). A free dimension with levels (a list, a count, the materials) snaps to them."""
 
-    def __init__(self, spring_type: str, material: str, space: dict[str, Dimension]) -> None:
-        self.spring_type, self.material = spring_type, material
+    def __init__(self, spring_type: str, materials: Sequence[str], space: dict[str, Dimension]) -> None:
+        self.spring_type, self.materials = spring_type, tuple(materials)
         self.names = list(_core.spring_parameters(spring_type))
-        self.code = float(_core.materials().index(material))
         self.free: list[tuple[int, Dimension]] = []
+        self.levels: list[np.ndarray | None] = []  # per free dimension: its levels as the core's values
         self.fixed = np.zeros(len(self.names))
+        codes = np.array([float(_core.materials().index(m)) for m in self.materials])
         for i, name in enumerate(self.names):
-            if name == "material":
-                self.fixed[i] = self.code
-                continue
             d = space[name]
-            levels = d.levels() if d.values is not None or d.count is not None else None
+            if name == "material":
+                levels: np.ndarray | None = codes
+            elif d.values is not None or d.count is not None:
+                levels = np.asarray(d.levels(), dtype=np.float64)
+            else:
+                levels = None
             if levels is not None and len(levels) == 1:
-                self.fixed[i] = float(levels[0])
+                self.fixed[i] = levels[0]
             else:
                 self.free.append((i, d))
+                self.levels.append(levels)
+
+    @property
+    def label(self) -> str:
+        return f"{self.spring_type}/{'|'.join(self.materials)}"
+
+    def continuous(self) -> list[int]:
+        """The free dimensions without levels (a local method may move them smoothly)."""
+        return [j for j, lv in enumerate(self.levels) if lv is None and not self.free[j][1].integer]
 
     def decode(self, u: np.ndarray) -> np.ndarray:
         """Unit-cube points (n, free) to the core's rows (n, parameters)."""
         rows = np.tile(self.fixed, (len(u), 1))
-        for j, (i, d) in enumerate(self.free):
+        for j, ((i, d), levels) in enumerate(zip(self.free, self.levels)):
             x = np.clip(u[:, j], 0.0, 1.0)
-            if d.values is not None or d.count is not None:
-                levels = np.asarray(d.levels(), dtype=np.float64)
+            if levels is not None:
                 rows[:, i] = levels[np.minimum((x * len(levels)).astype(int), len(levels) - 1)]
             elif d.log:
                 rows[:, i] = d.lo * (d.hi / d.lo) ** x
@@ -99,10 +111,11 @@ class _Sub:
     def encode(self, df: pl.DataFrame) -> np.ndarray:
         """A table's designs of this sub-space as unit-cube points."""
         u = np.zeros((df.height, len(self.free)))
-        for j, (i, d) in enumerate(self.free):
-            x = df[self.names[i]].cast(pl.Float64).to_numpy()
-            if d.values is not None or d.count is not None:
-                levels = np.asarray(d.levels(), dtype=np.float64)
+        for j, ((i, d), levels) in enumerate(zip(self.free, self.levels)):
+            col = df[self.names[i]]
+            x = (np.array([float(_core.materials().index(m)) for m in col]) if self.names[i] == "material"
+                 else col.cast(pl.Float64).to_numpy())
+            if levels is not None:
                 u[:, j] = (np.abs(x[:, None] - levels[None, :]).argmin(axis=1) + 0.5) / len(levels)
             elif d.log:
                 u[:, j] = np.log(x / d.lo) / np.log(d.hi / d.lo)
@@ -111,7 +124,7 @@ class _Sub:
         return np.clip(u, 0.0, 1.0)
 
     def rows_of(self, df: pl.DataFrame) -> pl.DataFrame:
-        return df.filter((pl.col("spring_type") == self.spring_type) & (pl.col("material") == self.material))
+        return df.filter(pl.col("spring_type") == self.spring_type, pl.col("material").is_in(list(self.materials)))
 
 
 def _column(raw: dict[str, Any], name: str, cycles: list[str]) -> np.ndarray:
@@ -228,6 +241,8 @@ def optimize(
     names = [c.name for c in cycs]
     veh = resolve_vehicle(vehicle)
     objs = resolve_objectives(objectives, frame(empty_raw(names), names, model), model)
+    if algorithm == "pymoo-nsga3" and len(objs) < 2:
+        raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")
     spaces = resolve_spaces(params)
     context = _core.SweepContext(veh, [c.arrays() for c in cycs], model=model, policy=policy,
                                  stress_model=stress_model, safety_factor=float(safety_factor))
@@ -236,11 +251,11 @@ def optimize(
     t0 = time.perf_counter()
     # the start: a sweep's front, or a Sobol sample's
     if start is not None:
-        front0, used = _start_front(Path(start), spaces, objs, names, model), 0
+        front0, used = _start_front(Path(start), spaces, objs, names, model, veh), 0
     else:
         used = max(1, total // 10)
         front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, **options).pareto
-    subs = [_Sub(t, m, sp) for t, sp in spaces.items() for m in sp["material"].levels() if m in materials_for(t)]
+    subs = [_Sub(t, [m for m in sp["material"].levels() if m in materials_for(t)], sp) for t, sp in spaces.items()]
     subs = [s for s in subs if s.free]
     if not subs:
         raise ArgumentError("params: every dimension is fixed; there is nothing to search")
@@ -309,7 +324,7 @@ def optimize(
         "front_start": front0.height, "front": pareto.height, "searched": searched,
         "best_start": {c: _best_of(front0, c, s) for c, s in objs},
         "best": {c: _best_of(pareto, c, s) for c, s in objs},
-        "subspaces": {f"{s.spring_type}/{s.material}": int(p) for s, p in zip(subs, pops)},
+        "subspaces": {s.label: int(p) for s, p in zip(subs, pops)},
         "polish": polished,
     }
     metadata = {
@@ -328,23 +343,32 @@ def optimize(
 
 def _polish_best(kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[_Sub],
                  evaluate: _Evaluate, budget: int, generation: int, starts: int = 3) -> tuple[list[dict[str, Any]], int]:
-    """Polishes the best ``starts`` designs of distinct sub-spaces; their results join
-    ``kept`` as ``generation``. Returns what each polish reports and the evaluations spent."""
-    best: dict[int, tuple[float, np.ndarray]] = {}
-    for i, _, _, f, u in kept:
-        j = int(np.argmin(f[:, 0]))
-        if i not in best or f[j, 0] < best[i][0]:
-            best[i] = (float(f[j, 0]), u[j])
-    order = sorted(best, key=lambda i: best[i][0])[:starts]
+    """Polishes the best designs of the ``starts`` best (spring type, material) pairs; their
+    results join ``kept`` as ``generation``. Returns what each polish reports and the
+    evaluations spent."""
+    best: dict[tuple[int, float], tuple[float, np.ndarray]] = {}
+    for i, _, rows, f, u in kept:
+        m = rows[:, subs[i].names.index("material")]
+        for code in np.unique(m):
+            at = np.flatnonzero(m == code)
+            j = at[int(np.argmin(f[at, 0]))]
+            key = (i, float(code))
+            if key not in best or f[j, 0] < best[key][0]:
+                best[key] = (float(f[j, 0]), u[j])
+    order = sorted(best, key=lambda k: best[k][0])[:starts]
+    sense = evaluate.objs[0][1]
+
+    def value(v: float) -> float:
+        return -v if sense == "max" else v
+
     reports, spent = [], 0
-    for n, i in enumerate(order):
-        p = polish(subs[i], best[i][1], evaluate, (budget - spent) // (len(order) - n))
+    for n, key in enumerate(order):
+        i, code = key
+        p = polish(subs[i], best[key][1], evaluate, (budget - spent) // (len(order) - n))
         spent += p.evaluations
         if p.feasible:
             kept.append((i, generation, p.row[None, :], np.array([[p.f]]), p.u[None, :]))
-        sense = evaluate.objs[0][1]
-        value = (lambda v: -v if sense == "max" else v)
-        reports.append({"subspace": f"{subs[i].spring_type}/{subs[i].material}", "start": value(best[i][0]),
+        reports.append({"subspace": f"{subs[i].spring_type}/{_core.materials()[int(code)]}", "start": value(best[key][0]),
                         "end": value(p.f) if p.feasible else None, "active_checks": p.active,
                         "binding_bounds": p.binding, "evaluations": p.evaluations})
     return reports, spent
@@ -427,7 +451,7 @@ class _Pymoo:
 
 
 def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list[tuple[str, str]],
-                 cycles: list[str], model: str) -> pl.DataFrame:
+                 cycles: list[str], model: str, vehicle: dict[str, Any]) -> pl.DataFrame:
     """The feasible front of a sweep's output folder, checked to be of this problem."""
     file = path / "pareto.parquet"
     try:
@@ -438,10 +462,16 @@ def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list
     if meta.get("cycles") != cycles or meta.get("model", {}).get("model") != model:
         raise ArgumentError(f"start: {str(path)!r} is a sweep of model {meta.get('model', {}).get('model')} over "
                             f"{meta.get('cycles')}, not of model {model} over {cycles}")
+    if json.dumps(meta.get("vehicle"), sort_keys=True, default=str) != json.dumps(vehicle, sort_keys=True, default=str):
+        raise ArgumentError(f"start: {str(path)!r} is a sweep of vehicle {meta.get('vehicle', {}).get('name')!r}, "
+                            f"not of {vehicle.get('name')!r}")
     missing = [c for c, _ in objs if c not in front.columns]
     if missing:
         raise ArgumentError(f"start: {str(path)!r} has no column {missing[0]!r}")
     front = front.filter(pl.col("spring_type").is_in(list(spaces)))
+    if front.height == 0:
+        raise ArgumentError(f"start: no design on the front of {str(path)!r} is of the spring types searched "
+                            f"({', '.join(spaces)})")
     return front.select([c for c in frame(empty_raw(cycles), cycles, model).columns])
 
 

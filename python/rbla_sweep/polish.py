@@ -46,7 +46,7 @@ def polish(sub: Any, u0: np.ndarray, evaluate: Callable[[list[tuple[Any, np.ndar
     from scipy.optimize import minimize
 
     # the continuous dimensions only: integers and level lists stay where the search left them
-    free = [j for j, (_, d) in enumerate(sub.free) if not (d.integer or d.values is not None or d.count is not None)]
+    free = sub.continuous()
     cache: dict[bytes, tuple[float, np.ndarray, np.ndarray, np.ndarray, bool]] = {}
     count = [0]
 

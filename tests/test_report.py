@@ -35,20 +35,26 @@ def test_report_is_self_contained(report):
     assert "Plotly.newPlot" in text
 
 
-@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
-def test_report_in_a_real_browser(report, tmp_path):
+def _driver():
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
-    from selenium.webdriver.common.by import By
-    from selenium.webdriver.support.ui import WebDriverWait
 
-    result, page = report
     opts = webdriver.ChromeOptions()
     opts.binary_location = CHROMIUM
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage", "--window-size=1300,1000"):
         opts.add_argument(a)
     opts.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
-    driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
+    return webdriver.Chrome(service=Service(DRIVER), options=opts)
+
+
+@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
+def test_report_in_a_real_browser(report, tmp_path):
+    from selenium import webdriver
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    result, page = report
+    driver = _driver()
     try:
         driver.get(page.as_uri())
         WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
@@ -84,3 +90,44 @@ def test_report_errors(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 2 and "not a finished sweep or optimize output folder" in r.stderr
     assert not (tmp_path / "r.html").exists()
+
+
+HOSTILE = "<img src=x onerror=document.body.dataset.xss=1>"
+
+
+@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
+def test_hostile_names_stay_text(tmp_path):
+    """A cycle file named like markup, its per-cycle column the first objective: the name
+    shows as text in the table, the detail view and the metadata, and runs nothing."""
+    from selenium import webdriver
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    cycle = tmp_path / f"{HOSTILE}.csv"
+    from importlib import resources
+
+    cycle.write_text(resources.files("rbla_sweep").joinpath("data/cycles/udds.csv").read_text())
+    out = tmp_path / "run"
+    rs.grid(3_000, cycle=["udds", str(cycle)], objectives=[(f"gain_{HOSTILE}", "max"), ("rbla_mass_kg", "min")],
+            out=out, fatigue=False)
+    page = tmp_path / "report.html"
+    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    text = page.read_text()
+    assert HOSTILE not in text.split('<script id="data"')[0]  # outside the JSON block only escaped
+    driver = _driver()
+    try:
+        driver.get(page.as_uri())
+        WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
+        rows = driver.find_elements(By.CSS_SELECTOR, "#front-table tbody tr")
+        assert rows
+        rows[0].click()
+        points = driver.find_elements(By.CSS_SELECTOR, "#front .scatterlayer .point")
+        webdriver.ActionChains(driver).move_to_element(points[0]).click().perform()
+        headers = [th.text for th in driver.find_elements(By.CSS_SELECTOR, "#front-table th")]
+        assert any(HOSTILE in h for h in headers)  # shown, as text
+        assert driver.execute_script("return document.body.dataset.xss") is None
+        assert not driver.find_elements(By.CSS_SELECTOR, "#front-table img, #detail img")
+    finally:
+        driver.quit()

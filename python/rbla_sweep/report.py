@@ -15,6 +15,7 @@ import html
 import io
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -77,10 +78,12 @@ def report_html(folder: str | Path) -> str:
             traces.append({"type": "scatter", "mode": "markers", "name": t,
                            "x": [r[x_col] for r in mine], "y": [r[y_col] for r in mine],
                            "customdata": [r["key"] for r in mine],
-                           "text": [f"{_name(r)}<br>{t}, {r['material']}" for r in mine],
-                           "hovertemplate": "%{text}<br>" + x_col + " %{x:.4g}<br>" + y_col + " %{y:.4g}<extra></extra>",
+                           "text": [f"{html.escape(_name(r))}<br>{t}, {html.escape(str(r['material']))}" for r in mine],
+                           "hovertemplate": "%{text}<br>" + html.escape(x_col) + " %{x:.4g}<br>" + html.escape(y_col)
+                                            + " %{y:.4g}<extra></extra>",
                            "marker": {"size": 8, "line": {"width": 0.5, "color": "#333"}}})
-    layout = {"xaxis": {"title": {"text": x_col}}, "yaxis": {"title": {"text": y_col}}, "hovermode": "closest",
+    layout = {"xaxis": {"title": {"text": html.escape(x_col)}}, "yaxis": {"title": {"text": html.escape(y_col)}},
+              "hovermode": "closest",
               "margin": {"t": 30}, "height": 480}
     pictures = []
     best = summary.get("best", {})
@@ -102,9 +105,8 @@ def report_html(folder: str | Path) -> str:
             f'<figure><img alt="design {i}" src="data:image/png;base64,{png}"><figcaption>best in '
             f"{html.escape(o)}: design {i}</figcaption></figure>" for o, i, png in pictures),
     }
-    for k, v in replacements.items():
-        page = page.replace(k, v)
-    return page
+    # one pass: a replacement's text (a vehicle named "@DATA@") is never scanned again
+    return re.sub("|".join(map(re.escape, replacements)), lambda m: replacements[m.group(0)], page)
 
 
 def _summary_table(s: dict[str, Any]) -> str:
@@ -158,12 +160,14 @@ figure { display: inline-block; margin: 0.5em; } img { max-width: 560px; }
 "use strict";
 const data = JSON.parse(document.getElementById("data").textContent);
 const byKey = new Map(data.rows.map(r => [r.key, r]));
-const fmt = v => v === null ? "–" : (typeof v === "number" && !Number.isInteger(v)) ? v.toPrecision(5) : String(v);
+// every string from the data (column names, values, names a user chose) goes in as text
+const esc = s => String(s).replace(/[&<>"']/g, ch => ({"&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;"})[ch]);
+const fmt = v => esc(v === null ? "–" : (typeof v === "number" && !Number.isInteger(v)) ? v.toPrecision(5) : String(v));
 function select(key) {
   const r = byKey.get(key);
   if (!r) return;
   document.getElementById("detail").innerHTML = "<table>" + data.columns.map(
-    c => "<tr><th>" + c + "</th><td>" + fmt(r[c]) + "</td></tr>").join("") + "</table>";
+    c => "<tr><th>" + esc(c) + "</th><td>" + fmt(r[c]) + "</td></tr>").join("") + "</table>";
   document.getElementById("detail").dataset.designId = String(r.design_id);
   for (const tr of document.querySelectorAll("#front-table tbody tr"))
     tr.classList.toggle("selected", tr.dataset.key === String(key));
@@ -175,14 +179,15 @@ function renderTable() {
     const c = (x === null) - (y === null) || (x < y ? -1 : x > y ? 1 : 0);
     return ascending ? c : -c;
   });
-  const head = "<thead><tr>" + data.columns.map(c => "<th data-col='" + c + "'>" + c +
+  const head = "<thead><tr>" + data.columns.map((c, i) => "<th data-i='" + i + "' data-col='" + esc(c) + "'>" + esc(c) +
     (c === sortKey ? (ascending ? " ▲" : " ▼") : "") + "</th>").join("") + "</tr></thead>";
-  const body = "<tbody>" + rows.map(r => "<tr data-key='" + r.key + "' data-id='" + r.design_id + "'>" +
+  const body = "<tbody>" + rows.map(r => "<tr data-key='" + Number(r.key) + "' data-id='" + esc(r.design_id) + "'>" +
     data.columns.map(c => "<td>" + fmt(r[c]) + "</td>").join("") + "</tr>").join("") + "</tbody>";
   const t = document.getElementById("front-table");
   t.innerHTML = head + body;
   for (const th of t.querySelectorAll("th")) th.onclick = () => {
-    ascending = th.dataset.col === sortKey ? !ascending : true; sortKey = th.dataset.col; renderTable();
+    const col = data.columns[Number(th.dataset.i)];
+    ascending = col === sortKey ? !ascending : true; sortKey = col; renderTable();
   };
   for (const tr of t.querySelectorAll("tbody tr")) tr.onclick = () => select(Number(tr.dataset.key));
 }

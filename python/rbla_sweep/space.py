@@ -121,6 +121,10 @@ DEFAULT_SPACE["material"] = Dimension(values=tuple(_MATERIALS))
 DEFAULT_SPACE = {k: DEFAULT_SPACE[k] for k in ["spring_type", *_core.PARAMETERS]}
 
 
+# most levels of one dimension: more would not be swept in a run a machine can finish
+MAX_LEVELS = 100_000
+
+
 def parse_param(text: str, space: dict[str, Dimension]) -> tuple[str, Dimension]:
     """``name=lo:hi:n``, ``name=lo:hi``, ``name=value`` or ``name=a,b,c``."""
     if "=" not in text:
@@ -143,20 +147,29 @@ def parse_param(text: str, space: dict[str, Dimension]) -> tuple[str, Dimension]
     except ValueError:
         raise ArgumentError(f"--param {name}: cannot parse {spec!r}; expected LO:HI[:N], VALUE or A,B,C") from None
     if parts is not None:
-        if len(parts) not in (2, 3) or (len(parts) == 3 and parts[2] != int(parts[2])):
+        if len(parts) not in (2, 3):
             raise ArgumentError(f"--param {name}: cannot parse {spec!r}; expected LO:HI[:N]")
         lo, hi = parts[0], parts[1]
-        count = int(parts[2]) if len(parts) == 3 else None
-        if count is not None and count < 1:
-            raise ArgumentError(f"--param {name}: level count must be >= 1 (got {count})")
+        count = None
+        if len(parts) == 3:
+            if not (math.isfinite(parts[2]) and parts[2] == int(parts[2]) and 1 <= parts[2] <= MAX_LEVELS):
+                raise ArgumentError(f"--param {name}: level count must be a whole number in 1..{MAX_LEVELS:,} "
+                                    f"(got {spec.split(':')[2]!r})")
+            count = int(parts[2])
         if not (math.isfinite(lo) and math.isfinite(hi)) or lo > hi:
-            raise ArgumentError(f"--param {name}: range {lo:g}:{hi:g} is empty or reversed")
+            raise ArgumentError(f"--param {name}: range {spec!r} is empty or reversed, or not finite")
         if lo <= 0:
             raise ArgumentError(f"--param {name}: values must be > 0 (got {lo:g})")
+        if base.integer and math.floor(hi) < math.ceil(lo):
+            raise ArgumentError(f"--param {name}: range {spec!r} holds no whole number")
         return name, Dimension(lo, hi, log=base.log, integer=base.integer, count=count, weight=base.weight)
     bad = [v for v in values if not (math.isfinite(v) and v > 0) or (base.integer and v != int(v))]
     if bad:
         raise ArgumentError(f"--param {name}: value {bad[0]} outside the dimension's domain")
+    if len(set(values)) < len(values):
+        raise ArgumentError(f"--param {name}: a value given twice in {spec!r}")
+    if len(values) > MAX_LEVELS:
+        raise ArgumentError(f"--param {name}: at most {MAX_LEVELS:,} values (got {len(values):,})")
     return name, Dimension(values=tuple(int(v) if base.integer else v for v in values))
 
 
@@ -166,6 +179,15 @@ def resolve_spaces(params: dict[str, Dimension] | None) -> dict[str, dict[str, D
     without a material is dropped unless it was selected by name), every other parameter
     to each type that has it."""
     params = dict(params or {})
+    for name, dim in params.items():  # the Python API's params: each a Dimension that can be swept
+        if not isinstance(dim, Dimension):
+            raise ArgumentError(f"params: {name} must be a Dimension (got {dim!r:.60})")
+        if dim.values is not None and len(dim.values) == 0:
+            raise ArgumentError(f"params: {name} has no values")
+    if "spring_type" in params:
+        bad = [v for v in params["spring_type"].values or ("(a range)",) if v not in SPRING_TYPES]
+        if bad:
+            raise ArgumentError(f"params: spring_type {bad[0]!r} unknown; known: {', '.join(SPRING_TYPES)}")
     unknown = set(params) - set(DEFAULT_SPACE)
     if unknown:
         raise ArgumentError(f"params: unknown parameter(s) {', '.join(sorted(unknown))}; known: {', '.join(DEFAULT_SPACE)}")

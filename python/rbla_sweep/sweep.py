@@ -104,6 +104,11 @@ def grid(
     parts = core_levels(levels)
     sizes = dict(zip(levels, (int(x) for x in _core.grid_size(parts))))
     total = sum(sizes.values())
+    # the smallest grid has a level of everything (a few hundred designs); explicit level
+    # counts can make many more than asked: refuse that before running it
+    if total > max(10 * n_target, 10_000):
+        raise ArgumentError(f"params: the levels given make a grid of {total:,} designs, more than n = {n_target:,}; "
+                            "raise n or give fewer levels")
 
     evaluate = Evaluator("grid", parts)
 
@@ -138,7 +143,7 @@ def sample(
     n_target = _count(n)
     if method not in METHODS:
         raise ArgumentError(f"method: must be one of {', '.join(METHODS)} (got {method!r})")
-    if not (isinstance(seed, int) and 0 <= seed < 2**32):
+    if isinstance(seed, bool) or not (isinstance(seed, int) and 0 <= seed < 2**32):
         raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
     if method != "random" and n_target > 2**32:
         raise ArgumentError(f"n: {method} takes at most 2^32 designs (got {n_target})")
@@ -196,8 +201,8 @@ def _sweep(
     ``client``), merges the front, streams the rows."""
     if keep not in KEEP:
         raise ArgumentError(f"keep: must be one of {', '.join(KEEP)} (got {keep!r})")
-    if not (isinstance(chunk_size, int) and chunk_size >= 1):
-        raise ArgumentError(f"chunk_size: must be a whole number >= 1 (got {chunk_size!r})")
+    if isinstance(chunk_size, bool) or not (isinstance(chunk_size, int) and 1 <= chunk_size <= MAX_CHUNK):
+        raise ArgumentError(f"chunk_size: must be a whole number in 1..{MAX_CHUNK} (got {chunk_size!r})")
     if model not in MODELS:
         raise ArgumentError(f"model: must be one of {', '.join(MODELS)} (got {model!r})")
     check_annual_km(annual_km)
@@ -320,13 +325,23 @@ def _best(front: pl.DataFrame, col: str, sense: str) -> dict[str, Any] | None:
 MODELS = ("thesis", "physical")
 
 
+# The largest run planned: 1e12 designs are about a week at 1.5 M designs/s here.
+MAX_DESIGNS = 10**12
+# The largest chunk: its columns take about 0.5 kB a design.
+MAX_CHUNK = 1 << 20
+
+
 def _count(n: int | float | str) -> int:
+    if isinstance(n, bool):
+        raise ArgumentError(f"n: must be a whole number, not {n!r}")
     try:
         x = float(n)
-    except (TypeError, ValueError):
-        raise ArgumentError(f"n: not a number ({n!r})") from None
+    except (TypeError, ValueError, OverflowError):
+        raise ArgumentError(f"n: not a number ({str(n)[:40]!r})") from None
     if not np.isfinite(x) or x < 1 or x != int(x):
-        raise ArgumentError(f"n: must be a whole number >= 1 (got {n!r})")
+        raise ArgumentError(f"n: must be a whole number >= 1 (got {str(n)[:40]!r})")
+    if x > MAX_DESIGNS:
+        raise ArgumentError(f"n: at most {MAX_DESIGNS:.0e} designs (got {str(n)[:40]!r})")
     return int(x)
 
 

@@ -45,6 +45,9 @@ impl Chunk {
     }
 }
 
+/// Most designs one chunk may hold.
+pub const MAX_CHUNK: u64 = 1 << 22;
+
 /// Designs evaluated per parallel block of [`evaluate_range`] (and between two looks at
 /// the cancel flag).
 const EVAL_BLOCK: usize = 8192;
@@ -63,6 +66,10 @@ pub fn evaluate_range<S: Space>(
     if start > end || end > size {
         let why = format!("must lie within 0..{size}");
         return Err(Error::arg("range", format!("{start}..{end}"), &why));
+    }
+    if end - start > MAX_CHUNK {
+        // checked before anything is allocated (about 0.5 kB a design)
+        return Err(Error::arg("range", format!("{start}..{end}"), &format!("at most {MAX_CHUNK} designs a chunk")));
     }
     let n = (end - start) as usize;
     let mut floats: Vec<Vec<f64>> = (0..DESIGN_COLUMNS.len()).map(|_| Vec::with_capacity(n)).collect();

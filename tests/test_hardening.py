@@ -1,0 +1,68 @@
+"""Hostile and careless input (issue 14): every one a clean ArgumentError in Python and exit 2
+with one line on the command line, checked before anything large is allocated."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import rbla_sweep as rs
+
+
+def cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("call, field", [
+    (lambda: rs.grid(1e13), "n"),
+    (lambda: rs.grid(2**64), "n"),
+    (lambda: rs.grid(True), "n"),
+    (lambda: rs.sample(1e30, method="random"), "n"),
+    (lambda: rs.grid(1e3, chunk_size=10**12), "chunk_size"),
+    (lambda: rs.grid(1e3, chunk_size=True), "chunk_size"),
+    (lambda: rs.sample(1e3, seed=True), "seed"),
+    (lambda: rs.grid(1e3, params={"wire_d_m": 5}), "wire_d_m"),
+    (lambda: rs.grid(1e3, params={"ratio_rb": rs.Dimension(values=())}), "ratio_rb"),
+    (lambda: rs.grid(1e3, params={"spring_type": rs.Dimension(values=("x",))}), "spring_type"),
+    (lambda: rs.grid(300, params={"cord_d_m": rs.Dimension(0.01, 0.02, count=50_000)}), "params"),
+])
+def test_api_mistakes_are_argument_errors(call, field):
+    with pytest.raises(rs.ArgumentError, match=field):
+        call()
+
+
+@pytest.mark.parametrize("end", [10**11, 5 * 10**17])
+def test_a_huge_chunk_is_refused_before_it_is_allocated(end):
+    parts = rs.space.core_levels(rs.sweep.plan(1000))
+    ctx = rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()])
+    big = [(t, [lv[:1] * 60 for lv in levels]) for t, levels in parts[:1]]  # 60 levels a dimension: 6e17 designs
+    assert sum(rs._core.grid_size(big)) > end
+    with pytest.raises(rs.ArgumentError, match="designs a chunk"):
+        rs._core.grid_chunk(big, ctx, 0, end)
+
+
+@pytest.mark.parametrize("args, field", [
+    (["grid", "--n", "1e308"], "n"),
+    (["grid", "--n", "9" * 400], "n"),
+    (["sample", "--n", "1e30", "--method", "random"], "n"),
+    (["grid", "--n", "300", "--param", "cord_d_m=0.01:0.02:1e6"], "cord_d_m"),
+    (["grid", "--n", "300", "--param", "wire_d_m=0.001:0.002:nan"], "wire_d_m"),
+    (["grid", "--n", "300", "--param", "wire_d_m=0.001:0.002:inf"], "wire_d_m"),
+    (["grid", "--n", "300", "--param", "n_springs=1.5:1.6"], "n_springs"),
+    (["grid", "--n", "300", "--param", "ratio_rb=1,1,1"], "ratio_rb"),
+])
+def test_cli_mistakes_exit_2_with_one_line(tmp_path, args, field):
+    r = cli(*args, "--out", str(tmp_path / "o"))
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and field in lines[0] and "Traceback" not in r.stderr
+    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
+
+
+def test_the_private_batch_functions_take_no_nonsense():
+    ctx = rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()])
+    with pytest.raises(rs.ArgumentError):
+        rs._core.fatigue_batch(np.array([0], dtype=np.uint8), np.zeros((1, 3)), ctx)

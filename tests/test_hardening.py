@@ -66,3 +66,36 @@ def test_the_private_batch_functions_take_no_nonsense():
     ctx = rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()])
     with pytest.raises(rs.ArgumentError):
         rs._core.fatigue_batch(np.array([0], dtype=np.uint8), np.zeros((1, 3)), ctx)
+
+
+def test_sigterm_stops_like_ctrl_c_and_leaves_no_files(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "o"
+    p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "5e6", "--out", str(out), "--quiet"],
+                         stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not (out.exists() and any(out.iterdir())) and time.monotonic() < deadline:
+        time.sleep(0.05)  # wait until the run is writing (the assertion below does not depend on when)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 143 and "terminated" in err and "Traceback" not in err
+    assert list(out.iterdir()) == []
+
+
+def test_a_run_removes_what_dead_runs_left(tmp_path):
+    out = tmp_path / "o"
+    out.mkdir()
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
+    stale = out / f".designs.parquet.tmp-{int(dead.stdout)}.parquet"
+    stale.write_bytes(b"half a file")
+    other = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"])
+    try:
+        live = out / f".designs.parquet.tmp-{other.pid}.parquet"  # a live process's: kept
+        live.write_bytes(b"in progress")
+        rs.grid(300, out=out, fatigue=False)
+        assert not stale.exists() and live.exists()
+    finally:
+        other.kill()
+        other.wait()

@@ -423,8 +423,19 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised where the run is (as Ctrl-C is) so that it cleans up the same way."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
+    import signal
+
     args = build_parser().parse_args(argv)
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         return int(args.func(args))
     except RblaError as e:
@@ -433,6 +444,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("rbla-sweep: interrupted", file=sys.stderr)
         return 130
+    except Terminated:
+        print("rbla-sweep: terminated", file=sys.stderr)
+        return 143
     except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as cat does
         import os
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -17,7 +18,7 @@ import pyarrow.parquet as pq
 from . import _core
 from .columns import DESIGN_COLUMNS, describe
 
-__all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "DICTIONARY_COLUMNS"]
+__all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "DICTIONARY_COLUMNS"]
 
 # Columns with few distinct values (the swept levels, names, flags, counts): dictionary
 # encoding shrinks them. The computed float columns are nearly all distinct, and trying a
@@ -33,6 +34,38 @@ def temporary(path: Path) -> Path:
     on one file system), owned by this process, with the target's suffix last (writers
     such as matplotlib pick the format from it)."""
     return path.with_name(f".{path.name}.tmp-{os.getpid()}{path.suffix}")
+
+
+_TEMPORARY = re.compile(r"^\..+\.tmp-(\d+)(\.[^.]*)?$")
+
+
+def remove_stale(folder: Path) -> list[Path]:
+    """Removes the temporaries in ``folder`` that processes no longer alive left behind (a
+    run killed with kill -9 cannot clean up after itself); returns what it removed."""
+    removed = []
+    try:
+        names = list(folder.iterdir())
+    except OSError:
+        return removed
+    for p in names:
+        m = _TEMPORARY.match(p.name)
+        if m and not _alive(int(m.group(1))):
+            try:
+                p.unlink()
+                removed.append(p)
+            except OSError:
+                pass
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return pid < 2**22  # another user's live process, or not a pid at all
+    return True
 
 
 @contextmanager

@@ -28,7 +28,7 @@ from ._core import ArgumentError
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import atomic, documented, read_metadata
+from .io import atomic, documented, read_metadata, remove_stale
 from .nsga2 import NSGA2
 from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
@@ -515,6 +515,7 @@ def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dic
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
+    remove_stale(out)
     meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode(),
             b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
     table = pareto.to_arrow()

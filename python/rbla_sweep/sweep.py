@@ -22,7 +22,7 @@ from .cluster import Job, run_shards
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import DICTIONARY_COLUMNS, documented, temporary
+from .io import DICTIONARY_COLUMNS, documented, remove_stale, temporary
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .vehicles import baseline, resolve_vehicle
@@ -360,6 +360,8 @@ class _Writer:
         except OSError as e:
             raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
         self.out = out
+        remove_stale(out)  # what runs killed with kill -9 left
+        remove_stale(out / "designs")
         self.meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
         self.tmp_designs = temporary(out / "designs.parquet")
         self.tmp_pareto = temporary(out / "pareto.parquet")

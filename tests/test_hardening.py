@@ -99,3 +99,44 @@ def test_a_run_removes_what_dead_runs_left(tmp_path):
     finally:
         other.kill()
         other.wait()
+
+
+def test_a_folder_in_use_is_refused_and_a_dead_runs_lock_taken_over(tmp_path):
+    from rbla_sweep.io import LOCK
+
+    out = tmp_path / "o"
+    out.mkdir()
+    other = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"])
+    try:
+        (out / LOCK).write_text(str(other.pid))
+        r = cli("grid", "--n", "300", "--out", str(out), "--quiet")
+        assert r.returncode == 2 and f"pid {other.pid}" in r.stderr and str(out) in r.stderr
+        assert sorted(p.name for p in out.iterdir()) == [LOCK]
+    finally:
+        other.kill()
+        other.wait()
+    # its process is gone: the next run takes the folder over, and leaves no lock
+    r = cli("grid", "--n", "300", "--out", str(out), "--quiet")
+    assert r.returncode == 0, r.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["complete.json", "designs.parquet", "pareto.parquet"]
+
+
+def test_a_reused_folder_whose_new_run_was_killed_is_not_read_as_finished(tmp_path):
+    import signal
+    import time
+
+    out = tmp_path / "o"
+    assert cli("grid", "--n", "300", "--out", str(out), "--quiet").returncode == 0
+    p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "5e6", "--out", str(out), "--quiet"],
+                         stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while (out / "complete.json").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)  # the new run has taken the folder
+    p.send_signal(signal.SIGKILL)
+    p.communicate(timeout=60)
+    assert (out / "pareto.parquet").exists()  # the earlier run's front is still there...
+    for args in (["report", str(out), "-o", str(tmp_path / "r.html")], ["plot", "pareto", str(out), "-o", str(tmp_path / "f.png")],
+                 ["inspect", str(out), "--design-id", "0"]):
+        r = cli(*args)  # ...but no reader takes it for a finished run
+        assert r.returncode == 2 and "not a finished run" in r.stderr, (args, r.stderr)
+    assert not (tmp_path / "r.html").exists() and not (tmp_path / "f.png").exists()

@@ -85,7 +85,7 @@ def test_the_command_line_writes_both_files_or_none(tmp_path):
     ok = subprocess.run([*cli, "--evals", "1500", "--param", "spring_type=torsion", "--out", str(tmp_path / "o"), "--json"],
                         capture_output=True, text=True)
     assert ok.returncode == 0, ok.stderr
-    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["history.parquet", "optimized.parquet"]
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["complete.json", "history.parquet", "optimized.parquet"]
 
 
 def test_crowding_matches_pymoo_front_by_front():

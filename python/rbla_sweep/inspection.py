@@ -19,7 +19,7 @@ from ._core import ArgumentError
 from .cycles import Cycle, resolve
 from .design import ExtensionDesign, design_parameters, evaluate_design
 from .fatigue import ANNUAL_KM, check_annual_km, life
-from .io import read_metadata
+from .io import check_complete, read_metadata
 from .vehicles import resolve_vehicle
 
 __all__ = ["Inspection", "inspect"]
@@ -120,6 +120,7 @@ def _from_folder(folder: Path, design_id: int) -> tuple[dict[str, Any], dict[str
     files = [folder / "designs.parquet", folder / "pareto.parquet"]
     if not any(p.exists() for p in files):
         raise ArgumentError(f"{str(folder)!r}: no designs.parquet or pareto.parquet (not a sweep output folder)")
+    check_complete(folder)
     for p in files:
         if not p.exists():
             continue

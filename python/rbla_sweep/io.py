@@ -18,7 +18,11 @@ import pyarrow.parquet as pq
 from . import _core
 from .columns import DESIGN_COLUMNS, describe
 
-__all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "DICTIONARY_COLUMNS"]
+__all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "RunLock", "mark_complete",
+           "check_complete", "LOCK", "COMPLETE", "DICTIONARY_COLUMNS"]
+
+LOCK = ".rbla-lock"  # holds the pid of the run that owns the folder
+COMPLETE = "complete.json"  # written last: the folder holds one finished run
 
 # Columns with few distinct values (the swept levels, names, flags, counts): dictionary
 # encoding shrinks them. The computed float columns are nearly all distinct, and trying a
@@ -92,10 +96,66 @@ def atomic(path: Path) -> Iterator[Path]:
         tmp.unlink(missing_ok=True)
 
 
+class RunLock:
+    """A folder belongs to one run at a time: ``LOCK`` holds the owner's pid, created
+    exclusively; a second run is refused naming the folder and the holder, a lock whose
+    process is dead is taken over. Taking the folder also removes its completion mark, so
+    an interrupted run never leaves a folder that looks finished."""
+
+    def __init__(self, folder: Path) -> None:
+        self.path = folder / LOCK
+        for _ in range(3):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+            except FileExistsError:
+                holder = _holder(self.path)
+                if holder is not None and _alive(holder) and holder != os.getpid():
+                    raise _core.ArgumentError(f"out: {str(folder)!r} is in use by another run (pid {holder}); "
+                                              "wait for it to end or choose another folder") from None
+                self.path.unlink(missing_ok=True)  # a dead run's lock (or our own, left by a failed run)
+                continue
+            except OSError as e:
+                raise _core.ArgumentError(f"out: cannot write to {str(folder)!r} ({e.strerror or e})") from None
+            with os.fdopen(fd, "w") as f:
+                f.write(str(os.getpid()))
+            (folder / COMPLETE).unlink(missing_ok=True)
+            return
+        raise _core.ArgumentError(f"out: cannot take {str(folder)!r} (its lock keeps changing hands)")
+
+    def release(self) -> None:
+        if _holder(self.path) == os.getpid():
+            self.path.unlink(missing_ok=True)
+
+
+def _holder(path: Path) -> int | None:
+    try:
+        return int(path.read_text().strip())
+    except (OSError, ValueError):
+        return None
+
+
+def mark_complete(folder: Path, files: list[str]) -> None:
+    """The last write of a run: which files make it up."""
+    with atomic(folder / COMPLETE) as tmp:
+        tmp.write_text(json.dumps({"files": files, "pid": os.getpid()}))
+
+
+def check_complete(folder: Path) -> None:
+    """Refuses a folder that does not hold one finished run (interrupted, running, or
+    written by a version before the mark)."""
+    if not (folder / COMPLETE).exists():
+        why = "a run is writing it" if (folder / LOCK).exists() and _alive(_holder(folder / LOCK) or -1) else \
+            "its run did not finish"
+        raise _core.ArgumentError(f"{str(folder)!r}: not a finished run ({why}; no {COMPLETE})")
+
+
 def front_file(folder: str | Path) -> Path:
-    """The front an output folder holds: a sweep's pareto.parquet, else an optimize run's
-    optimized.parquet; an ArgumentError names the folder when it has neither."""
+    """The front a finished output folder holds: a sweep's pareto.parquet, else an optimize
+    run's optimized.parquet; an ArgumentError names the folder when it has neither or its
+    run did not finish."""
     folder = Path(folder)
+    if (folder / "pareto.parquet").exists() or (folder / "optimized.parquet").exists():
+        check_complete(folder)
     for name in ("pareto.parquet", "optimized.parquet"):
         if (folder / name).exists():
             return folder / name

@@ -28,7 +28,7 @@ from ._core import ArgumentError
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import atomic, documented, read_metadata, remove_stale
+from .io import RunLock, atomic, check_complete, documented, mark_complete, read_metadata, remove_stale
 from .nsga2 import NSGA2
 from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
@@ -248,97 +248,102 @@ def optimize(
                                  stress_model=stress_model, safety_factor=float(safety_factor))
     options = dict(cycle=cycs, vehicle=veh, model=model, policy=policy, stress_model=stress_model,
                    safety_factor=safety_factor, objectives=objs)
-    t0 = time.perf_counter()
-    # the start: a sweep's front, or a Sobol sample's
-    if start is not None:
-        front0, used = _start_front(Path(start), spaces, objs, names, model, veh), 0
-    else:
-        used = max(1, total // 10)
-        front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, **options).pareto
-    subs = [_Sub(t, [m for m in sp["material"].levels() if m in materials_for(t)], sp) for t, sp in spaces.items()]
-    subs = [s for s in subs if s.free]
-    if not subs:
-        raise ArgumentError("params: every dimension is fixed; there is nothing to search")
-    counts = np.array([s.rows_of(front0).height for s in subs], dtype=float)
-    by_front = counts / counts.sum() if counts.sum() else np.full(len(subs), 1 / len(subs))
-    share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * by_front
-    # one objective: 5% of the budget for the local polish of the best designs found
-    reserve = total // 20 if len(objs) == 1 else 0
-    budget = total - used - reserve
-    per_gen = int(np.clip(budget // 40, 50, 20_000))
-    pops = np.maximum(8, np.round(share * per_gen)).astype(int)
-    generations = max(1, budget // int(pops.sum()))
-    evaluate = _Evaluate(context, objs, names)
-    algos = [_algorithm(algorithm, s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i)
-             for i, s in enumerate(subs)]
-    f0 = _minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
-    # (sub, generation, rows, minimised objectives, unit-cube points) of the designs that may make a front
-    kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]] = []
-    history = []
-    front_f = f0
-    lo = hi = None
-    done = used
-    if progress is not None:
-        progress(done, total)
-    for gen in range(1, generations + 1):
-        asked = [a.ask() for a in algos]
-        batches = [(s, s.decode(u)) for s, u in zip(subs, asked)]
-        results = evaluate(batches)
-        for i, (a, u, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
-            a.tell(u, f, g)
-            if ok.any():
-                kept.append((i, gen, rows[ok], f[ok], u[ok]))
-        new = np.vstack([f[ok] for f, _, ok in results if ok.any()] or [np.zeros((0, len(objs)))])
-        front_f = _front(np.vstack([front_f, new]))
-        if lo is None and len(front_f):
-            ref = f0 if len(f0) else front_f
-            lo, hi = ref.min(axis=0), ref.max(axis=0)
-        n_gen = sum(len(f) for f, _, _ in results)
-        n_feasible, evaluate.feasible = evaluate.feasible, 0
-        done += n_gen
-        history.append({
-            "generation": gen, "evaluations": done,
-            "feasible_share": n_feasible / n_gen,
-            "hypervolume": _hypervolume(front_f, lo, hi) if lo is not None else 0.0,
-            **{f"best_{c}": float(_best(front_f[:, k], s)) if len(front_f) else None for k, (c, s) in enumerate(objs)},
-        })
+    lock = _take(Path(out)) if out is not None else None  # the folder is this run's until it ends
+    try:
+        t0 = time.perf_counter()
+        # the start: a sweep's front, or a Sobol sample's
+        if start is not None:
+            front0, used = _start_front(Path(start), spaces, objs, names, model, veh), 0
+        else:
+            used = max(1, total // 10)
+            front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, **options).pareto
+        subs = [_Sub(t, [m for m in sp["material"].levels() if m in materials_for(t)], sp) for t, sp in spaces.items()]
+        subs = [s for s in subs if s.free]
+        if not subs:
+            raise ArgumentError("params: every dimension is fixed; there is nothing to search")
+        counts = np.array([s.rows_of(front0).height for s in subs], dtype=float)
+        by_front = counts / counts.sum() if counts.sum() else np.full(len(subs), 1 / len(subs))
+        share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * by_front
+        # one objective: 5% of the budget for the local polish of the best designs found
+        reserve = total // 20 if len(objs) == 1 else 0
+        budget = total - used - reserve
+        per_gen = int(np.clip(budget // 40, 50, 20_000))
+        pops = np.maximum(8, np.round(share * per_gen)).astype(int)
+        generations = max(1, budget // int(pops.sum()))
+        evaluate = _Evaluate(context, objs, names)
+        algos = [_algorithm(algorithm, s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i)
+                 for i, s in enumerate(subs)]
+        f0 = _minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
+        # (sub, generation, rows, minimised objectives, unit-cube points) of the designs that may make a front
+        kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]] = []
+        history = []
+        front_f = f0
+        lo = hi = None
+        done = used
         if progress is not None:
             progress(done, total)
-    polished = []
-    if reserve and kept:
-        polished, spent = _polish_best(kept, subs, evaluate, reserve, generations + 1)
-        done += spent
-    # the refined front: the start front and every feasible design searched, re-evaluated as rows
-    pareto = _refined(front0, kept, subs, context, names, model, objs, generations)
-    if fatigue:
-        pareto = fatigue_columns(pareto, cycle=cycs[0], vehicle=veh, model=model, policy=policy,
-                                 stress_model=stress_model, safety_factor=safety_factor, annual_km=annual)
-    wall = time.perf_counter() - t0
-    searched = done - used
-    hv0 = _hypervolume(f0, lo, hi) if lo is not None else 0.0
-    summary = {
-        "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
-        "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
-        "hypervolume_start": hv0, "hypervolume": history[-1]["hypervolume"] if history else hv0,
-        "hypervolume_reference": "objectives minimised, scaled so the start front spans [0, 1]; reference point 1.1",
-        "front_start": front0.height, "front": pareto.height, "searched": searched,
-        "best_start": {c: _best_of(front0, c, s) for c, s in objs},
-        "best": {c: _best_of(pareto, c, s) for c, s in objs},
-        "subspaces": {s.label: int(p) for s, p in zip(subs, pops)},
-        "polish": polished,
-    }
-    metadata = {
-        "tool": "rbla-sweep", "version": _core.__version__, "cycle": names[0], "cycles": names, "vehicle": veh,
-        "model": {"model": model, "policy": policy, "stress_model": stress_model, "safety_factor": safety_factor},
-        "objectives": objs,
-        "optimize": {"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed, "start": str(start) if start else "sobol",
-                     "population_per_generation": int(pops.sum()), "generations": generations,
-                     "even_share": _EVEN_SHARE, "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
-    }
-    hist = pl.DataFrame(history) if history else pl.DataFrame({"generation": [], "evaluations": []})
-    if out is not None:
-        _write(Path(out), pareto, hist, metadata, summary)
-    return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
+        for gen in range(1, generations + 1):
+            asked = [a.ask() for a in algos]
+            batches = [(s, s.decode(u)) for s, u in zip(subs, asked)]
+            results = evaluate(batches)
+            for i, (a, u, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
+                a.tell(u, f, g)
+                if ok.any():
+                    kept.append((i, gen, rows[ok], f[ok], u[ok]))
+            new = np.vstack([f[ok] for f, _, ok in results if ok.any()] or [np.zeros((0, len(objs)))])
+            front_f = _front(np.vstack([front_f, new]))
+            if lo is None and len(front_f):
+                ref = f0 if len(f0) else front_f
+                lo, hi = ref.min(axis=0), ref.max(axis=0)
+            n_gen = sum(len(f) for f, _, _ in results)
+            n_feasible, evaluate.feasible = evaluate.feasible, 0
+            done += n_gen
+            history.append({
+                "generation": gen, "evaluations": done,
+                "feasible_share": n_feasible / n_gen,
+                "hypervolume": _hypervolume(front_f, lo, hi) if lo is not None else 0.0,
+                **{f"best_{c}": float(_best(front_f[:, k], s)) if len(front_f) else None for k, (c, s) in enumerate(objs)},
+            })
+            if progress is not None:
+                progress(done, total)
+        polished = []
+        if reserve and kept:
+            polished, spent = _polish_best(kept, subs, evaluate, reserve, generations + 1)
+            done += spent
+        # the refined front: the start front and every feasible design searched, re-evaluated as rows
+        pareto = _refined(front0, kept, subs, context, names, model, objs, generations)
+        if fatigue:
+            pareto = fatigue_columns(pareto, cycle=cycs[0], vehicle=veh, model=model, policy=policy,
+                                     stress_model=stress_model, safety_factor=safety_factor, annual_km=annual)
+        wall = time.perf_counter() - t0
+        searched = done - used
+        hv0 = _hypervolume(f0, lo, hi) if lo is not None else 0.0
+        summary = {
+            "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
+            "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
+            "hypervolume_start": hv0, "hypervolume": history[-1]["hypervolume"] if history else hv0,
+            "hypervolume_reference": "objectives minimised, scaled so the start front spans [0, 1]; reference point 1.1",
+            "front_start": front0.height, "front": pareto.height, "searched": searched,
+            "best_start": {c: _best_of(front0, c, s) for c, s in objs},
+            "best": {c: _best_of(pareto, c, s) for c, s in objs},
+            "subspaces": {s.label: int(p) for s, p in zip(subs, pops)},
+            "polish": polished,
+        }
+        metadata = {
+            "tool": "rbla-sweep", "version": _core.__version__, "cycle": names[0], "cycles": names, "vehicle": veh,
+            "model": {"model": model, "policy": policy, "stress_model": stress_model, "safety_factor": safety_factor},
+            "objectives": objs,
+            "optimize": {"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed, "start": str(start) if start else "sobol",
+                         "population_per_generation": int(pops.sum()), "generations": generations,
+                         "even_share": _EVEN_SHARE, "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
+        }
+        hist = pl.DataFrame(history) if history else pl.DataFrame({"generation": [], "evaluations": []})
+        if out is not None:
+            _write(Path(out), pareto, hist, metadata, summary)
+        return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
+    finally:
+        if lock is not None:
+            lock.release()
 
 
 def _polish_best(kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[_Sub],
@@ -454,6 +459,8 @@ def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list
                  cycles: list[str], model: str, vehicle: dict[str, Any]) -> pl.DataFrame:
     """The feasible front of a sweep's output folder, checked to be of this problem."""
     file = path / "pareto.parquet"
+    if file.exists():
+        check_complete(path)
     try:
         meta = read_metadata(file)
         front = pl.read_parquet(file)
@@ -510,12 +517,18 @@ def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.nda
                         keep="first", maintain_order=True)
 
 
-def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any]) -> None:
+def _take(out: Path) -> RunLock:
+    """The output folder, made if need be, locked for this run, cleared of dead runs' temporaries."""
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
+    lock = RunLock(out)
     remove_stale(out)
+    return lock
+
+
+def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any]) -> None:
     meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode(),
             b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
     table = pareto.to_arrow()
@@ -523,3 +536,4 @@ def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dic
         pq.write_table(history.to_arrow().replace_schema_metadata(meta), tmp)
     with atomic(out / "optimized.parquet") as tmp:
         pq.write_table(table.cast(documented(table.schema.with_metadata(meta))), tmp)
+    mark_complete(out, ["optimized.parquet", "history.parquet"])

@@ -22,7 +22,7 @@ from .cluster import Job, run_shards
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import DICTIONARY_COLUMNS, documented, remove_stale, temporary
+from .io import DICTIONARY_COLUMNS, RunLock, documented, mark_complete, remove_stale, temporary
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .vehicles import baseline, resolve_vehicle
@@ -360,6 +360,7 @@ class _Writer:
         except OSError as e:
             raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
         self.out = out
+        self.lock = RunLock(out)  # the folder is this run's until it finishes or fails
         remove_stale(out)  # what runs killed with kill -9 left
         remove_stale(out / "designs")
         self.meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
@@ -403,6 +404,9 @@ class _Writer:
         else:
             (self.out / "designs.parquet").unlink(missing_ok=True)
         os.replace(self.tmp_pareto, self.out / "pareto.parquet")
+        rows = ["designs.parquet"] if self.designs_file else ["designs/"]
+        mark_complete(self.out, [*rows, "pareto.parquet"])
+        self.lock.release()
 
     def abort(self) -> None:
         try:
@@ -417,3 +421,4 @@ class _Writer:
                 pass
         for p in (self.tmp_designs, self.tmp_pareto):
             p.unlink(missing_ok=True)
+        self.lock.release()

@@ -140,3 +140,54 @@ def test_a_reused_folder_whose_new_run_was_killed_is_not_read_as_finished(tmp_pa
         r = cli(*args)  # ...but no reader takes it for a finished run
         assert r.returncode == 2 and "not a finished run" in r.stderr, (args, r.stderr)
     assert not (tmp_path / "r.html").exists() and not (tmp_path / "f.png").exists()
+
+
+def _spec(tmp_path, text: str):
+    p = tmp_path / "s.toml"
+    p.write_text(text)
+    return str(p)
+
+
+@pytest.mark.parametrize("args, field", [
+    (["grid", "--n", "300", "--workers", "inf"], "workers"),
+    (["grid", "--n", "300", "--shard-size", "9" * 400, "--workers", "1"], "shard-size"),
+    (["grid", "--n", "300", "--out", ""], "out"),
+    (["grid", "--n", "300", "--spec", ""], "spec"),
+    (["grid", "--n", "300", "--objectives", "fuel_saved_pct:max,rbla_mass_kg:min"], "fuel_saved_pct"),
+    (["grid", "--n", "300", "--objectives", "rbla_mass_kg:min,rbla_mass_kg:min"], "objectives"),
+])
+def test_more_cli_mistakes_exit_2(tmp_path, args, field):
+    r = cli(*args) if "--out" in args else cli(*args, "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and field in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("text, field", [
+    ('policy = 5\n', "policy"), ('stress_model = true\n', "stress_model"), ('policy = ["a"]\n', "policy"),
+    ('cycle = 5\n', "cycle"), ('n = true\n', "n"), ('objectives = []\n', "objectives"), ('method = ""\n', "method"),
+])
+def test_a_spec_with_wrong_types_is_refused(tmp_path, text, field):
+    r = cli("grid", "--spec", _spec(tmp_path, text), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and field in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("key, value", [("mass_kg", True), ("n_wheels", 0.5), ("coastdown_c_n_per_mps2", float("nan")),
+                                        ("mass_kg", 1e308), ("name", 5), ("mass_kg", "heavy")])
+def test_a_vehicle_with_wrong_types_is_refused(key, value):
+    with pytest.raises(rs.ArgumentError, match=key):
+        rs.evaluate_design(vehicle={key: value})
+
+
+def test_a_cycle_named_like_a_run_column_is_refused(tmp_path):
+    from importlib import resources
+
+    worst = tmp_path / "worst.csv"
+    worst.write_text(resources.files("rbla_sweep").joinpath("data/cycles/udds.csv").read_text())
+    r = cli("grid", "--n", "300", "--cycle", f"udds,{worst}", "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "worst" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_control_characters_in_a_message_are_escaped(tmp_path):
+    bad = tmp_path / "c.csv"
+    bad.write_text("time_s,\x1b[31mspeed\x1b]0;owned\x07\n0,0\n1,1\n")
+    r = cli("grid", "--n", "300", "--cycle", str(bad), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and "\x1b" not in r.stderr and "\x07" not in r.stderr and "\\x1b" in r.stderr

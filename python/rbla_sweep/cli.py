@@ -222,8 +222,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def _count_arg(flag: str, x: object) -> int:
     try:
         n = int(float(str(x)))
-    except ValueError:
-        raise ArgumentError(f"--{flag}: must be a whole number (got {x!r})") from None
+    except (ValueError, OverflowError):
+        raise ArgumentError(f"--{flag}: must be a whole number (got {str(x)[:40]!r})") from None
     if n < 1 or n != float(str(x)):
         raise ArgumentError(f"--{flag}: must be a whole number >= 1 (got {x!r})")
     return n
@@ -423,6 +423,12 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _printable(text: str) -> str:
+    """A message as one line a terminal shows as it is: control characters (escape
+    sequences from a hostile file name or header) escaped, newlines too."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class Terminated(BaseException):
     """SIGTERM, raised where the run is (as Ctrl-C is) so that it cleans up the same way."""
 
@@ -436,10 +442,14 @@ def main(argv: list[str] | None = None) -> int:
 
     args = build_parser().parse_args(argv)
     signal.signal(signal.SIGTERM, _terminate)
+    for flag in ("out", "spec"):
+        if getattr(args, flag, None) == "":
+            print(f"rbla-sweep: error: --{flag}: empty", file=sys.stderr)
+            return 2
     try:
         return int(args.func(args))
     except RblaError as e:
-        print(f"rbla-sweep: error: {e}", file=sys.stderr)
+        print(f"rbla-sweep: error: {_printable(str(e))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("rbla-sweep: interrupted", file=sys.stderr)

@@ -149,6 +149,10 @@ def resolve_cycles(cycle: Cycle | str | Sequence[Cycle | str]) -> list[Cycle]:
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise CycleError(f"cycle: {', '.join(dup)} given twice")
+    if len(cycles) > 1:  # a cycle's own columns are <column>_<cycle>: it must not be named like a run's
+        clash = [n for n in names if n in ("worst", "combined")]
+        if clash:
+            raise CycleError(f"cycle: a cycle named {clash[0]!r} would clash with the run's {clash[0]} columns; rename its file")
     return cycles
 
 

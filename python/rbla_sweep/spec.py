@@ -34,6 +34,14 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 
 __all__ = ["load_spec", "SPEC_KEYS"]
 
+# the scalar settings: which TOML types each takes
+_SCALARS = (
+    ("n", (int, float, str), "a number"), ("seed", int, "a whole number"), ("method", str, "a method name"),
+    ("cycle", str, "a cycle name, path or comma-separated list"), ("vehicle", str, "a preset name or a .toml path"),
+    ("model", str, "'thesis' or 'physical'"), ("policy", str, "'lockup' or 'ideal'"),
+    ("stress_model", str, "'thesis', 'static' or 'material'"), ("safety_factor", (int, float), "a number"),
+    ("keep", str, "'all', 'feasible' or 'pareto'"),
+)
 SPEC_KEYS = {"n", "method", "seed", "cycle", "vehicle", "model", "policy", "stress_model", "safety_factor", "keep", "objectives", "params"}
 
 
@@ -64,6 +72,11 @@ def load_spec(path: str | Path) -> dict[str, Any]:
     unknown = set(raw) - SPEC_KEYS
     if unknown:
         raise ArgumentError(f"spec {str(p)!r}: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(sorted(SPEC_KEYS))}")
+    for key, kinds, what in _SCALARS:
+        if key in raw and (isinstance(raw[key], bool) or not isinstance(raw[key], kinds)):
+            raise ArgumentError(f"spec {str(p)!r}: {key} must be {what} (got {raw[key]!r:.40})")
+        if key in raw and isinstance(raw[key], str) and not raw[key].strip():
+            raise ArgumentError(f"spec {str(p)!r}: {key} is empty")
     out = {k: v for k, v in raw.items() if k not in ("params", "objectives")}
     if "params" in raw:
         if not isinstance(raw["params"], dict):
@@ -71,8 +84,8 @@ def load_spec(path: str | Path) -> dict[str, Any]:
         out["params"] = dict(_param(name, value) for name, value in raw["params"].items())
     if "objectives" in raw:
         objs = raw["objectives"]
-        if not (isinstance(objs, list) and all(isinstance(o, str) for o in objs)):
-            raise ArgumentError(f"spec {str(p)!r}: objectives must be a list of 'COL:max|min' strings")
+        if not (isinstance(objs, list) and objs and all(isinstance(o, str) for o in objs)):
+            raise ArgumentError(f"spec {str(p)!r}: objectives must be a non-empty list of 'COL:max|min' strings")
         out["objectives"] = [tuple(o.split(":", 1)) if ":" in o else (o, "min") for o in objs]
     return out
 

@@ -19,7 +19,7 @@ import pyarrow.parquet as pq
 from . import _core
 from ._core import ArgumentError
 from .cluster import Job, run_shards
-from .columns import empty_raw, frame
+from .columns import describe, empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .io import DICTIONARY_COLUMNS, RunLock, documented, mark_complete, remove_stale, temporary
@@ -67,6 +67,9 @@ def resolve_objectives(objectives: Sequence[tuple[str, str]] | None, empty: pl.D
             raise ArgumentError(f"objectives: unknown or non-numeric column {col!r}; known: {', '.join(sorted(known))}")
         if sense not in ("min", "max"):
             raise ArgumentError(f"objectives: sense of {col} must be 'min' or 'max' (got {sense!r})")
+        entry = describe(col)
+        if model == "thesis" and entry is not None and entry["physical_only"]:
+            raise ArgumentError(f"objectives: {col} is computed by the physical model only (null under model thesis)")
     if len({c for c, _ in objs}) < len(objs):
         raise ArgumentError(f"objectives: a column given twice ({', '.join(c for c, _ in objs)})")
     return objs

@@ -55,6 +55,23 @@ def baseline(vehicle: str | dict[str, Any] = "midsize-sedan", cycle: Cycle | str
     return {**_core.baseline(veh, cyc.arrays(), mass_kg), "vehicle": veh["name"], "cycle": cyc.name}
 
 
+# no vehicle figure comes near this; larger ones only make NaN and infinite results
+_LARGEST = 1e9
+
+
+def _check_field(key: str, x: Any) -> None:
+    """A vehicle value as given: a real number (not a bool, not NaN), within bounds; a
+    coast-down coefficient may be None (not given); n_wheels a whole number."""
+    if x is None and key.startswith("coastdown_"):
+        return
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise ArgumentError(f"vehicle.{key}: must be a number (got {x!r:.40})")
+    if not (abs(x) <= _LARGEST):  # NaN fails too
+        raise ArgumentError(f"vehicle.{key}: must be a finite number of at most {_LARGEST:g} in size (got {x!r})")
+    if key == "n_wheels" and (x != int(x) or x < 1):
+        raise ArgumentError(f"vehicle.n_wheels: must be a whole number >= 1 (got {x!r})")
+
+
 def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     """A vehicle dict from a preset name, a TOML file (``preset = NAME`` to start from, then
     any of its keys), or a dict of overrides of the default preset."""
@@ -63,10 +80,18 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     if isinstance(v, str):
         return vehicle(v)
     if isinstance(v, Mapping):
-        base = vehicle(str(v.get("preset", "thesis-sedan")))
+        preset = v.get("preset", "thesis-sedan")
+        if not isinstance(preset, str):
+            raise ArgumentError(f"vehicle.preset: must be a preset name (got {preset!r:.40})")
+        base = vehicle(preset)
         unknown = set(v) - set(base) - {"preset", "name"}
         if unknown:
             raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(base)}")
+        if "name" in v and not isinstance(v["name"], str):
+            raise ArgumentError(f"vehicle.name: must be a string (got {v['name']!r:.40})")
+        for k, x in v.items():
+            if k not in ("preset", "name"):
+                _check_field(k, x)
         return {**base, "name": "custom", **{k: x for k, x in v.items() if k != "preset"}}
     raise ArgumentError(f"vehicle: expected a preset name, a .toml path or a dict (got {v!r})")
 

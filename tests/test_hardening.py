@@ -191,3 +191,20 @@ def test_control_characters_in_a_message_are_escaped(tmp_path):
     bad.write_text("time_s,\x1b[31mspeed\x1b]0;owned\x07\n0,0\n1,1\n")
     r = cli("grid", "--n", "300", "--cycle", str(bad), "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and "\x1b" not in r.stderr and "\x07" not in r.stderr and "\\x1b" in r.stderr
+
+
+LAUNCH = dict(mass_kg=907.2, wheel_radius_m=0.3048, inertia_kgm2=2.0, stiffness_n_per_m=5000.0, drum_radius_m=0.05,
+              ratio=2.0, deflection_m=1.0)
+
+
+@pytest.mark.parametrize("call, field", [
+    (lambda: rs.integrate_launch(**LAUNCH, steps=-1), "steps"),
+    (lambda: rs.integrate_launch(**LAUNCH, steps=True), "steps"),
+    (lambda: rs.pure_launch(**{**LAUNCH, "mass_kg": 10**400}), "mass_kg"),
+    (lambda: rs.pure_launch(**{**LAUNCH, "ratio": True}), "ratio"),
+    (lambda: rs.trace_mechanism("udds", mass_kg=10**400, wheel_radius_m=0.3, kappa=1.0, theta_max=1.0, ratio_rb=1.0,
+                                ratio_la=1.0, inertia_rb=1.0, inertia_la=1.0), "mass_kg"),
+])
+def test_python_api_numbers_are_checked(call, field):
+    with pytest.raises(rs.ArgumentError, match=field):
+        call()

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from . import _core
+from .values import real, whole
 
 __all__ = ["pure_launch", "integrate_launch"]
 
@@ -31,13 +34,13 @@ def pure_launch(
     >>> round(r["top_speed_mps"], 3), r["peak_force_n"]
     (2.32, 5000.0)
     """
-    return dict(
-        _core.launch(
-            mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
-            stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
-            deflection_m=deflection_m,
-        )
-    )
+    return dict(_core.launch(**_setup(mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
+                                      stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
+                                      deflection_m=deflection_m)))
+
+
+def _setup(**values: Any) -> dict[str, float]:
+    return {k: real(k, v) for k, v in values.items()}
 
 
 def integrate_launch(
@@ -68,11 +71,8 @@ def integrate_launch(
     >>> abs(rk["duration_s"] / cf["duration_s"] - 1) < 1e-6
     True
     """
-    return dict(
-        _core.launch(
-            mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
-            stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
-            deflection_m=deflection_m, integrate=True, crr=crr, cda_m2=cda_m2,
-            air_density_kgm3=air_density_kgm3, grade_rad=grade_rad, steps=steps,
-        )
-    )
+    setup = _setup(mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
+                   stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
+                   deflection_m=deflection_m, crr=crr, cda_m2=cda_m2, air_density_kgm3=air_density_kgm3,
+                   grade_rad=grade_rad)
+    return dict(_core.launch(**setup, integrate=True, steps=whole("steps", steps, 1, 10_000_000)))

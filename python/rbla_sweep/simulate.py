@@ -10,6 +10,7 @@ import polars as pl
 
 from . import _core
 from ._core import ArgumentError
+from .values import real
 from .cycles import Cycle, resolve
 
 __all__ = ["simulate_mechanism", "trace_mechanism", "POLICIES", "MECHANISM"]
@@ -135,11 +136,7 @@ def simulate_mechanism(
     return pl.DataFrame(out).with_columns((pl.col("e_la_j") / e_r).alias("gain"))
 
 
-def _scalar(name: str, x: float) -> float:
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        raise ArgumentError(f"{name}: must be a number (got {x!r})") from None
+_scalar = real
 
 
 _MODES = np.array(["idle", "rb", "la"])

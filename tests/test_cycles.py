@@ -73,7 +73,8 @@ def test_from_csv_units(tmp_path):
         ("time_s,speed_mps\n0,0\n1,fast\n", "'fast'" if False else "fast"),
         ("time_s,speed_mps\n0,0\n", "at least two"),
         ("speed_mps\n0\n1\n", "missing column time_s"),
-        ("time_s,velocity\n0,0\n1,1\n", "missing speed column"),
+        ("time_s,velocity\n0,0\n1,1\n", "unknown column \"velocity\""),
+        ("time_s,grade_rad\n0,0\n1,0\n", "missing speed column"),
         ("", "missing column"),
     ],
 )

@@ -208,3 +208,20 @@ LAUNCH = dict(mass_kg=907.2, wheel_radius_m=0.3048, inertia_kgm2=2.0, stiffness_
 def test_python_api_numbers_are_checked(call, field):
     with pytest.raises(rs.ArgumentError, match=field):
         call()
+
+
+@pytest.mark.parametrize("text, why", [
+    ("time_s,time_s,speed_mps\n0,0,0\n1,1,1\n", "given twice"),
+    ("time_s,speed_kmh,speed_mps\n0,0,0\n1,1,1\n", "two speed columns"),
+    ("time_s,speed_mps,grade_deg\n0,0,1\n1,1,1\n", "unknown column"),
+    ("time_s,speed_mps\n0,0\n1,1e20\n", "faster than a road vehicle"),
+    ("time_s,speed_mps\n0,0\n1,299792458\n", "faster than a road vehicle"),
+    ("time_s,speed_mps\n0,0\n1e300,1\n", "beyond"),
+    ("time_s,speed_mps\n0,0\n1e-300,1\n", "a step of"),
+    ("time_s,speed_mps\n0,5\n1,5\n2,0\n", "never speeds up"),
+])
+def test_a_cycle_no_road_vehicle_drives_is_refused(tmp_path, text, why):
+    bad = tmp_path / "c.csv"
+    bad.write_text(text)
+    r = cli("grid", "--n", "300", "--cycle", str(bad), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2 and why in r.stderr and "Traceback" not in r.stderr, r.stderr

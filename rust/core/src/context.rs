@@ -35,6 +35,10 @@ impl SweepContext {
         if cycles.is_empty() {
             return Err(Error::arg("cycle", "[]", "needs at least one cycle"));
         }
+        if let Some(c) = cycles.iter().find(|c| c.positive_ke_per_kg() <= 0.0) {
+            // E_r = 0: no launch to assist, and the thesis metric E_LA / E_r undefined
+            return Err(Error::InvalidCycle { source_name: c.name.clone(), message: "never speeds up: there is no launch to assist".into() });
+        }
         let options = model.options(stress_model, safety_factor)?;
         let prepare = match model {
             Model::Thesis => CycleContext::thesis,

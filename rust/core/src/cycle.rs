@@ -38,6 +38,18 @@ impl Steps {
 }
 
 /// Units a speed column may come in; the value is the factor to m/s.
+/// What a road vehicle's trace can hold (bounds a cycle is checked against): faster than
+/// 150 m/s (540 km/h) no road car goes; steps from 1 ms to an hour; a week at most in all,
+/// with times below 1e7 s.
+pub const MAX_SPEED_MPS: f64 = 150.0;
+pub const MIN_STEP_S: f64 = 1e-3;
+pub const MAX_STEP_S: f64 = 3600.0;
+pub const MAX_DURATION_S: f64 = 7.0 * 86400.0;
+pub const MAX_TIME_S: f64 = 1e7;
+
+/// The columns a cycle CSV may have.
+const KNOWN_COLUMNS: [&str; 5] = ["time_s", "speed_mps", "speed_kmh", "speed_mph", "grade_rad"];
+
 const SPEED_COLUMNS: [(&str, f64); 3] = [
     ("speed_mps", 1.0),
     ("speed_kmh", 1.0 / 3.6),
@@ -97,11 +109,27 @@ impl Cycle {
                     "sample {i}: speed {v} m/s must be finite and >= 0"
                 )));
             }
+            if v > MAX_SPEED_MPS {
+                return Err(bad(format!("sample {i}: speed {v} m/s is above {MAX_SPEED_MPS} m/s, faster than a road vehicle")));
+            }
+            if t.abs() > MAX_TIME_S {
+                return Err(bad(format!("sample {i}: time_s {t} is beyond ±{MAX_TIME_S:e} s")));
+            }
+            if i > 0 {
+                let dt = t - time_s[i - 1];
+                if !(MIN_STEP_S..=MAX_STEP_S).contains(&dt) {
+                    return Err(bad(format!("sample {i}: a step of {dt} s; steps must be {MIN_STEP_S} s to {MAX_STEP_S} s")));
+                }
+            }
             if !g.is_finite() || g.abs() >= std::f64::consts::FRAC_PI_2 {
                 return Err(bad(format!(
                     "sample {i}: grade_rad {g} must be finite and within ±π/2"
                 )));
             }
+        }
+        let duration = time_s[time_s.len() - 1] - time_s[0];
+        if duration > MAX_DURATION_S {
+            return Err(bad(format!("lasts {duration} s, more than a week ({MAX_DURATION_S} s)")));
         }
         Ok(Cycle {
             name: name.to_string(),
@@ -126,6 +154,17 @@ impl Cycle {
             .headers()
             .map_err(|e| bad(format!("cannot read the header: {e}")))?
             .clone();
+        let header = || headers.iter().collect::<Vec<_>>().join(",");
+        if let Some(h) = headers.iter().find(|h| !KNOWN_COLUMNS.contains(h)) {
+            return Err(bad(format!("unknown column {h:?} (known: {}; header: {})", KNOWN_COLUMNS.join(", "), header())));
+        }
+        if let Some(h) = headers.iter().enumerate().find(|(i, h)| headers.iter().take(*i).any(|x| x == *h)).map(|x| x.1) {
+            return Err(bad(format!("column {h} given twice (header: {})", header())));
+        }
+        let speeds: Vec<&str> = SPEED_COLUMNS.iter().map(|c| c.0).filter(|c| headers.iter().any(|h| h == *c)).collect();
+        if speeds.len() > 1 {
+            return Err(bad(format!("two speed columns ({}): give one", speeds.join(", "))));
+        }
         let col = |n: &str| headers.iter().position(|h| h == n);
         let t_col = col("time_s").ok_or_else(|| {
             bad(format!(
@@ -235,6 +274,20 @@ mod tests {
     use super::*;
 
     #[test]
+    fn refuses_what_no_road_vehicle_drives() {
+        let err = |text: &str| Cycle::from_csv_str("t", text).unwrap_err().to_string();
+        assert!(err("time_s,speed_mps,grade_deg\n0,0,1\n1,1,1\n").contains("unknown column \"grade_deg\""));
+        assert!(err("time_s,time_s,speed_mps\n0,0,0\n1,1,1\n").contains("given twice"));
+        assert!(err("time_s,speed_kmh,speed_mps\n0,0,0\n1,1,1\n").contains("two speed columns"));
+        assert!(err("time_s,speed_mps\n0,0\n1,1e20\n").contains("faster than a road vehicle"));
+        assert!(err("time_s,speed_mps\n0,0\n1e-300,1\n").contains("a step of"));
+        assert!(err("time_s,speed_mps\n0,0\n1e300,1\n").contains("beyond"));
+        let week = "time_s,speed_mps\n0,0\n3600,1\n".to_string()
+            + &(2..200).map(|i| format!("{},1\n", i * 3600)).collect::<String>();
+        assert!(err(&week).contains("more than a week"));
+    }
+
+    #[test]
     fn parses_units_and_rejects_bad_rows() {
         let c = Cycle::from_csv_str("t", "time_s,speed_kmh\n0,0\n1,36\n2,0\n").unwrap();
         assert!((c.speed_mps[1] - 10.0).abs() < 1e-12);
@@ -244,7 +297,7 @@ mod tests {
         assert!(e.to_string().contains("-1"), "{e}");
         let e = Cycle::from_csv_str("t", "time_s,speed_mps\n0,0\n1,nan\n").unwrap_err();
         assert!(e.to_string().contains("NaN"), "{e}");
-        let e = Cycle::from_csv_str("t", "time_s,v\n0,0\n1,1\n").unwrap_err();
+        let e = Cycle::from_csv_str("t", "time_s,grade_rad\n0,0\n1,0\n").unwrap_err();
         assert!(e.to_string().contains("missing speed column"), "{e}");
         let e = Cycle::from_csv_str("t", "time_s,speed_mps\n0,0\n").unwrap_err();
         assert!(e.to_string().contains("at least two"), "{e}");

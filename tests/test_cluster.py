@@ -126,3 +126,19 @@ def test_cli_workers_and_its_errors(tmp_path):
                            (("--scheduler", "tcp://127.0.0.1:9"), "cannot connect")]:
         bad = cli("grid", "--n", "1000", "--out", str(tmp_path / "x"), *args)
         assert bad.returncode == 2 and fragment in bad.stderr and "Traceback" not in bad.stderr, bad.stderr
+
+
+def test_a_local_cluster_opens_no_dashboard_port():
+    import socket
+
+    from rbla_sweep.cluster import local_cluster
+
+    client = local_cluster(1)
+    try:
+        with socket.socket() as s:  # 8787 is free: nothing of ours listens there
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            s.bind(("127.0.0.1", 8787))
+    finally:
+        cluster = client.cluster
+        client.close()
+        cluster.close()

@@ -225,3 +225,15 @@ def test_a_cycle_no_road_vehicle_drives_is_refused(tmp_path, text, why):
     bad.write_text(text)
     r = cli("grid", "--n", "300", "--cycle", str(bad), "--out", str(tmp_path / "o"))
     assert r.returncode == 2 and why in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+def test_writes_that_fail_and_columns_only_the_front_has(tmp_path):
+    out = tmp_path / "o"
+    assert cli("grid", "--n", "300", "--out", str(out), "--quiet").returncode == 0
+    r = cli("plot", "pareto", str(out), "--x", "fatigue_life_km", "-o", str(tmp_path / "f.png"))
+    assert r.returncode == 0, r.stderr  # the front has the column, the cloud of designs does not
+    (tmp_path / "d.png").mkdir()
+    r = cli("plot", "pareto", str(out), "-o", str(tmp_path / "d.png"))
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    with pytest.raises(rs.ArgumentError, match="coast-down coefficients"):
+        rs.evaluate_design(vehicle={"coastdown_a_n": 100.0})

@@ -462,6 +462,10 @@ def main(argv: list[str] | None = None) -> int:
 
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
+    except OSError as e:  # a full disk, a read-only folder, a directory where a file goes
+        where = f" {e.filename}" if getattr(e, "filename", None) else ""
+        print(f"rbla-sweep: error: cannot write{_printable(str(where))}: {e.strerror or e}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

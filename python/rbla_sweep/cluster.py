@@ -160,21 +160,28 @@ def local_cluster(workers: int) -> Any:
     client; each worker's Rayon and Polars pools pinned to one thread (two workers on two
     cores run two busy threads, not four), and the nanny's MALLOC_TRIM_THRESHOLD_ left
     unset (it slows allocation-heavy tasks)."""
-    import dask
-    from distributed import Client, LocalCluster
+    try:
+        import dask
+        from distributed import Client, LocalCluster
+    except ModuleNotFoundError:
+        raise ArgumentError("--workers: needs Dask: pip install 'rbla-sweep[dask]'") from None
 
     if not (isinstance(workers, int) and workers >= 1):
         raise ArgumentError(f"workers: must be a whole number >= 1 (got {workers!r})")
     dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None})
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           dashboard_address=None, env={"RAYON_NUM_THREADS": "1", "POLARS_MAX_THREADS": "1"})
+                           dashboard_address=None, env={"RAYON_NUM_THREADS": "1", "POLARS_MAX_THREADS": "1"},
+                           # no dashboard; the scheduler's HTTP routes on a free port, not on 8787
+                           scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
     return Client(cluster)
 
 
 def connect(address: str) -> Any:
     """A client of an existing cluster (``tcp://HOST:PORT``); the message names the address."""
-    from distributed import Client
-
+    try:
+        from distributed import Client
+    except ModuleNotFoundError:
+        raise ArgumentError("--scheduler: needs Dask: pip install 'rbla-sweep[dask]'") from None
     try:
         return Client(address, timeout="10s")
     except (OSError, TimeoutError, ValueError) as e:

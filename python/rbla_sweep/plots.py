@@ -80,7 +80,7 @@ def pareto_figure(source: Any, *, x: str = "rbla_mass_kg", y: str | None = None,
         if col not in front.columns:
             raise ArgumentError(f"plot: no column {col!r} in the front; columns: {', '.join(front.columns)}")
     fig, ax = plt.subplots(figsize=(7.5, 5.0), layout="constrained")
-    if cloud is not None and cloud.height:
+    if cloud is not None and cloud.height and {x, y} <= set(cloud.columns):  # fatigue columns: the front's only
         c = cloud.sample(min(cloud.height, CLOUD_ROWS), seed=0) if cloud.height > CLOUD_ROWS else cloud
         ax.scatter(c[x], c[y], s=3, color="0.8", alpha=0.35, lw=0, label="feasible designs", rasterized=True)
     for key, group in sorted(front.group_by(color), key=lambda kv: str(kv[0][0])):

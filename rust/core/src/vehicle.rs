@@ -300,6 +300,16 @@ impl Vehicle {
         }
         if self.has_coastdown() {
             let (a, b, c) = (self.coastdown_a_n, self.coastdown_b_n_per_mps, self.coastdown_c_n_per_mps2);
+            let given: Vec<&str> = [("coastdown_a_n", a), ("coastdown_b_n_per_mps", b), ("coastdown_c_n_per_mps2", c)]
+                .iter()
+                .filter(|(_, x)| !x.is_nan())
+                .map(|(n, _)| *n)
+                .collect();
+            if given.len() < 3 {
+                // the three coefficients of one coast-down line go together
+                let why = "the coast-down coefficients a, b and c go together: give all three or none";
+                return Err(Error::arg("vehicle", format!("only {}", given.join(", ")), why));
+            }
             check_finite("vehicle.coastdown_a_n", a, false)?;
             check_finite("vehicle.coastdown_c_n_per_mps2", c, false)?;
             if !b.is_finite() {

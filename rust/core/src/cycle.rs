@@ -273,6 +273,18 @@ impl Cycle {
 mod tests {
     use super::*;
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 2000, ..Default::default() })]
+        /// Untrusted text never panics the parser: a cycle that keeps the bounds, or an error.
+        #[test]
+        fn any_text_is_a_cycle_or_an_error(text in "(time_s|speed_mps|speed_kmh|grade_rad|x|,|\\n|[0-9.eE+-]{0,6}|nan|inf| |#|\"){0,40}") {
+            if let Ok(c) = Cycle::from_csv_str("fuzz", &text) {
+                proptest::prop_assert!(c.speed_mps.iter().all(|v| (0.0..=MAX_SPEED_MPS).contains(v)));
+                proptest::prop_assert!(c.time_s.windows(2).all(|w| w[1] - w[0] >= MIN_STEP_S));
+            }
+        }
+    }
+
     #[test]
     fn refuses_what_no_road_vehicle_drives() {
         let err = |text: &str| Cycle::from_csv_str("t", text).unwrap_err().to_string();

@@ -237,3 +237,8 @@ def test_writes_that_fail_and_columns_only_the_front_has(tmp_path):
     assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
     with pytest.raises(rs.ArgumentError, match="coast-down coefficients"):
         rs.evaluate_design(vehicle={"coastdown_a_n": 100.0})
+
+
+def test_a_design_outside_the_model_is_named_by_its_parameters(tmp_path):
+    r = cli("grid", "--n", "300", "--param", "wire_d_m=1e-300:1e-299", "--out", str(tmp_path / "o"), "--quiet")
+    assert r.returncode == 2 and "wire_d_m=1e-300" in r.stderr and "kappa[" not in r.stderr, r.stderr

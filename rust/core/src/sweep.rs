@@ -145,6 +145,25 @@ pub fn evaluate_range<S: Space>(
         rb_efficiency: batch.rb_efficiency[i],
         release_efficiency: batch.release_efficiency[i],
     };
+    if let Some((i, column)) = batch.first_invalid() {
+        // name what the user gave: the design's parameters, not the kernel's inputs
+        let (t, p) = space.point(start + i as u64);
+        let given: Vec<String> = t
+            .parameters()
+            .iter()
+            .map(|&n| match n {
+                "material" => format!("material={}", crate::material::MATERIALS[p.material as usize].name),
+                _ => format!("{n}={}", short(p.get(n).unwrap_or(f64::NAN))),
+            })
+            .collect();
+        let why = format!(
+            "the {} spring with {} cannot be evaluated (its {column} is not a finite positive number): \
+             the parameters lie outside what the model computes",
+            t.name(),
+            given.join(", ")
+        );
+        return Err(Error::arg("design_id", start + i as u64, &why));
+    }
     let mut outs = Vec::with_capacity(ctx.cycles.len());
     for cyc in &ctx.cycles {
         let mut out = Outcomes::zeros(n);
@@ -185,6 +204,15 @@ pub fn evaluate_range<S: Space>(
     chunk.engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements)).collect();
     chunk.run = run;
     Ok(chunk)
+}
+
+/// A number as a user would write it: plain in 1e-3..1e6, else in exponent form.
+fn short(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 /// A design's values of the [`DESIGN_COLUMNS`], in their order.

@@ -112,6 +112,30 @@ impl<'a> MechanismBatch<'a> {
         Ok(())
     }
 
+    /// The first mechanism [`MechanismBatch::validate`] would refuse, and the column at fault.
+    pub fn first_invalid(&self) -> Option<(usize, &'static str)> {
+        (0..self.len()).find_map(|i| {
+            let one = |c: &'a [f64]| &c[i..=i];
+            let single = MechanismBatch {
+                mass_kg: one(self.mass_kg),
+                kappa: one(self.kappa),
+                theta_max: one(self.theta_max),
+                ratio_rb: one(self.ratio_rb),
+                ratio_la: one(self.ratio_la),
+                inertia_rb: one(self.inertia_rb),
+                inertia_la: one(self.inertia_la),
+                preload_nm: one(self.preload_nm),
+                release_efficiency: one(self.release_efficiency),
+                rb_efficiency: one(self.rb_efficiency),
+            };
+            let bad = single.columns().into_iter().find(|(_, v, positive)| {
+                let v = v[0];
+                !(v.is_finite() && if *positive { v > 0.0 } else { v >= 0.0 })
+            });
+            bad.map(|(name, _, _)| (i, name))
+        })
+    }
+
     pub fn get(&self, i: usize) -> Mechanism {
         Mechanism {
             mass_kg: self.mass_kg[i],

@@ -242,3 +242,18 @@ def test_writes_that_fail_and_columns_only_the_front_has(tmp_path):
 def test_a_design_outside_the_model_is_named_by_its_parameters(tmp_path):
     r = cli("grid", "--n", "300", "--param", "wire_d_m=1e-300:1e-299", "--out", str(tmp_path / "o"), "--quiet")
     assert r.returncode == 2 and "wire_d_m=1e-300" in r.stderr and "kappa[" not in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("call, field", [
+    (lambda: rs.grid(1000, safety_factor=10**400), "safety_factor"),
+    (lambda: rs.grid(1000, safety_factor="x"), "safety_factor"),
+    (lambda: rs.optimize(1000, safety_factor=10**400), "safety_factor"),
+    (lambda: rs.evaluate_design(safety_factor="x"), "safety_factor"),
+    (lambda: rs.simulate_mechanism("udds", mass_kg=950.0, base_mass_kg=907.2, wheel_radius_m=0.3, kappa=10**400,
+                                   theta_max=60.0, ratio_rb=3.0, ratio_la=3.0, inertia_rb=2.0, inertia_la=2.0), "kappa"),
+    (lambda: rs.simulate_mechanism("udds", mass_kg=950.0, base_mass_kg=True, wheel_radius_m=0.3, kappa=1.0,
+                                   theta_max=60.0, ratio_rb=3.0, ratio_la=3.0, inertia_rb=2.0, inertia_la=2.0), "base_mass_kg"),
+])
+def test_overflow_and_wrong_types_are_argument_errors(call, field):
+    with pytest.raises(rs.ArgumentError, match=field):
+        call()

@@ -14,6 +14,7 @@ from ._core import ArgumentError
 from .columns import frame
 from .cycles import Cycle, resolve_cycles
 from .space import core_design, materials_for
+from .values import safety_factor as check_safety
 from .vehicles import resolve_vehicle
 
 __all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "design_parameters", "evaluate_design"]
@@ -118,7 +119,7 @@ def evaluate_design(
         raise ArgumentError(f"material: {params.get('material')} does not suit {t} springs; "
                             f"they take {', '.join(materials_for(t))}")
     context = _core.SweepContext(veh, [c.arrays() for c in cycles], model=model, policy=policy,
-                                 stress_model=stress_model, safety_factor=float(safety_factor))
+                                 stress_model=stress_model, safety_factor=check_safety(safety_factor))
     # the row a sweep writes, from the core's one-design entry point, and the design's checks
     own = _core.evaluate_design(t, params, context)  # checks the parameters, naming a bad one
     raw = _core.designs_chunk([(t, np.array([core_design(t, params)]))], context)

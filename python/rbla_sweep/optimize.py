@@ -34,6 +34,7 @@ from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
 from .sweep import MODELS, resolve_objectives, sample
 from .tally import eligible, pareto_mask
+from .values import safety_factor as check_safety
 from .vehicles import resolve_vehicle
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
@@ -245,7 +246,7 @@ def optimize(
         raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")
     spaces = resolve_spaces(params)
     context = _core.SweepContext(veh, [c.arrays() for c in cycs], model=model, policy=policy,
-                                 stress_model=stress_model, safety_factor=float(safety_factor))
+                                 stress_model=stress_model, safety_factor=check_safety(safety_factor))
     options = dict(cycle=cycs, vehicle=veh, model=model, policy=policy, stress_model=stress_model,
                    safety_factor=safety_factor, objectives=objs)
     lock = _take(Path(out)) if out is not None else None  # the folder is this run's until it ends

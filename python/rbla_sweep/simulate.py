@@ -48,8 +48,10 @@ def _broadcast(args: dict[str, npt.ArrayLike]) -> dict[str, npt.NDArray[np.float
     arrays: dict[str, npt.NDArray[np.float64]] = {}
     for name, value in args.items():
         try:
+            if np.asarray(value).dtype == bool:
+                raise TypeError
             a = np.asarray(value, dtype=np.float64)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise ArgumentError(f"{name}: must be a number or a 1-D array of numbers (got {value!r:.60})") from None
         if a.ndim > 1:
             raise ArgumentError(f"{name}: must be a scalar or a 1-D array (got shape {a.shape})")
@@ -109,7 +111,7 @@ def simulate_mechanism(
     (2, True)
     """
     cyc = resolve(cycle)
-    if not (isinstance(base_mass_kg, (int, float)) and np.isfinite(base_mass_kg) and base_mass_kg > 0):
+    if not (np.isfinite(real("base_mass_kg", base_mass_kg)) and base_mass_kg > 0):
         raise ArgumentError(f"base_mass_kg: must be a finite number > 0 (got {base_mass_kg!r})")
     arrays = _broadcast(
         dict(

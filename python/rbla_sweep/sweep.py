@@ -25,6 +25,7 @@ from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .io import DICTIONARY_COLUMNS, RunLock, documented, mark_complete, remove_stale, temporary
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
+from .values import safety_factor as check_safety
 from .vehicles import baseline, resolve_vehicle
 
 __all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]
@@ -233,7 +234,7 @@ def _sweep(
         "fatigue": {"annual_km": annual_km} if fatigue else None,
     }
     ctx = dict(vehicle=veh, cycles=[c.arrays() for c in cycs], model=model, policy=policy, stress_model=stress_model,
-               safety_factor=_safety(safety_factor))
+               safety_factor=check_safety(safety_factor))
     context = _core.SweepContext(**ctx)  # prepared once per run (and validated: a Dask shard prepares its own)
     if client is not None:
         if out is None:
@@ -291,12 +292,6 @@ def _sweep(
         if writer is not None:
             writer.abort()
         raise
-
-
-def _safety(x: float) -> float:
-    if isinstance(x, bool) or not isinstance(x, (int, float)) or not (np.isfinite(x) and x >= 1):
-        raise ArgumentError(f"safety_factor: must be a number >= 1 (got {x!r})")
-    return float(x)
 
 
 def _by_type(counts: dict[str, dict[str, int]], best: dict[str, dict[str, Any]], front: pl.DataFrame,

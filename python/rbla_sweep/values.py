@@ -8,7 +8,7 @@ from typing import Any
 
 from ._core import ArgumentError
 
-__all__ = ["real", "whole"]
+__all__ = ["real", "whole", "safety_factor"]
 
 
 def real(name: str, x: Any) -> float:
@@ -26,3 +26,11 @@ def whole(name: str, x: Any, lo: int, hi: int) -> int:
     if isinstance(x, bool) or not isinstance(x, (int, float)) or not (math.isfinite(x) and x == int(x) and lo <= x <= hi):
         raise ArgumentError(f"{name}: must be a whole number in {lo}..{hi:,} (got {str(x)[:40]!r})")
     return int(x)
+
+
+def safety_factor(x: Any) -> float:
+    """A design factor: a finite number >= 1."""
+    n = real("safety_factor", x)
+    if not (math.isfinite(n) and n >= 1):
+        raise ArgumentError(f"safety_factor: must be a number >= 1 (got {x!r})")
+    return n

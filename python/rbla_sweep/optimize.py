@@ -28,24 +28,19 @@ from ._core import ArgumentError
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
+from .algorithms import ALGORITHMS
+from .algorithms import algorithm as algorithm_for
 from .io import RunLock, atomic, check_complete, documented, mark_complete, read_metadata, remove_stale
-from .nsga2 import NSGA2
 from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
+from .subspace import Evaluate, Subspace, minimise
 from .sweep import MODELS, resolve_objectives, sample
-from .tally import eligible, pareto_mask
+from .tally import pareto_mask
 from .values import safety_factor as check_safety
 from .vehicles import resolve_vehicle
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
 
-ALGORITHMS = {
-    "nsga2": "NSGA-II on arrays (rbla_sweep.nsga2: pymoo's SBX, PM and crowding, moocore's ranks)",
-    "pymoo-nsga2": "pymoo's NSGA2 through ask/tell",
-    # not reproducible from the seed: pymoo 0.6.2's NSGA3 tournament breaks ties in violation
-    # with a generator it does not seed (pymoo.operators.selection.tournament.compare)
-    "pymoo-nsga3": "pymoo's NSGA3 through ask/tell (Riesz s-energy reference directions)",
-}
 _EVEN_SHARE = 0.2  # of the budget split evenly between sub-spaces; the rest by front share
 
 
@@ -58,132 +53,6 @@ class OptimizeResult:
     history: pl.DataFrame
     summary: dict[str, Any]
     metadata: dict[str, Any] = field(repr=False, default_factory=dict)
-
-
-class _Sub:
-    """One sub-space: a spring type and its materials (one, or several as a categorical
-    variable), its other parameters free in [0, 1] (or fixed where the space gives one
-    level). A free dimension with levels (a list, a count, the materials) snaps to them."""
-
-    def __init__(self, spring_type: str, materials: Sequence[str], space: dict[str, Dimension]) -> None:
-        self.spring_type, self.materials = spring_type, tuple(materials)
-        self.names = list(_core.spring_parameters(spring_type))
-        self.free: list[tuple[int, Dimension]] = []
-        self.levels: list[np.ndarray | None] = []  # per free dimension: its levels as the core's values
-        self.fixed = np.zeros(len(self.names))
-        codes = np.array([float(_core.materials().index(m)) for m in self.materials])
-        for i, name in enumerate(self.names):
-            d = space[name]
-            if name == "material":
-                levels: np.ndarray | None = codes
-            elif d.values is not None or d.count is not None:
-                levels = np.asarray(d.levels(), dtype=np.float64)
-            else:
-                levels = None
-            if levels is not None and len(levels) == 1:
-                self.fixed[i] = levels[0]
-            else:
-                self.free.append((i, d))
-                self.levels.append(levels)
-
-    @property
-    def label(self) -> str:
-        return f"{self.spring_type}/{'|'.join(self.materials)}"
-
-    def continuous(self) -> list[int]:
-        """The free dimensions without levels (a local method may move them smoothly)."""
-        return [j for j, lv in enumerate(self.levels) if lv is None and not self.free[j][1].integer]
-
-    def decode(self, u: np.ndarray) -> np.ndarray:
-        """Unit-cube points (n, free) to the core's rows (n, parameters)."""
-        rows = np.tile(self.fixed, (len(u), 1))
-        for j, ((i, d), levels) in enumerate(zip(self.free, self.levels)):
-            x = np.clip(u[:, j], 0.0, 1.0)
-            if levels is not None:
-                rows[:, i] = levels[np.minimum((x * len(levels)).astype(int), len(levels) - 1)]
-            elif d.log:
-                rows[:, i] = d.lo * (d.hi / d.lo) ** x
-            else:
-                rows[:, i] = d.lo + x * (d.hi - d.lo)
-            if d.integer:
-                rows[:, i] = np.round(rows[:, i])
-        return rows
-
-    def encode(self, df: pl.DataFrame) -> np.ndarray:
-        """A table's designs of this sub-space as unit-cube points."""
-        u = np.zeros((df.height, len(self.free)))
-        for j, ((i, d), levels) in enumerate(zip(self.free, self.levels)):
-            col = df[self.names[i]]
-            x = (np.array([float(_core.materials().index(m)) for m in col]) if self.names[i] == "material"
-                 else col.cast(pl.Float64).to_numpy())
-            if levels is not None:
-                u[:, j] = (np.abs(x[:, None] - levels[None, :]).argmin(axis=1) + 0.5) / len(levels)
-            elif d.log:
-                u[:, j] = np.log(x / d.lo) / np.log(d.hi / d.lo)
-            else:
-                u[:, j] = (x - d.lo) / (d.hi - d.lo)
-        return np.clip(u, 0.0, 1.0)
-
-    def rows_of(self, df: pl.DataFrame) -> pl.DataFrame:
-        return df.filter(pl.col("spring_type") == self.spring_type, pl.col("material").is_in(list(self.materials)))
-
-
-def _column(raw: dict[str, Any], name: str, cycles: list[str]) -> np.ndarray:
-    """An objective's values from a raw chunk, without building the table."""
-    if name in raw["run"]:
-        return raw["run"][name]
-    if name in raw["cycles"][0]:
-        return raw["cycles"][0][name]
-    for i, cyc in enumerate(cycles):
-        base = name.removesuffix(f"_{cyc}")
-        if base != name and base in raw["cycles"][i]:
-            return raw["cycles"][i][base]
-    return raw[name]
-
-
-def _minimise(values: np.ndarray, objs: Sequence[tuple[str, str]]) -> np.ndarray:
-    """Objective columns (n, k) as pymoo minimises them; NaN (not computed) as +inf-like."""
-    f = np.where([s == "max" for _, s in objs], -values, values)
-    return np.where(np.isfinite(f), f, 1e30)
-
-
-def _constraints(margins: np.ndarray) -> np.ndarray:
-    """The core's margins as G ≤ 0: a check that does not apply passes, a NaN fails."""
-    g = np.where(np.isneginf(margins), -1.0, margins)
-    return np.clip(np.nan_to_num(g, nan=1e3), -1e6, 1e6)
-
-
-class _Evaluate:
-    """One batch of designs of several sub-spaces through the core: objectives, margins."""
-
-    def __init__(self, context: _core.SweepContext, objs: list[tuple[str, str]], cycles: list[str]) -> None:
-        self.context, self.objs, self.cycles = context, objs, cycles
-        self.feasible = 0  # feasible designs evaluated so far
-
-    def __call__(self, batches: list[tuple[_Sub, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
-        by_type: dict[str, list[np.ndarray]] = {}
-        for sub, rows in batches:
-            by_type.setdefault(sub.spring_type, []).append(rows)
-        parts = [(t, np.ascontiguousarray(np.vstack(r))) for t, r in by_type.items()]
-        raw = _core.designs_chunk(parts, self.context, margins=True)
-        values = np.column_stack([_column(raw, c, self.cycles) for c, _ in self.objs])
-        feasible = raw["violations"] == 0
-        self.feasible += int(feasible.sum())
-        feasible &= eligible(values, self.objs)  # what may make a front
-        f, g = _minimise(values, self.objs), _constraints(raw["margins"])
-        # back to the batches, in the order the parts were given
-        start = {t: 0 for t in by_type}
-        offsets = {}
-        at = 0
-        for t, r in by_type.items():
-            offsets[t] = at
-            at += sum(len(x) for x in r)
-        out = []
-        for sub, rows in batches:
-            i = offsets[sub.spring_type] + start[sub.spring_type]
-            start[sub.spring_type] += len(rows)
-            out.append((f[i:i + len(rows)], g[i:i + len(rows)], feasible[i:i + len(rows)]))
-        return out
 
 
 def _hypervolume(f: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:
@@ -258,7 +127,7 @@ def optimize(
         else:
             used = max(1, total // 10)
             front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, **options).pareto
-        subs = [_Sub(t, [m for m in sp["material"].levels() if m in materials_for(t)], sp) for t, sp in spaces.items()]
+        subs = [Subspace(t, [m for m in sp["material"].levels() if m in materials_for(t)], sp) for t, sp in spaces.items()]
         subs = [s for s in subs if s.free]
         if not subs:
             raise ArgumentError("params: every dimension is fixed; there is nothing to search")
@@ -271,10 +140,10 @@ def optimize(
         per_gen = int(np.clip(budget // 40, 50, 20_000))
         pops = np.maximum(8, np.round(share * per_gen)).astype(int)
         generations = max(1, budget // int(pops.sum()))
-        evaluate = _Evaluate(context, objs, names)
-        algos = [_algorithm(algorithm, s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i)
+        evaluate = Evaluate(context, objs, names)
+        algos = [algorithm_for(algorithm, s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i)
                  for i, s in enumerate(subs)]
-        f0 = _minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
+        f0 = minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
         # (sub, generation, rows, minimised objectives, unit-cube points) of the designs that may make a front
         kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]] = []
         history = []
@@ -347,8 +216,8 @@ def optimize(
             lock.release()
 
 
-def _polish_best(kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[_Sub],
-                 evaluate: _Evaluate, budget: int, generation: int, starts: int = 3) -> tuple[list[dict[str, Any]], int]:
+def _polish_best(kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[Subspace],
+                 evaluate: Evaluate, budget: int, generation: int, starts: int = 3) -> tuple[list[dict[str, Any]], int]:
     """Polishes the best designs of the ``starts`` best (spring type, material) pairs; their
     results join ``kept`` as ``generation``. Returns what each polish reports and the
     evaluations spent."""
@@ -412,50 +281,6 @@ def _front(f: np.ndarray) -> np.ndarray:
     return f[_nondominated(f)]
 
 
-def _algorithm(name: str, sub: _Sub, pop: int, start: np.ndarray, n_obj: int, seed: int) -> Any:
-    """A search of one sub-space: its start designs (a subset if more than the population,
-    else filled with uniform random points) and the algorithm's state."""
-    rng = np.random.default_rng(seed)
-    if len(start) > pop:
-        start = start[np.linspace(0, len(start) - 1, pop).astype(int)]
-    init = np.vstack([start, rng.random((pop - len(start), len(sub.free)))])
-    if name == "nsga2":
-        return NSGA2(len(sub.free), pop, init, seed)
-    return _Pymoo(name, len(sub.free), n_obj, pop, init, seed)
-
-
-class _Pymoo:
-    """A pymoo algorithm behind the same ask/tell as :class:`NSGA2`."""
-
-    def __init__(self, name: str, n_var: int, n_obj: int, pop: int, init: np.ndarray, seed: int) -> None:
-        from pymoo.core.problem import Problem
-        from pymoo.termination.max_gen import MaximumGenerationTermination
-
-        problem = Problem(n_var=n_var, n_obj=n_obj, n_ieq_constr=len(_core.CHECKS), xl=0.0, xu=1.0)
-        if name == "pymoo-nsga2":
-            from pymoo.algorithms.moo.nsga2 import NSGA2 as Algorithm
-
-            self.algorithm = Algorithm(pop_size=pop, sampling=init, eliminate_duplicates=True)
-        else:
-            from pymoo.algorithms.moo.nsga3 import NSGA3
-            from pymoo.util.ref_dirs import get_reference_directions
-
-            dirs = get_reference_directions("energy", n_obj, max(pop, n_obj + 1), seed=1)
-            self.algorithm = NSGA3(ref_dirs=dirs, pop_size=pop, sampling=init, eliminate_duplicates=True)
-        self.algorithm.setup(problem, termination=MaximumGenerationTermination(10**9), seed=seed, verbose=False)
-        self.pop: Any = None
-    def ask(self) -> np.ndarray:
-        self.pop = self.algorithm.ask()
-        return np.asarray(self.pop.get("X"))
-
-    def tell(self, x: np.ndarray, f: np.ndarray, g: np.ndarray) -> None:
-        from pymoo.core.evaluator import Evaluator
-        from pymoo.problems.static import StaticProblem
-
-        Evaluator().eval(StaticProblem(self.algorithm.problem, F=f, G=g), self.pop)
-        self.algorithm.tell(infills=self.pop)
-
-
 def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list[tuple[str, str]],
                  cycles: list[str], model: str, vehicle: dict[str, Any]) -> pl.DataFrame:
     """The feasible front of a sweep's output folder, checked to be of this problem."""
@@ -483,7 +308,7 @@ def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list
     return front.select([c for c in frame(empty_raw(cycles), cycles, model).columns])
 
 
-def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[_Sub],
+def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[Subspace],
              context: _core.SweepContext, cycles: list[str], model: str, objs: list[tuple[str, str]],
              last: int) -> pl.DataFrame:
     """The front of the start front and every feasible design searched or polished (after

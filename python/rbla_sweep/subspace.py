@@ -1,0 +1,144 @@
+"""How a search sees the design space: one spring type's sub-space as the unit cube
+(continuous parameters scaled, log where the space is; levels, integers and the material
+repaired when decoded), and a batch of sub-space points evaluated in the Rust core as
+minimised objectives and constraints G ≤ 0 (each check's signed margin)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import polars as pl
+
+from . import _core
+from .space import Dimension
+from .tally import eligible
+
+__all__ = ["Subspace", "Evaluate", "minimise"]
+
+
+class Subspace:
+    """One sub-space: a spring type and its materials (one, or several as a categorical
+    variable), its other parameters free in [0, 1] (or fixed where the space gives one
+    level). A free dimension with levels (a list, a count, the materials) snaps to them."""
+
+    def __init__(self, spring_type: str, materials: Sequence[str], space: dict[str, Dimension]) -> None:
+        self.spring_type, self.materials = spring_type, tuple(materials)
+        self.names = list(_core.spring_parameters(spring_type))
+        self.free: list[tuple[int, Dimension]] = []
+        self.levels: list[np.ndarray | None] = []  # per free dimension: its levels as the core's values
+        self.fixed = np.zeros(len(self.names))
+        codes = np.array([float(_core.materials().index(m)) for m in self.materials])
+        for i, name in enumerate(self.names):
+            d = space[name]
+            if name == "material":
+                levels: np.ndarray | None = codes
+            elif d.values is not None or d.count is not None:
+                levels = np.asarray(d.levels(), dtype=np.float64)
+            else:
+                levels = None
+            if levels is not None and len(levels) == 1:
+                self.fixed[i] = levels[0]
+            else:
+                self.free.append((i, d))
+                self.levels.append(levels)
+
+    @property
+    def label(self) -> str:
+        return f"{self.spring_type}/{'|'.join(self.materials)}"
+
+    def continuous(self) -> list[int]:
+        """The free dimensions without levels (a local method may move them smoothly)."""
+        return [j for j, lv in enumerate(self.levels) if lv is None and not self.free[j][1].integer]
+
+    def decode(self, u: np.ndarray) -> np.ndarray:
+        """Unit-cube points (n, free) to the core's rows (n, parameters)."""
+        rows = np.tile(self.fixed, (len(u), 1))
+        for j, ((i, d), levels) in enumerate(zip(self.free, self.levels)):
+            x = np.clip(u[:, j], 0.0, 1.0)
+            if levels is not None:
+                rows[:, i] = levels[np.minimum((x * len(levels)).astype(int), len(levels) - 1)]
+            elif d.log:
+                rows[:, i] = d.lo * (d.hi / d.lo) ** x
+            else:
+                rows[:, i] = d.lo + x * (d.hi - d.lo)
+            if d.integer:
+                rows[:, i] = np.round(rows[:, i])
+        return rows
+
+    def encode(self, df: pl.DataFrame) -> np.ndarray:
+        """A table's designs of this sub-space as unit-cube points."""
+        u = np.zeros((df.height, len(self.free)))
+        for j, ((i, d), levels) in enumerate(zip(self.free, self.levels)):
+            col = df[self.names[i]]
+            x = (np.array([float(_core.materials().index(m)) for m in col]) if self.names[i] == "material"
+                 else col.cast(pl.Float64).to_numpy())
+            if levels is not None:
+                u[:, j] = (np.abs(x[:, None] - levels[None, :]).argmin(axis=1) + 0.5) / len(levels)
+            elif d.log:
+                u[:, j] = np.log(x / d.lo) / np.log(d.hi / d.lo)
+            else:
+                u[:, j] = (x - d.lo) / (d.hi - d.lo)
+        return np.clip(u, 0.0, 1.0)
+
+    def rows_of(self, df: pl.DataFrame) -> pl.DataFrame:
+        return df.filter(pl.col("spring_type") == self.spring_type, pl.col("material").is_in(list(self.materials)))
+
+
+def column(raw: dict[str, Any], name: str, cycles: list[str]) -> np.ndarray:
+    """An objective's values from a raw chunk, without building the table."""
+    if name in raw["run"]:
+        return raw["run"][name]
+    if name in raw["cycles"][0]:
+        return raw["cycles"][0][name]
+    for i, cyc in enumerate(cycles):
+        base = name.removesuffix(f"_{cyc}")
+        if base != name and base in raw["cycles"][i]:
+            return raw["cycles"][i][base]
+    return raw[name]
+
+
+def minimise(values: np.ndarray, objs: Sequence[tuple[str, str]]) -> np.ndarray:
+    """Objective columns (n, k) as pymoo minimises them; NaN (not computed) as +inf-like."""
+    f = np.where([s == "max" for _, s in objs], -values, values)
+    return np.where(np.isfinite(f), f, 1e30)
+
+
+def constraints(margins: np.ndarray) -> np.ndarray:
+    """The core's margins as G ≤ 0: a check that does not apply passes, a NaN fails."""
+    g = np.where(np.isneginf(margins), -1.0, margins)
+    return np.clip(np.nan_to_num(g, nan=1e3), -1e6, 1e6)
+
+
+class Evaluate:
+    """One batch of designs of several sub-spaces through the core: objectives, margins."""
+
+    def __init__(self, context: _core.SweepContext, objs: list[tuple[str, str]], cycles: list[str]) -> None:
+        self.context, self.objs, self.cycles = context, objs, cycles
+        self.feasible = 0  # feasible designs evaluated so far
+
+    def __call__(self, batches: list[tuple[Subspace, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        by_type: dict[str, list[np.ndarray]] = {}
+        for sub, rows in batches:
+            by_type.setdefault(sub.spring_type, []).append(rows)
+        parts = [(t, np.ascontiguousarray(np.vstack(r))) for t, r in by_type.items()]
+        raw = _core.designs_chunk(parts, self.context, margins=True)
+        values = np.column_stack([column(raw, c, self.cycles) for c, _ in self.objs])
+        feasible = raw["violations"] == 0
+        self.feasible += int(feasible.sum())
+        feasible &= eligible(values, self.objs)  # what may make a front
+        f, g = minimise(values, self.objs), constraints(raw["margins"])
+        # back to the batches, in the order the parts were given
+        start = {t: 0 for t in by_type}
+        offsets = {}
+        at = 0
+        for t, r in by_type.items():
+            offsets[t] = at
+            at += sum(len(x) for x in r)
+        out = []
+        for sub, rows in batches:
+            i = offsets[sub.spring_type] + start[sub.spring_type]
+            start[sub.spring_type] += len(rows)
+            out.append((f[i:i + len(rows)], g[i:i + len(rows)], feasible[i:i + len(rows)]))
+        return out

@@ -74,7 +74,7 @@ def test_lower_layers_do_not_reach_up():
     graph = import_graph()
     low = ["rbla_sweep.cycles", "rbla_sweep.vehicles", "rbla_sweep.space", "rbla_sweep.columns",
            "rbla_sweep.io", "rbla_sweep.tally", "rbla_sweep.design", "rbla_sweep.fatigue", "rbla_sweep.inspection"]
-    high = {"rbla_sweep.sweep", "rbla_sweep.optimize", "rbla_sweep.cluster", "rbla_sweep.cli", "rbla_sweep.plots",
+    high = {"rbla_sweep.sweep", "rbla_sweep.optimize", "rbla_sweep.cluster", "rbla_sweep.cli", "rbla_sweep.commands", "rbla_sweep.plots",
             "rbla_sweep.report"}
 
     def reach(m: str, seen: set[str]) -> set[str]:

@@ -1,0 +1,244 @@
+"""The commands of `rbla-sweep` that run a sweep or a search (grid, sample, optimize) and
+those that read a finished run's folder (inspect, plot, report); `cli` parses the command
+line and calls them."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from . import _core
+from ._core import ArgumentError
+from .console import print_optimize_summary, print_summary, progress
+
+__all__ = ["cmd_sweep", "cmd_optimize", "cmd_inspect", "cmd_plot", "cmd_report"]
+
+def _objectives(text: str | None) -> list[tuple[str, str]] | None:
+    """``mpg_gain_pct:max,rbla_mass_kg:min`` -> [(col, sense), ...]."""
+    if text is None:
+        return None
+    out = []
+    for item in text.split(","):
+        col, _, sense = item.strip().partition(":")
+        out.append((col, sense or "min"))
+    return out
+
+
+# Settings of a sweep: CLI flag (dest) → default when neither the flag nor --spec gives it.
+_SWEEP_DEFAULTS = {
+    "n": "1e6", "cycle": "udds", "vehicle": "thesis-sedan", "model": "thesis", "policy": "lockup",
+    "stress_model": "material", "safety_factor": 1.0, "keep": "all", "objectives": None, "seed": 0,
+}
+
+
+def _settings(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    """A run's --spec, its settings (flags over the spec over the defaults) and its params."""
+    from .space import DEFAULT_SPACE, parse_param
+    from .spec import load_spec
+
+    spec = load_spec(args.spec) if args.spec else {}
+    settings = {k: spec.get(k, default) for k, default in _SWEEP_DEFAULTS.items()}
+    settings.update({k: getattr(args, k) for k in _SWEEP_DEFAULTS if getattr(args, k, None) is not None})
+    if isinstance(settings["objectives"], str):
+        settings["objectives"] = _objectives(settings["objectives"])
+    params = {**spec.get("params", {}), **dict(parse_param(p, DEFAULT_SPACE) for p in args.param)}
+    return spec, settings, params
+
+
+def cmd_optimize(args: argparse.Namespace) -> int:
+    import json
+
+    from rich.console import Console
+
+    from .optimize import optimize
+
+    _, settings, params = _settings(args)
+    console = Console(stderr=True)
+    quiet = args.quiet or args.json
+    with progress(console, quiet=quiet) as bar:
+        r = optimize(
+            args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]), params=params,
+            cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"], policy=settings["policy"],
+            stress_model=settings["stress_model"], safety_factor=_number("safety-factor", settings["safety_factor"]),
+            objectives=settings["objectives"], out=args.out, algorithm=args.algorithm, progress=bar,
+        )
+    s = r.summary
+    if args.json:
+        print(json.dumps({**s, "out": str(args.out)}, default=str))
+    elif not args.quiet:
+        print_optimize_summary(console, s, args.out)
+    return 0
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    """`grid` and `sample`: merge --spec, flags and defaults (flags win), run, report."""
+    import json
+
+    from rich.console import Console
+
+    from .sweep import METHODS, grid, plan, sample
+
+    spec, settings, params = _settings(args)
+    method = args.method or spec.get("method") or ("grid" if args.command == "grid" else "sobol")
+    if args.command == "grid" and method != "grid":
+        raise ArgumentError(f"--spec: method {method!r} is a sample; run `rbla-sweep sample --spec ...`")
+    if args.command == "sample" and method not in METHODS:
+        raise ArgumentError(f"method: must be one of {', '.join(METHODS)} (got {method!r})")
+    console = Console(stderr=True)
+    quiet = args.quiet or args.json
+
+    def announce(done: int, total: int) -> None:
+        if done == 0 and not quiet:  # called once validation passed, before the first chunk
+            if method == "grid":
+                console.print(f"grid: {total:,} designs (asked {float(settings['n']):,.0f})")
+                for t, levels in plan(settings["n"], params).items():
+                    lv = " × ".join(f"{k} {len(v)}" for k, v in levels.items() if len(v) > 1)
+                    console.print(f"  {t}: {lv}")
+            else:
+                console.print(f"sample: {total:,} designs, {method}, seed {settings['seed']}")
+        if bar is not None:
+            bar(done, total)
+
+    options = dict(
+        params=params, cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"],
+        policy=settings["policy"],
+        stress_model=settings["stress_model"], safety_factor=_number("safety-factor", settings["safety_factor"]),
+        objectives=settings["objectives"], out=args.out,
+        keep=settings["keep"], progress=announce, resume=args.resume,
+    )
+    if args.shard_size is not None:
+        options["shard_size"] = _count_arg("shard-size", args.shard_size)
+    if args.workers is not None and args.scheduler is not None:
+        raise ArgumentError("--workers and --scheduler: give one (a local cluster, or an existing one)")
+    if (args.workers is None and args.scheduler is None) and (args.resume or args.shard_size is not None):
+        raise ArgumentError("--resume and --shard-size: for Dask runs (--workers N or --scheduler ADDR)")
+    client = None
+    if args.workers is not None or args.scheduler is not None:
+        from .cluster import connect, local_cluster
+
+        client = local_cluster(_count_arg("workers", args.workers)) if args.workers is not None else connect(args.scheduler)
+    try:
+        with progress(console, quiet=quiet) as bar:
+            if method == "grid":
+                result = grid(settings["n"], client=client, **options)
+            else:
+                result = sample(settings["n"], method=method, seed=_seed(settings["seed"]), client=client, **options)
+    finally:
+        if client is not None:
+            cluster = client.cluster if args.workers is not None else None
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    s = result.summary
+    if args.json:
+        print(json.dumps({**s, "out": str(args.out)}, default=str))
+    elif not args.quiet:
+        print_summary(console, s, args.out)
+    return 0
+
+
+def _count_arg(flag: str, x: object) -> int:
+    try:
+        n = int(float(str(x)))
+    except (ValueError, OverflowError):
+        raise ArgumentError(f"--{flag}: must be a whole number (got {str(x)[:40]!r})") from None
+    if n < 1 or n != float(str(x)):
+        raise ArgumentError(f"--{flag}: must be a whole number >= 1 (got {x!r})")
+    return n
+
+
+def _number(flag: str, x: object) -> float:
+    try:
+        return float(str(x))
+    except ValueError:
+        raise ArgumentError(f"--{flag}: must be a number (got {x!r})") from None
+
+
+def _seed(x: object) -> int:
+    try:
+        return int(str(x), 10)
+    except ValueError:
+        raise ArgumentError(f"seed: must be a whole number (got {x!r})") from None
+
+
+def cmd_inspect(args: argparse.Namespace) -> int:
+    """`inspect DIR --design-id N`: one design of a sweep in detail, with its fatigue life."""
+    import json
+
+    from rich.console import Console
+    from rich.table import Table
+
+    from .inspection import inspect
+
+    x = inspect(args.dir, design_id=args.design_id, cycle=args.cycle, annual_km=_number("annual-km", args.annual_km))
+    d, f = x.design, x.fatigue
+    if args.plot is not None:
+        from .plots import inspect_figure
+
+        out = _png(args.plot)
+        _save(inspect_figure(x), out)
+        print(f"wrote {out}", file=sys.stderr)
+    if args.json:
+        keep = {k: v for k, v in d.items() if isinstance(v, (int, float, str, bool)) or v is None}
+        print(json.dumps({"design": keep, "fatigue": f}, default=str))
+        return 0
+    console = Console()
+    console.print(f"design {args.design_id}: [bold]{d['spring_type']}[/], {d['material']}, "
+                  f"{'feasible' if d['feasible'] else 'infeasible: ' + d['violations']}")
+    t = Table(show_header=False)
+    params = _core.spring_parameters(d["spring_type"])
+    for k in [*params, "kappa", "theta_max", "theta_limit", "preload_nm", "spring_mass_kg", "rbla_mass_kg",
+              "peak_stress_pa", "allowable_stress_pa", "safety_factor", "spring_length_m", "capacity_j",
+              "energy_density_j_per_kg", "e_rb_j", "e_la_j", "mpg", "mpg_gain_pct"]:
+        v = d[k]
+        t.add_row(k, f"{v:.6g}" if isinstance(v, float) else str(v))
+    console.print(t)
+    c = Table(title="checks (margin: share of the limit over it, <= 0 passes)")
+    for col in ("check", "value", "limit", "margin"):
+        c.add_column(col)
+    for name, value, limit, margin in x.checks.iter_rows():
+        c.add_row(name, f"{value:.4g}", f"{limit:.4g}", f"[{'green' if margin <= 0 else 'red'}]{margin:+.3g}[/]")
+    console.print(c)
+    life = "infinite (below the endurance limit)" if f["damage_per_run"] == 0 else (
+        f"{f['life_runs']:,.0f} runs = {f['life_km']:,.0f} km = {f['life_years']:.3g} years at {f['annual_km']:,.0f} km/yr")
+    console.print(f"fatigue over {d['cycle']}: {f['counted_cycles']:g} rainflow cycles, peak {f['max_stress_pa'] / 1e6:.1f} MPa, "
+                  f"damage {f['damage_per_run']:.3g} per run; life {life}")
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    """`plot pareto DIR -o front.png`: the front of a sweep as a PNG."""
+    from .plots import pareto_figure
+
+    out = _png(args.output)
+    fig = pareto_figure(args.dir, x=args.x, y=args.y, color=args.color)
+    _save(fig, out)
+    print(f"wrote {out}")
+    return 0
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    """`report DIR -o report.html`: one self-contained HTML file of the sweep."""
+    from .report import write_report
+
+    print(f"wrote {write_report(args.dir, args.output)}")
+    return 0
+
+
+def _png(path: str) -> Path:
+    p = Path(path)
+    if p.suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise ArgumentError(f"-o: {path!r} must end in .png, .svg or .pdf")
+    if not p.parent.is_dir():
+        raise ArgumentError(f"-o: folder {str(p.parent)!r} does not exist")
+    return p
+
+
+def _save(fig: Any, out: Path) -> None:
+    """Saves to a temporary name and renames: no partial picture is left behind."""
+    from .io import atomic
+
+    with atomic(out) as tmp:
+        fig.savefig(tmp, dpi=120)

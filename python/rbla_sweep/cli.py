@@ -38,6 +38,17 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
             f"physical model {city['mpg']:.1f} mpg UDDS, {highway['mpg']:.1f} mpg HWFET  "
             f"(thesis metric base {v['base_mpg']:.1f} mpg)"
         )
+    if args.test_cars:
+        from .measured import error_table, test_car_errors
+
+        errors = test_car_errors()
+        print("\nEPA Test Car List (MY2022, unadjusted, shipped): physical model against measured mpg")
+        for r in errors.iter_rows(named=True):
+            print(f"  {r['make'] + ' ' + r['model']:40s} {r['test_vehicle_id']:10s} {r['cycle']:6s} measured "
+                  f"{r['measured_mpg']:5.1f} predicted {r['predicted_mpg']:5.1f} ({r['error_pct']:+5.1f}%)")
+        for r in error_table(errors).iter_rows(named=True):
+            print(f"{r['cycle']:6s} {r['cars']:4d} cars: median error {r['median_error_pct']:+5.1f}%, median |error| "
+                  f"{r['median_abs_error_pct']:4.1f}%, 90th percentile |error| {r['p90_abs_error_pct']:4.1f}%")
     if args.keys:
         print("keys of a vehicle (a TOML file may set any, with preset = NAME to start from):")
         print("  name, preset, " + ", ".join(_core.VEHICLE_FIELDS))
@@ -117,6 +128,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.set_defaults(func=_cmd_cycles)
     v = sub.add_parser("vehicles", help="list the vehicle presets")
     v.add_argument("--keys", action="store_true", help="also list the keys a vehicle TOML file may set")
+    v.add_argument("--test-cars", action="store_true",
+                   help="also each car of the shipped EPA Test Car List: predicted against measured mpg")
     v.set_defaults(func=_cmd_vehicles)
     m = sub.add_parser("materials", help="list the spring materials and the types they suit")
     m.set_defaults(func=_cmd_materials)

@@ -51,6 +51,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicles::vehicle_preset, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::vehicle_presets, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::baseline, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicles::gasoline_idle_fuel_w, m)?)?;
     m.add_function(wrap_pyfunction!(design::materials, m)?)?;
     m.add_function(wrap_pyfunction!(design::material_table, m)?)?;
     m.add_function(wrap_pyfunction!(design::spring_parameters, m)?)?;

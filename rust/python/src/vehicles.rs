@@ -62,3 +62,13 @@ pub fn baseline<'py>(
         ("mass_kg", m),
     ])
 }
+
+/// Fuel power at no-load idle of a gasoline engine of `litres` displacement, W (the
+/// presets' rule, DOE VTO Fact #861), for 0.5 to 10 litres.
+#[pyfunction]
+pub fn gasoline_idle_fuel_w(litres: f64) -> Res<f64> {
+    if !(0.5..=10.0).contains(&litres) {
+        return Err(crate::errors::argument(format!("displacement_l: must lie in 0.5..10 litres (got {litres})")));
+    }
+    Ok(rbla_core::vehicle::gasoline_idle_fuel_w(litres))
+}

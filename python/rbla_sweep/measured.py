@@ -1,0 +1,142 @@
+"""Measured cars: the EPA Test Car List rows shipped in ``data/vehicles/`` (model year 2022,
+unadjusted dynamometer fuel economy with each car's coast-down road load; see its
+PROVENANCE.md), a vehicle built from one row, and the physical model's baseline against
+what each car burned.
+
+A row's vehicle: its test weight, its coast-down target A + B v + C v², idle fuel by its
+displacement as the presets have it (DOE VTO Fact #861), everything else from
+``midsize-sedan``. Nothing is fitted per car."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from importlib import resources
+from typing import Any
+
+import polars as pl
+
+from . import _core
+from ._core import ArgumentError
+from .cycles import Cycle
+from .vehicles import vehicle
+
+__all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "resolve_test_car", "TRANSMISSIONS", "MEASURED"]
+
+FILE = "data/vehicles/epa_test_cars_2022.csv"
+# EPA transmission codes (PROVENANCE.md): automatic, semi-automatic, automated manual,
+# manual, continuously variable
+TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
+# measured column of each cycle the model is held to (hot UDDS: no cold start in the model)
+MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
+
+N_PER_LBF = 4.4482216152605  # NIST SP 811
+MPS_PER_MPH = 0.44704
+KG_PER_LB = 0.45359237
+_NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_lbf_per_mph2", "displacement_l")
+
+
+def test_cars() -> pl.DataFrame:
+    """The shipped Test Car List rows, one per test vehicle and configuration."""
+    with resources.files("rbla_sweep").joinpath(FILE).open("rb") as f:
+        return pl.read_csv(f, infer_schema_length=None)
+
+
+def test_car_vehicle(row: Mapping[str, Any]) -> dict[str, Any]:
+    """A vehicle (as :func:`rbla_sweep.vehicle` gives) from one row of the Test Car List:
+    a mapping with its columns. Errors name the field and the car.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> v = rs.test_car_vehicle(rs.test_cars().row(0, named=True))
+    >>> v["name"], round(v["mass_kg"], 1)
+    ('ACURA ILX (EK4H1D)', 1530.9)
+    """
+    if not isinstance(row, Mapping):
+        raise ArgumentError(f"test car: expected a mapping of the Test Car List's columns (got {row!r:.60})")
+    car = f"{row.get('make', '?')} {row.get('model', '?')} ({row.get('test_vehicle_id', '?')})"
+    x = {}
+    for k in _NUMBERS:
+        v = row.get(k)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ArgumentError(f"test car {car}: {k} must be a number (got {v!r:.40})")
+        x[k] = float(v)
+    if x["test_weight_lb"] <= 0:
+        raise ArgumentError(f"test car {car}: test_weight_lb must be > 0 (got {x['test_weight_lb']})")
+    if row.get("transmission") not in TRANSMISSIONS:
+        raise ArgumentError(f"test car {car}: transmission {row.get('transmission')!r} is not an EPA code "
+                            f"({', '.join(TRANSMISSIONS)})")
+    try:
+        idle = _core.gasoline_idle_fuel_w(x["displacement_l"])
+    except ArgumentError as e:
+        raise ArgumentError(f"test car {car}: {e}") from None
+    v = vehicle("midsize-sedan",
+                mass_kg=x["test_weight_lb"] * KG_PER_LB,
+                coastdown_a_n=x["target_a_lbf"] * N_PER_LBF,
+                coastdown_b_n_per_mps=x["target_b_lbf_per_mph"] * N_PER_LBF / MPS_PER_MPH,
+                coastdown_c_n_per_mps2=x["target_c_lbf_per_mph2"] * N_PER_LBF / MPS_PER_MPH**2,
+                idle_fuel_w=idle)
+    v["name"] = car
+    try:
+        _core.thesis_mpg(v, 0.0, 1.0, 0.0)  # the core checks every field (a road load that turns negative, ...)
+    except ArgumentError as e:
+        raise ArgumentError(f"test car {car}: {e}") from None
+    return v
+
+
+def test_car_errors(cars: pl.DataFrame | None = None) -> pl.DataFrame:
+    """Predicted (physical model, ``rs.baseline``) against measured mpg for every car and
+    cycle it was tested on: columns make, model, test_vehicle_id, cycle, measured_mpg,
+    predicted_mpg, error_pct (predicted / measured − 1)."""
+    cars = test_cars() if cars is None else cars
+    cycles = {name: Cycle.builtin(name) for name in MEASURED}
+    rows = []
+    for row in cars.iter_rows(named=True):
+        v = test_car_vehicle(row)
+        for name, col in MEASURED.items():
+            measured = row.get(col)
+            if measured is None:
+                continue
+            predicted = _core.baseline(v, cycles[name].arrays())["mpg"]
+            rows.append({"make": row["make"], "model": row["model"], "test_vehicle_id": row["test_vehicle_id"],
+                         "cycle": name, "measured_mpg": float(measured), "predicted_mpg": predicted,
+                         "error_pct": 100 * (predicted / float(measured) - 1)})
+    return pl.DataFrame(rows)
+
+
+def error_table(errors: pl.DataFrame) -> pl.DataFrame:
+    """Per cycle: cars, median error, median |error|, 90th percentile |error| (%)."""
+    return errors.group_by("cycle", maintain_order=True).agg(
+        pl.len().alias("cars"),
+        pl.col("error_pct").median().alias("median_error_pct"),
+        pl.col("error_pct").abs().median().alias("median_abs_error_pct"),
+        pl.col("error_pct").abs().quantile(0.9, "linear").alias("p90_abs_error_pct"),
+    )
+
+
+def resolve_test_car(spec: str) -> dict[str, Any]:
+    """``testcar:ROW`` (a row of the shipped file, from 0) or ``testcar:FILE.csv:ROW``, or
+    ``testcar:MAKE MODEL`` (the first row whose make and model match, case-insensitive)."""
+    rest = spec.removeprefix("testcar:")
+    path, _, key = rest.rpartition(":") if rest.count(":") else ("", "", rest)
+    if path:
+        try:
+            cars = pl.read_csv(path, infer_schema_length=None)
+        except (OSError, pl.exceptions.PolarsError) as e:
+            raise ArgumentError(f"vehicle {spec!r}: cannot read {path!r} ({e})") from None
+    else:
+        cars = test_cars()
+    if key.isdigit():
+        if int(key) >= cars.height:
+            raise ArgumentError(f"vehicle {spec!r}: row {key} is beyond the file's {cars.height} rows")
+        return test_car_vehicle(cars.row(int(key), named=True))
+    match = cars.filter((pl.col("make") + " " + pl.col("model")).str.to_lowercase() == key.lower())
+    if match.height == 0:
+        raise ArgumentError(f"vehicle {spec!r}: no car {key!r} in the list (rbla-sweep vehicles --test-cars lists them)")
+    return test_car_vehicle(match.row(0, named=True))
+
+
+# named for what they return, not tests: pytest must not collect them where they are imported
+for _f in (test_cars, test_car_vehicle, test_car_errors):
+    _f.__test__ = False  # type: ignore[attr-defined]

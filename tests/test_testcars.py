@@ -1,0 +1,52 @@
+"""Measured cars (issue 13, its yardstick): a vehicle from a Test Car List row, usable
+wherever a vehicle is; bad rows named; the error table the fuel model is judged by."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+import rbla_sweep as rs
+from rbla_sweep.measured import error_table
+from rbla_sweep.measured import test_car_errors as car_errors
+
+
+def test_a_row_is_a_vehicle_everywhere():
+    row = rs.test_cars().row(0, named=True)
+    v = rs.test_car_vehicle(row)
+    assert abs(v["mass_kg"] - row["test_weight_lb"] * 0.45359237) < 1e-9
+    assert abs(v["coastdown_a_n"] - row["target_a_lbf"] * 4.4482216152605) < 1e-9
+    base = rs.baseline(v, "hwfet")
+    assert base["vehicle"] == v["name"] and base["mpg"] > 0
+    assert rs.evaluate_design(vehicle=v, model="physical")["fuel_j"] > 0
+
+
+@pytest.mark.parametrize("change, field", [({"test_weight_lb": None}, "test_weight_lb"),
+                                           ({"target_a_lbf": "x"}, "target_a_lbf"),
+                                           ({"displacement_l": 50.0}, "displacement_l"),
+                                           ({"transmission": "Q"}, "transmission"),
+                                           ({"target_b_lbf_per_mph": -5.0}, "coastdown_b")])
+def test_a_bad_row_names_the_field_and_the_car(change, field):
+    row = {**rs.test_cars().row(0, named=True), **change}
+    with pytest.raises(rs.ArgumentError, match=rf"ACURA ILX.*{field}"):
+        rs.test_car_vehicle(row)
+
+
+def test_the_error_table_is_computed_over_the_file():
+    errors = car_errors(rs.test_cars().head(20))
+    table = {r["cycle"]: r for r in error_table(errors).iter_rows(named=True)}
+    assert table["udds"]["cars"] == 20 and table["hwfet"]["cars"] == 20
+    assert 0 <= table["udds"]["median_abs_error_pct"] <= table["udds"]["p90_abs_error_pct"]
+
+
+def test_the_command_line_takes_a_test_car(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "300", "--model", "physical",
+                        "--vehicle", "testcar:ACURA ILX", "--out", str(tmp_path / "o"), "--json"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert rs.read_metadata(tmp_path / "o" / "pareto.parquet")["vehicle"]["name"].startswith("ACURA ILX")
+    bad = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "300", "--vehicle", "testcar:99999",
+                          "--out", str(tmp_path / "b")], capture_output=True, text=True)
+    assert bad.returncode == 2 and "beyond" in bad.stderr

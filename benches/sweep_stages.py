@@ -1,0 +1,77 @@
+"""Where a sweep's time goes (issue 15: profile first): `grid --n N` rebuilt stage by stage
+with the sweep's own pieces, each stage timed, printed as shares of the wall time, for the
+thesis model and the physical model (midsize-sedan, udds,hwfet).
+
+    python benches/sweep_stages.py [N]        # default 1e6; writes to a temporary folder
+
+Stages: rust (the core's grid_chunk: design evaluation, kernel, objectives, columns),
+table (the chunk as the output table), tally (feasible rows, front merge, counts), write
+(Parquet, synchronous here; a real run overlaps it with the next chunk).
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+
+import rbla_sweep as rs
+from rbla_sweep import _core
+from rbla_sweep.columns import empty_raw, frame
+from rbla_sweep.cycles import resolve_cycles
+from rbla_sweep.io import DICTIONARY_COLUMNS
+from rbla_sweep.space import core_levels
+from rbla_sweep.sweep import CHUNK, Evaluator, plan, resolve_objectives
+from rbla_sweep.tally import Tally
+from rbla_sweep.vehicles import resolve_vehicle
+
+
+def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path) -> None:
+    cycles = resolve_cycles(cycle)
+    names = [c.name for c in cycles]
+    veh = resolve_vehicle(vehicle)
+    parts = core_levels(plan(n))
+    total = sum(int(x) for x in _core.grid_size(parts))
+    t = {"context": 0.0, "rust": 0.0, "table": 0.0, "tally": 0.0, "write": 0.0}
+    t0 = time.perf_counter()
+    context = _core.SweepContext(veh, [c.arrays() for c in cycles], model=model)
+    t["context"] = time.perf_counter() - t0
+    objs = resolve_objectives(None, frame(empty_raw(names), names, model), model)
+    tally, evaluate, writer = Tally(objs), Evaluator("grid", parts), None
+    for start in range(0, total, CHUNK):
+        a = time.perf_counter()
+        raw = evaluate(start, min(total, start + CHUNK), context)
+        b = time.perf_counter()
+        df = frame(raw, names, model)
+        c = time.perf_counter()
+        tally.add(df)
+        d = time.perf_counter()
+        table = df.to_arrow()
+        if writer is None:
+            writer = pq.ParquetWriter(folder / f"{model}.parquet", table.schema, use_dictionary=DICTIONARY_COLUMNS)
+        writer.write_table(table)
+        e = time.perf_counter()
+        t["rust"] += b - a
+        t["table"] += c - b
+        t["tally"] += d - c
+        t["write"] += e - d
+    writer.close()
+    wall = time.perf_counter() - t0
+    shares = ", ".join(f"{k} {v:.2f} s ({100 * v / wall:.0f}%)" for k, v in t.items())
+    print(f"{model:8s} {total:,} designs in {wall:.2f} s ({total / wall / 1e6:.2f} M/s; the core alone "
+          f"{total / t['rust'] / 1e6:.2f} M/s): {shares}")
+
+
+def main() -> None:
+    n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
+    with tempfile.TemporaryDirectory() as d:
+        stages(n, "thesis", "thesis-sedan", "udds", Path(d))
+        stages(n, "physical", "midsize-sedan", "udds,hwfet", Path(d))
+
+
+if __name__ == "__main__":
+    rs.grid(2000, fatigue=False)  # warm up (imports, first allocation)
+    main()

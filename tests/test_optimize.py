@@ -128,3 +128,21 @@ def test_report_and_plot_read_an_optimize_output(tmp_path):
         assert r.returncode == 0, r.stderr
     assert "search" in (tmp_path / "r.html").read_text() or (tmp_path / "r.html").stat().st_size > 0
     assert (tmp_path / "f.png").stat().st_size > 0
+
+
+def test_a_sweeps_kept_feasible_designs_join_the_start(tmp_path):
+    from rbla_sweep.optimize import _kept_feasible, _starts
+    from rbla_sweep.space import resolve_spaces
+    from rbla_sweep.subspace import Subspace
+
+    out = tmp_path / "sweep"
+    rs.grid(3000, out=out, fatigue=False, keep="feasible", **SMALL)
+    spaces = resolve_spaces(SMALL["params"])
+    kept = _kept_feasible(out, spaces)
+    front = pl.read_parquet(out / "pareto.parquet")
+    assert kept is not None and kept.height > front.height
+    sub = Subspace("torsion", [m for m in spaces["torsion"]["material"].levels()], spaces["torsion"])
+    u = _starts(sub, front, kept, 50)
+    assert len(sub.rows_of(front)) < len(u) <= 50 and ((0 <= u) & (u <= 1)).all()
+    r = rs.optimize(2000, start=out, seed=1, fatigue=False, **SMALL)
+    assert r.pareto["feasible"].all()

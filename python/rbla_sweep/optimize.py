@@ -124,8 +124,10 @@ def optimize(
         # the start: a sweep's front, or a Sobol sample's
         if start is not None:
             front0, used = _start_front(Path(start), spaces, objs, names, model, veh), 0
+            kept0 = _kept_feasible(Path(start), spaces)
         else:
             used = max(1, total // 10)
+            kept0 = None
             front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, **options).pareto
         subs = [Subspace(t, [m for m in sp["material"].levels() if m in materials_for(t)], sp) for t, sp in spaces.items()]
         subs = [s for s in subs if s.free]
@@ -141,7 +143,7 @@ def optimize(
         pops = np.maximum(8, np.round(share * per_gen)).astype(int)
         generations = max(1, budget // int(pops.sum()))
         evaluate = Evaluate(context, objs, names)
-        algos = [algorithm_for(algorithm, s, pops[i], s.encode(s.rows_of(front0)), len(objs), seed + 7919 * i)
+        algos = [algorithm_for(algorithm, s, pops[i], _starts(s, front0, kept0, pops[i]), len(objs), seed + 7919 * i)
                  for i, s in enumerate(subs)]
         f0 = minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
         # (sub, generation, rows, minimised objectives, unit-cube points) of the designs that may make a front
@@ -306,6 +308,36 @@ def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list
         raise ArgumentError(f"start: no design on the front of {str(path)!r} is of the spring types searched "
                             f"({', '.join(spaces)})")
     return front.select([c for c in frame(empty_raw(cycles), cycles, model).columns])
+
+
+def _kept_feasible(path: Path, spaces: dict[str, dict[str, Dimension]]) -> pl.DataFrame | None:
+    """The feasible designs a sweep kept (designs.parquet or its Dask parts), the columns a
+    start needs only; None if it kept none."""
+    files = [path / "designs.parquet"] if (path / "designs.parquet").exists() else sorted((path / "designs").glob("part-*.parquet"))
+    if not files:
+        return None
+    columns = ["design_id", "spring_type", "material", *sorted({p for sp in spaces.values() for p in sp if p != "material"})]
+    try:
+        scan = pl.scan_parquet([str(f) for f in files])
+        have = scan.collect_schema().names()
+        rows = scan.filter(pl.col("feasible") & pl.col("spring_type").is_in(list(spaces))).select(
+            [c for c in columns if c in have]).collect()
+    except (OSError, pl.exceptions.PolarsError):
+        return None
+    return rows if rows.height else None
+
+
+def _starts(sub: Subspace, front: pl.DataFrame, kept: pl.DataFrame | None, pop: int) -> np.ndarray:
+    """A sub-space's start designs: its front rows, then (if the sweep kept them) its other
+    feasible designs, evenly spaced by design_id, up to the population."""
+    mine = sub.rows_of(front)
+    u = sub.encode(mine)
+    if kept is not None and len(u) < pop:
+        others = sub.rows_of(kept).filter(~pl.col("design_id").is_in(mine["design_id"].to_list())).sort("design_id")
+        if others.height:
+            pick = np.linspace(0, others.height - 1, min(others.height, pop - len(u))).astype(int)
+            u = np.vstack([u, sub.encode(others[pick])])
+    return u
 
 
 def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[Subspace],

@@ -5,7 +5,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'DESIGN_COLUMNS', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'SweepContext', 'THETA_LIMITS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'designs_chunk', 'evaluate_design', 'fatigue_batch', 'fatigue_detail', 'gasoline_idle_fuel_w', 'grid_chunk', 'grid_size', 'launch', 'material_table', 'materials', 'parse_cycle_csv', 'rainflow', 'run_columns', 'sample_chunk', 'simd', 'simulate', 'spring_parameters', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'DESIGN_COLUMNS', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'SweepContext', 'THETA_LIMITS', 'UNITS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'designs_chunk', 'evaluate_design', 'fatigue_batch', 'fatigue_detail', 'gasoline_idle_fuel_w', 'grid_chunk', 'grid_size', 'launch', 'material_table', 'materials', 'parse_cycle_csv', 'rainflow', 'run_columns', 'sample_chunk', 'simd', 'simulate', 'spring_parameters', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
 
 __version__: str
 CHECKS: list[str]
@@ -13,6 +13,7 @@ DESIGN_COLUMNS: list[str]
 CYCLE_COLUMNS: list[str]
 COMBINED_WEIGHTS: list[tuple[str, float]]
 VEHICLE_FIELDS: list[str]
+UNITS: dict[str, float]
 PARAMETERS: list[str]
 SPRING_TYPES: list[str]
 THETA_LIMITS: list[str]

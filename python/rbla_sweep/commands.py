@@ -50,6 +50,13 @@ def _settings(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any],
     return spec, settings, params
 
 
+def _problem(settings: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
+    """What a sweep and a search alike are asked: the space, the model, the objectives."""
+    return dict(params=params, cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"],
+                policy=settings["policy"], stress_model=settings["stress_model"],
+                safety_factor=_number("safety-factor", settings["safety_factor"]), objectives=settings["objectives"])
+
+
 def cmd_optimize(args: argparse.Namespace) -> int:
     import json
 
@@ -61,12 +68,8 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     console = Console(stderr=True)
     quiet = args.quiet or args.json
     with progress(console, quiet=quiet) as bar:
-        r = optimize(
-            args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]), params=params,
-            cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"], policy=settings["policy"],
-            stress_model=settings["stress_model"], safety_factor=_number("safety-factor", settings["safety_factor"]),
-            objectives=settings["objectives"], out=args.out, algorithm=args.algorithm, progress=bar,
-        )
+        r = optimize(args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]),
+                     out=args.out, algorithm=args.algorithm, progress=bar, **_problem(settings, params))
     s = r.summary
     if args.json:
         print(json.dumps({**s, "out": str(args.out)}, default=str))
@@ -104,13 +107,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         if bar is not None:
             bar(done, total)
 
-    options = dict(
-        params=params, cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"],
-        policy=settings["policy"],
-        stress_model=settings["stress_model"], safety_factor=_number("safety-factor", settings["safety_factor"]),
-        objectives=settings["objectives"], out=args.out,
-        keep=settings["keep"], progress=announce, resume=args.resume,
-    )
+    options = dict(**_problem(settings, params), out=args.out, keep=settings["keep"], progress=announce,
+                   resume=args.resume)
     if args.shard_size is not None:
         options["shard_size"] = _count_arg("shard-size", args.shard_size)
     if args.workers is not None and args.scheduler is not None:

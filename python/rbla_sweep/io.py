@@ -65,10 +65,10 @@ def remove_stale(folder: Path) -> list[Path]:
 def _alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
-    except ProcessLookupError:
+    except (ProcessLookupError, OverflowError):  # gone, or not a pid at all
         return False
-    except (PermissionError, OverflowError):
-        return pid < 2**22  # another user's live process, or not a pid at all
+    except PermissionError:  # another user's live process
+        return True
     return True
 
 

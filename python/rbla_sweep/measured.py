@@ -30,9 +30,7 @@ TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
 # measured column of each cycle the model is held to (hot UDDS: no cold start in the model)
 MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
 
-N_PER_LBF = 4.4482216152605  # NIST SP 811
-MPS_PER_MPH = 0.44704
-KG_PER_LB = 0.45359237
+N_PER_LBF, MPS_PER_MPH, KG_PER_LB = (_core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB"))  # units.rs
 _NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_lbf_per_mph2", "displacement_l")
 
 

@@ -53,8 +53,7 @@ const KNOWN_COLUMNS: [&str; 5] = ["time_s", "speed_mps", "speed_kmh", "speed_mph
 const SPEED_COLUMNS: [(&str, f64); 3] = [
     ("speed_mps", 1.0),
     ("speed_kmh", 1.0 / 3.6),
-    // 1 mph = 0.44704 m/s exactly (NIST SP 811).
-    ("speed_mph", 0.44704),
+    ("speed_mph", crate::units::MPS_PER_MPH),
 ];
 
 impl Cycle {

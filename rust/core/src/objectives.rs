@@ -226,17 +226,36 @@ fn worst(values: impl Iterator<Item = f64>) -> f64 {
     values.fold(f64::INFINITY, |a, b| if a.is_nan() || b.is_nan() { f64::NAN } else { a.min(b) })
 }
 
+/// What the run columns need of a cycle, found once per run: its EPA weight (0 if not one
+/// of [`COMBINED_WEIGHTS`]) and the base vehicle's fuel per metre (None: the thesis model).
+#[derive(Debug, Clone, Copy)]
+pub struct RunCycle {
+    pub weight: f64,
+    pub base_fuel_per_m: Option<f64>,
+}
+
+impl RunCycle {
+    pub fn of(cycles: &[CycleContext]) -> Vec<RunCycle> {
+        cycles
+            .iter()
+            .map(|c| RunCycle {
+                weight: COMBINED_WEIGHTS.iter().find(|(n, _)| *n == c.name).map_or(0.0, |w| w.1),
+                base_fuel_per_m: c.fuel.as_ref().map(|t| t.base.fuel_j / t.base.distance_m),
+            })
+            .collect()
+    }
+}
+
 /// A design's run figures from its rows on the `cycles` (one each, in order).
-pub fn run_row(cycles: &[CycleContext], rows: &[CycleRow]) -> RunRow {
-    let weight = |c: &CycleContext| COMBINED_WEIGHTS.iter().find(|(n, _)| *n == c.name).map_or(0.0, |w| w.1);
+pub fn run_row(cycles: &[RunCycle], rows: &[CycleRow]) -> RunRow {
     let (mut per_m, mut base, mut per_mpg) = (0.0, 0.0, 0.0);
     let mut physical = true;
     for (c, r) in cycles.iter().zip(rows) {
-        let Some(table) = &c.fuel else {
+        let Some(base_per_m) = c.base_fuel_per_m else {
             physical = false;
             continue;
         };
-        let (w, base_per_m) = (weight(c), table.base.fuel_j / table.base.distance_m);
+        let w = c.weight;
         // fuel per metre, weighted; saved against the weighted base
         per_m += w * (1.0 - r.fuel_saved_pct / 100.0) * base_per_m;
         base += w * base_per_m;

@@ -10,7 +10,7 @@ use crate::design::{Design, Evaluated};
 use crate::error::{Cancel, Error, Result};
 use crate::feasibility::Check;
 use crate::kernel::{simulate_into, MechanismBatch, Outcomes};
-use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
+use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
 use crate::space::{Space, Typed};
 use crate::spring::{SpringType, ThetaLimit};
@@ -145,7 +145,7 @@ pub fn evaluate_range<S: Space>(
         rb_efficiency: batch.rb_efficiency[i],
         release_efficiency: batch.release_efficiency[i],
     };
-    if let Some((i, column)) = batch.first_invalid() {
+    if let Some((i, column)) = batch.validate().err().and_then(|_| batch.first_invalid()) {
         // name what the user gave: the design's parameters, not the kernel's inputs
         let (t, p) = space.point(start + i as u64);
         let given: Vec<String> = t
@@ -175,6 +175,7 @@ pub fn evaluate_range<S: Space>(
     }
     // the objectives block by block through reused row buffers, appended to the columns
     let runs = run_columns(&ctx.cycle_names());
+    let run_cycles = RunCycle::of(&ctx.cycles);
     let columns = |k: usize| (0..k).map(|_| Vec::with_capacity(n)).collect::<Vec<Vec<f64>>>();
     let mut outcomes: Vec<Vec<Vec<f64>>> = ctx.cycles.iter().map(|_| columns(CYCLE_COLUMNS.len())).collect();
     let mut run = columns(runs.len());
@@ -194,7 +195,7 @@ pub fn evaluate_range<S: Space>(
                 .map_init(Vec::new, |design, j| {
                     design.clear();
                     design.extend(rows.iter().map(|r| r[j]));
-                    run_row(&ctx.cycles, design)
+                    run_row(&run_cycles, design)
                 })
                 .collect_into_vec(&mut run_rows);
             run.par_iter_mut().zip(runs.par_iter()).for_each(|(col, c)| col.extend(run_rows.iter().map(c.value)));

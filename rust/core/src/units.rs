@@ -12,3 +12,7 @@ pub const J_PER_KWH: f64 = 3.6e6;
 pub const KG_PER_LB: f64 = 0.453_592_37;
 /// One pound per square inch, Pa.
 pub const PA_PER_PSI: f64 = 6894.757;
+/// One mile per hour, m/s (exactly, NIST SP 811).
+pub const MPS_PER_MPH: f64 = 0.44704;
+/// One pound-force, N (NIST SP 811).
+pub const N_PER_LBF: f64 = 4.448_221_615_260_5;

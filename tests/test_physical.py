@@ -11,6 +11,9 @@ import polars as pl
 import pytest
 
 import rbla_sweep as rs
+from rbla_sweep.vehicles import resolve_vehicle
+
+from reference_fuel import reference_fuel, reference_launch_margin
 
 
 @pytest.mark.parametrize(("cycle", "fastsim_mpg"), [("udds", 34.4), ("hwfet", 47.0)])
@@ -23,11 +26,29 @@ def test_midsize_sedan_within_ten_percent_of_fastsim(cycle, fastsim_mpg):
 @pytest.mark.parametrize("vehicle", rs.vehicles())
 @pytest.mark.parametrize("cycle", ["udds", "hwfet", "us06", "nycc"])
 def test_fuel_bookkeeping_closes(vehicle, cycle):
+    """fuel = what the engine did: e · fuel = brake work + enrichment + friction, and the
+    brake work = wheel work / η_dt + launch slip + engine inertia + accessories."""
     v, b = rs.vehicle(vehicle), rs.baseline(vehicle, cycle)
-    want = (b["wheel_work_j"] / v["drivetrain_efficiency"] + b["accessory_j"]) / v["marginal_efficiency"] + b["intercept_j"]
+    want = (b["engine_work_j"] + b["enrichment_j"] + b["friction_j"]) / v["marginal_efficiency"]
     assert b["fuel_j"] == pytest.approx(want, rel=1e-9)
-    assert b["intercept_j"] == pytest.approx(v["idle_fuel_w"] * (b["idle_s"] + b["traction_s"]), rel=1e-9)
-    assert b["distance_m"] == pytest.approx(rs.Cycle.builtin(cycle).distance_m, rel=1e-12)
+    drove = b["wheel_work_j"] / v["drivetrain_efficiency"] + b["launch_loss_j"] + b["inertia_j"] + b["accessory_j"]
+    assert b["engine_work_j"] == pytest.approx(drove, rel=1e-9)
+    assert min(b["launch_loss_j"], b["inertia_j"], b["enrichment_j"], b["friction_j"]) >= 0
+    c = rs.Cycle.builtin(cycle)
+    assert b["idle_s"] + b["traction_s"] + b["cut_s"] == pytest.approx(c.duration_s, rel=1e-12)
+    assert b["distance_m"] == pytest.approx(c.distance_m, rel=1e-12)
+
+
+@pytest.mark.parametrize("vehicle", ["midsize-sedan", "compact-car", "city-bus", "testcar:0", "testcar:TOYOTA CAMRY XLE/XSE"])
+@pytest.mark.parametrize("cycle", ["udds", "us06", "nycc"])
+def test_fuel_model_matches_the_numpy_reference_step_by_step(vehicle, cycle):
+    v, c = resolve_vehicle(vehicle), rs.Cycle.builtin(cycle)
+    b = rs.baseline(v, c, per_step=True)
+    fuel, work, marginal = reference_fuel(v, c.time_s, c.speed_mps, c.grade_rad)
+    np.testing.assert_allclose(b["step_fuel_j"], fuel, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(b["step_wheel_work_j"], work, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(b["step_marginal"], marginal, rtol=1e-9)
+    assert b["fuel_j"] == pytest.approx(fuel.sum(), rel=1e-12)
 
 
 def test_heavier_vehicles_burn_more():
@@ -42,16 +63,21 @@ def physical():
 
 
 def test_fuel_per_design_follows_the_model(physical):
-    """fuel = base fuel at m₀ + m_RBLA − E_LA,net / (η_dt e), with E_LA,net what the spring
-    delivers less the LA lock-up losses; the table interpolation is good to 0.1%."""
+    """fuel = base fuel at m₀ + m_RBLA − E_LA,net · M(E_LA,net / engagements), with E_LA,net
+    what the spring delivers less the LA lock-up losses and M the base vehicle's marginal
+    fuel over the first joules of each run of traction (the numpy reference); the table
+    interpolations are good to 0.1%."""
     v = rs.vehicle("midsize-sedan")
     d = physical.designs.filter(pl.col("feasible")).head(40)
+    steps = {c: rs.baseline(v, c, per_step=True) for c in ("udds", "hwfet")}
     for row in d.iter_rows(named=True):
         for c in ("udds", "hwfet"):
             heavy = rs.baseline(v, c, mass_kg=v["mass_kg"] + row["rbla_mass_kg"])["fuel_j"]
-            want = heavy - row[f"e_la_net_j_{c}"] / (v["drivetrain_efficiency"] * v["marginal_efficiency"])
-            assert row[f"fuel_j_{c}"] == pytest.approx(want, rel=1e-3)
-            assert 0 <= row[f"e_la_net_j_{c}"] <= row[f"e_la_j_{c}"]
+            net = row[f"e_la_net_j_{c}"]
+            margin = reference_launch_margin(steps[c]["step_wheel_work_j"], steps[c]["step_marginal"],
+                                             net / max(row[f"n_la_engagements_{c}"], 1))
+            assert row[f"fuel_j_{c}"] == pytest.approx(heavy - net * margin, rel=1e-3)
+            assert 0 <= net <= row[f"e_la_j_{c}"]
         assert row["fuel_j"] == row["fuel_j_udds"]  # the first cycle under the plain names
 
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import polars as pl
 import pytest
 
 import rbla_sweep as rs
@@ -27,11 +28,21 @@ def test_a_row_is_a_vehicle_everywhere():
                                            ({"target_a_lbf": "x"}, "target_a_lbf"),
                                            ({"displacement_l": 50.0}, "displacement_l"),
                                            ({"transmission": "Q"}, "transmission"),
+                                           ({"n_v_ratio": 0.0}, "n_v_ratio"),
+                                           ({"gears": 1, "transmission": "A"}, "gears"),
+                                           ({"rated_hp": None}, "rated_hp"),
                                            ({"target_b_lbf_per_mph": -5.0}, "coastdown_b")])
 def test_a_bad_row_names_the_field_and_the_car(change, field):
     row = {**rs.test_cars().row(0, named=True), **change}
     with pytest.raises(rs.ArgumentError, match=rf"ACURA ILX.*{field}"):
         rs.test_car_vehicle(row)
+
+
+def test_rows_the_model_cannot_build_are_skipped_with_their_reason():
+    cars = rs.test_cars()
+    errors = car_errors(cars.filter(pl.col("n_v_ratio") < 10))
+    assert errors.height > 0 and errors["predicted_mpg"].is_null().all()
+    assert errors["skipped"].str.contains("n_v_ratio").all()
 
 
 def test_the_error_table_is_computed_over_the_file():

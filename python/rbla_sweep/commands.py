@@ -12,7 +12,6 @@ from typing import Any
 from . import _core
 from ._core import ArgumentError
 from .console import print_optimize_summary, print_summary, progress
-from .measured import resolve_test_car
 
 __all__ = ["cmd_sweep", "cmd_optimize", "cmd_inspect", "cmd_plot", "cmd_report"]
 
@@ -45,8 +44,6 @@ def _settings(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any],
     if isinstance(settings["objectives"], str):
         settings["objectives"] = _objectives(settings["objectives"])
     params = {**spec.get("params", {}), **dict(parse_param(p, DEFAULT_SPACE) for p in args.param)}
-    if isinstance(settings["vehicle"], str) and settings["vehicle"].startswith("testcar:"):
-        settings["vehicle"] = resolve_test_car(settings["vehicle"])
     return spec, settings, params
 
 

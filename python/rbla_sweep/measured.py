@@ -3,9 +3,12 @@ unadjusted dynamometer fuel economy with each car's coast-down road load; see it
 PROVENANCE.md), a vehicle built from one row, and the physical model's baseline against
 what each car burned.
 
-A row's vehicle: its test weight, its coast-down target A + B v + C v², idle fuel by its
-displacement as the presets have it (DOE VTO Fact #861), everything else from
-``midsize-sedan``. Nothing is fitted per car."""
+A row's vehicle: its test weight, its coast-down target A + B v + C v², its engine
+(displacement, rated power) and transmission (type, gear count, engine speed per vehicle
+speed in top gear) under the fuel model's one global calibration
+(``rbla_sweep._core.GASOLINE_CALIBRATION``, fitted on this file by
+``examples/fit_fuel.py``), wheels and thesis-metric fields from ``midsize-sedan``. Nothing
+is fitted per car."""
 
 from __future__ import annotations
 
@@ -19,7 +22,6 @@ import polars as pl
 from . import _core
 from ._core import ArgumentError
 from .cycles import Cycle
-from .vehicles import vehicle
 
 __all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "resolve_test_car", "TRANSMISSIONS", "MEASURED"]
 
@@ -30,8 +32,16 @@ TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
 # measured column of each cycle the model is held to (hot UDDS: no cold start in the model)
 MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
 
-N_PER_LBF, MPS_PER_MPH, KG_PER_LB = (_core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB"))  # units.rs
-_NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_lbf_per_mph2", "displacement_l")
+N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP = (_core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB", "W_PER_HP"))
+_NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_lbf_per_mph2", "displacement_l",
+            "rated_hp", "gears", "n_v_ratio")
+CONTINUOUS = ("CVT", "SCV", "AV", "AV-S")  # continuously variable: no fixed ratios
+# The list gives no rated speed: one for every car, the rated speed of a typical gasoline
+# engine (used only by the shift rule's power reserve)
+RATED_RPM = 6000.0
+# top-gear engine speed per vehicle speed a car can have, rpm/mph (the list's 4.2 or 0 are
+# not real: 60 mph at 250 rpm)
+N_V_RANGE = (10.0, 80.0)
 
 
 def test_cars() -> pl.DataFrame:
@@ -40,16 +50,17 @@ def test_cars() -> pl.DataFrame:
         return pl.read_csv(f, infer_schema_length=None)
 
 
-def test_car_vehicle(row: Mapping[str, Any]) -> dict[str, Any]:
+def test_car_vehicle(row: Mapping[str, Any], calibration: Mapping[str, float] | None = None) -> dict[str, Any]:
     """A vehicle (as :func:`rbla_sweep.vehicle` gives) from one row of the Test Car List:
-    a mapping with its columns. Errors name the field and the car.
+    a mapping with its columns. ``calibration`` replaces fields of the fitted one (the fit
+    script's entry point). Errors name the field and the car.
 
     Examples
     --------
     >>> import rbla_sweep as rs
     >>> v = rs.test_car_vehicle(rs.test_cars().row(0, named=True))
-    >>> v["name"], round(v["mass_kg"], 1)
-    ('ACURA ILX (EK4H1D)', 1530.9)
+    >>> v["name"], round(v["mass_kg"], 1), v["gears"]
+    ('ACURA ILX (EK4H1D)', 1530.9, 8.0)
     """
     if not isinstance(row, Mapping):
         raise ArgumentError(f"test car: expected a mapping of the Test Car List's columns (got {row!r:.60})")
@@ -60,52 +71,66 @@ def test_car_vehicle(row: Mapping[str, Any]) -> dict[str, Any]:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ArgumentError(f"test car {car}: {k} must be a number (got {v!r:.40})")
         x[k] = float(v)
-    if x["test_weight_lb"] <= 0:
-        raise ArgumentError(f"test car {car}: test_weight_lb must be > 0 (got {x['test_weight_lb']})")
-    if row.get("transmission") not in TRANSMISSIONS:
-        raise ArgumentError(f"test car {car}: transmission {row.get('transmission')!r} is not an EPA code "
+    for k in ("test_weight_lb", "rated_hp"):
+        if x[k] <= 0:
+            raise ArgumentError(f"test car {car}: {k} must be > 0 (got {x[k]:g})")
+    if not 0.5 <= x["displacement_l"] <= 20:
+        raise ArgumentError(f"test car {car}: displacement_l {x['displacement_l']:g} is outside 0.5..20 litres")
+    transmission = row.get("transmission")
+    if transmission not in TRANSMISSIONS:
+        raise ArgumentError(f"test car {car}: transmission {transmission!r} is not an EPA code "
                             f"({', '.join(TRANSMISSIONS)})")
+    continuous = transmission in CONTINUOUS
+    if not continuous and not (2 <= x["gears"] <= 20 and x["gears"].is_integer()):
+        raise ArgumentError(f"test car {car}: gears {x['gears']:g} is not a gear count for transmission {transmission}")
+    if not N_V_RANGE[0] <= x["n_v_ratio"] <= N_V_RANGE[1]:
+        raise ArgumentError(f"test car {car}: n_v_ratio {x['n_v_ratio']:g} rpm/mph is outside "
+                            f"{N_V_RANGE[0]:g}..{N_V_RANGE[1]:g} (top-gear engine speed per vehicle speed)")
+    base = {**_core.vehicle_preset("midsize-sedan"),
+            "mass_kg": x["test_weight_lb"] * KG_PER_LB,
+            "coastdown_a_n": x["target_a_lbf"] * N_PER_LBF,
+            "coastdown_b_n_per_mps": x["target_b_lbf_per_mph"] * N_PER_LBF / MPS_PER_MPH,
+            "coastdown_c_n_per_mps2": x["target_c_lbf_per_mph2"] * N_PER_LBF / MPS_PER_MPH**2}
+    engine = {"displacement_l": x["displacement_l"], "rated_power_w": x["rated_hp"] * W_PER_HP, "rated_rpm": RATED_RPM,
+              "gears": 0.0 if continuous else x["gears"], "top_gear_rpm_per_mps": x["n_v_ratio"] / MPS_PER_MPH}
     try:
-        idle = _core.gasoline_idle_fuel_w(x["displacement_l"])
+        # the core checks every field (a road load that turns negative, ...)
+        v = _core.test_car(base, engine, None if calibration is None else dict(calibration))
     except ArgumentError as e:
         raise ArgumentError(f"test car {car}: {e}") from None
-    v = vehicle("midsize-sedan",
-                mass_kg=x["test_weight_lb"] * KG_PER_LB,
-                coastdown_a_n=x["target_a_lbf"] * N_PER_LBF,
-                coastdown_b_n_per_mps=x["target_b_lbf_per_mph"] * N_PER_LBF / MPS_PER_MPH,
-                coastdown_c_n_per_mps2=x["target_c_lbf_per_mph2"] * N_PER_LBF / MPS_PER_MPH**2,
-                idle_fuel_w=idle)
     v["name"] = car
-    try:
-        _core.thesis_mpg(v, 0.0, 1.0, 0.0)  # the core checks every field (a road load that turns negative, ...)
-    except ArgumentError as e:
-        raise ArgumentError(f"test car {car}: {e}") from None
     return v
 
 
-def test_car_errors(cars: pl.DataFrame | None = None) -> pl.DataFrame:
+def test_car_errors(cars: pl.DataFrame | None = None, calibration: Mapping[str, float] | None = None) -> pl.DataFrame:
     """Predicted (physical model, ``rs.baseline``) against measured mpg for every car and
     cycle it was tested on: columns make, model, test_vehicle_id, cycle, measured_mpg,
-    predicted_mpg, error_pct (predicted / measured − 1)."""
+    predicted_mpg, error_pct (predicted / measured − 1) and skipped: why a row's vehicle
+    cannot be built (its predictions null), else null."""
     cars = test_cars() if cars is None else cars
-    cycles = {name: Cycle.builtin(name) for name in MEASURED}
+    cycles = {name: Cycle.builtin(name).arrays() for name in MEASURED}
     rows = []
     for row in cars.iter_rows(named=True):
-        v = test_car_vehicle(row)
+        try:
+            v, skipped = test_car_vehicle(row, calibration), None
+        except ArgumentError as e:
+            v, skipped = None, str(e)
         for name, col in MEASURED.items():
             measured = row.get(col)
             if measured is None:
                 continue
-            predicted = _core.baseline(v, cycles[name].arrays())["mpg"]
+            predicted = None if v is None else _core.baseline(v, cycles[name])["mpg"]
             rows.append({"make": row["make"], "model": row["model"], "test_vehicle_id": row["test_vehicle_id"],
                          "cycle": name, "measured_mpg": float(measured), "predicted_mpg": predicted,
-                         "error_pct": 100 * (predicted / float(measured) - 1)})
-    return pl.DataFrame(rows)
+                         "error_pct": None if predicted is None else 100 * (predicted / float(measured) - 1),
+                         "skipped": skipped})
+    return pl.DataFrame(rows, schema_overrides={"predicted_mpg": pl.Float64, "error_pct": pl.Float64, "skipped": pl.String})
 
 
 def error_table(errors: pl.DataFrame) -> pl.DataFrame:
-    """Per cycle: cars, median error, median |error|, 90th percentile |error| (%)."""
-    return errors.group_by("cycle", maintain_order=True).agg(
+    """Per cycle: cars, median error, median |error|, 90th percentile |error| (%), over
+    the rows that could be built."""
+    return errors.filter(pl.col("error_pct").is_not_null()).group_by("cycle", maintain_order=True).agg(
         pl.len().alias("cars"),
         pl.col("error_pct").median().alias("median_error_pct"),
         pl.col("error_pct").abs().median().alias("median_abs_error_pct"),

@@ -10,6 +10,7 @@ from typing import Any
 from . import _core
 from ._core import ArgumentError
 from .cycles import Cycle, resolve
+from .measured import resolve_test_car
 from .spec import read_toml
 
 __all__ = ["baseline", "load_vehicle", "resolve_vehicle", "vehicle", "vehicles"]
@@ -39,10 +40,13 @@ def vehicle(name: str = "thesis-sedan", **overrides: float) -> dict[str, Any]:
 
 
 def baseline(vehicle: str | dict[str, Any] = "midsize-sedan", cycle: Cycle | str = "udds",
-             mass_kg: float | None = None) -> dict[str, Any]:
+             mass_kg: float | None = None, per_step: bool = False) -> dict[str, Any]:
     """The base vehicle's own figures under the physical model (no RBLA): mpg,
     l_per_100km, fuel_j, distance_m and the fuel bookkeeping (wheel_work_j, engine_work_j,
-    intercept_j, accessory_j, idle_s, traction_s); at ``mass_kg`` if given.
+    launch_loss_j, inertia_j, accessory_j, friction_j, enrichment_j, idle_s, traction_s,
+    cut_s); at ``mass_kg`` if given. ``per_step`` adds arrays over the cycle's steps (step
+    i from sample i to i + 1): step_fuel_j, step_wheel_work_j and step_marginal (fuel per
+    joule of wheel work at the margin).
 
     Examples
     --------
@@ -52,7 +56,7 @@ def baseline(vehicle: str | dict[str, Any] = "midsize-sedan", cycle: Cycle | str
     """
     veh = resolve_vehicle(vehicle)
     cyc = resolve(cycle)
-    return {**_core.baseline(veh, cyc.arrays(), mass_kg), "vehicle": veh["name"], "cycle": cyc.name}
+    return {**_core.baseline(veh, cyc.arrays(), mass_kg, per_step), "vehicle": veh["name"], "cycle": cyc.name}
 
 
 # no vehicle figure comes near this; larger ones only make NaN and infinite results
@@ -61,8 +65,9 @@ _LARGEST = 1e9
 
 def _check_field(key: str, x: Any) -> None:
     """A vehicle value as given: a real number (not a bool, not NaN), within bounds; a
-    coast-down coefficient may be None (not given); n_wheels a whole number."""
-    if x is None and key.startswith("coastdown_"):
+    coast-down coefficient or the gear spread may be None (not given); n_wheels a whole
+    number."""
+    if x is None and (key.startswith("coastdown_") or key == "gear_spread"):
         return
     if isinstance(x, bool) or not isinstance(x, (int, float)):
         raise ArgumentError(f"vehicle.{key}: must be a number (got {x!r:.40})")
@@ -74,7 +79,11 @@ def _check_field(key: str, x: Any) -> None:
 
 def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     """A vehicle dict from a preset name, a TOML file (``preset = NAME`` to start from, then
-    any of its keys), or a dict of overrides of the default preset."""
+    any of its keys), a measured car (``testcar:ROW``, ``testcar:MAKE MODEL`` or
+    ``testcar:FILE.csv:ROW``, see :mod:`rbla_sweep.measured`), or a dict of overrides of the
+    default preset."""
+    if isinstance(v, str) and v.startswith("testcar:"):
+        return resolve_test_car(v)
     if isinstance(v, Path) or (isinstance(v, str) and v.endswith(".toml")):
         return load_vehicle(v)
     if isinstance(v, str):

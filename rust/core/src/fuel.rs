@@ -1,34 +1,47 @@
 //! The base vehicle's fuel over a cycle (MODEL.md section 7, the fuel model): wheel work
-//! from the road load and the inertia of the vehicle and its wheels, through a drivetrain
-//! efficiency to a Willans-line engine, fuel cut while the wheels need no work, idle fuel
-//! at stops, an accessory load while the engine runs.
+//! from the road load and the inertia of the vehicle and its wheels, through the
+//! drivetrain (η_dt, and the torque converter while it slips at launch) to an engine whose
+//! fuel depends on its speed and load ([`crate::engine`]), fuel cut while the wheels need
+//! no work, idle fuel at stops, an accessory load while the engine runs.
 //!
-//! Per step i with wheel work W_i = F_i Δx_i, F_i = (m + n_w J_w / r_w²) a_i + F_road,i:
-//! - stopped (v_{i−1} = v_i = 0): fuel = (P_idle + P_acc / e) dt_i
-//! - W_i > 0: fuel = P_idle dt_i + (W_i / η_dt + P_acc dt_i) / e
-//! - else (coasting or braking): fuel cut, fuel = 0
-//!
-//! with P_idle the Willans intercept (the engine's no-load idle fuel power) and e its
-//! marginal efficiency.
+//! Per step i with wheel work W_i = F_i Δx_i, F_i = (m + n_w J_w / r_w²) a_i + F_road,i and
+//! the engine at speed N_i (the transmission's choice for the power W_i / dt_i):
+//! - stopped (v_{i−1} = v_i = 0): the engine idles at `idle_rpm` with the accessories on
+//! - W_i > 0: brake power P_e = W_i / (η_dt η_launch dt_i) + P_inertia + P_acc, with
+//!   P_inertia = max(0, ½ J_e (ω_i² − ω_{i−1}²)) / dt_i the engine's own inertia spun up
+//!   (lost again when it slows under fuel cut or a shift); fuel = fuel power (P_e, N_i) dt_i
+//! - else, above `fuel_cut_speed_mps`: fuel cut, fuel = 0; below it: idle fuel
 
-use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::cycle::Steps;
+use crate::engine::{fuel_power_w, friction_w, operating_point};
+use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::vehicle::Vehicle;
 
-/// Fuel and its bookkeeping over one run of a cycle.
+/// Fuel and its bookkeeping over one run of a cycle: fuel_j · e = engine_work_j +
+/// enrichment_j + friction_j, and engine_work_j = wheel_work_j / η_dt + launch_loss_j +
+/// inertia_j + accessory_j.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FuelUse {
     pub fuel_j: f64,
     /// Σ W_i over steps that need work at the wheels
     pub wheel_work_j: f64,
-    /// engine work for the wheels and the accessories
+    /// brake work of the engine: for the wheels, the launch slip, its own inertia and the
+    /// accessories
     pub engine_work_j: f64,
-    /// P_idle × time with the engine running, J
-    pub intercept_j: f64,
+    /// work lost in the torque converter while it slips at launch
+    pub launch_loss_j: f64,
+    /// work spinning up the engine's own inertia
+    pub inertia_j: f64,
     pub accessory_j: f64,
-    /// seconds stopped, seconds under traction
+    /// friction and pumping work of the engine while it runs
+    pub friction_j: f64,
+    /// the Willans line's extra fuel at high load, q p_me P_e dt, in work
+    pub enrichment_j: f64,
+    /// seconds idling (stopped or rolling below the fuel-cut speed), under traction, under
+    /// fuel cut
     pub idle_s: f64,
     pub traction_s: f64,
+    pub cut_s: f64,
     pub distance_m: f64,
 }
 
@@ -45,46 +58,83 @@ impl FuelUse {
     }
 }
 
-/// The vehicle at total mass `mass_kg` over the cycle's steps.
-pub fn cycle_fuel(v: &Vehicle, steps: &Steps, mass_kg: f64) -> FuelUse {
+/// One step of the base vehicle: its fuel, J, and the marginal fuel per joule of wheel
+/// work (∂ fuel / ∂ W_i at the same engine speed; 0 where the wheels take no work).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepFuel {
+    pub fuel_j: f64,
+    pub wheel_work_j: f64,
+    pub marginal: f64,
+}
+
+/// The vehicle at total mass `mass_kg` over the cycle's steps: the totals, and each
+/// step's fuel and marginal cost if `per_step` is given.
+pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: Option<&mut Vec<StepFuel>>) -> FuelUse {
     let (per_kg, fixed) = v.road_load(&steps.grade_rad, &steps.vbar_mps);
     let m_eff = mass_kg + v.n_wheels * v.wheel_inertia_kgm2 / (v.wheel_radius_m * v.wheel_radius_m);
     let e = v.marginal_efficiency;
+    let rad = std::f64::consts::PI / 30.0;
+    let idle_engine = v.accessory_w;
+    let (idle_fuel_w, _) = fuel_power_w(v, idle_engine, v.idle_rpm);
+    let idle_friction_w = friction_w(v, v.idle_rpm);
     let mut u = FuelUse::default();
+    let mut w_prev = v.idle_rpm * rad;
     for i in 0..steps.len() {
-        let dt = steps.dt_s[i];
+        let (dt, vbar, a) = (steps.dt_s[i], steps.vbar_mps[i], steps.accel_mps2[i]);
         u.distance_m += steps.dx_m[i];
-        if steps.vbar_mps[i] == 0.0 {
-            // stopped: idling with the accessories on (v̄ = 0 only if both ends are at rest)
-            u.idle_s += dt;
-            u.intercept_j += v.idle_fuel_w * dt;
-            u.accessory_j += v.accessory_w * dt;
-            u.engine_work_j += v.accessory_w * dt;
-            u.fuel_j += (v.idle_fuel_w + v.accessory_w / e) * dt;
-            continue;
-        }
-        let work = (m_eff * steps.accel_mps2[i] + mass_kg * per_kg[i] + fixed[i]) * steps.dx_m[i];
-        if work > 0.0 {
-            let engine = work / v.drivetrain_efficiency + v.accessory_w * dt;
+        let work = (m_eff * a + mass_kg * per_kg[i] + fixed[i]) * steps.dx_m[i];
+        let op = operating_point(v, vbar, a, work / dt);
+        let w = op.rpm * rad;
+        let spin_up = (0.5 * v.engine_inertia_kgm2 * (w * w - w_prev * w_prev)).max(0.0);
+        w_prev = w;
+        let mut step = StepFuel { fuel_j: 0.0, wheel_work_j: 0.0, marginal: 0.0 };
+        if vbar > 0.0 && work > 0.0 {
+            let drive = work / (v.drivetrain_efficiency * op.launch_efficiency);
+            let p_e = (drive + spin_up) / dt + v.accessory_w;
+            let (fuel_w, slope) = fuel_power_w(v, p_e, op.rpm);
+            let friction = friction_w(v, op.rpm) * dt;
+            step = StepFuel { fuel_j: fuel_w * dt, wheel_work_j: work, marginal: slope / (v.drivetrain_efficiency * op.launch_efficiency) };
             u.traction_s += dt;
             u.wheel_work_j += work;
-            u.engine_work_j += engine;
-            u.intercept_j += v.idle_fuel_w * dt;
+            u.engine_work_j += p_e * dt;
+            u.launch_loss_j += drive - work / v.drivetrain_efficiency;
+            u.inertia_j += spin_up;
             u.accessory_j += v.accessory_w * dt;
-            u.fuel_j += v.idle_fuel_w * dt + engine / e;
+            u.friction_j += friction;
+            u.enrichment_j += step.fuel_j * e - p_e * dt - friction;
+        } else if vbar > v.fuel_cut_speed_mps {
+            u.cut_s += dt;
+        } else {
+            // stopped, or rolling too slowly to cut fuel: idling with the accessories on
+            step.fuel_j = idle_fuel_w * dt;
+            u.idle_s += dt;
+            u.engine_work_j += idle_engine * dt;
+            u.accessory_j += idle_engine * dt;
+            u.friction_j += idle_friction_w * dt;
+            u.enrichment_j += step.fuel_j * e - idle_engine * dt - idle_friction_w * dt;
+        }
+        u.fuel_j += step.fuel_j;
+        if let Some(out) = per_step.as_deref_mut() {
+            out.push(step);
         }
     }
     u
 }
 
-/// Fuel over the cycle against total mass, tabulated once per vehicle and cycle: fuel is
-/// piecewise linear in the mass (linear while no step changes between traction and fuel
-/// cut), so linear interpolation on a fine table is exact between kinks.
+/// The vehicle at total mass `mass_kg` over the cycle's steps.
+pub fn cycle_fuel(v: &Vehicle, steps: &Steps, mass_kg: f64) -> FuelUse {
+    cycle_fuel_steps(v, steps, mass_kg, None)
+}
+
+/// Fuel over the cycle against total mass, tabulated once per vehicle and cycle (fuel is
+/// smooth in the mass between the steps where a gear or the fuel cut changes, so linear
+/// interpolation on a fine table is close), and the marginal fuel of launch-assist work.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FuelTable {
     pub base: FuelUse,
     masses_kg: Vec<f64>,
     fuel_j: Vec<f64>,
+    launch: LaunchMargin,
 }
 
 impl FuelTable {
@@ -92,7 +142,9 @@ impl FuelTable {
     pub fn new(v: &Vehicle, steps: &Steps, extra_kg: f64, points: usize) -> FuelTable {
         let masses_kg: Vec<f64> = (0..points).map(|i| v.mass_kg + extra_kg * i as f64 / (points - 1) as f64).collect();
         let fuel_j = masses_kg.iter().map(|&m| cycle_fuel(v, steps, m).fuel_j).collect();
-        FuelTable { base: cycle_fuel(v, steps, v.mass_kg), masses_kg, fuel_j }
+        let mut per_step = Vec::with_capacity(steps.len());
+        let base = cycle_fuel_steps(v, steps, v.mass_kg, Some(&mut per_step));
+        FuelTable { base, masses_kg, fuel_j, launch: LaunchMargin::new(&per_step) }
     }
 
     /// Fuel at total mass m, J (linear beyond the table's end).
@@ -101,6 +153,78 @@ impl FuelTable {
         let k = ms.partition_point(|&x| x <= m).clamp(1, ms.len() - 1);
         let w = (m - ms[k - 1]) / (ms[k] - ms[k - 1]);
         fs[k - 1] + w * (fs[k] - fs[k - 1])
+    }
+
+    /// Fuel saved per joule of launch-assist work at the wheel when each engagement gives
+    /// `per_engagement_j` (see [`LaunchMargin`]).
+    pub fn launch_margin(&self, per_engagement_j: f64) -> f64 {
+        self.launch.at(per_engagement_j)
+    }
+}
+
+/// The fuel that launch-assist work saves, per joule at the wheel. The spring gives its
+/// energy at the start of each run of traction (its clutch engages as soon as the wheels
+/// need work and the spring holds a charge), so the joules it replaces are the first ones
+/// of each run, where the converter slips and the engine works at light load. For a spring
+/// giving E per engagement: M(E) = Σ_runs Σ_i m_i w_i / Σ_runs Σ_i w_i with w_i the part of
+/// step i's wheel work W_i within the run's first E joules and m_i its marginal fuel
+/// (MODEL.md section 7: LA work replaces engine work at the margin). Tabulated at
+/// geometric E.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LaunchMargin {
+    energies_j: Vec<f64>,
+    margin: Vec<f64>,
+}
+
+impl LaunchMargin {
+    /// Energies from 10 J to 10 MJ, 8 per decade.
+    const POINTS: usize = 49;
+
+    pub fn new(steps: &[StepFuel]) -> LaunchMargin {
+        // runs of consecutive traction steps: (wheel work, marginal) per step
+        let mut runs: Vec<Vec<(f64, f64)>> = vec![];
+        let mut open = false;
+        for s in steps {
+            if s.wheel_work_j > 0.0 {
+                if !open {
+                    runs.push(vec![]);
+                }
+                runs.last_mut().expect("a run is open").push((s.wheel_work_j, s.marginal));
+            }
+            open = s.wheel_work_j > 0.0;
+        }
+        let energies_j: Vec<f64> = (0..Self::POINTS).map(|k| 10f64.powf(1.0 + k as f64 / 8.0)).collect();
+        let margin = energies_j
+            .iter()
+            .map(|&e| {
+                let (mut fuel, mut work) = (0.0, 0.0);
+                for run in &runs {
+                    let mut left = e;
+                    for &(w, m) in run {
+                        let part = w.min(left);
+                        fuel += m * part;
+                        work += part;
+                        left -= part;
+                        if left <= 0.0 {
+                            break;
+                        }
+                    }
+                }
+                if work > 0.0 { fuel / work } else { 0.0 }
+            })
+            .collect();
+        LaunchMargin { energies_j, margin }
+    }
+
+    /// M(E), linear in log E between the table's points, held beyond its ends.
+    pub fn at(&self, e_j: f64) -> f64 {
+        let (es, ms) = (&self.energies_j, &self.margin);
+        if !(e_j > es[0]) {
+            return ms[0];
+        }
+        let k = es.partition_point(|&x| x <= e_j).clamp(1, es.len() - 1);
+        let w = ((e_j.ln() - es[k - 1].ln()) / (es[k].ln() - es[k - 1].ln())).clamp(0.0, 1.0);
+        ms[k - 1] + w * (ms[k] - ms[k - 1])
     }
 }
 
@@ -144,10 +268,15 @@ mod tests {
         for name in ["udds", "hwfet", "us06"] {
             let v = Vehicle::preset("midsize-sedan").unwrap();
             let u = cycle_fuel(&v, &builtin(name), v.mass_kg);
-            // fuel = (wheel work / η_dt + accessories) / e + intercept
-            let want = (u.wheel_work_j / v.drivetrain_efficiency + u.accessory_j) / v.marginal_efficiency + u.intercept_j;
+            // fuel · e = engine work + enrichment + friction; engine work = what it drove
+            let e = v.marginal_efficiency;
+            let want = (u.engine_work_j + u.enrichment_j + u.friction_j) / e;
             assert!((u.fuel_j - want).abs() <= 1e-9 * u.fuel_j, "{name}");
-            assert!((u.intercept_j - v.idle_fuel_w * (u.idle_s + u.traction_s)).abs() <= 1e-9 * u.intercept_j);
+            let drove = u.wheel_work_j / v.drivetrain_efficiency + u.launch_loss_j + u.inertia_j + u.accessory_j;
+            assert!((u.engine_work_j - drove).abs() <= 1e-9 * u.engine_work_j, "{name}");
+            assert!(u.launch_loss_j > 0.0 && u.inertia_j > 0.0 && u.enrichment_j > 0.0 && u.cut_s > 0.0);
+            let time: f64 = builtin(name).dt_s.iter().sum();
+            assert!((u.idle_s + u.traction_s + u.cut_s - time).abs() < 1e-9);
         }
     }
 

@@ -7,6 +7,7 @@
 pub mod context;
 pub mod cycle;
 pub mod design;
+pub mod engine;
 pub mod error;
 pub mod fatigue;
 pub mod feasibility;

@@ -175,9 +175,10 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome) -> 
         let half = |r: f64, v2: f64| 0.5 * d.countershaft_inertia_kgm2 * r * r / rw2 * v2;
         let loss_la = half(d.ratio_la, o.engage_v2_la);
         let net = (o.e_la_j - loss_la).max(0.0);
-        // LA work at the wheel replaces engine work at the margin (MODEL.md section 7); the
-        // RBLA's mass costs what the heavier base vehicle burns
-        let per_j = 1.0 / (v.drivetrain_efficiency * v.marginal_efficiency);
+        // LA work at the wheel replaces engine work at the margin (MODEL.md section 7), the
+        // first joules of each run of traction (fuel::LaunchMargin); the RBLA's mass costs
+        // what the heavier base vehicle burns
+        let per_j = table.launch_margin(net / f64::from(o.n_la_engagements.max(1)));
         let fuel = table.fuel_at(v.mass_kg + d.rbla_mass_kg) - net * per_j;
         let base = table.base;
         let gallons = fuel / (v.fuel_kwh_per_gal * J_PER_KWH);

@@ -16,3 +16,5 @@ pub const PA_PER_PSI: f64 = 6894.757;
 pub const MPS_PER_MPH: f64 = 0.44704;
 /// One pound-force, N (NIST SP 811).
 pub const N_PER_LBF: f64 = 4.448_221_615_260_5;
+/// One mechanical horsepower, W (550 ft·lbf/s; NIST SP 811).
+pub const W_PER_HP: f64 = 745.699_871_582_270_2;

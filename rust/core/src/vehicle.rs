@@ -1,7 +1,8 @@
 //! Vehicles: what the thesis metric and the physical model need of a car (MODEL.md
 //! sections 4 and 7), and the presets with their sources.
 
-use crate::units::{G_MPS2, J_PER_KWH, KG_PER_LB};
+use crate::engine::{default_gear_spread, Calibration, DIESEL, GASOLINE};
+use crate::units::{G_MPS2, KG_PER_LB};
 use crate::error::{check_finite, Error, Result};
 
 /// Energy of a US gallon of gasoline for fuel economy, kWh (EPA's MPGe convention).
@@ -37,60 +38,123 @@ pub struct Vehicle {
     pub drivetrain_efficiency: f64,
     /// accessory load on the engine while it runs, W
     pub accessory_w: f64,
-    /// Willans line: fuel power = idle_fuel_w + engine power / marginal_efficiency
-    pub idle_fuel_w: f64,
+    /// e, the Willans line's marginal efficiency ([`crate::engine`])
     pub marginal_efficiency: f64,
     pub fuel_kwh_per_gal: f64,
+    /// the engine ([`crate::engine`]): displacement V_d, L; rated power, W, at rated speed, rpm
+    pub displacement_l: f64,
+    pub rated_power_w: f64,
+    pub rated_rpm: f64,
+    /// p_f0, friction and pumping mean effective pressure at zero speed, Pa, and α, its
+    /// growth with specific power
+    pub friction_mep_pa: f64,
+    pub friction_power_exponent: f64,
+    /// q, the Willans line's loss of efficiency with load, per MPa of p_me
+    pub enrichment_per_mpa: f64,
+    /// J_e, engine and converter inertia, kg·m²
+    pub engine_inertia_kgm2: f64,
+    pub idle_rpm: f64,
+    /// the transmission: fixed ratios (0: continuously variable), engine rpm per m/s in top
+    /// gear, first over top gear (NaN: typical for the gear count)
+    pub gears: f64,
+    pub top_gear_rpm_per_mps: f64,
+    pub gear_spread: f64,
+    /// the shift rule: lowest engine speed, rpm, raised by `shift_rpm_per_power` at rated
+    /// power and by `shift_rpm_per_mps2` per m/s² of acceleration
+    pub shift_rpm: f64,
+    pub shift_rpm_per_power: f64,
+    pub shift_rpm_per_mps2: f64,
+    /// engine speed while the torque converter slips at launch, rpm
+    pub launch_rpm: f64,
+    /// below this speed a decelerating car idles instead of cutting fuel, m/s
+    pub fuel_cut_speed_mps: f64,
 }
 
-/// The numeric fields of a [`Vehicle`], as its dicts and TOML files name them.
-pub const VEHICLE_FIELDS: [&str; 18] = [
-    "mass_kg",
-    "wheel_radius_m",
-    "wheel_inertia_kgm2",
-    "n_wheels",
-    "base_mpg",
-    "mpg_penalty_per_lb",
-    "rolling_resistance",
-    "drag_coefficient",
-    "frontal_area_m2",
-    "air_density_kgm3",
-    "coastdown_a_n",
-    "coastdown_b_n_per_mps",
-    "coastdown_c_n_per_mps2",
-    "drivetrain_efficiency",
-    "accessory_w",
-    "idle_fuel_w",
-    "marginal_efficiency",
-    "fuel_kwh_per_gal",
-];
+/// Generates [`VEHICLE_FIELDS`] and the by-name accessors from one list of the numeric
+/// fields, so they cannot fall out of step.
+macro_rules! vehicle_fields {
+    ($($name:ident),* $(,)?) => {
+        /// The numeric fields of a [`Vehicle`], as its dicts and TOML files name them.
+        pub const VEHICLE_FIELDS: [&str; [$(stringify!($name)),*].len()] = [$(stringify!($name)),*];
 
-/// Fuel power at no-load idle of a gasoline engine of `litres` displacement, W: the line
-/// through the Argonne figures of DOE VTO Fact #861 (2015), 0.16 gal/h for a 2.0 L compact
-/// sedan and 0.39 gal/h for a 4.6 L large sedan.
-pub fn gasoline_idle_fuel_w(litres: f64) -> f64 {
-    let gal_per_h = 0.16 + (0.39 - 0.16) * (litres - 2.0) / (4.6 - 2.0);
-    gal_per_h * GASOLINE_KWH_PER_GAL * J_PER_KWH / 3600.0
+        impl Vehicle {
+            /// The value of one of [`VEHICLE_FIELDS`].
+            pub fn field(&self, name: &str) -> Option<f64> {
+                match name {
+                    $(stringify!($name) => Some(self.$name),)*
+                    _ => None,
+                }
+            }
+
+            /// Sets one of [`VEHICLE_FIELDS`]; false for an unknown name.
+            pub fn set_field(&mut self, name: &str, x: f64) -> bool {
+                match name {
+                    $(stringify!($name) => self.$name = x,)*
+                    _ => return false,
+                }
+                true
+            }
+        }
+    };
 }
 
-/// Fuel power at idle of a diesel engine burning `gal_per_h`, W.
-fn diesel_idle_fuel_w(gal_per_h: f64) -> f64 {
-    gal_per_h * DIESEL_KWH_PER_GAL * J_PER_KWH / 3600.0
-}
+vehicle_fields!(
+    mass_kg,
+    wheel_radius_m,
+    wheel_inertia_kgm2,
+    n_wheels,
+    base_mpg,
+    mpg_penalty_per_lb,
+    rolling_resistance,
+    drag_coefficient,
+    frontal_area_m2,
+    air_density_kgm3,
+    coastdown_a_n,
+    coastdown_b_n_per_mps,
+    coastdown_c_n_per_mps2,
+    drivetrain_efficiency,
+    accessory_w,
+    marginal_efficiency,
+    fuel_kwh_per_gal,
+    displacement_l,
+    rated_power_w,
+    rated_rpm,
+    friction_mep_pa,
+    friction_power_exponent,
+    enrichment_per_mpa,
+    engine_inertia_kgm2,
+    idle_rpm,
+    gears,
+    top_gear_rpm_per_mps,
+    gear_spread,
+    shift_rpm,
+    shift_rpm_per_power,
+    shift_rpm_per_mps2,
+    launch_rpm,
+    fuel_cut_speed_mps,
+);
 
-/// Marginal (Willans) efficiency of a gasoline engine: 0.38 puts the line's efficiency at
-/// rated power near 37%, the peak brake efficiency of port-injected gasoline engines of the
-/// 2010s (EPA ALPHA benchmarking reports about 35–37%); diesels 0.42 (peak near 41%).
-const GASOLINE_MARGINAL: f64 = 0.38;
-const DIESEL_MARGINAL: f64 = 0.42;
+
+/// An engine and its transmission, as the presets and the Test Car List give them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Powertrain {
+    pub displacement_l: f64,
+    pub rated_power_w: f64,
+    pub rated_rpm: f64,
+    /// fixed ratios; 0 for a CVT
+    pub gears: f64,
+    pub top_gear_rpm_per_mps: f64,
+}
 
 impl Vehicle {
     /// The thesis' 2000 lb sedan (Nieman 2014, ch. 5): 907.2 kg, 12 in rolling radius
     /// (0.3048 m, MODEL.md section 10), 27.4 mpg on UDDS, 0.0029 mpg/lb (middle of the
     /// thesis' 0.0018–0.0040 range). Wheel inertia 0.8 kg·m² (MODEL.md section 5). The
     /// thesis has no road load or engine; for the physical model: a small sedan of C_d 0.33,
-    /// 1.9 m², C_rr 0.009, 1.6 L engine, 500 W accessories, η_dt 0.85 (assumed).
+    /// 1.9 m², C_rr 0.009, 500 W accessories, η_dt 0.85, a 1.6 L 80 kW engine with a 5-speed
+    /// gearbox at 30 rpm/mph in top gear (assumed).
     pub fn thesis_sedan() -> Self {
+        let engine = Powertrain { displacement_l: 1.6, rated_power_w: 80e3, rated_rpm: 6000.0, gears: 5.0, top_gear_rpm_per_mps: 67.0 };
         Vehicle {
             name: "thesis-sedan".into(),
             mass_kg: 907.2,
@@ -108,10 +172,54 @@ impl Vehicle {
             coastdown_c_n_per_mps2: f64::NAN,
             drivetrain_efficiency: 0.85,
             accessory_w: 500.0,
-            idle_fuel_w: gasoline_idle_fuel_w(1.6),
-            marginal_efficiency: GASOLINE_MARGINAL,
+            marginal_efficiency: f64::NAN,
             fuel_kwh_per_gal: GASOLINE_KWH_PER_GAL,
+            displacement_l: f64::NAN,
+            rated_power_w: f64::NAN,
+            rated_rpm: f64::NAN,
+            friction_mep_pa: f64::NAN,
+            friction_power_exponent: f64::NAN,
+            enrichment_per_mpa: f64::NAN,
+            engine_inertia_kgm2: f64::NAN,
+            idle_rpm: f64::NAN,
+            gears: f64::NAN,
+            top_gear_rpm_per_mps: f64::NAN,
+            gear_spread: f64::NAN,
+            shift_rpm: f64::NAN,
+            shift_rpm_per_power: f64::NAN,
+            shift_rpm_per_mps2: f64::NAN,
+            launch_rpm: f64::NAN,
+            fuel_cut_speed_mps: f64::NAN,
         }
+        .with_powertrain(&GASOLINE, engine)
+    }
+
+    /// This vehicle with `engine` calibrated by `cal` (every field of the engine, the
+    /// transmission and the shift rule; the accessory load and η_dt stay the vehicle's).
+    pub fn with_powertrain(mut self, cal: &Calibration, engine: Powertrain) -> Self {
+        self.displacement_l = engine.displacement_l;
+        self.rated_power_w = engine.rated_power_w;
+        self.rated_rpm = engine.rated_rpm;
+        self.gears = engine.gears;
+        self.top_gear_rpm_per_mps = engine.top_gear_rpm_per_mps;
+        self.gear_spread = f64::NAN;
+        self.marginal_efficiency = cal.marginal_efficiency;
+        self.friction_mep_pa = cal.friction_mep_pa;
+        self.friction_power_exponent = cal.friction_power_exponent;
+        self.enrichment_per_mpa = cal.enrichment_per_mpa;
+        self.engine_inertia_kgm2 = cal.engine_inertia_kgm2_per_l * engine.displacement_l;
+        self.idle_rpm = cal.idle_rpm;
+        self.shift_rpm = cal.shift_rpm;
+        self.shift_rpm_per_power = cal.shift_rpm_per_power;
+        self.shift_rpm_per_mps2 = cal.shift_rpm_per_mps2;
+        self.launch_rpm = cal.launch_rpm;
+        self.fuel_cut_speed_mps = cal.fuel_cut_speed_mps;
+        self
+    }
+
+    /// First over top gear: the vehicle's own, or typical for its gear count.
+    pub fn spread(&self) -> f64 {
+        if self.gear_spread.is_nan() { default_gear_spread(self.gears) } else { self.gear_spread }
     }
 
     /// A road vehicle from its road load and powertrain; thesis-metric fields are those of
@@ -123,7 +231,7 @@ impl Vehicle {
         (rolling_resistance, drag_coefficient, frontal_area_m2): (f64, f64, f64),
         (wheel_radius_m, wheel_inertia_kgm2, n_wheels): (f64, f64, f64),
         (drivetrain_efficiency, accessory_w): (f64, f64),
-        (idle_fuel_w, marginal_efficiency, fuel_kwh_per_gal): (f64, f64, f64),
+        (cal, engine, fuel_kwh_per_gal): (&Calibration, Powertrain, f64),
         base_mpg: f64,
     ) -> Self {
         Vehicle {
@@ -138,23 +246,30 @@ impl Vehicle {
             frontal_area_m2,
             drivetrain_efficiency,
             accessory_w,
-            idle_fuel_w,
-            marginal_efficiency,
             fuel_kwh_per_gal,
             ..Vehicle::thesis_sedan()
         }
+        .with_powertrain(cal, engine)
     }
 
     /// The presets. `midsize-sedan` is the public FASTSim 2012 Ford Fusion (1644 kg test
     /// mass, C_d 0.393, 2.12 m², C_rr 0.007, r_w 0.326 m, 4 × 0.82 kg·m², 700 W, η 0.875,
-    /// 130.5 kW 2.5 L engine); the others are representative vehicles of their class
-    /// (assumed values, not a particular model): a compact car, an SUV, a delivery van, a
-    /// city bus and a refuse truck of about 29,000 kg. Idle fuel from DOE VTO Fact #861
-    /// (gasoline by displacement; transit bus 0.97 gal/h; the refuse truck as its bucket
-    /// truck, 0.90 gal/h). `base_mpg` is each preset's own physical-model UDDS figure.
+    /// 130.5 kW 2.5 L engine; its 6F35 six-speed at 0.746 × 3.39 in top gear, 74 rpm per m/s);
+    /// the others are representative vehicles of their class (assumed values, not a
+    /// particular model): a compact car with a CVT, an SUV with an 8-speed, a delivery van
+    /// with a 10-speed, a city bus and a refuse truck of about 29,000 kg with diesels and
+    /// 6-speed automatics. Gasoline engines carry the fitted [`GASOLINE`] calibration,
+    /// diesels the assumed [`DIESEL`] one. `base_mpg` is each preset's own physical-model
+    /// UDDS figure.
     pub fn presets() -> Vec<Vehicle> {
-        let g = GASOLINE_MARGINAL;
         let (gas, diesel) = (GASOLINE_KWH_PER_GAL, DIESEL_KWH_PER_GAL);
+        let engine = |displacement_l, rated_power_w, rated_rpm, gears, top_gear_rpm_per_mps| Powertrain {
+            displacement_l,
+            rated_power_w,
+            rated_rpm,
+            gears,
+            top_gear_rpm_per_mps,
+        };
         vec![
             Vehicle::thesis_sedan(),
             Vehicle::road(
@@ -163,8 +278,8 @@ impl Vehicle {
                 (0.007, 0.393, 2.12),
                 (0.326, 0.82, 4.0),
                 (0.875, 700.0),
-                (gasoline_idle_fuel_w(2.5), g, gas),
-                36.6,
+                (&GASOLINE, engine(2.5, 130.5e3, 6000.0, 6.0, 74.0), gas),
+                32.4,
             ),
             Vehicle::road(
                 "compact-car",
@@ -172,8 +287,8 @@ impl Vehicle {
                 (0.008, 0.30, 2.0),
                 (0.31, 0.7, 4.0),
                 (0.88, 500.0),
-                (gasoline_idle_fuel_w(1.8), g, gas),
-                48.1,
+                (&GASOLINE, engine(1.8, 103e3, 6400.0, 0.0, 51.0), gas),
+                45.2,
             ),
             Vehicle::road(
                 "suv",
@@ -181,8 +296,8 @@ impl Vehicle {
                 (0.009, 0.40, 2.9),
                 (0.37, 1.2, 4.0),
                 (0.85, 900.0),
-                (gasoline_idle_fuel_w(3.5), g, gas),
-                25.9,
+                (&GASOLINE, engine(3.5, 210e3, 6300.0, 8.0, 56.0), gas),
+                23.1,
             ),
             Vehicle::road(
                 "delivery-van",
@@ -190,8 +305,8 @@ impl Vehicle {
                 (0.009, 0.45, 4.5),
                 (0.36, 1.5, 4.0),
                 (0.85, 1200.0),
-                (gasoline_idle_fuel_w(3.5), g, gas),
-                17.7,
+                (&GASOLINE, engine(3.5, 205e3, 6000.0, 10.0, 63.0), gas),
+                16.7,
             ),
             Vehicle::road(
                 "city-bus",
@@ -199,8 +314,8 @@ impl Vehicle {
                 (0.008, 0.65, 8.0),
                 (0.5, 10.0, 6.0),
                 (0.85, 7000.0),
-                (diesel_idle_fuel_w(0.97), DIESEL_MARGINAL, diesel),
-                5.5,
+                (&DIESEL, engine(8.9, 209e3, 2200.0, 6.0, 73.0), diesel),
+                5.7,
             ),
             Vehicle::road(
                 "refuse-truck",
@@ -208,8 +323,8 @@ impl Vehicle {
                 (0.008, 0.70, 9.0),
                 (0.52, 15.0, 10.0),
                 (0.85, 10_000.0),
-                (diesel_idle_fuel_w(0.90), DIESEL_MARGINAL, diesel),
-                3.4,
+                (&DIESEL, engine(11.9, 276e3, 2100.0, 6.0, 85.0), diesel),
+                3.2,
             ),
         ]
     }
@@ -219,59 +334,6 @@ impl Vehicle {
             let known: Vec<_> = Vehicle::presets().into_iter().map(|v| v.name).collect();
             Error::arg("vehicle", name, &format!("unknown; known: {}", known.join(", ")))
         })
-    }
-
-    /// The value of one of [`VEHICLE_FIELDS`].
-    pub fn field(&self, name: &str) -> Option<f64> {
-        let v = match name {
-            "mass_kg" => self.mass_kg,
-            "wheel_radius_m" => self.wheel_radius_m,
-            "wheel_inertia_kgm2" => self.wheel_inertia_kgm2,
-            "n_wheels" => self.n_wheels,
-            "base_mpg" => self.base_mpg,
-            "mpg_penalty_per_lb" => self.mpg_penalty_per_lb,
-            "rolling_resistance" => self.rolling_resistance,
-            "drag_coefficient" => self.drag_coefficient,
-            "frontal_area_m2" => self.frontal_area_m2,
-            "air_density_kgm3" => self.air_density_kgm3,
-            "coastdown_a_n" => self.coastdown_a_n,
-            "coastdown_b_n_per_mps" => self.coastdown_b_n_per_mps,
-            "coastdown_c_n_per_mps2" => self.coastdown_c_n_per_mps2,
-            "drivetrain_efficiency" => self.drivetrain_efficiency,
-            "accessory_w" => self.accessory_w,
-            "idle_fuel_w" => self.idle_fuel_w,
-            "marginal_efficiency" => self.marginal_efficiency,
-            "fuel_kwh_per_gal" => self.fuel_kwh_per_gal,
-            _ => return None,
-        };
-        Some(v)
-    }
-
-    /// Sets one of [`VEHICLE_FIELDS`]; false for an unknown name.
-    pub fn set_field(&mut self, name: &str, x: f64) -> bool {
-        let slot = match name {
-            "mass_kg" => &mut self.mass_kg,
-            "wheel_radius_m" => &mut self.wheel_radius_m,
-            "wheel_inertia_kgm2" => &mut self.wheel_inertia_kgm2,
-            "n_wheels" => &mut self.n_wheels,
-            "base_mpg" => &mut self.base_mpg,
-            "mpg_penalty_per_lb" => &mut self.mpg_penalty_per_lb,
-            "rolling_resistance" => &mut self.rolling_resistance,
-            "drag_coefficient" => &mut self.drag_coefficient,
-            "frontal_area_m2" => &mut self.frontal_area_m2,
-            "air_density_kgm3" => &mut self.air_density_kgm3,
-            "coastdown_a_n" => &mut self.coastdown_a_n,
-            "coastdown_b_n_per_mps" => &mut self.coastdown_b_n_per_mps,
-            "coastdown_c_n_per_mps2" => &mut self.coastdown_c_n_per_mps2,
-            "drivetrain_efficiency" => &mut self.drivetrain_efficiency,
-            "accessory_w" => &mut self.accessory_w,
-            "idle_fuel_w" => &mut self.idle_fuel_w,
-            "marginal_efficiency" => &mut self.marginal_efficiency,
-            "fuel_kwh_per_gal" => &mut self.fuel_kwh_per_gal,
-            _ => return false,
-        };
-        *slot = x;
-        true
     }
 
     /// Whether the coast-down coefficients replace C_rr and C_d A.
@@ -291,7 +353,36 @@ impl Vehicle {
         check_finite("vehicle.frontal_area_m2", self.frontal_area_m2, false)?;
         check_finite("vehicle.air_density_kgm3", self.air_density_kgm3, false)?;
         check_finite("vehicle.accessory_w", self.accessory_w, false)?;
-        check_finite("vehicle.idle_fuel_w", self.idle_fuel_w, false)?;
+        for (name, x) in [
+            ("displacement_l", self.displacement_l),
+            ("rated_power_w", self.rated_power_w),
+            ("rated_rpm", self.rated_rpm),
+            ("idle_rpm", self.idle_rpm),
+            ("top_gear_rpm_per_mps", self.top_gear_rpm_per_mps),
+            ("shift_rpm", self.shift_rpm),
+            ("launch_rpm", self.launch_rpm),
+        ] {
+            check_finite(&format!("vehicle.{name}"), x, true)?;
+        }
+        for (name, x) in [
+            ("friction_mep_pa", self.friction_mep_pa),
+            ("enrichment_per_mpa", self.enrichment_per_mpa),
+            ("engine_inertia_kgm2", self.engine_inertia_kgm2),
+            ("shift_rpm_per_power", self.shift_rpm_per_power),
+            ("shift_rpm_per_mps2", self.shift_rpm_per_mps2),
+            ("fuel_cut_speed_mps", self.fuel_cut_speed_mps),
+        ] {
+            check_finite(&format!("vehicle.{name}"), x, false)?;
+        }
+        if !self.friction_power_exponent.is_finite() {
+            return Err(Error::arg("vehicle.friction_power_exponent", self.friction_power_exponent, "must be finite"));
+        }
+        if !(self.gears >= 0.0 && self.gears <= 20.0 && self.gears.fract() == 0.0) {
+            return Err(Error::arg("vehicle.gears", self.gears, "must be a whole number from 0 (continuously variable) to 20"));
+        }
+        if !(self.gear_spread.is_nan() || (self.gear_spread >= 1.0 && self.gear_spread.is_finite())) {
+            return Err(Error::arg("vehicle.gear_spread", self.gear_spread, "must be >= 1 (first over top gear), or not given"));
+        }
         check_finite("vehicle.fuel_kwh_per_gal", self.fuel_kwh_per_gal, true)?;
         for (name, x) in [("drivetrain_efficiency", self.drivetrain_efficiency), ("marginal_efficiency", self.marginal_efficiency)] {
             if !(x > 0.0 && x <= 1.0) {

@@ -23,7 +23,7 @@ use rbla_core::feasibility::check_names;
 use rbla_core::objectives::{COMBINED_WEIGHTS, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use rbla_core::spring::{SpringType, ThetaLimit};
 use rbla_core::vehicle::VEHICLE_FIELDS;
-use rbla_core::units::{KG_PER_LB, MPS_PER_MPH, N_PER_LBF};
+use rbla_core::units::{KG_PER_LB, MPS_PER_MPH, N_PER_LBF, W_PER_HP};
 use rbla_core::PARAMETERS;
 
 #[pymodule]
@@ -40,7 +40,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CYCLE_COLUMNS", CYCLE_COLUMNS.iter().map(|c| c.name).collect::<Vec<_>>())?;
     m.add("COMBINED_WEIGHTS", COMBINED_WEIGHTS.to_vec())?;
     m.add("VEHICLE_FIELDS", VEHICLE_FIELDS.to_vec())?;
-    let units = [("KG_PER_LB", KG_PER_LB), ("MPS_PER_MPH", MPS_PER_MPH), ("N_PER_LBF", N_PER_LBF)];
+    let units = [("KG_PER_LB", KG_PER_LB), ("MPS_PER_MPH", MPS_PER_MPH), ("N_PER_LBF", N_PER_LBF), ("W_PER_HP", W_PER_HP)];
+    m.add("GASOLINE_CALIBRATION", vehicles::gasoline_calibration())?;
     m.add("UNITS", units.into_iter().collect::<std::collections::HashMap<_, _>>())?;
     m.add("SPRING_TYPES", SpringType::ALL.iter().map(|t| t.name()).collect::<Vec<_>>())?;
     m.add("THETA_LIMITS", ThetaLimit::ALL.iter().map(|t| t.name()).collect::<Vec<_>>())?;
@@ -54,7 +55,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicles::vehicle_preset, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::vehicle_presets, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::baseline, m)?)?;
-    m.add_function(wrap_pyfunction!(vehicles::gasoline_idle_fuel_w, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicles::test_car, m)?)?;
     m.add_function(wrap_pyfunction!(design::materials, m)?)?;
     m.add_function(wrap_pyfunction!(design::material_table, m)?)?;
     m.add_function(wrap_pyfunction!(design::spring_parameters, m)?)?;

@@ -4,17 +4,23 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use rbla_core::error::check_finite;
-use rbla_core::fuel::cycle_fuel;
-use rbla_core::vehicle::VEHICLE_FIELDS;
+use numpy::IntoPyArray;
+use rbla_core::fuel::{cycle_fuel_steps, StepFuel};
+use rbla_core::engine::{Calibration, GASOLINE};
+use rbla_core::vehicle::{Powertrain, VEHICLE_FIELDS};
 use rbla_core::Vehicle;
 
 use crate::convert::{self, dict, CycleArrays};
-use crate::errors::Res;
+use crate::errors::{argument, Res};
 
 /// A vehicle preset as a dict (NaN fields, the coast-down ones not given, as None).
 #[pyfunction]
 pub fn vehicle_preset<'py>(py: Python<'py>, name: &str) -> Res<Bound<'py, PyDict>> {
-    let v = Vehicle::preset(name)?;
+    vehicle_dict(py, &Vehicle::preset(name)?)
+}
+
+/// A vehicle as a dict: its name and every field (NaN as None).
+fn vehicle_dict<'py>(py: Python<'py>, v: &Vehicle) -> Res<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("name", &v.name)?;
     for k in VEHICLE_FIELDS {
@@ -36,39 +42,128 @@ pub fn vehicle_presets() -> Vec<String> {
 /// The base vehicle's fuel over a cycle (the physical model, no RBLA): fuel and its
 /// bookkeeping, mpg and L/100 km; at `mass_kg` if given, else the vehicle's own mass.
 #[pyfunction]
-#[pyo3(signature = (vehicle, cycle, mass_kg=None))]
+#[pyo3(signature = (vehicle, cycle, mass_kg=None, per_step=false))]
 pub fn baseline<'py>(
     py: Python<'py>,
     vehicle: &Bound<'py, PyDict>,
     cycle: CycleArrays<'py>,
     mass_kg: Option<f64>,
+    per_step: bool,
 ) -> Res<Bound<'py, PyDict>> {
     let v = convert::vehicle(vehicle)?;
     let c = convert::cycle(&cycle)?;
     let m = mass_kg.unwrap_or(v.mass_kg);
     check_finite("mass_kg", m, true)?;
-    let u = cycle_fuel(&v, &c.steps(), m);
-    dict(py, [
+    let mut steps = Vec::new();
+    let u = cycle_fuel_steps(&v, &c.steps(), m, per_step.then_some(&mut steps));
+    let d = dict(py, [
         ("fuel_j", u.fuel_j),
         ("mpg", u.mpg(&v)),
         ("l_per_100km", u.l_per_100km(&v)),
         ("distance_m", u.distance_m),
         ("wheel_work_j", u.wheel_work_j),
         ("engine_work_j", u.engine_work_j),
-        ("intercept_j", u.intercept_j),
+        ("launch_loss_j", u.launch_loss_j),
+        ("inertia_j", u.inertia_j),
         ("accessory_j", u.accessory_j),
+        ("friction_j", u.friction_j),
+        ("enrichment_j", u.enrichment_j),
         ("idle_s", u.idle_s),
         ("traction_s", u.traction_s),
+        ("cut_s", u.cut_s),
         ("mass_kg", m),
-    ])
+    ])?;
+    if per_step {
+        // each step's fuel, wheel work and marginal fuel per wheel joule (step i runs from
+        // sample i to i + 1)
+        let column = |f: fn(&StepFuel) -> f64| steps.iter().map(f).collect::<Vec<_>>().into_pyarray(py);
+        d.set_item("step_fuel_j", column(|s| s.fuel_j))?;
+        d.set_item("step_wheel_work_j", column(|s| s.wheel_work_j))?;
+        d.set_item("step_marginal", column(|s| s.marginal))?;
+    }
+    Ok(d)
 }
 
-/// Fuel power at no-load idle of a gasoline engine of `litres` displacement, W (the
-/// presets' rule, DOE VTO Fact #861), for 0.5 to 10 litres.
+/// The fields of a [`Calibration`], in order.
+const CALIBRATION_FIELDS: [&str; 13] = [
+    "marginal_efficiency",
+    "friction_mep_pa",
+    "friction_power_exponent",
+    "enrichment_per_mpa",
+    "engine_inertia_kgm2_per_l",
+    "idle_rpm",
+    "shift_rpm",
+    "shift_rpm_per_power",
+    "shift_rpm_per_mps2",
+    "launch_rpm",
+    "fuel_cut_speed_mps",
+    "accessory_w",
+    "drivetrain_efficiency",
+];
+
+fn calibration_slots(c: &mut Calibration) -> [&mut f64; 13] {
+    [
+        &mut c.marginal_efficiency,
+        &mut c.friction_mep_pa,
+        &mut c.friction_power_exponent,
+        &mut c.enrichment_per_mpa,
+        &mut c.engine_inertia_kgm2_per_l,
+        &mut c.idle_rpm,
+        &mut c.shift_rpm,
+        &mut c.shift_rpm_per_power,
+        &mut c.shift_rpm_per_mps2,
+        &mut c.launch_rpm,
+        &mut c.fuel_cut_speed_mps,
+        &mut c.accessory_w,
+        &mut c.drivetrain_efficiency,
+    ]
+}
+
+/// The gasoline calibration of the fuel model as a dict (rbla_core::engine::GASOLINE).
+pub fn gasoline_calibration() -> std::collections::HashMap<&'static str, f64> {
+    let mut c = GASOLINE;
+    CALIBRATION_FIELDS.into_iter().zip(calibration_slots(&mut c).map(|x| *x)).collect()
+}
+
+/// A Test Car List car: `vehicle` (its mass and road load) with the gasoline engine and
+/// transmission `engine` (a dict of displacement_l, rated_power_w, rated_rpm, gears,
+/// top_gear_rpm_per_mps) under the fitted calibration, or under `calibration` (a dict that
+/// replaces some of its fields: the fit's entry point), with the dynamometer's accessory
+/// load and drivetrain efficiency.
 #[pyfunction]
-pub fn gasoline_idle_fuel_w(litres: f64) -> Res<f64> {
-    if !(0.5..=10.0).contains(&litres) {
-        return Err(crate::errors::argument(format!("displacement_l: must lie in 0.5..10 litres (got {litres})")));
+#[pyo3(signature = (vehicle, engine, calibration=None))]
+pub fn test_car<'py>(
+    py: Python<'py>,
+    vehicle: &Bound<'py, PyDict>,
+    engine: &Bound<'py, PyDict>,
+    calibration: Option<&Bound<'py, PyDict>>,
+) -> Res<Bound<'py, PyDict>> {
+    let get = |d: &Bound<'py, PyDict>, what: &str, k: &str| -> Res<f64> {
+        let item = d.get_item(k)?.ok_or_else(|| argument(format!("{what}: missing key {k}")))?;
+        item.extract::<f64>().map_err(|_| argument(format!("{what}.{k}: must be a number")))
+    };
+    let mut cal = GASOLINE;
+    if let Some(c) = calibration {
+        for k in c.keys() {
+            let k: String = k.extract().map_err(|_| argument("calibration: keys must be strings"))?;
+            let i = CALIBRATION_FIELDS
+                .iter()
+                .position(|f| *f == k)
+                .ok_or_else(|| argument(format!("calibration.{k}: unknown; known: {}", CALIBRATION_FIELDS.join(", "))))?;
+            *calibration_slots(&mut cal)[i] = get(c, "calibration", &k)?;
+        }
     }
-    Ok(rbla_core::vehicle::gasoline_idle_fuel_w(litres))
+    let e = |k| get(engine, "engine", k);
+    let powertrain = Powertrain {
+        displacement_l: e("displacement_l")?,
+        rated_power_w: e("rated_power_w")?,
+        rated_rpm: e("rated_rpm")?,
+        gears: e("gears")?,
+        top_gear_rpm_per_mps: e("top_gear_rpm_per_mps")?,
+    };
+    let mut v = convert::vehicle(vehicle)?.with_powertrain(&cal, powertrain);
+    v.accessory_w = cal.accessory_w;
+    v.drivetrain_efficiency = cal.drivetrain_efficiency;
+    v.validate()?;
+    vehicle_dict(py, &v)
 }

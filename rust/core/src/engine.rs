@@ -1,0 +1,227 @@
+//! The engine and transmission of the fuel model (MODEL.md section 7, the engine by speed
+//! and load): which engine speed the transmission picks for a demanded power, and what
+//! the engine burns at that speed and load.
+//!
+//! - **Transmission.** Fixed ratios spaced geometrically from first gear (the vehicle's
+//!   `gear_spread` times top gear) to top gear (`top_gear_rpm_per_mps`, the Test Car List's
+//!   N/V ratio), or a continuously variable ratio over the same span (`gears` = 0). The
+//!   shift rule keeps the engine speed as low as it can: the highest gear (or the lowest
+//!   CVT ratio) that keeps the engine at or above `shift_rpm`, raised with the demanded
+//!   power (`shift_rpm_per_power` at rated power) and the acceleration
+//!   (`shift_rpm_per_mps2`) the way a part-throttle upshift line moves with the pedal, and
+//!   fast enough to give the power on a line through rated power at rated speed with a
+//!   [`POWER_RESERVE`].
+//! - **Launch.** Below the speed where first gear turns the engine at `launch_rpm`, the
+//!   engine runs at `launch_rpm` and the torque converter slips: at speed ratio
+//!   s = ω_in / ω_engine its efficiency is s (2 − s), a torque ratio falling linearly from 2
+//!   at stall to 1 at coupling (the textbook converter characteristic, e.g. Guzzella and
+//!   Sciarretta, *Vehicle Propulsion Systems*, 3rd ed., 2013, section 3.3).
+//! - **Engine.** A Willans line in mean effective pressure (Guzzella and Sciarretta,
+//!   section 3.2; Heywood, *Internal Combustion Engine Fundamentals*, 1988, section 13.6):
+//!   fuel power = (P_e (1 + q p_me) + p_f V_d n / 2) / e, with p_me = P_e / (V_d n / 2) the
+//!   brake mean effective pressure, n the engine speed in rev/s, e the marginal
+//!   (Willans) efficiency and q the loss of efficiency at high load (mixture enrichment and
+//!   spark retard). The friction and pumping mean effective pressure grows with speed as
+//!   Heywood's fit for spark-ignition engines (eq. 13.15, its 0.05 bar per (1000 rpm)²):
+//!   p_f = (p_f0 + 5 kPa (N / 1000 rpm)²) (P_rated / V_d / 60 kW/L)^α, where the factor
+//!   in specific power stands for what high-output engines add (bigger bearings, lower
+//!   compression ratio with a turbocharger). At idle the engine turns at `idle_rpm` and
+//!   carries the accessories.
+//!
+//! The global values (e, p_f0, α, q, the shift rule, the launch speed, the accessory load,
+//! η_dt and the engine inertia per litre) are fitted once, on the shipped EPA Test Car
+//! List file only, by `examples/fit_fuel.py`; nothing is fitted per vehicle.
+
+use crate::vehicle::Vehicle;
+
+/// The engine delivers at most this share of the power on the line through rated power
+/// at rated speed; the shift rule keeps that margin.
+pub const POWER_RESERVE: f64 = 0.9;
+/// Heywood's speed term of friction mean effective pressure, Pa per (1000 rpm)² (eq. 13.15).
+pub const FRICTION_SPEED_PA: f64 = 5e3;
+/// Specific power at which the friction factor is 1, W per m³ (60 kW/L).
+pub const REFERENCE_SPECIFIC_POWER: f64 = 60e6;
+/// Gear spread (first over top gear) of a transmission with `gears` fixed ratios, or of a
+/// CVT (`gears` = 0), when the vehicle does not give it: typical spreads of production
+/// gearboxes of each count (4-speed about 4.0, 6-speed Aisin TF-80 4.15 / 0.69 = 6.0,
+/// 8-speed Toyota UA80 5.25 / 0.69 = 7.6, 9-speed ZF 9HP 4.70 / 0.48 = 9.8, 10-speed
+/// Ford/GM 10R80 4.70 / 0.64 = 7.4, CVTs about 6.5).
+pub fn default_gear_spread(gears: f64) -> f64 {
+    match gears as u32 {
+        0 | 1 => 6.5,
+        2..=4 => 4.0,
+        5 => 4.6,
+        6 => 6.0,
+        7 => 6.8,
+        8 => 7.4,
+        9 => 9.0,
+        _ => 7.4,
+    }
+}
+
+/// The global values of the fuel model, the same for every vehicle of a fuel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Calibration {
+    pub marginal_efficiency: f64,
+    pub friction_mep_pa: f64,
+    pub friction_power_exponent: f64,
+    pub enrichment_per_mpa: f64,
+    /// J_e per litre of displacement, kg·m²/L
+    pub engine_inertia_kgm2_per_l: f64,
+    pub idle_rpm: f64,
+    pub shift_rpm: f64,
+    pub shift_rpm_per_power: f64,
+    pub shift_rpm_per_mps2: f64,
+    pub launch_rpm: f64,
+    pub fuel_cut_speed_mps: f64,
+    /// for the Test Car List's cars (dynamometer tests run with the air conditioning off;
+    /// their coast-down road load already holds the driveline's spin losses)
+    pub accessory_w: f64,
+    pub drivetrain_efficiency: f64,
+}
+
+/// Gasoline engines: fitted by `examples/fit_fuel.py` on the shipped EPA Test Car List file
+/// (hot UDDS, HWFET and US06 of every row it can build), within physical bounds it states;
+/// the idle speed and the fuel-cut speed are set, not fitted (750 rpm, 4 m/s).
+pub const GASOLINE: Calibration = Calibration {
+    marginal_efficiency: 0.45,
+    friction_mep_pa: 144.2e3,
+    friction_power_exponent: 0.50,
+    enrichment_per_mpa: 0.116,
+    engine_inertia_kgm2_per_l: 0.12,
+    idle_rpm: 750.0,
+    shift_rpm: 1136.0,
+    shift_rpm_per_power: 973.0,
+    shift_rpm_per_mps2: 1007.0,
+    launch_rpm: 1329.0,
+    fuel_cut_speed_mps: 4.0,
+    accessory_w: 800.0,
+    drivetrain_efficiency: 0.98,
+};
+
+/// Diesel engines (the bus and the refuse truck), assumed, not fitted: no throttle, so
+/// less pumping (p_f0 110 kPa, Heywood's diesel friction of about 1 bar), a steeper Willans
+/// line (e 0.46), heavy flywheels (0.25 kg·m²/L), and the low speeds of an engine rated
+/// near 2,100 rpm (idle 650, shift from 1,000, launch at 900 rpm).
+pub const DIESEL: Calibration = Calibration {
+    marginal_efficiency: 0.46,
+    friction_mep_pa: 110e3,
+    friction_power_exponent: 0.0,
+    enrichment_per_mpa: 0.05,
+    engine_inertia_kgm2_per_l: 0.25,
+    idle_rpm: 650.0,
+    shift_rpm: 1000.0,
+    shift_rpm_per_power: 600.0,
+    shift_rpm_per_mps2: 200.0,
+    launch_rpm: 900.0,
+    fuel_cut_speed_mps: 4.0,
+    accessory_w: 2000.0,
+    drivetrain_efficiency: 0.9,
+};
+
+/// The engine's operating point for one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OperatingPoint {
+    /// engine speed, rpm
+    pub rpm: f64,
+    /// efficiency of the launch device (1 when the converter is coupled)
+    pub launch_efficiency: f64,
+}
+
+/// Engine speed and launch efficiency at vehicle speed `v_mps`, acceleration `a_mps2`,
+/// wheel power `p_wheel_w` (≥ 0).
+pub fn operating_point(veh: &Vehicle, v_mps: f64, a_mps2: f64, p_wheel_w: f64) -> OperatingPoint {
+    let p = p_wheel_w.max(0.0);
+    let load = (p / veh.rated_power_w).min(1.0);
+    let need = (veh.shift_rpm + veh.shift_rpm_per_power * load + veh.shift_rpm_per_mps2 * a_mps2.max(0.0))
+        .max(veh.rated_rpm * p / (POWER_RESERVE * veh.rated_power_w));
+    let top = v_mps * veh.top_gear_rpm_per_mps;
+    let spread = veh.spread();
+    let gear_rpm = if veh.gears < 1.0 {
+        need.clamp(top, top * spread)
+    } else {
+        // the highest gear whose engine speed reaches `need`; first gear if none does
+        let n = veh.gears.round() as i32;
+        let step = spread.powf(1.0 / (n - 1).max(1) as f64);
+        let mut rpm = top;
+        let mut g = n;
+        while rpm < need && g > 1 {
+            rpm *= step;
+            g -= 1;
+        }
+        rpm
+    };
+    let rpm = gear_rpm.max(veh.launch_rpm);
+    let s = (gear_rpm / rpm).max(1e-6);
+    OperatingPoint { rpm, launch_efficiency: if s < 1.0 { s * (2.0 - s) } else { 1.0 } }
+}
+
+/// Friction and pumping power of the engine turning at `rpm`, W.
+pub fn friction_w(veh: &Vehicle, rpm: f64) -> f64 {
+    let vd = veh.displacement_l * 1e-3;
+    let k = rpm / 1000.0;
+    let factor = (veh.rated_power_w / vd / REFERENCE_SPECIFIC_POWER).powf(veh.friction_power_exponent);
+    (veh.friction_mep_pa + FRICTION_SPEED_PA * k * k) * factor * vd * rpm / 120.0
+}
+
+/// Fuel power of the engine giving brake power `p_engine_w` (≥ 0) at `rpm`, W, and its
+/// derivative in the brake power.
+pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> (f64, f64) {
+    let swept = veh.displacement_l * 1e-3 * rpm / 120.0; // m³/s
+    let bmep_mpa = p_engine_w / swept * 1e-6;
+    let q = veh.enrichment_per_mpa;
+    let fuel = (p_engine_w * (1.0 + q * bmep_mpa) + friction_w(veh, rpm)) / veh.marginal_efficiency;
+    (fuel, (1.0 + 2.0 * q * bmep_mpa) / veh.marginal_efficiency)
+}
+
+/// Fuel power at idle with the accessories on, W.
+pub fn idle_fuel_w(veh: &Vehicle) -> f64 {
+    fuel_power_w(veh, veh.accessory_w, veh.idle_rpm).0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_highest_gear_that_keeps_the_engine_above_the_shift_line() {
+        let v = Vehicle::preset("midsize-sedan").unwrap();
+        // cruising fast: top gear
+        let op = operating_point(&v, 30.0, 0.0, 15e3);
+        assert!((op.rpm - 30.0 * v.top_gear_rpm_per_mps).abs() < 1e-9 && op.launch_efficiency == 1.0);
+        // creeping: the converter slips at launch_rpm, efficiency below 1
+        let op = operating_point(&v, 0.5, 1.0, 2e3);
+        assert_eq!(op.rpm, v.launch_rpm);
+        assert!(op.launch_efficiency > 0.0 && op.launch_efficiency < 1.0);
+        // more power never lowers the engine speed
+        let mut last = 0.0;
+        for p in [0.0, 5e3, 20e3, 50e3, 100e3] {
+            let rpm = operating_point(&v, 15.0, 0.5, p).rpm;
+            assert!(rpm >= last);
+            last = rpm;
+        }
+    }
+
+    #[test]
+    fn a_cvt_holds_the_shift_line_inside_its_ratio_span() {
+        let mut v = Vehicle::preset("midsize-sedan").unwrap();
+        v.gears = 0.0;
+        let op = operating_point(&v, 15.0, 0.0, 8e3);
+        let top = 15.0 * v.top_gear_rpm_per_mps;
+        assert!(op.rpm >= top && op.rpm <= top * v.spread());
+    }
+
+    #[test]
+    fn fuel_grows_with_load_and_speed_and_its_slope_is_its_derivative() {
+        let v = Vehicle::preset("midsize-sedan").unwrap();
+        let (f1, d1) = fuel_power_w(&v, 10e3, 1500.0);
+        let central = (fuel_power_w(&v, 10e3 + 1.0, 1500.0).0 - fuel_power_w(&v, 10e3 - 1.0, 1500.0).0) / 2.0;
+        assert!((central - d1).abs() < 1e-9 * d1, "{central} {d1}");
+        assert!(fuel_power_w(&v, 10e3, 2500.0).0 > f1 && fuel_power_w(&v, 20e3, 1500.0).0 > f1);
+        // brake efficiency below the marginal one, and below 45% anywhere
+        for (p, n) in [(5e3, 1200.0), (30e3, 2000.0), (100e3, 5000.0)] {
+            let eff = p / fuel_power_w(&v, p, n).0;
+            assert!(eff < v.marginal_efficiency && eff < 0.45, "{eff}");
+        }
+    }
+}

@@ -1,0 +1,93 @@
+"""A plain-numpy reference of the fuel model (MODEL.md section 7; the engine by speed and
+load as rust/core/src/engine.rs documents it), vectorised over steps where the physics
+allows it: gear choice over a matrix of gears, the engine's inertia from the shifted speed
+array. The Rust fuel model is held to it step by step."""
+
+from __future__ import annotations
+
+import numpy as np
+
+G = 9.80665
+SPREAD = {0: 6.5, 1: 6.5, 2: 4.0, 3: 4.0, 4: 4.0, 5: 4.6, 6: 6.0, 7: 6.8, 8: 7.4, 9: 9.0}
+
+
+def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None):
+    """Per-step fuel, J, and marginal fuel per wheel joule of vehicle dict ``v``."""
+    t, s = np.asarray(time_s, float), np.asarray(speed_mps, float)
+    psi = np.zeros_like(s) if grade_rad is None else np.asarray(grade_rad, float)
+    m = v["mass_kg"] if mass_kg is None else mass_kg
+    dt = np.diff(t)
+    vb = (s[1:] + s[:-1]) / 2
+    a = np.diff(s) / dt
+    dx = vb * dt
+    psi = psi[1:]
+    if v["coastdown_a_n"] is not None:
+        road = v["coastdown_a_n"] * m / v["mass_kg"] + m * G * np.sin(psi) + v["coastdown_b_n_per_mps"] * vb \
+            + v["coastdown_c_n_per_mps2"] * vb**2
+    else:
+        road = m * G * (v["rolling_resistance"] * np.cos(psi) + np.sin(psi)) \
+            + 0.5 * v["air_density_kgm3"] * v["drag_coefficient"] * v["frontal_area_m2"] * vb**2
+    m_eff = m + v["n_wheels"] * v["wheel_inertia_kgm2"] / v["wheel_radius_m"] ** 2
+    work = (m_eff * a + road) * dx
+    p_wheel = np.maximum(work / dt, 0.0)
+
+    # the shift rule: the lowest engine speed the rule allows among the ratios
+    need = v["shift_rpm"] + v["shift_rpm_per_power"] * np.minimum(p_wheel / v["rated_power_w"], 1.0) \
+        + v["shift_rpm_per_mps2"] * np.maximum(a, 0.0)
+    need = np.maximum(need, v["rated_rpm"] * p_wheel / (0.9 * v["rated_power_w"]))
+    top = vb * v["top_gear_rpm_per_mps"]
+    gears = int(v["gears"])
+    spread = v["gear_spread"] if v["gear_spread"] is not None else SPREAD.get(gears, 7.4)
+    if gears == 0:
+        gear_rpm = np.clip(need, top, top * spread)
+    else:
+        ratios = spread ** (np.arange(gears)[::-1] / max(gears - 1, 1))  # first gear first
+        rpm = top[:, None] * ratios[None, :]
+        ok = rpm >= need[:, None]
+        highest = np.where(ok.any(axis=1), gears - 1 - np.argmax(ok[:, ::-1], axis=1), 0)
+        gear_rpm = rpm[np.arange(len(vb)), highest]
+    rpm = np.maximum(gear_rpm, v["launch_rpm"])
+    sr = np.maximum(gear_rpm / rpm, 1e-6)
+    eta_launch = np.where(sr < 1, sr * (2 - sr), 1.0)
+
+    vd = v["displacement_l"] * 1e-3
+
+    def friction(n):
+        k = (v["rated_power_w"] / vd / 60e6) ** v["friction_power_exponent"]
+        return (v["friction_mep_pa"] + 5e3 * (n / 1000) ** 2) * k * vd * n / 120
+
+    def fuel_power(p, n):
+        bmep = p / (vd * n / 120) * 1e-6
+        q = v["enrichment_per_mpa"]
+        return (p * (1 + q * bmep) + friction(n)) / v["marginal_efficiency"], \
+            (1 + 2 * q * bmep) / v["marginal_efficiency"]
+
+    w = rpm * np.pi / 30
+    w_prev = np.concatenate([[v["idle_rpm"] * np.pi / 30], w[:-1]])
+    spin_up = np.maximum(0.5 * v["engine_inertia_kgm2"] * (w**2 - w_prev**2), 0.0)
+    drive = np.where(work > 0, work, 0.0) / (v["drivetrain_efficiency"] * eta_launch)
+    p_e = (drive + spin_up) / dt + v["accessory_w"]
+    f_traction, slope = fuel_power(p_e, rpm)
+    f_idle = fuel_power(np.float64(v["accessory_w"]), np.float64(v["idle_rpm"]))[0]
+    traction = (vb > 0) & (work > 0)
+    cut = ~traction & (vb > v["fuel_cut_speed_mps"])
+    fuel = np.where(traction, f_traction * dt, np.where(cut, 0.0, f_idle * dt))
+    marginal = np.where(traction, slope / (v["drivetrain_efficiency"] * eta_launch), 0.0)
+    return fuel, np.where(traction, work, 0.0), marginal
+
+
+def reference_launch_margin(wheel_work_j, marginal, energy_j: float) -> float:
+    """The fuel saved per joule of the first ``energy_j`` of every run of traction steps."""
+    fuel = work = 0.0
+    left = None
+    for w, m in zip(wheel_work_j, marginal):
+        if w <= 0:
+            left = None
+            continue
+        if left is None:
+            left = energy_j
+        part = min(w, max(left, 0.0))
+        fuel += m * part
+        work += part
+        left -= part
+    return fuel / work if work > 0 else 0.0

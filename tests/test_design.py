@@ -23,21 +23,19 @@ def test_default_design_by_hand():
     k = 79.3e9 * d.wire_d_m**4 / (8 * d.coil_d_m**3 * d.active_coils)
     assert r["spring_rate_n_per_m"] == pytest.approx(k, rel=1e-12)
     assert r["kappa"] == pytest.approx(d.n_springs * k * d.drum_radius_m**2, rel=1e-12)
-    # initial tension τ_i = 33 500 psi · e^(−0.105 C) as 8 F_i D / (π d³); τ0 = n F_i r_d
+    # the thesis' checks: no initial tension, no hook; the body K_W 8 F D / (π d³) ≤ 500 MPa
     c = d.coil_d_m / d.wire_d_m
     per_n = 8 * d.coil_d_m / (math.pi * d.wire_d_m**3)
-    f_i = 33_500 * 6894.757 * math.exp(-0.105 * c) / per_n
-    assert r["preload_nm"] == pytest.approx(d.n_springs * f_i * d.drum_radius_m, rel=1e-12)
-    # body: K_W 8 F D / (π d³) ≤ 500 MPa; hook: F [K_A 16 D / (π d³) + 4 / (π d²)] ≤ 500 / 0.577
     kw = (4 * c - 1) / (4 * c - 4) + 0.615 / c
-    ka = (4 * c * c - c - 1) / (4 * c * (c - 1))
-    hook_per_n = ka * 16 * d.coil_d_m / (math.pi * d.wire_d_m**3) + 4 / (math.pi * d.wire_d_m**2)
-    x_body = (500e6 / (kw * per_n) - f_i) / k
-    x_hook = (500e6 / 0.577 / hook_per_n - f_i) / k
-    assert x_hook < x_body and r["theta_limit"] == "hook"
-    assert r["theta_max"] == pytest.approx(x_hook / d.drum_radius_m, rel=1e-12)
-    assert r["peak_stress_pa"] == pytest.approx(kw * per_n * (f_i + k * x_hook), rel=1e-12)
+    x_body = 500e6 / (kw * per_n) / k
+    assert r["preload_nm"] == 0.0 and r["theta_limit"] == "stress"
+    assert r["theta_max"] == pytest.approx(x_body / d.drum_radius_m, rel=1e-12)
+    assert r["peak_stress_pa"] == pytest.approx(500e6, rel=1e-12)
     assert r["safety_factor"] == pytest.approx(1.0, rel=1e-12)
+    # today's spring: initial tension τ_i = 33 500 psi · e^(−0.105 C) as 8 F_i D / (π d³);
+    # τ0 = n F_i r_d
+    f_i = 33_500 * 6894.757 * math.exp(-0.105 * c) / per_n
+    assert rs.evaluate_design(d)["preload_nm"] == pytest.approx(d.n_springs * f_i * d.drum_radius_m, rel=1e-12)
     # energy at θmax: τ0 θ + ½ κ θ²
     th = r["theta_max"]
     assert r["capacity_j"] == pytest.approx(r["preload_nm"] * th + 0.5 * r["kappa"] * th**2, rel=1e-12)
@@ -132,3 +130,42 @@ def test_vehicle_presets():
     assert v["mass_kg"] == 1000.0 and v["wheel_radius_m"] == 0.3048
     with pytest.raises(rs.ArgumentError, match="unknown"):
         rs.vehicle("tank")
+
+
+def test_the_thesis_design_is_evaluated_as_printed():
+    """Table 5.1's sedan: its printed rate, its printed travel, the thesis' checks."""
+    d = rs.THESIS_DESIGN
+    r = rs.evaluate_design(d, stress_model="thesis")
+    k = 192.2 * 9.80665 / 0.01  # kgf/cm
+    assert r["spring_rate_n_per_m"] == pytest.approx(k, rel=1e-9)
+    assert r["travel_m"] == 1.274 and r["theta_limit"] == "given"
+    assert r["theta_max"] == pytest.approx(1.274 / 0.0254, rel=1e-12)
+    # Shigley's body shear by hand: C = 4.005, K_W = (4C − 1)/(4C − 4) + 0.615/C, F = k x
+    c = 0.0813 / 0.0203
+    wahl = (4 * c - 1) / (4 * c - 4) + 0.615 / c
+    tau = wahl * 8 * k * 1.274 * 0.0813 / (math.pi * 0.0203**3)
+    assert r["peak_stress_pa"] == pytest.approx(tau, rel=1e-9) and tau > 16 * 500e6
+    # the thesis' checks only: no initial tension, no hook, no material size table
+    assert r["preload_nm"] == 0.0
+    assert "stress" in r["violations"] and "hook_stress" not in r["violations"] and "material" not in r["violations"]
+    # as printed it gives the thesis' +8.4% (27.4 → 29.7 mpg) within a few tenths
+    assert abs(r["mpg_gain_pct"] - 100 * (29.7 / 27.4 - 1)) < 0.5
+    real = rs.evaluate_design(d)  # today's spring: initial tension and a hook too
+    assert real["preload_nm"] > 0 and "hook_stress" in real["violations"]
+    assert rs.evaluate_design(d, model="physical", vehicle="midsize-sedan")["theta_limit"] == "given"
+
+
+def test_a_given_travel_only_for_drum_springs():
+    with pytest.raises(rs.ArgumentError, match="travel_m"):
+        rs.evaluate_design({"spring_type": "torsion", "travel_m": 1.0})
+    with pytest.raises(rs.ArgumentError, match="travel_m"):
+        rs.evaluate_design({**rs.THESIS_DESIGN, "travel_m": -1.0})
+    with pytest.raises(rs.ArgumentError, match="travel_m"):
+        rs.evaluate_design({**rs.THESIS_DESIGN, "travel_m": "far"})
+
+
+def test_the_thesis_stress_model_has_no_hook_or_initial_tension_in_a_sweep():
+    r = rs.sample(500, method="sobol", seed=1, stress_model="thesis", keep="all", fatigue=False,
+                  params=dict([rs.space.parse_param("spring_type=extension", rs.DEFAULT_SPACE)]))
+    assert (r.designs["preload_nm"] == 0).all()
+    assert not r.designs["violations"].str.contains("hook_stress").any()

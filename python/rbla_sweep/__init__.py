@@ -10,7 +10,7 @@ Examples
 
 from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
 from .cycles import Cycle, cycles
-from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, ExtensionDesign, evaluate_design
+from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, THESIS_DESIGN, ExtensionDesign, evaluate_design
 from .inspection import Inspection, inspect
 from .io import read_metadata
 from .launch import integrate_launch, pure_launch
@@ -34,6 +34,7 @@ __all__ = [
     "CycleError",
     "DEFAULT_DESIGN",
     "DEFAULT_DESIGNS",
+    "THESIS_DESIGN",
     "DEFAULT_SPACE",
     "Dimension",
     "ExtensionDesign",

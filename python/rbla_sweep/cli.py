@@ -8,7 +8,7 @@ from . import __version__, _core
 from ._core import RblaError
 from .commands import cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
 from .cycles import cycles
-from .design import evaluate_design
+from .design import THESIS_DESIGN, evaluate_design
 from .space import SPRING_TYPES
 
 
@@ -87,9 +87,11 @@ def _cmd_columns(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    r = evaluate_design({"spring_type": args.spring_type}, cycle=args.cycle, vehicle=args.vehicle, policy=args.policy,
-                        model=args.model)
-    keys = ["spring_type", "cycle", "vehicle", "kappa", "theta_max", "rbla_mass_kg", "e_rb_j", "e_la_j", "gain", "mpg",
+    design = THESIS_DESIGN if args.design == "thesis" else {"spring_type": args.spring_type}
+    r = evaluate_design(design, cycle=args.cycle, vehicle=args.vehicle, policy=args.policy, model=args.model,
+                        stress_model=args.stress_model)
+    keys = ["spring_type", "cycle", "vehicle", "kappa", "theta_max", "theta_limit", "rbla_mass_kg", "spring_mass_kg",
+            "peak_stress_pa", "allowable_stress_pa", "energy_density_j_per_kg", "e_rb_j", "e_la_j", "gain", "mpg",
             "mpg_gain_pct", "feasible", "violations"]
     if args.model == "physical":
         keys[-2:-2] = ["e_la_net_j", "clutch_loss_j", "phys_mpg", "fuel_l_per_100km", "fuel_saved_pct"]
@@ -189,13 +191,17 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("dir", help="a sweep's output folder")
     rp.add_argument("-o", "--output", default="report.html", help="HTML file (default report.html)")
     rp.set_defaults(func=cmd_report)
-    s = sub.add_parser("simulate", help="simulate a type's default design over a cycle")
+    s = sub.add_parser("simulate", help="simulate a type's default design, or the thesis' printed one, over a cycle")
     s.add_argument("--cycle", default="udds", help="built-in name or PATH.csv (default udds)")
     s.add_argument("--vehicle", default="thesis-sedan")
     s.add_argument("--policy", default="lockup", choices=["lockup", "ideal"])
     s.add_argument("--model", default="thesis", choices=["thesis", "physical"])
     s.add_argument("--spring-type", default="extension", choices=list(SPRING_TYPES),
                    help="the type's default design (rbla_sweep.DEFAULT_DESIGNS); default extension")
+    s.add_argument("--design", default="default", choices=["default", "thesis"],
+                   help="thesis: the thesis' optimum as printed (rbla_sweep.THESIS_DESIGN, Table 5.1)")
+    s.add_argument("--stress-model", default="material", choices=["thesis", "static", "material"],
+                   help="allowable stress: thesis (the thesis' checks exactly), static, material (default)")
     s.set_defaults(func=_cmd_simulate)
     return p
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from importlib import resources
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -77,20 +77,25 @@ class Cycle:
         return cls._parse(name, text)
 
     @classmethod
-    def from_csv(cls, path: str | Path) -> Cycle:
+    def from_csv(cls, path: str | Path, columns: Mapping[str, str] | None = None) -> Cycle:
         """A user's trace: header ``time_s`` and one of ``speed_mps``, ``speed_kmh``,
-        ``speed_mph``, optionally ``grade_rad``. Bad rows raise :class:`CycleError`
-        naming the line and the value."""
+        ``speed_mph``, optionally ``grade_rad``. ``columns`` maps a file's own names to
+        these (a measured trace: ``{"Time[s]": "time_s", "Dyno_Spd[mph]": "speed_mph"}``);
+        its other columns are then ignored. Bad rows raise :class:`CycleError` naming the
+        line and the value."""
         p = Path(path)
         try:
             text = p.read_text()
         except (OSError, UnicodeDecodeError) as e:
             raise CycleError(f"cycle file {str(p)!r}: cannot be read ({e.__class__.__name__})") from None
-        return cls._parse(p.stem, text)
+        if columns is not None and not (isinstance(columns, Mapping)
+                                        and all(isinstance(k, str) and isinstance(x, str) for k, x in columns.items())):
+            raise CycleError(f"cycle file {str(p)!r}: columns must map file column names to names (got {columns!r:.60})")
+        return cls._parse(p.stem, text, None if columns is None else list(columns.items()))
 
     @classmethod
-    def _parse(cls, name: str, text: str) -> Cycle:
-        t, v, g = _core.parse_cycle_csv(name, text)
+    def _parse(cls, name: str, text: str, columns: list[tuple[str, str]] | None = None) -> Cycle:
+        t, v, g = _core.parse_cycle_csv(name, text, columns)
         for a in (t, v, g):
             a.setflags(write=False)
         return cls(name, t, v, g)

@@ -14,10 +14,11 @@ from ._core import ArgumentError
 from .columns import frame
 from .cycles import Cycle, resolve_cycles
 from .space import core_design, materials_for
+from .values import real
 from .values import safety_factor as check_safety
 from .vehicles import resolve_vehicle
 
-__all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "design_parameters", "evaluate_design"]
+__all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIGN", "design_parameters", "evaluate_design"]
 
 
 @dataclass(frozen=True)
@@ -71,6 +72,25 @@ DEFAULT_DESIGNS: dict[str, dict[str, Any]] = {
 }
 
 
+# The thesis' optimum for its sedan, as printed (Nieman 2014, Table 5.1, row "Sedan"): one
+# extension spring of d_s 2.03 cm, D_s 8.13 cm and k 192.2 kgf/cm on a drum of r_d 2.54 cm,
+# wound x_smax 127.4 cm; axle gears d_RB 5.08 cm and d_LA 9.29 cm at R_RB 0.28 and R_LA
+# 0.16 (its ẍ_cmax 2.4 m/s² and l_s 223.8 cm follow from the rest). Its rate is the printed
+# k, so the active coils follow from k = G d⁴ / (8 D³ N_a) (MODEL.md section 10); its travel
+# is the printed x_smax (``travel_m``: θmax = x_smax / r_d), not a travel cut to the stress
+# limit, so its checks say how far the printed design is from feasible. The thesis names no
+# wire grade: hard-drawn A227 (every spring steel here has G = 79.3 GPa and 7850 kg/m³).
+_K_PRINTED_N_PER_M = 192.2 * 9.80665 / 0.01  # kgf/cm → N/m
+_G_STEEL_PA = 79.3e9
+THESIS_DESIGN: dict[str, Any] = {
+    "spring_type": "extension", "material": "hard_drawn_a227", "n_springs": 1,
+    "wire_d_m": 0.0203, "spring_index": 0.0813 / 0.0203,
+    "active_coils": _G_STEEL_PA * 0.0203**4 / (8 * 0.0813**3 * _K_PRINTED_N_PER_M),
+    "drum_radius_m": 0.0254, "axle_gear_rb_m": 0.0508, "axle_gear_la_m": 0.0929, "ratio_rb": 0.28, "ratio_la": 0.16,
+    "travel_m": 1.274,
+}
+
+
 def design_parameters(design: ExtensionDesign | Mapping[str, Any]) -> dict[str, Any]:
     """A design's spring type and full parameters: an ExtensionDesign, or a dict with
     ``spring_type`` (default extension) and any parameters, the rest from that type's
@@ -99,7 +119,9 @@ def evaluate_design(
     ``violations``), energies and the metrics of ``model`` ("thesis": the thesis metric;
     "physical": road load, losses and fuel) on each cycle, exactly as a sweep's row.
     ``design`` is an :class:`ExtensionDesign` or a dict such as ``{"spring_type":
-    "torsion", "wire_d_m": 0.01}`` (parameters not given come from :data:`DEFAULT_DESIGNS`).
+    "torsion", "wire_d_m": 0.01}`` (parameters not given come from :data:`DEFAULT_DESIGNS`);
+    a drum spring's dict may give ``travel_m``, the travel it is built with (as
+    :data:`THESIS_DESIGN` does), instead of the largest its limits allow.
 
     Examples
     --------
@@ -115,11 +137,16 @@ def evaluate_design(
     veh = resolve_vehicle(vehicle)
     cycles = resolve_cycles(cycle)
     t = params.pop("spring_type")
+    travel = params.pop("travel_m", None)
+    if travel is not None:
+        if t not in ("extension", "compression", "elastomer"):
+            raise ArgumentError(f"travel_m: only a spring on the drum has a strap travel, not a {t} spring")
+        travel = real("travel_m", travel)
     if params.get("material") not in materials_for(t):  # as a sweep refuses it
         raise ArgumentError(f"material: {params.get('material')} does not suit {t} springs; "
                             f"they take {', '.join(materials_for(t))}")
     context = _core.SweepContext(veh, [c.arrays() for c in cycles], model=model, policy=policy,
-                                 stress_model=stress_model, safety_factor=check_safety(safety_factor))
+                                 stress_model=stress_model, safety_factor=check_safety(safety_factor), travel_m=travel)
     # the row a sweep writes, from the core's one-design entry point, and the design's checks
     own = _core.evaluate_design(t, params, context)  # checks the parameters, naming a bad one
     raw = _core.designs_chunk([(t, np.array([core_design(t, params)]))], context)

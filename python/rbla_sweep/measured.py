@@ -23,9 +23,17 @@ from . import _core
 from ._core import ArgumentError
 from .cycles import Cycle
 
-__all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "resolve_test_car", "TRANSMISSIONS", "MEASURED"]
+__all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "resolve_test_car", "measured_trace",
+           "TRANSMISSIONS", "MEASURED", "TRACES", "TRACE_CAR"]
 
 FILE = "data/vehicles/epa_test_cars_2022.csv"
+# ANL's 2018 Camry XLE on the dynamometer (data/measured/PROVENANCE.md): trace → file
+TRACES = {"hot_udds": "61811012_hot_udds.csv", "hwfet_x2": "61811013_hwfet_x2.csv"}
+TRACE_COLUMNS = {"Time[s]": "time_s", "Dyno_Spd[mph]": "speed_mph"}
+# the traces carry no road load: the MY2022 Camry XLE/XSE row at 3,625 lb, the nearest
+# stated one (same platform and powertrain family; PROVENANCE.md)
+TRACE_CAR = "testcar:520"
+CM3_PER_GAL = 3785.411784
 # EPA transmission codes (PROVENANCE.md): automatic, semi-automatic, automated manual,
 # manual, continuously variable
 TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
@@ -36,6 +44,7 @@ N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP = (_core.UNITS[k] for k in ("N_PER_L
 _NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_lbf_per_mph2", "displacement_l",
             "rated_hp", "gears", "n_v_ratio")
 CONTINUOUS = ("CVT", "SCV", "AV", "AV-S")  # continuously variable: no fixed ratios
+NO_CONVERTER = ("M", "AM", "AMS")  # a clutch, not a torque converter
 # The list gives no rated speed: one for every car, the rated speed of a typical gasoline
 # engine (used only by the shift rule's power reserve)
 RATED_RPM = 6000.0
@@ -92,7 +101,8 @@ def test_car_vehicle(row: Mapping[str, Any], calibration: Mapping[str, float] | 
             "coastdown_b_n_per_mps": x["target_b_lbf_per_mph"] * N_PER_LBF / MPS_PER_MPH,
             "coastdown_c_n_per_mps2": x["target_c_lbf_per_mph2"] * N_PER_LBF / MPS_PER_MPH**2}
     engine = {"displacement_l": x["displacement_l"], "rated_power_w": x["rated_hp"] * W_PER_HP, "rated_rpm": RATED_RPM,
-              "gears": 0.0 if continuous else x["gears"], "top_gear_rpm_per_mps": x["n_v_ratio"] / MPS_PER_MPH}
+              "gears": 0.0 if continuous else x["gears"], "top_gear_rpm_per_mps": x["n_v_ratio"] / MPS_PER_MPH,
+              "converter": 0.0 if transmission in NO_CONVERTER else 1.0}
     try:
         # the core checks every field (a road load that turns negative, ...)
         v = _core.test_car(base, engine, None if calibration is None else dict(calibration))
@@ -158,6 +168,22 @@ def resolve_test_car(spec: str) -> dict[str, Any]:
     if match.height == 0:
         raise ArgumentError(f"vehicle {spec!r}: no car {key!r} in the list (rbla-sweep vehicles --test-cars lists them)")
     return test_car_vehicle(match.row(0, named=True))
+
+
+def measured_trace(name: str) -> tuple[Cycle, Any]:
+    """One of the Camry's :data:`TRACES`: its speed trace as a cycle, and the fuel it
+    burned in each step (step i from sample i to i + 1, the flow's trapezoid), J of the
+    certification fuel (33.7 kWh per gallon, as the model counts it)."""
+    import numpy as np
+
+    if name not in TRACES:
+        raise ArgumentError(f"trace {name!r}: unknown; known: {', '.join(TRACES)}")
+    with resources.as_file(resources.files("rbla_sweep").joinpath(f"data/measured/{TRACES[name]}")) as path:
+        cycle = Cycle.from_csv(path, columns=TRACE_COLUMNS)
+        flow = pl.read_csv(path)["Eng_FuelFlow_Direct_DI[ccps]"].to_numpy()  # cm³/s
+    j_per_cm3 = _core.vehicle_preset("midsize-sedan")["fuel_kwh_per_gal"] * 3.6e6 / CM3_PER_GAL
+    step_j = 0.5 * (flow[1:] + flow[:-1]) * np.diff(cycle.time_s) * j_per_cm3
+    return Cycle(name, cycle.time_s, cycle.speed_mps, cycle.grade_rad), step_j
 
 
 # named for what they return, not tests: pytest must not collect them where they are imported

@@ -141,6 +141,14 @@ impl Cycle {
     /// Parses CSV text with a header naming `time_s` and one of `speed_mps`, `speed_kmh`,
     /// `speed_mph`, and optionally `grade_rad`. Errors name the file line and the value.
     pub fn from_csv_str(name: &str, text: &str) -> Result<Self> {
+        Self::from_csv_columns(name, text, None)
+    }
+
+    /// As [`Cycle::from_csv_str`], with the file's own column names mapped to those names
+    /// (a measured trace's `Time[s]` → `time_s`, `Dyno_Spd[mph]` → `speed_mph`); with a
+    /// mapping, the file's other columns are ignored, and a mapped column it lacks is an
+    /// error.
+    pub fn from_csv_columns(name: &str, text: &str, columns: Option<&[(String, String)]>) -> Result<Self> {
         let bad = |message: String| Error::InvalidCycle {
             source_name: name.to_string(),
             message,
@@ -149,15 +157,28 @@ impl Cycle {
             .trim(csv::Trim::All)
             .comment(Some(b'#'))
             .from_reader(text.as_bytes());
-        let headers = reader
+        let file_headers = reader
             .headers()
             .map_err(|e| bad(format!("cannot read the header: {e}")))?
             .clone();
-        let header = || headers.iter().collect::<Vec<_>>().join(",");
-        if let Some(h) = headers.iter().find(|h| !KNOWN_COLUMNS.contains(h)) {
+        let header = || file_headers.iter().collect::<Vec<_>>().join(",");
+        let headers: csv::StringRecord = match columns {
+            None => file_headers.clone(),
+            Some(map) => {
+                if let Some((from, _)) = map.iter().find(|(from, _)| !file_headers.iter().any(|h| h == from)) {
+                    return Err(bad(format!("no column {from:?} to map (header: {})", header())));
+                }
+                if let Some((_, to)) = map.iter().find(|(_, to)| !KNOWN_COLUMNS.contains(&to.as_str())) {
+                    return Err(bad(format!("cannot map a column to {to:?} (known: {})", KNOWN_COLUMNS.join(", "))));
+                }
+                // unmapped columns become "" and are read by no one
+                file_headers.iter().map(|h| map.iter().find(|(from, _)| from == h).map_or("", |(_, to)| to.as_str())).collect()
+            }
+        };
+        if let Some(h) = headers.iter().find(|h| !h.is_empty() && !KNOWN_COLUMNS.contains(h)) {
             return Err(bad(format!("unknown column {h:?} (known: {}; header: {})", KNOWN_COLUMNS.join(", "), header())));
         }
-        if let Some(h) = headers.iter().enumerate().find(|(i, h)| headers.iter().take(*i).any(|x| x == *h)).map(|x| x.1) {
+        if let Some(h) = headers.iter().enumerate().find(|(i, h)| !h.is_empty() && headers.iter().take(*i).any(|x| x == *h)).map(|x| x.1) {
             return Err(bad(format!("column {h} given twice (header: {})", header())));
         }
         let speeds: Vec<&str> = SPEED_COLUMNS.iter().map(|c| c.0).filter(|c| headers.iter().any(|h| h == *c)).collect();

@@ -73,6 +73,9 @@ pub struct Calibration {
     pub shift_rpm_per_power: f64,
     pub shift_rpm_per_mps2: f64,
     pub launch_rpm: f64,
+    /// below this speed a torque converter runs open, at `open_converter_efficiency`
+    pub converter_lockup_mps: f64,
+    pub open_converter_efficiency: f64,
     pub fuel_cut_speed_mps: f64,
     /// for the Test Car List's cars (dynamometer tests run with the air conditioning off;
     /// their coast-down road load already holds the driveline's spin losses)
@@ -94,6 +97,8 @@ pub const GASOLINE: Calibration = Calibration {
     shift_rpm_per_power: 973.0,
     shift_rpm_per_mps2: 1007.0,
     launch_rpm: 1329.0,
+    converter_lockup_mps: 8.0,
+    open_converter_efficiency: 0.92,
     fuel_cut_speed_mps: 4.0,
     accessory_w: 800.0,
     drivetrain_efficiency: 0.98,
@@ -114,6 +119,8 @@ pub const DIESEL: Calibration = Calibration {
     shift_rpm_per_power: 600.0,
     shift_rpm_per_mps2: 200.0,
     launch_rpm: 900.0,
+    converter_lockup_mps: 6.0,
+    open_converter_efficiency: 0.92,
     fuel_cut_speed_mps: 4.0,
     accessory_w: 2000.0,
     drivetrain_efficiency: 0.9,
@@ -153,7 +160,8 @@ pub fn operating_point(veh: &Vehicle, v_mps: f64, a_mps2: f64, p_wheel_w: f64) -
     };
     let rpm = gear_rpm.max(veh.launch_rpm);
     let s = (gear_rpm / rpm).max(1e-6);
-    OperatingPoint { rpm, launch_efficiency: if s < 1.0 { s * (2.0 - s) } else { 1.0 } }
+    let open = if v_mps < veh.converter_lockup_mps { veh.open_converter_efficiency } else { 1.0 };
+    OperatingPoint { rpm, launch_efficiency: (s * (2.0 - s)).min(open) }
 }
 
 /// Friction and pumping power of the engine turning at `rpm`, W.

@@ -73,6 +73,9 @@ pub struct DesignOptions {
     /// η_mesh, efficiency of one gear mesh (MODEL.md section 4, losses): the RB train has
     /// one mesh, the LA train two (through its idler); 1 in the thesis model
     pub mesh_efficiency: f64,
+    /// a drum spring's travel as built (a printed design such as the thesis' x_smax), m,
+    /// instead of the largest its limits allow; None in sweeps
+    pub travel_m: Option<f64>,
 }
 
 impl Default for DesignOptions {
@@ -85,6 +88,7 @@ impl Default for DesignOptions {
             max_travel_m: 3.302,
             comfort_accel_mps2: 0.25 * G_MPS2,
             mesh_efficiency: 1.0,
+            travel_m: None,
         }
     }
 }

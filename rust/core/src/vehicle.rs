@@ -66,6 +66,10 @@ pub struct Vehicle {
     pub shift_rpm_per_mps2: f64,
     /// engine speed while the torque converter slips at launch, rpm
     pub launch_rpm: f64,
+    /// below this speed the torque converter runs open (0: no converter), at this
+    /// efficiency
+    pub converter_lockup_mps: f64,
+    pub open_converter_efficiency: f64,
     /// below this speed a decelerating car idles instead of cutting fuel, m/s
     pub fuel_cut_speed_mps: f64,
 }
@@ -131,6 +135,8 @@ vehicle_fields!(
     shift_rpm_per_power,
     shift_rpm_per_mps2,
     launch_rpm,
+    converter_lockup_mps,
+    open_converter_efficiency,
     fuel_cut_speed_mps,
 );
 
@@ -144,6 +150,8 @@ pub struct Powertrain {
     /// fixed ratios; 0 for a CVT
     pub gears: f64,
     pub top_gear_rpm_per_mps: f64,
+    /// a torque converter (automatics and most CVTs; not manuals or automated manuals)
+    pub converter: bool,
 }
 
 impl Vehicle {
@@ -152,9 +160,9 @@ impl Vehicle {
     /// thesis' 0.0018–0.0040 range). Wheel inertia 0.8 kg·m² (MODEL.md section 5). The
     /// thesis has no road load or engine; for the physical model: a small sedan of C_d 0.33,
     /// 1.9 m², C_rr 0.009, 500 W accessories, η_dt 0.85, a 1.6 L 80 kW engine with a 5-speed
-    /// gearbox at 30 rpm/mph in top gear (assumed).
+    /// manual gearbox at 30 rpm/mph in top gear (assumed).
     pub fn thesis_sedan() -> Self {
-        let engine = Powertrain { displacement_l: 1.6, rated_power_w: 80e3, rated_rpm: 6000.0, gears: 5.0, top_gear_rpm_per_mps: 67.0 };
+        let engine = Powertrain { displacement_l: 1.6, rated_power_w: 80e3, rated_rpm: 6000.0, gears: 5.0, top_gear_rpm_per_mps: 67.0, converter: false };
         Vehicle {
             name: "thesis-sedan".into(),
             mass_kg: 907.2,
@@ -189,6 +197,8 @@ impl Vehicle {
             shift_rpm_per_power: f64::NAN,
             shift_rpm_per_mps2: f64::NAN,
             launch_rpm: f64::NAN,
+            converter_lockup_mps: f64::NAN,
+            open_converter_efficiency: f64::NAN,
             fuel_cut_speed_mps: f64::NAN,
         }
         .with_powertrain(&GASOLINE, engine)
@@ -213,6 +223,8 @@ impl Vehicle {
         self.shift_rpm_per_power = cal.shift_rpm_per_power;
         self.shift_rpm_per_mps2 = cal.shift_rpm_per_mps2;
         self.launch_rpm = cal.launch_rpm;
+        self.converter_lockup_mps = if engine.converter { cal.converter_lockup_mps } else { 0.0 };
+        self.open_converter_efficiency = cal.open_converter_efficiency;
         self.fuel_cut_speed_mps = cal.fuel_cut_speed_mps;
         self
     }
@@ -263,12 +275,14 @@ impl Vehicle {
     /// UDDS figure.
     pub fn presets() -> Vec<Vehicle> {
         let (gas, diesel) = (GASOLINE_KWH_PER_GAL, DIESEL_KWH_PER_GAL);
+        // automatics and CVTs, all with torque converters
         let engine = |displacement_l, rated_power_w, rated_rpm, gears, top_gear_rpm_per_mps| Powertrain {
             displacement_l,
             rated_power_w,
             rated_rpm,
             gears,
             top_gear_rpm_per_mps,
+            converter: true,
         };
         vec![
             Vehicle::thesis_sedan(),
@@ -370,12 +384,16 @@ impl Vehicle {
             ("engine_inertia_kgm2", self.engine_inertia_kgm2),
             ("shift_rpm_per_power", self.shift_rpm_per_power),
             ("shift_rpm_per_mps2", self.shift_rpm_per_mps2),
+            ("converter_lockup_mps", self.converter_lockup_mps),
             ("fuel_cut_speed_mps", self.fuel_cut_speed_mps),
         ] {
             check_finite(&format!("vehicle.{name}"), x, false)?;
         }
         if !self.friction_power_exponent.is_finite() {
             return Err(Error::arg("vehicle.friction_power_exponent", self.friction_power_exponent, "must be finite"));
+        }
+        if !(self.open_converter_efficiency > 0.0 && self.open_converter_efficiency <= 1.0) {
+            return Err(Error::arg("vehicle.open_converter_efficiency", self.open_converter_efficiency, "must lie in (0, 1]"));
         }
         if !(self.gears >= 0.0 && self.gears <= 20.0 && self.gears.fract() == 0.0) {
             return Err(Error::arg("vehicle.gears", self.gears, "must be a whole number from 0 (continuously variable) to 20"));

@@ -15,8 +15,14 @@ type Arr<'py> = Bound<'py, PyArray1<f64>>;
 
 /// Parses a cycle CSV text; returns (time_s, speed_mps, grade_rad) arrays.
 #[pyfunction]
-pub fn parse_cycle_csv<'py>(py: Python<'py>, name: &str, text: &str) -> Res<(Arr<'py>, Arr<'py>, Arr<'py>)> {
-    let c = detached(py, |_| Cycle::from_csv_str(name, text))?;
+#[pyo3(signature = (name, text, columns=None))]
+pub fn parse_cycle_csv<'py>(
+    py: Python<'py>,
+    name: &str,
+    text: &str,
+    columns: Option<Vec<(String, String)>>,
+) -> Res<(Arr<'py>, Arr<'py>, Arr<'py>)> {
+    let c = detached(py, |_| Cycle::from_csv_columns(name, text, columns.as_deref()))?;
     Ok((c.time_s.into_pyarray(py), c.speed_mps.into_pyarray(py), c.grade_rad.into_pyarray(py)))
 }
 

@@ -11,6 +11,7 @@ use rbla_core::options::Model;
 use rbla_core::sample;
 use rbla_core::space::{Grid, Points, Space, Typed};
 use rbla_core::sweep::evaluate_range;
+use rbla_core::error::check_finite;
 use rbla_core::{Check, Cycle};
 
 use crate::convert::{self, dict, spring_type, CycleArrays};
@@ -26,7 +27,8 @@ pub struct Context(pub SweepContext);
 #[pymethods]
 impl Context {
     #[new]
-    #[pyo3(signature = (vehicle, cycles, *, model="thesis", policy="lockup", stress_model="material", safety_factor=1.0))]
+    #[pyo3(signature = (vehicle, cycles, *, model="thesis", policy="lockup", stress_model="material", safety_factor=1.0, travel_m=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         vehicle: &Bound<'_, PyDict>,
@@ -35,12 +37,17 @@ impl Context {
         policy: &str,
         stress_model: &str,
         safety_factor: f64,
+        travel_m: Option<f64>,
     ) -> Res<Self> {
+        if let Some(x) = travel_m {
+            check_finite("travel_m", x, true)?;
+        }
         let v = convert::vehicle(vehicle)?;
         let model: Model = model.parse()?;
         let (policy, stress_model) = (policy.parse()?, stress_model.parse()?);
         let cycles = cycles.iter().map(convert::cycle).collect::<Res<Vec<Cycle>>>()?;
-        let ctx = detached(py, |_| SweepContext::new(v, model, stress_model, safety_factor, &cycles, policy))?;
+        let mut ctx = detached(py, |_| SweepContext::new(v, model, stress_model, safety_factor, &cycles, policy))?;
+        ctx.options.travel_m = travel_m;
         Ok(Context(ctx))
     }
 

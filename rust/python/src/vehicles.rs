@@ -85,7 +85,7 @@ pub fn baseline<'py>(
 }
 
 /// The fields of a [`Calibration`], in order.
-const CALIBRATION_FIELDS: [&str; 13] = [
+const CALIBRATION_FIELDS: [&str; 15] = [
     "marginal_efficiency",
     "friction_mep_pa",
     "friction_power_exponent",
@@ -96,12 +96,14 @@ const CALIBRATION_FIELDS: [&str; 13] = [
     "shift_rpm_per_power",
     "shift_rpm_per_mps2",
     "launch_rpm",
+    "converter_lockup_mps",
+    "open_converter_efficiency",
     "fuel_cut_speed_mps",
     "accessory_w",
     "drivetrain_efficiency",
 ];
 
-fn calibration_slots(c: &mut Calibration) -> [&mut f64; 13] {
+fn calibration_slots(c: &mut Calibration) -> [&mut f64; 15] {
     [
         &mut c.marginal_efficiency,
         &mut c.friction_mep_pa,
@@ -113,6 +115,8 @@ fn calibration_slots(c: &mut Calibration) -> [&mut f64; 13] {
         &mut c.shift_rpm_per_power,
         &mut c.shift_rpm_per_mps2,
         &mut c.launch_rpm,
+        &mut c.converter_lockup_mps,
+        &mut c.open_converter_efficiency,
         &mut c.fuel_cut_speed_mps,
         &mut c.accessory_w,
         &mut c.drivetrain_efficiency,
@@ -127,7 +131,7 @@ pub fn gasoline_calibration() -> std::collections::HashMap<&'static str, f64> {
 
 /// A Test Car List car: `vehicle` (its mass and road load) with the gasoline engine and
 /// transmission `engine` (a dict of displacement_l, rated_power_w, rated_rpm, gears,
-/// top_gear_rpm_per_mps) under the fitted calibration, or under `calibration` (a dict that
+/// top_gear_rpm_per_mps, converter: 1 with a torque converter, else 0) under the fitted calibration, or under `calibration` (a dict that
 /// replaces some of its fields: the fit's entry point), with the dynamometer's accessory
 /// load and drivetrain efficiency.
 #[pyfunction]
@@ -160,6 +164,7 @@ pub fn test_car<'py>(
         rated_rpm: e("rated_rpm")?,
         gears: e("gears")?,
         top_gear_rpm_per_mps: e("top_gear_rpm_per_mps")?,
+        converter: e("converter")? != 0.0,
     };
     let mut v = convert::vehicle(vehicle)?.with_powertrain(&cal, powertrain);
     v.accessory_w = cal.accessory_w;

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use super::{Elastic, StressLine, ThetaLimit};
 use crate::feasibility::{bounds, Check, Feasibility};
 use crate::options::DesignOptions;
-use crate::material::{Loading, Material};
+use crate::material::{Loading, Material, StressModel};
 
 /// Round wire wound into a helix.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -80,16 +80,19 @@ impl Helical {
     }
 
     /// Checks every helical type shares: index 4 ≤ C ≤ 12, the thesis bounds of wire and
-    /// coil diameter, a wire material made in this diameter, and the thesis' bounds of the
-    /// rate where `rate_n_per_m` is given (the springs on the drum).
-    fn common_checks(&self, rate_n_per_m: Option<f64>) -> Feasibility {
+    /// coil diameter, a wire material made in this diameter (not under the thesis' stress
+    /// model: the thesis has no material table), and the thesis' bounds of the rate where
+    /// `rate_n_per_m` is given (the springs on the drum).
+    fn common_checks(&self, opts: &DesignOptions, rate_n_per_m: Option<f64>) -> Feasibility {
         let m = self.material;
         let mut f = Feasibility::default();
         f.within(Check::SpringIndex, self.index(), bounds::SPRING_INDEX);
         f.within(Check::Bounds, self.wire_d_m, bounds::WIRE_D_M);
         f.within(Check::Bounds, self.coil_d_m, bounds::COIL_D_M);
         f.require(Check::Material, !m.is_elastomer());
-        f.within(Check::Material, self.wire_d_m, m.size_range_m);
+        if opts.stress_model != StressModel::Thesis {
+            f.within(Check::Material, self.wire_d_m, m.size_range_m);
+        }
         if let Some(k) = rate_n_per_m {
             f.within(Check::Rate, k, bounds::RATE_N_PER_M);
         }
@@ -111,11 +114,14 @@ impl Helical {
     /// Extension spring on the drum: initial tension F_i, body shear τ = K_W 8 F D / (π d³)
     /// and hook bending σ_A = F [K_A 16 D / (π d³) + 4 / (π d²)] at F = F_i + k x, free
     /// length with two full-loop hooks L₀ = (N_a + 1) d + 2 (D − d) (Shigley eq. 10-39),
-    /// a coil of wire per hook.
+    /// a coil of wire per hook. Under the thesis' stress model, the thesis' spring exactly:
+    /// no initial tension and no hook, the body shear τ = K_W G d x / (π D² N_a) (MODEL.md
+    /// section 10's correction of its eq.) against 500 MPa.
     pub(crate) fn extension(&self, opts: &DesignOptions) -> Elastic {
         let sut = self.strength_pa();
         let k = self.rate_n_per_m();
-        let f_i = self.initial_tension_n();
+        let thesis = opts.stress_model == StressModel::Thesis;
+        let f_i = if thesis { 0.0 } else { self.initial_tension_n() };
         let (d, dm) = (self.wire_d_m, self.coil_d_m);
         let tau_per_n = self.shear_stress_pa(1.0);
         let hook_per_n = self.bending_factor() * 16.0 * dm / (PI * d.powi(3)) + 4.0 / (PI * d * d);
@@ -132,14 +138,9 @@ impl Helical {
                     (tau_per_n * f_i, tau_per_n * k),
                     ThetaLimit::Stress,
                 )),
-                Some(StressLine::new(
-                    opts,
-                    self.material,
-                    sut,
-                    Loading::Bending,
-                    (hook_per_n * f_i, hook_per_n * k),
-                    ThetaLimit::Hook,
-                )),
+                (!thesis).then(|| {
+                    StressLine::new(opts, self.material, sut, Loading::Bending, (hook_per_n * f_i, hook_per_n * k), ThetaLimit::Hook)
+                }),
             ],
             geometric: None,
             body_length_m: (self.active_coils + 1.0) * d + 2.0 * (dm - d),
@@ -149,7 +150,7 @@ impl Helical {
             outer_radius_m: 0.0,
             index: self.index(),
             release_efficiency: 1.0,
-            checks: self.common_checks(Some(k)),
+            checks: self.common_checks(opts, Some(k)),
         }
     }
 
@@ -197,7 +198,7 @@ impl Helical {
             index: self.index(),
             release_efficiency: 1.0,
             checks: {
-                let mut f = self.common_checks(Some(k));
+                let mut f = self.common_checks(opts, Some(k));
                 f.at_most(Check::Buckling, solid, critical, critical);
                 f
             },
@@ -245,7 +246,7 @@ impl Helical {
             outer_radius_m: (dm + d) / 2.0,
             index: self.index(),
             release_efficiency: 1.0,
-            checks: self.common_checks(None),
+            checks: self.common_checks(opts, None),
         }
     }
 }
@@ -277,35 +278,36 @@ mod tests {
         // d = 6 mm, D = 48 mm (C = 8), N_a = 10, G = 79.3 GPa:
         // k = 79.3e9 · 0.006⁴ / (8 · 0.048³ · 10) = 102.7728 / 8.84736e-3 = 11616.2 N/m
         // K_W = 31/28 + 0.615/8 = 1.184018
-        // τ_i = 33500 psi · e^(−0.84) = 230.975 MPa · 0.431711 = 99.714 MPa
-        // F_i = τ_i π d³ / (8 D) = 99.714e6 · 6.78584e-7 / 0.384 = 176.21 N
-        // F_max = 500e6 / (K_W · 8 D / (π d³)) = 500e6 / (1.184018 · 565 884.0) = 746.25 N
-        // x_max = (746.25 − 176.21) / 11616.2 = 0.049073 m (hook: K_A = (256 − 9)/224
-        // = 1.102679; σ_A per N = 1.102679 · 16 · 0.048 / 6.78584e-7 + 4 / 1.130973e-4
-        // = 1.247957e6 + 35 367.8 = 1.283325e6 Pa/N; at 866.55 MPa F = 675.24 N: binds first,
-        // x = (675.24 − 176.21) / 11616.2 = 0.042960 m)
+        // the thesis' spring: no initial tension, no hook; τ = 500 MPa at
+        // F_max = 500e6 / (K_W · 8 D / (π d³)) = 500e6 / (1.184018 · 565 884.0) = 746.25 N,
+        // x_max = 746.25 / 11616.2 = 0.064242 m
         let h = music(0.006, 0.048, 10.0);
         let e = h.extension(&thesis());
         assert!((e.rate - 11616.2).abs() < 0.1, "{}", e.rate);
         assert!((h.wahl_factor() - 1.184_018).abs() < 1e-5);
-        assert!((e.preload - 176.21).abs() < 0.02, "{}", e.preload);
+        assert_eq!(e.preload, 0.0);
+        assert!(e.stresses[1].is_none());
         let l = e.limits(0.05, &thesis());
-        assert_eq!(l.theta_limit, ThetaLimit::Hook);
-        assert!((l.travel_m - 0.042960).abs() < 2e-6, "{}", l.travel_m);
-        assert!((l.theta_max - 0.042960 / 0.05).abs() < 4e-5);
+        assert_eq!(l.theta_limit, ThetaLimit::Stress);
+        assert!((l.travel_m - 0.064242).abs() < 2e-6, "{}", l.travel_m);
+        assert!((l.theta_max - 0.064242 / 0.05).abs() < 4e-5);
         assert!((l.kappa - 11616.2 * 0.0025).abs() < 1e-3);
-        assert!((l.preload_nm - 176.21 * 0.05).abs() < 1e-3);
         // 7850 · π 0.006²/4 · π 0.048 · 12 = 0.40164 kg
         assert!((l.mass_kg - 0.40164).abs() < 1e-4, "{}", l.mass_kg);
-        // L = 11 · 0.006 + 2 · 0.042 + x = 0.150 + 0.042960
-        assert!(
-            (l.length_m - (0.150 + 0.042960)).abs() < 2e-6,
-            "{}",
-            l.length_m
-        );
+        // L = 11 · 0.006 + 2 · 0.042 + x = 0.150 + 0.064242
+        assert!((l.length_m - (0.150 + 0.064242)).abs() < 2e-6, "{}", l.length_m);
         assert!((l.safety_factor - 1.0).abs() < 1e-9);
-        // 43 mm of travel is below the thesis' 3 in minimum
+        // 64 mm of travel is below the thesis' 3 in minimum
         assert_eq!(l.checks.violations().names(), "travel");
+        // the real spring (Shigley): initial tension τ_i = 33500 psi · e^(−0.84) = 99.714 MPa,
+        // F_i = τ_i π d³ / (8 D) = 99.714e6 · 6.78584e-7 / 0.384 = 176.21 N; hook bending
+        // K_A = (256 − 9)/224 = 1.102679, σ_A per N = 1.102679 · 16 · 0.048 / 6.78584e-7
+        // = 1.247977e6 + 4 / 1.130973e-4 = 1.283345e6 Pa/N
+        let real = h.extension(&DesignOptions::default());
+        assert!((real.preload - 176.21).abs() < 0.02, "{}", real.preload);
+        let hook = real.stresses[1].expect("a hook");
+        assert!((hook.per_unit / real.rate - 1.283345e6).abs() < 10.0, "{}", hook.per_unit / real.rate);
+        assert!((hook.at_zero / real.preload - 1.283345e6).abs() < 10.0);
     }
 
     #[test]

@@ -143,10 +143,12 @@ pub enum ThetaLimit {
     Arbor,
     /// the turns of a spiral strip that fit between arbor and barrel
     Turns,
+    /// the travel the design is built with ([`DesignOptions::travel_m`]), not a limit
+    Given,
 }
 
 impl ThetaLimit {
-    pub const ALL: [ThetaLimit; 7] = [
+    pub const ALL: [ThetaLimit; 8] = [
         ThetaLimit::Stress,
         ThetaLimit::Hook,
         ThetaLimit::Travel,
@@ -154,6 +156,7 @@ impl ThetaLimit {
         ThetaLimit::Buckling,
         ThetaLimit::Arbor,
         ThetaLimit::Turns,
+        ThetaLimit::Given,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -164,6 +167,7 @@ impl ThetaLimit {
             ThetaLimit::Buckling => "buckling",
             ThetaLimit::Arbor => "arbor",
             ThetaLimit::Turns => "turns",
+            ThetaLimit::Given => "given",
         }
     }
 }
@@ -280,10 +284,14 @@ impl Elastic {
             (self.growth > 0.0)
                 .then(|| ((opts.max_spring_length_m - self.body_length_m) / self.growth, ThetaLimit::Length)),
         ];
-        let (u, theta_limit) = candidates
-            .into_iter()
-            .flatten()
-            .fold((f64::INFINITY, ThetaLimit::Stress), |best, c| if c.0 < best.0 { c } else { best });
+        let (u, theta_limit) = match opts.travel_m.filter(|_| self.on_drum) {
+            // built with this travel: the checks say how far it is from what the limits allow
+            Some(x) => (x, ThetaLimit::Given),
+            None => candidates
+                .into_iter()
+                .flatten()
+                .fold((f64::INFINITY, ThetaLimit::Stress), |best, c| if c.0 < best.0 { c } else { best }),
+        };
         let u = u.max(0.0);
         let stress_at = |s: &StressLine| s.at_zero + s.per_unit * u;
         let body = self.stresses[0].expect("every type has a body stress");

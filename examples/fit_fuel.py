@@ -1,0 +1,147 @@
+"""The fuel model's global calibration, fitted on the shipped EPA Test Car List file only
+(python/rbla_sweep/data/vehicles/, model year 2022; see its PROVENANCE.md): one set of
+values for every gasoline car, nothing per vehicle. Each row is built as a vehicle from its
+own test weight, coast-down road load, engine and transmission, run over hot UDDS, HWFET
+and US06, and the residuals log(predicted / measured) of all rows and cycles are
+fitted in three stages within physical bounds: the speed thresholds scanned on a grid,
+then the sum of squared residuals minimised (scipy's least_squares), then a Nelder-Mead
+polish on what the model is judged by, each cycle's median and 90th percentile |error|
+against their targets (5% and 12%):
+
+    python examples/fit_fuel.py            # fit, print the values, the error table and the
+                                           # change against the shipped calibration
+    python examples/fit_fuel.py --evaluate # only the shipped calibration's error table
+
+The shipped values (rust/core/src/engine.rs, GASOLINE) are this script's output, rounded.
+The idle speed (750 rpm) is set, not fitted. About ten minutes on two cores.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+from scipy.optimize import least_squares, minimize
+
+from rbla_sweep import _core
+from rbla_sweep.measured import error_table, test_cars
+from rbla_sweep.measured import test_car_errors as car_errors
+
+# (name, lower bound, upper bound): physical ranges, not fitting conveniences
+BOUNDS = [
+    ("marginal_efficiency", 0.35, 0.45),        # Willans slope of spark-ignition engines
+    ("friction_mep_pa", 50e3, 300e3),           # friction + pumping at zero speed
+    ("friction_power_exponent", 0.0, 1.0),
+    ("enrichment_per_mpa", 0.0, 0.5),
+    ("engine_inertia_kgm2_per_l", 0.0, 0.12),   # engine, flywheel and converter
+    ("shift_rpm", 700.0, 1600.0),
+    ("shift_rpm_per_power", 0.0, 3000.0),
+    ("shift_rpm_per_mps2", 0.0, 2000.0),
+    ("launch_rpm", 900.0, 2000.0),
+    ("open_converter_efficiency", 0.8, 1.0),
+    ("accessory_w", 200.0, 800.0),              # electrical load with the air conditioning off
+    ("drivetrain_efficiency", 0.85, 0.98),      # gear meshes under load
+]
+
+
+# thresholds in speed change the fuel in steps, not smoothly: scanned on a grid first, one
+# at a time, the rest held
+SCANS = [
+    ("fuel_cut_speed_mps", np.arange(2.0, 12.5, 1.0)),    # fuel resumes below this speed
+    ("converter_lockup_mps", np.arange(0.0, 16.0, 2.0)),  # the converter runs open below it
+]
+LOSS = "linear"
+
+
+MAX_POLISH = 400
+
+
+def _simplex(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """A start simplex of steps of 2% of each parameter's range, inside the bounds."""
+    step = 0.02 * (hi - lo)
+    points = [x] + [np.clip(x + np.where(np.arange(len(x)) == i, np.where(x + step[i] <= hi[i], step[i], -step[i]), 0),
+                            lo, hi) for i in range(len(x))]
+    return np.array(points)
+
+
+def cost(r: np.ndarray) -> float:
+    """least_squares' cost of residuals r (its linear loss: half the sum of squares)."""
+    return float(0.5 * np.sum(r**2))
+
+
+def residuals(errors) -> np.ndarray:
+    e = errors["error_pct"].drop_nulls().to_numpy()
+    return np.log1p(e / 100)
+
+
+def table(errors) -> str:
+    lines = ["cycle   cars  median error  median |error|  90th pct |error|"]
+    for r in error_table(errors).iter_rows(named=True):
+        lines.append(f"{r['cycle']:6s} {r['cars']:5d}  {r['median_error_pct']:+11.1f}%  {r['median_abs_error_pct']:13.1f}%  "
+                     f"{r['p90_abs_error_pct']:15.1f}%")
+    return "\n".join(lines)
+
+
+# where the fit starts (the values of a first fit of the same model, rounded), so that
+# running the script again gives the same result whatever is shipped
+START = {"marginal_efficiency": 0.45, "friction_mep_pa": 144e3, "friction_power_exponent": 0.5,
+         "enrichment_per_mpa": 0.12, "engine_inertia_kgm2_per_l": 0.12, "shift_rpm": 1140.0,
+         "shift_rpm_per_power": 970.0, "shift_rpm_per_mps2": 1000.0, "launch_rpm": 1330.0,
+         "converter_lockup_mps": 8.0, "open_converter_efficiency": 0.92, "fuel_cut_speed_mps": 4.0,
+         "accessory_w": 800.0, "drivetrain_efficiency": 0.98}
+
+
+def main() -> None:
+    cars = test_cars()
+    shipped = dict(_core.GASOLINE_CALIBRATION)
+    errors = car_errors(cars)
+    print("shipped calibration:")
+    print(table(errors))
+    for reason in sorted(errors["skipped"].drop_nulls().unique()):
+        print(f"  skipped: {reason}")
+    if "--evaluate" in sys.argv:
+        return
+    held = {n: START[n] for n, _ in SCANS}
+    rest = {k: x for k, x in START.items() if k not in held}
+    for n, grid in SCANS:
+        costs = [cost(residuals(car_errors(cars, {**rest, **held, n: x}))) for x in grid]
+        held[n] = float(grid[int(np.argmin(costs))])
+        print(f"\nscan of {n}: " + "  ".join(f"{x:g}: {c:.3f}" for x, c in zip(grid, costs)) + f"  -> {held[n]:g}")
+    names = [n for n, _, _ in BOUNDS]
+    lo, hi = np.array([b[1] for b in BOUNDS]), np.array([b[2] for b in BOUNDS])
+    x0 = np.clip([START[n] for n in names], lo, hi)
+
+    def f(x):
+        return residuals(car_errors(cars, {**held, **dict(zip(names, x))}))
+
+    fit = least_squares(f, x0, bounds=(lo, hi), loss=LOSS, diff_step=1e-3, x_scale=(hi - lo))
+    print(f"\nleast squares ({fit.nfev} evaluations, status {fit.status}):")
+    print(table(car_errors(cars, {**held, **dict(zip(names, fit.x))})))
+
+    # then on what the model is judged by: each cycle's median and 90th percentile |error|
+    # against the targets (5% and 12%), Nelder-Mead from the scanned start and from the
+    # least-squares values; the best of the four points by that measure is the result
+    def judged(x):
+        t = error_table(car_errors(cars, {**held, **dict(zip(names, np.clip(x, lo, hi)))}))
+        return float(((t["median_abs_error_pct"] / 5) ** 2 + (t["p90_abs_error_pct"] / 12) ** 2).sum())
+
+    points = [x0, fit.x]
+    for start in (x0, fit.x):
+        polish = minimize(judged, start, method="Nelder-Mead",
+                          options={"maxfev": MAX_POLISH, "xatol": 1e-4, "fatol": 1e-4, "initial_simplex": _simplex(start, lo, hi)})
+        points.append(np.clip(polish.x, lo, hi))
+    scores = [judged(x) for x in points]
+    best = points[int(np.argmin(scores))]
+    found = {**held, **dict(zip(names, best))}
+    which = ["the scanned start", "least squares", "polished from the start", "polished from least squares"]
+    print(f"\nfitted: {which[int(np.argmin(scores))]} (target score {min(scores):.3f}; "
+          f"the four: {', '.join(f'{x:.3f}' for x in scores)})")
+    for n, value in found.items():
+        bound = next(((lo_, hi_) for m, lo_, hi_ in BOUNDS if m == n), None)
+        at = " (at its bound)" if bound and (np.isclose(value, bound[0]) or np.isclose(value, bound[1])) else ""
+        print(f"  {n:28s} {value:12.4g}   shipped {shipped[n]:10.4g}{at}")
+    print(table(car_errors(cars, found)))
+
+
+if __name__ == "__main__":
+    main()

@@ -84,23 +84,24 @@ pub struct Calibration {
 }
 
 /// Gasoline engines: fitted by `examples/fit_fuel.py` on the shipped EPA Test Car List file
-/// (hot UDDS, HWFET and US06 of every row it can build), within physical bounds it states;
-/// the idle speed and the fuel-cut speed are set, not fitted (750 rpm, 4 m/s).
+/// (hot UDDS, HWFET and US06 of every row it can build), within the physical bounds it
+/// states, rounded; the idle speed (750 rpm) is set, not fitted. The Willans slope and η_dt
+/// end at their upper bounds (0.45, 0.98), the accessory load near its (800 W).
 pub const GASOLINE: Calibration = Calibration {
-    marginal_efficiency: 0.45,
-    friction_mep_pa: 144.2e3,
-    friction_power_exponent: 0.50,
-    enrichment_per_mpa: 0.116,
-    engine_inertia_kgm2_per_l: 0.12,
+    marginal_efficiency: 0.4496,
+    friction_mep_pa: 126.1e3,
+    friction_power_exponent: 0.507,
+    enrichment_per_mpa: 0.141,
+    engine_inertia_kgm2_per_l: 0.118,
     idle_rpm: 750.0,
-    shift_rpm: 1136.0,
-    shift_rpm_per_power: 973.0,
-    shift_rpm_per_mps2: 1007.0,
-    launch_rpm: 1329.0,
+    shift_rpm: 1182.0,
+    shift_rpm_per_power: 892.0,
+    shift_rpm_per_mps2: 1140.0,
+    launch_rpm: 1246.0,
     converter_lockup_mps: 8.0,
-    open_converter_efficiency: 0.92,
-    fuel_cut_speed_mps: 4.0,
-    accessory_w: 800.0,
+    open_converter_efficiency: 0.815,
+    fuel_cut_speed_mps: 8.0,
+    accessory_w: 795.0,
     drivetrain_efficiency: 0.98,
 };
 

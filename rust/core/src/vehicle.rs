@@ -293,7 +293,7 @@ impl Vehicle {
                 (0.326, 0.82, 4.0),
                 (0.875, 700.0),
                 (&GASOLINE, engine(2.5, 130.5e3, 6000.0, 6.0, 74.0), gas),
-                32.4,
+                31.8,
             ),
             Vehicle::road(
                 "compact-car",
@@ -302,7 +302,7 @@ impl Vehicle {
                 (0.31, 0.7, 4.0),
                 (0.88, 500.0),
                 (&GASOLINE, engine(1.8, 103e3, 6400.0, 0.0, 51.0), gas),
-                45.2,
+                44.6,
             ),
             Vehicle::road(
                 "suv",
@@ -311,7 +311,7 @@ impl Vehicle {
                 (0.37, 1.2, 4.0),
                 (0.85, 900.0),
                 (&GASOLINE, engine(3.5, 210e3, 6300.0, 8.0, 56.0), gas),
-                23.1,
+                22.7,
             ),
             Vehicle::road(
                 "delivery-van",
@@ -320,7 +320,7 @@ impl Vehicle {
                 (0.36, 1.5, 4.0),
                 (0.85, 1200.0),
                 (&GASOLINE, engine(3.5, 205e3, 6000.0, 10.0, 63.0), gas),
-                16.7,
+                16.2,
             ),
             Vehicle::road(
                 "city-bus",

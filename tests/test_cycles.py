@@ -98,3 +98,25 @@ def test_from_arrays_validates():
         rs.Cycle.from_arrays("x", [0, 1, 1], [0, 1, 0])
     with pytest.raises(rs.CycleError, match="time_s has 3 samples but speed_mps has 2"):
         rs.Cycle.from_arrays("x", [0, 1, 2], [0, 1])
+
+
+def test_a_measured_trace_is_read_with_a_column_mapping(tmp_path):
+    from rbla_sweep.measured import measured_trace
+
+    cycle, fuel_j = measured_trace("hot_udds")
+    assert cycle.distance_m / 1609.344 == pytest.approx(7.48, abs=0.01)  # PROVENANCE.md
+    assert len(fuel_j) == len(cycle) - 1 and (fuel_j >= 0).all()
+    # 38.7 mpg as PROVENANCE.md integrates it (33.7 kWh per gallon)
+    assert cycle.distance_m / 1609.344 / (fuel_j.sum() / (33.7 * 3.6e6)) == pytest.approx(38.7, abs=0.1)
+    f = tmp_path / "trace.csv"
+    f.write_text("Time[s],Fuel[ccps],Dyno_Spd[mph]\n0,0.1,0\n1,0.2,2.5\n2,0.3,5\n")
+    c = rs.Cycle.from_csv(f, columns={"Time[s]": "time_s", "Dyno_Spd[mph]": "speed_mph"})
+    assert c.speed_mps[-1] == pytest.approx(5 * 0.44704)
+    with pytest.raises(rs.CycleError, match="Speed"):
+        rs.Cycle.from_csv(f, columns={"Time[s]": "time_s", "Speed": "speed_mph"})
+    with pytest.raises(rs.CycleError, match="velocity"):
+        rs.Cycle.from_csv(f, columns={"Time[s]": "time_s", "Dyno_Spd[mph]": "velocity"})
+    with pytest.raises(rs.CycleError, match="unknown column"):
+        rs.Cycle.from_csv(f)  # without the mapping, its own names are unknown
+    with pytest.raises(rs.CycleError, match="columns"):
+        rs.Cycle.from_csv(f, columns=["Time[s]"])

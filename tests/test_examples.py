@@ -22,3 +22,21 @@ def test_thesis_study_runs():
     assert "violations: stress" in next(x for x in lines if x.startswith("printed design, lockup, thesis"))
     # the optimiser's best beats the sample's on the same problem, and stays below the thesis
     assert gain["one spring, lockup (the thesis' device)"] < gain["one spring, lockup, optimised"] < 8.39
+
+def test_camry_example_draws_both_traces(tmp_path):
+    out = tmp_path / "camry.png"
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "camry.py"), str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert out.stat().st_size > 10_000
+    lines = [x for x in r.stdout.splitlines() if x.startswith("  ") and "predicted" in x]
+    assert [x.split()[0] for x in lines] == ["hot_udds", "hwfet_x2"]
+
+
+def test_fit_script_evaluates_the_shipped_calibration():
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "fit_fuel.py"), "--evaluate"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    rows = {x.split()[0]: x for x in r.stdout.splitlines() if x.split() and x.split()[0] in ("udds", "hwfet", "us06")}
+    assert set(rows) == {"udds", "hwfet", "us06"}
+    assert r.stdout.count("skipped:") == 2  # the two rows without a real engine speed per vehicle speed

@@ -83,12 +83,15 @@ def main() -> None:
     n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
     p = rs.space.parse_param
     one_spring = dict([p("n_springs=1", rs.DEFAULT_SPACE)])
+    # the thesis' own bound on the wire (Table 5.1, up to its optimum's 20.3 mm); the
+    # default space stops at the material table's 12.7 mm, which the thesis did not have
+    wire = dict([p("wire_d_m=0.0008:0.0203", rs.DEFAULT_SPACE)])
     print(f"thesis: {THESIS_GAIN_PCT:+.2f} % (27.4 -> 29.7 mpg), thesis-sedan on UDDS\n")
     printed()
-    top = best(n, "one spring, lockup (the thesis' device)", params=one_spring)
-    best(n, "one spring, ideal torque modulation", params=one_spring, policy="ideal")
-    best(n, "up to eight springs on the drum, lockup", params={})
-    optimised(n, params=one_spring)
+    top = best(n, "one spring, lockup (the thesis' device)", params={**one_spring, **wire})
+    best(n, "one spring, ideal torque modulation", params={**one_spring, **wire}, policy="ideal")
+    best(n, "up to eight springs on the drum, lockup", params=wire)
+    optimised(n, params={**one_spring, **wire})
     best(n, "one spring, lockup, today's spring model", params=one_spring, stress_model="material")
     print("\nbest one-spring design:")
     for k in ("material", "wire_d_m", "coil_d_m", "active_coils", "drum_radius_m", "ratio_rb", "ratio_la",

@@ -20,8 +20,8 @@ def test_thesis_study_runs():
     # thesis' +8.4% within a few tenths, and fails the stress check
     assert abs(gain["printed design, lockup, thesis checks"] - 8.39) < 0.5
     assert "violations: stress" in next(x for x in lines if x.startswith("printed design, lockup, thesis"))
-    # the optimiser's best beats the sample's on the same problem, and stays below the thesis
-    assert gain["one spring, lockup (the thesis' device)"] < gain["one spring, lockup, optimised"] < 8.39
+    # the optimiser's best beats the sample's on the same problem
+    assert gain["one spring, lockup (the thesis' device)"] < gain["one spring, lockup, optimised"]
 
 def test_camry_example_draws_both_traces(tmp_path):
     out = tmp_path / "camry.png"

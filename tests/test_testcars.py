@@ -61,3 +61,13 @@ def test_the_command_line_takes_a_test_car(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "300", "--vehicle", "testcar:99999",
                           "--out", str(tmp_path / "b")], capture_output=True, text=True)
     assert bad.returncode == 2 and "beyond" in bad.stderr
+
+
+def test_the_listing_shows_every_car_and_the_skipped_ones():
+    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "vehicles", "--test-cars"], capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    skipped = [x for x in r.stdout.splitlines() if "skipped: n_v_ratio" in x]
+    assert len(skipped) == 6 and all("Urus" in x or "Atlas" in x for x in skipped)  # three rows, two cycles each
+    assert "udds    568 cars" in r.stdout

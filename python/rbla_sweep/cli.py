@@ -44,8 +44,11 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
         errors = test_car_errors()
         print("\nEPA Test Car List (MY2022, unadjusted, shipped): physical model against measured mpg")
         for r in errors.iter_rows(named=True):
-            print(f"  {r['make'] + ' ' + r['model']:40s} {r['test_vehicle_id']:10s} {r['cycle']:6s} measured "
-                  f"{r['measured_mpg']:5.1f} predicted {r['predicted_mpg']:5.1f} ({r['error_pct']:+5.1f}%)")
+            car = f"  {r['make'] + ' ' + r['model']:40s} {r['test_vehicle_id']:10s} {r['cycle']:6s} measured {r['measured_mpg']:5.1f}"
+            if r["skipped"] is not None:
+                print(f"{car} skipped: {r['skipped'].split(': ', 1)[-1]}")
+            else:
+                print(f"{car} predicted {r['predicted_mpg']:5.1f} ({r['error_pct']:+5.1f}%)")
         for r in error_table(errors).iter_rows(named=True):
             print(f"{r['cycle']:6s} {r['cars']:4d} cars: median error {r['median_error_pct']:+5.1f}%, median |error| "
                   f"{r['median_abs_error_pct']:4.1f}%, 90th percentile |error| {r['p90_abs_error_pct']:4.1f}%")

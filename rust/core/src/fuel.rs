@@ -13,7 +13,7 @@
 //! - else, above `fuel_cut_speed_mps`: fuel cut, fuel = 0; below it: idle fuel
 
 use crate::cycle::Steps;
-use crate::engine::{fuel_power_w, friction_w, operating_point};
+use crate::engine::{friction_w, fuel_power_w, idle_fuel_w, operating_point};
 use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::vehicle::Vehicle;
 
@@ -75,7 +75,7 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
     let e = v.marginal_efficiency;
     let rad = std::f64::consts::PI / 30.0;
     let idle_engine = v.accessory_w;
-    let (idle_fuel_w, _) = fuel_power_w(v, idle_engine, v.idle_rpm);
+    let idle_fuel_w = idle_fuel_w(v);
     let idle_friction_w = friction_w(v, v.idle_rpm);
     let mut u = FuelUse::default();
     let mut w_prev = v.idle_rpm * rad;

@@ -68,22 +68,6 @@ def test_the_private_batch_functions_take_no_nonsense():
         rs._core.fatigue_batch(np.array([0], dtype=np.uint8), np.zeros((1, 3)), ctx)
 
 
-def test_sigterm_stops_like_ctrl_c_and_leaves_no_files(tmp_path):
-    import signal
-    import time
-
-    out = tmp_path / "o"
-    p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "5e6", "--out", str(out), "--quiet"],
-                         stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while not (out.exists() and any(out.iterdir())) and time.monotonic() < deadline:
-        time.sleep(0.05)  # wait until the run is writing (the assertion below does not depend on when)
-    p.send_signal(signal.SIGTERM)
-    _, err = p.communicate(timeout=300)
-    assert p.returncode == 143 and "terminated" in err and "Traceback" not in err
-    assert list(out.iterdir()) == []
-
-
 def test_a_run_removes_what_dead_runs_left(tmp_path):
     out = tmp_path / "o"
     out.mkdir()
@@ -119,27 +103,6 @@ def test_a_folder_in_use_is_refused_and_a_dead_runs_lock_taken_over(tmp_path):
     r = cli("grid", "--n", "300", "--out", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
     assert sorted(p.name for p in out.iterdir()) == ["complete.json", "designs.parquet", "pareto.parquet"]
-
-
-def test_a_reused_folder_whose_new_run_was_killed_is_not_read_as_finished(tmp_path):
-    import signal
-    import time
-
-    out = tmp_path / "o"
-    assert cli("grid", "--n", "300", "--out", str(out), "--quiet").returncode == 0
-    p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "5e6", "--out", str(out), "--quiet"],
-                         stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while (out / "complete.json").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)  # the new run has taken the folder
-    p.send_signal(signal.SIGKILL)
-    p.communicate(timeout=60)
-    assert (out / "pareto.parquet").exists()  # the earlier run's front is still there...
-    for args in (["report", str(out), "-o", str(tmp_path / "r.html")], ["plot", "pareto", str(out), "-o", str(tmp_path / "f.png")],
-                 ["inspect", str(out), "--design-id", "0"]):
-        r = cli(*args)  # ...but no reader takes it for a finished run
-        assert r.returncode == 2 and "not a finished run" in r.stderr, (args, r.stderr)
-    assert not (tmp_path / "r.html").exists() and not (tmp_path / "f.png").exists()
 
 
 def _spec(tmp_path, text: str):

@@ -16,7 +16,7 @@ import numpy as np
 import polars as pl
 import pyarrow.parquet as pq
 
-from . import _core
+from . import _core, faults
 from ._core import ArgumentError
 from .cluster import Job, run_shards
 from .columns import describe, empty_raw, frame
@@ -262,6 +262,7 @@ def _sweep(
                     writer.write(rows)
                 else:
                     kept.append(rows)
+            faults.point("chunk")
             if progress is not None:
                 progress(end, total)
         front = (tally.front if tally.front is not None else to_frame(empty_raw(names))).sort("design_id")
@@ -401,6 +402,7 @@ class _Writer:
                 stale.unlink()
         else:
             (self.out / "designs.parquet").unlink(missing_ok=True)
+        faults.point("publish")
         os.replace(self.tmp_pareto, self.out / "pareto.parquet")
         rows = ["designs.parquet"] if self.designs_file else ["designs/"]
         mark_complete(self.out, [*rows, "pareto.parquet"])

@@ -1,0 +1,109 @@
+"""Faults during a run (issue 14): SIGTERM and kill -9 at fixed points of the run (the
+``rbla_sweep.faults`` hook: the run waits at the point until the test signals it, no
+sleep), a full disk, and the folder each leaves: one complete run, or nothing a reader
+takes for one."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from rbla_sweep.io import COMPLETE, LOCK
+
+
+def cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True, timeout=300)
+
+
+def stopped_at(point: str, tmp_path: Path, *args: str) -> subprocess.Popen[str]:
+    """A CLI run waiting at the fixed point ``point`` (NAME:K)."""
+    mark = tmp_path / f"stopped-{point.replace(':', '-')}"
+    env = {**os.environ, "RBLA_TEST_STOP": point, "RBLA_TEST_STOP_FILE": str(mark)}
+    p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", *args], env=env, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 300
+    while not mark.exists():  # the event, not a duration: the run tells us it is there
+        if p.poll() is not None or time.monotonic() > deadline:
+            p.kill()
+            raise AssertionError(f"the run never reached {point}: {p.communicate()[1]}")
+        time.sleep(0.02)
+    assert int(mark.read_text()) == p.pid
+    return p
+
+
+def readers_refuse(out: Path, tmp_path: Path) -> None:
+    for args in (["report", str(out), "-o", str(tmp_path / "r.html")], ["plot", "pareto", str(out), "-o", str(tmp_path / "f.png")],
+                 ["inspect", str(out), "--design-id", "0"]):
+        r = cli(*args)
+        assert r.returncode == 2 and "not a " in r.stderr and str(out) in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+    assert not (tmp_path / "r.html").exists() and not (tmp_path / "f.png").exists()
+
+
+RUN = ("grid", "--n", "1e6", "--keep", "all", "--quiet")
+
+
+def test_sigterm_at_a_chunk_stops_like_ctrl_c_and_leaves_nothing(tmp_path):
+    out = tmp_path / "o"
+    p = stopped_at("chunk:2", tmp_path, *RUN, "--out", str(out))
+    assert any(x.name.startswith(".designs.parquet.tmp-") for x in out.iterdir())  # mid-file
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 143 and "terminated" in err and "Traceback" not in err
+    assert list(out.iterdir()) == []
+
+
+def test_kill_9_at_a_chunk_leaves_nothing_read_as_a_run_and_the_next_run_cleans_up(tmp_path):
+    out = tmp_path / "o"
+    p = stopped_at("chunk:2", tmp_path, *RUN, "--out", str(out))
+    p.kill()
+    p.communicate(timeout=60)
+    left = sorted(x.name for x in out.iterdir())
+    assert LOCK in left and COMPLETE not in left and "designs.parquet" not in left
+    readers_refuse(out, tmp_path)
+    r = cli("grid", "--n", "300", "--out", str(out), "--quiet")  # the dead run's lock and temporaries go
+    assert r.returncode == 0, r.stderr
+    assert sorted(x.name for x in out.iterdir()) == [COMPLETE, "designs.parquet", "pareto.parquet"]
+
+
+def test_kill_9_while_a_reused_folder_is_published_is_not_read_as_finished(tmp_path):
+    out = tmp_path / "o"
+    assert cli("grid", "--n", "300", "--out", str(out), "--quiet").returncode == 0
+    p = stopped_at("publish:1", tmp_path, "grid", "--n", "3000", "--out", str(out), "--quiet")
+    p.kill()
+    p.communicate(timeout=60)
+    # the new designs are in place, the old front still beside them: no reader takes that
+    assert (out / "designs.parquet").exists() and (out / "pareto.parquet").exists() and not (out / COMPLETE).exists()
+    readers_refuse(out, tmp_path)
+    assert cli("grid", "--n", "300", "--out", str(out), "--quiet").returncode == 0
+    assert cli("inspect", str(out), "--design-id", "0").returncode == 0
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 4 MB tmpfs where the test may mount one (root with the capability), else skipped."""
+    mnt = tmp_path / "disk"
+    mnt.mkdir()
+    if shutil.which("mount") is None or os.geteuid() != 0:
+        pytest.skip("mounting a tmpfs needs root")
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=4m", "tmpfs", str(mnt)], capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here ({r.stderr.strip()})")
+    try:
+        yield mnt
+    finally:
+        subprocess.run(["umount", str(mnt)], capture_output=True)
+
+
+def test_a_full_disk_is_one_line_and_leaves_no_files(small_disk):
+    out = small_disk / "o"
+    r = cli(*RUN, "--out", str(out))
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "space" in lines[0].lower(), lines
+    assert not out.exists() or list(out.iterdir()) == []

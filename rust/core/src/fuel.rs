@@ -219,7 +219,7 @@ impl LaunchMargin {
     /// M(E), linear in log E between the table's points, held beyond its ends.
     pub fn at(&self, e_j: f64) -> f64 {
         let (es, ms) = (&self.energies_j, &self.margin);
-        if !(e_j > es[0]) {
+        if e_j.is_nan() || e_j <= es[0] {
             return ms[0];
         }
         let k = es.partition_point(|&x| x <= e_j).clamp(1, es.len() - 1);

@@ -9,7 +9,7 @@ use crate::context::SweepContext;
 use crate::design::{Design, Evaluated};
 use crate::error::{Cancel, Error, Result};
 use crate::feasibility::Check;
-use crate::kernel::{simulate_into, MechanismBatch, Outcomes};
+use crate::kernel::{simulate_valid, MechanismBatch, Outcomes};
 use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
 use crate::space::{Space, Typed};
@@ -145,29 +145,33 @@ pub fn evaluate_range<S: Space>(
         rb_efficiency: batch.rb_efficiency[i],
         release_efficiency: batch.release_efficiency[i],
     };
-    if let Some((i, column)) = batch.validate().err().and_then(|_| batch.first_invalid()) {
-        // name what the user gave: the design's parameters, not the kernel's inputs
-        let (t, p) = space.point(start + i as u64);
-        let given: Vec<String> = t
-            .parameters()
-            .iter()
-            .map(|&n| match n {
-                "material" => format!("material={}", crate::material::MATERIALS[p.material as usize].name),
-                _ => format!("{n}={}", short(p.get(n).unwrap_or(f64::NAN))),
-            })
-            .collect();
-        let why = format!(
-            "the {} spring with {} cannot be evaluated (its {column} is not a finite positive number): \
-             the parameters lie outside what the model computes",
-            t.name(),
-            given.join(", ")
-        );
-        return Err(Error::arg("design_id", start + i as u64, &why));
-    }
+    let invalid = |e: Error| match batch.first_invalid() {
+        None => Error::arg("design", start, &e.to_string()),
+        Some((i, column)) => {
+            // name what the user gave: the design's parameters, not the kernel's inputs
+            let (t, p) = space.point(start + i as u64);
+            let given: Vec<String> = t
+                .parameters()
+                .iter()
+                .map(|&n| match n {
+                    "material" => format!("material={}", crate::material::MATERIALS[p.material as usize].name),
+                    _ => format!("{n}={}", short(p.get(n).unwrap_or(f64::NAN))),
+                })
+                .collect();
+            let why = format!(
+                "the {} spring with {} cannot be evaluated (its {column} is not a finite positive number): \
+                 the parameters lie outside what the model computes",
+                t.name(),
+                given.join(", ")
+            );
+            Error::arg("design_id", start + i as u64, &why)
+        }
+    };
+    let valid = batch.validated().map_err(invalid)?;
     let mut outs = Vec::with_capacity(ctx.cycles.len());
     for cyc in &ctx.cycles {
         let mut out = Outcomes::zeros(n);
-        simulate_into(&cyc.kernel, &batch, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
+        simulate_valid(&cyc.kernel, &valid, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
             Error::Cancelled => e,
             _ => Error::arg("design", start, &e.to_string()),
         })?;

@@ -97,19 +97,33 @@ impl<'a> MechanismBatch<'a> {
                     expected: n,
                 });
             }
-            let ok = |v: f64| v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
-            if let Some(i) = values.iter().position(|&v| !ok(v)) {
-                // name the first bad element (formatting only on failure: this is a hot path)
+            // a hot path: one branch-free pass over the column (it vectorises), and only on
+            // failure the search for the first bad element and the formatting
+            let all_ok = if positive {
+                values.iter().fold(true, |ok, &v| ok & (v.abs() < f64::INFINITY) & (v > 0.0))
+            } else {
+                values.iter().fold(true, |ok, &v| ok & (v.abs() < f64::INFINITY) & (v >= 0.0))
+            };
+            if !all_ok {
+                let ok = |v: f64| v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
+                let i = values.iter().position(|&v| !ok(v)).expect("a bad element");
                 check_finite(&format!("{name}[{i}]"), values[i], positive)?;
             }
         }
         for (name, eff) in [("release_efficiency", self.release_efficiency), ("rb_efficiency", self.rb_efficiency)] {
-            if let Some(i) = eff.iter().position(|&e| e > 1.0) {
+            if !eff.iter().fold(true, |ok, &e| ok & (e <= 1.0)) {
+                let i = eff.iter().position(|&e| e > 1.0).expect("an efficiency above 1");
                 let name = format!("{name}[{i}]");
                 return Err(Error::arg(&name, eff[i], "must be <= 1 (a train creates no energy)"));
             }
         }
         Ok(())
+    }
+
+    /// The batch, if [`MechanismBatch::validate`] passes.
+    pub fn validated(self) -> Result<Valid<'a>> {
+        self.validate()?;
+        Ok(Valid(self))
     }
 
     /// The first mechanism [`MechanismBatch::validate`] would refuse, and the column at fault.
@@ -151,6 +165,10 @@ impl<'a> MechanismBatch<'a> {
         }
     }
 }
+
+/// A batch that has passed [`MechanismBatch::validate`].
+#[derive(Debug, Clone, Copy)]
+pub struct Valid<'a>(pub(crate) MechanismBatch<'a>);
 
 /// What one design did over the cycle.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

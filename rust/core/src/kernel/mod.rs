@@ -23,7 +23,7 @@ mod trace;
 
 use rayon::prelude::*;
 
-pub use batch::{Mechanism, MechanismBatch, Outcome, Outcomes, OutcomesMut};
+pub use batch::{Mechanism, MechanismBatch, Outcome, Outcomes, OutcomesMut, Valid};
 pub use block::LANES;
 pub use cycle::KernelCycle;
 pub use simd::{simd, Simd};
@@ -86,9 +86,23 @@ pub fn simulate_into(
     out: OutcomesMut<'_>,
     cancel: &Cancel,
 ) -> Result<()> {
+    simulate_valid(cyc, &batch.validated()?, wheel_radius_m, policy, out, cancel)
+}
+
+/// [`simulate_into`] for a batch already validated (a sweep runs one batch over several
+/// cycles: one pass over its memory, not one per cycle).
+pub fn simulate_valid(
+    cyc: &KernelCycle,
+    valid: &Valid<'_>,
+    wheel_radius_m: f64,
+    policy: Policy,
+    out: OutcomesMut<'_>,
+    cancel: &Cancel,
+) -> Result<()> {
+    let batch = &valid.0;
     check_finite("wheel_radius_m", wheel_radius_m, true)?;
-    batch.validate()?;
-    if let Some(i) = batch.mass_kg.iter().position(|&m| m < cyc.min_mass_kg) {
+    let lightest = batch.mass_kg.iter().fold(f64::INFINITY, |a, &m| a.min(m));
+    if let Some(i) = (lightest < cyc.min_mass_kg).then(|| batch.mass_kg.iter().position(|&m| m < cyc.min_mass_kg)).flatten() {
         let why = format!("below the {} kg the cycle was prepared for", cyc.min_mass_kg);
         return Err(Error::arg(&format!("mass_kg[{i}]"), batch.mass_kg[i], &why));
     }

@@ -214,3 +214,19 @@ def test_a_design_worse_than_no_rbla_makes_no_front():
     values = np.array([[1.0, 10.0], [0.0, 5.0], [-2.0, 1.0], [np.nan, 1.0]])
     assert eligible(values, objs).tolist() == [True, False, False, False]
     assert eligible(values, [("fuel_j", "min"), ("rbla_mass_kg", "min")]).tolist() == [True, True, True, False]
+
+
+@pytest.mark.parametrize("kw", [dict(), dict(model="physical", vehicle="compact-car", cycle="udds,hwfet"),
+                                dict(model="physical", vehicle="midsize-sedan", cycle="udds,us06",
+                                     objectives=[("fuel_saved_pct_worst", "max"), ("rbla_mass_kg", "min")])])
+def test_a_front_only_run_tallies_narrow_tables_and_gives_the_same_front(monkeypatch, kw):
+    """keep="pareto" builds each chunk's table with the tally's columns only and the front's
+    rows whole: the front and the summary are those of the whole tables."""
+    from rbla_sweep import sweep
+
+    narrow = rs.sample(100_000, keep="pareto", chunk_size=16_384, **kw)
+    monkeypatch.setattr(sweep, "_tally_columns", lambda objs: None)
+    whole = rs.sample(100_000, keep="pareto", chunk_size=16_384, **kw)
+    assert narrow.pareto.height > 0 and narrow.pareto.equals(whole.pareto)
+    drop = ("wall_s", "designs_per_s")
+    assert {k: v for k, v in narrow.summary.items() if k not in drop} == {k: v for k, v in whole.summary.items() if k not in drop}

@@ -4,6 +4,7 @@ spring type lacks, and the outcomes of several cycles side by side."""
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from typing import Any
 
 import numpy as np
@@ -108,31 +109,49 @@ def outcome_names(cycles: list[str]) -> list[str]:
     return names + list(_core.run_columns(cycles))
 
 
-def frame(raw: dict[str, Any], cycles: list[str], model: str) -> pl.DataFrame:
-    """A chunk's arrays as the output table of a run of ``model`` over ``cycles``."""
+def frame(raw: dict[str, Any], cycles: list[str], model: str, columns: Collection[str] | None = None) -> pl.DataFrame:
+    """A chunk's arrays as the output table of a run of ``model`` over ``cycles``; with
+    ``columns``, only those of its columns (in the table's order), each exactly as in the
+    whole table."""
     raw = dict(raw)
     per_cycle = raw.pop("cycles")
     run = raw.pop("run")
     viol = raw.pop("violations")
-    codes, inverse = np.unique(viol, return_inverse=True)
-    names = pl.Series([_violation_names(int(c)) for c in codes], dtype=pl.String)
     outcomes: dict[str, np.ndarray] = dict(per_cycle[0])
     if len(cycles) > 1:
         for cyc, cols in zip(cycles, per_cycle):
             outcomes.update({f"{k}_{cyc}": v for k, v in cols.items()})
     outcomes.update(run)
-    df = pl.DataFrame({**raw, **outcomes})
-    model_cols = [c for c in df.columns if c.startswith(_PHYSICAL_ONLY)] if model == "thesis" else []
+    arrays = {**raw, **outcomes}
+    order = ["design_id", "spring_type", "feasible", "violations", "material", "n_springs", *DESIGN_COLUMNS,
+             "theta_limit", *outcome_names(cycles), "violation_bits"]
+    if columns is not None:
+        order = [c for c in order if c in columns]
+    derived = {"feasible": lambda: pl.Series("feasible", viol == 0),
+               "violations": lambda: _violation_series(viol),
+               "violation_bits": lambda: pl.Series("violation_bits", viol)}
+    df = pl.DataFrame({k: arrays[k] for k in order if k not in derived})
+    nullable = _OPTIONAL + ([c for c in df.columns if c.startswith(_PHYSICAL_ONLY)] if model == "thesis" else [])
     return df.with_columns(
-        *(v.gather(raw[k]).alias(k) for k, v in _NAMES.items()),  # codes to names, in polars
-        *(pl.col(c).fill_nan(None) for c in (_OPTIONAL + model_cols)),
-        pl.Series("feasible", viol == 0),
-        names.gather(inverse).alias("violations"),
-        pl.Series("violation_bits", viol),
-    ).select(
-        "design_id", "spring_type", "feasible", "violations", "material", "n_springs",
-        *DESIGN_COLUMNS, "theta_limit", *outcome_names(cycles), "violation_bits",
-    )
+        *(v.gather(raw[k]).alias(k) for k, v in _NAMES.items() if k in order),  # codes to names, in polars
+        *(pl.col(c).fill_nan(None) for c in nullable if c in order),
+        *(make() for k, make in derived.items() if k in order),
+    ).select(order)
+
+
+def _violation_series(viol: np.ndarray) -> pl.Series:
+    """The failing checks' names of each row, from its violation bits."""
+    codes, inverse = np.unique(viol, return_inverse=True)
+    names = pl.Series([_violation_names(int(c)) for c in codes], dtype=pl.String)
+    return names.gather(inverse).alias("violations")
+
+
+def take_rows(raw: dict[str, Any], rows: np.ndarray) -> dict[str, Any]:
+    """The chunk ``raw`` (as the core returns it) at the given row positions only."""
+    out = {k: v[rows] for k, v in raw.items() if k not in ("cycles", "run", "margins")}
+    out["cycles"] = [{k: v[rows] for k, v in c.items()} for c in raw["cycles"]]
+    out["run"] = {k: v[rows] for k, v in raw["run"].items()}
+    return out
 
 
 def empty_raw(cycles: list[str]) -> dict[str, Any]:

@@ -19,7 +19,7 @@ import pyarrow.parquet as pq
 from . import _core, faults
 from ._core import ArgumentError
 from .cluster import Job, run_shards
-from .columns import describe, empty_raw, frame
+from .columns import describe, empty_raw, frame, take_rows
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .io import DICTIONARY_COLUMNS, RunLock, documented, mark_complete, remove_stale, temporary
@@ -215,8 +215,8 @@ def _sweep(
     veh = resolve_vehicle(vehicle)
     base = [baseline(veh, c) for c in cycs] if model == "physical" else None
 
-    def to_frame(raw: dict[str, Any]) -> pl.DataFrame:
-        return frame(raw, names, model)
+    def to_frame(raw: dict[str, Any], columns: set[str] | None = None) -> pl.DataFrame:
+        return frame(raw, names, model, columns)
 
     objs = resolve_objectives(objectives, to_frame(empty_raw(names)), model)
     cyc = cycs[0]
@@ -252,10 +252,17 @@ def _sweep(
         if client is not None:
             job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
+        # keeping only the front, a chunk's table holds what the tally reads, and only the
+        # rows that join the front are built whole (issue 15: no frame that is not written)
+        narrow = _tally_columns(objs) if keep == "pareto" else None
+        whole: pl.DataFrame | None = None  # the front's rows, every column
         for start in range(0, total if client is None else 0, chunk_size):
             end = min(total, start + chunk_size)
-            df = to_frame(evaluate(start, end, context))
+            raw = evaluate(start, end, context)
+            df = to_frame(raw, narrow)
             ok = tally.add(df)
+            if narrow is not None:
+                whole = _whole_front(whole, tally.front, raw, to_frame)
             rows = df if keep == "all" else ok if keep == "feasible" else None
             if rows is not None:
                 if writer is not None:
@@ -265,6 +272,8 @@ def _sweep(
             faults.point("chunk")
             if progress is not None:
                 progress(end, total)
+        if narrow is not None and client is None:
+            tally.front = whole
         front = (tally.front if tally.front is not None else to_frame(empty_raw(names))).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, cycle=cyc, vehicle=veh, model=model, policy=policy,
@@ -293,6 +302,27 @@ def _sweep(
         if writer is not None:
             writer.abort()
         raise
+
+
+def _tally_columns(objs: Sequence[tuple[str, str]]) -> set[str]:
+    """The columns a :class:`Tally` reads: counts, checks, the front's objectives and each
+    type's best design as the summary shows it."""
+    return {"design_id", "spring_type", "feasible", "violation_bits", "mpg_gain_pct", "rbla_mass_kg",
+            "spring_length_m", *(c for c, _ in objs)}
+
+
+def _whole_front(whole: pl.DataFrame | None, front: pl.DataFrame | None, raw: dict[str, Any],
+                 to_frame: Any) -> pl.DataFrame | None:
+    """The rows of ``front`` (the tally's, narrow) with every column: those kept from
+    earlier chunks, and this chunk's (``raw``) built whole."""
+    if front is None:
+        return whole
+    ids = front["design_id"].to_numpy()
+    chunk_ids = raw["design_id"]
+    new = ids[(ids >= chunk_ids[0]) & (ids <= chunk_ids[-1])] if len(chunk_ids) else ids[:0]
+    joined = to_frame(take_rows(raw, np.searchsorted(chunk_ids, new)))
+    kept = whole.filter(pl.col("design_id").is_in(ids)) if whole is not None else joined.clear()
+    return pl.concat([kept, joined]).sort("design_id")
 
 
 def _by_type(counts: dict[str, dict[str, int]], best: dict[str, dict[str, Any]], front: pl.DataFrame,

@@ -146,14 +146,6 @@ def _violation_series(viol: np.ndarray) -> pl.Series:
     return names.gather(inverse).alias("violations")
 
 
-def take_rows(raw: dict[str, Any], rows: np.ndarray) -> dict[str, Any]:
-    """The chunk ``raw`` (as the core returns it) at the given row positions only."""
-    out = {k: v[rows] for k, v in raw.items() if k not in ("cycles", "run", "margins")}
-    out["cycles"] = [{k: v[rows] for k, v in c.items()} for c in raw["cycles"]]
-    out["run"] = {k: v[rows] for k, v in raw["run"].items()}
-    return out
-
-
 def empty_raw(cycles: list[str]) -> dict[str, Any]:
     """A chunk of no designs over ``cycles`` (for an empty front's schema)."""
     raw: dict[str, Any] = {k: np.zeros(0) for k in DESIGN_COLUMNS}

@@ -19,7 +19,7 @@ import pyarrow.parquet as pq
 from . import _core, faults
 from ._core import ArgumentError
 from .cluster import Job, run_shards
-from .columns import describe, empty_raw, frame, take_rows
+from .columns import describe, empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .io import DICTIONARY_COLUMNS, RunLock, documented, mark_complete, remove_stale, temporary
@@ -173,10 +173,16 @@ class Evaluator:
     def __init__(self, kind: str, parts: list[Any], method: str | None = None, seed: int | None = None) -> None:
         self.kind, self.parts, self.method, self.seed = kind, parts, method, seed
 
-    def __call__(self, start: int, end: int, context: _core.SweepContext) -> dict[str, Any]:
+    def __call__(self, start: int, end: int, context: _core.SweepContext, columns: Sequence[str] | None = None,
+                 ids: Sequence[int] | None = None) -> dict[str, Any]:
+        """Designs start..end (or the design ``ids``), every column or only ``columns``
+        (and the mechanism's)."""
+        cols = None if columns is None else list(columns)
+        ids = None if ids is None else [int(i) for i in ids]
         if self.kind == "grid":
-            return _core.grid_chunk(self.parts, context, start, end)
-        return _core.sample_chunk(self.parts, self.method or "sobol", self.seed or 0, context, start, end)
+            return _core.grid_chunk(self.parts, context, start, end, columns=cols, ids=ids)
+        return _core.sample_chunk(self.parts, self.method or "sobol", self.seed or 0, context, start, end,
+                                  columns=cols, ids=ids)
 
 
 def _sweep(
@@ -252,17 +258,18 @@ def _sweep(
         if client is not None:
             job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
-        # keeping only the front, a chunk's table holds what the tally reads, and only the
-        # rows that join the front are built whole (issue 15: no frame that is not written)
+        # keeping only the front, a chunk holds what the tally reads, and the designs that
+        # join the front are evaluated again whole (issue 15: no column that is not written)
         narrow = _tally_columns(objs) if keep == "pareto" else None
         whole: pl.DataFrame | None = None  # the front's rows, every column
         for start in range(0, total if client is None else 0, chunk_size):
             end = min(total, start + chunk_size)
-            raw = evaluate(start, end, context)
+            raw = evaluate(start, end, context, columns=None if narrow is None else sorted(narrow))
             df = to_frame(raw, narrow)
             ok = tally.add(df)
             if narrow is not None:
-                whole = _whole_front(whole, tally.front, raw, to_frame)
+                whole = _whole_front(whole, tally.front, (start, end),
+                                     lambda ids: to_frame(evaluate(0, 0, context, ids=ids)))
             rows = df if keep == "all" else ok if keep == "feasible" else None
             if rows is not None:
                 if writer is not None:
@@ -311,16 +318,16 @@ def _tally_columns(objs: Sequence[tuple[str, str]]) -> set[str]:
             "spring_length_m", *(c for c, _ in objs)}
 
 
-def _whole_front(whole: pl.DataFrame | None, front: pl.DataFrame | None, raw: dict[str, Any],
-                 to_frame: Any) -> pl.DataFrame | None:
+def _whole_front(whole: pl.DataFrame | None, front: pl.DataFrame | None, chunk: tuple[int, int],
+                 rows: Callable[[np.ndarray], pl.DataFrame]) -> pl.DataFrame | None:
     """The rows of ``front`` (the tally's, narrow) with every column: those kept from
-    earlier chunks, and this chunk's (``raw``) built whole."""
+    earlier chunks, and those of this chunk's designs (ids ``chunk``) that joined it, from
+    ``rows`` (the designs evaluated again, every column: each design's values do not
+    depend on the chunk it is evaluated in)."""
     if front is None:
         return whole
     ids = front["design_id"].to_numpy()
-    chunk_ids = raw["design_id"]
-    new = ids[(ids >= chunk_ids[0]) & (ids <= chunk_ids[-1])] if len(chunk_ids) else ids[:0]
-    joined = to_frame(take_rows(raw, np.searchsorted(chunk_ids, new)))
+    joined = rows(ids[(ids >= chunk[0]) & (ids < chunk[1])])
     kept = whole.filter(pl.col("design_id").is_in(ids)) if whole is not None else joined.clear()
     return pl.concat([kept, joined]).sort("design_id")
 

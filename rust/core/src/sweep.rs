@@ -52,6 +52,99 @@ pub const MAX_CHUNK: u64 = 1 << 22;
 /// the cancel flag).
 const EVAL_BLOCK: usize = 8192;
 
+/// Which designs of a space a chunk evaluates: a range of design ids, or listed ones (the
+/// rows of a front).
+#[derive(Debug, Clone, Copy)]
+pub enum Ids<'a> {
+    Range(u64, u64),
+    List(&'a [u64]),
+}
+
+impl Ids<'_> {
+    fn len(&self) -> usize {
+        match *self {
+            Ids::Range(start, end) => (end - start) as usize,
+            Ids::List(ids) => ids.len(),
+        }
+    }
+
+    fn get(&self, j: usize) -> u64 {
+        match *self {
+            Ids::Range(start, _) => start + j as u64,
+            Ids::List(ids) => ids[j],
+        }
+    }
+
+    /// Checked before anything is allocated (about 0.5 kB a design).
+    fn check(&self, size: u64) -> Result<()> {
+        let (shown, bad) = match *self {
+            Ids::Range(start, end) => (format!("{start}..{end}"), start > end || end > size),
+            Ids::List(ids) => (format!("{} ids", ids.len()), ids.iter().any(|&i| i >= size)),
+        };
+        if bad {
+            return Err(Error::arg("range", shown, &format!("must lie within 0..{size}")));
+        }
+        if self.len() as u64 > MAX_CHUNK {
+            return Err(Error::arg("range", shown, &format!("at most {MAX_CHUNK} designs a chunk")));
+        }
+        Ok(())
+    }
+}
+
+/// Which output columns a chunk fills. The mechanism's design columns are filled always
+/// (the kernel reads them); a run that keeps only its front asks for the few it tallies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wanted {
+    design: Vec<bool>,
+    cycles: Vec<Vec<bool>>,
+    run: Vec<bool>,
+}
+
+/// The design columns the kernel and the objectives read.
+const MECHANISM_COLUMNS: [&str; 11] = [
+    "kappa",
+    "theta_max",
+    "ratio_rb",
+    "ratio_la",
+    "inertia_rb",
+    "inertia_la",
+    "preload_nm",
+    "release_efficiency",
+    "rb_efficiency",
+    "rbla_mass_kg",
+    "countershaft_inertia_kgm2",
+];
+
+impl Wanted {
+    /// Every column.
+    pub fn all(ctx: &SweepContext) -> Wanted {
+        let runs = run_columns(&ctx.cycle_names()).len();
+        Wanted {
+            design: vec![true; DESIGN_COLUMNS.len()],
+            cycles: vec![vec![true; CYCLE_COLUMNS.len()]; ctx.cycles.len()],
+            run: vec![true; runs],
+        }
+    }
+
+    /// The columns named as a run's table names them (a cycle column plain for the first
+    /// cycle, `NAME_CYCLE` for any), and the mechanism's; other names are ignored.
+    pub fn only(ctx: &SweepContext, names: &[String]) -> Wanted {
+        let named = |n: &str| names.iter().any(|x| x == n);
+        let cycles = ctx.cycle_names();
+        Wanted {
+            design: DESIGN_COLUMNS.iter().map(|c| named(c.name) || MECHANISM_COLUMNS.contains(&c.name)).collect(),
+            cycles: cycles
+                .iter()
+                .enumerate()
+                .map(|(k, cyc)| {
+                    CYCLE_COLUMNS.iter().map(|c| (k == 0 && named(c.name)) || named(&format!("{}_{cyc}", c.name))).collect()
+                })
+                .collect(),
+            run: run_columns(&cycles).iter().map(|c| named(c.name)).collect(),
+        }
+    }
+}
+
 /// Evaluates designs `start..end` of a design space, with each check's margin if `margins`;
 /// stops with [`Error::Cancelled`] between blocks once `cancel` is set.
 pub fn evaluate_range<S: Space>(
@@ -62,20 +155,27 @@ pub fn evaluate_range<S: Space>(
     margins: bool,
     cancel: &Cancel,
 ) -> Result<Chunk> {
-    let size = space.size();
-    if start > end || end > size {
-        let why = format!("must lie within 0..{size}");
-        return Err(Error::arg("range", format!("{start}..{end}"), &why));
-    }
-    if end - start > MAX_CHUNK {
-        // checked before anything is allocated (about 0.5 kB a design)
-        return Err(Error::arg("range", format!("{start}..{end}"), &format!("at most {MAX_CHUNK} designs a chunk")));
-    }
-    let n = (end - start) as usize;
-    let mut floats: Vec<Vec<f64>> = (0..DESIGN_COLUMNS.len()).map(|_| Vec::with_capacity(n)).collect();
+    evaluate(space, ctx, Ids::Range(start, end), &Wanted::all(ctx), margins, cancel)
+}
+
+/// Evaluates the designs `ids` of a design space into the `wanted` columns (the others
+/// stay empty), with each check's margin if `margins`; stops with [`Error::Cancelled`]
+/// between blocks once `cancel` is set.
+pub fn evaluate<S: Space>(
+    space: &Typed<S>,
+    ctx: &SweepContext,
+    ids: Ids<'_>,
+    wanted: &Wanted,
+    margins: bool,
+    cancel: &Cancel,
+) -> Result<Chunk> {
+    ids.check(space.size())?;
+    let n = ids.len();
+    let filled = |on: bool| if on { Vec::with_capacity(n) } else { Vec::new() };
+    let mut floats: Vec<Vec<f64>> = wanted.design.iter().map(|&on| filled(on)).collect();
     let mut mass_kg = Vec::with_capacity(n);
     let mut chunk = Chunk {
-        design_id: (start..end).map(|i| i as i64).collect(),
+        design_id: (0..n).map(|j| ids.get(j) as i64).collect(),
         spring_type: Vec::with_capacity(n),
         material: Vec::with_capacity(n),
         n_springs: Vec::with_capacity(n),
@@ -93,16 +193,16 @@ pub fn evaluate_range<S: Space>(
         codes: (u8, u8, u32, u8, u32), // spring type, material, n_springs, θ limit, violations
     }
     let mut rows: Vec<Row> = Vec::with_capacity(EVAL_BLOCK);
-    for block in (start..end).step_by(EVAL_BLOCK) {
+    for block in (0..n).step_by(EVAL_BLOCK) {
         cancel.check()?;
-        let len = (end - block).min(EVAL_BLOCK as u64) as usize;
+        let len = (n - block).min(EVAL_BLOCK);
         if margins && chunk.margins.is_empty() {
             chunk.margins = Check::ALL.iter().map(|_| Vec::with_capacity(n)).collect();
         }
         (0..len)
             .into_par_iter()
             .map(|j| {
-                let (t, p) = space.point(block + j as u64);
+                let (t, p) = space.point(ids.get(block + j));
                 let e = Design::from_parameters(t, &p).evaluate(&ctx.vehicle, &ctx.options);
                 let codes = (t.code(), p.material as u8, p.n_springs as u32, limit_code(e.theta_limit), e.violations().bits());
                 Row { values: design_values(&p, &e), margins: e.checks.margins(), mass_kg: e.mechanism.mass_kg, codes }
@@ -110,8 +210,10 @@ pub fn evaluate_range<S: Space>(
             .collect_into_vec(&mut rows);
         floats
             .par_iter_mut()
+            .zip(&wanted.design)
             .enumerate()
-            .for_each(|(c, col)| col.extend(rows.iter().map(|r| r.values[c])));
+            .filter(|(_, (_, &on))| on)
+            .for_each(|(c, (col, _))| col.extend(rows.iter().map(|r| r.values[c])));
         mass_kg.extend(rows.iter().map(|r| r.mass_kg));
         for (c, col) in chunk.margins.iter_mut().enumerate() {
             col.extend(rows.iter().map(|r| r.margins[c]));
@@ -146,10 +248,10 @@ pub fn evaluate_range<S: Space>(
         release_efficiency: batch.release_efficiency[i],
     };
     let invalid = |e: Error| match batch.first_invalid() {
-        None => Error::arg("design", start, &e.to_string()),
+        None => Error::arg("design", ids.get(0), &e.to_string()),
         Some((i, column)) => {
             // name what the user gave: the design's parameters, not the kernel's inputs
-            let (t, p) = space.point(start + i as u64);
+            let (t, p) = space.point(ids.get(i));
             let given: Vec<String> = t
                 .parameters()
                 .iter()
@@ -164,7 +266,7 @@ pub fn evaluate_range<S: Space>(
                 t.name(),
                 given.join(", ")
             );
-            Error::arg("design_id", start + i as u64, &why)
+            Error::arg("design_id", ids.get(i), &why)
         }
     };
     let valid = batch.validated().map_err(invalid)?;
@@ -173,16 +275,16 @@ pub fn evaluate_range<S: Space>(
         let mut out = Outcomes::zeros(n);
         simulate_valid(&cyc.kernel, &valid, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
             Error::Cancelled => e,
-            _ => Error::arg("design", start, &e.to_string()),
+            _ => Error::arg("design", ids.get(0), &e.to_string()),
         })?;
         outs.push(out);
     }
     // the objectives block by block through reused row buffers, appended to the columns
     let runs = run_columns(&ctx.cycle_names());
     let run_cycles = RunCycle::of(&ctx.cycles);
-    let columns = |k: usize| (0..k).map(|_| Vec::with_capacity(n)).collect::<Vec<Vec<f64>>>();
-    let mut outcomes: Vec<Vec<Vec<f64>>> = ctx.cycles.iter().map(|_| columns(CYCLE_COLUMNS.len())).collect();
-    let mut run = columns(runs.len());
+    let columns = |on: &[bool]| on.iter().map(|&on| filled(on)).collect::<Vec<Vec<f64>>>();
+    let mut outcomes: Vec<Vec<Vec<f64>>> = wanted.cycles.iter().map(|on| columns(on)).collect();
+    let mut run = columns(&wanted.run);
     let mut rows: Vec<Vec<CycleRow>> = ctx.cycles.iter().map(|_| Vec::with_capacity(EVAL_BLOCK)).collect();
     let mut run_rows: Vec<RunRow> = Vec::with_capacity(EVAL_BLOCK);
     for b in (0..n).step_by(EVAL_BLOCK) {
@@ -191,9 +293,15 @@ pub fn evaluate_range<S: Space>(
             let out = &outs[k];
             (b..e).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect_into_vec(&mut rows[k]);
             let block = &rows[k];
-            outcomes[k].par_iter_mut().zip(CYCLE_COLUMNS.par_iter()).for_each(|(col, c)| col.extend(block.iter().map(c.value)));
+            let on = &wanted.cycles[k];
+            outcomes[k]
+                .par_iter_mut()
+                .zip(CYCLE_COLUMNS.par_iter())
+                .zip(on.par_iter())
+                .filter(|(_, &on)| on)
+                .for_each(|((col, c), _)| col.extend(block.iter().map(c.value)));
         }
-        if !runs.is_empty() {
+        if wanted.run.iter().any(|&on| on) {
             (0..e - b)
                 .into_par_iter()
                 .map_init(Vec::new, |design, j| {
@@ -202,7 +310,11 @@ pub fn evaluate_range<S: Space>(
                     run_row(&run_cycles, design)
                 })
                 .collect_into_vec(&mut run_rows);
-            run.par_iter_mut().zip(runs.par_iter()).for_each(|(col, c)| col.extend(run_rows.iter().map(c.value)));
+            run.par_iter_mut()
+                .zip(runs.par_iter())
+                .zip(wanted.run.par_iter())
+                .filter(|(_, &on)| on)
+                .for_each(|((col, c), _)| col.extend(run_rows.iter().map(c.value)));
         }
     }
     chunk.outcomes = outcomes;

@@ -10,7 +10,7 @@ use rbla_core::objectives::{run_columns as core_run_columns, CODE_COLUMNS, CYCLE
 use rbla_core::options::Model;
 use rbla_core::sample;
 use rbla_core::space::{Grid, Points, Space, Typed};
-use rbla_core::sweep::evaluate_range;
+use rbla_core::sweep::{evaluate, Ids, Wanted};
 use rbla_core::error::check_finite;
 use rbla_core::{Check, Cycle};
 
@@ -69,18 +69,25 @@ fn chunk_dict<'py, S: Space>(
     py: Python<'py>,
     space: &Typed<S>,
     ctx: &Context,
-    (start, end): (u64, u64),
+    ids: Ids<'_>,
+    columns: Option<Vec<String>>,
     margins: bool,
 ) -> Res<Bound<'py, PyDict>> {
-    let chunk = detached(py, |cancel| evaluate_range(space, &ctx.0, start, end, margins, cancel))?;
+    let wanted = match &columns {
+        None => Wanted::all(&ctx.0),
+        Some(names) => Wanted::only(&ctx.0, names),
+    };
+    let chunk = detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, margins, cancel))?;
     let n = chunk.design_id.len();
+    // the columns filled (all of them without a selection; an empty chunk has them all)
+    let filled = |col: &Vec<f64>| col.len() == n;
     let d = PyDict::new(py);
     d.set_item("design_id", chunk.design_id.into_pyarray(py))?;
     d.set_item("spring_type", chunk.spring_type.into_pyarray(py))?;
     d.set_item("theta_limit", chunk.theta_limit.into_pyarray(py))?;
     d.set_item("material", chunk.material.into_pyarray(py))?;
     d.set_item("n_springs", chunk.n_springs.into_pyarray(py))?;
-    for (c, col) in DESIGN_COLUMNS.iter().zip(chunk.floats) {
+    for (c, col) in DESIGN_COLUMNS.iter().zip(chunk.floats).filter(|(_, col)| filled(col)) {
         d.set_item(c.name, col.into_pyarray(py))?;
     }
     d.set_item("violations", chunk.violations.into_pyarray(py))?;
@@ -88,7 +95,7 @@ fn chunk_dict<'py, S: Space>(
     let per_cycle = PyList::empty(py);
     for (cols, (n_rb, n_la)) in chunk.outcomes.into_iter().zip(chunk.engagements) {
         let c = PyDict::new(py);
-        for (column, col) in CYCLE_COLUMNS.iter().zip(cols) {
+        for (column, col) in CYCLE_COLUMNS.iter().zip(cols).filter(|(_, col)| filled(col)) {
             c.set_item(column.name, col.into_pyarray(py))?;
         }
         c.set_item("n_rb_engagements", n_rb.into_pyarray(py))?;
@@ -97,7 +104,7 @@ fn chunk_dict<'py, S: Space>(
     }
     d.set_item("cycles", per_cycle)?;
     let run = PyDict::new(py);
-    for (c, col) in core_run_columns(&ctx.0.cycle_names()).into_iter().zip(chunk.run) {
+    for (c, col) in core_run_columns(&ctx.0.cycle_names()).into_iter().zip(chunk.run).filter(|(_, col)| filled(col)) {
         run.set_item(c.name, col.into_pyarray(py))?;
     }
     d.set_item("run", run)?;
@@ -122,21 +129,28 @@ fn typed_grid(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Typed<Grid>> {
 }
 
 /// Evaluates designs start..end of a grid: one (spring type, level lists) part per type,
-/// level lists in the type's parameter order.
+/// level lists in the type's parameter order. `columns`: only these output columns (and
+/// the mechanism's); `ids`: these designs instead of start..end.
 #[pyfunction]
+#[pyo3(signature = (parts, context, start, end, *, columns=None, ids=None))]
 pub fn grid_chunk<'py>(
     py: Python<'py>,
     parts: Vec<(String, Vec<Vec<f64>>)>,
     context: &Context,
     start: u64,
     end: u64,
+    columns: Option<Vec<String>>,
+    ids: Option<Vec<u64>>,
 ) -> Res<Bound<'py, PyDict>> {
-    chunk_dict(py, &typed_grid(parts)?, context, (start, end), false)
+    let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
+    chunk_dict(py, &typed_grid(parts)?, context, which, columns, false)
 }
 
 /// Evaluates designs start..end of a sample: one (spring type, designs, ranges) part per
-/// type, ranges in the type's parameter order.
+/// type, ranges in the type's parameter order; `columns` and `ids` as for `grid_chunk`.
 #[pyfunction]
+#[pyo3(signature = (parts, method, seed, context, start, end, *, columns=None, ids=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn sample_chunk<'py>(
     py: Python<'py>,
     parts: Vec<(String, u64, Vec<Bound<'py, PyAny>>)>,
@@ -145,6 +159,8 @@ pub fn sample_chunk<'py>(
     context: &Context,
     start: u64,
     end: u64,
+    columns: Option<Vec<String>>,
+    ids: Option<Vec<u64>>,
 ) -> Res<Bound<'py, PyDict>> {
     let method: sample::Method = method.parse()?;
     let parts = parts
@@ -156,7 +172,8 @@ pub fn sample_chunk<'py>(
             Ok((t, sample::Sample::new(t, ranges, n, method, seed)?))
         })
         .collect::<Res<Vec<_>>>()?;
-    chunk_dict(py, &Typed::new(parts)?, context, (start, end), false)
+    let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
+    chunk_dict(py, &Typed::new(parts)?, context, which, columns, false)
 }
 
 /// Evaluates given designs: one (spring type, designs matrix) part per type, each row a design's
@@ -182,7 +199,7 @@ pub fn designs_chunk<'py>(
         .collect::<Res<Vec<_>>>()?;
     let space = Typed::new(parts)?;
     let n = space.size();
-    chunk_dict(py, &space, context, (0, n), margins)
+    chunk_dict(py, &space, context, Ids::Range(0, n), None, margins)
 }
 
 /// Number of designs of each part of a grid; validates the levels.

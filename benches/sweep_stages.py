@@ -6,7 +6,10 @@ thesis model and the physical model (midsize-sedan, udds,hwfet).
 
 Stages: rust (the core's grid_chunk: design evaluation, kernel, objectives, columns),
 table (the chunk as the output table), tally (feasible rows, front merge, counts), write
-(Parquet, synchronous here; a real run overlaps it with the next chunk).
+(Parquet, synchronous here; a real run overlaps it with the next chunk). Each model twice:
+keeping every row (`--keep all`), and keeping only the front (`--keep pareto`: the core
+fills the tally's columns only, and "write" is then the front's designs evaluated again
+whole, as `rs.grid(keep="pareto")` does).
 """
 
 from __future__ import annotations
@@ -24,12 +27,12 @@ from rbla_sweep.columns import empty_raw, frame
 from rbla_sweep.cycles import resolve_cycles
 from rbla_sweep.io import DICTIONARY_COLUMNS
 from rbla_sweep.space import core_levels
-from rbla_sweep.sweep import CHUNK, Evaluator, plan, resolve_objectives
+from rbla_sweep.sweep import CHUNK, Evaluator, _tally_columns, _whole_front, plan, resolve_objectives
 from rbla_sweep.tally import Tally
 from rbla_sweep.vehicles import resolve_vehicle
 
 
-def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path) -> None:
+def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str) -> None:
     cycles = resolve_cycles(cycle)
     names = [c.name for c in cycles]
     veh = resolve_vehicle(vehicle)
@@ -41,35 +44,44 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path) -> None:
     t["context"] = time.perf_counter() - t0
     objs = resolve_objectives(None, frame(empty_raw(names), names, model), model)
     tally, evaluate, writer = Tally(objs), Evaluator("grid", parts), None
+    narrow = sorted(_tally_columns(objs)) if keep == "pareto" else None
+    whole = None
     for start in range(0, total, CHUNK):
+        end = min(total, start + CHUNK)
         a = time.perf_counter()
-        raw = evaluate(start, min(total, start + CHUNK), context)
+        raw = evaluate(start, end, context, columns=narrow)
         b = time.perf_counter()
-        df = frame(raw, names, model)
+        df = frame(raw, names, model, narrow)
         c = time.perf_counter()
         tally.add(df)
         d = time.perf_counter()
-        table = df.to_arrow()
-        if writer is None:
-            writer = pq.ParquetWriter(folder / f"{model}.parquet", table.schema, use_dictionary=DICTIONARY_COLUMNS)
-        writer.write_table(table)
+        if narrow is not None:
+            whole = _whole_front(whole, tally.front, (start, end),
+                                 lambda ids: frame(evaluate(0, 0, context, ids=ids), names, model))
+        else:
+            table = df.to_arrow()
+            if writer is None:
+                writer = pq.ParquetWriter(folder / f"{model}.parquet", table.schema, use_dictionary=DICTIONARY_COLUMNS)
+            writer.write_table(table)
         e = time.perf_counter()
         t["rust"] += b - a
         t["table"] += c - b
         t["tally"] += d - c
         t["write"] += e - d
-    writer.close()
+    if writer is not None:
+        writer.close()
     wall = time.perf_counter() - t0
     shares = ", ".join(f"{k} {v:.2f} s ({100 * v / wall:.0f}%)" for k, v in t.items())
-    print(f"{model:8s} {total:,} designs in {wall:.2f} s ({total / wall / 1e6:.2f} M/s; the core alone "
+    print(f"{model:8s} {keep:6s} {total:,} designs in {wall:.2f} s ({total / wall / 1e6:.2f} M/s; the core alone "
           f"{total / t['rust'] / 1e6:.2f} M/s): {shares}")
 
 
 def main() -> None:
     n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
     with tempfile.TemporaryDirectory() as d:
-        stages(n, "thesis", "thesis-sedan", "udds", Path(d))
-        stages(n, "physical", "midsize-sedan", "udds,hwfet", Path(d))
+        for keep in ("all", "pareto"):
+            stages(n, "thesis", "thesis-sedan", "udds", Path(d), keep)
+            stages(n, "physical", "midsize-sedan", "udds,hwfet", Path(d), keep)
 
 
 if __name__ == "__main__":

@@ -123,7 +123,8 @@ class Evaluate:
         for sub, rows in batches:
             by_type.setdefault(sub.spring_type, []).append(rows)
         parts = [(t, np.ascontiguousarray(np.vstack(r))) for t, r in by_type.items()]
-        raw = _core.designs_chunk(parts, self.context, margins=True)
+        # the objectives, checks and margins only (the front's rows are evaluated whole later)
+        raw = _core.designs_chunk(parts, self.context, margins=True, columns=[c for c, _ in self.objs])
         values = np.column_stack([column(raw, c, self.cycles) for c, _ in self.objs])
         feasible = raw["violations"] == 0
         self.feasible += int(feasible.sum())

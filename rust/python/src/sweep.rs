@@ -180,14 +180,15 @@ pub fn sample_chunk<'py>(
 /// parameters in its type's order (material as an index into the material table); the
 /// rows a sweep writes, design_id numbering the designs in the order given, and with
 /// `margins` a (designs, checks) matrix of each check's signed margin (≤ 0 passes, −inf
-/// where it does not apply).
+/// where it does not apply); `columns` as for `grid_chunk`.
 #[pyfunction]
-#[pyo3(signature = (parts, context, *, margins=false))]
+#[pyo3(signature = (parts, context, *, margins=false, columns=None))]
 pub fn designs_chunk<'py>(
     py: Python<'py>,
     parts: Vec<(String, PyReadonlyArray2<'py, f64>)>,
     context: &Context,
     margins: bool,
+    columns: Option<Vec<String>>,
 ) -> Res<Bound<'py, PyDict>> {
     let parts = parts
         .into_iter()
@@ -199,7 +200,7 @@ pub fn designs_chunk<'py>(
         .collect::<Res<Vec<_>>>()?;
     let space = Typed::new(parts)?;
     let n = space.size();
-    chunk_dict(py, &space, context, Ids::Range(0, n), None, margins)
+    chunk_dict(py, &space, context, Ids::Range(0, n), columns, margins)
 }
 
 /// Number of designs of each part of a grid; validates the levels.

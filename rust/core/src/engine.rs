@@ -183,6 +183,13 @@ pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> (f64, f64) {
     (fuel, (1.0 + 2.0 * q * bmep_mpa) / veh.marginal_efficiency)
 }
 
+/// The Willans line's loss at high load, q p_me P_e, W of work (a part of
+/// [`fuel_power_w`]'s numerator, for the bookkeeping).
+pub fn enrichment_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> f64 {
+    let swept = veh.displacement_l * 1e-3 * rpm / 120.0;
+    veh.enrichment_per_mpa * p_engine_w / swept * 1e-6 * p_engine_w
+}
+
 /// Fuel power at idle with the accessories on, W.
 pub fn idle_fuel_w(veh: &Vehicle) -> f64 {
     fuel_power_w(veh, veh.accessory_w, veh.idle_rpm).0

@@ -13,7 +13,7 @@
 //! - else, above `fuel_cut_speed_mps`: fuel cut, fuel = 0; below it: idle fuel
 
 use crate::cycle::Steps;
-use crate::engine::{friction_w, fuel_power_w, idle_fuel_w, operating_point};
+use crate::engine::{enrichment_w, friction_w, fuel_power_w, idle_fuel_w, operating_point};
 use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::vehicle::Vehicle;
 
@@ -72,11 +72,11 @@ pub struct StepFuel {
 pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: Option<&mut Vec<StepFuel>>) -> FuelUse {
     let (per_kg, fixed) = v.road_load(&steps.grade_rad, &steps.vbar_mps);
     let m_eff = mass_kg + v.n_wheels * v.wheel_inertia_kgm2 / (v.wheel_radius_m * v.wheel_radius_m);
-    let e = v.marginal_efficiency;
     let rad = std::f64::consts::PI / 30.0;
-    let idle_engine = v.accessory_w;
+    // idling, the engine carries the accessories alone
     let idle_fuel_w = idle_fuel_w(v);
     let idle_friction_w = friction_w(v, v.idle_rpm);
+    let idle_enrichment_w = enrichment_w(v, v.accessory_w, v.idle_rpm);
     let mut u = FuelUse::default();
     let mut w_prev = v.idle_rpm * rad;
     for i in 0..steps.len() {
@@ -101,17 +101,17 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
             u.inertia_j += spin_up;
             u.accessory_j += v.accessory_w * dt;
             u.friction_j += friction;
-            u.enrichment_j += step.fuel_j * e - p_e * dt - friction;
+            u.enrichment_j += enrichment_w(v, p_e, op.rpm) * dt;
         } else if vbar > v.fuel_cut_speed_mps {
             u.cut_s += dt;
         } else {
             // stopped, or rolling too slowly to cut fuel: idling with the accessories on
             step.fuel_j = idle_fuel_w * dt;
             u.idle_s += dt;
-            u.engine_work_j += idle_engine * dt;
-            u.accessory_j += idle_engine * dt;
+            u.engine_work_j += v.accessory_w * dt;
+            u.accessory_j += v.accessory_w * dt;
             u.friction_j += idle_friction_w * dt;
-            u.enrichment_j += step.fuel_j * e - idle_engine * dt - idle_friction_w * dt;
+            u.enrichment_j += idle_enrichment_w * dt;
         }
         u.fuel_j += step.fuel_j;
         if let Some(out) = per_step.as_deref_mut() {

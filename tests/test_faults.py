@@ -22,11 +22,24 @@ def cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True, timeout=300)
 
 
-def stopped_at(point: str, tmp_path: Path, *args: str) -> subprocess.Popen[str]:
+@pytest.fixture
+def runs():
+    """The CLI runs a test starts; any still alive when it ends (a failed test) is killed,
+    so that none outlives the test session."""
+    started: list[subprocess.Popen[str]] = []
+    yield started
+    for p in started:
+        if p.poll() is None:
+            p.kill()
+            p.communicate(timeout=60)
+
+
+def stopped_at(runs: list, point: str, tmp_path: Path, *args: str) -> subprocess.Popen[str]:
     """A CLI run waiting at the fixed point ``point`` (NAME:K)."""
     mark = tmp_path / f"stopped-{point.replace(':', '-')}"
     env = {**os.environ, "RBLA_TEST_STOP": point, "RBLA_TEST_STOP_FILE": str(mark)}
     p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", *args], env=env, stderr=subprocess.PIPE, text=True)
+    runs.append(p)
     deadline = time.monotonic() + 300
     while not mark.exists():  # the event, not a duration: the run tells us it is there
         if p.poll() is not None or time.monotonic() > deadline:
@@ -48,19 +61,19 @@ def readers_refuse(out: Path, tmp_path: Path) -> None:
 RUN = ("grid", "--n", "1e6", "--keep", "all", "--quiet")
 
 
-def test_sigterm_at_a_chunk_stops_like_ctrl_c_and_leaves_nothing(tmp_path):
+def test_sigterm_at_a_chunk_stops_like_ctrl_c_and_leaves_nothing(tmp_path, runs):
     out = tmp_path / "o"
-    p = stopped_at("chunk:2", tmp_path, *RUN, "--out", str(out))
+    p = stopped_at(runs, "chunk:2", tmp_path, *RUN, "--out", str(out))
     assert any(x.name.startswith(".designs.parquet.tmp-") for x in out.iterdir())  # mid-file
     p.send_signal(signal.SIGTERM)
-    _, err = p.communicate(timeout=300)
+    _, err = p.communicate(timeout=120)
     assert p.returncode == 143 and "terminated" in err and "Traceback" not in err
     assert list(out.iterdir()) == []
 
 
-def test_kill_9_at_a_chunk_leaves_nothing_read_as_a_run_and_the_next_run_cleans_up(tmp_path):
+def test_kill_9_at_a_chunk_leaves_nothing_read_as_a_run_and_the_next_run_cleans_up(tmp_path, runs):
     out = tmp_path / "o"
-    p = stopped_at("chunk:2", tmp_path, *RUN, "--out", str(out))
+    p = stopped_at(runs, "chunk:2", tmp_path, *RUN, "--out", str(out))
     p.kill()
     p.communicate(timeout=60)
     left = sorted(x.name for x in out.iterdir())
@@ -71,10 +84,10 @@ def test_kill_9_at_a_chunk_leaves_nothing_read_as_a_run_and_the_next_run_cleans_
     assert sorted(x.name for x in out.iterdir()) == [COMPLETE, "designs.parquet", "pareto.parquet"]
 
 
-def test_kill_9_while_a_reused_folder_is_published_is_not_read_as_finished(tmp_path):
+def test_kill_9_while_a_reused_folder_is_published_is_not_read_as_finished(tmp_path, runs):
     out = tmp_path / "o"
     assert cli("grid", "--n", "300", "--out", str(out), "--quiet").returncode == 0
-    p = stopped_at("publish:1", tmp_path, "grid", "--n", "3000", "--out", str(out), "--quiet")
+    p = stopped_at(runs, "publish:1", tmp_path, "grid", "--n", "3000", "--out", str(out), "--quiet")
     p.kill()
     p.communicate(timeout=60)
     # the new designs are in place, the old front still beside them: no reader takes that

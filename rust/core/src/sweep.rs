@@ -9,7 +9,7 @@ use crate::context::SweepContext;
 use crate::design::{Design, Evaluated};
 use crate::error::{Cancel, Error, Result};
 use crate::feasibility::Check;
-use crate::kernel::{simulate_valid, MechanismBatch, Outcomes};
+use crate::kernel::{simulate_valid, MechanismBatch, Outcomes, Valid};
 use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
 use crate::space::{Space, Typed};
@@ -191,8 +191,12 @@ pub fn evaluate<S: Space>(
         margins: [f64; Check::ALL.len()],
         mass_kg: f64,
         codes: (u8, u8, u32, u8, u32), // spring type, material, n_springs, θ limit, violations
+        /// what the kernel's batch validation would say of its mechanism, checked here while
+        /// the design is in cache instead of in a pass over the chunk's columns
+        valid: bool,
     }
     let mut rows: Vec<Row> = Vec::with_capacity(EVAL_BLOCK);
+    let mut all_valid = true;
     for block in (0..n).step_by(EVAL_BLOCK) {
         cancel.check()?;
         let len = (n - block).min(EVAL_BLOCK);
@@ -205,9 +209,11 @@ pub fn evaluate<S: Space>(
                 let (t, p) = space.point(ids.get(block + j));
                 let e = Design::from_parameters(t, &p).evaluate(&ctx.vehicle, &ctx.options);
                 let codes = (t.code(), p.material as u8, p.n_springs as u32, limit_code(e.theta_limit), e.violations().bits());
-                Row { values: design_values(&p, &e), margins: e.checks.margins(), mass_kg: e.mechanism.mass_kg, codes }
+                let valid = e.mechanism.is_valid();
+                Row { values: design_values(&p, &e), margins: e.checks.margins(), mass_kg: e.mechanism.mass_kg, codes, valid }
             })
             .collect_into_vec(&mut rows);
+        all_valid &= rows.iter().all(|r| r.valid);
         floats
             .par_iter_mut()
             .zip(&wanted.design)
@@ -269,7 +275,7 @@ pub fn evaluate<S: Space>(
             Error::arg("design_id", ids.get(i), &why)
         }
     };
-    let valid = batch.validated().map_err(invalid)?;
+    let valid = if all_valid { Valid(batch) } else { batch.validated().map_err(invalid)? };
     let mut outs = Vec::with_capacity(ctx.cycles.len());
     for cyc in &ctx.cycles {
         let mut out = Outcomes::zeros(n);

@@ -30,6 +30,27 @@ pub struct Mechanism {
     pub rb_efficiency: f64,
 }
 
+impl Mechanism {
+    /// Whether [`MechanismBatch::validate`] would take this mechanism (the same rules, for
+    /// one design while it is in cache).
+    pub fn is_valid(&self) -> bool {
+        let positive = |v: f64| (v.abs() < f64::INFINITY) & (v > 0.0);
+        let non_negative = |v: f64| (v.abs() < f64::INFINITY) & (v >= 0.0);
+        positive(self.mass_kg)
+            & positive(self.kappa)
+            & non_negative(self.theta_max)
+            & positive(self.ratio_rb)
+            & positive(self.ratio_la)
+            & non_negative(self.inertia_rb)
+            & non_negative(self.inertia_la)
+            & non_negative(self.preload_nm)
+            & positive(self.release_efficiency)
+            & positive(self.rb_efficiency)
+            & (self.release_efficiency <= 1.0)
+            & (self.rb_efficiency <= 1.0)
+    }
+}
+
 /// A batch of mechanisms as structure of arrays, all of one length.
 #[derive(Debug, Clone, Copy)]
 pub struct MechanismBatch<'a> {
@@ -166,7 +187,8 @@ impl<'a> MechanismBatch<'a> {
     }
 }
 
-/// A batch that has passed [`MechanismBatch::validate`].
+/// A batch that has passed [`MechanismBatch::validate`] (or whose every mechanism passed
+/// [`Mechanism::is_valid`], which a sweep checks as it builds them).
 #[derive(Debug, Clone, Copy)]
 pub struct Valid<'a>(pub(crate) MechanismBatch<'a>);
 
@@ -243,6 +265,64 @@ impl Outcomes {
             n_la_engagements: &mut self.n_la_engagements,
             engage_v2_rb: &mut self.engage_v2_rb,
             engage_v2_la: &mut self.engage_v2_la,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A mechanism's own check says what the batch validation of a batch of one says, for
+    /// every kind of bad value in every field.
+    #[test]
+    fn a_mechanism_is_valid_exactly_when_its_batch_of_one_is() {
+        let good = Mechanism {
+            mass_kg: 1000.0,
+            kappa: 10.0,
+            theta_max: 5.0,
+            ratio_rb: 0.5,
+            ratio_la: 0.4,
+            inertia_rb: 1.0,
+            inertia_la: 1.0,
+            preload_nm: 0.0,
+            release_efficiency: 0.9,
+            rb_efficiency: 1.0,
+        };
+        let batch_ok = |m: &Mechanism| {
+            let c = [
+                vec![m.mass_kg],
+                vec![m.kappa],
+                vec![m.theta_max],
+                vec![m.ratio_rb],
+                vec![m.ratio_la],
+                vec![m.inertia_rb],
+                vec![m.inertia_la],
+                vec![m.preload_nm],
+                vec![m.release_efficiency],
+                vec![m.rb_efficiency],
+            ];
+            MechanismBatch::from_columns(&c).validate().is_ok()
+        };
+        assert!(good.is_valid() && batch_ok(&good));
+        for field in 0..10 {
+            for bad in [0.0, -1.0, 1.5, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -0.0] {
+                let mut m = good;
+                let slot = match field {
+                    0 => &mut m.mass_kg,
+                    1 => &mut m.kappa,
+                    2 => &mut m.theta_max,
+                    3 => &mut m.ratio_rb,
+                    4 => &mut m.ratio_la,
+                    5 => &mut m.inertia_rb,
+                    6 => &mut m.inertia_la,
+                    7 => &mut m.preload_nm,
+                    8 => &mut m.release_efficiency,
+                    _ => &mut m.rb_efficiency,
+                };
+                *slot = bad;
+                assert_eq!(m.is_valid(), batch_ok(&m), "field {field} = {bad}");
+            }
         }
     }
 }

@@ -27,6 +27,9 @@ def point(name: str) -> None:
         return
     report = os.environ.get("RBLA_TEST_STOP_FILE")
     if report:
-        Path(report).write_text(str(os.getpid()))
+        # whole or not at all: the test reads the pid as soon as the file exists
+        partial = Path(f"{report}.{os.getpid()}.tmp")
+        partial.write_text(str(os.getpid()))
+        os.replace(partial, report)
     while True:  # a handled signal (SIGTERM, SIGINT) raises out of here; SIGKILL ends it
         signal.pause()

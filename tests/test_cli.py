@@ -24,6 +24,16 @@ def test_simulate_default_design():
     assert "spiral" in r.stdout and "fuel_saved_pct" in r.stdout
 
 
+def test_simulate_the_thesis_design_as_printed():
+    r = cli("simulate", "--design", "thesis", "--stress-model", "thesis")
+    assert r.returncode == 0, r.stderr
+    rows = dict(line.split(None, 1) for line in r.stdout.splitlines())
+    assert rows["theta_limit"] == "given" and rows["feasible"] == "False" and rows["violations"].startswith("stress")
+    assert abs(float(rows["mpg_gain_pct"]) - 8.39) < 0.5
+    r = cli("simulate", "--design", "thesis", "--spring-type", "torsion")
+    assert r.returncode == 2 and "--spring-type" in r.stderr and "Traceback" not in r.stderr
+
+
 def test_bad_cycle_exits_2_without_traceback(tmp_path):
     p = tmp_path / "bad.csv"
     p.write_text("time_s,speed_mps\n0,0\n1,-3\n")

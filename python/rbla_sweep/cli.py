@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from . import __version__, _core
-from ._core import RblaError
+from ._core import ArgumentError, RblaError
 from .commands import cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
 from .cycles import cycles
 from .design import THESIS_DESIGN, evaluate_design
@@ -90,7 +90,10 @@ def _cmd_columns(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    design = THESIS_DESIGN if args.design == "thesis" else {"spring_type": args.spring_type}
+    if args.design == "thesis" and args.spring_type is not None:
+        raise ArgumentError("--spring-type: the thesis' design is an extension spring (give one of --design thesis "
+                            "and --spring-type)")
+    design = THESIS_DESIGN if args.design == "thesis" else {"spring_type": args.spring_type or "extension"}
     r = evaluate_design(design, cycle=args.cycle, vehicle=args.vehicle, policy=args.policy, model=args.model,
                         stress_model=args.stress_model)
     keys = ["spring_type", "cycle", "vehicle", "kappa", "theta_max", "theta_limit", "rbla_mass_kg", "spring_mass_kg",
@@ -199,7 +202,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--vehicle", default="thesis-sedan")
     s.add_argument("--policy", default="lockup", choices=["lockup", "ideal"])
     s.add_argument("--model", default="thesis", choices=["thesis", "physical"])
-    s.add_argument("--spring-type", default="extension", choices=list(SPRING_TYPES),
+    s.add_argument("--spring-type", default=None, choices=list(SPRING_TYPES),
                    help="the type's default design (rbla_sweep.DEFAULT_DESIGNS); default extension")
     s.add_argument("--design", default="default", choices=["default", "thesis"],
                    help="thesis: the thesis' optimum as printed (rbla_sweep.THESIS_DESIGN, Table 5.1)")

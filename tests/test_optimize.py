@@ -6,6 +6,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import numpy as np
 import polars as pl
 import pyarrow.parquet as pq
 import pytest
@@ -89,16 +90,14 @@ def test_the_command_line_writes_both_files_or_none(tmp_path):
 
 
 def test_crowding_matches_pymoo_front_by_front():
-    import numpy as np
     from pymoo.operators.survival.rank_and_crowding.metrics import calc_crowding_distance
 
     import moocore
-    from rbla_sweep.nsga2 import _crowding
 
     rng = np.random.default_rng(5)
     f = rng.random((300, 3))
     rank = moocore.pareto_rank(f)
-    ours = _crowding(f, rank)
+    ours = rs._core.crowding(f, rank.astype(np.int64))
     for r in np.unique(rank):
         members = np.flatnonzero(rank == r)
         want = np.full(len(members), np.inf) if len(members) <= 2 else calc_crowding_distance(f[members])
@@ -146,3 +145,36 @@ def test_a_sweeps_kept_feasible_designs_join_the_start(tmp_path):
     assert len(sub.rows_of(front)) < len(u) <= 50 and ((0 <= u) & (u <= 1)).all()
     r = rs.optimize(2000, start=out, seed=1, fatigue=False, **SMALL)
     assert r.pareto["feasible"].all()
+
+
+def _crowding_reference(f: np.ndarray, rank: np.ndarray) -> np.ndarray:
+    """Deb et al. (2002) section III-B in numpy, every front at once (the optimiser's own
+    implementation before it moved to Rust)."""
+    n, k = f.shape
+    total = np.zeros(n)
+    for m in range(k):
+        order = np.lexsort((f[:, m], rank))
+        v, r = f[order, m], rank[order]
+        first = np.r_[True, r[1:] != r[:-1]]
+        last = np.r_[r[1:] != r[:-1], True]
+        front = np.cumsum(first) - 1
+        span = (v[last] - v[first])[front]
+        gap = np.full(n, np.nan)
+        gap[1:-1] = v[2:] - v[:-2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            d = np.where(first | last, np.inf, np.where(span > 0, gap / span, 0.0))
+        total[order] += d
+    sizes = np.bincount(rank)[rank]
+    return np.where(sizes <= 2, np.inf, total / k)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_crowding_distance_is_the_numpy_reference_bit_for_bit(seed):
+    rng = np.random.default_rng(seed)
+    n, k = 2000, 1 + seed % 3
+    f = rng.integers(-3, 4, size=(n, k)).astype(float) * rng.choice([1.0, 0.5, 1e-3], size=(n, k))
+    f[rng.random((n, k)) < 0.05] = -0.0  # ties, and −0 beside 0
+    rank = rng.integers(0, 40, size=n).astype(np.int64)
+    np.testing.assert_array_equal(rs._core.crowding(f, rank), _crowding_reference(f, rank))
+    with pytest.raises(rs.ArgumentError, match="rank"):
+        rs._core.crowding(f, -rank - 1)

@@ -2,7 +2,8 @@
 population is a matrix, not a list of objects, so a generation of thousands of designs
 costs milliseconds of Python. The variation operators are pymoo's own functions (simulated
 binary crossover ``cross_sbx``, polynomial mutation ``mut_pm``) with pymoo's NSGA-II
-defaults; moocore ranks the fronts; the crowding distance of every front is computed at once.
+defaults; moocore ranks the fronts; the crowding distance of every front is computed at once, in
+Rust (``rbla_core::pareto``).
 
 Constraints follow Deb's rules, as pymoo's NSGA-II does: a feasible design beats an
 infeasible one, two infeasible ones compare by their total violation CV = Σ max(0, G), two
@@ -11,6 +12,8 @@ feasible ones by front rank, then by crowding distance."""
 from __future__ import annotations
 
 import numpy as np
+
+from . import _core
 
 __all__ = ["NSGA2", "violation"]
 
@@ -25,29 +28,6 @@ def violation(g: np.ndarray) -> np.ndarray:
     return np.maximum(g, 0.0).sum(axis=1)
 
 
-def _crowding(f: np.ndarray, rank: np.ndarray) -> np.ndarray:
-    """Crowding distance (Deb et al. 2002, section III-B) of each point within its front,
-    all fronts at once: per objective, the gap between a point's neighbours in its front
-    over the front's range, averaged over the objectives; a front's end points, and every
-    point of a front of one or two, are infinitely far."""
-    n, k = f.shape
-    total = np.zeros(n)
-    for m in range(k):
-        order = np.lexsort((f[:, m], rank))
-        v, r = f[order, m], rank[order]
-        first = np.r_[True, r[1:] != r[:-1]]
-        last = np.r_[r[1:] != r[:-1], True]
-        front = np.cumsum(first) - 1
-        span = (v[last] - v[first])[front]
-        gap = np.full(n, np.nan)
-        gap[1:-1] = v[2:] - v[:-2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            d = np.where(first | last, np.inf, np.where(span > 0, gap / span, 0.0))
-        total[order] += d
-    sizes = np.bincount(rank)[rank] if n else np.zeros(0, dtype=int)
-    return np.where(sizes <= 2, np.inf, total / k)
-
-
 def _rank_and_crowding(f: np.ndarray, cv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Front rank (feasible designs by non-domination, after them the infeasible ones by
     violation) and crowding distance within each feasible front (0 for infeasible ones)."""
@@ -59,7 +39,7 @@ def _rank_and_crowding(f: np.ndarray, cv: np.ndarray) -> tuple[np.ndarray, np.nd
     ok = cv <= 0
     if ok.any():
         rank[ok] = moocore.pareto_rank(f[ok])
-        crowd[ok] = _crowding(f[ok], rank[ok])
+        crowd[ok] = _core.crowding(np.ascontiguousarray(f[ok], dtype=np.float64), rank[ok].astype(np.int64))
     top = rank[ok].max() + 1 if ok.any() else 0
     bad = np.flatnonzero(~ok)
     # infeasible: each its own front, in order of violation

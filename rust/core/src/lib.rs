@@ -19,6 +19,7 @@ pub mod material;
 pub mod mechanism;
 pub mod objectives;
 pub mod options;
+pub mod pareto;
 pub mod params;
 pub mod sample;
 pub mod space;

@@ -8,12 +8,14 @@
 //! - `design`: one design's figures and checks, materials, spring parameters
 //! - `sweep`: the run's context, chunks of grids, samples and given designs, the columns
 //! - `fatigue`: fatigue of chosen designs and of one in detail
+//! - `search`: the optimiser's per-generation bookkeeping (crowding distance)
 
 mod convert;
 mod design;
 mod errors;
 mod fatigue;
 mod kernel;
+mod search;
 mod sweep;
 mod vehicles;
 
@@ -67,6 +69,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::grid_size, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::column_table, m)?)?;
+    m.add_function(wrap_pyfunction!(search::crowding, m)?)?;
     m.add_function(wrap_pyfunction!(fatigue::fatigue_batch, m)?)?;
     m.add_function(wrap_pyfunction!(fatigue::fatigue_detail, m)?)?;
     Ok(())

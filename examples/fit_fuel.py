@@ -11,6 +11,7 @@ against their targets (5% and 12%):
     python examples/fit_fuel.py            # fit, print the values, the error table and the
                                            # change against the shipped calibration
     python examples/fit_fuel.py --evaluate # only the shipped calibration's error table
+    python examples/fit_fuel.py --polish N # N Nelder-Mead evaluations per polish (default 400)
 
 The shipped values (rust/core/src/engine.rs, GASOLINE) are this script's output, rounded.
 The idle speed (750 rpm) is set, not fitted. About ten minutes on two cores.
@@ -125,10 +126,11 @@ def main() -> None:
         t = error_table(car_errors(cars, {**held, **dict(zip(names, np.clip(x, lo, hi)))}))
         return float(((t["median_abs_error_pct"] / 5) ** 2 + (t["p90_abs_error_pct"] / 12) ** 2).sum())
 
+    max_polish = int(sys.argv[sys.argv.index("--polish") + 1]) if "--polish" in sys.argv else MAX_POLISH
     points = [x0, fit.x]
     for start in (x0, fit.x):
         polish = minimize(judged, start, method="Nelder-Mead",
-                          options={"maxfev": MAX_POLISH, "xatol": 1e-4, "fatol": 1e-4, "initial_simplex": _simplex(start, lo, hi)})
+                          options={"maxfev": max_polish, "xatol": 1e-4, "fatol": 1e-4, "initial_simplex": _simplex(start, lo, hi)})
         points.append(np.clip(polish.x, lo, hi))
     scores = [judged(x) for x in points]
     best = points[int(np.argmin(scores))]

@@ -15,29 +15,35 @@
 //!   engine runs at `launch_rpm` and the torque converter slips: at speed ratio
 //!   s = ω_in / ω_engine its efficiency is s (2 − s), a torque ratio falling linearly from 2
 //!   at stall to 1 at coupling (the textbook converter characteristic, e.g. Guzzella and
-//!   Sciarretta, *Vehicle Propulsion Systems*, 3rd ed., 2013, section 3.3).
-//! - **Engine.** A Willans line in mean effective pressure (Guzzella and Sciarretta,
-//!   section 3.2; Heywood, *Internal Combustion Engine Fundamentals*, 1988, section 13.6):
+//!   Sciarretta, *Vehicle Propulsion Systems*, 3rd ed., 2013, chapter 3). Below
+//!   `converter_lockup_mps` the converter runs open, at `open_converter_efficiency` at
+//!   best (no converter, for manuals and automated manuals: a lock-up speed of 0).
+//! - **Engine.** A Willans line in mean effective pressure (the Willans approximation of
+//!   Guzzella and Sciarretta's chapter 3; Heywood, *Internal Combustion Engine
+//!   Fundamentals*, 1988, chapter 13 on friction):
 //!   fuel power = (P_e (1 + q p_me) + p_f V_d n / 2) / e, with p_me = P_e / (V_d n / 2) the
 //!   brake mean effective pressure, n the engine speed in rev/s, e the marginal
 //!   (Willans) efficiency and q the loss of efficiency at high load (mixture enrichment and
 //!   spark retard). The friction and pumping mean effective pressure grows with speed as
-//!   Heywood's fit for spark-ignition engines (eq. 13.15, its 0.05 bar per (1000 rpm)²):
+//!   the Barnes-Moss correlation for spark-ignition engines in Heywood's chapter 13 (its
+//!   0.05 bar per (1000 rpm)²; its constant and linear terms are fitted here, with pumping):
 //!   p_f = (p_f0 + 5 kPa (N / 1000 rpm)²) (P_rated / V_d / 60 kW/L)^α, where the factor
 //!   in specific power stands for what high-output engines add (bigger bearings, lower
 //!   compression ratio with a turbocharger). At idle the engine turns at `idle_rpm` and
 //!   carries the accessories.
 //!
-//! The global values (e, p_f0, α, q, the shift rule, the launch speed, the accessory load,
-//! η_dt and the engine inertia per litre) are fitted once, on the shipped EPA Test Car
-//! List file only, by `examples/fit_fuel.py`; nothing is fitted per vehicle.
+//! The global values (e, p_f0, α, q, the shift rule, the launch, lock-up and fuel-cut speeds,
+//! the open converter's efficiency, the accessory load, η_dt and the engine inertia per
+//! litre) are fitted once, on the shipped EPA Test Car List file only, by
+//! `examples/fit_fuel.py`; nothing is fitted per vehicle.
 
 use crate::vehicle::Vehicle;
 
 /// The engine delivers at most this share of the power on the line through rated power
 /// at rated speed; the shift rule keeps that margin.
 pub const POWER_RESERVE: f64 = 0.9;
-/// Heywood's speed term of friction mean effective pressure, Pa per (1000 rpm)² (eq. 13.15).
+/// The speed term of friction mean effective pressure, Pa per (1000 rpm)² (the Barnes-Moss
+/// correlation, Heywood 1988, chapter 13).
 pub const FRICTION_SPEED_PA: f64 = 5e3;
 /// Specific power at which the friction factor is 1, W per m³ (60 kW/L).
 pub const REFERENCE_SPECIFIC_POWER: f64 = 60e6;

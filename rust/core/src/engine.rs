@@ -65,29 +65,61 @@ pub fn default_gear_spread(gears: f64) -> f64 {
     }
 }
 
-/// The global values of the fuel model, the same for every vehicle of a fuel.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Calibration {
-    pub marginal_efficiency: f64,
-    pub friction_mep_pa: f64,
-    pub friction_power_exponent: f64,
-    pub enrichment_per_mpa: f64,
+/// Generates [`Calibration`], [`CALIBRATION_FIELDS`] and the by-name accessors from one
+/// list of fields, so they cannot fall out of step.
+macro_rules! calibration {
+    ($($(#[$doc:meta])* $name:ident),* $(,)?) => {
+        /// The global values of the fuel model, the same for every vehicle of a fuel.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct Calibration {
+            $($(#[$doc])* pub $name: f64,)*
+        }
+
+        /// The fields of a [`Calibration`], in order.
+        pub const CALIBRATION_FIELDS: [&str; [$(stringify!($name)),*].len()] = [$(stringify!($name)),*];
+
+        impl Calibration {
+            /// The value of one of [`CALIBRATION_FIELDS`].
+            pub fn field(&self, name: &str) -> Option<f64> {
+                match name {
+                    $(stringify!($name) => Some(self.$name),)*
+                    _ => None,
+                }
+            }
+
+            /// Sets one of [`CALIBRATION_FIELDS`]; false for an unknown name.
+            pub fn set_field(&mut self, name: &str, x: f64) -> bool {
+                match name {
+                    $(stringify!($name) => self.$name = x,)*
+                    _ => return false,
+                }
+                true
+            }
+        }
+    };
+}
+
+calibration!(
+    marginal_efficiency,
+    friction_mep_pa,
+    friction_power_exponent,
+    enrichment_per_mpa,
     /// J_e per litre of displacement, kg·m²/L
-    pub engine_inertia_kgm2_per_l: f64,
-    pub idle_rpm: f64,
-    pub shift_rpm: f64,
-    pub shift_rpm_per_power: f64,
-    pub shift_rpm_per_mps2: f64,
-    pub launch_rpm: f64,
+    engine_inertia_kgm2_per_l,
+    idle_rpm,
+    shift_rpm,
+    shift_rpm_per_power,
+    shift_rpm_per_mps2,
+    launch_rpm,
     /// below this speed a torque converter runs open, at `open_converter_efficiency`
-    pub converter_lockup_mps: f64,
-    pub open_converter_efficiency: f64,
-    pub fuel_cut_speed_mps: f64,
+    converter_lockup_mps,
+    open_converter_efficiency,
+    fuel_cut_speed_mps,
     /// for the Test Car List's cars (dynamometer tests run with the air conditioning off;
     /// their coast-down road load already holds the driveline's spin losses)
-    pub accessory_w: f64,
-    pub drivetrain_efficiency: f64,
-}
+    accessory_w,
+    drivetrain_efficiency,
+);
 
 /// Gasoline engines: fitted by `examples/fit_fuel.py` on the shipped EPA Test Car List file
 /// (hot UDDS, HWFET and US06 of every row it can build), within the physical bounds it
@@ -179,11 +211,17 @@ pub fn friction_w(veh: &Vehicle, rpm: f64) -> f64 {
     (veh.friction_mep_pa + FRICTION_SPEED_PA * k * k) * factor * vd * rpm / 120.0
 }
 
+/// Brake mean effective pressure of a four-stroke engine giving `p_engine_w` at `rpm`,
+/// p_me = P_e / (V_d n / 2) with n in rev/s, MPa.
+fn bmep_mpa(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> f64 {
+    let swept_m3_per_s = veh.displacement_l * 1e-3 * rpm / 120.0;
+    p_engine_w / swept_m3_per_s * 1e-6
+}
+
 /// Fuel power of the engine giving brake power `p_engine_w` (≥ 0) at `rpm`, W, and its
 /// derivative in the brake power.
 pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> (f64, f64) {
-    let swept = veh.displacement_l * 1e-3 * rpm / 120.0; // m³/s
-    let bmep_mpa = p_engine_w / swept * 1e-6;
+    let bmep_mpa = bmep_mpa(veh, p_engine_w, rpm);
     let q = veh.enrichment_per_mpa;
     let fuel = (p_engine_w * (1.0 + q * bmep_mpa) + friction_w(veh, rpm)) / veh.marginal_efficiency;
     (fuel, (1.0 + 2.0 * q * bmep_mpa) / veh.marginal_efficiency)
@@ -192,8 +230,7 @@ pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> (f64, f64) {
 /// The Willans line's loss at high load, q p_me P_e, W of work (a part of
 /// [`fuel_power_w`]'s numerator, for the bookkeeping).
 pub fn enrichment_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> f64 {
-    let swept = veh.displacement_l * 1e-3 * rpm / 120.0;
-    veh.enrichment_per_mpa * p_engine_w / swept * 1e-6 * p_engine_w
+    veh.enrichment_per_mpa * bmep_mpa(veh, p_engine_w, rpm) * p_engine_w
 }
 
 /// Fuel power at idle with the accessories on, W.

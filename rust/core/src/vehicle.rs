@@ -229,6 +229,14 @@ impl Vehicle {
         self
     }
 
+    /// A Test Car List car: this vehicle (its test weight and coast-down road load) with
+    /// `engine` under `cal`, and the dynamometer's accessory load and drivetrain efficiency
+    /// of `cal` (the test runs with the air conditioning off, and the coast-down already
+    /// holds the driveline's spin losses).
+    pub fn test_car(self, cal: &Calibration, engine: Powertrain) -> Self {
+        Vehicle { accessory_w: cal.accessory_w, drivetrain_efficiency: cal.drivetrain_efficiency, ..self.with_powertrain(cal, engine) }
+    }
+
     /// First over top gear: the vehicle's own, or typical for its gear count.
     pub fn spread(&self) -> f64 {
         if self.gear_spread.is_nan() { default_gear_spread(self.gears) } else { self.gear_spread }

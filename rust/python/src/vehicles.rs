@@ -6,7 +6,7 @@ use pyo3::types::PyDict;
 use rbla_core::error::check_finite;
 use numpy::IntoPyArray;
 use rbla_core::fuel::{cycle_fuel_steps, StepFuel};
-use rbla_core::engine::{Calibration, GASOLINE};
+use rbla_core::engine::{CALIBRATION_FIELDS, GASOLINE};
 use rbla_core::vehicle::{Powertrain, VEHICLE_FIELDS};
 use rbla_core::Vehicle;
 
@@ -84,56 +84,16 @@ pub fn baseline<'py>(
     Ok(d)
 }
 
-/// The fields of a [`Calibration`], in order.
-const CALIBRATION_FIELDS: [&str; 15] = [
-    "marginal_efficiency",
-    "friction_mep_pa",
-    "friction_power_exponent",
-    "enrichment_per_mpa",
-    "engine_inertia_kgm2_per_l",
-    "idle_rpm",
-    "shift_rpm",
-    "shift_rpm_per_power",
-    "shift_rpm_per_mps2",
-    "launch_rpm",
-    "converter_lockup_mps",
-    "open_converter_efficiency",
-    "fuel_cut_speed_mps",
-    "accessory_w",
-    "drivetrain_efficiency",
-];
-
-fn calibration_slots(c: &mut Calibration) -> [&mut f64; 15] {
-    [
-        &mut c.marginal_efficiency,
-        &mut c.friction_mep_pa,
-        &mut c.friction_power_exponent,
-        &mut c.enrichment_per_mpa,
-        &mut c.engine_inertia_kgm2_per_l,
-        &mut c.idle_rpm,
-        &mut c.shift_rpm,
-        &mut c.shift_rpm_per_power,
-        &mut c.shift_rpm_per_mps2,
-        &mut c.launch_rpm,
-        &mut c.converter_lockup_mps,
-        &mut c.open_converter_efficiency,
-        &mut c.fuel_cut_speed_mps,
-        &mut c.accessory_w,
-        &mut c.drivetrain_efficiency,
-    ]
-}
-
 /// The gasoline calibration of the fuel model as a dict (rbla_core::engine::GASOLINE).
 pub fn gasoline_calibration() -> std::collections::HashMap<&'static str, f64> {
-    let mut c = GASOLINE;
-    CALIBRATION_FIELDS.into_iter().zip(calibration_slots(&mut c).map(|x| *x)).collect()
+    CALIBRATION_FIELDS.into_iter().map(|k| (k, GASOLINE.field(k).expect("a calibration field"))).collect()
 }
 
 /// A Test Car List car: `vehicle` (its mass and road load) with the gasoline engine and
 /// transmission `engine` (a dict of displacement_l, rated_power_w, rated_rpm, gears,
-/// top_gear_rpm_per_mps, converter: 1 with a torque converter, else 0) under the fitted calibration, or under `calibration` (a dict that
-/// replaces some of its fields: the fit's entry point), with the dynamometer's accessory
-/// load and drivetrain efficiency.
+/// top_gear_rpm_per_mps, converter: 1 with a torque converter, else 0) under the fitted
+/// calibration, or under `calibration` (a dict that replaces some of its fields: the fit's
+/// entry point); see `Vehicle::test_car`.
 #[pyfunction]
 #[pyo3(signature = (vehicle, engine, calibration=None))]
 pub fn test_car<'py>(
@@ -150,11 +110,10 @@ pub fn test_car<'py>(
     if let Some(c) = calibration {
         for k in c.keys() {
             let k: String = k.extract().map_err(|_| argument("calibration: keys must be strings"))?;
-            let i = CALIBRATION_FIELDS
-                .iter()
-                .position(|f| *f == k)
-                .ok_or_else(|| argument(format!("calibration.{k}: unknown; known: {}", CALIBRATION_FIELDS.join(", "))))?;
-            *calibration_slots(&mut cal)[i] = get(c, "calibration", &k)?;
+            let x = get(c, "calibration", &k)?;
+            if !cal.set_field(&k, x) {
+                return Err(argument(format!("calibration.{k}: unknown; known: {}", CALIBRATION_FIELDS.join(", "))));
+            }
         }
     }
     let e = |k| get(engine, "engine", k);
@@ -166,9 +125,7 @@ pub fn test_car<'py>(
         top_gear_rpm_per_mps: e("top_gear_rpm_per_mps")?,
         converter: e("converter")? != 0.0,
     };
-    let mut v = convert::vehicle(vehicle)?.with_powertrain(&cal, powertrain);
-    v.accessory_w = cal.accessory_w;
-    v.drivetrain_efficiency = cal.drivetrain_efficiency;
+    let v = convert::vehicle(vehicle)?.test_car(&cal, powertrain);
     v.validate()?;
     vehicle_dict(py, &v)
 }

@@ -55,8 +55,6 @@ def _problem(settings: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
-    import json
-
     from rich.console import Console
 
     from .optimize import optimize
@@ -67,18 +65,11 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     with progress(console, quiet=quiet) as bar:
         r = optimize(args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]),
                      out=args.out, algorithm=args.algorithm, progress=bar, **_problem(settings, params))
-    s = r.summary
-    if args.json:
-        print(json.dumps({**s, "out": str(args.out)}, default=str))
-    elif not args.quiet:
-        print_optimize_summary(console, s, args.out)
-    return 0
+    return _said(args, console, r.summary, print_optimize_summary)
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     """`grid` and `sample`: merge --spec, flags and defaults (flags win), run, report."""
-    import json
-
     from rich.console import Console
 
     from .sweep import METHODS, grid, plan, sample
@@ -129,11 +120,17 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             client.close()
             if cluster is not None:
                 cluster.close()
-    s = result.summary
+    return _said(args, console, result.summary, print_summary)
+
+
+def _said(args: argparse.Namespace, console: Any, summary: dict[str, Any], show: Any) -> int:
+    """A run's summary as one JSON line (--json), or shown (unless --quiet); exit 0."""
+    import json
+
     if args.json:
-        print(json.dumps({**s, "out": str(args.out)}, default=str))
+        print(json.dumps({**summary, "out": str(args.out)}, default=str))
     elif not args.quiet:
-        print_summary(console, s, args.out)
+        show(console, summary, args.out)
     return 0
 
 

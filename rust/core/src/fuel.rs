@@ -141,9 +141,10 @@ impl FuelTable {
     /// Tabulates from the base mass to `extra_kg` above it in `points` steps.
     pub fn new(v: &Vehicle, steps: &Steps, extra_kg: f64, points: usize) -> FuelTable {
         let masses_kg: Vec<f64> = (0..points).map(|i| v.mass_kg + extra_kg * i as f64 / (points - 1) as f64).collect();
-        let fuel_j = masses_kg.iter().map(|&m| cycle_fuel(v, steps, m).fuel_j).collect();
         let mut per_step = Vec::with_capacity(steps.len());
         let base = cycle_fuel_steps(v, steps, v.mass_kg, Some(&mut per_step));
+        // the first point is the base mass itself
+        let fuel_j = std::iter::once(base.fuel_j).chain(masses_kg[1..].iter().map(|&m| cycle_fuel(v, steps, m).fuel_j)).collect();
         FuelTable { base, masses_kg, fuel_j, launch: LaunchMargin::new(&per_step) }
     }
 

@@ -30,8 +30,8 @@ def main() -> None:
         cycle, measured = measured_trace(name)
         predicted = rs.baseline(car, cycle, per_step=True)["step_fuel_j"]
         err = 100 * (predicted.sum() / measured.sum() - 1)
-        miles = cycle.distance_m / 1609.344
-        gal = 33.7 * 3.6e6
+        miles = cycle.distance_m / rs._core.UNITS["M_PER_MILE"]
+        gal = car["fuel_kwh_per_gal"] * rs._core.UNITS["J_PER_KWH"]  # J per gallon
         print(f"  {name:9s} {miles:5.2f} mi  measured {measured.sum() / MJ:6.2f} MJ ({miles * gal / measured.sum():4.1f} mpg)"
               f"  predicted {predicted.sum() / MJ:6.2f} MJ ({miles * gal / predicted.sum():4.1f} mpg)  {err:+5.1f}%")
         curves.append((name, cycle, np.cumsum(measured), np.cumsum(predicted)))

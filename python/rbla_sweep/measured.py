@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from importlib import resources
 from typing import Any
 
+import numpy as np
 import polars as pl
 
 from . import _core
@@ -33,14 +34,14 @@ TRACE_COLUMNS = {"Time[s]": "time_s", "Dyno_Spd[mph]": "speed_mph"}
 # the traces carry no road load: the MY2022 Camry XLE/XSE row at 3,625 lb, the nearest
 # stated one (same platform and powertrain family; PROVENANCE.md)
 TRACE_CAR = "testcar:520"
-CM3_PER_GAL = 3785.411784
 # EPA transmission codes (PROVENANCE.md): automatic, semi-automatic, automated manual,
 # manual, continuously variable
 TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
 # measured column of each cycle the model is held to (hot UDDS: no cold start in the model)
 MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
 
-N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP = (_core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB", "W_PER_HP"))
+N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP, J_PER_KWH, L_PER_GAL = (
+    _core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB", "W_PER_HP", "J_PER_KWH", "L_PER_GAL"))  # units.rs
 _NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_lbf_per_mph2", "displacement_l",
             "rated_hp", "gears", "n_v_ratio")
 CONTINUOUS = ("CVT", "SCV", "AV", "AV-S")  # continuously variable: no fixed ratios
@@ -170,18 +171,16 @@ def resolve_test_car(spec: str) -> dict[str, Any]:
     return test_car_vehicle(match.row(0, named=True))
 
 
-def measured_trace(name: str) -> tuple[Cycle, Any]:
+def measured_trace(name: str) -> tuple[Cycle, np.ndarray]:
     """One of the Camry's :data:`TRACES`: its speed trace as a cycle, and the fuel it
     burned in each step (step i from sample i to i + 1, the flow's trapezoid), J of the
     certification fuel (33.7 kWh per gallon, as the model counts it)."""
-    import numpy as np
-
     if name not in TRACES:
         raise ArgumentError(f"trace {name!r}: unknown; known: {', '.join(TRACES)}")
     with resources.as_file(resources.files("rbla_sweep").joinpath(f"data/measured/{TRACES[name]}")) as path:
         cycle = Cycle.from_csv(path, columns=TRACE_COLUMNS)
         flow = pl.read_csv(path)["Eng_FuelFlow_Direct_DI[ccps]"].to_numpy()  # cm³/s
-    j_per_cm3 = _core.vehicle_preset("midsize-sedan")["fuel_kwh_per_gal"] * 3.6e6 / CM3_PER_GAL
+    j_per_cm3 = _core.vehicle_preset("midsize-sedan")["fuel_kwh_per_gal"] * J_PER_KWH / (L_PER_GAL * 1e3)
     step_j = 0.5 * (flow[1:] + flow[:-1]) * np.diff(cycle.time_s) * j_per_cm3
     return Cycle(name, cycle.time_s, cycle.speed_mps, cycle.grade_rad), step_j
 

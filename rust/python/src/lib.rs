@@ -25,7 +25,7 @@ use rbla_core::feasibility::check_names;
 use rbla_core::objectives::{COMBINED_WEIGHTS, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use rbla_core::spring::{SpringType, ThetaLimit};
 use rbla_core::vehicle::VEHICLE_FIELDS;
-use rbla_core::units::{KG_PER_LB, MPS_PER_MPH, N_PER_LBF, W_PER_HP};
+use rbla_core::units::{J_PER_KWH, KG_PER_LB, L_PER_GAL, MPS_PER_MPH, M_PER_MILE, N_PER_LBF, W_PER_HP};
 use rbla_core::PARAMETERS;
 
 #[pymodule]
@@ -42,7 +42,15 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CYCLE_COLUMNS", CYCLE_COLUMNS.iter().map(|c| c.name).collect::<Vec<_>>())?;
     m.add("COMBINED_WEIGHTS", COMBINED_WEIGHTS.to_vec())?;
     m.add("VEHICLE_FIELDS", VEHICLE_FIELDS.to_vec())?;
-    let units = [("KG_PER_LB", KG_PER_LB), ("MPS_PER_MPH", MPS_PER_MPH), ("N_PER_LBF", N_PER_LBF), ("W_PER_HP", W_PER_HP)];
+    let units = [
+        ("KG_PER_LB", KG_PER_LB),
+        ("MPS_PER_MPH", MPS_PER_MPH),
+        ("N_PER_LBF", N_PER_LBF),
+        ("W_PER_HP", W_PER_HP),
+        ("J_PER_KWH", J_PER_KWH),
+        ("L_PER_GAL", L_PER_GAL),
+        ("M_PER_MILE", M_PER_MILE),
+    ];
     m.add("GASOLINE_CALIBRATION", vehicles::gasoline_calibration())?;
     m.add("UNITS", units.into_iter().collect::<std::collections::HashMap<_, _>>())?;
     m.add("SPRING_TYPES", SpringType::ALL.iter().map(|t| t.name()).collect::<Vec<_>>())?;

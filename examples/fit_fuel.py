@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import least_squares, minimize
 
 from rbla_sweep import _core
-from rbla_sweep.measured import error_table, test_cars
+from rbla_sweep.measured import error_table, error_text, test_cars
 from rbla_sweep.measured import test_car_errors as car_errors
 
 # (name, lower bound, upper bound): physical ranges, not fitting conveniences
@@ -75,14 +75,6 @@ def residuals(errors) -> np.ndarray:
     return np.log1p(e / 100)
 
 
-def table(errors) -> str:
-    lines = ["cycle   cars  median error  median |error|  90th pct |error|"]
-    for r in error_table(errors).iter_rows(named=True):
-        lines.append(f"{r['cycle']:6s} {r['cars']:5d}  {r['median_error_pct']:+11.1f}%  {r['median_abs_error_pct']:13.1f}%  "
-                     f"{r['p90_abs_error_pct']:15.1f}%")
-    return "\n".join(lines)
-
-
 # where the fit starts (the values of a first fit of the same model, rounded), so that
 # running the script again gives the same result whatever is shipped
 START = {"marginal_efficiency": 0.45, "friction_mep_pa": 144e3, "friction_power_exponent": 0.5,
@@ -97,7 +89,7 @@ def main() -> None:
     shipped = dict(_core.GASOLINE_CALIBRATION)
     errors = car_errors(cars)
     print("shipped calibration:")
-    print(table(errors))
+    print(error_text(errors))
     for reason in sorted(errors["skipped"].drop_nulls().unique()):
         print(f"  skipped: {reason}")
     if "--evaluate" in sys.argv:
@@ -117,7 +109,7 @@ def main() -> None:
 
     fit = least_squares(f, x0, bounds=(lo, hi), loss=LOSS, diff_step=1e-3, x_scale=(hi - lo))
     print(f"\nleast squares ({fit.nfev} evaluations, status {fit.status}):")
-    print(table(car_errors(cars, {**held, **dict(zip(names, fit.x))})))
+    print(error_text(car_errors(cars, {**held, **dict(zip(names, fit.x))})))
 
     # then on what the model is judged by: each cycle's median and 90th percentile |error|
     # against the targets (5% and 12%), Nelder-Mead from the scanned start and from the
@@ -142,7 +134,7 @@ def main() -> None:
         bound = next(((lo_, hi_) for m, lo_, hi_ in BOUNDS if m == n), None)
         at = " (at its bound)" if bound and (np.isclose(value, bound[0]) or np.isclose(value, bound[1])) else ""
         print(f"  {n:28s} {value:12.4g}   shipped {shipped[n]:10.4g}{at}")
-    print(table(car_errors(cars, found)))
+    print(error_text(car_errors(cars, found)))
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 
-from rbla_sweep.measured import error_table
+from rbla_sweep.measured import error_text
 from rbla_sweep.measured import test_car_errors as car_errors
 
 
@@ -19,12 +19,10 @@ def main() -> None:
     errors = car_errors()
     if "--cars" in sys.argv:
         for r in errors.iter_rows(named=True):
-            print(f"{r['make'] + ' ' + r['model']:40s} {r['cycle']:6s} {r['measured_mpg']:5.1f} -> {r['predicted_mpg']:5.1f} "
-                  f"({r['error_pct']:+5.1f}%)")
-    print("cycle   cars  median error  median |error|  90th pct |error|   (predicted / measured - 1)")
-    for r in error_table(errors).iter_rows(named=True):
-        print(f"{r['cycle']:6s} {r['cars']:5d}  {r['median_error_pct']:+11.1f}%  {r['median_abs_error_pct']:13.1f}%  "
-              f"{r['p90_abs_error_pct']:15.1f}%")
+            car = f"{r['make'] + ' ' + r['model']:40s} {r['cycle']:6s} {r['measured_mpg']:5.1f}"
+            print(f"{car} skipped: {r['skipped']}" if r["skipped"] is not None else
+                  f"{car} -> {r['predicted_mpg']:5.1f} ({r['error_pct']:+5.1f}%)")
+    print(error_text(errors))
 
 
 if __name__ == "__main__":

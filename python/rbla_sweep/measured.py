@@ -24,7 +24,8 @@ from . import _core
 from ._core import ArgumentError
 from .cycles import Cycle
 
-__all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "resolve_test_car", "measured_trace",
+__all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "error_text", "resolve_test_car",
+           "measured_trace",
            "TRANSMISSIONS", "MEASURED", "TRACES", "TRACE_CAR"]
 
 FILE = "data/vehicles/epa_test_cars_2022.csv"
@@ -147,6 +148,15 @@ def error_table(errors: pl.DataFrame) -> pl.DataFrame:
         pl.col("error_pct").abs().median().alias("median_abs_error_pct"),
         pl.col("error_pct").abs().quantile(0.9, "linear").alias("p90_abs_error_pct"),
     )
+
+
+def error_text(errors: pl.DataFrame) -> str:
+    """:func:`error_table` as text, a line per cycle under a header."""
+    lines = ["cycle   cars  median error  median |error|  90th pct |error|   (predicted / measured - 1)"]
+    for r in error_table(errors).iter_rows(named=True):
+        lines.append(f"{r['cycle']:6s} {r['cars']:5d}  {r['median_error_pct']:+11.1f}%  {r['median_abs_error_pct']:13.1f}%  "
+                     f"{r['p90_abs_error_pct']:15.1f}%")
+    return "\n".join(lines)
 
 
 def resolve_test_car(spec: str) -> dict[str, Any]:

@@ -101,8 +101,10 @@ pub fn simulate_valid(
 ) -> Result<()> {
     let batch = &valid.0;
     check_finite("wheel_radius_m", wheel_radius_m, true)?;
+    // one branch-free pass; the search for the culprit only on failure
     let lightest = batch.mass_kg.iter().fold(f64::INFINITY, |a, &m| a.min(m));
-    if let Some(i) = (lightest < cyc.min_mass_kg).then(|| batch.mass_kg.iter().position(|&m| m < cyc.min_mass_kg)).flatten() {
+    if lightest < cyc.min_mass_kg {
+        let i = batch.mass_kg.iter().position(|&m| m < cyc.min_mass_kg).expect("a mass below the bound");
         let why = format!("below the {} kg the cycle was prepared for", cyc.min_mass_kg);
         return Err(Error::arg(&format!("mass_kg[{i}]"), batch.mass_kg[i], &why));
     }

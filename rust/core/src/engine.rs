@@ -40,7 +40,7 @@
 use crate::vehicle::Vehicle;
 
 /// The engine delivers at most this share of the power on the line through rated power
-/// at rated speed; the shift rule keeps that margin.
+/// at rated speed; the shift rule keeps that margin (assumed, not fitted).
 pub const POWER_RESERVE: f64 = 0.9;
 /// The speed term of friction mean effective pressure, Pa per (1000 rpm)² (the Barnes-Moss
 /// correlation, Heywood 1988, chapter 13).

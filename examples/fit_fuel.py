@@ -36,6 +36,7 @@ BOUNDS = [
     ("enrichment_per_mpa", 0.0, 0.5),
     ("engine_inertia_kgm2_per_l", 0.0, 0.12),   # engine, flywheel and converter
     ("shift_rpm", 700.0, 1600.0),
+    ("manual_shift_rpm", 700.0, 2500.0),        # a driver upshifts later than a controller
     ("shift_rpm_per_power", 0.0, 3000.0),
     ("shift_rpm_per_mps2", 0.0, 2000.0),
     ("launch_rpm", 900.0, 2000.0),
@@ -79,6 +80,7 @@ def residuals(errors) -> np.ndarray:
 # running the script again gives the same result whatever is shipped
 START = {"marginal_efficiency": 0.45, "friction_mep_pa": 144e3, "friction_power_exponent": 0.5,
          "enrichment_per_mpa": 0.12, "engine_inertia_kgm2_per_l": 0.12, "shift_rpm": 1140.0,
+         "manual_shift_rpm": 1450.0,
          "shift_rpm_per_power": 970.0, "shift_rpm_per_mps2": 1000.0, "launch_rpm": 1330.0,
          "converter_lockup_mps": 8.0, "open_converter_efficiency": 0.92, "fuel_cut_speed_mps": 4.0,
          "accessory_w": 800.0, "drivetrain_efficiency": 0.98}

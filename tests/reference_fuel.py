@@ -48,7 +48,10 @@ def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None):
         gear_rpm = rpm[np.arange(len(vb)), highest]
     rpm = np.maximum(gear_rpm, v["launch_rpm"])
     sr = np.maximum(gear_rpm / rpm, 1e-6)
-    eta_launch = np.minimum(sr * (2 - sr), np.where(vb < v["converter_lockup_mps"], v["open_converter_efficiency"], 1.0))
+    if v["converter"]:
+        eta_launch = np.minimum(sr * (2 - sr), np.where(vb < v["converter_lockup_mps"], v["open_converter_efficiency"], 1.0))
+    else:  # a friction clutch passes its torque unchanged
+        eta_launch = sr
 
     vd = v["displacement_l"] * 1e-3
 

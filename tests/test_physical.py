@@ -39,7 +39,9 @@ def test_fuel_bookkeeping_closes(vehicle, cycle):
     assert b["distance_m"] == pytest.approx(c.distance_m, rel=1e-12)
 
 
-@pytest.mark.parametrize("vehicle", ["midsize-sedan", "compact-car", "city-bus", "testcar:0", "testcar:TOYOTA CAMRY XLE/XSE"])
+# an automatic, a CVT, a diesel, an automated manual, the Camry and a manual
+@pytest.mark.parametrize("vehicle", ["midsize-sedan", "compact-car", "city-bus", "testcar:0", "testcar:TOYOTA CAMRY XLE/XSE",
+                                     "thesis-sedan"])
 @pytest.mark.parametrize("cycle", ["udds", "us06", "nycc"])
 def test_fuel_model_matches_the_numpy_reference_step_by_step(vehicle, cycle):
     v, c = resolve_vehicle(vehicle), rs.Cycle.builtin(cycle)

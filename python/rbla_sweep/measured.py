@@ -47,6 +47,7 @@ _NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_
             "rated_hp", "gears", "n_v_ratio")
 CONTINUOUS = ("CVT", "SCV", "AV", "AV-S")  # continuously variable: no fixed ratios
 NO_CONVERTER = ("M", "AM", "AMS")  # a clutch, not a torque converter
+MANUAL = ("M",)  # shifted by the driver
 # The list gives no rated speed: one for every car, the rated speed of a typical gasoline
 # engine (used only by the shift rule's power reserve)
 RATED_RPM = 6000.0
@@ -104,7 +105,7 @@ def test_car_vehicle(row: Mapping[str, Any], calibration: Mapping[str, float] | 
             "coastdown_c_n_per_mps2": x["target_c_lbf_per_mph2"] * N_PER_LBF / MPS_PER_MPH**2}
     engine = {"displacement_l": x["displacement_l"], "rated_power_w": x["rated_hp"] * W_PER_HP, "rated_rpm": RATED_RPM,
               "gears": 0.0 if continuous else x["gears"], "top_gear_rpm_per_mps": x["n_v_ratio"] / MPS_PER_MPH,
-              "converter": 0.0 if transmission in NO_CONVERTER else 1.0}
+              "converter": 0.0 if transmission in NO_CONVERTER else 1.0, "manual": 1.0 if transmission in MANUAL else 0.0}
     try:
         # the core checks every field (a road load that turns negative, ...)
         v = _core.test_car(base, engine, None if calibration is None else dict(calibration))

@@ -52,7 +52,7 @@ def baseline(vehicle: str | dict[str, Any] = "midsize-sedan", cycle: Cycle | str
     --------
     >>> import rbla_sweep as rs
     >>> round(rs.baseline("midsize-sedan", "hwfet")["mpg"], 1)
-    45.4
+    45.1
     """
     veh = resolve_vehicle(vehicle)
     cyc = resolve(cycle)

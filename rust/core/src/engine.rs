@@ -10,14 +10,18 @@
 //!   power (`shift_rpm_per_power` at rated power) and the acceleration
 //!   (`shift_rpm_per_mps2`) the way a part-throttle upshift line moves with the pedal, and
 //!   fast enough to give the power on a line through rated power at rated speed with a
-//!   [`POWER_RESERVE`].
+//!   [`POWER_RESERVE`]. A manual gearbox is shifted by the driver, who follows the
+//!   maker's recommended shift speeds on the dynamometer (40 CFR 86.128: the test runs
+//!   manuals at the shift points the maker gives the buyer), later than an automatic's
+//!   controller upshifts: the same rule from `manual_shift_rpm`.
 //! - **Launch.** Below the speed where first gear turns the engine at `launch_rpm`, the
-//!   engine runs at `launch_rpm` and the torque converter slips: at speed ratio
-//!   s = ω_in / ω_engine its efficiency is s (2 − s), a torque ratio falling linearly from 2
-//!   at stall to 1 at coupling (the textbook converter characteristic, e.g. Guzzella and
-//!   Sciarretta, *Vehicle Propulsion Systems*, 3rd ed., 2013, chapter 3). Below
-//!   `converter_lockup_mps` the converter runs open, at `open_converter_efficiency` at
-//!   best (no converter, for manuals and automated manuals: a lock-up speed of 0).
+//!   engine runs at `launch_rpm` and the torque converter or the clutch slips, at speed
+//!   ratio s = ω_in / ω_engine. A converter's efficiency is then s (2 − s), a torque ratio
+//!   falling linearly from 2 at stall to 1 at coupling (the textbook converter
+//!   characteristic, e.g. Guzzella and Sciarretta, *Vehicle Propulsion Systems*, 3rd ed.,
+//!   2013, chapter 3), and below `converter_lockup_mps` the converter runs open, at
+//!   `open_converter_efficiency` at best. A slipping friction clutch (manuals and
+//!   automated manuals, `converter` 0) passes its torque unchanged: efficiency s.
 //! - **Engine.** A Willans line in mean effective pressure (the Willans approximation of
 //!   Guzzella and Sciarretta's chapter 3; Heywood, *Internal Combustion Engine
 //!   Fundamentals*, 1988, chapter 13 on friction):
@@ -108,6 +112,8 @@ calibration!(
     engine_inertia_kgm2_per_l,
     idle_rpm,
     shift_rpm,
+    /// `shift_rpm` of a manual gearbox, shifted by the driver
+    manual_shift_rpm,
     shift_rpm_per_power,
     shift_rpm_per_mps2,
     launch_rpm,
@@ -126,19 +132,20 @@ calibration!(
 /// states, rounded; the idle speed (750 rpm) is set, not fitted. The Willans slope and η_dt
 /// end at their upper bounds (0.45, 0.98), the accessory load near its (800 W).
 pub const GASOLINE: Calibration = Calibration {
-    marginal_efficiency: 0.4496,
-    friction_mep_pa: 126.1e3,
-    friction_power_exponent: 0.507,
-    enrichment_per_mpa: 0.141,
-    engine_inertia_kgm2_per_l: 0.118,
+    marginal_efficiency: 0.45,
+    friction_mep_pa: 132.0e3,
+    friction_power_exponent: 0.5167,
+    enrichment_per_mpa: 0.1412,
+    engine_inertia_kgm2_per_l: 0.1195,
     idle_rpm: 750.0,
-    shift_rpm: 1182.0,
-    shift_rpm_per_power: 892.0,
-    shift_rpm_per_mps2: 1140.0,
-    launch_rpm: 1246.0,
-    converter_lockup_mps: 8.0,
-    open_converter_efficiency: 0.815,
-    fuel_cut_speed_mps: 8.0,
+    shift_rpm: 1114.0,
+    manual_shift_rpm: 1429.0,
+    shift_rpm_per_power: 1031.0,
+    shift_rpm_per_mps2: 1059.0,
+    launch_rpm: 1332.0,
+    converter_lockup_mps: 10.0,
+    open_converter_efficiency: 0.8013,
+    fuel_cut_speed_mps: 6.0,
     accessory_w: 795.0,
     drivetrain_efficiency: 0.98,
 };
@@ -155,6 +162,7 @@ pub const DIESEL: Calibration = Calibration {
     engine_inertia_kgm2_per_l: 0.25,
     idle_rpm: 650.0,
     shift_rpm: 1000.0,
+    manual_shift_rpm: 1000.0,
     shift_rpm_per_power: 600.0,
     shift_rpm_per_mps2: 200.0,
     launch_rpm: 900.0,
@@ -199,8 +207,13 @@ pub fn operating_point(veh: &Vehicle, v_mps: f64, a_mps2: f64, p_wheel_w: f64) -
     };
     let rpm = gear_rpm.max(veh.launch_rpm);
     let s = (gear_rpm / rpm).max(1e-6);
-    let open = if v_mps < veh.converter_lockup_mps { veh.open_converter_efficiency } else { 1.0 };
-    OperatingPoint { rpm, launch_efficiency: (s * (2.0 - s)).min(open) }
+    let launch_efficiency = if veh.converter == 0.0 {
+        s
+    } else {
+        let open = if v_mps < veh.converter_lockup_mps { veh.open_converter_efficiency } else { 1.0 };
+        (s * (2.0 - s)).min(open)
+    };
+    OperatingPoint { rpm, launch_efficiency }
 }
 
 /// Friction and pumping power of the engine turning at `rpm`, W.
@@ -241,6 +254,7 @@ pub fn idle_fuel_w(veh: &Vehicle) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vehicle::Powertrain;
 
     #[test]
     fn the_highest_gear_that_keeps_the_engine_above_the_shift_line() {
@@ -259,6 +273,25 @@ mod tests {
             assert!(rpm >= last);
             last = rpm;
         }
+    }
+
+    #[test]
+    fn a_slipping_clutch_passes_its_torque_and_a_driver_shifts_later() {
+        let automatic = Vehicle::preset("midsize-sedan").unwrap();
+        let mut clutch = automatic.clone();
+        clutch.converter = 0.0;
+        // creeping at a speed ratio s: the converter multiplies torque, the clutch does not
+        let (a, c) = (operating_point(&automatic, 0.5, 1.0, 2e3), operating_point(&clutch, 0.5, 1.0, 2e3));
+        let s = 0.5 * automatic.top_gear_rpm_per_mps * automatic.spread() / automatic.launch_rpm;
+        assert!((c.launch_efficiency - s).abs() < 1e-12 && c.launch_efficiency < a.launch_efficiency, "{c:?} {a:?}");
+        let powertrain = |manual| Powertrain {
+            displacement_l: 2.0, rated_power_w: 100e3, rated_rpm: 6000.0, gears: 6.0, top_gear_rpm_per_mps: 60.0,
+            converter: false, manual,
+        };
+        let manual = automatic.clone().test_car(&GASOLINE, powertrain(true));
+        let automated = automatic.test_car(&GASOLINE, powertrain(false));
+        assert_eq!((manual.shift_rpm, automated.shift_rpm), (GASOLINE.manual_shift_rpm, GASOLINE.shift_rpm));
+        assert!(operating_point(&manual, 12.0, 0.0, 5e3).rpm > operating_point(&automated, 12.0, 0.0, 5e3).rpm);
     }
 
     #[test]

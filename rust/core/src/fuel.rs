@@ -1,6 +1,6 @@
 //! The base vehicle's fuel over a cycle (MODEL.md section 7, the fuel model): wheel work
 //! from the road load and the inertia of the vehicle and its wheels, through the
-//! drivetrain (η_dt, and the torque converter while it slips at launch) to an engine whose
+//! drivetrain (η_dt, and the torque converter or clutch while it slips at launch) to an engine whose
 //! fuel depends on its speed and load ([`crate::engine`]), fuel cut while the wheels need
 //! no work, idle fuel at stops, an accessory load while the engine runs.
 //!
@@ -28,7 +28,7 @@ pub struct FuelUse {
     /// brake work of the engine: for the wheels, the launch slip, its own inertia and the
     /// accessories
     pub engine_work_j: f64,
-    /// work lost in the torque converter while it slips at launch
+    /// work lost in the torque converter or the clutch while it slips at launch
     pub launch_loss_j: f64,
     /// work spinning up the engine's own inertia
     pub inertia_j: f64,

@@ -64,10 +64,11 @@ pub struct Vehicle {
     pub shift_rpm: f64,
     pub shift_rpm_per_power: f64,
     pub shift_rpm_per_mps2: f64,
-    /// engine speed while the torque converter slips at launch, rpm
+    /// engine speed while the torque converter or the clutch slips at launch, rpm
     pub launch_rpm: f64,
-    /// below this speed the torque converter runs open (0: no converter), at this
-    /// efficiency
+    /// 1 for a torque converter, 0 for a friction clutch (manuals and automated manuals)
+    pub converter: f64,
+    /// below this speed a torque converter runs open, at this efficiency
     pub converter_lockup_mps: f64,
     pub open_converter_efficiency: f64,
     /// below this speed a decelerating car idles instead of cutting fuel, m/s
@@ -135,6 +136,7 @@ vehicle_fields!(
     shift_rpm_per_power,
     shift_rpm_per_mps2,
     launch_rpm,
+    converter,
     converter_lockup_mps,
     open_converter_efficiency,
     fuel_cut_speed_mps,
@@ -152,6 +154,8 @@ pub struct Powertrain {
     pub top_gear_rpm_per_mps: f64,
     /// a torque converter (automatics and most CVTs; not manuals or automated manuals)
     pub converter: bool,
+    /// shifted by the driver (a manual gearbox), not by a controller
+    pub manual: bool,
 }
 
 impl Vehicle {
@@ -162,7 +166,7 @@ impl Vehicle {
     /// 1.9 m², C_rr 0.009, 500 W accessories, η_dt 0.85, a 1.6 L 80 kW engine with a 5-speed
     /// manual gearbox at 30 rpm/mph in top gear (assumed).
     pub fn thesis_sedan() -> Self {
-        let engine = Powertrain { displacement_l: 1.6, rated_power_w: 80e3, rated_rpm: 6000.0, gears: 5.0, top_gear_rpm_per_mps: 67.0, converter: false };
+        let engine = Powertrain { displacement_l: 1.6, rated_power_w: 80e3, rated_rpm: 6000.0, gears: 5.0, top_gear_rpm_per_mps: 67.0, converter: false, manual: true };
         Vehicle {
             name: "thesis-sedan".into(),
             mass_kg: 907.2,
@@ -197,6 +201,7 @@ impl Vehicle {
             shift_rpm_per_power: f64::NAN,
             shift_rpm_per_mps2: f64::NAN,
             launch_rpm: f64::NAN,
+            converter: f64::NAN,
             converter_lockup_mps: f64::NAN,
             open_converter_efficiency: f64::NAN,
             fuel_cut_speed_mps: f64::NAN,
@@ -219,11 +224,12 @@ impl Vehicle {
         self.enrichment_per_mpa = cal.enrichment_per_mpa;
         self.engine_inertia_kgm2 = cal.engine_inertia_kgm2_per_l * engine.displacement_l;
         self.idle_rpm = cal.idle_rpm;
-        self.shift_rpm = cal.shift_rpm;
+        self.shift_rpm = if engine.manual { cal.manual_shift_rpm } else { cal.shift_rpm };
         self.shift_rpm_per_power = cal.shift_rpm_per_power;
         self.shift_rpm_per_mps2 = cal.shift_rpm_per_mps2;
         self.launch_rpm = cal.launch_rpm;
-        self.converter_lockup_mps = if engine.converter { cal.converter_lockup_mps } else { 0.0 };
+        self.converter = if engine.converter { 1.0 } else { 0.0 };
+        self.converter_lockup_mps = cal.converter_lockup_mps;
         self.open_converter_efficiency = cal.open_converter_efficiency;
         self.fuel_cut_speed_mps = cal.fuel_cut_speed_mps;
         self
@@ -291,6 +297,7 @@ impl Vehicle {
             gears,
             top_gear_rpm_per_mps,
             converter: true,
+            manual: false,
         };
         vec![
             Vehicle::thesis_sedan(),
@@ -301,7 +308,7 @@ impl Vehicle {
                 (0.326, 0.82, 4.0),
                 (0.875, 700.0),
                 (&GASOLINE, engine(2.5, 130.5e3, 6000.0, 6.0, 74.0), gas),
-                31.8,
+                31.5,
             ),
             Vehicle::road(
                 "compact-car",
@@ -310,7 +317,7 @@ impl Vehicle {
                 (0.31, 0.7, 4.0),
                 (0.88, 500.0),
                 (&GASOLINE, engine(1.8, 103e3, 6400.0, 0.0, 51.0), gas),
-                44.6,
+                43.5,
             ),
             Vehicle::road(
                 "suv",
@@ -319,7 +326,7 @@ impl Vehicle {
                 (0.37, 1.2, 4.0),
                 (0.85, 900.0),
                 (&GASOLINE, engine(3.5, 210e3, 6300.0, 8.0, 56.0), gas),
-                22.7,
+                22.5,
             ),
             Vehicle::road(
                 "delivery-van",
@@ -328,7 +335,7 @@ impl Vehicle {
                 (0.36, 1.5, 4.0),
                 (0.85, 1200.0),
                 (&GASOLINE, engine(3.5, 205e3, 6000.0, 10.0, 63.0), gas),
-                16.2,
+                15.9,
             ),
             Vehicle::road(
                 "city-bus",
@@ -402,6 +409,9 @@ impl Vehicle {
         }
         if !(self.open_converter_efficiency > 0.0 && self.open_converter_efficiency <= 1.0) {
             return Err(Error::arg("vehicle.open_converter_efficiency", self.open_converter_efficiency, "must lie in (0, 1]"));
+        }
+        if !(self.converter == 0.0 || self.converter == 1.0) {
+            return Err(Error::arg("vehicle.converter", self.converter, "must be 1 (a torque converter) or 0 (a friction clutch)"));
         }
         if !(self.gears >= 0.0 && self.gears <= 20.0 && self.gears.fract() == 0.0) {
             return Err(Error::arg("vehicle.gears", self.gears, "must be a whole number from 0 (continuously variable) to 20"));

@@ -91,7 +91,8 @@ pub fn gasoline_calibration() -> std::collections::HashMap<&'static str, f64> {
 
 /// A Test Car List car: `vehicle` (its mass and road load) with the gasoline engine and
 /// transmission `engine` (a dict of displacement_l, rated_power_w, rated_rpm, gears,
-/// top_gear_rpm_per_mps, converter: 1 with a torque converter, else 0) under the fitted
+/// top_gear_rpm_per_mps, converter: 1 with a torque converter, else 0; manual: 1 for a
+/// gearbox the driver shifts, else 0) under the fitted
 /// calibration, or under `calibration` (a dict that replaces some of its fields: the fit's
 /// entry point); see `Vehicle::test_car`.
 #[pyfunction]
@@ -124,6 +125,7 @@ pub fn test_car<'py>(
         gears: e("gears")?,
         top_gear_rpm_per_mps: e("top_gear_rpm_per_mps")?,
         converter: e("converter")? != 0.0,
+        manual: e("manual")? != 0.0,
     };
     let v = convert::vehicle(vehicle)?.test_car(&cal, powertrain);
     v.validate()?;

@@ -25,7 +25,7 @@ import numpy as np
 import rbla_sweep as rs
 
 THESIS = dict(params={"spring_type": rs.Dimension(values=("extension",)), "n_springs": rs.Dimension(values=(1,))},
-              stress_model="thesis", objectives=[("mpg_gain_pct", "max")])
+              stress_model="thesis", objectives=[("mpg_gain_pct", "max")], model="thesis", vehicle="thesis-sedan")
 
 
 def minimised(df, objs):

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import sys
 
-import polars as pl
 
 import rbla_sweep as rs
 
@@ -41,7 +40,8 @@ def table(n: int) -> list[str]:
         only = dict([rs.space.parse_param(f"spring_type={t}", rs.DEFAULT_SPACE)])
         cells = []
         for model in MODELS:
-            r = rs.sample(n, method="sobol", seed=0, params=only, stress_model=model, keep="feasible", fatigue=False)
+            r = rs.sample(n, method="sobol", seed=0, params=only, stress_model=model, keep="feasible", fatigue=False,
+                          model="thesis", vehicle="thesis-sedan")
             assert r.designs is not None
             best = r.designs.sort("energy_density_j_per_kg", descending=True).row(0, named=True)
             b = bound(t, best["allowable_stress_pa"], best["material"])

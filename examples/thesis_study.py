@@ -23,6 +23,8 @@ import sys
 import rbla_sweep as rs
 
 THESIS_GAIN_PCT = 100 * (29.7 / 27.4 - 1)  # +8.4 %
+# the thesis' car and metric (eqs. 5.5-5.6), which the defaults are not
+CAR = dict(vehicle="thesis-sedan", model="thesis")
 
 
 STEEL_SHEAR_LIMIT_PA = 500e6  # the thesis' endurance limit
@@ -37,12 +39,12 @@ def printed() -> None:
     bound = STEEL_SHEAR_LIMIT_PA**2 / (4 * m["shear_modulus_pa"] * m["density_kgm3"])
     for stress_model in ("thesis", "material"):
         for policy in ("lockup", "ideal"):
-            r = rs.evaluate_design(d, stress_model=stress_model, policy=policy)
+            r = rs.evaluate_design(d, stress_model=stress_model, policy=policy, **CAR)
             label = f"printed design, {policy}, {stress_model} checks"
             print(f"{label:44s} {r['mpg_gain_pct']:+6.2f} %  {r['mpg']:5.2f} mpg  RBLA {r['rbla_mass_kg']:6.1f} kg "
                   f"(springs {r['spring_mass_kg']:6.1f} kg)  E_LA {r['e_la_j'] / 1e3:7.1f} kJ  "
                   f"violations: {r['violations'] or 'none'}")
-    r = rs.evaluate_design(d, stress_model="thesis")
+    r = rs.evaluate_design(d, stress_model="thesis", **CAR)
     print(f"  k {r['spring_rate_n_per_m'] / 1e3:.1f} kN/m ({d['active_coils']:.2f} active coils), x_smax "
           f"{r['travel_m']:.3f} m: peak shear (Shigley, K_W 8 F D / pi d^3) {r['peak_stress_pa'] / 1e6:,.0f} MPa, "
           f"{r['peak_stress_pa'] / STEEL_SHEAR_LIMIT_PA:.1f} x the 500 MPa it was held to")
@@ -53,7 +55,7 @@ def printed() -> None:
 def best(n: int, label: str, params: dict, stress_model: str = "thesis", **kw: object) -> dict:
     extension = dict([rs.space.parse_param("spring_type=extension", rs.DEFAULT_SPACE)])
     r = rs.sample(n, method="sobol", seed=0, keep="pareto", stress_model=stress_model, fatigue=False,
-                  params={**extension, **params}, **kw)
+                  params={**extension, **params}, **{**CAR, **kw})
     top = r.pareto.sort("mpg_gain_pct", descending=True).row(0, named=True)
     print(
         f"{label:44s} {top['mpg_gain_pct']:+6.2f} %  {top['mpg']:5.2f} mpg  "
@@ -66,7 +68,7 @@ def best(n: int, label: str, params: dict, stress_model: str = "thesis", **kw: o
 def optimised(n: int, params: dict) -> None:
     extension = dict([rs.space.parse_param("spring_type=extension", rs.DEFAULT_SPACE)])
     r = rs.optimize(n, seed=0, stress_model="thesis", fatigue=False, objectives=[("mpg_gain_pct", "max")],
-                    params={**extension, **params})
+                    params={**extension, **params}, **CAR)
     top = r.pareto.sort("mpg_gain_pct", descending=True).row(0, named=True)
     print(
         f"{'one spring, lockup, optimised':44s} {top['mpg_gain_pct']:+6.2f} %  "

@@ -25,7 +25,7 @@ def test_simulate_default_design():
 
 
 def test_simulate_the_thesis_design_as_printed():
-    r = cli("simulate", "--design", "thesis", "--stress-model", "thesis")
+    r = cli("simulate", "--design", "thesis", "--stress-model", "thesis", "--model", "thesis", "--vehicle", "thesis-sedan")
     assert r.returncode == 0, r.stderr
     rows = dict(line.split(None, 1) for line in r.stdout.splitlines())
     assert rows["theta_limit"] == "given" and rows["feasible"] == "False" and rows["violations"].startswith("stress")

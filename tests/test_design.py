@@ -10,6 +10,9 @@ import rbla_sweep as rs
 
 RHO = 7850.0
 
+# the thesis' car and metric (the defaults are the physical model on a measured car)
+THESIS = dict(model="thesis", vehicle="thesis-sedan")
+
 
 def disc(d, w):
     return math.pi * RHO * w * d**4 / 32, math.pi * RHO * w * d**2 / 4
@@ -17,7 +20,7 @@ def disc(d, w):
 
 def test_default_design_by_hand():
     d = rs.DEFAULT_DESIGN
-    r = rs.evaluate_design(d, stress_model="thesis")
+    r = rs.evaluate_design(d, stress_model="thesis", **THESIS)
     veh = rs.vehicle()
     # spring: k = G d⁴ / (8 D³ N_a); κ = n k r_d²
     k = 79.3e9 * d.wire_d_m**4 / (8 * d.coil_d_m**3 * d.active_coils)
@@ -135,7 +138,7 @@ def test_vehicle_presets():
 def test_the_thesis_design_is_evaluated_as_printed():
     """Table 5.1's sedan: its printed rate, its printed travel, the thesis' checks."""
     d = rs.THESIS_DESIGN
-    r = rs.evaluate_design(d, stress_model="thesis")
+    r = rs.evaluate_design(d, stress_model="thesis", **THESIS)
     k = 192.2 * 9.80665 / 0.01  # kgf/cm
     assert r["spring_rate_n_per_m"] == pytest.approx(k, rel=1e-9)
     assert r["travel_m"] == 1.274 and r["theta_limit"] == "given"

@@ -116,7 +116,7 @@ def _spec(tmp_path, text: str):
     (["grid", "--n", "300", "--shard-size", "9" * 400, "--workers", "1"], "shard-size"),
     (["grid", "--n", "300", "--out", ""], "out"),
     (["grid", "--n", "300", "--spec", ""], "spec"),
-    (["grid", "--n", "300", "--objectives", "fuel_saved_pct:max,rbla_mass_kg:min"], "fuel_saved_pct"),
+    (["grid", "--n", "300", "--model", "thesis", "--objectives", "fuel_saved_pct:max,rbla_mass_kg:min"], "fuel_saved_pct"),
     (["grid", "--n", "300", "--objectives", "rbla_mass_kg:min,rbla_mass_kg:min"], "objectives"),
 ])
 def test_more_cli_mistakes_exit_2(tmp_path, args, field):

@@ -13,7 +13,7 @@ import pytest
 
 import rbla_sweep as rs
 
-SMALL = dict(params={"spring_type": rs.Dimension(values=("extension", "torsion"))})
+SMALL = dict(params={"spring_type": rs.Dimension(values=("extension", "torsion"))}, model="thesis", vehicle="thesis-sedan")
 
 
 @pytest.mark.parametrize("algorithm", ["nsga2", "pymoo-nsga2"])
@@ -44,7 +44,7 @@ def test_the_refined_front_is_feasible_and_no_worse_than_its_start():
     # a searched row is what evaluate_design says of that design
     row = r.pareto.filter(pl.col("origin") == "search").row(0, named=True)
     design = {k: row[k] for k in rs._core.spring_parameters(row["spring_type"])}
-    again = rs.evaluate_design({"spring_type": row["spring_type"], **design})
+    again = rs.evaluate_design({"spring_type": row["spring_type"], **design}, model="thesis", vehicle="thesis-sedan")
     assert again["mpg_gain_pct"] == row["mpg_gain_pct"] and again["feasible"]
 
 
@@ -63,9 +63,10 @@ def test_a_sweep_front_seeds_the_search_and_its_rows_stay(tmp_path):
     with pytest.raises(rs.ArgumentError, match="start: .*model thesis"):
         rs.optimize(2000, start=out, model="physical", vehicle="midsize-sedan")
     with pytest.raises(rs.ArgumentError, match="start: .*vehicle 'thesis-sedan'"):
-        rs.optimize(2000, start=out, vehicle="midsize-sedan")
+        rs.optimize(2000, start=out, model="thesis", vehicle="midsize-sedan")
     with pytest.raises(rs.ArgumentError, match=r"start: no design .* \(spiral\)"):
-        rs.optimize(2000, start=out, params={"spring_type": rs.Dimension(values=("spiral",))})
+        rs.optimize(2000, start=out, params={"spring_type": rs.Dimension(values=("spiral",))}, model="thesis",
+                    vehicle="thesis-sedan")
 
 
 @pytest.mark.parametrize("kw, field", [({"evals": 50}, "evals"), ({"evals": "x"}, "evals"), ({"seed": -1}, "seed"),

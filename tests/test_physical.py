@@ -116,13 +116,13 @@ def test_losses_are_applied(physical):
 
 
 def test_thesis_model_leaves_fuel_columns_null():
-    r = rs.grid(2000)
+    r = rs.grid(2000, model="thesis")
     assert r.designs is not None and r.designs["fuel_saved_pct"].null_count() == r.designs.height
     assert r.designs["mpg_gain_pct"].null_count() == 0
 
 
 def test_physical_model_saves_less_than_the_thesis_metric_claims():
-    t = rs.evaluate_design({"spring_type": "elastomer"})
+    t = rs.evaluate_design({"spring_type": "elastomer"}, model="thesis")
     p = rs.evaluate_design({"spring_type": "elastomer"}, model="physical")
     assert p["fuel_saved_pct"] < t["mpg_gain_pct"]
 

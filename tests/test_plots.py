@@ -12,16 +12,19 @@ import pytest
 
 import rbla_sweep as rs
 
+# the thesis metric's front (the axis labels below are its)
+THESIS = dict(model="thesis", vehicle="thesis-sedan")
+
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("run")
-    return rs.grid(20_000, out=out), out
+    return rs.grid(20_000, out=out, **THESIS), out
 
 
 def test_pareto_figure_from_a_folder_and_a_result(run):
     result, out = run
-    in_memory = rs.grid(20_000)  # the same run, its rows kept in memory
+    in_memory = rs.grid(20_000, **THESIS)  # the same run, its rows kept in memory
     assert in_memory.pareto.equals(result.pareto)
     for source in (out, in_memory):
         fig = rs.pareto_figure(source)

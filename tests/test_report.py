@@ -33,6 +33,8 @@ def test_report_is_self_contained(report):
     assert text.startswith("<!doctype html>") and text.count("<script>") == 2  # Plotly and the page, inline
     assert text.count("data:image/png;base64,") >= 1  # the best designs' pictures
     assert "Plotly.newPlot" in text
+    # the summary says what was asked: the default model on the default car
+    assert "<th>model</th><td>physical</td>" in text and "NISSAN ALTIMA SR/PLATINUM (FRB174)</td>" in text
 
 
 def _driver():

@@ -38,7 +38,7 @@ def designs(draw, spring_type=None):
 
 def evaluate(p, **kw):
     # the geometry alone: a two-step cycle keeps the kernel out of the way
-    return rs.evaluate_design(p, cycle=CYCLE, **kw)
+    return rs.evaluate_design(p, cycle=CYCLE, model="thesis", **kw)
 
 
 CYCLE = rs.Cycle.from_arrays("two-steps", [0.0, 1.0, 2.0], [10.0, 5.0, 8.0])

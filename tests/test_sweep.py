@@ -109,7 +109,7 @@ def test_pareto_mask_matches_brute_force(seed):
 
 
 def test_front_merged_by_chunks_equals_front_of_all():
-    r = rs.grid(20_000, chunk_size=3000)
+    r = rs.grid(20_000, chunk_size=3000, model="thesis", vehicle="thesis-sedan")  # DEFAULT_OBJECTIVES are its
     assert r.designs is not None
     feas = r.designs.filter(pl.col("feasible"))
     whole = feas.filter(pareto_mask(feas, DEFAULT_OBJECTIVES)).sort("design_id")
@@ -128,7 +128,9 @@ def test_output_files_and_metadata(tmp_path):
               "spring_length_m"}
     assert needed <= set(d.columns) and d["design_id"].dtype == pl.Int64
     meta = read_metadata(tmp_path / "o" / "pareto.parquet")
-    assert meta["cycle"] == "udds" and meta["vehicle"]["name"] == "thesis-sedan"
+    # the defaults: the physical model on the Test Car List's Altima
+    assert meta["cycle"] == "udds" and meta["vehicle"]["name"] == "NISSAN ALTIMA SR/PLATINUM (FRB174)"
+    assert meta["model"]["model"] == "physical"
     assert meta["version"] == rs.__version__ and meta["grid"]["designs"] == r.summary["designs"]
     assert not [f for f in os.listdir(tmp_path / "o") if f.startswith(".")]
 
@@ -137,8 +139,14 @@ def cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
+def test_cli_says_what_it_runs(tmp_path):
+    r = cli("grid", "--n", "300", "--out", str(tmp_path / "o"))
+    assert r.returncode == 0, r.stderr
+    assert "physical model, vehicle testcar:NISSAN ALTIMA SR/PLATINUM, cycle udds" in " ".join(r.stderr.split())
+
+
 def test_cli_json_summary(tmp_path):
-    r = cli("grid", "--n", "20000", "--out", str(tmp_path / "o"), "--json", "--param", "spring_type=spiral")
+    r = cli("grid", "--n", "20000", "--out", str(tmp_path / "o"), "--json", "--param", "spring_type=elastomer")
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert abs(s["designs"] / 20000 - 1) <= 0.1 and s["front"] >= 1

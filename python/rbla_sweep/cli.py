@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from . import __version__, _core
+from . import __version__, _core, defaults
 from ._core import ArgumentError, RblaError
 from .commands import cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
 from .cycles import cycles
@@ -112,10 +112,11 @@ def _run_options(g: argparse.ArgumentParser) -> None:
     the output folder, --spec, and how much it says."""
     g.add_argument("--spec", default=None, metavar="SWEEP.toml", help="settings and params from a TOML file; flags override it")
     g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
-    g.add_argument("--cycle", default=None, help="built-in name or PATH.csv, or several separated by commas (default udds)")
-    g.add_argument("--vehicle", default=None, help="preset name or PATH.toml (default thesis-sedan)")
+    g.add_argument("--cycle", default=None, help=f"built-in name or PATH.csv, or several separated by commas (default {defaults.CYCLE})")
+    g.add_argument("--vehicle", default=None,
+                   help=f"preset name, PATH.toml or testcar:MAKE MODEL|ROW (default {defaults.VEHICLE!r})")
     g.add_argument("--model", default=None, choices=["thesis", "physical"],
-                   help="thesis (no road load, lossless, thesis mpg; default) or physical (road load, losses, fuel model)")
+                   help="physical (road load, losses, fuel model; default) or thesis (no road load, lossless, thesis mpg)")
     g.add_argument("--policy", default=None, choices=["lockup", "ideal"], help="default lockup")
     g.add_argument("--stress-model", default=None, choices=["thesis", "static", "material"],
                    help="allowable stress: thesis (500 MPa), static, material (static and fatigue; default)")
@@ -198,15 +199,15 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("-o", "--output", default="report.html", help="HTML file (default report.html)")
     rp.set_defaults(func=cmd_report)
     s = sub.add_parser("simulate", help="simulate a type's default design, or the thesis' printed one, over a cycle")
-    s.add_argument("--cycle", default="udds", help="built-in name or PATH.csv (default udds)")
-    s.add_argument("--vehicle", default="thesis-sedan")
-    s.add_argument("--policy", default="lockup", choices=["lockup", "ideal"])
-    s.add_argument("--model", default="thesis", choices=["thesis", "physical"])
+    s.add_argument("--cycle", default=defaults.CYCLE, help=f"built-in name or PATH.csv (default {defaults.CYCLE})")
+    s.add_argument("--vehicle", default=defaults.VEHICLE, help=f"as for grid (default {defaults.VEHICLE!r})")
+    s.add_argument("--policy", default=defaults.POLICY, choices=["lockup", "ideal"])
+    s.add_argument("--model", default=defaults.MODEL, choices=["thesis", "physical"])
     s.add_argument("--spring-type", default=None, choices=list(SPRING_TYPES),
                    help="the type's default design (rbla_sweep.DEFAULT_DESIGNS); default extension")
     s.add_argument("--design", default="default", choices=["default", "thesis"],
                    help="thesis: the thesis' optimum as printed (rbla_sweep.THESIS_DESIGN, Table 5.1)")
-    s.add_argument("--stress-model", default="material", choices=["thesis", "static", "material"],
+    s.add_argument("--stress-model", default=defaults.STRESS_MODEL, choices=["thesis", "static", "material"],
                    help="allowable stress: thesis (the thesis' checks exactly), static, material (default)")
     s.set_defaults(func=_cmd_simulate)
     return p

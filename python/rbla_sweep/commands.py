@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from . import _core
+from . import _core, defaults
 from ._core import ArgumentError
 from .console import print_optimize_summary, print_summary, progress
 
@@ -28,8 +28,8 @@ def _objectives(text: str | None) -> list[tuple[str, str]] | None:
 
 # Settings of a sweep: CLI flag (dest) → default when neither the flag nor --spec gives it.
 _SWEEP_DEFAULTS = {
-    "n": "1e6", "cycle": "udds", "vehicle": "thesis-sedan", "model": "thesis", "policy": "lockup",
-    "stress_model": "material", "safety_factor": 1.0, "keep": "all", "objectives": None, "seed": 0,
+    "n": "1e6", "cycle": defaults.CYCLE, "vehicle": defaults.VEHICLE, "model": defaults.MODEL, "policy": defaults.POLICY,
+    "stress_model": defaults.STRESS_MODEL, "safety_factor": 1.0, "keep": "all", "objectives": None, "seed": 0,
 }
 
 
@@ -85,6 +85,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     def announce(done: int, total: int) -> None:
         if done == 0 and not quiet:  # called once validation passed, before the first chunk
+            console.print(f"{settings['model']} model, vehicle {settings['vehicle']}, cycle {settings['cycle']}, "
+                          f"{settings['policy']} policy, {settings['stress_model']} stress model")
             if method == "grid":
                 console.print(f"grid: {total:,} designs (asked {float(settings['n']):,.0f})")
                 for t, levels in plan(settings["n"], params).items():

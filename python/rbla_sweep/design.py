@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
+from . import _core, defaults
 from ._core import ArgumentError
 from .columns import frame
 from .cycles import Cycle, resolve_cycles
@@ -108,11 +108,11 @@ def design_parameters(design: ExtensionDesign | Mapping[str, Any]) -> dict[str, 
 def evaluate_design(
     design: ExtensionDesign | Mapping[str, Any] = DEFAULT_DESIGN,
     *,
-    vehicle: str | dict[str, Any] = "thesis-sedan",
-    cycle: Cycle | str | Sequence[Cycle | str] = "udds",
-    model: str = "thesis",
-    policy: str = "lockup",
-    stress_model: str = "material",
+    vehicle: str | dict[str, Any] = defaults.VEHICLE,
+    cycle: Cycle | str | Sequence[Cycle | str] = defaults.CYCLE,
+    model: str = defaults.MODEL,
+    policy: str = defaults.POLICY,
+    stress_model: str = defaults.STRESS_MODEL,
     safety_factor: float = 1.0,
 ) -> dict[str, Any]:
     """Evaluates one design: geometry, masses, inertias, stress, feasibility (``feasible``,

@@ -23,7 +23,7 @@ import numpy as np
 import polars as pl
 import pyarrow.parquet as pq
 
-from . import _core
+from . import _core, defaults
 from ._core import ArgumentError
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
@@ -73,11 +73,11 @@ def optimize(
     seed: int = 0,
     params: dict[str, Dimension] | None = None,
     objectives: Sequence[tuple[str, str]] | None = None,
-    cycle: Cycle | str | Sequence[Cycle | str] = "udds",
-    vehicle: str | dict[str, Any] = "thesis-sedan",
-    model: str = "thesis",
-    policy: str = "lockup",
-    stress_model: str = "material",
+    cycle: Cycle | str | Sequence[Cycle | str] = defaults.CYCLE,
+    vehicle: str | dict[str, Any] = defaults.VEHICLE,
+    model: str = defaults.MODEL,
+    policy: str = defaults.POLICY,
+    stress_model: str = defaults.STRESS_MODEL,
     safety_factor: float = 1.0,
     out: str | Path | None = None,
     fatigue: bool = True,

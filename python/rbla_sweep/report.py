@@ -98,7 +98,7 @@ def report_html(folder: str | Path) -> str:
         "@TITLE@": html.escape(f"rbla-sweep report: {folder.name}"),
         "@PLOTLY@": get_plotlyjs(),
         "@META@": html.escape(json.dumps(meta, indent=1, default=str)),
-        "@SUMMARY@": _summary_table(summary),
+        "@SUMMARY@": _summary_table(summary, meta),
         "@DATA@": json.dumps({"traces": traces, "layout": layout, "rows": rows, "columns": cols},
                              default=str, allow_nan=False).replace("</", "<\\/"),
         "@PICTURES@": "\n".join(
@@ -109,14 +109,20 @@ def report_html(folder: str | Path) -> str:
     return re.sub("|".join(map(re.escape, replacements)), lambda m: replacements[m.group(0)], page)
 
 
-def _summary_table(s: dict[str, Any]) -> str:
+def _summary_table(s: dict[str, Any], meta: dict[str, Any]) -> str:
+    # what was asked first: the model, the car, the cycles
+    options = meta.get("model", {})
+    asked = [("model", options.get("model")), ("vehicle", meta.get("vehicle", {}).get("name")),
+             ("cycles", ", ".join(meta.get("cycles", []))), ("policy", options.get("policy")),
+             ("stress model", options.get("stress_model"))]
+    problem = "".join(f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in asked if v)
     keep = [(k, s[k]) for k in ("designs", "feasible", "front", "wall_s", "designs_per_s") if k in s]
     body = "".join(f"<tr><th>{html.escape(k)}</th><td>{v:,.4g}</td></tr>" if isinstance(v, float) else
                    f"<tr><th>{html.escape(k)}</th><td>{v:,}</td></tr>" for k, v in keep)
     types = "".join(
         f"<tr><th>{html.escape(t)}</th><td>{r['designs']:,} designs, {r['feasible']:,} feasible, {r['front']:,} on the front</td></tr>"
         for t, r in s.get("by_type", {}).items())
-    return f"<table class=summary>{body}{types}</table>"
+    return f"<table class=summary>{problem}{body}{types}</table>"
 
 
 def write_report(folder: str | Path, output: str | Path) -> Path:

@@ -4,13 +4,13 @@
     method = "grid"              # grid | sobol | lhs | random
     seed = 0                     # samples only
     cycle = "udds"
-    vehicle = "thesis-sedan"     # or a vehicle TOML file
-    model = "thesis"             # thesis | physical
+    vehicle = "testcar:NISSAN ALTIMA SR/PLATINUM"  # a preset, a vehicle TOML file or a test car
+    model = "physical"           # physical | thesis
     policy = "lockup"            # lockup | ideal
     stress_model = "material"    # thesis | static | material
     safety_factor = 1.0          # design factor on every stress limit
     keep = "all"                 # all | feasible | pareto
-    objectives = ["mpg_gain_pct:max", "rbla_mass_kg:min", "spring_length_m:min"]
+    objectives = ["fuel_saved_pct:max", "rbla_mass_kg:min", "spring_length_m:min"]
 
     [params]                     # as --param NAME=SPEC
     ratio_la = "0.1:2:12"

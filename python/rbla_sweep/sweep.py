@@ -16,7 +16,7 @@ import numpy as np
 import polars as pl
 import pyarrow.parquet as pq
 
-from . import _core, faults
+from . import _core, defaults, faults
 from ._core import ArgumentError
 from .cluster import Job, run_shards
 from .columns import describe, empty_raw, frame
@@ -190,11 +190,11 @@ def _sweep(
     total: int,
     spec: dict[str, Any],
     *,
-    cycle: Cycle | str | Sequence[Cycle | str] = "udds",
-    vehicle: str | dict[str, Any] = "thesis-sedan",
-    model: str = "thesis",
-    policy: str = "lockup",
-    stress_model: str = "material",
+    cycle: Cycle | str | Sequence[Cycle | str] = defaults.CYCLE,
+    vehicle: str | dict[str, Any] = defaults.VEHICLE,
+    model: str = defaults.MODEL,
+    policy: str = defaults.POLICY,
+    stress_model: str = defaults.STRESS_MODEL,
     safety_factor: float = 1.0,
     objectives: Sequence[tuple[str, str]] | None = None,
     out: str | Path | None = None,

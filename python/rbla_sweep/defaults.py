@@ -1,0 +1,21 @@
+"""What a run does when it is not told: one home for the defaults of the command line,
+spec files and the Python API (``rs.grid``, ``rs.sample``, ``rs.optimize``,
+``rs.evaluate_design``, ``rbla-sweep simulate``).
+
+The default answers the question a user has, how much fuel a spring RBLA saves on a car:
+the physical model on a measured car. The car is the EPA Test Car List's 2022 Nissan
+Altima SR/Platinum (row 421 of the shipped file; README, "Measured cars"): a mid-size
+sedan, the class the thesis sized its design for, among the class's best sellers, at the
+class's middle test weight (3,750 lb), and one whose own measured figures the fuel model
+predicts within its fleet median error on both hot UDDS (+1.3 %) and HWFET (+1.7 %).
+``--model thesis --vehicle thesis-sedan`` reproduces the thesis."""
+
+from __future__ import annotations
+
+__all__ = ["VEHICLE", "MODEL", "CYCLE", "POLICY", "STRESS_MODEL"]
+
+VEHICLE = "testcar:NISSAN ALTIMA SR/PLATINUM"
+MODEL = "physical"
+CYCLE = "udds"
+POLICY = "lockup"
+STRESS_MODEL = "material"

@@ -3,7 +3,8 @@
 1. the thesis problem (thesis sedan, UDDS, thesis model, one extension spring, lockup,
    --stress-model thesis, maximise mpg_gain_pct): the best of `optimize` at 1e6 evaluations
    against the best of a 1e7-design Sobol sample;
-2. the default three-objective problem: the hypervolume of the refined front at 1e6
+2. the default three-objective problem (today the physical model on the default car:
+   fuel_saved_pct max, rbla_mass_kg min, spring_length_m min): the hypervolume of the refined front at 1e6
    evaluations against a 1e7-design Sobol sample's front (objectives normalised over the
    union of the fronts compared, reference point 1.1 in each);
 3. the search's evaluations/s against the sweep's designs/s on the same problem;

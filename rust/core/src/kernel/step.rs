@@ -121,7 +121,9 @@ pub(super) fn rb_update<L: Lane, const IDEAL: bool>(
     if IDEAL {
         full.min(c.theta_max).min(demand.radicand_rb(c, theta2, dx).sqrt())
     } else {
-        full.min(c.theta_max).min(demand.cap_rb(c)).max(theta)
+        // min(θmax, θ_cap) first: it does not depend on θ, so the chain from θ to θ' is one
+        // add, one min and one max (min is exact: the order gives the same value)
+        full.min(c.theta_max.min(demand.cap_rb(c))).max(theta)
     }
 }
 

@@ -11,6 +11,7 @@ import pytest
 
 import rbla_sweep as rs
 from rbla_sweep.measured import error_table
+from rbla_sweep.vehicles import resolve_vehicle
 from rbla_sweep.measured import test_car_errors as car_errors
 
 
@@ -61,6 +62,15 @@ def test_the_command_line_takes_a_test_car(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "300", "--vehicle", "testcar:99999",
                           "--out", str(tmp_path / "b")], capture_output=True, text=True)
     assert bad.returncode == 2 and "beyond" in bad.stderr
+
+
+def test_a_misspelt_test_car_is_answered_with_the_nearest_names():
+    with pytest.raises(rs.ArgumentError, match="did you mean 'NISSAN ALTIMA SR/PLATINUM'"):
+        resolve_vehicle("testcar:altima")
+    with pytest.raises(rs.ArgumentError, match="did you mean 'TOYOTA CAMRY'"):
+        resolve_vehicle("testcar:TOYOTA CAMRI")
+    # the default vehicle is a row of the file, named as the listing names it
+    assert resolve_vehicle(rs.defaults.VEHICLE)["name"] == "NISSAN ALTIMA SR/PLATINUM (FRB174)"
 
 
 def test_the_listing_shows_every_car_and_the_skipped_ones():

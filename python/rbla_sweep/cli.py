@@ -38,6 +38,8 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
             f"physical model {city['mpg']:.1f} mpg UDDS, {highway['mpg']:.1f} mpg HWFET  "
             f"(thesis metric base {v['base_mpg']:.1f} mpg)"
         )
+    print(f"default vehicle: {defaults.VEHICLE} (a measured car; --test-cars lists them all, "
+          "--vehicle testcar:MAKE MODEL picks one)")
     if args.test_cars:
         from .measured import error_table, test_car_errors
 

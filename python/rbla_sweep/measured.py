@@ -12,6 +12,7 @@ is fitted per car."""
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from importlib import resources
@@ -182,7 +183,10 @@ def resolve_test_car(spec: str) -> dict[str, Any]:
         return test_car_vehicle(cars.row(int(key), named=True))
     match = cars.filter((pl.col("make") + " " + pl.col("model")).str.to_lowercase() == key.lower())
     if match.height == 0:
-        raise ArgumentError(f"vehicle {spec!r}: no car {key!r} in the list (rbla-sweep vehicles --test-cars lists them)")
+        names = (cars["make"] + " " + cars["model"]).unique(maintain_order=True)
+        near = [n for n in names if key.lower() in n.lower()][:5] or difflib.get_close_matches(key.upper(), names, n=5)
+        hint = f"; did you mean {', '.join(repr(n) for n in near)}?" if near else ""
+        raise ArgumentError(f"vehicle {spec!r}: no car {key!r} in the list{hint} (rbla-sweep vehicles --test-cars lists them)")
     return test_car_vehicle(match.row(0, named=True))
 
 

@@ -6,7 +6,8 @@ and US06, and the residuals log(predicted / measured) of all rows and cycles are
 fitted in three stages within physical bounds: the speed thresholds scanned on a grid,
 then the sum of squared residuals minimised (scipy's least_squares), then a Nelder-Mead
 polish on what the model is judged by, each cycle's median and 90th percentile |error|
-against their targets (5% and 12%):
+against their targets (5% and 12%); then, the warm values held, the cold start's extra
+friction on FTP-75's cold first bag:
 
     python examples/fit_fuel.py            # fit, print the values, the error table and the
                                            # change against the shipped calibration
@@ -25,7 +26,7 @@ import numpy as np
 from scipy.optimize import least_squares, minimize
 
 from rbla_sweep import _core
-from rbla_sweep.measured import error_table, error_text, test_cars
+from rbla_sweep.measured import WARM, error_table, error_text, test_cars
 from rbla_sweep.measured import test_car_errors as car_errors
 
 # (name, lower bound, upper bound): physical ranges, not fitting conveniences
@@ -56,6 +57,8 @@ LOSS = "linear"
 
 
 MAX_POLISH = 400
+WARM_UP_S = 150.0  # the cold start's time constant, set (see main)
+COLD_MAX = 5.0  # a cold engine's friction at most six times the warm one's
 
 
 def _simplex(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
@@ -99,7 +102,7 @@ def main() -> None:
     held = {n: START[n] for n, _ in SCANS}
     rest = {k: x for k, x in START.items() if k not in held}
     for n, grid in SCANS:
-        costs = [cost(residuals(car_errors(cars, {**rest, **held, n: x}))) for x in grid]
+        costs = [cost(residuals(car_errors(cars, {**rest, **held, n: x}, WARM))) for x in grid]
         held[n] = float(grid[int(np.argmin(costs))])
         print(f"\nscan of {n}: " + "  ".join(f"{x:g}: {c:.3f}" for x, c in zip(grid, costs)) + f"  -> {held[n]:g}")
     names = [n for n, _, _ in BOUNDS]
@@ -107,17 +110,17 @@ def main() -> None:
     x0 = np.clip([START[n] for n in names], lo, hi)
 
     def f(x):
-        return residuals(car_errors(cars, {**held, **dict(zip(names, x))}))
+        return residuals(car_errors(cars, {**held, **dict(zip(names, x))}, WARM))
 
     fit = least_squares(f, x0, bounds=(lo, hi), loss=LOSS, diff_step=1e-3, x_scale=(hi - lo))
     print(f"\nleast squares ({fit.nfev} evaluations, status {fit.status}):")
-    print(error_text(car_errors(cars, {**held, **dict(zip(names, fit.x))})))
+    print(error_text(car_errors(cars, {**held, **dict(zip(names, fit.x))}, WARM)))
 
     # then on what the model is judged by: each cycle's median and 90th percentile |error|
     # against the targets (5% and 12%), Nelder-Mead from the scanned start and from the
     # least-squares values; the best of the four points by that measure is the result
     def judged(x):
-        t = error_table(car_errors(cars, {**held, **dict(zip(names, np.clip(x, lo, hi)))}))
+        t = error_table(car_errors(cars, {**held, **dict(zip(names, np.clip(x, lo, hi)))}, WARM))
         return float(((t["median_abs_error_pct"] / 5) ** 2 + (t["p90_abs_error_pct"] / 12) ** 2).sum())
 
     max_polish = int(sys.argv[sys.argv.index("--polish") + 1]) if "--polish" in sys.argv else MAX_POLISH
@@ -136,6 +139,16 @@ def main() -> None:
         bound = next(((lo_, hi_) for m, lo_, hi_ in BOUNDS if m == n), None)
         at = " (at its bound)" if bound and (np.isclose(value, bound[0]) or np.isclose(value, bound[1])) else ""
         print(f"  {n:28s} {value:12.4g}   shipped {shipped[n]:10.4g}{at}")
+    # last, the cold start on FTP-75's cold first bag, the warm values held: its extra
+    # friction c at a warm-up time constant set, not fitted (a bag's total fixes only the
+    # integral of c e^(-t/tau)): 150 s, so the engine is within 5% of warm when bag 1 ends at
+    # 505 s, as the FTP's "stabilised" second bag takes it to be
+    cold = {"warm_up_s": WARM_UP_S}
+    fit = least_squares(lambda x: residuals(car_errors(cars, {**found, **cold, "cold_friction_factor": x[0]}, ["ftp75_bag1"])),
+                        [1.0], bounds=([0.0], [COLD_MAX]), diff_step=1e-3)
+    found.update(cold, cold_friction_factor=float(fit.x[0]))
+    print(f"\ncold start (FTP-75 bag 1, tau {WARM_UP_S:g} s): cold_friction_factor {fit.x[0]:.4g}   "
+          f"shipped {shipped['cold_friction_factor']:.4g}")
     print(error_text(car_errors(cars, found)))
 
 

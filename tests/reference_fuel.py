@@ -11,7 +11,7 @@ G = 9.80665
 SPREAD = {0: 6.5, 1: 6.5, 2: 4.0, 3: 4.0, 4: 4.0, 5: 4.6, 6: 6.0, 7: 6.8, 8: 7.4, 9: 9.0}
 
 
-def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None):
+def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None, cold_start=False):
     """Per-step fuel, J, and marginal fuel per wheel joule of vehicle dict ``v``."""
     t, s = np.asarray(time_s, float), np.asarray(speed_mps, float)
     psi = np.zeros_like(s) if grade_rad is None else np.asarray(grade_rad, float)
@@ -59,10 +59,15 @@ def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None):
         k = (v["rated_power_w"] / vd / 60e6) ** v["friction_power_exponent"]
         return (v["friction_mep_pa"] + 5e3 * (n / 1000) ** 2) * k * vd * n / 120
 
+    # a cold start: friction and pumping 1 + c exp(-t / tau) times the warm engine's, t at
+    # each step's start
+    started = np.concatenate([[0.0], np.cumsum(dt)[:-1]])
+    cold = 1 + v["cold_friction_factor"] * np.exp(-started / v["warm_up_s"]) if cold_start else np.ones_like(dt)
+
     def fuel_power(p, n):
         bmep = p / (vd * n / 120) * 1e-6
         q = v["enrichment_per_mpa"]
-        return (p * (1 + q * bmep) + friction(n)) / v["marginal_efficiency"], \
+        return (p * (1 + q * bmep) + cold * friction(n)) / v["marginal_efficiency"], \
             (1 + 2 * q * bmep) / v["marginal_efficiency"]
 
     w = rpm * np.pi / 30

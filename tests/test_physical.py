@@ -24,7 +24,7 @@ def test_midsize_sedan_within_ten_percent_of_fastsim(cycle, fastsim_mpg):
 
 
 @pytest.mark.parametrize("vehicle", rs.vehicles())
-@pytest.mark.parametrize("cycle", ["udds", "hwfet", "us06", "nycc"])
+@pytest.mark.parametrize("cycle", ["udds", "hwfet", "us06", "nycc", "ftp75"])
 def test_fuel_bookkeeping_closes(vehicle, cycle):
     """fuel = what the engine did: e · fuel = brake work + enrichment + friction, and the
     brake work = wheel work / η_dt + launch slip + engine inertia + accessories."""
@@ -42,15 +42,34 @@ def test_fuel_bookkeeping_closes(vehicle, cycle):
 # an automatic, a CVT, a diesel, an automated manual, the Camry and a manual
 @pytest.mark.parametrize("vehicle", ["midsize-sedan", "compact-car", "city-bus", "testcar:0", "testcar:TOYOTA CAMRY XLE/XSE",
                                      "thesis-sedan"])
-@pytest.mark.parametrize("cycle", ["udds", "us06", "nycc"])
+@pytest.mark.parametrize("cycle", ["udds", "us06", "nycc", "ftp75"])
 def test_fuel_model_matches_the_numpy_reference_step_by_step(vehicle, cycle):
     v, c = resolve_vehicle(vehicle), rs.Cycle.builtin(cycle)
     b = rs.baseline(v, c, per_step=True)
-    fuel, work, marginal = reference_fuel(v, c.time_s, c.speed_mps, c.grade_rad)
+    fuel, work, marginal = reference_fuel(v, c.time_s, c.speed_mps, c.grade_rad, cold_start=c.cold_start)
     np.testing.assert_allclose(b["step_fuel_j"], fuel, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(b["step_wheel_work_j"], work, rtol=1e-12, atol=1e-9)
     np.testing.assert_allclose(b["step_marginal"], marginal, rtol=1e-9)
     assert b["fuel_j"] == pytest.approx(fuel.sum(), rel=1e-12)
+
+
+def test_a_cold_start_burns_its_extra_friction_and_fades():
+    ftp = rs.Cycle.builtin("ftp75")
+    assert ftp.cold_start and not rs.Cycle.builtin("udds").cold_start
+    warm = rs.Cycle.from_arrays("ftp75-warm", ftp.time_s, ftp.speed_mps)
+    v = rs.vehicle("midsize-sedan")
+    c, w = rs.baseline(v, ftp), rs.baseline(v, warm)
+    # the same driving; the extra fuel is the extra friction, through the Willans slope
+    assert c["wheel_work_j"] == w["wheel_work_j"] and c["engine_work_j"] == w["engine_work_j"]
+    extra = c["friction_j"] - w["friction_j"]
+    assert extra > 0 and c["fuel_j"] - w["fuel_j"] == pytest.approx(extra / v["marginal_efficiency"], rel=1e-9)
+    # all of it early: after six time constants the two burn the same per step
+    cs, ws = rs.baseline(v, ftp, per_step=True), rs.baseline(v, warm, per_step=True)
+    late = np.cumsum(np.diff(ftp.time_s)) > 6 * v["warm_up_s"]
+    np.testing.assert_allclose(cs["step_fuel_j"][late], ws["step_fuel_j"][late], rtol=1e-2)
+    assert cs["step_fuel_j"][0] > ws["step_fuel_j"][0] * (1 + 0.5 * v["cold_friction_factor"] * 0.5)
+    with pytest.raises(rs.CycleError, match="cold_start"):
+        rs.Cycle.from_arrays("x", [0.0, 1.0], [0.0, 1.0], cold_start="yes")
 
 
 def test_heavier_vehicles_burn_more():

@@ -79,5 +79,5 @@ def test_the_listing_shows_every_car_and_the_skipped_ones():
     assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr
     skipped = [x for x in r.stdout.splitlines() if "skipped: n_v_ratio" in x]
-    assert len(skipped) == 6 and all("Urus" in x or "Atlas" in x for x in skipped)  # three rows, two cycles each
+    assert len(skipped) == 9 and all("Urus" in x or "Atlas" in x for x in skipped)  # three rows, three cycles each
     assert "udds    568 cars" in r.stdout

@@ -16,6 +16,10 @@ from ._core import CycleError
 __all__ = ["Cycle", "cycles"]
 
 _DATA = "data/cycles"
+# The shipped cycles that are run from a cold start: FTP-75, whose first bag is the
+# "cold transient" by definition (the car soaked 12 to 36 hours at 20-30 C, 40 CFR 86.132).
+# The others start warm, as the Test Car List's hot UDDS and HWFET do.
+COLD_START = frozenset({"ftp75"})
 
 
 def cycles() -> list[str]:
@@ -49,6 +53,8 @@ class Cycle:
     time_s: npt.NDArray[np.float64]
     speed_mps: npt.NDArray[np.float64]
     grade_rad: npt.NDArray[np.float64] = field(repr=False)
+    # the engine starts the cycle cold: the physical model adds the warm-up (engine.rs)
+    cold_start: bool = False
 
     @classmethod
     def from_arrays(
@@ -57,24 +63,30 @@ class Cycle:
         time_s: npt.ArrayLike,
         speed_mps: npt.ArrayLike,
         grade_rad: npt.ArrayLike | None = None,
+        cold_start: bool = False,
     ) -> Cycle:
-        """A cycle from arrays (grade in radians, default level road)."""
+        """A cycle from arrays (grade in radians, default level road), started with a cold
+        engine if ``cold_start``."""
         t = _as_f64("time_s", time_s)
         v = _as_f64("speed_mps", speed_mps)
         g = np.zeros_like(t) if grade_rad is None else _as_f64("grade_rad", grade_rad)
         _core.validate_cycle(name, t, v, g)
         for a in (t, v, g):
             a.setflags(write=False)
-        return cls(name, t, v, g)
+        if not isinstance(cold_start, bool):
+            raise CycleError(f"cycle {name!r}: cold_start must be True or False (got {cold_start!r:.40})")
+        return cls(name, t, v, g, cold_start)
 
     @classmethod
     def builtin(cls, name: str) -> Cycle:
-        """One of the shipped cycles (see :func:`cycles` and PROVENANCE.md)."""
+        """One of the shipped cycles (see :func:`cycles` and PROVENANCE.md); FTP-75 starts
+        cold (:data:`COLD_START`)."""
         known = cycles()
         if name not in known:
             raise CycleError(f"cycle {name!r}: unknown built-in cycle; known: {', '.join(known)}")
         text = resources.files("rbla_sweep").joinpath(f"{_DATA}/{name}.csv").read_text()
-        return cls._parse(name, text)
+        c = cls._parse(name, text)
+        return cls(c.name, c.time_s, c.speed_mps, c.grade_rad, name in COLD_START)
 
     @classmethod
     def from_csv(cls, path: str | Path, columns: Mapping[str, str] | None = None) -> Cycle:
@@ -119,9 +131,9 @@ class Cycle:
         """Σ ½ max(0, v_{i−1}² − v_i²), J/kg: E_w of thesis eq. 5.4 per kg."""
         return float(0.5 * np.sum(np.maximum(0.0, -np.diff(self.speed_mps**2))))
 
-    def arrays(self) -> tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """(name, time_s, speed_mps, grade_rad), the form the Rust core takes."""
-        return (self.name, self.time_s, self.speed_mps, self.grade_rad)
+    def arrays(self) -> tuple[str, npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64], bool]:
+        """(name, time_s, speed_mps, grade_rad, cold_start), the form the Rust core takes."""
+        return (self.name, self.time_s, self.speed_mps, self.grade_rad, self.cold_start)
 
     def __len__(self) -> int:
         return len(self.time_s)
@@ -129,7 +141,7 @@ class Cycle:
     def __repr__(self) -> str:
         return (
             f"Cycle({self.name!r}, {len(self)} samples, {self.duration_s:.0f} s, "
-            f"{self.distance_m / 1000:.3f} km)"
+            f"{self.distance_m / 1000:.3f} km{', cold start' if self.cold_start else ''})"
         )
 
 

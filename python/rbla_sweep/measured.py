@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import difflib
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from importlib import resources
 from typing import Any
 
@@ -40,7 +40,11 @@ TRACE_CAR = "testcar:520"
 # manual, continuously variable
 TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
 # measured column of each cycle the model is held to (hot UDDS: no cold start in the model)
-MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
+MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg", "ftp75_bag1": "ftp_bag1_mpg"}
+# the warm cycles the fuel model's targets are on, and FTP-75's first bag: its first 505 s
+# (PROVENANCE.md), from a cold start
+WARM = ("udds", "hwfet", "us06")
+BAG1_S = 505.0
 
 N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP, J_PER_KWH, L_PER_GAL = (
     _core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB", "W_PER_HP", "J_PER_KWH", "L_PER_GAL"))  # units.rs
@@ -120,24 +124,38 @@ def test_car_vehicle(row: Mapping[str, Any], calibration: Mapping[str, float] | 
     return v
 
 
-def test_car_errors(cars: pl.DataFrame | None = None, calibration: Mapping[str, float] | None = None) -> pl.DataFrame:
+def measured_cycle(name: str) -> Cycle:
+    """The cycle behind a :data:`MEASURED` column: a shipped one, or FTP-75's cold first bag."""
+    if name == "ftp75_bag1":
+        ftp = Cycle.builtin("ftp75")
+        n = int(np.searchsorted(ftp.time_s, BAG1_S)) + 1
+        return Cycle.from_arrays(name, ftp.time_s[:n], ftp.speed_mps[:n], ftp.grade_rad[:n], cold_start=True)
+    return Cycle.builtin(name)
+
+
+def test_car_errors(cars: pl.DataFrame | None = None, calibration: Mapping[str, float] | None = None,
+                    cycles: Sequence[str] | None = None) -> pl.DataFrame:
     """Predicted (physical model, ``rs.baseline``) against measured mpg for every car and
-    cycle it was tested on: columns make, model, test_vehicle_id, cycle, measured_mpg,
-    predicted_mpg, error_pct (predicted / measured − 1) and skipped: why a row's vehicle
-    cannot be built (its predictions null), else null."""
+    cycle it was tested on (``cycles``, of :data:`MEASURED`; all by default): columns make,
+    model, test_vehicle_id, cycle, measured_mpg, predicted_mpg, error_pct (predicted /
+    measured − 1) and skipped: why a row's vehicle cannot be built (its predictions null),
+    else null."""
     cars = test_cars() if cars is None else cars
-    cycles = {name: Cycle.builtin(name).arrays() for name in MEASURED}
+    unknown = [c for c in cycles or () if c not in MEASURED]
+    if unknown:
+        raise ArgumentError(f"cycles: {unknown[0]!r} is not a measured cycle; known: {', '.join(MEASURED)}")
+    arrays = {name: measured_cycle(name).arrays() for name in (cycles or MEASURED)}
     rows = []
     for row in cars.iter_rows(named=True):
         try:
             v, skipped = test_car_vehicle(row, calibration), None
         except ArgumentError as e:
             v, skipped = None, str(e)
-        for name, col in MEASURED.items():
-            measured = row.get(col)
+        for name, cycle in arrays.items():
+            measured = row.get(MEASURED[name])
             if measured is None:
                 continue
-            predicted = None if v is None else _core.baseline(v, cycles[name])["mpg"]
+            predicted = None if v is None else _core.baseline(v, cycle)["mpg"]
             rows.append({"make": row["make"], "model": row["model"], "test_vehicle_id": row["test_vehicle_id"],
                          "cycle": name, "measured_mpg": float(measured), "predicted_mpg": predicted,
                          "error_pct": None if predicted is None else 100 * (predicted / float(measured) - 1),
@@ -153,14 +171,14 @@ def error_table(errors: pl.DataFrame) -> pl.DataFrame:
         pl.col("error_pct").median().alias("median_error_pct"),
         pl.col("error_pct").abs().median().alias("median_abs_error_pct"),
         pl.col("error_pct").abs().quantile(0.9, "linear").alias("p90_abs_error_pct"),
-    )
+    ).sort(pl.col("cycle").replace_strict({c: i for i, c in enumerate(MEASURED)}, default=len(MEASURED)))
 
 
 def error_text(errors: pl.DataFrame) -> str:
     """:func:`error_table` as text, a line per cycle under a header."""
-    lines = ["cycle   cars  median error  median |error|  90th pct |error|   (predicted / measured - 1)"]
+    lines = ["cycle       cars  median error  median |error|  90th pct |error|   (predicted / measured - 1)"]
     for r in error_table(errors).iter_rows(named=True):
-        lines.append(f"{r['cycle']:6s} {r['cars']:5d}  {r['median_error_pct']:+11.1f}%  {r['median_abs_error_pct']:13.1f}%  "
+        lines.append(f"{r['cycle']:10s} {r['cars']:5d}  {r['median_error_pct']:+11.1f}%  {r['median_abs_error_pct']:13.1f}%  "
                      f"{r['p90_abs_error_pct']:15.1f}%")
     return "\n".join(lines)
 

@@ -128,7 +128,7 @@ def simulate_mechanism(
         )
     )
     out = _core.simulate(
-        *cyc.arrays(),
+        cyc.name, cyc.time_s, cyc.speed_mps, cyc.grade_rad,  # the kernel burns no fuel: no cold start
         wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
         policy=_policy(policy),
         road_load=_road_load(road_load),
@@ -180,7 +180,7 @@ def trace_mechanism(
         ratio_la=ratio_la, inertia_rb=inertia_rb, inertia_la=inertia_la, preload_nm=preload_nm,
         release_efficiency=release_efficiency, rb_efficiency=rb_efficiency).items()}
     out = _core.trace(
-        *cyc.arrays(),
+        cyc.name, cyc.time_s, cyc.speed_mps, cyc.grade_rad,  # the kernel burns no fuel: no cold start
         wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
         policy=_policy(policy),
         road_load=_road_load(road_load),

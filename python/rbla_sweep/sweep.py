@@ -231,6 +231,7 @@ def _sweep(
         "version": _core.__version__,
         "cycle": names[0],
         "cycles": names,
+        **({"cold_start": [c.name for c in cycs if c.cold_start]} if any(c.cold_start for c in cycs) else {}),
         "vehicle": veh,
         "model": {"model": model, "policy": policy, "stress_model": stress_model, "safety_factor": safety_factor},
         "baseline": dict(zip(names, base)) if base is not None else None,

@@ -10,6 +10,9 @@ pub struct Cycle {
     pub time_s: Vec<f64>,
     pub speed_mps: Vec<f64>,
     pub grade_rad: Vec<f64>,
+    /// the engine starts the cycle cold, soaked like FTP-75's first bag (40 CFR 86.132:
+    /// 12 to 36 hours at 20–30 °C); the fuel model then adds its warm-up ([`crate::engine`])
+    pub cold_start: bool,
 }
 
 /// The step quantities of MODEL.md section 3, one entry per step i = 1..N, structure of
@@ -26,6 +29,8 @@ pub struct Steps {
     pub vbar_mps: Vec<f64>,
     /// ψ_i, the grade of the step (that of its end sample)
     pub grade_rad: Vec<f64>,
+    /// the cycle's [`Cycle::cold_start`]
+    pub cold_start: bool,
 }
 
 impl Steps {
@@ -135,6 +140,7 @@ impl Cycle {
             time_s,
             speed_mps,
             grade_rad,
+            cold_start: false,
         })
     }
 
@@ -238,6 +244,11 @@ impl Cycle {
         Cycle::new(name, t, v, g_col.map(|_| g))
     }
 
+    /// This cycle, started with a cold engine or not.
+    pub fn with_cold_start(self, cold_start: bool) -> Self {
+        Cycle { cold_start, ..self }
+    }
+
     pub fn duration_s(&self) -> f64 {
         self.time_s[self.time_s.len() - 1] - self.time_s[0]
     }
@@ -256,6 +267,7 @@ impl Cycle {
             dx_m: Vec::with_capacity(n),
             vbar_mps: Vec::with_capacity(n),
             grade_rad: Vec::with_capacity(n),
+            cold_start: self.cold_start,
         };
         for i in 1..=n {
             let dt = self.time_s[i] - self.time_s[i - 1];

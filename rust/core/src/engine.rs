@@ -35,6 +35,12 @@
 //!   in specific power stands for what high-output engines add (bigger bearings, lower
 //!   compression ratio with a turbocharger). At idle the engine turns at `idle_rpm` and
 //!   carries the accessories.
+//! - **Cold start.** On a cycle that starts cold ([`crate::cycle::Cycle::cold_start`]) the
+//!   friction and pumping are (1 + c e^(−t/τ)) times the warm engine's, t the time since
+//!   the start: cold oil is several times as viscous as warm (Heywood 1988, chapter 13,
+//!   on friction against oil temperature), and a cold engine runs rich until the catalyst
+//!   lights off, both fading as it warms. c (`cold_friction_factor`) and τ (`warm_up_s`)
+//!   are fitted on the Test Car List's cold first bags of FTP-75, the warm values held.
 //!
 //! The global values (e, p_f0, α, q, the shift rule, the launch, lock-up and fuel-cut speeds,
 //! the open converter's efficiency, the accessory load, η_dt and the engine inertia per
@@ -121,6 +127,10 @@ calibration!(
     converter_lockup_mps,
     open_converter_efficiency,
     fuel_cut_speed_mps,
+    /// c: the cold engine's friction and pumping over the warm one's, less 1, at the start
+    cold_friction_factor,
+    /// τ: the time constant of the warm-up, s
+    warm_up_s,
     /// for the Test Car List's cars (dynamometer tests run with the air conditioning off;
     /// their coast-down road load already holds the driveline's spin losses)
     accessory_w,
@@ -130,7 +140,9 @@ calibration!(
 /// Gasoline engines: fitted by `examples/fit_fuel.py` on the shipped EPA Test Car List file
 /// (hot UDDS, HWFET and US06 of every row it can build), within the physical bounds it
 /// states, rounded; the idle speed (750 rpm) is set, not fitted. The Willans slope and η_dt
-/// end at their upper bounds (0.45, 0.98), the accessory load near its (800 W).
+/// end at their upper bounds (0.45, 0.98), the accessory load near its (800 W). The cold
+/// start's c is fitted last, on FTP-75's cold first bags with the warm values held, at a
+/// warm-up time constant set to 150 s (a bag's total fixes only the integral of c e^(−t/τ)).
 pub const GASOLINE: Calibration = Calibration {
     marginal_efficiency: 0.45,
     friction_mep_pa: 132.0e3,
@@ -146,6 +158,8 @@ pub const GASOLINE: Calibration = Calibration {
     converter_lockup_mps: 10.0,
     open_converter_efficiency: 0.8013,
     fuel_cut_speed_mps: 6.0,
+    cold_friction_factor: 1.659,
+    warm_up_s: 150.0,
     accessory_w: 795.0,
     drivetrain_efficiency: 0.98,
 };
@@ -153,7 +167,8 @@ pub const GASOLINE: Calibration = Calibration {
 /// Diesel engines (the bus and the refuse truck), assumed, not fitted: no throttle, so
 /// less pumping (p_f0 110 kPa, Heywood's diesel friction of about 1 bar), a steeper Willans
 /// line (e 0.46), heavy flywheels (0.25 kg·m²/L), and the low speeds of an engine rated
-/// near 2,100 rpm (idle 650, shift from 1,000, launch at 900 rpm).
+/// near 2,100 rpm (idle 650, shift from 1,000, launch at 900 rpm); cold, the friction of
+/// cold oil alone (no warm-up enrichment) on a heavier engine that warms more slowly.
 pub const DIESEL: Calibration = Calibration {
     marginal_efficiency: 0.46,
     friction_mep_pa: 110e3,
@@ -169,6 +184,8 @@ pub const DIESEL: Calibration = Calibration {
     converter_lockup_mps: 6.0,
     open_converter_efficiency: 0.92,
     fuel_cut_speed_mps: 4.0,
+    cold_friction_factor: 1.0,
+    warm_up_s: 300.0,
     accessory_w: 2000.0,
     drivetrain_efficiency: 0.9,
 };
@@ -231,12 +248,18 @@ fn bmep_mpa(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> f64 {
     p_engine_w / swept_m3_per_s * 1e-6
 }
 
-/// Fuel power of the engine giving brake power `p_engine_w` (≥ 0) at `rpm`, W, and its
-/// derivative in the brake power.
-pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> (f64, f64) {
+/// How many times the warm engine's friction and pumping a cold-started engine has `t_s`
+/// after its start, 1 + c e^(−t/τ) (1 on a warm start).
+pub fn cold_friction(veh: &Vehicle, cold_start: bool, t_s: f64) -> f64 {
+    if cold_start { 1.0 + veh.cold_friction_factor * (-t_s / veh.warm_up_s).exp() } else { 1.0 }
+}
+
+/// Fuel power of the engine giving brake power `p_engine_w` (≥ 0) at `rpm` with `cold`
+/// times its warm friction ([`cold_friction`]), W, and its derivative in the brake power.
+pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64, cold: f64) -> (f64, f64) {
     let bmep_mpa = bmep_mpa(veh, p_engine_w, rpm);
     let q = veh.enrichment_per_mpa;
-    let fuel = (p_engine_w * (1.0 + q * bmep_mpa) + friction_w(veh, rpm)) / veh.marginal_efficiency;
+    let fuel = (p_engine_w * (1.0 + q * bmep_mpa) + cold * friction_w(veh, rpm)) / veh.marginal_efficiency;
     (fuel, (1.0 + 2.0 * q * bmep_mpa) / veh.marginal_efficiency)
 }
 
@@ -246,9 +269,9 @@ pub fn enrichment_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> f64 {
     veh.enrichment_per_mpa * bmep_mpa(veh, p_engine_w, rpm) * p_engine_w
 }
 
-/// Fuel power at idle with the accessories on, W.
-pub fn idle_fuel_w(veh: &Vehicle) -> f64 {
-    fuel_power_w(veh, veh.accessory_w, veh.idle_rpm).0
+/// Fuel power at idle with the accessories on and `cold` times the warm friction, W.
+pub fn idle_fuel_w(veh: &Vehicle, cold: f64) -> f64 {
+    fuel_power_w(veh, veh.accessory_w, veh.idle_rpm, cold).0
 }
 
 #[cfg(test)]
@@ -295,6 +318,19 @@ mod tests {
     }
 
     #[test]
+    fn a_cold_engine_starts_with_more_friction_and_warms_up() {
+        let v = Vehicle::preset("midsize-sedan").unwrap();
+        assert_eq!(cold_friction(&v, false, 0.0), 1.0);
+        assert_eq!(cold_friction(&v, true, 0.0), 1.0 + v.cold_friction_factor);
+        let late = cold_friction(&v, true, 10.0 * v.warm_up_s);
+        assert!(late > 1.0 && late - 1.0 < 1e-4 * v.cold_friction_factor);
+        let (warm, slope) = fuel_power_w(&v, 10e3, 1500.0, 1.0);
+        let (cold, cold_slope) = fuel_power_w(&v, 10e3, 1500.0, 2.0);
+        assert!((cold - warm - friction_w(&v, 1500.0) / v.marginal_efficiency).abs() < 1e-9 * cold);
+        assert_eq!(slope, cold_slope); // friction does not change the marginal fuel
+    }
+
+    #[test]
     fn a_cvt_holds_the_shift_line_inside_its_ratio_span() {
         let mut v = Vehicle::preset("midsize-sedan").unwrap();
         v.gears = 0.0;
@@ -306,13 +342,13 @@ mod tests {
     #[test]
     fn fuel_grows_with_load_and_speed_and_its_slope_is_its_derivative() {
         let v = Vehicle::preset("midsize-sedan").unwrap();
-        let (f1, d1) = fuel_power_w(&v, 10e3, 1500.0);
-        let central = (fuel_power_w(&v, 10e3 + 1.0, 1500.0).0 - fuel_power_w(&v, 10e3 - 1.0, 1500.0).0) / 2.0;
+        let (f1, d1) = fuel_power_w(&v, 10e3, 1500.0, 1.0);
+        let central = (fuel_power_w(&v, 10e3 + 1.0, 1500.0, 1.0).0 - fuel_power_w(&v, 10e3 - 1.0, 1500.0, 1.0).0) / 2.0;
         assert!((central - d1).abs() < 1e-9 * d1, "{central} {d1}");
-        assert!(fuel_power_w(&v, 10e3, 2500.0).0 > f1 && fuel_power_w(&v, 20e3, 1500.0).0 > f1);
+        assert!(fuel_power_w(&v, 10e3, 2500.0, 1.0).0 > f1 && fuel_power_w(&v, 20e3, 1500.0, 1.0).0 > f1);
         // brake efficiency below the marginal one, and below 45% anywhere
         for (p, n) in [(5e3, 1200.0), (30e3, 2000.0), (100e3, 5000.0)] {
-            let eff = p / fuel_power_w(&v, p, n).0;
+            let eff = p / fuel_power_w(&v, p, n, 1.0).0;
             assert!(eff < v.marginal_efficiency && eff < 0.45, "{eff}");
         }
     }

@@ -13,7 +13,7 @@
 //! - else, above `fuel_cut_speed_mps`: fuel cut, fuel = 0; below it: idle fuel
 
 use crate::cycle::Steps;
-use crate::engine::{enrichment_w, friction_w, fuel_power_w, idle_fuel_w, operating_point};
+use crate::engine::{cold_friction, enrichment_w, friction_w, fuel_power_w, idle_fuel_w, operating_point};
 use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::vehicle::Vehicle;
 
@@ -74,13 +74,15 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
     let m_eff = mass_kg + v.n_wheels * v.wheel_inertia_kgm2 / (v.wheel_radius_m * v.wheel_radius_m);
     let rad = std::f64::consts::PI / 30.0;
     // idling, the engine carries the accessories alone
-    let idle_fuel_w = idle_fuel_w(v);
     let idle_friction_w = friction_w(v, v.idle_rpm);
     let idle_enrichment_w = enrichment_w(v, v.accessory_w, v.idle_rpm);
     let mut u = FuelUse::default();
     let mut w_prev = v.idle_rpm * rad;
+    let mut t_s = 0.0; // since the engine started, at the step's start
     for i in 0..steps.len() {
         let (dt, vbar, a) = (steps.dt_s[i], steps.vbar_mps[i], steps.accel_mps2[i]);
+        let cold = cold_friction(v, steps.cold_start, t_s);
+        t_s += dt;
         u.distance_m += steps.dx_m[i];
         let work = (m_eff * a + mass_kg * per_kg[i] + fixed[i]) * steps.dx_m[i];
         let op = operating_point(v, vbar, a, work / dt);
@@ -91,8 +93,8 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
         if vbar > 0.0 && work > 0.0 {
             let drive = work / (v.drivetrain_efficiency * op.launch_efficiency);
             let p_e = (drive + spin_up) / dt + v.accessory_w;
-            let (fuel_w, slope) = fuel_power_w(v, p_e, op.rpm);
-            let friction = friction_w(v, op.rpm) * dt;
+            let (fuel_w, slope) = fuel_power_w(v, p_e, op.rpm, cold);
+            let friction = cold * friction_w(v, op.rpm) * dt;
             step = StepFuel { fuel_j: fuel_w * dt, wheel_work_j: work, marginal: slope / (v.drivetrain_efficiency * op.launch_efficiency) };
             u.traction_s += dt;
             u.wheel_work_j += work;
@@ -106,11 +108,11 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
             u.cut_s += dt;
         } else {
             // stopped, or rolling too slowly to cut fuel: idling with the accessories on
-            step.fuel_j = idle_fuel_w * dt;
+            step.fuel_j = idle_fuel_w(v, cold) * dt;
             u.idle_s += dt;
             u.engine_work_j += v.accessory_w * dt;
             u.accessory_j += v.accessory_w * dt;
-            u.friction_j += idle_friction_w * dt;
+            u.friction_j += cold * idle_friction_w * dt;
             u.enrichment_j += idle_enrichment_w * dt;
         }
         u.fuel_j += step.fuel_j;

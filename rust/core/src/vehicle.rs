@@ -73,6 +73,10 @@ pub struct Vehicle {
     pub open_converter_efficiency: f64,
     /// below this speed a decelerating car idles instead of cutting fuel, m/s
     pub fuel_cut_speed_mps: f64,
+    /// a cold start's extra friction and pumping at the start, over the warm engine's, and
+    /// the warm-up's time constant, s ([`crate::engine::cold_friction`])
+    pub cold_friction_factor: f64,
+    pub warm_up_s: f64,
 }
 
 /// Generates [`VEHICLE_FIELDS`] and the by-name accessors from one list of the numeric
@@ -140,6 +144,8 @@ vehicle_fields!(
     converter_lockup_mps,
     open_converter_efficiency,
     fuel_cut_speed_mps,
+    cold_friction_factor,
+    warm_up_s,
 );
 
 
@@ -205,6 +211,8 @@ impl Vehicle {
             converter_lockup_mps: f64::NAN,
             open_converter_efficiency: f64::NAN,
             fuel_cut_speed_mps: f64::NAN,
+            cold_friction_factor: f64::NAN,
+            warm_up_s: f64::NAN,
         }
         .with_powertrain(&GASOLINE, engine)
     }
@@ -232,6 +240,8 @@ impl Vehicle {
         self.converter_lockup_mps = cal.converter_lockup_mps;
         self.open_converter_efficiency = cal.open_converter_efficiency;
         self.fuel_cut_speed_mps = cal.fuel_cut_speed_mps;
+        self.cold_friction_factor = cal.cold_friction_factor;
+        self.warm_up_s = cal.warm_up_s;
         self
     }
 
@@ -390,6 +400,7 @@ impl Vehicle {
             ("top_gear_rpm_per_mps", self.top_gear_rpm_per_mps),
             ("shift_rpm", self.shift_rpm),
             ("launch_rpm", self.launch_rpm),
+            ("warm_up_s", self.warm_up_s),
         ] {
             check_finite(&format!("vehicle.{name}"), x, true)?;
         }
@@ -401,6 +412,7 @@ impl Vehicle {
             ("shift_rpm_per_mps2", self.shift_rpm_per_mps2),
             ("converter_lockup_mps", self.converter_lockup_mps),
             ("fuel_cut_speed_mps", self.fuel_cut_speed_mps),
+            ("cold_friction_factor", self.cold_friction_factor),
         ] {
             check_finite(&format!("vehicle.{name}"), x, false)?;
         }

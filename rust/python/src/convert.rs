@@ -20,13 +20,14 @@ pub fn slice<'a>(name: &str, a: &'a PyReadonlyArray1<'_, f64>) -> Res<&'a [f64]>
 }
 
 /// A cycle from Python: (name, time_s, speed_mps, grade_rad).
-pub type CycleArrays<'py> = (String, PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>);
+/// (name, time_s, speed_mps, grade_rad, cold_start), as `Cycle.arrays()` gives it.
+pub type CycleArrays<'py> = (String, PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>, PyReadonlyArray1<'py, f64>, bool);
 
 /// A checked cycle from its arrays.
 pub fn cycle(c: &CycleArrays<'_>) -> Res<Cycle> {
-    let (name, t, v, g) = c;
+    let (name, t, v, g, cold_start) = c;
     let grade = Some(slice("grade_rad", g)?.to_vec());
-    Ok(Cycle::new(name, slice("time_s", t)?.to_vec(), slice("speed_mps", v)?.to_vec(), grade)?)
+    Ok(Cycle::new(name, slice("time_s", t)?.to_vec(), slice("speed_mps", v)?.to_vec(), grade)?.with_cold_start(*cold_start))
 }
 
 /// A cycle prepared for the kernel, with the road load if given as (crr, cda_m2,

@@ -39,8 +39,8 @@
 //!   friction and pumping are (1 + c e^(−t/τ)) times the warm engine's, t the time since
 //!   the start: cold oil is several times as viscous as warm (Heywood 1988, chapter 13,
 //!   on friction against oil temperature), and a cold engine runs rich until the catalyst
-//!   lights off, both fading as it warms. c (`cold_friction_factor`) and τ (`warm_up_s`)
-//!   are fitted on the Test Car List's cold first bags of FTP-75, the warm values held.
+//!   lights off, both fading as it warms. c (`cold_friction_factor`) is fitted on the Test
+//!   Car List's cold first bags of FTP-75, the warm values held; τ (`warm_up_s`) is set.
 //!
 //! The global values (e, p_f0, α, q, the shift rule, the launch, lock-up and fuel-cut speeds,
 //! the open converter's efficiency, the accessory load, η_dt and the engine inertia per

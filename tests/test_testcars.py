@@ -64,6 +64,13 @@ def test_the_command_line_takes_a_test_car(tmp_path):
     assert bad.returncode == 2 and "beyond" in bad.stderr
 
 
+def test_the_thesis_metric_base_is_the_cars_measured_city_figure_or_the_models():
+    row = rs.test_cars().row(0, named=True)
+    assert rs.test_car_vehicle(row)["base_mpg"] == row["hot_udds_mpg"]
+    v = rs.test_car_vehicle({**row, "hot_udds_mpg": None})
+    assert v["base_mpg"] == rs.baseline(v, "udds")["mpg"]
+
+
 def test_a_misspelt_test_car_is_answered_with_the_nearest_names():
     with pytest.raises(rs.ArgumentError, match="did you mean 'NISSAN ALTIMA SR/PLATINUM'"):
         resolve_vehicle("testcar:altima")

@@ -103,11 +103,7 @@ def test_car_vehicle(row: Mapping[str, Any], calibration: Mapping[str, float] | 
     if not N_V_RANGE[0] <= x["n_v_ratio"] <= N_V_RANGE[1]:
         raise ArgumentError(f"test car {car}: n_v_ratio {x['n_v_ratio']:g} rpm/mph is outside "
                             f"{N_V_RANGE[0]:g}..{N_V_RANGE[1]:g} (top-gear engine speed per vehicle speed)")
-    # the thesis metric's base mpg (eqs. 5.5-5.6): the car's own measured hot UDDS, when the row has it
-    measured_udds = row.get(MEASURED["udds"])
-    thesis_base = ({"base_mpg": float(measured_udds)} if isinstance(measured_udds, (int, float)) and not isinstance(measured_udds, bool)
-                   and math.isfinite(measured_udds) and measured_udds > 0 else {})
-    base = {**_core.vehicle_preset("midsize-sedan"), **thesis_base,
+    base = {**_core.vehicle_preset("midsize-sedan"),
             "mass_kg": x["test_weight_lb"] * KG_PER_LB,
             "coastdown_a_n": x["target_a_lbf"] * N_PER_LBF,
             "coastdown_b_n_per_mps": x["target_b_lbf_per_mph"] * N_PER_LBF / MPS_PER_MPH,
@@ -120,6 +116,12 @@ def test_car_vehicle(row: Mapping[str, Any], calibration: Mapping[str, float] | 
         v = _core.test_car(base, engine, None if calibration is None else dict(calibration))
     except ArgumentError as e:
         raise ArgumentError(f"test car {car}: {e}") from None
+    # the thesis metric's base mpg (eqs. 5.5-5.6): the car's own measured hot UDDS, or where
+    # the row has none, the model's, as the presets take theirs
+    measured_udds = row.get(MEASURED["udds"])
+    given = isinstance(measured_udds, (int, float)) and not isinstance(measured_udds, bool) \
+        and math.isfinite(measured_udds) and measured_udds > 0
+    v["base_mpg"] = float(measured_udds) if given else _core.baseline(v, Cycle.builtin("udds").arrays())["mpg"]
     v["name"] = car
     return v
 

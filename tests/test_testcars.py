@@ -71,6 +71,13 @@ def test_the_thesis_metric_base_is_the_cars_measured_city_figure_or_the_models()
     assert v["base_mpg"] == rs.baseline(v, "udds")["mpg"]
 
 
+def test_the_error_table_takes_the_measured_cycles_only():
+    errors = car_errors(rs.test_cars().head(5), cycles=["ftp75_bag1"])
+    assert set(errors["cycle"]) == {"ftp75_bag1"} and errors.height == 5
+    with pytest.raises(rs.ArgumentError, match="'nedc' is not a measured cycle"):
+        car_errors(rs.test_cars().head(5), cycles=["nedc"])
+
+
 def test_a_misspelt_test_car_is_answered_with_the_nearest_names():
     with pytest.raises(rs.ArgumentError, match="did you mean 'NISSAN ALTIMA SR/PLATINUM'"):
         resolve_vehicle("testcar:altima")

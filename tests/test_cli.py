@@ -13,6 +13,8 @@ def cli(*args: str) -> subprocess.CompletedProcess[str]:
 def test_cycles_lists_udds():
     r = cli("cycles")
     assert r.returncode == 0 and "udds" in r.stdout
+    cold = [line.split()[0] for line in r.stdout.splitlines() if line.endswith("cold start")]
+    assert cold == ["ftp75"]
 
 
 def test_simulate_default_design():

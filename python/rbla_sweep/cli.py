@@ -22,7 +22,8 @@ def _cmd_cycles(args: argparse.Namespace) -> int:
 
     for name in cycles():
         c = Cycle.builtin(name)
-        print(f"{name:14s} {len(c):5d} samples {c.duration_s:6.0f} s {c.distance_m / 1000:7.3f} km")
+        cold = "  cold start" if c.cold_start else ""
+        print(f"{name:14s} {len(c):5d} samples {c.duration_s:6.0f} s {c.distance_m / 1000:7.3f} km{cold}")
     return 0
 
 

@@ -1,8 +1,9 @@
 """The physical model's baseline against measured cars: every row of the shipped EPA Test
 Car List (model year 2022, unadjusted dynamometer fuel economy; see
 python/rbla_sweep/data/vehicles/PROVENANCE.md) built as a vehicle from its own test
-weight, coast-down road load and displacement (nothing fitted per car), run over hot UDDS,
-HWFET and US06, and compared with what the car burned.
+weight, coast-down road load, engine and transmission (nothing fitted per car), run over
+hot UDDS, HWFET, US06 and FTP-75's first bag from a cold start, and compared with what the
+car burned.
 
     python examples/validate_fuel.py [--cars]     # --cars: one line per car and cycle
 """

@@ -2,6 +2,7 @@
 //! arrays, and what each did over the cycle.
 
 use crate::error::{check_finite, Error, Result};
+use rayon::prelude::*;
 
 /// One mechanism as the kernel sees it (MODEL.md section 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,13 +119,16 @@ impl<'a> MechanismBatch<'a> {
                     expected: n,
                 });
             }
-            // a hot path: one branch-free pass over the column (it vectorises), and only on
-            // failure the search for the first bad element and the formatting
-            let all_ok = if positive {
-                values.iter().fold(true, |ok, &v| ok & (v.abs() < f64::INFINITY) & (v > 0.0))
-            } else {
-                values.iter().fold(true, |ok, &v| ok & (v.abs() < f64::INFINITY) & (v >= 0.0))
-            };
+            // a hot path: branch-free passes over blocks of the column on every thread (they
+            // vectorise), and only on failure the search for the first bad element and the
+            // formatting
+            let all_ok = values.par_chunks(1 << 14).all(|block| {
+                if positive {
+                    block.iter().fold(true, |ok, &v| ok & (v.abs() < f64::INFINITY) & (v > 0.0))
+                } else {
+                    block.iter().fold(true, |ok, &v| ok & (v.abs() < f64::INFINITY) & (v >= 0.0))
+                }
+            });
             if !all_ok {
                 let ok = |v: f64| v.is_finite() && if positive { v > 0.0 } else { v >= 0.0 };
                 let i = values.iter().position(|&v| !ok(v)).expect("a bad element");

@@ -150,6 +150,9 @@ def test_cli_json_summary(tmp_path):
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert abs(s["designs"] / 20000 - 1) <= 0.1 and s["front"] >= 1
+    # each objective's best design carries its value in every objective: the lightest one's saving
+    lightest = s["best"]["rbla_mass_kg (min)"]
+    assert lightest["fuel_saved_pct"] > 0 and lightest["rbla_mass_kg"] <= s["best"]["fuel_saved_pct (max)"]["rbla_mass_kg"]
 
 
 @pytest.mark.parametrize(

@@ -52,15 +52,16 @@ def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
     failing = {k: v for k, v in s["failing_checks"].items() if v}
     if failing:
         console.print("failing checks: " + ", ".join(f"{k} {v:,}" for k, v in failing.items()))
-    t = Table(title="best feasible designs by objective")
-    for col in ("objective", "design_id", "value", "rbla_mass_kg", "spring_length_m"):
+    first = next(iter(s["best"]), "first objective").rsplit(" (", 1)[0]
+    # each objective's best on the front, and what that design gives in every objective
+    objectives = [obj.rsplit(" (", 1)[0] for obj in s["best"]]
+    t = Table(title="the front's best design in each objective")
+    for col in ("best in", "design_id", *objectives):
         t.add_column(col)
     for obj, row in s["best"].items():
         if row:
-            col = obj.rsplit(" (", 1)[0]
-            t.add_row(obj, str(row["design_id"]), f"{row[col]:.4g}", f"{row['rbla_mass_kg']:.1f}", f"{row['spring_length_m']:.3f}")
+            t.add_row(obj, str(row["design_id"]), *(f"{row[c]:.4g}" for c in objectives))
     console.print(t)
-    first = next(iter(s["best"]), "first objective").rsplit(" (", 1)[0]
     types = Table(title=f"by spring type (on front: of the Pareto front; best: in {first})")
     for col in ("spring type", "designs", "feasible", "on front", f"best {first}", "its rbla_mass_kg"):
         types.add_column(col)

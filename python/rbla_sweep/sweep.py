@@ -295,7 +295,7 @@ def _sweep(
             "failing_checks": {name: int(c) for name, c in zip(_core.CHECKS, tally.fail_counts)},
             "wall_s": wall,
             "designs_per_s": total / wall if wall > 0 else float("inf"),
-            "best": {f"{c} ({s})": _best(front, c, s) for c, s in objs},
+            "best": {f"{c} ({s})": _best(front, c, s, [o for o, _ in objs]) for c, s in objs},
             "by_type": _by_type(tally.by_type, tally.best_by_type, front, objs),
         }
         designs = None
@@ -352,11 +352,12 @@ def plan(n: int | float, params: dict[str, Dimension] | None = None) -> dict[str
     return build_grid(_count(n), resolve_spaces(params))
 
 
-def _best(front: pl.DataFrame, col: str, sense: str) -> dict[str, Any] | None:
+def _best(front: pl.DataFrame, col: str, sense: str, objectives: list[str]) -> dict[str, Any] | None:
+    """The front's best design in ``col``, with its value in every objective."""
     if front.height == 0:
         return None
     row = front.sort(col, descending=sense == "max").row(0, named=True)
-    return {k: row[k] for k in ("design_id", "mpg_gain_pct", "rbla_mass_kg", "spring_length_m", col)}
+    return {k: row[k] for k in ("design_id", "mpg_gain_pct", "rbla_mass_kg", "spring_length_m", *objectives)}
 
 
 MODELS = ("thesis", "physical")

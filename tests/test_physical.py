@@ -72,6 +72,14 @@ def test_a_cold_start_burns_its_extra_friction_and_fades():
         rs.Cycle.from_arrays("x", [0.0, 1.0], [0.0, 1.0], cold_start="yes")
 
 
+def test_a_users_trace_may_start_cold(tmp_path):
+    path = tmp_path / "trace.csv"
+    path.write_text("time_s,speed_mps\n0,0\n10,5\n20,8\n30,0\n40,0\n")
+    warm, cold = rs.Cycle.from_csv(path), rs.Cycle.from_csv(path, cold_start=True)
+    assert not warm.cold_start and cold.cold_start and np.array_equal(warm.speed_mps, cold.speed_mps)
+    assert rs.baseline("midsize-sedan", cold)["fuel_j"] > rs.baseline("midsize-sedan", warm)["fuel_j"]
+
+
 def test_heavier_vehicles_burn_more():
     light, heavy = rs.baseline("midsize-sedan", "udds"), rs.baseline("midsize-sedan", "udds", mass_kg=1844.0)
     assert heavy["fuel_j"] > light["fuel_j"] and heavy["wheel_work_j"] > light["wheel_work_j"]

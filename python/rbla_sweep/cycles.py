@@ -89,12 +89,12 @@ class Cycle:
         return cls(c.name, c.time_s, c.speed_mps, c.grade_rad, name in COLD_START)
 
     @classmethod
-    def from_csv(cls, path: str | Path, columns: Mapping[str, str] | None = None) -> Cycle:
+    def from_csv(cls, path: str | Path, columns: Mapping[str, str] | None = None, cold_start: bool = False) -> Cycle:
         """A user's trace: header ``time_s`` and one of ``speed_mps``, ``speed_kmh``,
         ``speed_mph``, optionally ``grade_rad``. ``columns`` maps a file's own names to
         these (a measured trace: ``{"Time[s]": "time_s", "Dyno_Spd[mph]": "speed_mph"}``);
-        its other columns are then ignored. Bad rows raise :class:`CycleError` naming the
-        line and the value."""
+        its other columns are then ignored. ``cold_start``: the engine starts it cold. Bad
+        rows raise :class:`CycleError` naming the line and the value."""
         p = Path(path)
         try:
             text = p.read_text()
@@ -103,7 +103,8 @@ class Cycle:
         if columns is not None and not (isinstance(columns, Mapping)
                                         and all(isinstance(k, str) and isinstance(x, str) for k, x in columns.items())):
             raise CycleError(f"cycle file {str(p)!r}: columns must map file column names to names (got {columns!r:.60})")
-        return cls._parse(p.stem, text, None if columns is None else list(columns.items()))
+        c = cls._parse(p.stem, text, None if columns is None else list(columns.items()))
+        return c if cold_start is False else cls.from_arrays(c.name, c.time_s, c.speed_mps, c.grade_rad, cold_start=cold_start)
 
     @classmethod
     def _parse(cls, name: str, text: str, columns: list[tuple[str, str]] | None = None) -> Cycle:

@@ -8,6 +8,8 @@ import sys
 
 import polars as pl
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import rbla_sweep as rs
 from rbla_sweep.measured import error_table
@@ -95,3 +97,40 @@ def test_the_listing_shows_every_car_and_the_skipped_ones():
     skipped = [x for x in r.stdout.splitlines() if "skipped: n_v_ratio" in x]
     assert len(skipped) == 9 and all("Urus" in x or "Atlas" in x for x in skipped)  # three rows, three cycles each
     assert "udds    568 cars" in r.stdout
+
+
+# any car the list could hold: a real row with its engine, gearbox and road load varied
+CARS = st.fixed_dictionaries({
+    "row": st.integers(0, 560),
+    "test_weight_lb": st.floats(2000, 7000),
+    "displacement_l": st.floats(1.0, 6.5),
+    "rated_hp": st.floats(70, 700),
+    "transmission": st.sampled_from(["A", "SA", "AM", "AMS", "M", "CVT"]),
+    "gears": st.integers(4, 10),
+    "n_v_ratio": st.floats(15, 45),
+})
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, database=None)
+@given(CARS)
+def test_every_buildable_car_keeps_its_books_and_burns_more_cold(car):
+    row = {**rs.test_cars().row(car.pop("row"), named=True), **car}
+    try:
+        v = rs.test_car_vehicle(row)
+    except rs.ArgumentError:
+        return  # a car the list could not hold (a road load that turns negative with this mass, ...)
+    ftp = rs.Cycle.builtin("ftp75")
+    warm = rs.Cycle.from_arrays("warm", ftp.time_s, ftp.speed_mps)
+    c, w = rs.baseline(v, ftp), rs.baseline(v, warm)
+    for b in (c, w):
+        assert b["fuel_j"] * v["marginal_efficiency"] == pytest.approx(
+            b["engine_work_j"] + b["enrichment_j"] + b["friction_j"], rel=1e-9)
+        assert b["engine_work_j"] == pytest.approx(b["wheel_work_j"] / v["drivetrain_efficiency"] + b["launch_loss_j"]
+                                                   + b["inertia_j"] + b["accessory_j"], rel=1e-9)
+        # the engine gives more than the wheels took: no energy is created
+        assert b["engine_work_j"] > b["wheel_work_j"] and min(b["launch_loss_j"], b["inertia_j"]) >= 0
+    assert c["fuel_j"] > w["fuel_j"] and c["wheel_work_j"] == w["wheel_work_j"]
+    # a manual is the automated manual shifted later: at every step its engine turns at least as
+    # fast, so it rubs at least as much
+    by_hand, automated = (rs.test_car_vehicle({**row, "transmission": t}) for t in ("M", "AM"))
+    assert rs.baseline(by_hand, warm)["friction_j"] >= rs.baseline(automated, warm)["friction_j"]

@@ -73,9 +73,7 @@ class Cycle:
         _core.validate_cycle(name, t, v, g)
         for a in (t, v, g):
             a.setflags(write=False)
-        if not isinstance(cold_start, bool):
-            raise CycleError(f"cycle {name!r}: cold_start must be True or False (got {cold_start!r:.40})")
-        return cls(name, t, v, g, cold_start)
+        return cls(name, t, v, g, _cold_start(name, cold_start))
 
     @classmethod
     def builtin(cls, name: str) -> Cycle:
@@ -85,8 +83,7 @@ class Cycle:
         if name not in known:
             raise CycleError(f"cycle {name!r}: unknown built-in cycle; known: {', '.join(known)}")
         text = resources.files("rbla_sweep").joinpath(f"{_DATA}/{name}.csv").read_text()
-        c = cls._parse(name, text)
-        return cls(c.name, c.time_s, c.speed_mps, c.grade_rad, name in COLD_START)
+        return cls._parse(name, text, cold_start=name in COLD_START)
 
     @classmethod
     def from_csv(cls, path: str | Path, columns: Mapping[str, str] | None = None, cold_start: bool = False) -> Cycle:
@@ -103,15 +100,14 @@ class Cycle:
         if columns is not None and not (isinstance(columns, Mapping)
                                         and all(isinstance(k, str) and isinstance(x, str) for k, x in columns.items())):
             raise CycleError(f"cycle file {str(p)!r}: columns must map file column names to names (got {columns!r:.60})")
-        c = cls._parse(p.stem, text, None if columns is None else list(columns.items()))
-        return c if cold_start is False else cls.from_arrays(c.name, c.time_s, c.speed_mps, c.grade_rad, cold_start=cold_start)
+        return cls._parse(p.stem, text, None if columns is None else list(columns.items()), cold_start)
 
     @classmethod
-    def _parse(cls, name: str, text: str, columns: list[tuple[str, str]] | None = None) -> Cycle:
+    def _parse(cls, name: str, text: str, columns: list[tuple[str, str]] | None = None, cold_start: bool = False) -> Cycle:
         t, v, g = _core.parse_cycle_csv(name, text, columns)
         for a in (t, v, g):
             a.setflags(write=False)
-        return cls(name, t, v, g)
+        return cls(name, t, v, g, _cold_start(name, cold_start))
 
     @property
     def duration_s(self) -> float:
@@ -144,6 +140,12 @@ class Cycle:
             f"Cycle({self.name!r}, {len(self)} samples, {self.duration_s:.0f} s, "
             f"{self.distance_m / 1000:.3f} km{', cold start' if self.cold_start else ''})"
         )
+
+
+def _cold_start(name: str, x: object) -> bool:
+    if not isinstance(x, bool):
+        raise CycleError(f"cycle {name!r}: cold_start must be True or False (got {x!r:.40})")
+    return x
 
 
 def _as_f64(name: str, x: npt.ArrayLike) -> npt.NDArray[np.float64]:

@@ -85,27 +85,7 @@ macro_rules! calibration {
             $($(#[$doc])* pub $name: f64,)*
         }
 
-        /// The fields of a [`Calibration`], in order.
-        pub const CALIBRATION_FIELDS: [&str; [$(stringify!($name)),*].len()] = [$(stringify!($name)),*];
-
-        impl Calibration {
-            /// The value of one of [`CALIBRATION_FIELDS`].
-            pub fn field(&self, name: &str) -> Option<f64> {
-                match name {
-                    $(stringify!($name) => Some(self.$name),)*
-                    _ => None,
-                }
-            }
-
-            /// Sets one of [`CALIBRATION_FIELDS`]; false for an unknown name.
-            pub fn set_field(&mut self, name: &str, x: f64) -> bool {
-                match name {
-                    $(stringify!($name) => self.$name = x,)*
-                    _ => return false,
-                }
-                true
-            }
-        }
+        named_fields!(Calibration, CALIBRATION_FIELDS, [$($name),*]);
     };
 }
 

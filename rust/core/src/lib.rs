@@ -4,6 +4,9 @@
 //! University of Dayton, 2014) as restated in the project's MODEL.md; each module names
 //! the section it implements.
 
+#[macro_use]
+mod fields;
+
 pub mod context;
 pub mod cycle;
 pub mod design;

@@ -79,35 +79,8 @@ pub struct Vehicle {
     pub warm_up_s: f64,
 }
 
-/// Generates [`VEHICLE_FIELDS`] and the by-name accessors from one list of the numeric
-/// fields, so they cannot fall out of step.
-macro_rules! vehicle_fields {
-    ($($name:ident),* $(,)?) => {
-        /// The numeric fields of a [`Vehicle`], as its dicts and TOML files name them.
-        pub const VEHICLE_FIELDS: [&str; [$(stringify!($name)),*].len()] = [$(stringify!($name)),*];
-
-        impl Vehicle {
-            /// The value of one of [`VEHICLE_FIELDS`].
-            pub fn field(&self, name: &str) -> Option<f64> {
-                match name {
-                    $(stringify!($name) => Some(self.$name),)*
-                    _ => None,
-                }
-            }
-
-            /// Sets one of [`VEHICLE_FIELDS`]; false for an unknown name.
-            pub fn set_field(&mut self, name: &str, x: f64) -> bool {
-                match name {
-                    $(stringify!($name) => self.$name = x,)*
-                    _ => return false,
-                }
-                true
-            }
-        }
-    };
-}
-
-vehicle_fields!(
+// The numeric fields of a vehicle, as its dicts and TOML files name them.
+named_fields!(Vehicle, VEHICLE_FIELDS, [
     mass_kg,
     wheel_radius_m,
     wheel_inertia_kgm2,
@@ -146,7 +119,7 @@ vehicle_fields!(
     fuel_cut_speed_mps,
     cold_friction_factor,
     warm_up_s,
-);
+]);
 
 
 /// An engine and its transmission, as the presets and the Test Car List give them.
@@ -392,29 +365,26 @@ impl Vehicle {
         check_finite("vehicle.frontal_area_m2", self.frontal_area_m2, false)?;
         check_finite("vehicle.air_density_kgm3", self.air_density_kgm3, false)?;
         check_finite("vehicle.accessory_w", self.accessory_w, false)?;
-        for (name, x) in [
-            ("displacement_l", self.displacement_l),
-            ("rated_power_w", self.rated_power_w),
-            ("rated_rpm", self.rated_rpm),
-            ("idle_rpm", self.idle_rpm),
-            ("top_gear_rpm_per_mps", self.top_gear_rpm_per_mps),
-            ("shift_rpm", self.shift_rpm),
-            ("launch_rpm", self.launch_rpm),
-            ("warm_up_s", self.warm_up_s),
+        // (field, strictly positive): finite and > 0, or finite and >= 0
+        for (name, x, positive) in [
+            ("displacement_l", self.displacement_l, true),
+            ("rated_power_w", self.rated_power_w, true),
+            ("rated_rpm", self.rated_rpm, true),
+            ("idle_rpm", self.idle_rpm, true),
+            ("top_gear_rpm_per_mps", self.top_gear_rpm_per_mps, true),
+            ("shift_rpm", self.shift_rpm, true),
+            ("launch_rpm", self.launch_rpm, true),
+            ("warm_up_s", self.warm_up_s, true),
+            ("friction_mep_pa", self.friction_mep_pa, false),
+            ("enrichment_per_mpa", self.enrichment_per_mpa, false),
+            ("engine_inertia_kgm2", self.engine_inertia_kgm2, false),
+            ("shift_rpm_per_power", self.shift_rpm_per_power, false),
+            ("shift_rpm_per_mps2", self.shift_rpm_per_mps2, false),
+            ("converter_lockup_mps", self.converter_lockup_mps, false),
+            ("fuel_cut_speed_mps", self.fuel_cut_speed_mps, false),
+            ("cold_friction_factor", self.cold_friction_factor, false),
         ] {
-            check_finite(&format!("vehicle.{name}"), x, true)?;
-        }
-        for (name, x) in [
-            ("friction_mep_pa", self.friction_mep_pa),
-            ("enrichment_per_mpa", self.enrichment_per_mpa),
-            ("engine_inertia_kgm2", self.engine_inertia_kgm2),
-            ("shift_rpm_per_power", self.shift_rpm_per_power),
-            ("shift_rpm_per_mps2", self.shift_rpm_per_mps2),
-            ("converter_lockup_mps", self.converter_lockup_mps),
-            ("fuel_cut_speed_mps", self.fuel_cut_speed_mps),
-            ("cold_friction_factor", self.cold_friction_factor),
-        ] {
-            check_finite(&format!("vehicle.{name}"), x, false)?;
+            check_finite(&format!("vehicle.{name}"), x, positive)?;
         }
         if !self.friction_power_exponent.is_finite() {
             return Err(Error::arg("vehicle.friction_power_exponent", self.friction_power_exponent, "must be finite"));

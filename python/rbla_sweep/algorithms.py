@@ -1,5 +1,6 @@
 """The search algorithms behind one ask/tell interface (``ask() -> X``, ``tell(X, F, G)``, X
-in the unit cube, F minimised, G ≤ 0 feasible): NSGA-II on arrays (``nsga2.py``), and
+in the unit cube, F minimised, G ≤ 0 feasible): NSGA-II on arrays (``nsga2.py``, its
+generation in the Rust core), and
 pymoo's NSGA2 and NSGA3 through their own ask/tell."""
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from .subspace import Subspace
 __all__ = ["ALGORITHMS", "algorithm"]
 
 ALGORITHMS = {
-    "nsga2": "NSGA-II on arrays (rbla_sweep.nsga2: pymoo's SBX, PM and crowding, moocore's ranks)",
+    "nsga2": "NSGA-II on arrays, each generation's survival and variation in the Rust core (pymoo's SBX and PM)",
     "pymoo-nsga2": "pymoo's NSGA2 through ask/tell",
     # not reproducible from the seed: pymoo 0.6.2's NSGA3 tournament breaks ties in violation
     # with a generator it does not seed (pymoo.operators.selection.tournament.compare)

@@ -273,10 +273,8 @@ def _best_of(df: pl.DataFrame, col: str, sense: str) -> float | None:
 
 
 def _nondominated(f: np.ndarray) -> np.ndarray:
-    """Which minimised points no other dominates (moocore's dimension sweep)."""
-    import moocore
-
-    return moocore.is_nondominated(f, keep_weakly=True) if len(f) else np.zeros(0, dtype=bool)
+    """Which minimised points no other dominates (identical ones all stay)."""
+    return _core.fronts(np.ascontiguousarray(f, dtype=np.float64), 1) == 0 if len(f) else np.zeros(0, dtype=bool)
 
 
 def _front(f: np.ndarray) -> np.ndarray:

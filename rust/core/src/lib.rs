@@ -20,6 +20,7 @@ pub mod lane;
 pub mod launch;
 pub mod material;
 pub mod mechanism;
+pub mod nsga2;
 pub mod objectives;
 pub mod options;
 pub mod pareto;

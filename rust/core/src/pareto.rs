@@ -1,36 +1,189 @@
-//! NSGA-II's crowding distance (Deb, Pratap, Agarwal and Meyarivan, IEEE TEVC 6(2), 2002,
-//! section III-B), for every front of a ranked population at once: the optimiser's
-//! bookkeeping per generation, here rather than in numpy because it is that loop's largest
-//! cost after the ranking.
+//! Non-dominated fronts and NSGA-II's crowding distance, for every front of a population at
+//! once: the optimiser's bookkeeping per generation and its running front, here rather than
+//! in numpy because that loop is otherwise dominated by them. Objectives are minimised.
+
+use std::collections::BTreeMap;
+
+/// The front of each of the `n` points `f` (row-major, `k` objectives, minimised, no NaN):
+/// 0 for the points no other point dominates, 1 for those only points of front 0 dominate,
+/// and so on; identical points share a front. Points beyond the first `max_fronts` fronts
+/// are not sorted further: they get `u32::MAX` (`max_fronts` = 1 is a non-dominated filter).
+///
+/// Efficient non-dominated sort with binary search (ENS-BS: Zhang, Tian, Cheng and Jin,
+/// IEEE TEVC 19(2), 2015): the points in lexicographic order, so none dominates one before
+/// it, each goes to the first front none of whose members dominates it, found by binary
+/// search (a point dominated by a member of front j is dominated by one of every front
+/// before j). A front answers "does a member dominate p" from its members' smallest second
+/// objective in two objectives, from the staircase of their (second, third) objectives in
+/// three (O(log n)), by looking at its members otherwise: O(n log n) for k ≤ 3.
+pub fn fronts(f: &[f64], k: usize, max_fronts: usize) -> Vec<u32> {
+    assert!(k > 0 && f.len() % k == 0, "f must hold rows of k objectives");
+    let n = f.len() / k;
+    // the values as integers of the same order (−0 as 0, so equal means equal)
+    let f: Vec<u64> = f.iter().map(|&x| key(x + 0.0)).collect();
+    let row = |i: usize| &f[i * k..(i + 1) * k];
+    let order = lexicographic(&f, k);
+    let mut rank = vec![u32::MAX; n];
+    let mut sorted: Vec<Front> = Vec::new();
+    let mut prev: Option<usize> = None;
+    for &i in &order {
+        let p = row(i);
+        if let Some(j) = prev.filter(|&j| row(j) == p) {
+            rank[i] = rank[j]; // an identical point: its twin's front
+            continue;
+        }
+        prev = Some(i);
+        // the first front none of whose members dominates p: galloping from front 0 (most
+        // points of a late population are in the first few), then bisecting
+        let m = sorted.len();
+        let (mut lo, mut hi, mut step) = (0, m, 1); // fronts before lo dominate p; hi does not, or is m
+        while lo < m {
+            let probe = (lo + step - 1).min(m - 1);
+            if !sorted[probe].dominates(p) {
+                hi = probe;
+                break;
+            }
+            lo = probe + 1;
+            step *= 2;
+        }
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if sorted[mid].dominates(p) {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        if lo == sorted.len() {
+            if lo == max_fronts {
+                continue;
+            }
+            sorted.push(Front::new(k));
+        }
+        sorted[lo].add(p);
+        rank[i] = lo as u32;
+    }
+    rank
+}
+
+/// The indices of the rows of `f` (`k` integers each) in lexicographic order, ties by index:
+/// by the first column as one integer sort, then each run of equal first values by its rows.
+fn lexicographic(f: &[u64], k: usize) -> Vec<usize> {
+    let n = f.len() / k;
+    let mut first: Vec<u128> = (0..n).map(|i| u128::from(f[i * k]) << 64 | i as u128).collect();
+    first.sort_unstable();
+    let mut order: Vec<usize> = first.iter().map(|&x| x as u64 as usize).collect();
+    let row = |i: usize| &f[i * k..(i + 1) * k];
+    let mut start = 0;
+    while start < n {
+        let end = (start..n).find(|&j| f[order[j] * k] != f[order[start] * k]).unwrap_or(n);
+        if end - start > 1 {
+            order[start..end].sort_unstable_by(|&a, &b| row(a).cmp(row(b)).then(a.cmp(&b)));
+        }
+        start = end;
+    }
+    order
+}
+
+/// Which of the `n` points no other point dominates (identical points all stay).
+pub fn nondominated(f: &[f64], k: usize) -> Vec<bool> {
+    fronts(f, k, 1).into_iter().map(|r| r == 0).collect()
+}
+
+/// One front's members as the question "does one of you dominate p" needs them, where p
+/// comes after every member in lexicographic order and differs from each (so a member
+/// dominates p if it is no worse in objectives 2..k; objective 1 it already is).
+enum Front {
+    /// one objective: any member is smaller
+    One,
+    /// two: the members' smallest second objective
+    Two(u64),
+    /// three: the staircase of the members' (second, third) objectives, the third falling as
+    /// the second rises
+    Three(BTreeMap<u64, u64>),
+    /// more: the members' objectives 2..k
+    Many(Vec<u64>),
+}
+
+impl Front {
+    fn new(k: usize) -> Self {
+        match k {
+            1 => Front::One,
+            2 => Front::Two(u64::MAX),
+            3 => Front::Three(BTreeMap::new()),
+            _ => Front::Many(Vec::new()),
+        }
+    }
+
+    fn dominates(&self, p: &[u64]) -> bool {
+        match self {
+            Front::One => true,
+            Front::Two(min) => *min <= p[1],
+            Front::Three(stairs) => stairs.range(..=p[1]).next_back().is_some_and(|(_, &z)| z <= p[2]),
+            Front::Many(members) => {
+                let tail = &p[1..];
+                members.chunks_exact(tail.len()).any(|q| q.iter().zip(tail).all(|(a, b)| a <= b))
+            }
+        }
+    }
+
+    fn add(&mut self, p: &[u64]) {
+        match self {
+            Front::One => {}
+            Front::Two(min) => *min = (*min).min(p[1]),
+            Front::Three(stairs) => {
+                // the steps p covers (second ≥ p's, third ≥ p's) are a run from p's second on
+                let covered: Vec<u64> = stairs.range(p[1]..).take_while(|(_, &z)| z >= p[2]).map(|(&y, _)| y).collect();
+                for y in covered {
+                    stairs.remove(&y);
+                }
+                stairs.insert(p[1], p[2]);
+            }
+            Front::Many(members) => members.extend_from_slice(&p[1..]),
+        }
+    }
+}
+
+/// An f64 (not NaN, −0 already made 0) as a u64 of the same order.
+fn key(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 {
+        !b
+    } else {
+        b | 1 << 63
+    }
+}
 
 /// Crowding distance of each of the `n` points `f` (row-major, `k` objectives) within its
 /// front `rank`: per objective, the gap between a point's neighbours in its front over the
 /// front's range, averaged over the objectives; a front's end points, and every point of a
 /// front of one or two, are infinitely far; a front of zero range in an objective adds 0.
 /// Ties in an objective keep the points' order (a stable sort), as numpy's lexsort does.
+/// No value may be NaN.
 pub fn crowding(f: &[f64], k: usize, rank: &[u32]) -> Vec<f64> {
     let n = rank.len();
     assert_eq!(f.len(), n * k, "f must hold n rows of k objectives");
+    assert!(n < 1 << 32, "at most 2^32 points");
     let mut total = vec![0.0; n];
-    // (front, value, point) per objective: one cache-friendly sort, ties by the point's index
-    // (so the order is lexsort's, a stable sort by front then value; −0 and 0 tie)
-    let mut keys: Vec<(u32, f64, u32)> = Vec::with_capacity(n);
+    // (front, value, point) per objective packed in one integer, so that one integer sort
+    // orders by front, then value, ties by the point's index: lexsort's order (−0 and 0 tie)
+    let mut order: Vec<u128> = Vec::with_capacity(n);
     for m in 0..k {
-        keys.clear();
-        keys.extend((0..n).map(|i| (rank[i], f[i * k + m], i as u32)));
-        keys.sort_unstable_by(|a, b| {
-            a.0.cmp(&b.0).then(a.1.partial_cmp(&b.1).unwrap_or(std::cmp::Ordering::Equal)).then(a.2.cmp(&b.2))
-        });
+        let value = |i: usize| f[i * k + m];
+        order.clear();
+        order.extend((0..n).map(|i| u128::from(rank[i]) << 96 | u128::from(key(value(i) + 0.0)) << 32 | i as u128));
+        order.sort_unstable();
+        let point = |j: usize| (order[j] as u32) as usize;
         let mut first = 0;
         while first < n {
-            let r = keys[first].0;
-            let last = (first..n).find(|&j| keys[j].0 != r).unwrap_or(n) - 1;
-            let span = keys[last].1 - keys[first].1;
+            let r = order[first] >> 96;
+            let last = (first..n).find(|&j| order[j] >> 96 != r).unwrap_or(n) - 1;
+            let span = value(point(last)) - value(point(first));
             for j in first..=last {
-                total[keys[j].2 as usize] += if j == first || j == last {
+                total[point(j)] += if j == first || j == last {
                     f64::INFINITY
                 } else if span > 0.0 {
-                    (keys[j + 1].1 - keys[j - 1].1) / span
+                    (value(point(j + 1)) - value(point(j - 1))) / span
                 } else {
                     0.0
                 };
@@ -52,6 +205,41 @@ pub fn crowding(f: &[f64], k: usize, rank: &[u32]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// Fronts by their definition: peel off the points no remaining point dominates.
+    fn peeled(f: &[f64], k: usize) -> Vec<u32> {
+        let n = f.len() / k;
+        let row = |i: usize| &f[i * k..(i + 1) * k];
+        let dominates = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x <= y) && a != b;
+        let mut rank = vec![u32::MAX; n];
+        for r in 0.. {
+            let left: Vec<usize> = (0..n).filter(|&i| rank[i] == u32::MAX).collect();
+            if left.is_empty() {
+                break;
+            }
+            let front: Vec<usize> =
+                left.iter().copied().filter(|&i| !left.iter().any(|&j| dominates(row(j), row(i)))).collect();
+            for i in front {
+                rank[i] = r;
+            }
+        }
+        rank
+    }
+
+    proptest! {
+        // few distinct values, so ties and identical points are common; −0 and 0 both occur
+        #[test]
+        fn fronts_are_the_peeled_fronts(k in 1usize..6, cells in prop::collection::vec(-3i8..4, 0..240)) {
+            let n = cells.len() / k;
+            let f: Vec<f64> = cells[..n * k].iter().map(|&c| if c == 3 { -0.0 } else { f64::from(c) / 2.0 }).collect();
+            let want = peeled(&f, k);
+            prop_assert_eq!(&fronts(&f, k, usize::MAX), &want);
+            let cut: Vec<u32> = want.iter().map(|&r| if r < 2 { r } else { u32::MAX }).collect();
+            prop_assert_eq!(fronts(&f, k, 2), cut);
+            prop_assert_eq!(nondominated(&f, k), want.iter().map(|&r| r == 0).collect::<Vec<_>>());
+        }
+    }
 
     #[test]
     fn by_hand() {

@@ -78,6 +78,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::run_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::column_table, m)?)?;
     m.add_function(wrap_pyfunction!(search::crowding, m)?)?;
+    m.add_function(wrap_pyfunction!(search::fronts, m)?)?;
+    m.add_function(wrap_pyfunction!(search::nsga2_survive, m)?)?;
+    m.add_function(wrap_pyfunction!(search::nsga2_offspring, m)?)?;
     m.add_function(wrap_pyfunction!(fatigue::fatigue_batch, m)?)?;
     m.add_function(wrap_pyfunction!(fatigue::fatigue_detail, m)?)?;
     Ok(())

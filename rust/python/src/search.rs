@@ -1,9 +1,34 @@
-//! The optimiser's bookkeeping that runs per generation (rbla_core::pareto).
+//! The optimiser's work per generation (rbla_core::pareto, rbla_core::nsga2): arrays in,
+//! arrays out, each argument checked and named.
 
-use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
-use crate::errors::{argument, detached, Res};
+use rbla_core::nsga2::{self, Variation};
+use rbla_core::pareto;
+
+use crate::errors::{argument, Res};
+
+/// A matrix's rows (row-major) and width, every value a number.
+fn rows(name: &str, a: &PyReadonlyArray2<'_, f64>) -> Res<(Vec<f64>, usize)> {
+    let values: Vec<f64> = a.as_array().iter().copied().collect();
+    if let Some(i) = values.iter().position(|x| x.is_nan()) {
+        return Err(argument(format!("{name}: row {} holds NaN", i / a.shape()[1].max(1))));
+    }
+    Ok((values, a.shape()[1]))
+}
+
+/// Front numbers given as int64, checked against the rows they belong to.
+fn ranks(rank: &PyReadonlyArray1<'_, i64>, n: usize) -> Res<Vec<u32>> {
+    if rank.len() != n {
+        return Err(argument(format!("rank: {} values for {n} points", rank.len())));
+    }
+    rank.as_array()
+        .iter()
+        .enumerate()
+        .map(|(i, &r)| u32::try_from(r).map_err(|_| argument(format!("rank[{i}]: {r} is not a front number"))))
+        .collect()
+}
 
 /// NSGA-II's crowding distance of each row of `f` (n, k) within its front `rank` (n).
 #[pyfunction]
@@ -12,16 +37,77 @@ pub fn crowding<'py>(
     f: PyReadonlyArray2<'py, f64>,
     rank: PyReadonlyArray1<'py, i64>,
 ) -> Res<Bound<'py, PyArray1<f64>>> {
-    let (n, k) = (f.shape()[0], f.shape()[1]);
-    if rank.len() != n {
-        return Err(argument(format!("rank: {} values for {n} points", rank.len())));
+    let rank = ranks(&rank, f.shape()[0])?;
+    let (values, k) = rows("f", &f)?;
+    Ok(py.detach(|| pareto::crowding(&values, k, &rank)).into_pyarray(py))
+}
+
+/// The front of each row of `f` (n, k), objectives minimised: 0 for the non-dominated, and
+/// so on; -1 beyond the first `max_fronts` fronts.
+#[pyfunction]
+#[pyo3(signature = (f, max_fronts=None))]
+pub fn fronts<'py>(
+    py: Python<'py>,
+    f: PyReadonlyArray2<'py, f64>,
+    max_fronts: Option<usize>,
+) -> Res<Bound<'py, PyArray1<i64>>> {
+    let (values, k) = rows("f", &f)?;
+    if k == 0 {
+        return Err(argument("f: no objectives (0 columns)"));
     }
-    let rank: Vec<u32> = rank
-        .as_array()
-        .iter()
-        .enumerate()
-        .map(|(i, &r)| u32::try_from(r).map_err(|_| argument(format!("rank[{i}]: {r} is not a front number"))))
-        .collect::<Res<_>>()?;
-    let values: Vec<f64> = f.as_array().iter().copied().collect(); // row-major
-    Ok(detached(py, |_| Ok(rbla_core::pareto::crowding(&values, k, &rank)))?.into_pyarray(py))
+    let r = py.detach(|| pareto::fronts(&values, k, max_fronts.unwrap_or(usize::MAX)));
+    Ok(r.into_iter().map(|r| if r == u32::MAX { -1 } else { i64::from(r) }).collect::<Vec<_>>().into_pyarray(py))
+}
+
+/// NSGA-II's survivors of the rows of `f` (n, k) with total violations `cv` (n): their
+/// indices (best first), fronts and crowding distances.
+#[pyfunction]
+pub fn nsga2_survive<'py>(
+    py: Python<'py>,
+    f: PyReadonlyArray2<'py, f64>,
+    cv: PyReadonlyArray1<'py, f64>,
+    size: usize,
+) -> Res<(Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<f64>>)> {
+    let (values, k) = rows("f", &f)?;
+    let cv = cv.as_array().to_vec();
+    if cv.len() != f.shape()[0] || k == 0 {
+        return Err(argument(format!("cv: {} values for {} rows of {k} objectives", cv.len(), f.shape()[0])));
+    }
+    if let Some(i) = cv.iter().position(|x| x.is_nan()) {
+        return Err(argument(format!("cv[{i}]: NaN")));
+    }
+    let s = py.detach(|| nsga2::survive(&values, k, &cv, size));
+    Ok((
+        s.index.iter().map(|&i| i as i64).collect::<Vec<_>>().into_pyarray(py),
+        s.rank.iter().map(|&r| i64::from(r)).collect::<Vec<_>>().into_pyarray(py),
+        s.crowding.into_pyarray(py),
+    ))
+}
+
+/// `n` children (n, d) of the population `x` (m, d) in [0, 1] with its fronts and crowding
+/// distances, from `seed`: binary tournament, SBX, polynomial mutation (pymoo's defaults).
+#[pyfunction]
+pub fn nsga2_offspring<'py>(
+    py: Python<'py>,
+    x: PyReadonlyArray2<'py, f64>,
+    rank: PyReadonlyArray1<'py, i64>,
+    crowding: PyReadonlyArray1<'py, f64>,
+    n: usize,
+    seed: u64,
+) -> Res<Bound<'py, PyArray2<f64>>> {
+    let (values, d) = rows("x", &x)?;
+    let m = x.shape()[0];
+    if m == 0 || d == 0 {
+        return Err(argument(format!("x: a population of {m} rows of {d} variables has no parents")));
+    }
+    if let Some(i) = values.iter().position(|v| !(0.0..=1.0).contains(v)) {
+        return Err(argument(format!("x: row {} is outside the unit cube ({})", i / d, values[i])));
+    }
+    let rank = ranks(&rank, m)?;
+    let crowd = crowding.as_array().to_vec();
+    if crowd.len() != m {
+        return Err(argument(format!("crowding: {} values for {m} points", crowd.len())));
+    }
+    let children = py.detach(|| nsga2::offspring(&values, d, &rank, &crowd, n, seed, &Variation::default()));
+    Ok(numpy::ndarray::Array2::from_shape_vec((n, d), children).expect("n rows of d").into_pyarray(py))
 }

@@ -28,7 +28,7 @@ class NSGA2:
         self.rng = np.random.default_rng(seed)  # one seed for the core per generation
         self.first: np.ndarray | None = initial
         self.x = np.zeros((0, n_var))
-        self.f = self.g = self.cv = self.rank = self.crowd = None
+        self.f = self.cv = self.rank = self.crowd = None
 
     def ask(self) -> np.ndarray:
         if self.first is not None:
@@ -39,8 +39,8 @@ class NSGA2:
     def tell(self, x: np.ndarray, f: np.ndarray, g: np.ndarray) -> None:
         """Survival of the best ``pop_size`` of the population and the offspring told."""
         self.first = None
-        if self.f is not None:
-            x, f, g = np.vstack([self.x, x]), np.vstack([self.f, f]), np.vstack([self.g, g])
         cv = violation(g)
+        if self.f is not None:
+            x, f, cv = np.vstack([self.x, x]), np.vstack([self.f, f]), np.concatenate([self.cv, cv])
         keep, self.rank, self.crowd = _core.nsga2_survive(np.ascontiguousarray(f, dtype=np.float64), cv, self.pop_size)
-        self.x, self.f, self.g, self.cv = x[keep], f[keep], g[keep], cv[keep]
+        self.x, self.f, self.cv = x[keep], f[keep], cv[keep]

@@ -30,6 +30,7 @@ from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
+from .archive import RunningFront, hypervolume
 from .io import RunLock, atomic, check_complete, documented, mark_complete, read_metadata, remove_stale
 from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
@@ -53,17 +54,6 @@ class OptimizeResult:
     history: pl.DataFrame
     summary: dict[str, Any]
     metadata: dict[str, Any] = field(repr=False, default_factory=dict)
-
-
-def _hypervolume(f: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:
-    """Hypervolume of minimised points normalised to [lo, hi] -> [0, 1], reference 1.1."""
-    import moocore
-
-    if len(f) == 0:
-        return 0.0
-    z = (f - lo) / np.where(hi > lo, hi - lo, 1.0)
-    z = z[(z < 1.1).all(axis=1)]
-    return float(moocore.hypervolume(z, ref=np.full(f.shape[1], 1.1))) if len(z) else 0.0
 
 
 def optimize(
@@ -119,6 +109,7 @@ def optimize(
     options = dict(cycle=cycs, vehicle=veh, model=model, policy=policy, stress_model=stress_model,
                    safety_factor=safety_factor, objectives=objs)
     lock = _take(Path(out)) if out is not None else None  # the folder is this run's until it ends
+    running: RunningFront | None = None
     try:
         t0 = time.perf_counter()
         # the start: a sweep's front, or a Sobol sample's
@@ -146,11 +137,9 @@ def optimize(
         algos = [algorithm_for(algorithm, s, pops[i], _starts(s, front0, kept0, pops[i]), len(objs), seed + 7919 * i)
                  for i, s in enumerate(subs)]
         f0 = minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
-        # (sub, generation, rows, minimised objectives, unit-cube points) of the designs that may make a front
-        kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]] = []
+        running = RunningFront(f0, objs, max(len(s.names) for s in subs))
+        best: dict[tuple[int, float], tuple[float, np.ndarray]] = {}  # one objective: the polish's starts
         history = []
-        front_f = f0
-        lo = hi = None
         done = used
         if progress is not None:
             progress(done, total)
@@ -158,38 +147,36 @@ def optimize(
             asked = [a.ask() for a in algos]
             batches = [(s, s.decode(u)) for s, u in zip(subs, asked)]
             results = evaluate(batches)
+            parts = []
             for i, (a, u, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
                 a.tell(u, f, g)
                 if ok.any():
-                    kept.append((i, gen, rows[ok], f[ok], u[ok]))
-            new = np.vstack([f[ok] for f, _, ok in results if ok.any()] or [np.zeros((0, len(objs)))])
-            front_f = _front(np.vstack([front_f, new]))
-            if lo is None and len(front_f):
-                ref = f0 if len(f0) else front_f
-                lo, hi = ref.min(axis=0), ref.max(axis=0)
+                    parts.append((i, f[ok], rows[ok]))
+                    if reserve:
+                        _best_by_material(best, i, subs[i], rows[ok], f[ok], u[ok])
+            running.add(gen, parts)
             n_gen = sum(len(f) for f, _, _ in results)
             n_feasible, evaluate.feasible = evaluate.feasible, 0
             done += n_gen
-            history.append({
-                "generation": gen, "evaluations": done,
-                "feasible_share": n_feasible / n_gen,
-                "hypervolume": _hypervolume(front_f, lo, hi) if lo is not None else 0.0,
-                **{f"best_{c}": float(_best(front_f[:, k], s)) if len(front_f) else None for k, (c, s) in enumerate(objs)},
-            })
+            history.append({"generation": gen, "evaluations": done, "feasible_share": n_feasible / n_gen})
             if progress is not None:
                 progress(done, total)
         polished = []
-        if reserve and kept:
-            polished, spent = _polish_best(kept, subs, evaluate, reserve, generations + 1)
+        if reserve and best:
+            polished, spent, parts = _polish_best(best, subs, evaluate, reserve)
+            running.add(generations + 1, parts)
             done += spent
-        # the refined front: the start front and every feasible design searched, re-evaluated as rows
-        pareto = _refined(front0, kept, subs, context, names, model, objs, generations)
+        for row, figures in zip(history, running.figures()):  # (the polish's figures are not a generation's)
+            row.update(figures)
+        lo, hi = running.lo, running.hi
+        # the refined front: the start front and the searched designs on the running front, as rows
+        pareto = _refined(front0, running.found(), subs, context, names, model, objs, generations)
         if fatigue:
             pareto = fatigue_columns(pareto, cycle=cycs[0], vehicle=veh, model=model, policy=policy,
                                      stress_model=stress_model, safety_factor=safety_factor, annual_km=annual)
         wall = time.perf_counter() - t0
         searched = done - used
-        hv0 = _hypervolume(f0, lo, hi) if lo is not None else 0.0
+        hv0 = hypervolume(f0, lo, hi) if lo is not None else 0.0
         summary = {
             "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
             "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
@@ -214,41 +201,47 @@ def optimize(
             _write(Path(out), pareto, hist, metadata, summary)
         return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
     finally:
+        if running is not None:
+            running.close()
         if lock is not None:
             lock.release()
 
 
-def _polish_best(kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[Subspace],
-                 evaluate: Evaluate, budget: int, generation: int, starts: int = 3) -> tuple[list[dict[str, Any]], int]:
-    """Polishes the best designs of the ``starts`` best (spring type, material) pairs; their
-    results join ``kept`` as ``generation``. Returns what each polish reports and the
-    evaluations spent."""
-    best: dict[tuple[int, float], tuple[float, np.ndarray]] = {}
-    for i, _, rows, f, u in kept:
-        m = rows[:, subs[i].names.index("material")]
-        for code in np.unique(m):
-            at = np.flatnonzero(m == code)
-            j = at[int(np.argmin(f[at, 0]))]
-            key = (i, float(code))
-            if key not in best or f[j, 0] < best[key][0]:
-                best[key] = (float(f[j, 0]), u[j])
+def _best_by_material(best: dict[tuple[int, float], tuple[float, np.ndarray]], i: int, sub: Subspace,
+                      rows: np.ndarray, f: np.ndarray, u: np.ndarray) -> None:
+    """Keeps, per (sub-space, material), the feasible design of the smallest (minimised)
+    first objective seen, as (its value, its unit-cube point)."""
+    m = rows[:, sub.names.index("material")]
+    for code in np.unique(m):
+        at = np.flatnonzero(m == code)
+        j = at[int(np.argmin(f[at, 0]))]
+        key = (i, float(code))
+        if key not in best or f[j, 0] < best[key][0]:
+            best[key] = (float(f[j, 0]), u[j])
+
+
+def _polish_best(best: dict[tuple[int, float], tuple[float, np.ndarray]], subs: list[Subspace], evaluate: Evaluate,
+                 budget: int, starts: int = 3) -> tuple[list[dict[str, Any]], int, list[tuple[int, np.ndarray, np.ndarray]]]:
+    """Polishes the best designs of the ``starts`` best (spring type, material) pairs.
+    Returns what each polish reports, the evaluations spent and the feasible results (per
+    sub-space: index, minimised objective, core row)."""
     order = sorted(best, key=lambda k: best[k][0])[:starts]
     sense = evaluate.objs[0][1]
 
     def value(v: float) -> float:
         return -v if sense == "max" else v
 
-    reports, spent = [], 0
+    reports, spent, found = [], 0, []
     for n, key in enumerate(order):
         i, code = key
         p = polish(subs[i], best[key][1], evaluate, (budget - spent) // (len(order) - n))
         spent += p.evaluations
         if p.feasible:
-            kept.append((i, generation, p.row[None, :], np.array([[p.f]]), p.u[None, :]))
+            found.append((i, np.array([[p.f]]), p.row[None, :]))
         reports.append({"subspace": f"{subs[i].spring_type}/{_core.materials()[int(code)]}", "start": value(best[key][0]),
                         "end": value(p.f) if p.feasible else None, "active_checks": p.active,
                         "binding_bounds": p.binding, "evaluations": p.evaluations})
-    return reports, spent
+    return reports, spent, found
 
 
 def _evals(n: Any) -> int:
@@ -261,24 +254,11 @@ def _evals(n: Any) -> int:
     return int(x)
 
 
-def _best(col: np.ndarray, sense: str) -> float:
-    return -col.min() if sense == "max" else col.min()
-
-
 def _best_of(df: pl.DataFrame, col: str, sense: str) -> float | None:
     if df.height == 0:
         return None
     s = df[col].drop_nulls()
     return None if s.len() == 0 else float(s.max() if sense == "max" else s.min())
-
-
-def _nondominated(f: np.ndarray) -> np.ndarray:
-    """Which minimised points no other dominates (identical ones all stay)."""
-    return _core.fronts(np.ascontiguousarray(f, dtype=np.float64), 1) == 0 if len(f) else np.zeros(0, dtype=bool)
-
-
-def _front(f: np.ndarray) -> np.ndarray:
-    return f[_nondominated(f)]
 
 
 def _start_front(path: Path, spaces: dict[str, dict[str, Dimension]], objs: list[tuple[str, str]],
@@ -338,35 +318,25 @@ def _starts(sub: Subspace, front: pl.DataFrame, kept: pl.DataFrame | None, pop: 
     return u
 
 
-def _refined(front0: pl.DataFrame, kept: list[tuple[int, int, np.ndarray, np.ndarray, np.ndarray]], subs: list[Subspace],
+def _refined(front0: pl.DataFrame, found: list[tuple[int, np.ndarray, np.ndarray]], subs: list[Subspace],
              context: _core.SweepContext, cycles: list[str], model: str, objs: list[tuple[str, str]],
              last: int) -> pl.DataFrame:
-    """The front of the start front and every feasible design searched or polished (after
-    generation ``last``), as full rows."""
+    """The front of the start front and the searched or polished designs (after generation
+    ``last``) ``found`` on the running front, as full rows."""
     start = front0.with_columns(pl.lit("sweep").alias("origin"), pl.lit(0, pl.Int64).alias("generation"))
-    if kept:
-        f = np.vstack([k[3] for k in kept])
-        keep = _nondominated(f)
-        pieces = []
-        at = 0
-        for i, gen, rows, fk, _ in kept:
-            m = keep[at:at + len(fk)]
-            at += len(fk)
-            if m.any():
-                pieces.append((subs[i].spring_type, gen, rows[m]))
-        by_type: dict[str, list[tuple[int, np.ndarray]]] = {}
-        for t, gen, rows in pieces:
-            by_type.setdefault(t, []).append((gen, rows))
+    by_type: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+    for i, gens, rows in found:
+        by_type.setdefault(subs[i].spring_type, []).append((gens, rows[:, :len(subs[i].names)]))
+    if by_type:
         parts = [(t, np.ascontiguousarray(np.vstack([r for _, r in v]))) for t, v in by_type.items()]
-        gens = np.concatenate([np.full(len(r), g) for v in by_type.values() for g, r in v]) if parts else np.zeros(0)
-        if parts:
-            # a searched design has no index in a sweep: design_id is null, origin says where it came
-            # from (the polish's generation is the one after the search's last)
-            found = frame(_core.designs_chunk(parts, context), cycles, model).with_columns(
-                pl.lit(None, pl.Int64).alias("design_id"), pl.Series("generation", gens.astype(np.int64)))
-            found = found.with_columns(origin=pl.when(pl.col("generation") > last).then(pl.lit("polish"))
-                                       .otherwise(pl.lit("search")))
-            start = pl.concat([start, found.select(start.columns)])
+        gens = np.concatenate([g for v in by_type.values() for g, _ in v])
+        # a searched design has no index in a sweep: design_id is null, origin says where it came
+        # from (the polish's generation is the one after the search's last)
+        rows = frame(_core.designs_chunk(parts, context), cycles, model).with_columns(
+            pl.lit(None, pl.Int64).alias("design_id"), pl.Series("generation", gens.astype(np.int64)))
+        rows = rows.with_columns(origin=pl.when(pl.col("generation") > last).then(pl.lit("polish"))
+                                 .otherwise(pl.lit("search")))
+        start = pl.concat([start, rows.select(start.columns)])
     both = start.filter(pl.col("feasible"))
     front = both.filter(pl.Series(pareto_mask(both, objs)))
     return front.unique(subset=[c for c in front.columns if c not in ("design_id", "origin", "generation")],

@@ -11,6 +11,7 @@
 
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
 
 use crate::pareto::{crowding, fronts};
 
@@ -99,13 +100,31 @@ impl Default for Variation {
 
 /// `n` children of the population `x` (row-major, `d` variables in [0, 1]) with the ranks
 /// and crowding distances [`survive`] gave it: parents by binary tournament, simulated
-/// binary crossover, polynomial mutation. The same seed gives the same children.
+/// binary crossover, polynomial mutation. The matings run in blocks of [`BLOCK`], in
+/// parallel, each block from its own stream of `seed`: the same seed gives the same
+/// children on any number of threads.
 pub fn offspring(x: &[f64], d: usize, rank: &[u32], crowd: &[f64], n: usize, seed: u64, v: &Variation) -> Vec<f64> {
     let m = rank.len();
     assert!(m > 0 && d > 0 && x.len() == m * d && crowd.len() == m, "a population of m rows of d variables");
-    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut out = Vec::with_capacity(n.div_ceil(2) * 2 * d);
-    let tournament = |rng: &mut Xoshiro256PlusPlus| {
+    let matings = n.div_ceil(2);
+    let mut out = vec![0.0; matings * 2 * d];
+    out.par_chunks_mut(BLOCK * 2 * d).enumerate().for_each(|(b, block)| {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed.wrapping_add((b as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)));
+        for pair in block.chunks_exact_mut(2 * d) {
+            mate(x, d, rank, crowd, v, &mut rng, pair);
+        }
+    });
+    out.truncate(n * d);
+    out
+}
+
+/// Matings per block of [`offspring`]'s random streams.
+pub const BLOCK: usize = 512;
+
+/// One mating: two parents by tournament, their two children into `pair` (2d values).
+fn mate(x: &[f64], d: usize, rank: &[u32], crowd: &[f64], v: &Variation, rng: &mut Xoshiro256PlusPlus, pair: &mut [f64]) {
+    let m = rank.len();
+    let mut tournament = || {
         let (a, b) = (rng.random_range(0..m), rng.random_range(0..m));
         let a_wins = if rank[a] != rank[b] {
             rank[a] < rank[b]
@@ -120,31 +139,31 @@ pub fn offspring(x: &[f64], d: usize, rank: &[u32], crowd: &[f64], n: usize, see
             b
         }
     };
-    let pm_prob_var = (1.0 / d as f64).min(0.5);
-    for _ in 0..n.div_ceil(2) {
-        let (a, b) = (tournament(&mut rng), tournament(&mut rng));
-        let (mut c1, mut c2) = (x[a * d..(a + 1) * d].to_vec(), x[b * d..(b + 1) * d].to_vec());
-        let prob_bin = if rng.random::<f64>() < v.sbx_no_exchange { 0.0 } else { v.sbx_prob_bin };
-        if rng.random::<f64>() < v.sbx_prob {
-            for j in 0..d {
-                if rng.random::<f64>() < v.sbx_prob_var {
-                    sbx(&mut c1[j], &mut c2[j], v.sbx_eta, prob_bin, &mut rng);
-                }
+    let (a, b) = (tournament(), tournament());
+    let (c1, c2) = pair.split_at_mut(d);
+    c1.copy_from_slice(&x[a * d..(a + 1) * d]);
+    c2.copy_from_slice(&x[b * d..(b + 1) * d]);
+    let prob_bin = if rng.random::<f64>() < v.sbx_no_exchange { 0.0 } else { v.sbx_prob_bin };
+    if rng.random::<f64>() < v.sbx_prob {
+        for j in 0..d {
+            if rng.random::<f64>() < v.sbx_prob_var {
+                sbx(&mut c1[j], &mut c2[j], v.sbx_eta, prob_bin, rng);
             }
         }
-        for c in [&mut c1, &mut c2] {
-            if rng.random::<f64>() < v.pm_prob {
-                for y in c.iter_mut() {
-                    if rng.random::<f64>() < pm_prob_var {
-                        *y = pm(*y, v.pm_eta, rng.random());
-                    }
-                }
-            }
-        }
-        out.extend(c1.iter().chain(&c2).map(|y| y.clamp(0.0, 1.0)));
     }
-    out.truncate(n * d);
-    out
+    let pm_prob_var = (1.0 / d as f64).min(0.5);
+    for c in [c1, c2] {
+        if rng.random::<f64>() < v.pm_prob {
+            for y in c.iter_mut() {
+                if rng.random::<f64>() < pm_prob_var {
+                    *y = pm(*y, v.pm_eta, rng.random());
+                }
+            }
+        }
+    }
+    for y in pair.iter_mut() {
+        *y = y.clamp(0.0, 1.0);
+    }
 }
 
 /// Simulated binary crossover of one variable of two parents in [0, 1] (Deb and Agrawal,
@@ -216,6 +235,19 @@ mod tests {
         assert!(pm(0.5, 20.0, 0.1) < 0.5 && pm(0.5, 20.0, 0.9) > 0.5);
         assert_eq!(pm(0.0, 20.0, 0.0), 0.0);
         assert_eq!(pm(1.0, 20.0, 1.0), 1.0);
+    }
+
+    #[test]
+    fn the_children_do_not_depend_on_the_threads() {
+        let (m, d, n) = (50, 4, 3 * BLOCK * 2 + 7);
+        let x: Vec<f64> = (0..m * d).map(|i| (i as f64 * 0.618).fract()).collect();
+        let rank: Vec<u32> = (0..m as u32).map(|i| i % 4).collect();
+        let crowd: Vec<f64> = (0..m).map(|i| (i % 7) as f64).collect();
+        let on = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| offspring(&x, d, &rank, &crowd, n, 11, &Variation::default()))
+        };
+        assert_eq!(on(1), on(3));
     }
 
     proptest! {

@@ -4,6 +4,8 @@
 
 use std::collections::BTreeMap;
 
+use rayon::prelude::*;
+
 /// The front of each of the `n` points `f` (row-major, `k` objectives, minimised, no NaN):
 /// 0 for the points no other point dominates, 1 for those only points of front 0 dominate,
 /// and so on; identical points share a front. Points beyond the first `max_fronts` fronts
@@ -71,7 +73,7 @@ pub fn fronts(f: &[f64], k: usize, max_fronts: usize) -> Vec<u32> {
 fn lexicographic(f: &[u64], k: usize) -> Vec<usize> {
     let n = f.len() / k;
     let mut first: Vec<u128> = (0..n).map(|i| u128::from(f[i * k]) << 64 | i as u128).collect();
-    first.sort_unstable();
+    first.par_sort_unstable(); // keys are distinct: the same order on any number of threads
     let mut order: Vec<usize> = first.iter().map(|&x| x as u64 as usize).collect();
     let row = |i: usize| &f[i * k..(i + 1) * k];
     let mut start = 0;
@@ -164,31 +166,41 @@ pub fn crowding(f: &[f64], k: usize, rank: &[u32]) -> Vec<f64> {
     let n = rank.len();
     assert_eq!(f.len(), n * k, "f must hold n rows of k objectives");
     assert!(n < 1 << 32, "at most 2^32 points");
-    let mut total = vec![0.0; n];
-    // (front, value, point) per objective packed in one integer, so that one integer sort
-    // orders by front, then value, ties by the point's index: lexsort's order (−0 and 0 tie)
-    let mut order: Vec<u128> = Vec::with_capacity(n);
-    for m in 0..k {
-        let value = |i: usize| f[i * k + m];
-        order.clear();
-        order.extend((0..n).map(|i| u128::from(rank[i]) << 96 | u128::from(key(value(i) + 0.0)) << 32 | i as u128));
-        order.sort_unstable();
-        let point = |j: usize| (order[j] as u32) as usize;
-        let mut first = 0;
-        while first < n {
-            let r = order[first] >> 96;
-            let last = (first..n).find(|&j| order[j] >> 96 != r).unwrap_or(n) - 1;
-            let span = value(point(last)) - value(point(first));
-            for j in first..=last {
-                total[point(j)] += if j == first || j == last {
-                    f64::INFINITY
-                } else if span > 0.0 {
-                    (value(point(j + 1)) - value(point(j - 1))) / span
-                } else {
-                    0.0
-                };
+    // per objective, in parallel: (front, value, point) packed in one integer, so that one
+    // integer sort orders by front, then value, ties by the point's index: lexsort's order
+    // (−0 and 0 tie); the gaps are then summed in the objectives' order, as in sequence
+    let gaps: Vec<Vec<f64>> = (0..k)
+        .into_par_iter()
+        .map(|m| {
+            let value = |i: usize| f[i * k + m];
+            let mut order: Vec<u128> =
+                (0..n).map(|i| u128::from(rank[i]) << 96 | u128::from(key(value(i) + 0.0)) << 32 | i as u128).collect();
+            order.sort_unstable();
+            let point = |j: usize| (order[j] as u32) as usize;
+            let mut gap = vec![0.0; n];
+            let mut first = 0;
+            while first < n {
+                let r = order[first] >> 96;
+                let last = (first..n).find(|&j| order[j] >> 96 != r).unwrap_or(n) - 1;
+                let span = value(point(last)) - value(point(first));
+                for j in first..=last {
+                    gap[point(j)] = if j == first || j == last {
+                        f64::INFINITY
+                    } else if span > 0.0 {
+                        (value(point(j + 1)) - value(point(j - 1))) / span
+                    } else {
+                        0.0
+                    };
+                }
+                first = last + 1;
             }
-            first = last + 1;
+            gap
+        })
+        .collect();
+    let mut total = vec![0.0; n];
+    for gap in &gaps {
+        for (t, g) in total.iter_mut().zip(gap) {
+            *t += g;
         }
     }
     let mut size = vec![0usize; rank.iter().max().map_or(0, |&r| r as usize + 1)];

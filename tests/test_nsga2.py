@@ -100,21 +100,22 @@ def _offspring_pymoo(x, rank, crowd, n, rng):
 
 
 def test_the_children_are_distributed_as_pymoos():
-    rng = np.random.default_rng(0)
-    m, d, n = 12, 3, 60_000
-    x = rng.random((m, d))
-    x[3] = x[4]  # two identical parents: SBX leaves them
-    rank = rng.integers(0, 3, m).astype(np.int64)
-    crowd = rng.choice([0.5, 1.0, np.inf], m)
+    # two parents, so that the spread of the children is the operators' and not the luck of
+    # the tournaments; per variable, the mean distance of a child from the nearer parent
+    # (SBX's and PM's spread: 9% off with SBX's eta 12 for 15) and the share a child keeps
+    # a parent's value (no crossover or mutation there: 1 point off with crossover 0.85 for 0.9)
+    x = np.array([[0.3, 0.6, 0.05], [0.7, 0.2, 0.1]])
+    rank, crowd, n = np.zeros(2, dtype=np.int64), np.ones(2), 200_000
+
+    def spread(children: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        gap = np.abs(children[:, None, :] - x[None, :, :]).min(axis=1)
+        return gap.mean(axis=0), (gap == 0).mean(axis=0)
+
     ours = core.nsga2_offspring(x, rank, crowd, n, 7)
-    want = _offspring_pymoo(x, rank, crowd, n, np.random.default_rng(1))
-    assert ours.shape == (n, d) and ((ours >= 0) & (ours <= 1)).all()
-    q = np.linspace(0.02, 0.98, 25)
-    for j in range(d):
-        # quantiles of 60,000 draws: a sampling error near 0.005; a wrong operator moves them more
-        np.testing.assert_allclose(np.quantile(ours[:, j], q), np.quantile(want[:, j], q), atol=0.015)
-        # the share of children equal to a parent's value (no crossover or mutation there)
-        same = np.isin(ours[:, j], x[:, j]).mean()
-        assert same == pytest.approx(np.isin(want[:, j], x[:, j]).mean(), abs=0.01)
+    assert ours.shape == (n, 3) and ((ours >= 0) & (ours <= 1)).all()
+    (mean, kept), (want_mean, want_kept) = spread(ours), spread(_offspring_pymoo(x, rank, crowd, n, np.random.default_rng(1)))
+    # sampling errors (measured over 16 seeds): 0.2% of the mean distance, 0.1 points of the share
+    np.testing.assert_allclose(mean, want_mean, rtol=0.03)
+    np.testing.assert_allclose(kept, want_kept, atol=0.005)
     np.testing.assert_array_equal(ours, core.nsga2_offspring(x, rank, crowd, n, 7))
     assert not np.array_equal(ours, core.nsga2_offspring(x, rank, crowd, n, 8))

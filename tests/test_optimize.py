@@ -3,6 +3,7 @@ than its start, feasible rows only, its files, its errors."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 
@@ -22,6 +23,19 @@ def test_the_same_seed_gives_the_same_front(algorithm):
     b = rs.optimize(3000, seed=3, fatigue=False, algorithm=algorithm, **SMALL)
     assert a.pareto.equals(b.pareto) and a.history.equals(b.history)
     assert a.pareto["feasible"].all() and a.summary["hypervolume"] >= a.summary["hypervolume_start"]
+
+
+def test_the_thread_count_does_not_change_the_rows(tmp_path):
+    # 2,547 extension springs a generation, so that breeding spans several blocks of its streams
+    fronts = []
+    for threads in ("1", "2"):
+        out = tmp_path / threads
+        subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "optimize", "--evals", "150000", "--param",
+                        "spring_type=extension,torsion", "--model", "thesis", "--vehicle", "thesis-sedan",
+                        "--out", str(out), "--quiet"], check=True, env={**os.environ, "RAYON_NUM_THREADS": threads})
+        fronts.append(pl.read_parquet(out / "optimized.parquet"))
+        assert pl.read_parquet(out / "history.parquet")["evaluations"].max() > 140_000
+    assert fronts[0].equals(fronts[1])
 
 
 def test_nsga3_runs_as_the_alternative():

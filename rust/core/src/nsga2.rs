@@ -178,7 +178,7 @@ fn sbx(p1: &mut f64, p2: &mut f64, eta: f64, prob_bin: f64, rng: &mut Xoshiro256
     let delta = y2 - y1;
     let u: f64 = rng.random();
     let betaq = |beta: f64| {
-        let alpha = 2.0 - beta.powf(-(eta + 1.0));
+        let alpha = 2.0 - 1.0 / power(beta, eta + 1.0);
         if u <= 1.0 / alpha {
             (u * alpha).powf(1.0 / (eta + 1.0))
         } else {
@@ -200,15 +200,25 @@ fn sbx(p1: &mut f64, p2: &mut f64, eta: f64, prob_bin: f64, rng: &mut Xoshiro256
 /// Polynomial mutation of one variable in [0, 1] (Deb and Goyal 1996), as pymoo's `mut_pm`,
 /// with the uniform draw `u`.
 fn pm(y: f64, eta: f64, u: f64) -> f64 {
-    let power = 1.0 / (eta + 1.0);
+    let root = 1.0 / (eta + 1.0);
     let deltaq = if u <= 0.5 {
-        let val = 2.0 * u + (1.0 - 2.0 * u) * (1.0 - y).powf(eta + 1.0);
-        val.powf(power) - 1.0
+        let val = 2.0 * u + (1.0 - 2.0 * u) * power(1.0 - y, eta + 1.0);
+        val.powf(root) - 1.0
     } else {
-        let val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * y.powf(eta + 1.0);
-        1.0 - val.powf(power)
+        let val = 2.0 * (1.0 - u) + 2.0 * (u - 0.5) * power(y, eta + 1.0);
+        1.0 - val.powf(root)
     };
     (y + deltaq).clamp(0.0, 1.0)
+}
+
+/// x^e, by repeated multiplication where e is a small whole number (the distribution
+/// indices' usual case: half the operators' powers, and the costliest part of breeding).
+fn power(x: f64, e: f64) -> f64 {
+    if e.fract() == 0.0 && (1.0..=64.0).contains(&e) {
+        x.powi(e as i32)
+    } else {
+        x.powf(e)
+    }
 }
 
 #[cfg(test)]

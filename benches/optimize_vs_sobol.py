@@ -7,9 +7,13 @@
    fuel_saved_pct max, rbla_mass_kg min, spring_length_m min): the hypervolume of the refined front at 1e6
    evaluations against a 1e7-design Sobol sample's front (objectives normalised over the
    union of the fronts compared, reference point 1.1 in each);
-3. the search's evaluations/s against the sweep's designs/s on the same problem;
+3. the search's evaluations/s against the sweep's designs/s on the same problem: the whole
+   run's (start sample, generations, polish, refined front) and the search loop's (the
+   generations alone; the phases' seconds are printed);
 each for the default algorithm and the alternatives (pymoo's own algorithms are ~100x slower
-per evaluation, so they get --alt-evals, a tenth of the budget by default).
+per evaluation, so they get --alt-evals, a tenth of the budget by default). Each problem
+first runs a small sample and a small search of each algorithm untimed, so that no timing
+holds a first import (scipy.optimize, for the polish, alone takes 0.4 s).
 
     python benches/optimize_vs_sobol.py [--evals 1e6] [--alt-evals 1e5] [--sobol 1e7]
                                         [--alternatives pymoo-nsga2,pymoo-nsga3] [--only 1|2]
@@ -53,6 +57,7 @@ def main() -> None:
 def thesis(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
 
     print(f"1. thesis problem, best mpg_gain_pct: Sobol {n_sobol:.0e} vs optimize")
+    warm_up(algorithms, THESIS)
     t = time.perf_counter()
     s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False, **THESIS)
     ts = time.perf_counter() - t
@@ -70,11 +75,13 @@ def thesis(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
         print(f"   {alg:14s} {budget[alg]:.0e} evals {best:8.4f} %   {to:7.1f} s   {o.summary['evaluations'] / to:12,.0f} evals/s"
               f"   ({'beats' if best > sobol_best else 'does not beat'} Sobol by {best - sobol_best:+.4f} points;"
               f" evals/s {o.summary['evaluations'] / to / (n_sobol / ts):.2f}x the sample's designs/s)")
+        loop(o.summary, n_sobol / ts)
 
 
 
 def default(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
     print(f"2. default problem, hypervolume: Sobol {n_sobol:.0e} vs optimize")
+    warm_up(algorithms, {})
     t = time.perf_counter()
     s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False)
     ts = time.perf_counter() - t
@@ -84,6 +91,8 @@ def default(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None
         t = time.perf_counter()
         o = rs.optimize(budget[alg], seed=0, fatigue=False, algorithm=alg)
         fronts[f"{alg} {budget[alg]:.0e}"] = (minimised(o.pareto, objs), time.perf_counter() - t, o.summary["evaluations"])
+        print(f"   {alg}:", end="")
+        loop(o.summary, n_sobol / ts)
     union = np.vstack([f for f, _, _ in fronts.values()])
     lo, hi = union.min(axis=0), union.max(axis=0)
     ref = np.full(len(objs), 1.1)
@@ -92,6 +101,23 @@ def default(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None
         print(f"   {name:20s} hypervolume {hv:.4f}   front {len(f):6d}   {w:7.1f} s   {n / w:12,.0f} per s"
               f"   ({n / w / (n_sobol / ts):.2f}x the sample's rate)")
     print("   (normalised over the union of the fronts; reference point 1.1 in each objective)")
+
+
+def warm_up(algorithms: list[str], problem: dict) -> None:
+    rs.sample(10_000, seed=1, keep="pareto", fatigue=False, **problem)
+    for alg in algorithms:
+        try:
+            rs.optimize(5_000, seed=1, fatigue=False, algorithm=alg, **problem)
+        except rs.ArgumentError:
+            pass
+
+
+def loop(summary: dict, sample_rate: float) -> None:
+    ph = summary["phases_s"]
+    print(f"   search loop {summary['search_evaluations_per_s']:12,.0f} evals/s ="
+          f" {summary['search_evaluations_per_s'] / sample_rate:.2f}x the sample's designs/s;"
+          f" phases: start {ph['start']:.2f} s, search {ph['search']:.2f} s, polish {ph['polish']:.2f} s,"
+          f" front {ph['front']:.2f} s")
 
 
 if __name__ == "__main__":

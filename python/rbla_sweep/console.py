@@ -78,6 +78,9 @@ def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
 def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
     console.print(f"[bold]{s['evaluations']:,}[/] evaluations in {s['wall_s']:.1f} s "
                   f"({s['evaluations_per_s']:,.0f}/s), {s['generations']} generations of {s['population']:,}")
+    ph = s["phases_s"]
+    console.print(f"time: start {ph['start']:.2f} s, search {ph['search']:.2f} s ({s['search_evaluations_per_s']:,.0f} "
+                  f"evaluations/s), polish {ph['polish']:.2f} s, front {ph['front']:.2f} s")
     console.print(f"hypervolume {s['hypervolume_start']:.4g} (start front) -> {s['hypervolume']:.4g} "
                   f"({s['hypervolume_reference']})")
     for c in s["best"]:

@@ -143,6 +143,7 @@ def optimize(
         done = used
         if progress is not None:
             progress(done, total)
+        t_search = time.perf_counter()
         for gen in range(1, generations + 1):
             asked = [a.ask() for a in algos]
             batches = [(s, s.decode(u)) for s, u in zip(subs, asked)]
@@ -161,6 +162,8 @@ def optimize(
             history.append({"generation": gen, "evaluations": done, "feasible_share": n_feasible / n_gen})
             if progress is not None:
                 progress(done, total)
+        t_polish = time.perf_counter()
+        searched_in_generations = done - used
         polished = []
         if reserve and best:
             polished, spent, parts = _polish_best(best, subs, evaluate, reserve)
@@ -170,6 +173,7 @@ def optimize(
             row.update(figures)
         lo, hi = running.lo, running.hi
         # the refined front: the start front and the searched designs on the running front, as rows
+        t_front = time.perf_counter()
         pareto = _refined(front0, running.found(), subs, context, names, model, objs, generations)
         if fatigue:
             pareto = fatigue_columns(pareto, cycle=cycs[0], vehicle=veh, model=model, policy=policy,
@@ -180,6 +184,11 @@ def optimize(
         summary = {
             "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
             "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
+            # where the time goes: the start sample (or reading --from), the generations, the
+            # polish (small sequential batches), the refined front's rows (and their fatigue)
+            "phases_s": {"start": t_search - t0, "search": t_polish - t_search, "polish": t_front - t_polish,
+                         "front": wall - (t_front - t0)},
+            "search_evaluations_per_s": searched_in_generations / (t_polish - t_search) if t_polish > t_search else float("inf"),
             "hypervolume_start": hv0, "hypervolume": history[-1]["hypervolume"] if history else hv0,
             "hypervolume_reference": "objectives minimised, scaled so the start front spans [0, 1]; reference point 1.1",
             "front_start": front0.height, "front": pareto.height, "searched": searched,

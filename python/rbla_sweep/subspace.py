@@ -43,6 +43,7 @@ class Subspace:
             else:
                 self.free.append((i, d))
                 self.levels.append(levels)
+        self._index()
 
     @property
     def label(self) -> str:
@@ -55,17 +56,28 @@ class Subspace:
     def decode(self, u: np.ndarray) -> np.ndarray:
         """Unit-cube points (n, free) to the core's rows (n, parameters)."""
         rows = np.tile(self.fixed, (len(u), 1))
-        for j, ((i, d), levels) in enumerate(zip(self.free, self.levels)):
-            x = np.clip(u[:, j], 0.0, 1.0)
-            if levels is not None:
-                rows[:, i] = levels[np.minimum((x * len(levels)).astype(int), len(levels) - 1)]
-            elif d.log:
-                rows[:, i] = d.lo * (d.hi / d.lo) ** x
-            else:
-                rows[:, i] = d.lo + x * (d.hi - d.lo)
-            if d.integer:
-                rows[:, i] = np.round(rows[:, i])
+        x = np.clip(u, 0.0, 1.0)
+        j, i, lo, hi = self._linear
+        rows[:, i] = lo + x[:, j] * (hi - lo)
+        j, i, lo, hi = self._log
+        rows[:, i] = lo * (hi / lo) ** x[:, j]
+        for j, i, levels in self._levelled:
+            rows[:, i] = levels[np.minimum((x[:, j] * len(levels)).astype(int), len(levels) - 1)]
+        rows[:, self._integers] = np.round(rows[:, self._integers])
         return rows
+
+    def _index(self) -> None:
+        """The free dimensions grouped as :meth:`decode` scales them, each group at once:
+        (free index, parameter index, lo, hi) of the linear and the log-spaced ones, (free
+        index, parameter index, levels) of those with levels, and the integer parameters."""
+        def group(log: bool) -> tuple[np.ndarray, ...]:
+            dims = [(j, i, d) for j, ((i, d), lv) in enumerate(zip(self.free, self.levels)) if lv is None and d.log == log]
+            return (np.array([j for j, _, _ in dims], dtype=int), np.array([i for _, i, _ in dims], dtype=int),
+                    np.array([d.lo for _, _, d in dims], dtype=float), np.array([d.hi for _, _, d in dims], dtype=float))
+
+        self._linear, self._log = group(False), group(True)
+        self._levelled = [(j, i, lv) for j, ((i, _), lv) in enumerate(zip(self.free, self.levels)) if lv is not None]
+        self._integers = np.array([i for i, d in self.free if d.integer], dtype=int)
 
     def encode(self, df: pl.DataFrame) -> np.ndarray:
         """A table's designs of this sub-space as unit-cube points."""
@@ -107,8 +119,8 @@ def minimise(values: np.ndarray, objs: Sequence[tuple[str, str]]) -> np.ndarray:
 
 def constraints(margins: np.ndarray) -> np.ndarray:
     """The core's margins as G ≤ 0: a check that does not apply passes, a NaN fails."""
-    g = np.where(np.isneginf(margins), -1.0, margins)
-    return np.clip(np.nan_to_num(g, nan=1e3), -1e6, 1e6)
+    g = np.nan_to_num(margins, nan=1e3, posinf=1e6, neginf=-1.0)
+    return np.clip(g, -1e6, 1e6, out=g)
 
 
 class Evaluate:

@@ -100,9 +100,8 @@ enum Front {
     One,
     /// two: the members' smallest second objective
     Two(u64),
-    /// three: the staircase of the members' (second, third) objectives, the third falling as
-    /// the second rises
-    Three(BTreeMap<u64, u64>),
+    /// three: the staircase of the members' (second, third) objectives
+    Three(Stairs),
     /// more: the members' objectives 2..k
     Many(Vec<u64>),
 }
@@ -112,7 +111,7 @@ impl Front {
         match k {
             1 => Front::One,
             2 => Front::Two(u64::MAX),
-            3 => Front::Three(BTreeMap::new()),
+            3 => Front::Three(Stairs::Few(Vec::new())),
             _ => Front::Many(Vec::new()),
         }
     }
@@ -121,7 +120,7 @@ impl Front {
         match self {
             Front::One => true,
             Front::Two(min) => *min <= p[1],
-            Front::Three(stairs) => stairs.range(..=p[1]).next_back().is_some_and(|(_, &z)| z <= p[2]),
+            Front::Three(stairs) => stairs.below(p[1]).is_some_and(|z| z <= p[2]),
             Front::Many(members) => {
                 let tail = &p[1..];
                 members.chunks_exact(tail.len()).any(|q| q.iter().zip(tail).all(|(a, b)| a <= b))
@@ -133,15 +132,51 @@ impl Front {
         match self {
             Front::One => {}
             Front::Two(min) => *min = (*min).min(p[1]),
-            Front::Three(stairs) => {
-                // the steps p covers (second ≥ p's, third ≥ p's) are a run from p's second on
-                let covered: Vec<u64> = stairs.range(p[1]..).take_while(|(_, &z)| z >= p[2]).map(|(&y, _)| y).collect();
-                for y in covered {
-                    stairs.remove(&y);
-                }
-                stairs.insert(p[1], p[2]);
-            }
+            Front::Three(stairs) => stairs.add(p[1], p[2]),
             Front::Many(members) => members.extend_from_slice(&p[1..]),
+        }
+    }
+}
+
+/// A staircase of (y, z) steps, z falling as y rises: a sorted vector while it is short (the
+/// usual case, where it beats a tree), a B-tree once it is long (where inserting into the
+/// vector would move half of it each time).
+enum Stairs {
+    Few(Vec<(u64, u64)>),
+    Many(BTreeMap<u64, u64>),
+}
+
+/// Steps past which a staircase is a tree.
+const FEW_STEPS: usize = 512;
+
+impl Stairs {
+    /// The z of the last step at or before y.
+    fn below(&self, y: u64) -> Option<u64> {
+        match self {
+            Stairs::Few(v) => v[..v.partition_point(|&(s, _)| s <= y)].last().map(|&(_, z)| z),
+            Stairs::Many(t) => t.range(..=y).next_back().map(|(_, &z)| z),
+        }
+    }
+
+    /// A step at (y, z) no step covers, replacing the steps it covers (y and z at least its
+    /// own): a run from y on.
+    fn add(&mut self, y: u64, z: u64) {
+        match self {
+            Stairs::Few(v) => {
+                let from = v.partition_point(|&(s, _)| s < y);
+                let to = from + v[from..].iter().take_while(|&&(_, w)| w >= z).count();
+                v.splice(from..to, [(y, z)]);
+                if v.len() > FEW_STEPS {
+                    *self = Stairs::Many(v.iter().copied().collect());
+                }
+            }
+            Stairs::Many(t) => {
+                let covered: Vec<u64> = t.range(y..).take_while(|(_, &w)| w >= z).map(|(&s, _)| s).collect();
+                for s in covered {
+                    t.remove(&s);
+                }
+                t.insert(y, z);
+            }
         }
     }
 }
@@ -237,6 +272,26 @@ mod tests {
             }
         }
         rank
+    }
+
+    #[test]
+    fn long_staircases_are_trees_and_keep_the_fronts() {
+        // (second, third) near a line: most points' steps stay, so the staircases pass
+        // FEW_STEPS and become trees, and the noise makes later points cover earlier steps
+        let n = 4 * FEW_STEPS;
+        let mut state = 7u64;
+        let mut uniform = || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut f = Vec::with_capacity(3 * n);
+        for _ in 0..n {
+            let a = uniform();
+            f.extend([uniform(), a + 0.002 * uniform(), 1.0 - a + 0.002 * uniform()]);
+        }
+        let want = peeled(&f, 3);
+        assert_eq!(fronts(&f, 3, usize::MAX), want);
+        assert!(want.iter().filter(|&&r| r == 0).count() > FEW_STEPS);
     }
 
     proptest! {

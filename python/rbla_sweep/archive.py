@@ -12,14 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
+from .tally import nondominated
 
-__all__ = ["RunningFront", "hypervolume", "nondominated"]
-
-
-def nondominated(f: np.ndarray) -> np.ndarray:
-    """Which minimised points no other dominates (identical ones all stay)."""
-    return _core.fronts(np.ascontiguousarray(f, dtype=np.float64), 1) == 0 if len(f) else np.zeros(0, dtype=bool)
+__all__ = ["RunningFront", "hypervolume"]
 
 
 def hypervolume(f: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> float:

@@ -14,7 +14,7 @@ from . import _core
 from .columns import is_saving
 from .space import SPRING_TYPES
 
-__all__ = ["Tally", "pareto_mask", "eligible"]
+__all__ = ["Tally", "pareto_mask", "eligible", "nondominated"]
 
 
 def eligible(values: np.ndarray, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
@@ -28,20 +28,24 @@ def eligible(values: np.ndarray, objectives: Sequence[tuple[str, str]]) -> np.nd
     return ok
 
 
-def pareto_mask(df: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
-    """Non-dominated rows of ``df`` among the :func:`eligible` ones; duplicates in
-    objective space all stay, since they are distinct designs. moocore's O(n log n)
-    dimension sweep."""
-    import moocore
+def nondominated(f: np.ndarray) -> np.ndarray:
+    """Which rows of minimised objective values (n, k) no other row dominates; identical
+    rows all stay (distinct designs). The core's O(n log n) sort for up to three objectives
+    (``rbla_core::pareto::fronts``)."""
+    if len(f) == 0:
+        return np.zeros(0, dtype=bool)
+    return _core.fronts(np.ascontiguousarray(f, dtype=np.float64), 1) == 0
 
+
+def pareto_mask(df: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> np.ndarray:
+    """Non-dominated rows of ``df`` among the :func:`eligible` ones."""
     if df.height == 0:
         return np.zeros(0, dtype=bool)
     pts = np.column_stack([df[c].to_numpy().astype(np.float64) for c, _ in objectives])
     ok = eligible(pts, objectives)
     mask = np.zeros(df.height, dtype=bool)
     if ok.any():
-        maximise = [sense == "max" for _, sense in objectives]
-        mask[ok] = moocore.is_nondominated(pts[ok], maximise=maximise, keep_weakly=True)
+        mask[ok] = nondominated(np.where([sense == "max" for _, sense in objectives], -pts[ok], pts[ok]))
     return mask
 
 

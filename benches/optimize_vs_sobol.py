@@ -3,20 +3,22 @@
 1. the thesis problem (thesis sedan, UDDS, thesis model, one extension spring, lockup,
    --stress-model thesis, maximise mpg_gain_pct): the best of `optimize` at 1e6 evaluations
    against the best of a 1e7-design Sobol sample;
-2. the default three-objective problem (today the physical model on the default car:
-   fuel_saved_pct max, rbla_mass_kg min, spring_length_m min): the hypervolume of the refined front at 1e6
-   evaluations against a 1e7-design Sobol sample's front (objectives normalised over the
-   union of the fronts compared, reference point 1.1 in each);
-3. the search's evaluations/s against the sweep's designs/s on the same problem: the whole
-   run's (start sample, generations, polish, refined front) and the search loop's (the
-   generations alone; the phases' seconds are printed);
-each for the default algorithm and the alternatives (pymoo's own algorithms are ~100x slower
-per evaluation, so they get --alt-evals, a tenth of the budget by default). Each problem
-first runs a small sample and a small search of each algorithm untimed, so that no timing
-holds a first import (scipy.optimize, for the polish, alone takes 0.4 s).
+2. the default three-objective problem (the physical model on the default car:
+   fuel_saved_pct max, rbla_mass_kg min, spring_length_m min): the hypervolume of the
+   refined front at 1e6 evaluations against a 1e7-design Sobol sample's front (objectives
+   normalised over the union of the fronts compared, reference point 1.1 in each);
+3. the same on the thesis metric's three-objective problem (thesis sedan, thesis model:
+   mpg_gain_pct max, rbla_mass_kg min, spring_length_m min; the default until 2026-12-15);
+and in each, the search's evaluations/s against the sample's designs/s on the same
+problem: the whole run's (start sample, generations, polish, refined front) and the search
+loop's (the generations alone; the phases' seconds are printed). Each for the default
+algorithm and the alternatives (pymoo's own algorithms are ~100x slower per evaluation,
+so they get --alt-evals, a tenth of the budget by default). Each problem first runs a small
+sample and a small search of each algorithm untimed, so that no timing holds a first
+import (scipy.optimize, for the polish, alone takes 0.4 s).
 
     python benches/optimize_vs_sobol.py [--evals 1e6] [--alt-evals 1e5] [--sobol 1e7]
-                                        [--alternatives pymoo-nsga2,pymoo-nsga3] [--only 1|2]
+                                        [--alternatives pymoo-nsga2,pymoo-nsga3] [--only 1|2|3]
 """
 
 from __future__ import annotations
@@ -43,15 +45,18 @@ def main() -> None:
     p.add_argument("--sobol", type=float, default=1e7)
     p.add_argument("--alt-evals", type=float, default=None)
     p.add_argument("--alternatives", default="pymoo-nsga2,pymoo-nsga3")
-    p.add_argument("--only", choices=["1", "2"], default=None)
+    p.add_argument("--only", choices=["1", "2", "3"], default=None)
     a = p.parse_args()
     evals, n_sobol = int(a.evals), int(a.sobol)
     budget = {"nsga2": evals, **{x: int(a.alt_evals or evals // 10) for x in a.alternatives.split(",") if x}}
     algorithms = list(budget)
-    if a.only != "2":
+    if a.only in (None, "1"):
         thesis(algorithms, budget, n_sobol)
-    if a.only != "1":
-        default(algorithms, budget, n_sobol)
+    if a.only in (None, "2"):
+        three_objectives("2. default problem", {}, algorithms, budget, n_sobol)
+    if a.only in (None, "3"):
+        three_objectives("3. the thesis metric's problem (thesis sedan, thesis model; mpg_gain_pct, mass, length)",
+                         dict(model="thesis", vehicle="thesis-sedan"), algorithms, budget, n_sobol)
 
 
 def thesis(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
@@ -79,17 +84,17 @@ def thesis(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
 
 
 
-def default(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
-    print(f"2. default problem, hypervolume: Sobol {n_sobol:.0e} vs optimize")
-    warm_up(algorithms, {})
+def three_objectives(title: str, problem: dict, algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
+    print(f"{title}, hypervolume: Sobol {n_sobol:.0e} vs optimize")
+    warm_up(algorithms, problem)
     t = time.perf_counter()
-    s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False)
+    s = rs.sample(n_sobol, seed=0, keep="pareto", fatigue=False, **problem)
     ts = time.perf_counter() - t
     objs = s.metadata["objectives"]
     fronts = {"sobol": (minimised(s.pareto, objs), ts, n_sobol)}
     for alg in algorithms:
         t = time.perf_counter()
-        o = rs.optimize(budget[alg], seed=0, fatigue=False, algorithm=alg)
+        o = rs.optimize(budget[alg], seed=0, fatigue=False, algorithm=alg, **problem)
         fronts[f"{alg} {budget[alg]:.0e}"] = (minimised(o.pareto, objs), time.perf_counter() - t, o.summary["evaluations"])
         print(f"   {alg}:", end="")
         loop(o.summary, n_sobol / ts)

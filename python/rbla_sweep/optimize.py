@@ -13,8 +13,10 @@ share of that front (80%) and evenly (20%)."""
 from __future__ import annotations
 
 import json
+import os
 import time
 from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -110,6 +112,7 @@ def optimize(
                    safety_factor=safety_factor, objectives=objs)
     lock = _take(Path(out)) if out is not None else None  # the folder is this run's until it ends
     running: RunningFront | None = None
+    pool: ThreadPoolExecutor | None = None
     try:
         t0 = time.perf_counter()
         # the start: a sweep's front, or a Sobol sample's
@@ -138,24 +141,27 @@ def optimize(
                  for i, s in enumerate(subs)]
         f0 = minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
         running = RunningFront(f0, objs, max(len(s.names) for s in subs))
+        pool = ThreadPoolExecutor(max_workers=min(len(subs), os.cpu_count() or 1), thread_name_prefix="rbla-breed")
         best: dict[tuple[int, float], tuple[float, np.ndarray]] = {}  # one objective: the polish's starts
         history = []
         done = used
         if progress is not None:
             progress(done, total)
         t_search = time.perf_counter()
+        asked = [(u, s.decode(u)) for s, u in ((s, a.ask()) for s, a in zip(subs, algos))]
         for gen in range(1, generations + 1):
-            asked = [a.ask() for a in algos]
-            batches = [(s, s.decode(u)) for s, u in zip(subs, asked)]
-            results = evaluate(batches)
+            results = evaluate([(s, rows) for s, (_, rows) in zip(subs, asked)])
             parts = []
-            for i, (a, u, (f, g, ok), (_, rows)) in enumerate(zip(algos, asked, results, batches)):
-                a.tell(u, f, g)
+            for i, ((f, _, ok), (u, rows)) in enumerate(zip(results, asked)):
                 if ok.any():
                     parts.append((i, f[ok], rows[ok]))
                     if reserve:
                         _best_by_material(best, i, subs[i], rows[ok], f[ok], u[ok])
             running.add(gen, parts)
+            # each sub-space's survival and next offspring, the sub-spaces side by side (the
+            # core releases the GIL; each population has its own random stream)
+            more = gen < generations
+            asked = list(pool.map(lambda i: _breed(algos[i], subs[i], asked[i][0], *results[i][:2], more), range(len(subs))))
             n_gen = sum(len(f) for f, _, _ in results)
             n_feasible, evaluate.feasible = evaluate.feasible, 0
             done += n_gen
@@ -210,10 +216,22 @@ def optimize(
             _write(Path(out), pareto, hist, metadata, summary)
         return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
     finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
         if running is not None:
             running.close()
         if lock is not None:
             lock.release()
+
+
+def _breed(a: Any, sub: Subspace, u: np.ndarray, f: np.ndarray, g: np.ndarray, more: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Tells a sub-space's search its evaluated designs and, if ``more``, asks it for the
+    next generation's: their unit-cube points and core rows."""
+    a.tell(u, f, g)
+    if not more:
+        return u[:0], sub.decode(u[:0])
+    nxt = a.ask()
+    return nxt, sub.decode(nxt)
 
 
 def _best_by_material(best: dict[tuple[int, float], tuple[float, np.ndarray]], i: int, sub: Subspace,

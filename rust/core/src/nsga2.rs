@@ -13,7 +13,7 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 
-use crate::pareto::{crowding, fronts};
+use crate::pareto::{crowding, fronts, key};
 
 /// The population that survives a generation: the rows kept, best first, and each one's
 /// rank (its front among the feasible; after the feasible fronts, each infeasible design a
@@ -33,9 +33,29 @@ pub fn survive(f: &[f64], k: usize, cv: &[f64], size: usize) -> Survivors {
     let n = cv.len();
     assert_eq!(f.len(), n * k, "f must hold n rows of k objectives");
     let ok: Vec<usize> = (0..n).filter(|&i| cv[i] <= 0.0).collect();
+    let (mut best, spanned) = if k == 1 { by_value(f, &ok, size) } else { by_fronts(f, k, &ok, size) };
+    best.truncate(size);
+    if best.len() < size {
+        let mut bad: Vec<usize> = (0..n).filter(|&i| !(cv[i] <= 0.0)).collect();
+        bad.sort_by(|&a, &b| cv[a].total_cmp(&cv[b]).then(a.cmp(&b)));
+        let more = size - best.len();
+        best.extend(bad.into_iter().take(more).enumerate().map(|(j, i)| (spanned + j as u32, 0.0, i)));
+    }
+    Survivors {
+        index: best.iter().map(|b| b.2).collect(),
+        rank: best.iter().map(|b| b.0).collect(),
+        crowding: best.iter().map(|b| b.1).collect(),
+    }
+}
+
+/// The feasible rows `ok` that fill the population (or all of them), best first, as (front,
+/// crowding distance, row), and the number of fronts they span: whole fronts while they
+/// fit, then the most crowding-distant of the next.
+type Best = (Vec<(u32, f64, usize)>, u32);
+
+fn by_fronts(f: &[f64], k: usize, ok: &[usize], size: usize) -> Best {
     let rows: Vec<f64> = ok.iter().flat_map(|&i| f[i * k..(i + 1) * k].iter().copied()).collect();
     let rank = fronts(&rows, k, usize::MAX);
-    // the fronts that fill the population, the last of them perhaps in part
     let mut size_of = vec![0usize; rank.iter().max().map_or(0, |&r| r as usize + 1)];
     for &r in &rank {
         size_of[r as usize] += 1;
@@ -52,19 +72,29 @@ pub fn survive(f: &[f64], k: usize, cv: &[f64], size: usize) -> Survivors {
     let distance = crowding(&touched_rows, k, &touched_rank);
     let mut best: Vec<(u32, f64, usize)> = touched.iter().zip(&distance).map(|(&j, &d)| (rank[j], d, ok[j])).collect();
     best.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)).then(a.2.cmp(&b.2)));
-    best.truncate(size);
-    if best.len() < size {
-        let top = last as u32;
-        let mut bad: Vec<usize> = (0..n).filter(|&i| !(cv[i] <= 0.0)).collect();
-        bad.sort_by(|&a, &b| cv[a].total_cmp(&cv[b]).then(a.cmp(&b)));
-        let more = size - best.len();
-        best.extend(bad.into_iter().take(more).enumerate().map(|(j, i)| (top + j as u32, 0.0, i)));
+    (best, last as u32)
+}
+
+/// [`by_fronts`] in one objective, by one sort: the fronts are the distinct values in
+/// order; a front of one or two rows is infinitely crowding-distant, and of more (a tie)
+/// its first and last row are, the rest 0 (what [`crowding`] gives a front of no range).
+fn by_value(f: &[f64], ok: &[usize], size: usize) -> Best {
+    let mut order: Vec<u128> = ok.iter().map(|&i| u128::from(key(f[i] + 0.0)) << 64 | i as u128).collect();
+    order.sort_unstable();
+    let row = |j: usize| order[j] as u64 as usize;
+    let mut best = Vec::with_capacity(size.min(order.len()));
+    let (mut start, mut front) = (0, 0);
+    while start < order.len() && best.len() < size {
+        let end = start + order[start..].iter().take_while(|&&o| o >> 64 == order[start] >> 64).count();
+        best.push((front, f64::INFINITY, row(start)));
+        if end - start > 1 {
+            best.push((front, f64::INFINITY, row(end - 1)));
+        }
+        best.extend((start + 1..(end - 1).max(start + 1)).map(|j| (front, 0.0, row(j))));
+        front += 1;
+        start = end;
     }
-    Survivors {
-        index: best.iter().map(|b| b.2).collect(),
-        rank: best.iter().map(|b| b.0).collect(),
-        crowding: best.iter().map(|b| b.1).collect(),
-    }
+    (best, front)
 }
 
 /// The variation's settings: pymoo's NSGA-II defaults.

@@ -35,14 +35,10 @@ pub fn fronts(f: &[f64], k: usize, max_fronts: usize) -> Vec<u32> {
             continue;
         }
         prev = Some(i);
-        // the first front none of whose members dominates p: a new one if the last front
-        // dominates it (always so in one objective), else galloping from front 0 (most
+        // the first front none of whose members dominates p: galloping from front 0 (most
         // points of a late population are in the first few), then bisecting
         let m = sorted.len();
         let (mut lo, mut hi, mut step) = (0, m, 1); // fronts before lo dominate p; hi does not, or is m
-        if sorted.last().is_some_and(|last| last.dominates(p)) {
-            lo = m;
-        }
         while lo < m {
             let probe = (lo + step - 1).min(m - 1);
             if !sorted[probe].dominates(p) {

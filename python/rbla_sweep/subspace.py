@@ -60,7 +60,7 @@ class Subspace:
         j, i, lo, hi = self._linear
         rows[:, i] = lo + x[:, j] * (hi - lo)
         j, i, lo, hi = self._log
-        rows[:, i] = lo * (hi / lo) ** x[:, j]
+        rows[:, i] = lo * np.exp(x[:, j] * np.log(hi / lo))  # lo (hi / lo)^x; exp is vectorised, ** is not
         for j, i, levels in self._levelled:
             rows[:, i] = levels[np.minimum((x[:, j] * len(levels)).astype(int), len(levels) - 1)]
         rows[:, self._integers] = np.round(rows[:, self._integers])

@@ -25,7 +25,8 @@ import polars as pl
 import pyarrow.parquet as pq
 
 # metadata a repeated run cannot reproduce
-VOLATILE = {"wall_s", "designs_per_s", "version", "elapsed_s", "started", "finished"}
+VOLATILE = {"wall_s", "designs_per_s", "evaluations_per_s", "search_evaluations_per_s", "phases_s", "version", "elapsed_s",
+            "started", "finished"}
 
 
 def _files(folder: Path) -> list[Path]:

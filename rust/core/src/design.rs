@@ -202,8 +202,13 @@ pub struct Fatigue {
 impl Fatigue {
     /// Damage per run of the weakest stress.
     pub fn damage_per_run(&self) -> f64 {
-        self.damage.iter().copied().fold(0.0, f64::max)
+        damage_per_run(&self.damage)
     }
+}
+
+/// Damage per run of the weakest of the stresses whose damages per run are given.
+pub fn damage_per_run(damage: &[f64]) -> f64 {
+    damage.iter().copied().fold(0.0, f64::max)
 }
 
 impl Design {

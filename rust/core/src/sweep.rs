@@ -350,19 +350,17 @@ pub fn trace_of(ctx: &SweepContext, t: SpringType, p: &Params) -> Result<crate::
 }
 
 /// The second pass of a sweep, for chosen designs (the Pareto front): each design's
-/// history over the context's first cycle and its fatigue damage per run (see
-/// [`crate::fatigue`]), in parallel.
-pub fn fatigue_of(
-    ctx: &SweepContext,
-    designs: &[(SpringType, Params)],
-    cancel: &Cancel,
-) -> Result<Vec<crate::design::Fatigue>> {
+/// history over the context's first cycle and, from it, the fatigue damage per run of each
+/// of its stresses (see [`crate::fatigue`]; the body's, then an extension spring's hook), in
+/// parallel. The histories are dropped as each design is done: a front of 35,000 designs
+/// held them as 0.5 GB.
+pub fn fatigue_of(ctx: &SweepContext, designs: &[(SpringType, Params)], cancel: &Cancel) -> Result<Vec<Vec<f64>>> {
     designs
         .par_iter()
         .map(|(t, p)| {
             cancel.check()?;
             let tr = trace_of(ctx, *t, p)?;
-            Ok(Design::from_parameters(*t, p).fatigue(&ctx.options, &tr.theta_rad))
+            Ok(Design::from_parameters(*t, p).fatigue(&ctx.options, &tr.theta_rad).damage)
         })
         .collect()
 }

@@ -9,6 +9,7 @@ use rbla_core::params::{Params, PARAMETERS};
 use rbla_core::space::check_level;
 use rbla_core::spring::SpringType;
 use rbla_core::sweep::{fatigue_of, trace_of};
+use rbla_core::design::damage_per_run;
 use rbla_core::Design;
 
 use crate::convert;
@@ -49,11 +50,11 @@ pub fn fatigue_batch<'py>(
         })
         .collect::<Res<Vec<_>>>()?;
     let res = detached(py, |cancel| fatigue_of(&context.0, &designs, cancel))?;
-    let col = |i: usize| res.iter().map(|f| f.damage.get(i).copied().unwrap_or(f64::NAN)).collect::<Vec<_>>();
+    let col = |i: usize| res.iter().map(|damage| damage.get(i).copied().unwrap_or(f64::NAN)).collect::<Vec<_>>();
     let d = PyDict::new(py);
     d.set_item("body_damage", col(0).into_pyarray(py))?;
     d.set_item("hook_damage", col(1).into_pyarray(py))?;
-    d.set_item("damage_per_run", res.iter().map(|f| f.damage_per_run()).collect::<Vec<_>>().into_pyarray(py))?;
+    d.set_item("damage_per_run", res.iter().map(|damage| damage_per_run(damage)).collect::<Vec<_>>().into_pyarray(py))?;
     Ok(d)
 }
 

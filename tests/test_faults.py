@@ -120,3 +120,14 @@ def test_a_full_disk_is_one_line_and_leaves_no_files(small_disk):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "space" in lines[0].lower(), lines
     assert not out.exists() or list(out.iterdir()) == []
+
+
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+def test_a_search_stopped_mid_generation_leaves_nothing(tmp_path, runs, sig, code, word):
+    # the third generation bred, its running front updating on the worker thread
+    out = tmp_path / "o"
+    p = stopped_at(runs, "generation:3", tmp_path, "optimize", "--evals", "20000", "--out", str(out), "--quiet")
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == code and word in err and "Traceback" not in err, err
+    assert list(out.iterdir()) == []

@@ -25,7 +25,7 @@ import numpy as np
 import polars as pl
 import pyarrow.parquet as pq
 
-from . import _core, defaults
+from . import _core, defaults, faults
 from ._core import ArgumentError
 from .columns import empty_raw, frame
 from .cycles import Cycle, resolve_cycles
@@ -162,6 +162,7 @@ def optimize(
             # core releases the GIL; each population has its own random stream)
             more = gen < generations
             asked = list(pool.map(lambda i: _breed(algos[i], subs[i], asked[i][0], *results[i][:2], more), range(len(subs))))
+            faults.point("generation")
             n_gen = sum(len(f) for f, _, _ in results)
             n_feasible, evaluate.feasible = evaluate.feasible, 0
             done += n_gen

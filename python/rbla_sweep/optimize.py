@@ -160,8 +160,9 @@ def optimize(
             running.add(gen, parts)
             # each sub-space's survival and next offspring, the sub-spaces side by side (the
             # core releases the GIL; each population has its own random stream)
-            more = gen < generations
-            asked = list(pool.map(lambda i: _breed(algos[i], subs[i], asked[i][0], *results[i][:2], more), range(len(subs))))
+            more, evaluated = gen < generations, asked
+            asked = list(pool.map(lambda i: _breed(algos[i], subs[i], evaluated[i][0], *results[i][:2], more),
+                                  range(len(subs))))
             faults.point("generation")
             n_gen = sum(len(f) for f, _, _ in results)
             n_feasible, evaluate.feasible = evaluate.feasible, 0

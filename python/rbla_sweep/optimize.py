@@ -172,7 +172,7 @@ def optimize(
                 progress(done, total)
         t_polish = time.perf_counter()
         searched_in_generations = done - used
-        polished = []
+        polished: list[dict[str, Any]] = []
         if reserve and best:
             polished, spent, parts = _polish_best(best, subs, evaluate, reserve)
             running.add(generations + 1, parts)
@@ -188,7 +188,7 @@ def optimize(
                                      stress_model=stress_model, safety_factor=safety_factor, annual_km=annual)
         wall = time.perf_counter() - t0
         searched = done - used
-        hv0 = hypervolume(f0, lo, hi) if lo is not None else 0.0
+        hv0 = hypervolume(f0, lo, hi) if lo is not None and hi is not None else 0.0
         summary = {
             "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
             "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
@@ -361,11 +361,11 @@ def _refined(front0: pl.DataFrame, found: list[tuple[int, np.ndarray, np.ndarray
         gens = np.concatenate([g for v in by_type.values() for g, _ in v])
         # a searched design has no index in a sweep: design_id is null, origin says where it came
         # from (the polish's generation is the one after the search's last)
-        rows = frame(_core.designs_chunk(parts, context), cycles, model).with_columns(
+        searched = frame(_core.designs_chunk(parts, context), cycles, model).with_columns(
             pl.lit(None, pl.Int64).alias("design_id"), pl.Series("generation", gens.astype(np.int64)))
-        rows = rows.with_columns(origin=pl.when(pl.col("generation") > last).then(pl.lit("polish"))
-                                 .otherwise(pl.lit("search")))
-        start = pl.concat([start, rows.select(start.columns)])
+        searched = searched.with_columns(origin=pl.when(pl.col("generation") > last).then(pl.lit("polish"))
+                                         .otherwise(pl.lit("search")))
+        start = pl.concat([start, searched.select(start.columns)])
     both = start.filter(pl.col("feasible"))
     front = both.filter(pl.Series(pareto_mask(both, objs)))
     return front.unique(subset=[c for c in front.columns if c not in ("design_id", "origin", "generation")],

@@ -42,7 +42,8 @@ class RunningFront:
         self.sub = np.full(len(start), -1)
         self.gen = np.zeros(len(start), dtype=np.int64)
         self.rows = np.full((len(start), width), np.nan)
-        self.lo = self.hi = None
+        self.lo: np.ndarray | None = None
+        self.hi: np.ndarray | None = None
         if len(start):
             self.lo, self.hi = start.min(axis=0), start.max(axis=0)
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-front")
@@ -66,7 +67,7 @@ class RunningFront:
             self.lo, self.hi = self.front.min(axis=0), self.front.max(axis=0)
         best = {f"best_{c}": (float(-col.min() if s == "max" else col.min()) if len(col) else None)
                 for (c, s), col in zip(self.objs, self.front.T)}
-        hv = hypervolume(self.front, self.lo, self.hi) if self.lo is not None else 0.0
+        hv = hypervolume(self.front, self.lo, self.hi) if self.lo is not None and self.hi is not None else 0.0
         return {"hypervolume": hv, **best}
 
     def figures(self) -> list[dict[str, Any]]:

@@ -27,12 +27,18 @@ class NSGA2:
         self.n_var, self.pop_size = n_var, pop_size
         self.rng = np.random.default_rng(seed)  # one seed for the core per generation
         self.first: np.ndarray | None = initial
+        # the population (unit-cube points, minimised objectives, violations) and its fronts
+        # and crowding distances; None until the first tell
         self.x = np.zeros((0, n_var))
-        self.f = self.cv = self.rank = self.crowd = None
+        self.f: np.ndarray | None = None
+        self.cv: np.ndarray | None = None
+        self.rank: np.ndarray | None = None
+        self.crowd: np.ndarray | None = None
 
     def ask(self) -> np.ndarray:
         if self.first is not None:
             return self.first
+        assert self.rank is not None and self.crowd is not None, "tell before the second ask"
         seed = int(self.rng.integers(2**63))
         return _core.nsga2_offspring(self.x, self.rank, self.crowd, self.pop_size, seed)
 
@@ -40,7 +46,7 @@ class NSGA2:
         """Survival of the best ``pop_size`` of the population and the offspring told."""
         self.first = None
         cv = violation(g)
-        if self.f is not None:
+        if self.f is not None and self.cv is not None:
             x, f, cv = np.vstack([self.x, x]), np.vstack([self.f, f]), np.concatenate([self.cv, cv])
         keep, self.rank, self.crowd = _core.nsga2_survive(np.ascontiguousarray(f, dtype=np.float64), cv, self.pop_size)
         self.x, self.f, self.cv = x[keep], f[keep], cv[keep]

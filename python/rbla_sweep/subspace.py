@@ -61,8 +61,8 @@ class Subspace:
         rows[:, i] = lo + x[:, j] * (hi - lo)
         j, i, lo, hi = self._log
         rows[:, i] = lo * np.exp(x[:, j] * np.log(hi / lo))  # lo (hi / lo)^x; exp is vectorised, ** is not
-        for j, i, levels in self._levelled:
-            rows[:, i] = levels[np.minimum((x[:, j] * len(levels)).astype(int), len(levels) - 1)]
+        for k, at, levels in self._levelled:
+            rows[:, at] = levels[np.minimum((x[:, k] * len(levels)).astype(int), len(levels) - 1)]
         rows[:, self._integers] = np.round(rows[:, self._integers])
         return rows
 

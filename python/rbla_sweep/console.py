@@ -83,8 +83,11 @@ def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None)
                   f"evaluations/s), polish {ph['polish']:.2f} s, front {ph['front']:.2f} s")
     console.print(f"hypervolume {s['hypervolume_start']:.4g} (start front) -> {s['hypervolume']:.4g} "
                   f"({s['hypervolume_reference']})")
+    def value(x: float | None) -> str:
+        return "–" if x is None else f"{x:.6g}"
+
     for c in s["best"]:
-        console.print(f"best {c}: {s['best_start'][c]} -> {s['best'][c]}")
+        console.print(f"best {c}: {value(s['best_start'][c])} -> {value(s['best'][c])}")
     for p in s.get("polish", []):
         end = f"{p['end']:.6g}" if p["end"] is not None else "no feasible iterate"
         console.print(f"polish {p['subspace']}: {p['start']:.6g} -> {end}; active checks: "

@@ -70,8 +70,13 @@ fn by_fronts(f: &[f64], k: usize, ok: &[usize], size: usize) -> Best {
     let touched_rows: Vec<f64> = touched.iter().flat_map(|&j| rows[j * k..(j + 1) * k].iter().copied()).collect();
     let touched_rank: Vec<u32> = touched.iter().map(|&j| rank[j]).collect();
     let distance = crowding(&touched_rows, k, &touched_rank);
-    let mut best: Vec<(u32, f64, usize)> = touched.iter().zip(&distance).map(|(&j, &d)| (rank[j], d, ok[j])).collect();
-    best.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(b.1.total_cmp(&a.1)).then(a.2.cmp(&b.2)));
+    // by front, then crowding distance falling, then row: one integer sort of (front, the
+    // distance negated, place in `touched`, which is in row order)
+    let mut order: Vec<u128> = (0..touched.len())
+        .map(|t| u128::from(touched_rank[t]) << 96 | u128::from(key(-distance[t] + 0.0)) << 32 | t as u128)
+        .collect();
+    order.sort_unstable();
+    let best = order.iter().map(|&o| (o as u32) as usize).map(|t| (touched_rank[t], distance[t], ok[touched[t]])).collect();
     (best, last as u32)
 }
 

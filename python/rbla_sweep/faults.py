@@ -4,8 +4,7 @@ environment, the K-th time a run passes the point NAME it writes its pid to the 
 SIGTERM) at exactly that point rather than after a sleep. Points: ``chunk`` (a chunk's rows
 handed to the writer), ``publish`` (the designs file in place, the front not yet),
 ``generation`` (a search's generation evaluated and bred, its running front updating on
-the worker thread). Without
-the variable a point costs one environment lookup."""
+the worker thread). Without the variable a point costs one environment lookup."""
 
 from __future__ import annotations
 

@@ -1,5 +1,5 @@
 """A constrained multi-objective search beyond a sweep's grid: NSGA-II (Deb et al. 2002) on
-arrays (``nsga2.py``, pymoo's operators), or pymoo's own NSGA-II or NSGA-III through their
+arrays (``nsga2.py``: its generation in the Rust core, pymoo's operators), or pymoo's own NSGA-II or NSGA-III through their
 ask/tell interface, one instance per spring type (the material a categorical variable of
 it), every generation of every type evaluated in one batch by the Rust core with each
 check's signed margin as a constraint G ≤ 0.

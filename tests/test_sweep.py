@@ -238,6 +238,42 @@ def test_a_front_only_run_tallies_narrow_tables_and_gives_the_same_front(monkeyp
     narrow = rs.sample(100_000, keep="pareto", chunk_size=16_384, **kw)
     monkeypatch.setattr(sweep, "_tally_columns", lambda objs: None)
     whole = rs.sample(100_000, keep="pareto", chunk_size=16_384, **kw)
-    assert narrow.pareto.height > 0 and narrow.pareto.equals(whole.pareto)
+    # and every design through the drive cycles (keep="all" simulates the infeasible too)
+    every = rs.sample(100_000, keep="all", chunk_size=16_384, **kw)
     drop = ("wall_s", "designs_per_s")
-    assert {k: v for k, v in narrow.summary.items() if k not in drop} == {k: v for k, v in whole.summary.items() if k not in drop}
+    for other in (whole, every):
+        assert narrow.pareto.height > 0 and narrow.pareto.equals(other.pareto)
+        assert {k: v for k, v in narrow.summary.items() if k not in drop} == {
+            k: v for k, v in other.summary.items() if k not in drop}
+
+
+@pytest.mark.parametrize("model", ["thesis", "physical"])
+def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(model):
+    """grid_chunk(feasible_only=True): the feasible rows bit for bit those of a chunk that
+    simulates every design, the infeasible ones' outcomes NaN with no engagements, their
+    design columns and checks unchanged."""
+    from rbla_sweep import _core
+    from rbla_sweep.cycles import resolve_cycles
+    from rbla_sweep.space import core_levels
+    from rbla_sweep.sweep import plan
+    from rbla_sweep.vehicles import resolve_vehicle
+
+    cycles = resolve_cycles("udds,hwfet")
+    veh = "thesis-sedan" if model == "thesis" else "midsize-sedan"
+    ctx = _core.SweepContext(resolve_vehicle(veh), [c.arrays() for c in cycles], model=model)
+    parts = core_levels(plan(20_000))
+    total = sum(_core.grid_size(parts))
+    every = _core.grid_chunk(parts, ctx, 0, total)
+    some = _core.grid_chunk(parts, ctx, 0, total, feasible_only=True)
+    ok = every["violations"] == 0
+    assert 0 < ok.sum() < total
+    for k in _core.DESIGN_COLUMNS + ["design_id", "violations", "spring_type", "theta_limit"]:
+        np.testing.assert_array_equal(some[k], every[k], err_msg=k)
+    for a, b in [*zip(every["cycles"], some["cycles"]), (every["run"], some["run"])]:
+        assert a.keys() == b.keys() and a
+        for k in a:
+            np.testing.assert_array_equal(b[k][ok], a[k][ok], err_msg=k)
+            if k.startswith("n_"):
+                assert (b[k][~ok] == 0).all(), k
+            else:
+                assert np.isnan(b[k][~ok]).all(), k

@@ -111,11 +111,11 @@ def evaluate_design(spring_type: str, params: dict[str, Any], context: SweepCont
 def thesis_mpg(vehicle: dict[str, Any], e_la_j: float, e_r_j: float, rbla_mass_kg: float) -> float: ...
 def grid_chunk(
     parts: list[tuple[str, list[list[float]]]], context: SweepContext, start: int, end: int, *,
-    columns: list[str] | None = None, ids: list[int] | None = None,
+    columns: list[str] | None = None, ids: list[int] | None = None, feasible_only: bool = False,
 ) -> dict[str, Any]: ...
 def sample_chunk(
     parts: list[tuple[str, int, list[tuple[Any, ...]]]], method: str, seed: int, context: SweepContext, start: int, end: int,
-    *, columns: list[str] | None = None, ids: list[int] | None = None,
+    *, columns: list[str] | None = None, ids: list[int] | None = None, feasible_only: bool = False,
 ) -> dict[str, Any]: ...
 def designs_chunk(
     parts: list[tuple[str, _F64]], context: SweepContext, *, margins: bool = False, columns: list[str] | None = None

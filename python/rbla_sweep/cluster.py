@@ -62,7 +62,8 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
     with atomic(path) as tmp:
         try:
             for s in range(start, end, job.chunk_size):
-                df = frame(job.evaluate(s, min(end, s + job.chunk_size), context), job.cycles, job.model)
+                raw = job.evaluate(s, min(end, s + job.chunk_size), context, feasible_only=job.keep != "all")
+                df = frame(raw, job.cycles, job.model)
                 ok = tally.add(df)
                 rows = df if job.keep == "all" else ok if job.keep == "feasible" else None
                 if rows is not None and rows.height:

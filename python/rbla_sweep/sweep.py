@@ -174,15 +174,17 @@ class Evaluator:
         self.kind, self.parts, self.method, self.seed = kind, parts, method, seed
 
     def __call__(self, start: int, end: int, context: _core.SweepContext, columns: Sequence[str] | None = None,
-                 ids: Sequence[int] | None = None) -> dict[str, Any]:
+                 ids: Sequence[int] | None = None, feasible_only: bool = False) -> dict[str, Any]:
         """Designs start..end (or the design ``ids``), every column or only ``columns``
-        (and the mechanism's)."""
+        (and the mechanism's); with ``feasible_only`` the drive cycles run for the feasible
+        designs only (the others' outcomes NaN: for a run that keeps none of their rows)."""
         cols = None if columns is None else list(columns)
         ids = None if ids is None else [int(i) for i in ids]
         if self.kind == "grid":
-            return _core.grid_chunk(self.parts, context, start, end, columns=cols, ids=ids)
+            return _core.grid_chunk(self.parts, context, start, end, columns=cols, ids=ids,
+                                    feasible_only=feasible_only)
         return _core.sample_chunk(self.parts, self.method or "sobol", self.seed or 0, context, start, end,
-                                  columns=cols, ids=ids)
+                                  columns=cols, ids=ids, feasible_only=feasible_only)
 
 
 def _sweep(
@@ -260,12 +262,14 @@ def _sweep(
             job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
         # keeping only the front, a chunk holds what the tally reads, and the designs that
-        # join the front are evaluated again whole (issue 15: no column that is not written)
+        # join the front are evaluated again whole (issue 15: no column that is not written);
+        # keeping no infeasible row, only the feasible designs run the cycles (no row read)
         narrow = _tally_columns(objs) if keep == "pareto" else None
         whole: pl.DataFrame | None = None  # the front's rows, every column
         for start in range(0, total if client is None else 0, chunk_size):
             end = min(total, start + chunk_size)
-            raw = evaluate(start, end, context, columns=None if narrow is None else sorted(narrow))
+            raw = evaluate(start, end, context, columns=None if narrow is None else sorted(narrow),
+                           feasible_only=keep != "all")
             df = to_frame(raw, narrow)
             ok = tally.add(df)
             if narrow is not None:

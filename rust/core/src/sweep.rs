@@ -98,6 +98,9 @@ pub struct Wanted {
     design: Vec<bool>,
     cycles: Vec<Vec<bool>>,
     run: Vec<bool>,
+    /// the drive-cycle outcomes of the feasible designs only (NaN, and no engagements, for
+    /// the others): what a run that keeps feasible rows or the front reads
+    feasible_only: bool,
 }
 
 /// The design columns the kernel and the objectives read.
@@ -123,6 +126,7 @@ impl Wanted {
             design: vec![true; DESIGN_COLUMNS.len()],
             cycles: vec![vec![true; CYCLE_COLUMNS.len()]; ctx.cycles.len()],
             run: vec![true; runs],
+            feasible_only: false,
         }
     }
 
@@ -141,7 +145,15 @@ impl Wanted {
                 })
                 .collect(),
             run: run_columns(&cycles).iter().map(|c| named(c.name)).collect(),
+            feasible_only: false,
         }
+    }
+
+    /// The same columns, the drive cycles run for the feasible designs only: a sweep that
+    /// keeps no infeasible row reads nothing else of them (each design's outcome does not
+    /// depend on the others in its batch, so the feasible rows are unchanged).
+    pub fn feasible_only(self) -> Wanted {
+        Wanted { feasible_only: true, ..self }
     }
 }
 
@@ -244,15 +256,6 @@ pub fn evaluate<S: Space>(
         release_efficiency: column("release_efficiency"),
         rb_efficiency: column("rb_efficiency"),
     };
-    let (rbla, j_cs) = (column("rbla_mass_kg"), column("countershaft_inertia_kgm2"));
-    let for_cycle = |i: usize| ForCycle {
-        rbla_mass_kg: rbla[i],
-        countershaft_inertia_kgm2: j_cs[i],
-        ratio_rb: batch.ratio_rb[i],
-        ratio_la: batch.ratio_la[i],
-        rb_efficiency: batch.rb_efficiency[i],
-        release_efficiency: batch.release_efficiency[i],
-    };
     let invalid = |e: Error| match batch.first_invalid() {
         None => Error::arg("design", ids.get(0), &e.to_string()),
         Some((i, column)) => {
@@ -275,10 +278,38 @@ pub fn evaluate<S: Space>(
             Error::arg("design_id", ids.get(i), &why)
         }
     };
+    // every design is validated, whichever are simulated: the same error for any `wanted`
     let valid = if all_valid { Valid(batch) } else { batch.validated().map_err(invalid)? };
+    // the rows simulated: all, or only the feasible ones, their mechanisms gathered
+    let simulated: Option<Vec<usize>> = if wanted.feasible_only {
+        let s: Vec<usize> = (0..n).filter(|&i| chunk.violations[i] == 0).collect();
+        (s.len() < n).then_some(s)
+    } else {
+        None
+    };
+    let gathered: Option<Vec<Vec<f64>>> = simulated.as_ref().map(|s| {
+        let pick = |c: &[f64]| s.iter().map(|&i| c[i]).collect();
+        let extra = [column("rbla_mass_kg"), column("countershaft_inertia_kgm2")];
+        valid.0.columns().iter().map(|(_, c, _)| pick(c)).chain(extra.map(pick)).collect()
+    });
+    let (valid, rbla, j_cs) = match &gathered {
+        None => (valid, column("rbla_mass_kg"), column("countershaft_inertia_kgm2")),
+        // gathered from columns that passed validation
+        Some(g) => (Valid(MechanismBatch::from_slices(std::array::from_fn(|c| &g[c][..]))), &g[10][..], &g[11][..]),
+    };
+    let batch = &valid.0;
+    let m = batch.len();
+    let for_cycle = |i: usize| ForCycle {
+        rbla_mass_kg: rbla[i],
+        countershaft_inertia_kgm2: j_cs[i],
+        ratio_rb: batch.ratio_rb[i],
+        ratio_la: batch.ratio_la[i],
+        rb_efficiency: batch.rb_efficiency[i],
+        release_efficiency: batch.release_efficiency[i],
+    };
     let mut outs = Vec::with_capacity(ctx.cycles.len());
     for cyc in &ctx.cycles {
-        let mut out = Outcomes::zeros(n);
+        let mut out = Outcomes::zeros(m);
         simulate_valid(&cyc.kernel, &valid, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
             Error::Cancelled => e,
             _ => Error::arg("design", ids.get(0), &e.to_string()),
@@ -288,13 +319,13 @@ pub fn evaluate<S: Space>(
     // the objectives block by block through reused row buffers, appended to the columns
     let runs = run_columns(&ctx.cycle_names());
     let run_cycles = RunCycle::of(&ctx.cycles);
-    let columns = |on: &[bool]| on.iter().map(|&on| filled(on)).collect::<Vec<Vec<f64>>>();
+    let columns = |on: &[bool]| on.iter().map(|&on| if on { Vec::with_capacity(m) } else { Vec::new() }).collect::<Vec<Vec<f64>>>();
     let mut outcomes: Vec<Vec<Vec<f64>>> = wanted.cycles.iter().map(|on| columns(on)).collect();
     let mut run = columns(&wanted.run);
     let mut rows: Vec<Vec<CycleRow>> = ctx.cycles.iter().map(|_| Vec::with_capacity(EVAL_BLOCK)).collect();
     let mut run_rows: Vec<RunRow> = Vec::with_capacity(EVAL_BLOCK);
-    for b in (0..n).step_by(EVAL_BLOCK) {
-        let e = (b + EVAL_BLOCK).min(n);
+    for b in (0..m).step_by(EVAL_BLOCK) {
+        let e = (b + EVAL_BLOCK).min(m);
         for (k, cyc) in ctx.cycles.iter().enumerate() {
             let out = &outs[k];
             (b..e).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect_into_vec(&mut rows[k]);
@@ -323,10 +354,34 @@ pub fn evaluate<S: Space>(
                 .for_each(|((col, c), _)| col.extend(run_rows.iter().map(c.value)));
         }
     }
+    let engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements));
+    if let Some(s) = &simulated {
+        // back to every row: NaN, and no engagement, where a design was not simulated
+        let spread_all = |cols: &mut Vec<Vec<f64>>, on: &[bool]| {
+            for (col, _) in cols.iter_mut().zip(on).filter(|(_, &on)| on) {
+                *col = spread_rows(col, s, n, f64::NAN);
+            }
+        };
+        for (cols, on) in outcomes.iter_mut().zip(&wanted.cycles) {
+            spread_all(cols, on);
+        }
+        spread_all(&mut run, &wanted.run);
+        chunk.engagements = engagements.map(|(rb, la)| (spread_rows(&rb, s, n, 0), spread_rows(&la, s, n, 0))).collect();
+    } else {
+        chunk.engagements = engagements.collect();
+    }
     chunk.outcomes = outcomes;
-    chunk.engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements)).collect();
     chunk.run = run;
     Ok(chunk)
+}
+
+/// `values` of rows `at` (ascending) of `n` rows, `fill` in the others.
+fn spread_rows<T: Copy>(values: &[T], at: &[usize], n: usize, fill: T) -> Vec<T> {
+    let mut out = vec![fill; n];
+    for (&i, &v) in at.iter().zip(values) {
+        out[i] = v;
+    }
+    out
 }
 
 /// A number as a user would write it: plain in 1e-3..1e6, else in exponent form.
@@ -426,6 +481,49 @@ mod tests {
                 assert!(out("fuel_j").is_nan(), "the thesis model has no fuel");
             }
         }
+    }
+
+    #[test]
+    fn feasible_only_simulates_the_feasible_designs_alone() {
+        let path = format!("{}/python/rbla_sweep/data/cycles/udds.csv", env!("CARGO_MANIFEST_DIR"));
+        let c = crate::Cycle::from_csv_str("udds", &std::fs::read_to_string(path).unwrap()).unwrap();
+        let v = Vehicle::preset("midsize-sedan").unwrap();
+        let ctx = SweepContext::new(v, crate::Model::Physical, crate::material::StressModel::Material, 1.0, &[c], crate::Policy::Lockup).unwrap();
+        let t = SpringType::Torsion;
+        let levels = t
+            .parameters()
+            .iter()
+            .map(|&p| match p {
+                "material" => vec![0.0, 1.0],
+                "n_springs" => vec![4.0],
+                "wire_d_m" => vec![0.0008, 0.0127],
+                "spring_index" => vec![4.0, 8.0, 12.0],
+                "active_coils" => vec![3.0, 24.5, 200.0],
+                "axle_gear_rb_m" | "axle_gear_la_m" => vec![0.0508, 0.1524],
+                "ratio_rb" | "ratio_la" => vec![0.1, 1.0, 10.0],
+                _ => unreachable!("a torsion spring's parameters"),
+            })
+            .collect();
+        let space = Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap();
+        let ids = Ids::Range(0, space.size());
+        let every = evaluate(&space, &ctx, ids, &Wanted::all(&ctx), false, &Cancel::new()).unwrap();
+        let some = evaluate(&space, &ctx, ids, &Wanted::all(&ctx).feasible_only(), false, &Cancel::new()).unwrap();
+        let ok: Vec<bool> = every.violations.iter().map(|&v| v == 0).collect();
+        assert!(ok.iter().any(|&f| f) && ok.iter().any(|&f| !f), "a mix of feasible and infeasible designs");
+        let bits = |c: &Chunk| c.floats.iter().map(|col| col.iter().map(|x| x.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
+        assert!(bits(&some) == bits(&every) && some.violations == every.violations, "the design columns unchanged");
+        let (a, b) = (&every.outcomes[0], &some.outcomes[0]);
+        for (col_a, col_b) in a.iter().zip(b) {
+            for (i, &f) in ok.iter().enumerate() {
+                if f {
+                    assert_eq!(col_a[i].to_bits(), col_b[i].to_bits());
+                } else {
+                    assert!(col_b[i].is_nan());
+                }
+            }
+        }
+        let (rb_a, rb_b) = (&every.engagements[0].0, &some.engagements[0].0);
+        assert!(ok.iter().enumerate().all(|(i, &f)| if f { rb_a[i] == rb_b[i] } else { rb_b[i] == 0 }));
     }
 
     #[test]

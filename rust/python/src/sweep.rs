@@ -72,11 +72,13 @@ fn chunk_dict<'py, S: Space>(
     ids: Ids<'_>,
     columns: Option<Vec<String>>,
     margins: bool,
+    feasible_only: bool,
 ) -> Res<Bound<'py, PyDict>> {
     let wanted = match &columns {
         None => Wanted::all(&ctx.0),
         Some(names) => Wanted::only(&ctx.0, names),
     };
+    let wanted = if feasible_only { wanted.feasible_only() } else { wanted };
     let chunk = detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, margins, cancel))?;
     let n = chunk.design_id.len();
     // the columns filled (all of them without a selection; an empty chunk has them all)
@@ -130,9 +132,12 @@ fn typed_grid(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Typed<Grid>> {
 
 /// Evaluates designs start..end of a grid: one (spring type, level lists) part per type,
 /// level lists in the type's parameter order. `columns`: only these output columns (and
-/// the mechanism's); `ids`: these designs instead of start..end.
+/// the mechanism's); `ids`: these designs instead of start..end; `feasible_only`: the
+/// drive cycles run for the feasible designs only, the others' outcome columns NaN and
+/// their engagements 0 (for a run that keeps no infeasible row).
 #[pyfunction]
-#[pyo3(signature = (parts, context, start, end, *, columns=None, ids=None))]
+#[pyo3(signature = (parts, context, start, end, *, columns=None, ids=None, feasible_only=false))]
+#[allow(clippy::too_many_arguments)]
 pub fn grid_chunk<'py>(
     py: Python<'py>,
     parts: Vec<(String, Vec<Vec<f64>>)>,
@@ -141,15 +146,17 @@ pub fn grid_chunk<'py>(
     end: u64,
     columns: Option<Vec<String>>,
     ids: Option<Vec<u64>>,
+    feasible_only: bool,
 ) -> Res<Bound<'py, PyDict>> {
     let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
-    chunk_dict(py, &typed_grid(parts)?, context, which, columns, false)
+    chunk_dict(py, &typed_grid(parts)?, context, which, columns, false, feasible_only)
 }
 
 /// Evaluates designs start..end of a sample: one (spring type, designs, ranges) part per
-/// type, ranges in the type's parameter order; `columns` and `ids` as for `grid_chunk`.
+/// type, ranges in the type's parameter order; `columns`, `ids` and `feasible_only` as for
+/// `grid_chunk`.
 #[pyfunction]
-#[pyo3(signature = (parts, method, seed, context, start, end, *, columns=None, ids=None))]
+#[pyo3(signature = (parts, method, seed, context, start, end, *, columns=None, ids=None, feasible_only=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn sample_chunk<'py>(
     py: Python<'py>,
@@ -161,6 +168,7 @@ pub fn sample_chunk<'py>(
     end: u64,
     columns: Option<Vec<String>>,
     ids: Option<Vec<u64>>,
+    feasible_only: bool,
 ) -> Res<Bound<'py, PyDict>> {
     let method: sample::Method = method.parse()?;
     let parts = parts
@@ -173,7 +181,7 @@ pub fn sample_chunk<'py>(
         })
         .collect::<Res<Vec<_>>>()?;
     let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
-    chunk_dict(py, &Typed::new(parts)?, context, which, columns, false)
+    chunk_dict(py, &Typed::new(parts)?, context, which, columns, false, feasible_only)
 }
 
 /// Evaluates given designs: one (spring type, designs matrix) part per type, each row a design's
@@ -200,7 +208,7 @@ pub fn designs_chunk<'py>(
         .collect::<Res<Vec<_>>>()?;
     let space = Typed::new(parts)?;
     let n = space.size();
-    chunk_dict(py, &space, context, Ids::Range(0, n), columns, margins)
+    chunk_dict(py, &space, context, Ids::Range(0, n), columns, margins, false)
 }
 
 /// Number of designs of each part of a grid; validates the levels.

@@ -8,7 +8,7 @@ use crate::material::{Material, MATERIALS};
 use crate::mechanism::Drivetrain;
 use crate::options::DesignOptions;
 use crate::params::Params;
-use crate::spring::{Elastomer, Helical, Spiral, Spring, SpringType, ThetaLimit};
+use crate::spring::{Elastomer, Helical, Limits, Spiral, Spring, SpringType, ThetaLimit};
 use crate::vehicle::Vehicle;
 
 /// A design: the spring(s) and the two gear trains.
@@ -105,11 +105,22 @@ impl Design {
 
     /// Reduces the design to the countershaft (MODEL.md section 2) and runs the checks.
     pub fn evaluate(&self, vehicle: &Vehicle, opts: &DesignOptions) -> Evaluated {
+        self.evaluate_with(&self.limits(opts), vehicle, opts)
+    }
+
+    /// The spring at its limits, on this design's drum: what [`Design::evaluate`] starts
+    /// from, the same for designs that differ in their gear trains only.
+    pub fn limits(&self, opts: &DesignOptions) -> Limits {
+        self.spring.limits(self.drivetrain.drum_radius_m, opts)
+    }
+
+    /// [`Design::evaluate`] from the spring's [`Design::limits`] (`lim` must be this
+    /// design's: a sweep keeps them from a design with the same spring and drum).
+    pub fn evaluate_with(&self, lim: &Limits, vehicle: &Vehicle, opts: &DesignOptions) -> Evaluated {
         let hw = &opts.hardware;
         let t = &self.drivetrain;
         let n = self.n_springs as f64;
         let spring_type = self.spring.spring_type();
-        let lim = self.spring.limits(t.drum_radius_m, opts);
         // n springs in parallel: κ, τ0, mass and inertia add (section 2)
         let kappa = n * lim.kappa;
         let preload = n * lim.preload_nm;

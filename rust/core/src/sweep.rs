@@ -13,7 +13,8 @@ use crate::kernel::{simulate_valid, MechanismBatch, Outcomes, Valid};
 use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
 use crate::space::{Space, Typed};
-use crate::spring::{SpringType, ThetaLimit};
+use crate::options::DesignOptions;
+use crate::spring::{Limits, Spring, SpringType, ThetaLimit};
 
 /// One evaluated chunk of a sweep, structure of arrays.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -217,9 +218,10 @@ pub fn evaluate<S: Space>(
         }
         (0..len)
             .into_par_iter()
-            .map(|j| {
+            .map_init(SpringLimits::default, |last, j| {
                 let (t, p) = space.point(ids.get(block + j));
-                let e = Design::from_parameters(t, &p).evaluate(&ctx.vehicle, &ctx.options);
+                let d = Design::from_parameters(t, &p);
+                let e = d.evaluate_with(last.of(&d, &ctx.options), &ctx.vehicle, &ctx.options);
                 let codes = (t.code(), p.material as u8, p.n_springs as u32, limit_code(e.theta_limit), e.violations().bits());
                 let valid = e.mechanism.is_valid();
                 Row { values: design_values(&p, &e), margins: e.checks.margins(), mass_kg: e.mechanism.mass_kg, codes, valid }
@@ -382,6 +384,23 @@ fn spread_rows<T: Copy>(values: &[T], at: &[usize], n: usize, fill: T) -> Vec<T>
         out[i] = v;
     }
     out
+}
+
+/// The spring limits of the design evaluated last on a rayon task. A grid's gear-train
+/// dimensions vary fastest, so runs of hundreds of designs share a spring and drum: their
+/// limits (the spring's stress, travel and geometry, a third of a design's evaluation) are
+/// worked out once per run, the same values as afresh.
+#[derive(Default)]
+struct SpringLimits(Option<(Spring, f64, Limits)>);
+
+impl SpringLimits {
+    fn of(&mut self, d: &Design, opts: &DesignOptions) -> &Limits {
+        let key = (d.spring, d.drivetrain.drum_radius_m);
+        if !matches!(&self.0, Some((spring, drum, _)) if (*spring, *drum) == key) {
+            self.0 = Some((key.0, key.1, d.limits(opts)));
+        }
+        &self.0.as_ref().expect("set above").2
+    }
 }
 
 /// A number as a user would write it: plain in 1e-3..1e6, else in exponent form.

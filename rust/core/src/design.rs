@@ -116,6 +116,8 @@ impl Design {
 
     /// [`Design::evaluate`] from the spring's [`Design::limits`] (`lim` must be this
     /// design's: a sweep keeps them from a design with the same spring and drum).
+    /// Inlined: a sweep builds its row from the result where it is made, not from a copy.
+    #[inline(always)]
     pub fn evaluate_with(&self, lim: &Limits, vehicle: &Vehicle, opts: &DesignOptions) -> Evaluated {
         let hw = &opts.hardware;
         let t = &self.drivetrain;

@@ -50,6 +50,29 @@ pub trait Space: Sync {
     fn size(&self) -> Result<u64>;
     /// The value of each dimension for design `index`, written to `out[..dims]`.
     fn decode(&self, index: u64, out: &mut [f64; MAX_DIMS]);
+    /// [`Space::decode`] in a walk over the space: `at` holds the design this space last
+    /// decoded into it, if any, so a space may step from there (a grid counts its digits
+    /// up instead of dividing); the values are those of `decode`.
+    #[inline]
+    fn decode_from(&self, index: u64, at: &mut Position) {
+        self.decode(index, &mut at.values);
+        at.index = Some(index);
+    }
+}
+
+/// Where a walk over one space stands: the design last decoded, its values, and the
+/// space's own record of it (a grid's mixed-radix digits).
+#[derive(Debug, Clone, Copy)]
+pub struct Position {
+    index: Option<u64>,
+    values: [f64; MAX_DIMS],
+    digits: [usize; MAX_DIMS],
+}
+
+impl Default for Position {
+    fn default() -> Self {
+        Position { index: None, values: [f64::NAN; MAX_DIMS], digits: [0; MAX_DIMS] }
+    }
 }
 
 /// Levels of each dimension of one type (material as an index into [`MATERIALS`]).
@@ -85,12 +108,35 @@ impl Space for Grid {
     }
 
     /// Mixed-radix decode of a design index into one level per dimension.
-    fn decode(&self, mut index: u64, out: &mut [f64; MAX_DIMS]) {
-        for d in (0..self.levels.len()).rev() {
-            let n = self.levels[d].len() as u64;
-            out[d] = self.levels[d][(index % n) as usize];
-            index /= n;
+    fn decode(&self, index: u64, out: &mut [f64; MAX_DIMS]) {
+        let mut at = Position::default();
+        self.decode_from(index, &mut at);
+        *out = at.values;
+    }
+
+    /// The design after the one `at` holds by counting its digits up (the last dimension
+    /// fastest, as in the mixed radix), any other by division.
+    #[inline]
+    fn decode_from(&self, index: u64, at: &mut Position) {
+        if at.index.is_some_and(|last| last.checked_add(1) == Some(index)) {
+            for d in (0..self.levels.len()).rev() {
+                let wraps = at.digits[d] + 1 == self.levels[d].len();
+                at.digits[d] = if wraps { 0 } else { at.digits[d] + 1 };
+                at.values[d] = self.levels[d][at.digits[d]];
+                if !wraps {
+                    break;
+                }
+            }
+        } else {
+            let mut rest = index;
+            for d in (0..self.levels.len()).rev() {
+                let n = self.levels[d].len() as u64;
+                at.digits[d] = (rest % n) as usize;
+                at.values[d] = self.levels[d][at.digits[d]];
+                rest /= n;
+            }
         }
+        at.index = Some(index);
     }
 }
 
@@ -154,16 +200,37 @@ impl<S: Space> Typed<S> {
 
     /// The type of design `index` and its parameters (NaN where its type has none).
     pub fn point(&self, index: u64) -> (SpringType, Params) {
-        let part = self.starts.partition_point(|&s| s <= index) - 1;
+        self.point_from(&mut Cursor::default(), index)
+    }
+
+    /// [`Typed::point`] in a walk over the space: `cursor` holds the design it gave last,
+    /// so the next in order costs no division (a rayon task takes its designs in order).
+    /// Inlined, so that its caller reads the parameters where they are made.
+    #[inline(always)]
+    pub fn point_from(&self, cursor: &mut Cursor, index: u64) -> (SpringType, Params) {
+        let part = match cursor.part {
+            Some(i) if (self.starts[i]..self.starts[i + 1]).contains(&index) => i,
+            _ => {
+                let i = self.starts.partition_point(|&s| s <= index) - 1;
+                *cursor = Cursor { part: Some(i), at: Position::default() };
+                i
+            }
+        };
         let (t, space) = &self.parts[part];
-        let mut local = [0.0; MAX_DIMS];
-        space.decode(index - self.starts[part], &mut local);
+        space.decode_from(index - self.starts[part], &mut cursor.at);
         let mut p = Params::UNSET.values();
-        for (&slot, &x) in self.slots[part].iter().zip(&local) {
+        for (&slot, &x) in self.slots[part].iter().zip(&cursor.at.values) {
             p[slot] = x;
         }
         (*t, Params::from_values(&p))
     }
+}
+
+/// Where a walk over a [`Typed`] space stands (see [`Typed::point_from`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Cursor {
+    part: Option<usize>,
+    at: Position,
 }
 
 /// An explicit list of designs of one type, each given by its type's parameters in
@@ -205,5 +272,57 @@ impl Space for Points {
 
     fn decode(&self, index: u64, out: &mut [f64; MAX_DIMS]) {
         *out = self.rows[index as usize];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_walk_gives_each_design_the_values_decoding_gives() {
+        let t = SpringType::Torsion;
+        let levels: Vec<Vec<f64>> = t
+            .parameters()
+            .iter()
+            .enumerate()
+            .map(|(d, &name)| match name {
+                "material" => vec![0.0, 2.0],
+                "n_springs" => vec![1.0],
+                _ => (1..=d % 3 + 1).map(|k| k as f64 * 0.01 + d as f64).collect(),
+            })
+            .collect();
+        let e = SpringType::Elastomer;
+        let rubber: Vec<Vec<f64>> =
+            e.parameters().iter().map(|&name| if name == "material" { vec![6.0] } else { vec![1.0, 2.0] }).collect();
+        let typed = Typed::new(vec![(t, Grid::new(t, levels).unwrap()), (e, Grid::new(e, rubber).unwrap())]).unwrap();
+        let all = typed.size();
+        assert!(all > 300);
+        // in order (across the parts), backwards, by strides and by jumps
+        let orders: [Vec<u64>; 4] = [
+            (0..all).collect(),
+            (0..all).rev().collect(),
+            (0..all).step_by(3).collect(),
+            (0..all).map(|i| (i * 7919) % all).collect(),
+        ];
+        for order in orders {
+            let mut cursor = Cursor::default();
+            for &i in &order {
+                let (tw, pw) = typed.point_from(&mut cursor, i);
+                // the mixed radix by its definition: the last dimension fastest
+                let (part, local, grid) = if i < typed.starts[1] { (0, i, &typed.parts[0]) } else { (1, i - typed.starts[1], &typed.parts[1]) };
+                let mut rest = local;
+                let mut want = Params::UNSET;
+                let names = grid.0.parameters();
+                for d in (0..names.len()).rev() {
+                    let n = grid.1.levels[d].len() as u64;
+                    let x = grid.1.levels[d][(rest % n) as usize];
+                    rest /= n;
+                    want = Params::from_values(&std::array::from_fn(|k| if k == typed.slots[part][d] { x } else { want.values()[k] }));
+                }
+                assert_eq!(tw, grid.0);
+                assert_eq!(pw.values().map(f64::to_bits), want.values().map(f64::to_bits), "design {i}");
+            }
+        }
     }
 }

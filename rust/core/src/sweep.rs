@@ -12,7 +12,7 @@ use crate::feasibility::Check;
 use crate::kernel::{simulate_valid, MechanismBatch, Outcomes, Valid};
 use crate::objectives::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
-use crate::space::{Space, Typed};
+use crate::space::{Cursor, Space, Typed};
 use crate::options::DesignOptions;
 use crate::spring::{Limits, Spring, SpringType, ThetaLimit};
 
@@ -218,8 +218,9 @@ pub fn evaluate<S: Space>(
         }
         (0..len)
             .into_par_iter()
-            .map_init(SpringLimits::default, |last, j| {
-                let (t, p) = space.point(ids.get(block + j));
+            .map_init(Default::default, |(cursor, last): &mut (Cursor, SpringLimits), j| {
+                // a rayon task takes its designs in order: a grid's next one by counting up
+                let (t, p) = space.point_from(cursor, ids.get(block + j));
                 let d = Design::from_parameters(t, &p);
                 let e = d.evaluate_with(last.of(&d, &ctx.options), &ctx.vehicle, &ctx.options);
                 let codes = (t.code(), p.material as u8, p.n_springs as u32, limit_code(e.theta_limit), e.violations().bits());

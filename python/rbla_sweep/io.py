@@ -169,6 +169,12 @@ def read_metadata(path: str | Path) -> dict[str, Any]:
     return json.loads(meta[b"rbla_sweep"])
 
 
+def documented_table(table: pa.Table, metadata: dict[bytes, bytes]) -> pa.Table:
+    """``table`` under its :func:`documented` schema with file ``metadata``: the same
+    columns, not cast (a cast would load ``pyarrow.compute``, 0.1 s of every run)."""
+    return pa.Table.from_arrays(table.columns, schema=documented(table.schema.with_metadata(metadata)))
+
+
 def documented(schema: pa.Schema) -> pa.Schema:
     """``schema`` with each known column's unit and meaning as its field metadata (the
     column dictionary travels with the file: ``pq.read_schema(path).field(name).metadata``)."""

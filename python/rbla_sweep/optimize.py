@@ -33,7 +33,7 @@ from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
 from .archive import RunningFront, hypervolume
-from .io import RunLock, atomic, check_complete, documented, mark_complete, read_metadata, remove_stale
+from .io import RunLock, atomic, check_complete, documented_table, mark_complete, read_metadata, remove_stale
 from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
 from .subspace import Evaluate, Subspace, minimise
@@ -390,5 +390,5 @@ def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dic
     with atomic(out / "history.parquet") as tmp:
         pq.write_table(history.to_arrow().replace_schema_metadata(meta), tmp)
     with atomic(out / "optimized.parquet") as tmp:
-        pq.write_table(table.cast(documented(table.schema.with_metadata(meta))), tmp)
+        pq.write_table(documented_table(table, meta), tmp)
     mark_complete(out, ["optimized.parquet", "history.parquet"])

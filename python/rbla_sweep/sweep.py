@@ -22,7 +22,7 @@ from .cluster import Job, run_shards
 from .columns import describe, empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import DICTIONARY_COLUMNS, RunLock, documented, mark_complete, remove_stale, temporary
+from .io import DICTIONARY_COLUMNS, RunLock, documented, documented_table, mark_complete, remove_stale, temporary
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .values import safety_factor as check_safety
@@ -437,7 +437,7 @@ class _Writer:
         self.pool.shutdown()
         meta = {**self.meta, b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
         table = front.to_arrow()
-        pq.write_table(table.cast(documented(table.schema.with_metadata(meta))), self.tmp_pareto)
+        pq.write_table(documented_table(table, meta), self.tmp_pareto)
         # a folder holds one run: the rows of an earlier run of the other kind go
         if self.designs_file:
             os.replace(self.tmp_designs, self.out / "designs.parquet")

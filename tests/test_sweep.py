@@ -277,3 +277,30 @@ def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(mode
                 assert (b[k][~ok] == 0).all(), k
             else:
                 assert np.isnan(b[k][~ok]).all(), k
+
+
+def test_the_next_chunk_is_evaluated_while_this_one_is_tallied():
+    """sweep._ahead: chunks in order, the next one's evaluation under way while the caller
+    works on this one; a caller that stops early stops the pipeline."""
+    import threading
+
+    from rbla_sweep.sweep import _ahead
+
+    started = {s: threading.Event() for s in (0, 10, 20)}
+
+    def evaluate(start):
+        started[start].set()
+        return {"start": start}
+
+    seen = []
+    for start, raw in _ahead(evaluate, range(0, 30, 10)):
+        assert raw == {"start": start}
+        if start < 20:  # the next chunk starts without waiting for this one's consumer
+            assert started[start + 10].wait(timeout=60)
+        seen.append(start)
+    assert seen == [0, 10, 20]
+    calls = []
+    for start, _ in _ahead(lambda s: calls.append(s) or {}, range(5)):
+        break
+    assert calls[:1] == [0] and len(calls) <= 2
+    assert list(_ahead(evaluate, range(0))) == []

@@ -6,7 +6,7 @@ from __future__ import annotations
 import json
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -266,10 +266,13 @@ def _sweep(
         # keeping no infeasible row, only the feasible designs run the cycles (no row read)
         narrow = _tally_columns(objs) if keep == "pareto" else None
         whole: pl.DataFrame | None = None  # the front's rows, every column
-        for start in range(0, total if client is None else 0, chunk_size):
+
+        def chunk(start: int) -> dict[str, Any]:
+            return evaluate(start, min(total, start + chunk_size), context,
+                            columns=None if narrow is None else sorted(narrow), feasible_only=keep != "all")
+
+        for start, raw in _ahead(chunk, range(0, total if client is None else 0, chunk_size)):
             end = min(total, start + chunk_size)
-            raw = evaluate(start, end, context, columns=None if narrow is None else sorted(narrow),
-                           feasible_only=keep != "all")
             df = to_frame(raw, narrow)
             ok = tally.add(df)
             if narrow is not None:
@@ -314,6 +317,20 @@ def _sweep(
         if writer is not None:
             writer.abort()
         raise
+
+
+def _ahead(evaluate: Callable[[int], dict[str, Any]], starts: Sequence[int]) -> Iterator[tuple[int, dict[str, Any]]]:
+    """Each start with its chunk, in order, the next chunk evaluated on a thread while the
+    caller tallies and writes this one (the core releases the GIL: its evaluation overlaps
+    the Python work instead of waiting for it). A consumer that stops early waits for the
+    chunk under way, if any (the core cannot be stopped from another thread)."""
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-evaluate") as pool:
+        pending = pool.submit(evaluate, starts[0]) if len(starts) else None
+        for i, start in enumerate(starts):
+            assert pending is not None
+            raw = pending.result()
+            pending = pool.submit(evaluate, starts[i + 1]) if i + 1 < len(starts) else None
+            yield start, raw
 
 
 def _tally_columns(objs: Sequence[tuple[str, str]]) -> set[str]:

@@ -8,8 +8,10 @@ Stages: rust (the core's grid_chunk: design evaluation, kernel, objectives, colu
 table (the chunk as the output table), tally (feasible rows, front merge, counts), write
 (Parquet, synchronous here; a real run overlaps it with the next chunk). Each model twice:
 keeping every row (`--keep all`), and keeping only the front (`--keep pareto`: the core
-fills the tally's columns only, and "write" is then the front's designs evaluated again
-whole, as `rs.grid(keep="pareto")` does).
+fills the tally's columns only and runs the cycles for the feasible designs only, and
+"write" is then the front's designs evaluated again whole, as `rs.grid(keep="pareto")`
+does). The stages run one after the other here; a real run evaluates the next chunk while
+it tallies and writes this one, so its wall time is less than their sum.
 """
 
 from __future__ import annotations
@@ -45,20 +47,16 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
     objs = resolve_objectives(None, frame(empty_raw(names), names, model), model)
     tally, evaluate, writer = Tally(objs), Evaluator("grid", parts), None
     narrow = sorted(_tally_columns(objs)) if keep == "pareto" else None
-    whole = None
     for start in range(0, total, CHUNK):
         end = min(total, start + CHUNK)
         a = time.perf_counter()
-        raw = evaluate(start, end, context, columns=narrow)
+        raw = evaluate(start, end, context, columns=narrow, feasible_only=keep != "all")
         b = time.perf_counter()
         df = frame(raw, names, model, narrow)
         c = time.perf_counter()
         tally.add(df)
         d = time.perf_counter()
-        if narrow is not None:
-            whole = _whole_front(whole, tally.front, (start, end),
-                                 lambda ids: frame(evaluate(0, 0, context, ids=ids), names, model))
-        else:
+        if narrow is None:
             table = df.to_arrow()
             if writer is None:
                 writer = pq.ParquetWriter(folder / f"{model}.parquet", table.schema, use_dictionary=DICTIONARY_COLUMNS)
@@ -68,6 +66,10 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
         t["table"] += c - b
         t["tally"] += d - c
         t["write"] += e - d
+    if narrow is not None:  # the final front's designs evaluated again whole
+        e = time.perf_counter()
+        _whole_front(tally.front, lambda ids: frame(evaluate(0, 0, context, ids=ids), names, model), CHUNK)
+        t["write"] += time.perf_counter() - e
     if writer is not None:
         writer.close()
     wall = time.perf_counter() - t0

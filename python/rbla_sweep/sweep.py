@@ -261,11 +261,10 @@ def _sweep(
         if client is not None:
             job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
-        # keeping only the front, a chunk holds what the tally reads, and the designs that
-        # join the front are evaluated again whole (issue 15: no column that is not written);
+        # keeping only the front, a chunk holds what the tally reads, and the designs of the
+        # final front are evaluated again whole (issue 15: no column that is not written);
         # keeping no infeasible row, only the feasible designs run the cycles (no row read)
         narrow = _tally_columns(objs) if keep == "pareto" else None
-        whole: pl.DataFrame | None = None  # the front's rows, every column
 
         def chunk(start: int) -> dict[str, Any]:
             return evaluate(start, min(total, start + chunk_size), context,
@@ -275,9 +274,6 @@ def _sweep(
             end = min(total, start + chunk_size)
             df = to_frame(raw, narrow)
             ok = tally.add(df)
-            if narrow is not None:
-                whole = _whole_front(whole, tally.front, (start, end),
-                                     lambda ids: to_frame(evaluate(0, 0, context, ids=ids)))
             rows = df if keep == "all" else ok if keep == "feasible" else None
             if rows is not None:
                 if writer is not None:
@@ -288,7 +284,7 @@ def _sweep(
             if progress is not None:
                 progress(end, total)
         if narrow is not None and client is None:
-            tally.front = whole
+            tally.front = _whole_front(tally.front, lambda ids: to_frame(evaluate(0, 0, context, ids=ids)), chunk_size)
         front = (tally.front if tally.front is not None else to_frame(empty_raw(names))).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, cycle=cyc, vehicle=veh, model=model, policy=policy,
@@ -340,18 +336,15 @@ def _tally_columns(objs: Sequence[tuple[str, str]]) -> set[str]:
             "spring_length_m", *(c for c, _ in objs)}
 
 
-def _whole_front(whole: pl.DataFrame | None, front: pl.DataFrame | None, chunk: tuple[int, int],
-                 rows: Callable[[np.ndarray], pl.DataFrame]) -> pl.DataFrame | None:
-    """The rows of ``front`` (the tally's, narrow) with every column: those kept from
-    earlier chunks, and those of this chunk's designs (ids ``chunk``) that joined it, from
-    ``rows`` (the designs evaluated again, every column: each design's values do not
-    depend on the chunk it is evaluated in)."""
+def _whole_front(front: pl.DataFrame | None, rows: Callable[[np.ndarray], pl.DataFrame],
+                 chunk_size: int) -> pl.DataFrame | None:
+    """The rows of ``front`` (the tally's, narrow) with every column: its designs evaluated
+    again whole by ``rows``, a chunk at a time (each design's values do not depend on the
+    chunk it is evaluated in)."""
     if front is None:
-        return whole
-    ids = front["design_id"].to_numpy()
-    joined = rows(ids[(ids >= chunk[0]) & (ids < chunk[1])])
-    kept = whole.filter(pl.col("design_id").is_in(ids)) if whole is not None else joined.clear()
-    return pl.concat([kept, joined]).sort("design_id")
+        return None
+    ids = np.sort(front["design_id"].to_numpy())
+    return pl.concat([rows(ids[i:i + chunk_size]) for i in range(0, max(len(ids), 1), chunk_size)])
 
 
 def _by_type(counts: dict[str, dict[str, int]], best: dict[str, dict[str, Any]], front: pl.DataFrame,

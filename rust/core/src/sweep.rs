@@ -49,9 +49,20 @@ impl Chunk {
 /// Most designs one chunk may hold.
 pub const MAX_CHUNK: u64 = 1 << 22;
 
-/// Designs evaluated per parallel block of [`evaluate_range`] (and between two looks at
-/// the cancel flag).
+/// Designs of the objectives' parallel blocks in [`evaluate`].
 const EVAL_BLOCK: usize = 8192;
+
+/// Designs a rayon task evaluates in one run, in order (and between two looks at the
+/// cancel flag).
+const EVAL_RUN: usize = 512;
+
+/// One task's run of a chunk's rows: where it starts, and its part of each column filled.
+struct Run<'a> {
+    at: usize,
+    floats: Vec<&'a mut [f64]>,
+    /// spring type, material, n_springs, θ limit, violations
+    codes: (&'a mut [u8], &'a mut [u8], &'a mut [u32], &'a mut [u8], &'a mut [u32]),
+}
 
 /// Which designs of a space a chunk evaluates: a range of design ids, or listed ones (the
 /// rows of a front).
@@ -184,66 +195,83 @@ pub fn evaluate<S: Space>(
 ) -> Result<Chunk> {
     ids.check(space.size())?;
     let n = ids.len();
-    let filled = |on: bool| if on { Vec::with_capacity(n) } else { Vec::new() };
-    let mut floats: Vec<Vec<f64>> = wanted.design.iter().map(|&on| filled(on)).collect();
-    let mut mass_kg = Vec::with_capacity(n);
+    let zeros = |on: bool| if on { vec![0.0; n] } else { Vec::new() };
+    let mut floats: Vec<Vec<f64>> = wanted.design.iter().map(|&on| zeros(on)).collect();
+    let mut mass_kg = vec![0.0; n];
+    let mut margin_cols: Vec<Vec<f64>> = Check::ALL.iter().map(|_| zeros(margins)).collect();
     let mut chunk = Chunk {
         design_id: (0..n).map(|j| ids.get(j) as i64).collect(),
-        spring_type: Vec::with_capacity(n),
-        material: Vec::with_capacity(n),
-        n_springs: Vec::with_capacity(n),
-        theta_limit: Vec::with_capacity(n),
-        violations: Vec::with_capacity(n),
+        spring_type: vec![0; n],
+        material: vec![0; n],
+        n_springs: vec![0; n],
+        theta_limit: vec![0; n],
+        violations: vec![0; n],
         ..Default::default()
     };
     let limit_code = |l| ThetaLimit::ALL.iter().position(|x| *x == l).unwrap_or(0) as u8;
-    // evaluate blocks in parallel into one reused row buffer (cache-sized, no fresh pages per
-    // chunk), then append each block to the columns, the columns in parallel
-    struct Row {
-        values: [f64; DESIGN_COLUMNS.len()],
-        margins: [f64; Check::ALL.len()],
-        mass_kg: f64,
-        codes: (u8, u8, u32, u8, u32), // spring type, material, n_springs, θ limit, violations
-        /// what the kernel's batch validation would say of its mechanism, checked here while
-        /// the design is in cache instead of in a pass over the chunk's columns
-        valid: bool,
+    // Each rayon task evaluates a run of designs in order and writes each design's values
+    // straight into its rows of the columns filled: the wanted design columns, the mass and
+    // (if asked) the margins; the columns are split into runs, one per task.
+    let on: Vec<usize> = (0..DESIGN_COLUMNS.len()).filter(|&c| wanted.design[c]).collect();
+    let mut filled: Vec<&mut Vec<f64>> = floats.iter_mut().zip(&wanted.design).filter(|(_, &on)| on).map(|(c, _)| c).collect();
+    filled.push(&mut mass_kg);
+    if margins {
+        filled.extend(margin_cols.iter_mut());
     }
-    let mut rows: Vec<Row> = Vec::with_capacity(EVAL_BLOCK);
-    let mut all_valid = true;
-    for block in (0..n).step_by(EVAL_BLOCK) {
-        cancel.check()?;
-        let len = (n - block).min(EVAL_BLOCK);
-        if margins && chunk.margins.is_empty() {
-            chunk.margins = Check::ALL.iter().map(|_| Vec::with_capacity(n)).collect();
-        }
-        (0..len)
-            .into_par_iter()
-            .map_init(Default::default, |(cursor, last): &mut (Cursor, SpringLimits), j| {
-                // a rayon task takes its designs in order: a grid's next one by counting up
-                let (t, p) = space.point_from(cursor, ids.get(block + j));
+    let mut float_runs: Vec<_> = filled.into_iter().map(|c| c.chunks_mut(EVAL_RUN)).collect();
+    let mut code_runs = (
+        chunk.spring_type.chunks_mut(EVAL_RUN),
+        chunk.material.chunks_mut(EVAL_RUN),
+        chunk.n_springs.chunks_mut(EVAL_RUN),
+        chunk.theta_limit.chunks_mut(EVAL_RUN),
+        chunk.violations.chunks_mut(EVAL_RUN),
+    );
+    let runs: Vec<Run<'_>> = (0..n.div_ceil(EVAL_RUN))
+        .map(|r| Run {
+            at: r * EVAL_RUN,
+            floats: float_runs.iter_mut().map(|c| c.next().expect("a run of each column")).collect(),
+            codes: (
+                code_runs.0.next().expect("a run"),
+                code_runs.1.next().expect("a run"),
+                code_runs.2.next().expect("a run"),
+                code_runs.3.next().expect("a run"),
+                code_runs.4.next().expect("a run"),
+            ),
+        })
+        .collect();
+    let all_valid = runs
+        .into_par_iter()
+        .map(|run| {
+            cancel.check()?;
+            let Run { at, mut floats, codes: (types, materials, springs, limits, violations) } = run;
+            let (mut cursor, mut last) = (Cursor::default(), SpringLimits::default());
+            // what the kernel's batch validation would say of each mechanism, checked here
+            // while the design is in cache instead of in a pass over the chunk's columns
+            let mut valid = true;
+            for j in 0..types.len() {
+                // a task takes its designs in order: a grid's next one by counting up
+                let (t, p) = space.point_from(&mut cursor, ids.get(at + j));
                 let d = Design::from_parameters(t, &p);
                 let e = d.evaluate_with(last.of(&d, &ctx.options), &ctx.vehicle, &ctx.options);
-                let codes = (t.code(), p.material as u8, p.n_springs as u32, limit_code(e.theta_limit), e.violations().bits());
-                let valid = e.mechanism.is_valid();
-                Row { values: design_values(&p, &e), margins: e.checks.margins(), mass_kg: e.mechanism.mass_kg, codes, valid }
-            })
-            .collect_into_vec(&mut rows);
-        all_valid &= rows.iter().all(|r| r.valid);
-        floats
-            .par_iter_mut()
-            .zip(&wanted.design)
-            .enumerate()
-            .filter(|(_, (_, &on))| on)
-            .for_each(|(c, (col, _))| col.extend(rows.iter().map(|r| r.values[c])));
-        mass_kg.extend(rows.iter().map(|r| r.mass_kg));
-        for (c, col) in chunk.margins.iter_mut().enumerate() {
-            col.extend(rows.iter().map(|r| r.margins[c]));
-        }
-        chunk.spring_type.extend(rows.iter().map(|r| r.codes.0));
-        chunk.material.extend(rows.iter().map(|r| r.codes.1));
-        chunk.n_springs.extend(rows.iter().map(|r| r.codes.2));
-        chunk.theta_limit.extend(rows.iter().map(|r| r.codes.3));
-        chunk.violations.extend(rows.iter().map(|r| r.codes.4));
+                let values = design_values(&p, &e);
+                for (col, &c) in floats.iter_mut().zip(&on) {
+                    col[j] = values[c];
+                }
+                floats[on.len()][j] = e.mechanism.mass_kg;
+                if margins {
+                    for (col, m) in floats[on.len() + 1..].iter_mut().zip(e.checks.margins()) {
+                        col[j] = m;
+                    }
+                }
+                (types[j], materials[j], springs[j]) = (t.code(), p.material as u8, p.n_springs as u32);
+                (limits[j], violations[j]) = (limit_code(e.theta_limit), e.violations().bits());
+                valid &= e.mechanism.is_valid();
+            }
+            Ok(valid)
+        })
+        .try_reduce(|| true, |a, b| Ok(a && b))?;
+    if margins {
+        chunk.margins = margin_cols;
     }
     chunk.floats = floats;
     let column = |name: &str| chunk.float(name).expect("a design column");

@@ -140,10 +140,15 @@ def frame(raw: dict[str, Any], cycles: list[str], model: str, columns: Collectio
 
 
 def _violation_series(viol: np.ndarray) -> pl.Series:
-    """The failing checks' names of each row, from its violation bits."""
-    codes, inverse = np.unique(viol, return_inverse=True)
+    """The failing checks' names of each row, from its violation bits (one bit per check:
+    the distinct values found by counting, not by sorting)."""
+    if len(viol) == 0:
+        return pl.Series("violations", [], dtype=pl.String)
+    codes = np.flatnonzero(np.bincount(viol))
+    index = np.zeros(int(codes[-1]) + 1, dtype=np.uint32)
+    index[codes] = np.arange(len(codes), dtype=np.uint32)
     names = pl.Series([_violation_names(int(c)) for c in codes], dtype=pl.String)
-    return names.gather(inverse).alias("violations")
+    return names.gather(index[viol]).alias("violations")
 
 
 def empty_raw(cycles: list[str]) -> dict[str, Any]:

@@ -304,3 +304,21 @@ def test_the_next_chunk_is_evaluated_while_this_one_is_tallied():
         break
     assert calls[:1] == [0] and len(calls) <= 2
     assert list(_ahead(evaluate, range(0))) == []
+
+
+def test_each_types_best_ignores_nan_and_breaks_ties_by_design_id():
+    """Tally's best design per spring type in the first objective: a NaN never wins (nor
+    hides the best of its chunk), a tie goes to the smaller design_id, within and across
+    chunks, for either sense."""
+    from rbla_sweep.tally import Tally
+
+    def chunk(ids, types, x):
+        return pl.DataFrame({"design_id": ids, "spring_type": types, "feasible": [True] * len(ids),
+                             "violation_bits": np.zeros(len(ids), dtype=np.uint32), "x": x,
+                             "rbla_mass_kg": [1.0] * len(ids)})
+
+    for sense, want in (("max", {"torsion": 4, "spiral": 5}), ("min", {"torsion": 1, "spiral": 5})):
+        t = Tally([("x", sense), ("rbla_mass_kg", "min")])
+        t.add(chunk([1, 2, 3, 4], ["torsion", "torsion", "torsion", "torsion"], [1.0, float("nan"), 1.0, 3.0]))
+        t.add(chunk([5, 6, 7, 8], ["spiral", "torsion", "spiral", "spiral"], [2.0, 3.0, float("nan"), 2.0]))
+        assert {k: r["design_id"] for k, r in t.best_by_type.items()} == want, sense

@@ -73,8 +73,11 @@ class Tally:
         for t, d, f in df.group_by("spring_type").agg(pl.len(), pl.col("feasible").sum()).iter_rows():
             self.by_type[t]["designs"] += d
             self.by_type[t]["feasible"] += f
+        # each type's best in the first objective: the rows at the type's extreme (NaN and
+        # null never are), the first of them (rows come in design_id order), no sort
         first, sense = self.objs[0]
-        for row in ok.sort(first, descending=sense == "max", nulls_last=True).unique(
+        extreme = (pl.col(first).max() if sense == "max" else pl.col(first).min()).over("spring_type")
+        for row in ok.filter(pl.col(first) == extreme).unique(
                 "spring_type", keep="first", maintain_order=True).iter_rows(named=True):
             self._best(row)
         self._front(ok)

@@ -64,8 +64,8 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
             for s in range(start, end, job.chunk_size):
                 raw = job.evaluate(s, min(end, s + job.chunk_size), context, feasible_only=job.keep != "all")
                 df = frame(raw, job.cycles, job.model)
-                ok = tally.add(df)
-                rows = df if job.keep == "all" else ok if job.keep == "feasible" else None
+                tally.add(df)
+                rows = df if job.keep == "all" else df.filter(pl.col("feasible")) if job.keep == "feasible" else None
                 if rows is not None and rows.height:
                     writer = _write(writer, tmp, rows, meta)
             if job.keep == "pareto" and tally.front is not None:

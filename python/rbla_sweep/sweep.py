@@ -273,8 +273,8 @@ def _sweep(
         for start, raw in _ahead(chunk, range(0, total if client is None else 0, chunk_size)):
             end = min(total, start + chunk_size)
             df = to_frame(raw, narrow)
-            ok = tally.add(df)
-            rows = df if keep == "all" else ok if keep == "feasible" else None
+            tally.add(df)
+            rows = df if keep == "all" else df.filter(pl.col("feasible")) if keep == "feasible" else None
             if rows is not None:
                 if writer is not None:
                     writer.write(rows)

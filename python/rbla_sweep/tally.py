@@ -63,13 +63,14 @@ class Tally:
         self.by_type = {t: {"designs": 0, "feasible": 0} for t in SPRING_TYPES}
         self.best_by_type: dict[str, dict[str, Any]] = {}
 
-    def add(self, df: pl.DataFrame) -> pl.DataFrame:
-        """Counts a chunk's rows and merges its feasible ones into the front; returns them."""
+    def add(self, df: pl.DataFrame) -> None:
+        """Counts a chunk's rows and merges its feasible ones into the front. Only what the
+        tally keeps is copied whole: the front's newcomers and each type's best row."""
         bits = df["violation_bits"].to_numpy()
         self.designs += df.height
         self.fail_counts += np.array([np.count_nonzero(bits >> i & 1) for i in range(len(_core.CHECKS))])
-        ok = df.filter(pl.col("feasible"))
-        self.feasible += ok.height
+        feasible = df["feasible"].to_numpy()
+        self.feasible += int(np.count_nonzero(feasible))
         for t, d, f in df.group_by("spring_type").agg(pl.len(), pl.col("feasible").sum()).iter_rows():
             self.by_type[t]["designs"] += d
             self.by_type[t]["feasible"] += f
@@ -77,11 +78,12 @@ class Tally:
         # null never are), the first of them (rows come in design_id order), no sort
         first, sense = self.objs[0]
         extreme = (pl.col(first).max() if sense == "max" else pl.col(first).min()).over("spring_type")
-        for row in ok.filter(pl.col(first) == extreme).unique(
-                "spring_type", keep="first", maintain_order=True).iter_rows(named=True):
+        at = pl.int_range(pl.len(), dtype=pl.UInt32).alias("_row")
+        best = (df.select(at, "spring_type", first).filter(feasible).filter(pl.col(first) == extreme)
+                .unique("spring_type", keep="first", maintain_order=True))
+        for row in df[best["_row"].to_numpy()].iter_rows(named=True):
             self._best(row)
-        self._front(ok)
-        return ok
+        self._front(df, np.flatnonzero(feasible))
 
     def _best(self, row: dict[str, Any]) -> None:
         first, sense = self.objs[0]
@@ -90,9 +92,17 @@ class Tally:
                 row[first] == kept[first] and row["design_id"] < kept["design_id"]):
             self.best_by_type[row["spring_type"]] = row
 
-    def _front(self, ok: pl.DataFrame) -> None:
-        merged = ok if self.front is None else pl.concat([self.front, ok])
-        self.front = merged.filter(pareto_mask(merged, self.objs)).sort("design_id")
+    def _front(self, rows: pl.DataFrame, candidates: np.ndarray | None = None) -> None:
+        """Merges ``rows`` (those at positions ``candidates``, all if None) into the front:
+        the non-dominated among the front and them, found on the objective columns alone."""
+        objectives = [c for c, _ in self.objs]
+        new = rows.select(objectives) if candidates is None else rows.select(objectives)[candidates]
+        old = self.front.select(objectives) if self.front is not None else new.clear()
+        stays = pareto_mask(pl.concat([old, new]), self.objs)
+        at = np.flatnonzero(stays[old.height:])
+        joined = rows[at if candidates is None else candidates[at]]
+        self.front = (joined if self.front is None else pl.concat([self.front.filter(stays[:old.height]), joined])
+                      ).sort("design_id")
 
     def merge(self, other: Tally) -> None:
         self.designs += other.designs

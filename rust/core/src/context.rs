@@ -1,6 +1,8 @@
 //! What does not change across a sweep, prepared once: the vehicle, the model's options
 //! and each cycle ready for the kernel, with the base vehicle's figures on it.
 
+use rayon::prelude::*;
+
 use crate::cycle::Cycle;
 use crate::error::{Error, Result};
 use crate::fuel::FuelTable;
@@ -44,7 +46,7 @@ impl SweepContext {
             Model::Thesis => CycleContext::thesis,
             Model::Physical => CycleContext::physical,
         };
-        let cycles = cycles.iter().map(|c| prepare(&vehicle, c)).collect();
+        let cycles = cycles.par_iter().map(|c| prepare(&vehicle, c)).collect();
         Ok(SweepContext { vehicle, model, options, cycles, policy })
     }
 

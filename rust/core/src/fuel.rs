@@ -12,6 +12,8 @@
 //!   (lost again when it slows under fuel cut or a shift); fuel = fuel power (P_e, N_i) dt_i
 //! - else, above `fuel_cut_speed_mps`: fuel cut, fuel = 0; below it: idle fuel
 
+use rayon::prelude::*;
+
 use crate::cycle::Steps;
 use crate::engine::{cold_friction, enrichment_w, friction_w, fuel_power_w, idle_fuel_w, operating_point};
 use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
@@ -145,8 +147,9 @@ impl FuelTable {
         let masses_kg: Vec<f64> = (0..points).map(|i| v.mass_kg + extra_kg * i as f64 / (points - 1) as f64).collect();
         let mut per_step = Vec::with_capacity(steps.len());
         let base = cycle_fuel_steps(v, steps, v.mass_kg, Some(&mut per_step));
-        // the first point is the base mass itself
-        let fuel_j = std::iter::once(base.fuel_j).chain(masses_kg[1..].iter().map(|&m| cycle_fuel(v, steps, m).fuel_j)).collect();
+        // the first point is the base mass itself; the others, independent, side by side
+        let rest: Vec<f64> = masses_kg[1..].par_iter().map(|&m| cycle_fuel(v, steps, m).fuel_j).collect();
+        let fuel_j = std::iter::once(base.fuel_j).chain(rest).collect();
         FuelTable { base, masses_kg, fuel_j, launch: LaunchMargin::new(&per_step) }
     }
 

@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use rbla_core::kernel::{simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad};
+use rbla_core::kernel::{simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad, LANES};
 use rbla_core::{Cycle, KernelCycle};
 
 const RW: f64 = 0.3048;
@@ -160,6 +160,28 @@ proptest! {
         let kc = KernelCycle::new(&c.steps(), Some(ROAD)).unwrap();
         let out = simulate(&kc, &m.batch(), RW, Policy::Ideal).unwrap();
         prop_assert!(out.e_rb_j.iter().chain(&out.e_la_j).all(|&e| e == 0.0));
+    }
+}
+
+proptest! {
+    /// A block whose lanes all stand where the step's side takes them (full on a braking
+    /// step, empty on a launching one) skips the lockup update: each design run in a block
+    /// of its own copies (skipped whenever it is idle) gives the bits it gives among others.
+    #[test]
+    fn idle_blocks_skipped_give_the_same_bits(c in cycles(), m in mechs(12), road in any::<bool>(), ideal in any::<bool>()) {
+        let kc = KernelCycle::new(&c.steps(), road.then_some(ROAD)).unwrap();
+        let policy = if ideal { Policy::Ideal } else { Policy::Lockup };
+        let mixed = simulate(&kc, &m.batch(), RW, policy).unwrap();
+        let cols = m.cols.clone().map(|c| c.iter().flat_map(|&x| std::iter::repeat_n(x, LANES)).collect::<Vec<_>>());
+        let alone = simulate(&kc, &Mechs { cols }.batch(), RW, policy).unwrap();
+        let bits = |o: &Outcomes, i: usize| {
+            [o.e_rb_j[i], o.e_la_j[i], o.theta_end_rad[i], o.engage_v2_rb[i], o.engage_v2_la[i]].map(f64::to_bits)
+        };
+        for i in 0..m.batch().len() {
+            let j = i * LANES;
+            prop_assert_eq!(bits(&alone, j), bits(&mixed, i));
+            prop_assert_eq!((alone.n_rb_engagements[j], alone.n_la_engagements[j]), (mixed.n_rb_engagements[i], mixed.n_la_engagements[i]));
+        }
     }
 }
 

@@ -25,6 +25,8 @@ pub trait Lane: Copy {
     fn gt(self, o: Self) -> Self::Mask;
     /// the all-false mask
     fn none() -> Self::Mask;
+    /// every lane of the mask set
+    fn all(m: Self::Mask) -> bool;
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// (not a) and b
     fn andnot(a: Self::Mask, b: Self::Mask) -> Self::Mask;
@@ -105,6 +107,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn none() -> bool {
         false
+    }
+    #[inline(always)]
+    fn all(m: bool) -> bool {
+        m
     }
     #[inline(always)]
     fn and(a: bool, b: bool) -> bool {
@@ -214,6 +220,10 @@ mod avx {
             unsafe { F64x4(_mm256_setzero_pd()) }
         }
         #[inline(always)]
+        fn all(m: Self) -> bool {
+            unsafe { _mm256_movemask_pd(m.0) == 0b1111 }
+        }
+        #[inline(always)]
         fn and(a: Self, b: Self) -> Self {
             unsafe { F64x4(_mm256_and_pd(a.0, b.0)) }
         }
@@ -306,6 +316,10 @@ mod avx512 {
         #[inline(always)]
         fn none() -> __mmask8 {
             0
+        }
+        #[inline(always)]
+        fn all(m: __mmask8) -> bool {
+            m == 0xff
         }
         #[inline(always)]
         fn and(a: __mmask8, b: __mmask8) -> __mmask8 {

@@ -87,8 +87,8 @@ fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
         // Every lane already where its side takes θ (RB: full, θ = θmax; LA: empty, θ = θ0):
         // the lockup update gives θ' = θ exactly (RB: max(θ, x) with x ≤ θmax = θ; LA:
         // max(θ0, θ − R_LA Δx / r_w) = θ0 = θ, locked or not), so θ², the sums and the counts
-        // stay as they are and no lane engages. In a grid's blocks a quarter to two thirds
-        // of the steps are such.
+        // stay as they are and no lane engages (θ never leaves [θ0, θmax], so ≤ θ0 is
+        // = θ0). In a grid's blocks a quarter to two thirds of the steps are such.
         let at_end = |k: usize| if RB { cl[k].theta_max.le(st.theta[k]) } else { st.theta[k].le(cl[k].theta0) };
         let idle = (1..K).fold(at_end(0), |m, k| L::and(m, at_end(k)));
         if L::all(idle) {

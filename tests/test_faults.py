@@ -61,13 +61,28 @@ def readers_refuse(out: Path, tmp_path: Path) -> None:
 RUN = ("grid", "--n", "1e6", "--keep", "all", "--quiet")
 
 
-def test_sigterm_at_a_chunk_stops_like_ctrl_c_and_leaves_nothing(tmp_path, runs):
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+def test_ctrl_c_or_sigterm_at_a_chunk_leaves_nothing(tmp_path, runs, sig, code, word):
+    """Ctrl-C or SIGTERM while a run is writing (the next chunk under way on its thread)."""
     out = tmp_path / "o"
     p = stopped_at(runs, "chunk:2", tmp_path, *RUN, "--out", str(out))
     assert any(x.name.startswith(".designs.parquet.tmp-") for x in out.iterdir())  # mid-file
-    p.send_signal(signal.SIGTERM)
+    p.send_signal(sig)
     _, err = p.communicate(timeout=120)
-    assert p.returncode == 143 and "terminated" in err and "Traceback" not in err
+    assert p.returncode == code and word in err and "Traceback" not in err
+    assert list(out.iterdir()) == []
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_as_the_folder_is_taken_leaves_no_lock(tmp_path, runs, sig, code):
+    """Stopped between creating the lock file and writing its owner's pid into it (where a
+    Ctrl-C once left an empty lock behind): no lock, no file."""
+    out = tmp_path / "o"
+    p = stopped_at(runs, "lock", tmp_path, *RUN, "--out", str(out))
+    assert [x.name for x in out.iterdir()] == [LOCK] and (out / LOCK).read_text() == ""
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == code and "Traceback" not in err
     assert list(out.iterdir()) == []
 
 

@@ -198,22 +198,6 @@ def test_cli_bad_cycle_file_and_unwritable_out(tmp_path):
     assert r.returncode == 2 and "out" in r.stderr and "Traceback" not in r.stderr
 
 
-def test_ctrl_c_stops_and_leaves_no_files(tmp_path):
-    import signal
-    import time
-
-    out = tmp_path / "o"
-    p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "5e6", "--out", str(out), "--quiet"],
-                         stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 60
-    while not (out.exists() and any(out.iterdir())) and time.monotonic() < deadline:
-        time.sleep(0.05)  # wait until the run is writing
-    p.send_signal(signal.SIGINT)
-    _, err = p.communicate(timeout=300)
-    assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err
-    assert list(out.iterdir()) == []
-
-
 def test_a_design_worse_than_no_rbla_makes_no_front():
     from rbla_sweep.tally import eligible
 

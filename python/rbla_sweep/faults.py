@@ -1,7 +1,8 @@
 """Fixed points where the fault tests stop a run: with ``RBLA_TEST_STOP=NAME:K`` in the
 environment, the K-th time a run passes the point NAME it writes its pid to the file
 ``RBLA_TEST_STOP_FILE`` names and waits there for a signal, so that a test kills it (kill -9,
-SIGTERM) at exactly that point rather than after a sleep. Points: ``chunk`` (a chunk's rows
+SIGTERM) at exactly that point rather than after a sleep. Points: ``lock`` (an output
+folder's lock file created, its owner's pid not yet in it), ``chunk`` (a chunk's rows
 handed to the writer), ``publish`` (the designs file in place, the front not yet),
 ``generation`` (a search's generation evaluated and bred, its running front updating on
 the worker thread). Without the variable a point costs one environment lookup."""

@@ -15,7 +15,7 @@ from typing import Any
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from . import _core
+from . import _core, faults
 from .columns import DESIGN_COLUMNS, describe
 
 __all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "RunLock", "mark_complete",
@@ -116,9 +116,14 @@ class RunLock:
                 continue
             except OSError as e:
                 raise _core.ArgumentError(f"out: cannot write to {str(folder)!r} ({e.strerror or e})") from None
-            with os.fdopen(fd, "w") as f:
-                f.write(str(os.getpid()))
-            (folder / COMPLETE).unlink(missing_ok=True)
+            try:
+                faults.point("lock")
+                with os.fdopen(fd, "w") as f:
+                    f.write(str(os.getpid()))
+                (folder / COMPLETE).unlink(missing_ok=True)
+            except BaseException:  # a Ctrl-C before the lock says whose it is: no lock at all
+                self.path.unlink(missing_ok=True)
+                raise
             return
         raise _core.ArgumentError(f"out: cannot take {str(folder)!r} (its lock keeps changing hands)")
 

@@ -110,10 +110,12 @@ def optimize(
                                  stress_model=stress_model, safety_factor=check_safety(safety_factor))
     options = dict(cycle=cycs, vehicle=veh, model=model, policy=policy, stress_model=stress_model,
                    safety_factor=safety_factor, objectives=objs)
-    lock = _take(Path(out)) if out is not None else None  # the folder is this run's until it ends
+    lock: RunLock | None = None
     running: RunningFront | None = None
     pool: ThreadPoolExecutor | None = None
     try:
+        # inside the try: a Ctrl-C right after the folder is taken still frees it
+        lock = _take(Path(out)) if out is not None else None  # the folder is this run's until it ends
         t0 = time.perf_counter()
         # the start: a sweep's front, or a Sobol sample's
         if start is not None:
@@ -379,7 +381,11 @@ def _take(out: Path) -> RunLock:
     except OSError as e:
         raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
     lock = RunLock(out)
-    remove_stale(out)
+    try:
+        remove_stale(out)
+    except BaseException:
+        lock.release()
+        raise
     return lock
 
 

@@ -251,11 +251,13 @@ def _sweep(
         if not (isinstance(shard_size, int) and shard_size >= 1):
             raise ArgumentError(f"shard_size: must be a whole number >= 1 (got {shard_size!r})")
         metadata["shards"] = {"size": shard_size, "count": -(-total // shard_size)}
-    writer = _Writer(Path(out), metadata, designs_file=client is None) if out is not None else None
     kept: list[pl.DataFrame] = []
     tally = Tally(objs)
-    t0 = time.perf_counter()
+    writer: _Writer | None = None
     try:
+        # taken inside the try: a Ctrl-C right after the folder's lock is taken still frees it
+        writer = _Writer(Path(out), metadata, designs_file=client is None) if out is not None else None
+        t0 = time.perf_counter()
         if progress is not None:
             progress(0, total)  # everything is validated: the run starts
         if client is not None:
@@ -413,15 +415,19 @@ class _Writer:
             raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
         self.out = out
         self.lock = RunLock(out)  # the folder is this run's until it finishes or fails
-        remove_stale(out)  # what runs killed with kill -9 left
-        remove_stale(out / "designs")
-        self.meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
-        self.tmp_designs = temporary(out / "designs.parquet")
-        self.tmp_pareto = temporary(out / "pareto.parquet")
-        self.writer: pq.ParquetWriter | None = None
-        self.designs_file = designs_file  # False: the rows are parts under out/designs/ (Dask)
-        self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-parquet")
-        self.pending: Future[None] | None = None
+        try:
+            remove_stale(out)  # what runs killed with kill -9 left
+            remove_stale(out / "designs")
+            self.meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
+            self.tmp_designs = temporary(out / "designs.parquet")
+            self.tmp_pareto = temporary(out / "pareto.parquet")
+            self.writer: pq.ParquetWriter | None = None
+            self.designs_file = designs_file  # False: the rows are parts under out/designs/ (Dask)
+            self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-parquet")
+            self.pending: Future[None] | None = None
+        except BaseException:  # interrupted while setting up: the folder is free again
+            self.lock.release()
+            raise
 
     def write(self, df: pl.DataFrame) -> None:
         table = df.to_arrow()

@@ -318,15 +318,15 @@ pub fn evaluate<S: Space>(
     } else {
         None
     };
-    let gathered: Option<Vec<Vec<f64>>> = simulated.as_ref().map(|s| {
-        let pick = |c: &[f64]| s.iter().map(|&i| c[i]).collect();
-        let extra = [column("rbla_mass_kg"), column("countershaft_inertia_kgm2")];
-        valid.0.columns().iter().map(|(_, c, _)| pick(c)).chain(extra.map(pick)).collect()
+    let (rbla, j_cs) = (column("rbla_mass_kg"), column("countershaft_inertia_kgm2"));
+    let gathered = simulated.as_ref().map(|s| {
+        let pick = |c: &[f64]| s.iter().map(|&i| c[i]).collect::<Vec<f64>>();
+        (valid.0.columns().map(|(_, c, _)| pick(c)), [rbla, j_cs].map(pick))
     });
     let (valid, rbla, j_cs) = match &gathered {
-        None => (valid, column("rbla_mass_kg"), column("countershaft_inertia_kgm2")),
+        None => (valid, rbla, j_cs),
         // gathered from columns that passed validation
-        Some(g) => (Valid(MechanismBatch::from_slices(std::array::from_fn(|c| &g[c][..]))), &g[10][..], &g[11][..]),
+        Some((mechanisms, [rbla, j_cs])) => (Valid(MechanismBatch::from_columns(mechanisms)), &rbla[..], &j_cs[..]),
     };
     let batch = &valid.0;
     let m = batch.len();
@@ -477,14 +477,21 @@ mod tests {
     use crate::space::Grid;
     use crate::vehicle::Vehicle;
 
+    /// The shipped UDDS.
+    fn udds() -> crate::Cycle {
+        let path = format!("{}/python/rbla_sweep/data/cycles/udds.csv", env!("CARGO_MANIFEST_DIR"));
+        crate::Cycle::from_csv_str("udds", &std::fs::read_to_string(path).unwrap()).unwrap()
+    }
+
+    /// A lockup context of `model` on the vehicle preset over UDDS.
+    fn udds_context(preset: &str, model: crate::Model) -> SweepContext {
+        let v = Vehicle::preset(preset).unwrap();
+        SweepContext::new(v, model, crate::material::StressModel::Material, 1.0, &[udds()], crate::Policy::Lockup).unwrap()
+    }
+
     #[test]
     fn chunk_columns_hold_what_their_names_say() {
-        let path = format!(
-            "{}/python/rbla_sweep/data/cycles/udds.csv",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let c =
-            crate::Cycle::from_csv_str("udds", &std::fs::read_to_string(path).unwrap()).unwrap();
+        let c = udds();
         let vehicle = Vehicle::preset("thesis-sedan").unwrap();
         let ctx = SweepContext {
             cycles: vec![CycleContext::thesis(&vehicle, &c)],
@@ -533,10 +540,7 @@ mod tests {
 
     #[test]
     fn feasible_only_simulates_the_feasible_designs_alone() {
-        let path = format!("{}/python/rbla_sweep/data/cycles/udds.csv", env!("CARGO_MANIFEST_DIR"));
-        let c = crate::Cycle::from_csv_str("udds", &std::fs::read_to_string(path).unwrap()).unwrap();
-        let v = Vehicle::preset("midsize-sedan").unwrap();
-        let ctx = SweepContext::new(v, crate::Model::Physical, crate::material::StressModel::Material, 1.0, &[c], crate::Policy::Lockup).unwrap();
+        let ctx = udds_context("midsize-sedan", crate::Model::Physical);
         let t = SpringType::Torsion;
         let levels = t
             .parameters()
@@ -576,10 +580,7 @@ mod tests {
 
     #[test]
     fn a_set_cancel_flag_stops_the_work() {
-        let path = format!("{}/python/rbla_sweep/data/cycles/udds.csv", env!("CARGO_MANIFEST_DIR"));
-        let c = crate::Cycle::from_csv_str("udds", &std::fs::read_to_string(path).unwrap()).unwrap();
-        let v = Vehicle::preset("thesis-sedan").unwrap();
-        let ctx = SweepContext::new(v, crate::Model::Thesis, crate::material::StressModel::Material, 1.0, &[c], crate::Policy::Lockup).unwrap();
+        let ctx = udds_context("thesis-sedan", crate::Model::Thesis);
         let t = SpringType::Torsion;
         let levels = t.parameters().iter().map(|_| vec![1.0]).collect();
         let space = Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap();

@@ -71,23 +71,17 @@ impl<'a> MechanismBatch<'a> {
     /// A batch over the columns in field order (mass_kg, kappa, theta_max, ratio_rb,
     /// ratio_la, inertia_rb, inertia_la, preload_nm, release_efficiency, rb_efficiency).
     pub fn from_columns(c: &'a [Vec<f64>; 10]) -> Self {
-        Self::from_slices(std::array::from_fn(|i| &c[i][..]))
-    }
-
-    /// A batch over slices in field order (see [`Self::from_columns`]).
-    pub fn from_slices(c: [&'a [f64]; 10]) -> Self {
-        let [mass_kg, kappa, theta_max, ratio_rb, ratio_la, inertia_rb, inertia_la, preload_nm, release_efficiency, rb_efficiency] = c;
         MechanismBatch {
-            mass_kg,
-            kappa,
-            theta_max,
-            ratio_rb,
-            ratio_la,
-            inertia_rb,
-            inertia_la,
-            preload_nm,
-            release_efficiency,
-            rb_efficiency,
+            mass_kg: &c[0],
+            kappa: &c[1],
+            theta_max: &c[2],
+            ratio_rb: &c[3],
+            ratio_la: &c[4],
+            inertia_rb: &c[5],
+            inertia_la: &c[6],
+            preload_nm: &c[7],
+            release_efficiency: &c[8],
+            rb_efficiency: &c[9],
         }
     }
 

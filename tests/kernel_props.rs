@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use rbla_core::kernel::{simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad, LANES};
+use rbla_core::kernel::{simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad, LANES, MODE_LA, MODE_RB};
 use rbla_core::{Cycle, KernelCycle};
 
 const RW: f64 = 0.3048;
@@ -65,7 +65,8 @@ fn cycles() -> impl Strategy<Value = Cycle> {
     (2usize..80).prop_flat_map(|n| {
         (
             prop::collection::vec(0.2..3.0f64, n - 1),
-            prop::collection::vec(0.0..35.0f64, n),
+            // stops (v = 0, a sixth of UDDS) among the speeds
+            prop::collection::vec(prop_oneof![1 => Just(0.0), 4 => 0.0..35.0f64], n),
             prop::collection::vec(-0.08..0.08f64, n),
         )
             .prop_map(|(dts, v, g)| {
@@ -122,12 +123,17 @@ proptest! {
         let kc = KernelCycle::new(&c.steps(), road.then_some(ROAD)).unwrap();
         let out = simulate(&kc, &m.batch(), RW, policy).unwrap();
         check_invariants(&c, &m, &out, road);
-        // the single-design trace follows the same steps
-        let tr = trace(&kc, &m.batch().get(0), RW, policy).unwrap();
-        prop_assert_eq!(*tr.theta_rad.last().unwrap(), out.theta_end_rad[0]);
+        // each design's trace runs every step through the general update: the same end, and
+        // its runs of engaged steps are the engagements counted
         let b = m.batch();
-        let slack = 1e-12 * (b.theta_max[0] + b.preload_nm[0] / b.kappa[0]);
-        prop_assert!(tr.theta_rad.iter().all(|&t| t >= -slack && t <= b.theta_max[0] + slack));
+        for i in 0..b.len() {
+            let tr = trace(&kc, &b.get(i), RW, policy).unwrap();
+            prop_assert_eq!(tr.theta_rad.last().unwrap().to_bits(), out.theta_end_rad[i].to_bits());
+            let starts = |mode: u8| (0..tr.mode.len()).filter(|&j| tr.mode[j] == mode && (j == 0 || tr.mode[j - 1] != mode)).count();
+            prop_assert_eq!((starts(MODE_RB), starts(MODE_LA)), (out.n_rb_engagements[i] as usize, out.n_la_engagements[i] as usize));
+            let slack = 1e-12 * (b.theta_max[i] + b.preload_nm[i] / b.kappa[i]);
+            prop_assert!(tr.theta_rad.iter().all(|&t| t >= -slack && t <= b.theta_max[i] + slack));
+        }
     }
 
     #[test]

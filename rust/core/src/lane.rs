@@ -27,7 +27,10 @@ pub trait Lane: Copy {
     fn none() -> Self::Mask;
     /// every lane of the mask set
     fn all(m: Self::Mask) -> bool;
+    /// some lane of the mask set
+    fn any(m: Self::Mask) -> bool;
     fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// (not a) and b
     fn andnot(a: Self::Mask, b: Self::Mask) -> Self::Mask;
     /// `if m { a } else { b }` per lane
@@ -113,8 +116,16 @@ impl Lane for f64 {
         m
     }
     #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
     fn and(a: bool, b: bool) -> bool {
         a & b
+    }
+    #[inline(always)]
+    fn or(a: bool, b: bool) -> bool {
+        a | b
     }
     #[inline(always)]
     fn andnot(a: bool, b: bool) -> bool {
@@ -224,8 +235,16 @@ mod avx {
             unsafe { _mm256_movemask_pd(m.0) == 0b1111 }
         }
         #[inline(always)]
+        fn any(m: Self) -> bool {
+            unsafe { _mm256_movemask_pd(m.0) != 0 }
+        }
+        #[inline(always)]
         fn and(a: Self, b: Self) -> Self {
             unsafe { F64x4(_mm256_and_pd(a.0, b.0)) }
+        }
+        #[inline(always)]
+        fn or(a: Self, b: Self) -> Self {
+            unsafe { F64x4(_mm256_or_pd(a.0, b.0)) }
         }
         #[inline(always)]
         fn andnot(a: Self, b: Self) -> Self {
@@ -322,8 +341,16 @@ mod avx512 {
             m == 0xff
         }
         #[inline(always)]
+        fn any(m: __mmask8) -> bool {
+            m != 0
+        }
+        #[inline(always)]
         fn and(a: __mmask8, b: __mmask8) -> __mmask8 {
             a & b
+        }
+        #[inline(always)]
+        fn or(a: __mmask8, b: __mmask8) -> __mmask8 {
+            a | b
         }
         #[inline(always)]
         fn andnot(a: __mmask8, b: __mmask8) -> __mmask8 {

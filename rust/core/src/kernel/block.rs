@@ -4,7 +4,7 @@
 use super::batch::Outcome;
 use super::coeffs::{CoeffLanes, Coeffs};
 use super::cycle::KernelCycle;
-use super::step::{la_update, rb_update, step, Demand, Road, Thesis, ENGAGE_TOL_RAD};
+use super::step::{la_update, rb_update, sides, step, Demand, Road, Thesis, ENGAGE_TOL_RAD};
 use crate::lane::Lane;
 
 /// Designs per block: two AVX-512 registers (K = 2 lanes of `F64x8`), four AVX registers
@@ -60,6 +60,43 @@ fn advance<L: Lane, const K: usize, const IDEAL: bool>(
         st.theta[k] = new;
         st.theta2[k] = new2;
     }
+}
+
+/// Advances every lane by one road-load step that is not one-sided for every design.
+/// Under lockup a block none of whose lanes may launch ([`sides`]) takes the RB step of
+/// [`advance_side`] instead, and one none of whose lanes may brake the LA step: a lane that
+/// may not act keeps θ exactly there as well (RB half: θ = θmax, or F_RB ≥ 0 so
+/// θ_cap ≤ 0 ≤ θ; LA half: θ = θ0, or F_LA ≤ 0 < R_LA κ_LA θ / r_w so the clutch stays
+/// open), adds an exact 0 to its sum and does not engage, so the bits are the general
+/// step's. Not under ideal modulation, whose RB half would unwind a lane with F_RB ≥ 0.
+/// In a grid's blocks most such steps are one-sided.
+#[inline(always)]
+fn advance_road<L: Lane, const K: usize, const IDEAL: bool>(
+    st: &mut BlockState<L, K>,
+    cl: &[CoeffLanes<L>; K],
+    demand: &Road<L>,
+    dx: L,
+    vbar2: L,
+) {
+    if !IDEAL {
+        let (mut rb_any, mut la_any) = (L::none(), L::none());
+        for (c, &th) in cl.iter().zip(&st.theta) {
+            let (rb, la) = sides(c, demand, th);
+            rb_any = L::or(rb_any, rb);
+            la_any = L::or(la_any, la);
+        }
+        if !L::any(la_any) {
+            advance_side::<L, K, IDEAL, true>(st, cl, demand, dx, Some(vbar2));
+            st.prev_la = [L::none(); K];
+            return;
+        }
+        if !L::any(rb_any) {
+            advance_side::<L, K, IDEAL, false>(st, cl, demand, dx, Some(vbar2));
+            st.prev_rb = [L::none(); K];
+            return;
+        }
+    }
+    advance::<L, K, IDEAL>(st, cl, demand, dx, vbar2);
 }
 
 /// Advances every lane by one step in which only one side can act (`RB`): a thesis-model
@@ -145,9 +182,16 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
         let accel = cyc.accel_mps2[i];
         let (a, dx) = (L::splat(accel), L::splat(cyc.dx_m[i]));
         if ROAD {
-            if reset {
+            // standing still (a sixth of UDDS), under lockup: neither half moves θ whatever
+            // the forces (RB: max(θ, min(θ + 0, …)) = θ; LA: max(θ0, θ − 0) = θ, locked or
+            // not), so nothing changes and nothing engages
+            let still = !IDEAL && cyc.dx_m[i] == 0.0;
+            if reset || still {
                 st.prev_rb = [L::none(); K];
                 st.prev_la = [L::none(); K];
+            }
+            if still {
+                continue;
             }
             let demand = Road {
                 accel: a,
@@ -163,7 +207,7 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
                 advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, Some(vbar2));
                 st.prev_la = [L::none(); K];
             } else {
-                advance::<L, K, IDEAL>(&mut st, &cl, &demand, dx, vbar2);
+                advance_road::<L, K, IDEAL>(&mut st, &cl, &demand, dx, vbar2);
             }
         } else {
             // zero-acceleration steps are not active in the thesis model

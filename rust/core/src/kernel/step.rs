@@ -146,9 +146,19 @@ pub(super) fn la_update<L: Lane, const IDEAL: bool>(
     }
 }
 
-/// The general step with road load: RB where F_RB < 0 and θ < θmax, else LA where
-/// F_LA > 0 and θ > 0, else idle (checking RB first settles the rare step where both signs
-/// hold). Returns the new θ and the masks "RB possible" and "LA possible".
+/// The side each lane may act on in a road-load step: RB where F_RB < 0 and θ < θmax,
+/// else LA where F_LA > 0 and θ > 0, else neither (checking RB first settles the rare step
+/// where both signs hold). Returns the masks "RB possible" and "LA possible".
+#[inline(always)]
+pub(super) fn sides<L: Lane>(c: &CoeffLanes<L>, demand: &Road<L>, theta: L) -> (L::Mask, L::Mask) {
+    let zero = L::splat(0.0);
+    let rb = L::and(demand.f_rb(c).lt(zero), theta.lt(c.theta_max));
+    let la = L::andnot(rb, L::and(demand.f_la(c).gt(zero), theta.gt(c.theta0)));
+    (rb, la)
+}
+
+/// The general step with road load: the RB half where [`sides`] allows it, else the LA
+/// half where it allows that, else idle. Returns the new θ and the masks of [`sides`].
 #[inline(always)]
 pub(super) fn step<L: Lane, const IDEAL: bool>(
     c: &CoeffLanes<L>,
@@ -157,9 +167,7 @@ pub(super) fn step<L: Lane, const IDEAL: bool>(
     theta2: L,
     dx: L,
 ) -> (L, L::Mask, L::Mask) {
-    let zero = L::splat(0.0);
-    let rb = L::and(demand.f_rb(c).lt(zero), theta.lt(c.theta_max));
-    let la = L::andnot(rb, L::and(demand.f_la(c).gt(zero), theta.gt(c.theta0)));
+    let (rb, la) = sides(c, demand, theta);
     let theta_rb = rb_update::<L, IDEAL>(c, demand, theta, theta2, dx);
     let theta_la = la_update::<L, IDEAL>(c, demand, theta, theta2, dx);
     let new = L::select(rb, theta_rb, L::select(la, theta_la, theta));

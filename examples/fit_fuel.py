@@ -13,9 +13,17 @@ friction on FTP-75's cold first bag:
                                            # change against the shipped calibration
     python examples/fit_fuel.py --evaluate # only the shipped calibration's error table
     python examples/fit_fuel.py --polish N # N Nelder-Mead evaluations per polish (default 400)
+    python examples/fit_fuel.py --folds K  # K-fold cross-validation: each fold's cars predicted
+                                           # by a fit on the other folds (about ten minutes for 2)
 
 The shipped values (rust/core/src/engine.rs, GASOLINE) are this script's output, rounded.
 The idle speed (750 rpm) is set, not fitted. About ten minutes on two cores.
+
+The model is judged on cars it was not fitted on (the rest of the selection the file comes
+from), so `--folds` estimates that error within the file: the cars are split into K folds
+by test vehicle (a vehicle's configurations stay together, so no fold is predicted by a fit
+that saw the same car), each fold is predicted by the calibration fitted on the others,
+and the error table of those out-of-fold predictions is printed beside the in-sample one.
 """
 
 from __future__ import annotations
@@ -23,6 +31,7 @@ from __future__ import annotations
 import sys
 
 import numpy as np
+import polars as pl
 from scipy.optimize import least_squares, minimize
 
 from rbla_sweep import _core
@@ -89,7 +98,31 @@ START = {"marginal_efficiency": 0.45, "friction_mep_pa": 144e3, "friction_power_
          "accessory_w": 800.0, "drivetrain_efficiency": 0.98}
 
 
+def folds(cars: pl.DataFrame, k: int) -> list[pl.DataFrame]:
+    """``cars`` in ``k`` folds of whole test vehicles (every configuration of a vehicle in
+    the same fold), the vehicles dealt in a fixed shuffled order: the same folds every run."""
+    ids = sorted(cars["test_vehicle_id"].unique())
+    order = np.random.default_rng(2022).permutation(len(ids))
+    fold_of = {ids[j]: i % k for i, j in enumerate(order)}
+    assigned = cars.with_columns(pl.col("test_vehicle_id").replace_strict(fold_of).alias("_fold"))
+    return [assigned.filter(pl.col("_fold") == i).drop("_fold") for i in range(k)]
+
+
+def _option(name: str, default: int, least: int) -> int:
+    """The whole number after ``name`` on the command line (``default`` without it)."""
+    if name not in sys.argv:
+        return default
+    i = sys.argv.index(name) + 1
+    text = sys.argv[i] if i < len(sys.argv) else ""
+    if not text.isdigit() or int(text) < least:
+        print(f"fit_fuel.py: {name}: a whole number, at least {least} (got {text!r})", file=sys.stderr)
+        sys.exit(2)
+    return int(text)
+
+
 def main() -> None:
+    max_polish = _option("--polish", MAX_POLISH, 0)
+    k = _option("--folds", 0, 2)
     cars = test_cars()
     shipped = dict(_core.GASOLINE_CALIBRATION)
     errors = car_errors(cars)
@@ -99,6 +132,23 @@ def main() -> None:
         print(f"  skipped: {reason}")
     if "--evaluate" in sys.argv:
         return
+    if k:
+        parts = folds(cars, k)
+        predicted = []
+        for i, part in enumerate(parts):
+            print(f"\n=== fold {i + 1} of {k}: fitted on the other {cars.height - part.height} rows, "
+                  f"predicting its {part.height}")
+            predicted.append(car_errors(part, fit(pl.concat([p for j, p in enumerate(parts) if j != i]), shipped, max_polish)))
+        print(f"\nout of fold ({k} folds; each row predicted by the fit on the folds without it):")
+        print(error_text(pl.concat(predicted)))
+        print("in sample (the shipped calibration, fitted on every row):")
+        print(error_text(errors))
+        return
+    fit(cars, shipped, max_polish)
+
+
+def fit(cars: pl.DataFrame, shipped: dict[str, float], max_polish: int) -> dict[str, float]:
+    """The calibration fitted on ``cars`` (printing each stage against ``shipped``)."""
     held = {n: START[n] for n, _ in SCANS}
     rest = {k: x for k, x in START.items() if k not in held}
     for n, grid in SCANS:
@@ -112,9 +162,9 @@ def main() -> None:
     def f(x):
         return residuals(car_errors(cars, {**held, **dict(zip(names, x))}, WARM))
 
-    fit = least_squares(f, x0, bounds=(lo, hi), loss=LOSS, diff_step=1e-3, x_scale=(hi - lo))
-    print(f"\nleast squares ({fit.nfev} evaluations, status {fit.status}):")
-    print(error_text(car_errors(cars, {**held, **dict(zip(names, fit.x))}, WARM)))
+    lsq = least_squares(f, x0, bounds=(lo, hi), loss=LOSS, diff_step=1e-3, x_scale=(hi - lo))
+    print(f"\nleast squares ({lsq.nfev} evaluations, status {lsq.status}):")
+    print(error_text(car_errors(cars, {**held, **dict(zip(names, lsq.x))}, WARM)))
 
     # then on what the model is judged by: each cycle's median and 90th percentile |error|
     # against the targets (5% and 12%), Nelder-Mead from the scanned start and from the
@@ -123,9 +173,8 @@ def main() -> None:
         t = error_table(car_errors(cars, {**held, **dict(zip(names, np.clip(x, lo, hi)))}, WARM))
         return float(((t["median_abs_error_pct"] / 5) ** 2 + (t["p90_abs_error_pct"] / 12) ** 2).sum())
 
-    max_polish = int(sys.argv[sys.argv.index("--polish") + 1]) if "--polish" in sys.argv else MAX_POLISH
-    points = [x0, fit.x]
-    for start in (x0, fit.x):
+    points = [x0, lsq.x]
+    for start in (x0, lsq.x):
         polish = minimize(judged, start, method="Nelder-Mead",
                           options={"maxfev": max_polish, "xatol": 1e-4, "fatol": 1e-4, "initial_simplex": _simplex(start, lo, hi)})
         points.append(np.clip(polish.x, lo, hi))
@@ -144,12 +193,13 @@ def main() -> None:
     # integral of c e^(-t/tau)): 150 s, so the engine is within 5% of warm when bag 1 ends at
     # 505 s, as the FTP's "stabilised" second bag takes it to be
     cold = {"warm_up_s": WARM_UP_S}
-    fit = least_squares(lambda x: residuals(car_errors(cars, {**found, **cold, "cold_friction_factor": x[0]}, ["ftp75_bag1"])),
+    cold_fit = least_squares(lambda x: residuals(car_errors(cars, {**found, **cold, "cold_friction_factor": x[0]}, ["ftp75_bag1"])),
                         [1.0], bounds=([0.0], [COLD_MAX]), diff_step=1e-3)
-    found.update(cold, cold_friction_factor=float(fit.x[0]))
-    print(f"\ncold start (FTP-75 bag 1, tau {WARM_UP_S:g} s): cold_friction_factor {fit.x[0]:.4g}   "
+    found.update(cold, cold_friction_factor=float(cold_fit.x[0]))
+    print(f"\ncold start (FTP-75 bag 1, tau {WARM_UP_S:g} s): cold_friction_factor {cold_fit.x[0]:.4g}   "
           f"shipped {shipped['cold_friction_factor']:.4g}")
     print(error_text(car_errors(cars, found)))
+    return found
 
 
 if __name__ == "__main__":

@@ -40,3 +40,23 @@ def test_fit_script_evaluates_the_shipped_calibration():
     rows = {x.split()[0]: x for x in r.stdout.splitlines() if x.split() and x.split()[0] in ("udds", "hwfet", "us06")}
     assert set(rows) == {"udds", "hwfet", "us06"}
     assert r.stdout.count("skipped:") == 2  # the two rows without a real engine speed per vehicle speed
+
+
+def test_fit_script_folds_keep_each_vehicle_in_one_fold():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("fit_fuel", ROOT / "examples" / "fit_fuel.py")
+    fit_fuel = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(fit_fuel)
+    from rbla_sweep.measured import test_cars
+
+    cars = test_cars()
+    parts = fit_fuel.folds(cars, 3)
+    assert sum(p.height for p in parts) == cars.height and all(p.height > 100 for p in parts)
+    ids = [set(p["test_vehicle_id"]) for p in parts]
+    assert not (ids[0] & ids[1]) and not (ids[0] & ids[2]) and not (ids[1] & ids[2])
+    again = fit_fuel.folds(cars, 3)  # the same folds every run
+    assert all(a.equals(b) for a, b in zip(parts, again))
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "fit_fuel.py"), "--folds", "1"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "--folds: a whole number, at least 2 (got '1')" in r.stderr

@@ -46,6 +46,10 @@ fn type_dimensions(t: SpringType, given: usize, what: &str) -> Result<Vec<&'stat
 /// One spring type's design space addressed by index: a grid (mixed radix) or a sample
 /// (a sequence), over that type's [`SpringType::parameters`].
 pub trait Space: Sync {
+    /// Whether designs of neighbouring indices are alike, as a grid's are (its gear trains
+    /// vary fastest): the kernel then takes them in index order; a sample's or a list's
+    /// designs are grouped first ([`crate::kernel::MechanismBatch::group_alike`]).
+    const ORDERED: bool = false;
     /// Number of designs.
     fn size(&self) -> Result<u64>;
     /// The value of each dimension for design `index`, written to `out[..dims]`.
@@ -99,6 +103,7 @@ impl Grid {
 }
 
 impl Space for Grid {
+    const ORDERED: bool = true;
     /// Number of designs, the product of the level counts.
     fn size(&self) -> Result<u64> {
         self.levels.iter().try_fold(1u64, |acc, l| {

@@ -311,13 +311,20 @@ pub fn evaluate<S: Space>(
     };
     // every design is validated, whichever are simulated: the same error for any `wanted`
     let valid = if all_valid { Valid(batch) } else { batch.validated().map_err(invalid)? };
-    // the rows simulated: all, or only the feasible ones, their mechanisms gathered
-    let simulated: Option<Vec<usize>> = if wanted.feasible_only {
+    // the rows simulated: all, or only the feasible ones, their mechanisms gathered; a
+    // space whose neighbours are not alike (a sample, a list) gathered in groups of alike
+    // designs for the kernel's blocks
+    let mut simulated: Option<Vec<usize>> = if wanted.feasible_only {
         let s: Vec<usize> = (0..n).filter(|&i| chunk.violations[i] == 0).collect();
         (s.len() < n).then_some(s)
     } else {
         None
     };
+    if !S::ORDERED {
+        let mut rows = simulated.take().unwrap_or_else(|| (0..n).collect());
+        valid.0.group_alike(&mut rows);
+        simulated = Some(rows);
+    }
     let (rbla, j_cs) = (column("rbla_mass_kg"), column("countershaft_inertia_kgm2"));
     let gathered = simulated.as_ref().map(|s| {
         let pick = |c: &[f64]| s.iter().map(|&i| c[i]).collect::<Vec<f64>>();
@@ -406,7 +413,7 @@ pub fn evaluate<S: Space>(
     Ok(chunk)
 }
 
-/// `values` of rows `at` (ascending) of `n` rows, `fill` in the others.
+/// `values` of rows `at` (each at most once, in any order) of `n` rows, `fill` in the others.
 fn spread_rows<T: Copy>(values: &[T], at: &[usize], n: usize, fill: T) -> Vec<T> {
     let mut out = vec![fill; n];
     for (&i, &v) in at.iter().zip(values) {
@@ -474,7 +481,7 @@ mod tests {
     use crate::context::CycleContext;
     use crate::objectives::run_columns;
     use crate::options::DesignOptions;
-    use crate::space::Grid;
+    use crate::space::{Grid, Points};
     use crate::vehicle::Vehicle;
 
     /// The shipped UDDS.
@@ -538,9 +545,8 @@ mod tests {
         }
     }
 
-    #[test]
-    fn feasible_only_simulates_the_feasible_designs_alone() {
-        let ctx = udds_context("midsize-sedan", crate::Model::Physical);
+    /// A grid of 648 torsion springs, feasible and not, over a wide range of gear trains.
+    fn torsion_grid() -> Typed<Grid> {
         let t = SpringType::Torsion;
         let levels = t
             .parameters()
@@ -556,7 +562,13 @@ mod tests {
                 _ => unreachable!("a torsion spring's parameters"),
             })
             .collect();
-        let space = Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap();
+        Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap()
+    }
+
+    #[test]
+    fn feasible_only_simulates_the_feasible_designs_alone() {
+        let ctx = udds_context("midsize-sedan", crate::Model::Physical);
+        let space = torsion_grid();
         let ids = Ids::Range(0, space.size());
         let every = evaluate(&space, &ctx, ids, &Wanted::all(&ctx), false, &Cancel::new()).unwrap();
         let some = evaluate(&space, &ctx, ids, &Wanted::all(&ctx).feasible_only(), false, &Cancel::new()).unwrap();
@@ -576,6 +588,40 @@ mod tests {
         }
         let (rb_a, rb_b) = (&every.engagements[0].0, &some.engagements[0].0);
         assert!(ok.iter().enumerate().all(|(i, &f)| if f { rb_a[i] == rb_b[i] } else { rb_b[i] == 0 }));
+    }
+
+    #[test]
+    fn a_list_of_designs_gives_the_rows_the_same_designs_have_in_a_grid() {
+        // a list's designs are grouped for the kernel's blocks (Space::ORDERED), a grid's
+        // are taken in order: each design's row is the same, whatever order it is given in
+        let ctx = udds_context("midsize-sedan", crate::Model::Physical);
+        let grid = torsion_grid();
+        let t = SpringType::Torsion;
+        let order: Vec<u64> = (0..grid.size()).rev().collect();
+        let rows: Vec<Vec<f64>> = order
+            .iter()
+            .map(|&i| {
+                let (_, p) = grid.point(i);
+                t.parameters().iter().map(|name| p.get(name).unwrap()).collect()
+            })
+            .collect();
+        let list = Typed::new(vec![(t, Points::new(t, &rows).unwrap())]).unwrap();
+        for wanted in [Wanted::all(&ctx), Wanted::all(&ctx).feasible_only()] {
+            let a = evaluate(&grid, &ctx, Ids::Range(0, grid.size()), &wanted, false, &Cancel::new()).unwrap();
+            let b = evaluate(&list, &ctx, Ids::Range(0, list.size()), &wanted, false, &Cancel::new()).unwrap();
+            let columns = |c: &Chunk| c.outcomes[0].iter().chain(&c.run).cloned().collect::<Vec<_>>();
+            let (ca, cb) = (columns(&a), columns(&b));
+            assert!(ca.iter().any(|col| !col.is_empty()));
+            for (col_a, col_b) in ca.iter().zip(&cb) {
+                for (j, &i) in order.iter().enumerate() {
+                    assert_eq!(col_a[i as usize].to_bits(), col_b[j].to_bits());
+                }
+            }
+            let (ea, eb) = (&a.engagements[0], &b.engagements[0]);
+            for (j, &i) in order.iter().enumerate() {
+                assert_eq!((ea.0[i as usize], ea.1[i as usize]), (eb.0[j], eb.1[j]));
+            }
+        }
     }
 
     #[test]

@@ -27,7 +27,7 @@ import rbla_sweep as rs
 from rbla_sweep import _core
 from rbla_sweep.columns import empty_raw, frame
 from rbla_sweep.cycles import resolve_cycles
-from rbla_sweep.io import DICTIONARY_COLUMNS
+from rbla_sweep.io import dictionary_columns
 from rbla_sweep.space import core_levels
 from rbla_sweep.sweep import CHUNK, Evaluator, _tally_columns, _whole_front, plan, resolve_objectives
 from rbla_sweep.tally import Tally
@@ -59,7 +59,7 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
         if narrow is None:
             table = df.to_arrow()
             if writer is None:
-                writer = pq.ParquetWriter(folder / f"{model}.parquet", table.schema, use_dictionary=DICTIONARY_COLUMNS)
+                writer = pq.ParquetWriter(folder / f"{model}.parquet", table.schema, use_dictionary=dictionary_columns("grid"))
             writer.write_table(table)
         e = time.perf_counter()
         t["rust"] += b - a

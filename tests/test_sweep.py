@@ -306,3 +306,21 @@ def test_each_types_best_ignores_nan_and_breaks_ties_by_design_id():
         t.add(chunk([1, 2, 3, 4], ["torsion", "torsion", "torsion", "torsion"], [1.0, float("nan"), 1.0, 3.0]))
         t.add(chunk([5, 6, 7, 8], ["spiral", "torsion", "spiral", "spiral"], [2.0, 3.0, float("nan"), 2.0]))
         assert {k: r["design_id"] for k, r in t.best_by_type.items()} == want, sense
+
+
+def test_a_grid_stores_its_levels_as_dictionaries_and_a_sample_its_values_plainly(tmp_path):
+    import pyarrow.parquet as pq
+
+    def encodings(path, column):
+        meta = pq.ParquetFile(path).metadata
+        i = meta.schema.names.index(column)
+        return {e for g in range(meta.num_row_groups) for e in meta.row_group(g).column(i).encodings}
+
+    rs.grid(3000, keep="all", out=tmp_path / "grid", fatigue=False)
+    rs.sample(3000, keep="all", out=tmp_path / "sample", fatigue=False)
+    grid, sample = tmp_path / "grid" / "designs.parquet", tmp_path / "sample" / "designs.parquet"
+    # the codes and names: dictionaries in both; a swept level only in the grid's rows
+    for path in (grid, sample):
+        assert "RLE_DICTIONARY" in encodings(path, "spring_type") and "RLE_DICTIONARY" in encodings(path, "material")
+    assert "RLE_DICTIONARY" in encodings(grid, "ratio_rb")
+    assert "RLE_DICTIONARY" not in encodings(sample, "ratio_rb")

@@ -20,7 +20,7 @@ import pyarrow.parquet as pq
 from . import _core
 from ._core import ArgumentError
 from .columns import empty_raw, frame
-from .io import DICTIONARY_COLUMNS, atomic, documented
+from .io import atomic, dictionary_columns, documented
 from .tally import Tally
 
 __all__ = ["Job", "run_shards", "local_cluster", "connect"]
@@ -67,12 +67,12 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
                 tally.add(df)
                 rows = df if job.keep == "all" else df.filter(pl.col("feasible")) if job.keep == "feasible" else None
                 if rows is not None and rows.height:
-                    writer = _write(writer, tmp, rows, meta)
+                    writer = _write(writer, tmp, rows, meta, job.evaluate.kind)
             if job.keep == "pareto" and tally.front is not None:
-                writer = _write(writer, tmp, tally.front, meta)
+                writer = _write(writer, tmp, tally.front, meta, job.evaluate.kind)
             if writer is None:  # nothing kept: an empty part still marks the shard done
                 empty = frame(empty_raw(job.cycles), job.cycles, job.model)
-                writer = _write(writer, tmp, empty, meta)
+                writer = _write(writer, tmp, empty, meta, job.evaluate.kind)
             # the part's own record, for --resume: which shard, of which run, and its tally
             done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end, "tally": _summary(tally)}
             writer.add_key_value_metadata({PART_KEY: json.dumps(done, default=str).encode()})
@@ -82,10 +82,11 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
     return tally
 
 
-def _write(writer: pq.ParquetWriter | None, tmp: Path, df: pl.DataFrame, meta: dict[bytes, bytes]) -> pq.ParquetWriter:
+def _write(writer: pq.ParquetWriter | None, tmp: Path, df: pl.DataFrame, meta: dict[bytes, bytes],
+           kind: str) -> pq.ParquetWriter:
     table = df.to_arrow()
     if writer is None:
-        writer = pq.ParquetWriter(tmp, documented(table.schema.with_metadata(meta)), use_dictionary=DICTIONARY_COLUMNS)
+        writer = pq.ParquetWriter(tmp, documented(table.schema.with_metadata(meta)), use_dictionary=dictionary_columns(kind))
     writer.write_table(table.replace_schema_metadata(meta))
     return writer
 

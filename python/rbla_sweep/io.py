@@ -19,18 +19,25 @@ from . import _core, faults
 from .columns import DESIGN_COLUMNS, describe
 
 __all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "RunLock", "mark_complete",
-           "check_complete", "LOCK", "COMPLETE", "DICTIONARY_COLUMNS"]
+           "check_complete", "LOCK", "COMPLETE", "dictionary_columns"]
 
 LOCK = ".rbla-lock"  # holds the pid of the run that owns the folder
 COMPLETE = "complete.json"  # written last: the folder holds one finished run
 
-# Columns with few distinct values (the swept levels, names, flags, counts): dictionary
-# encoding shrinks them. The computed float columns are nearly all distinct, and trying a
-# dictionary on them doubled the write time of a 1e6-row table (0.95 s vs 0.59 s here).
-DICTIONARY_COLUMNS = [
-    "spring_type", "violations", "material", "n_springs", *(c for c in _core.PARAMETERS if c in DESIGN_COLUMNS),
-    "coil_d_m", "theta_limit", "feasible", "violation_bits", "n_rb_engagements", "n_la_engagements",
-]
+# Columns with few distinct values: dictionary encoding shrinks them. Names, flags and
+# counts always; a grid's swept parameters too (a few levels each), not a sample's, whose
+# every value is its own. A dictionary tried on nearly distinct values only costs: on the
+# computed float columns it doubled the write of a 1e6-row grid table (0.95 s vs 0.59 s),
+# on a 1e6-row Sobol sample's parameters 2.27 CPU-s against 0.98 (and a larger file).
+CODE_COLUMNS = ["spring_type", "violations", "material", "n_springs", "theta_limit", "feasible", "violation_bits",
+                "n_rb_engagements", "n_la_engagements"]
+LEVEL_COLUMNS = [*(c for c in _core.PARAMETERS if c in DESIGN_COLUMNS and c not in CODE_COLUMNS), "coil_d_m"]
+
+
+def dictionary_columns(kind: str) -> list[str]:
+    """The columns the rows of a sweep of ``kind`` ("grid" or "sample") store as
+    dictionaries."""
+    return CODE_COLUMNS + LEVEL_COLUMNS if kind == "grid" else list(CODE_COLUMNS)
 
 
 def temporary(path: Path) -> Path:

@@ -22,7 +22,7 @@ from .cluster import Job, run_shards
 from .columns import describe, empty_raw, frame
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import DICTIONARY_COLUMNS, RunLock, documented, documented_table, mark_complete, remove_stale, temporary
+from .io import RunLock, dictionary_columns, documented, documented_table, mark_complete, remove_stale, temporary
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .values import safety_factor as check_safety
@@ -256,7 +256,7 @@ def _sweep(
     writer: _Writer | None = None
     try:
         # taken inside the try: a Ctrl-C right after the folder's lock is taken still frees it
-        writer = _Writer(Path(out), metadata, designs_file=client is None) if out is not None else None
+        writer = _Writer(Path(out), metadata, evaluate.kind, designs_file=client is None) if out is not None else None
         t0 = time.perf_counter()
         if progress is not None:
             progress(0, total)  # everything is validated: the run starts
@@ -405,7 +405,7 @@ class _Writer:
     background thread (pyarrow releases the GIL) while Rust evaluates the next chunk; at
     most one write is pending, so memory stays bounded."""
 
-    def __init__(self, out: Path, metadata: dict[str, Any], designs_file: bool = True) -> None:
+    def __init__(self, out: Path, metadata: dict[str, Any], kind: str, designs_file: bool = True) -> None:
         try:
             out.mkdir(parents=True, exist_ok=True)
             probe = out / f".rbla-write-test-{os.getpid()}"
@@ -423,6 +423,7 @@ class _Writer:
             self.tmp_pareto = temporary(out / "pareto.parquet")
             self.writer: pq.ParquetWriter | None = None
             self.designs_file = designs_file  # False: the rows are parts under out/designs/ (Dask)
+            self.dictionary = dictionary_columns(kind)
             self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-parquet")
             self.pending: Future[None] | None = None
         except BaseException:  # interrupted while setting up: the folder is free again
@@ -433,7 +434,7 @@ class _Writer:
         table = df.to_arrow()
         if self.writer is None:
             self.writer = pq.ParquetWriter(
-                self.tmp_designs, documented(table.schema.with_metadata(self.meta)), use_dictionary=DICTIONARY_COLUMNS
+                self.tmp_designs, documented(table.schema.with_metadata(self.meta)), use_dictionary=self.dictionary
             )
         self._wait()
         self.pending = self.pool.submit(self.writer.write_table, table.replace_schema_metadata(self.meta))

@@ -89,6 +89,10 @@ impl<'a> MechanismBatch<'a> {
         self.kappa.len()
     }
 
+    pub fn is_empty(&self) -> bool {
+        self.kappa.is_empty()
+    }
+
     /// `rows` (designs of the batch) reordered so that neighbours fill and empty their
     /// springs over similar travel: by the axle's turn that fills the spring, θmax / R_RB, in
     /// tenths of its logarithm, then by the turn that empties it, θmax / R_LA (ties by row).
@@ -111,9 +115,6 @@ impl<'a> MechanismBatch<'a> {
         for (r, k) in rows.iter_mut().zip(keyed) {
             *r = (k & 0xffff_ffff) as usize;
         }
-    }
-    pub fn is_empty(&self) -> bool {
-        self.kappa.is_empty()
     }
 
     /// (name, values, strictly positive?) of each column, in field order.

@@ -23,6 +23,8 @@ pub trait Lane: Copy {
     fn lt(self, o: Self) -> Self::Mask;
     fn le(self, o: Self) -> Self::Mask;
     fn gt(self, o: Self) -> Self::Mask;
+    /// not equal (ordered: inputs are finite)
+    fn ne(self, o: Self) -> Self::Mask;
     /// the all-false mask
     fn none() -> Self::Mask;
     /// every lane of the mask set
@@ -106,6 +108,10 @@ impl Lane for f64 {
     #[inline(always)]
     fn gt(self, o: Self) -> bool {
         self > o
+    }
+    #[inline(always)]
+    fn ne(self, o: Self) -> bool {
+        self != o
     }
     #[inline(always)]
     fn none() -> bool {
@@ -227,6 +233,10 @@ mod avx {
             unsafe { F64x4(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0)) }
         }
         #[inline(always)]
+        fn ne(self, o: Self) -> Self {
+            unsafe { F64x4(_mm256_cmp_pd::<_CMP_NEQ_OQ>(self.0, o.0)) }
+        }
+        #[inline(always)]
         fn none() -> Self {
             unsafe { F64x4(_mm256_setzero_pd()) }
         }
@@ -331,6 +341,10 @@ mod avx512 {
         #[inline(always)]
         fn gt(self, o: Self) -> __mmask8 {
             unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn ne(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_NEQ_OQ>(self.0, o.0) }
         }
         #[inline(always)]
         fn none() -> __mmask8 {

@@ -105,7 +105,8 @@ fn advance_road<L: Lane, const K: usize, const IDEAL: bool>(
 /// update is that of [`step`], the same operations in the same order, so the result is the
 /// general step's bit for bit; the masks drop out, because a lane that cannot act keeps θ
 /// (its θ'² − θ² is exactly 0), and the side moves θ one way only, so θ' − θ (RB) or
-/// θ − θ' (LA) is |θ' − θ|. `vbar2` (road load) sums v̄² at engagement starts.
+/// θ − θ' (LA) is |θ' − θ|. `vbar2` (road load) sums v̄² at engagement starts. Returns
+/// true (under lockup) when every lane already sits at its side's end and none moved.
 #[inline(always)]
 fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
     st: &mut BlockState<L, K>,
@@ -113,7 +114,7 @@ fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
     demand: &impl Demand<L>,
     dx: L,
     vbar2: Option<L>,
-) {
+) -> bool {
     let (one, tol) = (L::splat(1.0), L::splat(ENGAGE_TOL_RAD));
     let (s, n, prev, v2) = if RB {
         (&mut st.s_rb, &mut st.n_rb, &mut st.prev_rb, &mut st.v2_rb)
@@ -123,23 +124,37 @@ fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
     if !IDEAL {
         // Every lane already where its side takes θ (RB: full, θ = θmax; LA: empty, θ = θ0):
         // the lockup update gives θ' = θ exactly (RB: max(θ, x) with x ≤ θmax = θ; LA:
-        // max(θ0, θ − R_LA Δx / r_w) = θ0 = θ, locked or not), so θ², the sums and the counts
-        // stay as they are and no lane engages (θ never leaves [θ0, θmax], so ≤ θ0 is
-        // = θ0). In a grid's blocks a quarter to two thirds of the steps are such.
+        // max(θ0, θ − R_LA Δx / r_w) = θ0 = θ, locked or not; θ never leaves [θ0, θmax], so
+        // ≤ θ0 is = θ0), at this step and at every later one of this side, so no lane moves
+        // (below) and the caller passes over those steps. Known before the update is
+        // computed; in a grid's blocks three fifths of the one-sided steps are such.
         let at_end = |k: usize| if RB { cl[k].theta_max.le(st.theta[k]) } else { st.theta[k].le(cl[k].theta0) };
         let idle = (1..K).fold(at_end(0), |m, k| L::and(m, at_end(k)));
         if L::all(idle) {
             *prev = [L::none(); K];
-            return;
+            return true;
         }
     }
+    // (a loop, not `array::from_fn`, whose closure is not inlined into the SIMD code)
+    let mut new = st.theta;
     for k in 0..K {
-        let (th, th2) = (st.theta[k], st.theta2[k]);
-        let new = if RB {
-            rb_update::<L, IDEAL>(&cl[k], demand, th, th2, dx)
+        new[k] = if RB {
+            rb_update::<L, IDEAL>(&cl[k], demand, st.theta[k], st.theta2[k], dx)
         } else {
-            la_update::<L, IDEAL>(&cl[k], demand, th, th2, dx)
+            la_update::<L, IDEAL>(&cl[k], demand, st.theta[k], st.theta2[k], dx)
         };
+    }
+    // No lane of the block moved (θ' = θ exactly: a full spring braking, an empty one
+    // launching, a clutch that will not engage at this step's force): θ'² − θ² is an exact
+    // 0 (θ² is kept as θ·θ), so the sums and counts stay as they are and nothing engages.
+    // In a grid's blocks another fifth of the one-sided steps are such.
+    let moved = (1..K).fold(new[0].ne(st.theta[0]), |m, k| L::or(m, new[k].ne(st.theta[k])));
+    if !L::any(moved) {
+        *prev = [L::none(); K];
+        return false;
+    }
+    for k in 0..K {
+        let (th, th2, new) = (st.theta[k], st.theta2[k], new[k]);
         let new2 = new.mul(new);
         let d = new2.sub(th2);
         s[k] = if RB { s[k].add(d) } else { s[k].sub(d) };
@@ -153,6 +168,7 @@ fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
         st.theta[k] = new;
         st.theta2[k] = new2;
     }
+    false
 }
 
 /// Runs a block of `LANES` = `K · L::WIDTH` designs over the cycle.
@@ -178,10 +194,18 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
         v2_rb: [zero; K],
         v2_la: [zero; K],
     };
-    for (j, (&i, &reset)) in cyc.active.iter().zip(&cyc.reset).enumerate() {
+    let mut j = 0;
+    while j < cyc.active.len() {
+        let (i, reset) = (cyc.active[j], cyc.reset[j]);
         let accel = cyc.accel_mps2[i];
         let (a, dx) = (L::splat(accel), L::splat(cyc.dx_m[i]));
-        if ROAD {
+        // Every spring of the block at the end of a one-sided step's side: it stays there,
+        // and nothing engages, until the cycle's next step of the other side or a general
+        // one (`KernelCycle::idle_until`), which is where the loop goes on. The engagement
+        // runs need nothing more: this side's has just ended, the other side's is ended by
+        // a one-sided road step and, in the thesis model, reset at the next step (its sign
+        // differs from the step's before it).
+        let at_end = if ROAD {
             // standing still (a sixth of UDDS), under lockup: neither half moves θ whatever
             // the forces (RB: max(θ, min(θ + 0, …)) = θ; LA: max(θ0, θ − 0) = θ, locked or
             // not), so nothing changes and nothing engages
@@ -191,6 +215,7 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
                 st.prev_la = [L::none(); K];
             }
             if still {
+                j += 1;
                 continue;
             }
             let demand = Road {
@@ -201,13 +226,14 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
             let vbar2 = L::splat(cyc.vbar2[i]);
             // a one-sided step ends any run of engaged steps of the other side
             if cyc.la_only[j] {
-                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, Some(vbar2));
                 st.prev_rb = [L::none(); K];
+                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, Some(vbar2))
             } else if cyc.rb_only[j] {
-                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, Some(vbar2));
                 st.prev_la = [L::none(); K];
+                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, Some(vbar2))
             } else {
                 advance_road::<L, K, IDEAL>(&mut st, &cl, &demand, dx, vbar2);
+                false
             }
         } else {
             // zero-acceleration steps are not active in the thesis model
@@ -219,13 +245,18 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
                 if reset {
                     st.prev_rb = [L::none(); K];
                 }
-                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, None);
+                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, None)
             } else {
                 if reset {
                     st.prev_la = [L::none(); K];
                 }
-                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, None);
+                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, None)
             }
+        };
+        if at_end {
+            j = cyc.idle_until[j];
+        } else {
+            j += 1;
         }
     }
     let mut buf = [[0.0f64; LANES]; 7];

@@ -34,6 +34,14 @@ pub struct KernelCycle {
     pub rb_only: Vec<bool>,
     /// the lower bound on every mechanism's total mass that `rb_only` assumes, kg
     pub min_mass_kg: f64,
+    /// Per active step that one side alone can take (thesis model: every step; road
+    /// load: `la_only` or `rb_only`): the first later active step where a block whose
+    /// springs all sit at that side's end (every one full for RB, empty for LA) may move
+    /// again under lockup: the next step of the other side, or a general one. The steps
+    /// between are of the same side or standing still and keep every such spring where
+    /// it is (see `block::advance_side`). `active.len()` when no such step follows; for a
+    /// general step the next one.
+    pub idle_until: Vec<usize>,
 }
 
 impl KernelCycle {
@@ -67,6 +75,7 @@ impl KernelCycle {
                 a < 0.0 && a + r <= 0.0 && min_mass_kg * (a + r) + c.aero_n[i] <= 0.0
             })
             .collect();
+        c.idle_until = c.idle_until();
         c
     }
 
@@ -85,7 +94,8 @@ impl KernelCycle {
             .iter()
             .map(|&i| road_load && steps.accel_mps2[i] >= 0.0 && road[i] >= 0.0 && aero[i] >= 0.0)
             .collect();
-        KernelCycle {
+        let mut c = KernelCycle {
+            idle_until: Vec::new(),
             rb_only: vec![false; active.len()],
             min_mass_kg: 0.0,
             la_only,
@@ -97,7 +107,46 @@ impl KernelCycle {
             road_load,
             active,
             reset,
+        };
+        c.idle_until = c.idle_until();
+        c
+    }
+
+    /// [`KernelCycle::idle_until`] from the steps' sides.
+    fn idle_until(&self) -> Vec<usize> {
+        // the side of an active step: Some(true) RB alone, Some(false) LA alone, None
+        // general; a standing road-load step (Δx = 0) moves no spring under lockup and
+        // is passed over
+        let side = |j: usize| {
+            let i = self.active[j];
+            if !self.road_load {
+                Some(self.accel_mps2[i] < 0.0)
+            } else if self.rb_only[j] || self.la_only[j] {
+                Some(self.rb_only[j])
+            } else {
+                None
+            }
+        };
+        let still = |j: usize| self.road_load && self.dx_m[self.active[j]] == 0.0;
+        let n = self.active.len();
+        let mut until: Vec<usize> = (1..=n).collect(); // a general step: the next
+        // from the end: the first later step that is neither standing nor of j's side
+        let (mut after_rb, mut after_la) = (n, n);
+        for j in (0..n).rev() {
+            match side(j) {
+                Some(true) => until[j] = after_rb,
+                Some(false) => until[j] = after_la,
+                None => {}
+            }
+            if !still(j) {
+                match side(j) {
+                    Some(true) => after_la = j,
+                    Some(false) => after_rb = j,
+                    None => (after_rb, after_la) = (j, j),
+                }
+            }
         }
+        until
     }
 
     pub fn len(&self) -> usize {
@@ -105,5 +154,34 @@ impl KernelCycle {
     }
     pub fn is_empty(&self) -> bool {
         self.dx_m.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cycle::Cycle;
+
+    fn steps(speed_mps: &[f64]) -> Steps {
+        let t = (0..speed_mps.len()).map(|i| i as f64).collect();
+        Cycle::new("test", t, speed_mps.to_vec(), None).unwrap().steps()
+    }
+
+    #[test]
+    fn idle_runs_end_at_the_next_step_of_the_other_side() {
+        // thesis: a = −1, −1, 0, −1, +1, +1, −1; the 0 is not active
+        let c = KernelCycle::new(&steps(&[5.0, 4.0, 3.0, 3.0, 2.0, 3.0, 4.0, 3.0]), None).unwrap();
+        assert_eq!(c.active, [0, 1, 3, 4, 5, 6]);
+        assert_eq!(c.idle_until, [3, 3, 3, 5, 5, 6]);
+        // road load: a = 0, 2, 2, 0, −1, −3, 0, 1, Δx = 0 at steps 0 and 6; sides LA LA LA
+        // LA, general (the road's pull at step 4 outweighs a), RB, LA, LA: the standing
+        // steps are passed over, a general step ends every idle run
+        let s = steps(&[0.0, 0.0, 2.0, 4.0, 4.0, 3.0, 0.0, 0.0, 1.0]);
+        let mut per_kg = vec![0.1; s.len()];
+        per_kg[4] = 1.5;
+        let c = KernelCycle::with_road_forces(&s, per_kg, vec![1.0; s.len()], 1000.0);
+        assert_eq!(c.la_only, [true, true, true, true, false, false, true, true]);
+        assert_eq!(c.rb_only, [false, false, false, false, false, true, false, false]);
+        assert_eq!(c.idle_until, [4, 4, 4, 4, 5, 7, 8, 8]);
     }
 }

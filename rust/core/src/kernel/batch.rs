@@ -97,7 +97,7 @@ impl<'a> MechanismBatch<'a> {
     /// springs over similar travel: by the axle's turn that fills the spring, θmax / R_RB, in
     /// tenths of its logarithm, then by the turn that empties it, θmax / R_LA (ties by row).
     /// A kernel block whose designs move alike more often has every lane full, empty or on
-    /// one side, and skips or halves its step: 1.2–1.4x the kernel's speed on designs drawn
+    /// one side, and skips or halves its step: 1.2–1.3x the kernel's speed on designs drawn
     /// at random. The outcomes are the same for any order.
     pub fn group_alike(&self, rows: &mut [usize]) {
         assert!(self.len() <= u32::MAX as usize, "at most 2^32 designs");

@@ -47,12 +47,12 @@ pub struct KernelCycle {
 impl KernelCycle {
     pub fn new(steps: &Steps, road_load: Option<RoadLoad>) -> Result<Self> {
         match road_load {
-            None => Ok(Self::build(steps, None)),
+            None => Ok(Self::build(steps, None, None)),
             Some(rl) => {
                 rl.validate()?;
                 let road = steps.grade_rad.iter().map(|&psi| G_MPS2 * (rl.crr * psi.cos() + psi.sin())).collect();
                 let aero = steps.vbar_mps.iter().map(|&v| 0.5 * rl.air_density_kgm3 * rl.cda_m2 * v * v).collect();
-                Ok(Self::build(steps, Some((road, aero))))
+                Ok(Self::build(steps, Some((road, aero)), None))
             }
         }
     }
@@ -63,23 +63,12 @@ impl KernelCycle {
     /// kernel refuses lighter ones): steps where no design can launch then run the RB half
     /// alone.
     pub fn with_road_forces(steps: &Steps, per_kg: Vec<f64>, fixed: Vec<f64>, min_mass_kg: f64) -> Self {
-        let mut c = Self::build(steps, Some((per_kg, fixed)));
-        c.min_mass_kg = min_mass_kg;
-        // F_LA = m_LA a + m per_kg + fixed ≤ m (a + per_kg) + fixed for a < 0 (m_LA ≥ m),
-        // which with a + per_kg ≤ 0 is largest at the smallest mass
-        c.rb_only = c
-            .active
-            .iter()
-            .map(|&i| {
-                let (a, r) = (steps.accel_mps2[i], c.road_n_per_kg[i]);
-                a < 0.0 && a + r <= 0.0 && min_mass_kg * (a + r) + c.aero_n[i] <= 0.0
-            })
-            .collect();
-        c.idle_until = c.idle_until();
-        c
+        Self::build(steps, Some((per_kg, fixed)), Some(min_mass_kg))
     }
 
-    fn build(steps: &Steps, forces: Option<(Vec<f64>, Vec<f64>)>) -> Self {
+    /// The cycle with road forces (per kg, fixed) or none, and `rb_only` worked out for a
+    /// lower bound on the mass if one is given (else no step is taken to be braking-only).
+    fn build(steps: &Steps, forces: Option<(Vec<f64>, Vec<f64>)>, min_mass_kg: Option<f64>) -> Self {
         let n = steps.len();
         let road_load = forces.is_some();
         let (road, aero) = forces.unwrap_or_else(|| (vec![0.0; n], vec![0.0; n]));
@@ -94,10 +83,19 @@ impl KernelCycle {
             .iter()
             .map(|&i| road_load && steps.accel_mps2[i] >= 0.0 && road[i] >= 0.0 && aero[i] >= 0.0)
             .collect();
+        // F_LA = m_LA a + m per_kg + fixed ≤ m (a + per_kg) + fixed for a < 0 (m_LA ≥ m),
+        // which with a + per_kg ≤ 0 is largest at the smallest mass
+        let rb_only = active
+            .iter()
+            .map(|&i| {
+                let (a, r) = (steps.accel_mps2[i], road[i]);
+                min_mass_kg.is_some_and(|m| road_load && a < 0.0 && a + r <= 0.0 && m * (a + r) + aero[i] <= 0.0)
+            })
+            .collect();
         let mut c = KernelCycle {
             idle_until: Vec::new(),
-            rb_only: vec![false; active.len()],
-            min_mass_kg: 0.0,
+            rb_only,
+            min_mass_kg: min_mass_kg.unwrap_or(0.0),
             la_only,
             accel_mps2: steps.accel_mps2.clone(),
             dx_m: steps.dx_m.clone(),

@@ -11,6 +11,7 @@ import threading
 import time
 
 import polars as pl
+import pyarrow.parquet as pq
 import pytest
 
 import rbla_sweep as rs
@@ -35,6 +36,10 @@ def test_grid_on_dask_equals_in_process(client, tmp_path, shard_size):
     here = rs.grid(60_000, out=tmp_path / "here")
     there = rs.grid(60_000, out=tmp_path / "there", client=client, shard_size=shard_size)
     assert parts(tmp_path / "there").equals(pl.read_parquet(tmp_path / "here" / "designs.parquet"))
+    # the parts' fields as the single file's: documented, required where never null
+    one = pq.read_schema(tmp_path / "here" / "designs.parquet").remove_metadata()
+    assert all(pq.read_schema(p).remove_metadata().equals(one, check_metadata=True)
+               for p in (tmp_path / "there" / "designs").glob("part-*.parquet"))
     assert there.pareto.equals(here.pareto)
     assert there.summary["feasible"] == here.summary["feasible"]
     assert there.summary["by_type"] == here.summary["by_type"]

@@ -10,6 +10,7 @@ import sys
 
 import numpy as np
 import polars as pl
+import pyarrow.parquet as pq
 import pytest
 
 import rbla_sweep as rs
@@ -65,6 +66,30 @@ def test_design_ids_decode_to_the_same_design():
         for k in ("kappa", "theta_max", "preload_nm", "rbla_mass_kg", "e_la_j", "mpg", "spring_length_m"):
             assert row[k] == pytest.approx(one[k], rel=1e-12), (t, k)
         assert row["feasible"] == one["feasible"] and row["violations"] == one["violations"]
+
+
+@pytest.mark.parametrize("keep", ["all", "pareto"])
+def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
+    rs.grid(3000, model="thesis", vehicle="thesis-sedan", keep=keep, out=tmp_path)
+    for name in ("designs.parquet", "pareto.parquet"):
+        schema = pq.read_schema(tmp_path / name)
+        required = {f.name for f in schema if not f.nullable}
+        assert {"design_id", "spring_type", "violations", "kappa", "mpg_gain_pct", "e_la_j", "n_la_engagements"} <= required
+        # a parameter some types lack, the physical model's columns under the thesis model
+        # and the fatigue pass's stay nullable, and hold nulls
+        assert not required & {"wire_d_m", "fuel_saved_pct", "fatigue_life_km"}
+        df = pl.read_parquet(tmp_path / name)
+        assert all(df[c].null_count() == 0 for c in required)
+        assert df["wire_d_m"].null_count() > 0 and df["fuel_saved_pct"].null_count() == df.height
+    # a null where the file declares none is refused, not written
+    from rbla_sweep.io import as_written, rows_writer
+
+    table = pl.read_parquet(tmp_path / "designs.parquet").to_arrow()
+    with rows_writer(tmp_path / "x.parquet", table.schema, {}, "grid", ["kappa"]) as w:
+        w.write_table(as_written(table, w))
+        bad = pl.from_arrow(table).with_columns(kappa=pl.lit(None, dtype=pl.Float64)).to_arrow()
+        with pytest.raises(Exception, match="kappa.*non-nullable"):
+            w.write_table(as_written(bad, w))
 
 
 def test_chunk_size_does_not_change_results():

@@ -19,8 +19,8 @@ import pyarrow.parquet as pq
 
 from . import _core
 from ._core import ArgumentError
-from .columns import empty_raw, frame
-from .io import atomic, dictionary_columns, documented
+from .columns import empty_raw, frame, required_columns
+from .io import as_written, atomic, rows_writer
 from .tally import Tally
 
 __all__ = ["Job", "run_shards", "local_cluster", "connect"]
@@ -58,6 +58,7 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
     path = part_path(Path(out), index)
     meta = {b"rbla_sweep": json.dumps(job.metadata, default=str).encode()}
     writer: pq.ParquetWriter | None = None
+    required = required_columns(job.cycles, job.model)
     context = _core.SweepContext(**job.ctx)  # prepared once per shard
     with atomic(path) as tmp:
         try:
@@ -67,12 +68,12 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
                 tally.add(df)
                 rows = df if job.keep == "all" else df.filter(pl.col("feasible")) if job.keep == "feasible" else None
                 if rows is not None and rows.height:
-                    writer = _write(writer, tmp, rows, meta, job.evaluate.kind)
+                    writer = _write(writer, tmp, rows, meta, job.evaluate.kind, required)
             if job.keep == "pareto" and tally.front is not None:
-                writer = _write(writer, tmp, tally.front, meta, job.evaluate.kind)
+                writer = _write(writer, tmp, tally.front, meta, job.evaluate.kind, required)
             if writer is None:  # nothing kept: an empty part still marks the shard done
                 empty = frame(empty_raw(job.cycles), job.cycles, job.model)
-                writer = _write(writer, tmp, empty, meta, job.evaluate.kind)
+                writer = _write(writer, tmp, empty, meta, job.evaluate.kind, required)
             # the part's own record, for --resume: which shard, of which run, and its tally
             done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end, "tally": _summary(tally)}
             writer.add_key_value_metadata({PART_KEY: json.dumps(done, default=str).encode()})
@@ -83,11 +84,11 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
 
 
 def _write(writer: pq.ParquetWriter | None, tmp: Path, df: pl.DataFrame, meta: dict[bytes, bytes],
-           kind: str) -> pq.ParquetWriter:
+           kind: str, required: list[str]) -> pq.ParquetWriter:
     table = df.to_arrow()
     if writer is None:
-        writer = pq.ParquetWriter(tmp, documented(table.schema.with_metadata(meta)), use_dictionary=dictionary_columns(kind))
-    writer.write_table(table.replace_schema_metadata(meta))
+        writer = rows_writer(tmp, table.schema, meta, kind, required)
+    writer.write_table(as_written(table, writer))
     return writer
 
 

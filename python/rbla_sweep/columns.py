@@ -14,7 +14,8 @@ from . import _core
 from .space import SPRING_TYPES
 
 __all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABLE", "frame", "empty_raw", "outcome_names",
-           "describe", "dictionary", "is_saving", "markdown", "KINDS"]
+           "describe", "dictionary", "is_saving", "markdown", "KINDS", "nullable_columns",
+           "required_columns"]
 
 DESIGN_COLUMNS = tuple(_core.DESIGN_COLUMNS)  # the Rust chunk's design columns, in order
 OUTCOME_COLUMNS = (*_core.CYCLE_COLUMNS, "n_rb_engagements", "n_la_engagements")  # per cycle
@@ -83,7 +84,8 @@ def markdown() -> str:
              "Every column `rbla-sweep grid`, `sample` and `rs.evaluate_design` write, generated from the core's",
              "column table (`rust/core/src/objectives.rs`) by `rbla-sweep columns --markdown`. Each Parquet",
              "file carries the same unit and meaning as field metadata. Columns marked *physical* are null",
-             "under `--model thesis`.", ""]
+             "under `--model thesis`, and a spring type's parameters in the rows of the types without them;",
+             "a sweep's files declare every other column of its table required (never null).", ""]
     table = dictionary()
     for kind, title in KINDS.items():
         lines += [f"## {title}", "", "| column | unit | meaning |", "|---|---|---|"]
@@ -131,12 +133,27 @@ def frame(raw: dict[str, Any], cycles: list[str], model: str, columns: Collectio
                "violations": lambda: _violation_series(viol),
                "violation_bits": lambda: pl.Series("violation_bits", viol)}
     df = pl.DataFrame({k: arrays[k] for k in order if k not in derived})
-    nullable = _OPTIONAL + ([c for c in df.columns if c.startswith(_PHYSICAL_ONLY)] if model == "thesis" else [])
     return df.with_columns(
         *(v.gather(raw[k]).alias(k) for k, v in _NAMES.items() if k in order),  # codes to names, in polars
-        *(pl.col(c).fill_nan(None) for c in nullable if c in order),
+        *(pl.col(c).fill_nan(None) for c in nullable_columns(order, model)),
         *(make() for k, make in derived.items() if k in order),
     ).select(order)
+
+
+def nullable_columns(names: Collection[str], model: str) -> list[str]:
+    """Those of a run's columns ``names`` that may hold nulls: the parameters a spring type
+    lacks and, under the thesis model, the physical model's columns. :func:`frame` leaves
+    none of its other columns null."""
+    return [c for c in names if c in _OPTIONAL or (model == "thesis" and c.startswith(_PHYSICAL_ONLY))]
+
+
+def required_columns(cycles: list[str], model: str) -> list[str]:
+    """The columns of a run's table over ``cycles`` that are never null: its Parquet files
+    declare them required, so a reader need not look for nulls in them and the writer
+    stores no definition levels for them (a seventh of the write of a grid's rows)."""
+    names = frame(empty_raw(cycles), cycles, model).columns
+    nullable = set(nullable_columns(names, model))
+    return [c for c in names if c not in nullable]
 
 
 def _violation_series(viol: np.ndarray) -> pl.Series:

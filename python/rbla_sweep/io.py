@@ -7,7 +7,7 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Iterator
+from collections.abc import Collection, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -19,7 +19,7 @@ from . import _core, faults
 from .columns import DESIGN_COLUMNS, describe
 
 __all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "RunLock", "mark_complete",
-           "check_complete", "LOCK", "COMPLETE", "dictionary_columns"]
+           "check_complete", "LOCK", "COMPLETE", "dictionary_columns", "rows_writer", "as_written"]
 
 LOCK = ".rbla-lock"  # holds the pid of the run that owns the folder
 COMPLETE = "complete.json"  # written last: the folder holds one finished run
@@ -181,17 +181,35 @@ def read_metadata(path: str | Path) -> dict[str, Any]:
     return json.loads(meta[b"rbla_sweep"])
 
 
-def documented_table(table: pa.Table, metadata: dict[bytes, bytes]) -> pa.Table:
+def rows_writer(path: Path, schema: pa.Schema, metadata: dict[bytes, bytes], kind: str,
+                required: Collection[str]) -> pq.ParquetWriter:
+    """A Parquet writer of a run's rows to ``path``: ``schema`` documented, with the file
+    ``metadata``, its ``required`` columns not nullable, the columns of
+    :func:`dictionary_columns` stored as dictionaries. Give it tables through
+    :func:`as_written`."""
+    return pq.ParquetWriter(path, documented(schema.with_metadata(metadata), required),
+                            use_dictionary=dictionary_columns(kind))
+
+
+def as_written(table: pa.Table, writer: pq.ParquetWriter) -> pa.Table:
+    """``table``'s columns under ``writer``'s schema (its field metadata and nullability),
+    not cast."""
+    return pa.Table.from_arrays(table.columns, schema=writer.schema)
+
+
+def documented_table(table: pa.Table, metadata: dict[bytes, bytes], required: Collection[str] = ()) -> pa.Table:
     """``table`` under its :func:`documented` schema with file ``metadata``: the same
     columns, not cast (a cast would load ``pyarrow.compute``, 0.1 s of every run)."""
-    return pa.Table.from_arrays(table.columns, schema=documented(table.schema.with_metadata(metadata)))
+    return pa.Table.from_arrays(table.columns, schema=documented(table.schema.with_metadata(metadata), required))
 
 
-def documented(schema: pa.Schema) -> pa.Schema:
+def documented(schema: pa.Schema, required: Collection[str] = ()) -> pa.Schema:
     """``schema`` with each known column's unit and meaning as its field metadata (the
-    column dictionary travels with the file: ``pq.read_schema(path).field(name).metadata``)."""
+    column dictionary travels with the file: ``pq.read_schema(path).field(name).metadata``),
+    and the fields named in ``required`` not nullable (writing a null there then fails)."""
     fields = []
     for f in schema:
         d = describe(f.name)
+        f = f.with_nullable(False) if f.name in required else f
         fields.append(f.with_metadata({"unit": d["unit"], "meaning": d["meaning"]}) if d else f)
     return pa.schema(fields, metadata=schema.metadata)

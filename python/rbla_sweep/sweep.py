@@ -19,10 +19,10 @@ import pyarrow.parquet as pq
 from . import _core, defaults, faults
 from ._core import ArgumentError
 from .cluster import Job, run_shards
-from .columns import describe, empty_raw, frame
+from .columns import describe, empty_raw, frame, required_columns
 from .cycles import Cycle, resolve_cycles
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import RunLock, dictionary_columns, documented, documented_table, mark_complete, remove_stale, temporary
+from .io import RunLock, as_written, documented_table, mark_complete, remove_stale, rows_writer, temporary
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .values import safety_factor as check_safety
@@ -256,7 +256,8 @@ def _sweep(
     writer: _Writer | None = None
     try:
         # taken inside the try: a Ctrl-C right after the folder's lock is taken still frees it
-        writer = _Writer(Path(out), metadata, evaluate.kind, designs_file=client is None) if out is not None else None
+        writer = (_Writer(Path(out), metadata, evaluate.kind, required_columns(names, model), designs_file=client is None)
+                  if out is not None else None)
         t0 = time.perf_counter()
         if progress is not None:
             progress(0, total)  # everything is validated: the run starts
@@ -405,7 +406,8 @@ class _Writer:
     background thread (pyarrow releases the GIL) while Rust evaluates the next chunk; at
     most one write is pending, so memory stays bounded."""
 
-    def __init__(self, out: Path, metadata: dict[str, Any], kind: str, designs_file: bool = True) -> None:
+    def __init__(self, out: Path, metadata: dict[str, Any], kind: str, required: list[str],
+                 designs_file: bool = True) -> None:
         try:
             out.mkdir(parents=True, exist_ok=True)
             probe = out / f".rbla-write-test-{os.getpid()}"
@@ -423,7 +425,8 @@ class _Writer:
             self.tmp_pareto = temporary(out / "pareto.parquet")
             self.writer: pq.ParquetWriter | None = None
             self.designs_file = designs_file  # False: the rows are parts under out/designs/ (Dask)
-            self.dictionary = dictionary_columns(kind)
+            self.kind = kind
+            self.required = required  # the table's columns never null (columns.required_columns)
             self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-parquet")
             self.pending: Future[None] | None = None
         except BaseException:  # interrupted while setting up: the folder is free again
@@ -433,11 +436,9 @@ class _Writer:
     def write(self, df: pl.DataFrame) -> None:
         table = df.to_arrow()
         if self.writer is None:
-            self.writer = pq.ParquetWriter(
-                self.tmp_designs, documented(table.schema.with_metadata(self.meta)), use_dictionary=self.dictionary
-            )
+            self.writer = rows_writer(self.tmp_designs, table.schema, self.meta, self.kind, self.required)
         self._wait()
-        self.pending = self.pool.submit(self.writer.write_table, table.replace_schema_metadata(self.meta))
+        self.pending = self.pool.submit(self.writer.write_table, as_written(table, self.writer))
 
     def _wait(self) -> None:
         if self.pending is not None:
@@ -454,7 +455,7 @@ class _Writer:
         self.pool.shutdown()
         meta = {**self.meta, b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
         table = front.to_arrow()
-        pq.write_table(documented_table(table, meta), self.tmp_pareto)
+        pq.write_table(documented_table(table, meta, self.required), self.tmp_pareto)
         # a folder holds one run: the rows of an earlier run of the other kind go
         if self.designs_file:
             os.replace(self.tmp_designs, self.out / "designs.parquet")

@@ -76,7 +76,7 @@ def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
         required = {f.name for f in schema if not f.nullable}
         assert {"design_id", "spring_type", "violations", "kappa", "mpg_gain_pct", "e_la_j", "n_la_engagements"} <= required
         # a parameter some types lack, the physical model's columns under the thesis model
-        # and the fatigue pass's stay nullable, and hold nulls
+        # and the fatigue pass's stay nullable (the first two hold nulls here)
         assert not required & {"wire_d_m", "fuel_saved_pct", "fatigue_life_km"}
         df = pl.read_parquet(tmp_path / name)
         assert all(df[c].null_count() == 0 for c in required)

@@ -21,13 +21,11 @@ import tempfile
 import time
 from pathlib import Path
 
-import pyarrow.parquet as pq
-
 import rbla_sweep as rs
 from rbla_sweep import _core
-from rbla_sweep.columns import empty_raw, frame
+from rbla_sweep.columns import empty_raw, frame, required_columns
 from rbla_sweep.cycles import resolve_cycles
-from rbla_sweep.io import dictionary_columns
+from rbla_sweep.io import as_written, rows_writer
 from rbla_sweep.space import core_levels
 from rbla_sweep.sweep import CHUNK, Evaluator, _tally_columns, _whole_front, plan, resolve_objectives
 from rbla_sweep.tally import Tally
@@ -59,8 +57,9 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
         if narrow is None:
             table = df.to_arrow()
             if writer is None:
-                writer = pq.ParquetWriter(folder / f"{model}.parquet", table.schema, use_dictionary=dictionary_columns("grid"))
-            writer.write_table(table)
+                writer = rows_writer(folder / f"{model}.parquet", table.schema, {}, "grid",
+                                     required_columns(names, model))
+            writer.write_table(as_written(table, writer))
         e = time.perf_counter()
         t["rust"] += b - a
         t["table"] += c - b

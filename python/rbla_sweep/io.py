@@ -181,14 +181,22 @@ def read_metadata(path: str | Path) -> dict[str, Any]:
     return json.loads(meta[b"rbla_sweep"])
 
 
+# Values a column writer takes at a time (pyarrow's default is 1,024): the writer checks
+# the page size, updates the statistics and copies into the page once a batch, for each of
+# a run's ~60 columns. In batches of 65,536 the file is the same size, its pages as large;
+# callgrind over `grid --n 2e5 --model thesis --vehicle thesis-sedan` (one Rayon thread):
+# the run's instructions 4,192 M -> 4,090 M, most of it fewer block copies (issue 15).
+WRITE_BATCH_ROWS = 65_536
+
+
 def rows_writer(path: Path, schema: pa.Schema, metadata: dict[bytes, bytes], kind: str,
                 required: Collection[str]) -> pq.ParquetWriter:
     """A Parquet writer of a run's rows to ``path``: ``schema`` documented, with the file
     ``metadata``, its ``required`` columns not nullable, the columns of
-    :func:`dictionary_columns` stored as dictionaries. Give it tables through
-    :func:`as_written`."""
+    :func:`dictionary_columns` stored as dictionaries, values encoded
+    :data:`WRITE_BATCH_ROWS` at a time. Give it tables through :func:`as_written`."""
     return pq.ParquetWriter(path, documented(schema.with_metadata(metadata), required),
-                            use_dictionary=dictionary_columns(kind))
+                            use_dictionary=dictionary_columns(kind), write_batch_size=WRITE_BATCH_ROWS)
 
 
 def as_written(table: pa.Table, writer: pq.ParquetWriter) -> pa.Table:

@@ -3,7 +3,7 @@
 
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use rbla_core::kernel::{simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad, LANES, MODE_LA, MODE_RB};
+use rbla_core::kernel::{simd, simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad, MODE_LA, MODE_RB};
 use rbla_core::{Cycle, KernelCycle};
 
 const RW: f64 = 0.3048;
@@ -178,13 +178,14 @@ proptest! {
         let kc = KernelCycle::new(&c.steps(), road.then_some(ROAD)).unwrap();
         let policy = if ideal { Policy::Ideal } else { Policy::Lockup };
         let mixed = simulate(&kc, &m.batch(), RW, policy).unwrap();
-        let cols = m.cols.clone().map(|c| c.iter().flat_map(|&x| std::iter::repeat_n(x, LANES)).collect::<Vec<_>>());
+        let lanes = simd().lanes(); // designs a block holds on the lanes in use
+        let cols = m.cols.clone().map(|c| c.iter().flat_map(|&x| std::iter::repeat_n(x, lanes)).collect::<Vec<_>>());
         let alone = simulate(&kc, &Mechs { cols }.batch(), RW, policy).unwrap();
         let bits = |o: &Outcomes, i: usize| {
             [o.e_rb_j[i], o.e_la_j[i], o.theta_end_rad[i], o.engage_v2_rb[i], o.engage_v2_la[i]].map(f64::to_bits)
         };
         for i in 0..m.batch().len() {
-            let j = i * LANES;
+            let j = i * lanes;
             prop_assert_eq!(bits(&alone, j), bits(&mixed, i));
             prop_assert_eq!((alone.n_rb_engagements[j], alone.n_la_engagements[j]), (mixed.n_rb_engagements[i], mixed.n_la_engagements[i]));
         }

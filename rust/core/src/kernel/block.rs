@@ -1,4 +1,4 @@
-//! A block of [`LANES`] designs run over the cycle: the running state, the step of each
+//! A block of designs run over the cycle: the running state, the step of each
 //! kind the cycle asks for (general, or one side only), the outcome.
 
 use super::batch::Outcome;
@@ -7,11 +7,9 @@ use super::cycle::KernelCycle;
 use super::step::{la_update, rb_update, sides, step, Demand, Road, Thesis, ENGAGE_TOL_RAD};
 use crate::lane::Lane;
 
-/// Designs per block: two AVX-512 registers (K = 2 lanes of `F64x8`), four AVX registers
-/// (K = 4 of `F64x4`), or sixteen scalar lanes. Chosen with the criterion throughput bench
-/// (noisy machine; same-session comparisons): on AVX2 lanes 8 gave 1.54 M designs/s, 16 gave
-/// 1.72–2.08 M, 32 gave 1.55–1.62 M (spills); on AVX-512 16 and 32 were within noise.
-pub const LANES: usize = 16;
+/// The most designs a block holds ([`super::Simd::lanes`]: four registers' worth of the
+/// lanes in use, or sixteen scalar lanes).
+pub const MAX_LANES: usize = 32;
 
 /// The running state of a block: K lanes of each quantity.
 struct BlockState<L: Lane, const K: usize> {
@@ -171,14 +169,15 @@ fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
     false
 }
 
-/// Runs a block of `LANES` = `K · L::WIDTH` designs over the cycle.
+/// Runs a block of `K · L::WIDTH` designs (the length of `c` and `out`) over the cycle.
 #[inline(always)]
 pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
     cyc: &KernelCycle,
-    c: &[Coeffs; LANES],
-    out: &mut [Outcome; LANES],
+    c: &[Coeffs],
+    out: &mut [Outcome],
 ) {
-    debug_assert_eq!(K * L::WIDTH, LANES);
+    let lanes = K * L::WIDTH;
+    assert!(c.len() == lanes && out.len() == lanes && lanes <= MAX_LANES);
     let cl: [CoeffLanes<L>; K] = std::array::from_fn(|k| CoeffLanes::load(&c[k * L::WIDTH..]));
     let zero = L::splat(0.0);
     let mut st = BlockState::<L, K> {
@@ -262,7 +261,7 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
             j += 1;
         }
     }
-    let mut buf = [[0.0f64; LANES]; 7];
+    let mut buf = [[0.0f64; MAX_LANES]; 7];
     for k in 0..K {
         let at = k * L::WIDTH;
         let lanes = [st.theta[k], st.s_rb[k], st.s_la[k], st.n_rb[k], st.n_la[k], st.v2_rb[k], st.v2_la[k]];
@@ -271,7 +270,7 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
         }
     }
     let [theta, s_rb, s_la, n_rb, n_la, v2_rb, v2_la] = buf;
-    for j in 0..LANES {
+    for j in 0..lanes {
         // E = ½ κ Σ(φ'² − φ²); κ = 2 / two_over_kappa, κ_LA = 2 / two_over_kappa_la
         out[j] = Outcome {
             e_rb_j: s_rb[j] / c[j].two_over_kappa,

@@ -1,6 +1,6 @@
 //! The drive-cycle kernel of MODEL.md section 4: many mechanisms over one cycle.
 //!
-//! Designs are processed in blocks of `LANES` (structure of arrays, branch-free updates on
+//! Designs are processed in blocks (`Simd::lanes`: 32 on AVX-512, 16 on AVX2; structure of arrays, branch-free updates on
 //! explicit SIMD lanes, see `lane.rs`), blocks are spread over rayon threads. Each design is
 //! independent, so results are bit-identical for any thread count, batch size, order or
 //! lane width.
@@ -24,13 +24,13 @@ mod trace;
 use rayon::prelude::*;
 
 pub use batch::{Mechanism, MechanismBatch, Outcome, Outcomes, OutcomesMut, Valid};
-pub use block::LANES;
 pub use cycle::KernelCycle;
 pub use simd::{simd, Simd};
 pub use step::{ENGAGE_TOL_RAD, MODE_IDLE, MODE_LA, MODE_RB};
 pub use trace::{trace, Trace};
 
 use crate::error::{check_finite, Cancel, Error, Result};
+use block::MAX_LANES;
 use coeffs::Coeffs;
 use simd::run_block_dispatch;
 
@@ -72,8 +72,9 @@ impl RoadLoad {
 }
 
 
-/// Designs per rayon task: large enough to amortise scheduling, small enough to balance.
-const TASK_DESIGNS: usize = 64 * LANES;
+/// Designs per rayon task: large enough to amortise scheduling, small enough to balance;
+/// a multiple of every block's size.
+const TASK_DESIGNS: usize = 1024;
 
 /// Simulates every mechanism of `batch` over `cyc`, writing into `out` (all slices of the
 /// batch's length). Validates the batch first; once `cancel` is set, the tasks not yet
@@ -125,6 +126,8 @@ pub fn simulate_valid(
             expected: n,
         });
     }
+    let lanes = simd().lanes();
+    debug_assert_eq!(TASK_DESIGNS % lanes, 0);
     out.e_rb_j
         .par_chunks_mut(TASK_DESIGNS)
         .zip(out.e_la_j.par_chunks_mut(TASK_DESIGNS))
@@ -140,16 +143,16 @@ pub fn simulate_valid(
             }
             let start = task * TASK_DESIGNS;
             let len = e_rb.len();
-            for b in (0..len).step_by(LANES) {
-                let valid = LANES.min(len - b);
-                let mut coeffs = [Coeffs::default(); LANES];
-                for (j, cj) in coeffs.iter_mut().enumerate() {
+            for b in (0..len).step_by(lanes) {
+                let valid = lanes.min(len - b);
+                let mut coeffs = [Coeffs::default(); MAX_LANES];
+                for (j, cj) in coeffs[..lanes].iter_mut().enumerate() {
                     // pad a short last block with copies of its last design
                     let idx = start + b + j.min(valid - 1);
                     *cj = Coeffs::new(&batch.get(idx), wheel_radius_m);
                 }
-                let mut res = [Outcome::default(); LANES];
-                run_block_dispatch(cyc, policy, &coeffs, &mut res);
+                let mut res = [Outcome::default(); MAX_LANES];
+                run_block_dispatch(cyc, policy, &coeffs[..lanes], &mut res[..lanes]);
                 for (j, r) in res.iter().take(valid).enumerate() {
                     e_rb[b + j] = r.e_rb_j;
                     e_la[b + j] = r.e_la_j;

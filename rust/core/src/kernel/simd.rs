@@ -1,7 +1,7 @@
 //! The lanes the kernel runs on (AVX-512, AVX2 or scalar) and the dispatch of a block to
 //! them.
 
-use super::block::{run_block, LANES};
+use super::block::run_block;
 use super::coeffs::Coeffs;
 use super::cycle::KernelCycle;
 use super::{Outcome, Policy};
@@ -15,6 +15,29 @@ pub enum Simd {
     Avx512,
     Avx2,
     Scalar,
+}
+
+/// Vector registers per quantity of a block's state: K of [`run_block`]. θ's update is a
+/// chain (add, min, max) from step to step; K independent chains hide its latency, and
+/// more than four spill the state's registers. Chosen with the criterion throughput bench
+/// (same-session comparisons): on AVX2 lanes K = 2 gave 1.54 M designs/s, 4 gave
+/// 1.72–2.08 M, 8 gave 1.55–1.62 M (spills; AMD EPYC, 2026-12-14); on AVX-512 K = 2 and 4
+/// were within noise on an AMD EPYC, and on an Intel Xeon (Skylake-SP, 4-cycle min/max,
+/// 2026-12-19) K = 4 against 2 gave 1.41–1.58 against 1.20–1.28 M designs/s (thesis,
+/// lockup), 0.82 against 0.61 M (road load, lockup), 1.06–1.15 against 0.96–1.00 M (the
+/// sweep chunk bench, extension springs).
+const K: usize = 4;
+
+impl Simd {
+    /// Designs a block holds on these lanes: K registers of the lane width (32 on AVX-512,
+    /// 16 on AVX2), sixteen scalar lanes.
+    pub fn lanes(self) -> usize {
+        match self {
+            Simd::Avx512 => K * 8,
+            Simd::Avx2 => K * 4,
+            Simd::Scalar => 16,
+        }
+    }
 }
 
 /// The lanes in use: the widest the CPU has, or the one `RBLA_SIMD` (avx512, avx2,
@@ -47,30 +70,20 @@ pub fn simd() -> Simd {
     })
 }
 
-/// Runs one block on the lanes [`simd`] chose.
-pub(super) fn run_block_dispatch(
-    cyc: &KernelCycle,
-    policy: Policy,
-    c: &[Coeffs; LANES],
-    out: &mut [Outcome; LANES],
-) {
+/// Runs one block of `simd().lanes()` designs on the lanes [`simd`] chose.
+pub(super) fn run_block_dispatch(cyc: &KernelCycle, policy: Policy, c: &[Coeffs], out: &mut [Outcome]) {
     match simd() {
         // SAFETY: simd() picks these only where the CPU has the feature.
         #[cfg(target_arch = "x86_64")]
         Simd::Avx512 => unsafe { run_block_avx512(cyc, policy, c, out) },
         #[cfg(target_arch = "x86_64")]
         Simd::Avx2 => unsafe { run_block_avx2(cyc, policy, c, out) },
-        _ => run_block_policy::<f64, LANES>(cyc, policy, c, out),
+        _ => run_block_policy::<f64, 16>(cyc, policy, c, out),
     }
 }
 
 #[inline(always)]
-fn run_block_policy<L: Lane, const K: usize>(
-    cyc: &KernelCycle,
-    policy: Policy,
-    c: &[Coeffs; LANES],
-    out: &mut [Outcome; LANES],
-) {
+fn run_block_policy<L: Lane, const K: usize>(cyc: &KernelCycle, policy: Policy, c: &[Coeffs], out: &mut [Outcome]) {
     match (policy, cyc.road_load) {
         (Policy::Lockup, false) => run_block::<L, K, false, false>(cyc, c, out),
         (Policy::Lockup, true) => run_block::<L, K, false, true>(cyc, c, out),
@@ -85,10 +98,10 @@ fn run_block_policy<L: Lane, const K: usize>(
 unsafe fn run_block_avx2(
     cyc: &KernelCycle,
     policy: Policy,
-    c: &[Coeffs; LANES],
-    out: &mut [Outcome; LANES],
+    c: &[Coeffs],
+    out: &mut [Outcome],
 ) {
-    run_block_policy::<F64x4, { LANES / 4 }>(cyc, policy, c, out)
+    run_block_policy::<F64x4, K>(cyc, policy, c, out)
 }
 
 /// The block on AVX-512 lanes (no FMA: results equal the scalar lanes bit for bit).
@@ -97,9 +110,9 @@ unsafe fn run_block_avx2(
 unsafe fn run_block_avx512(
     cyc: &KernelCycle,
     policy: Policy,
-    c: &[Coeffs; LANES],
-    out: &mut [Outcome; LANES],
+    c: &[Coeffs],
+    out: &mut [Outcome],
 ) {
-    run_block_policy::<F64x8, { LANES / 8 }>(cyc, policy, c, out)
+    run_block_policy::<F64x8, K>(cyc, policy, c, out)
 }
 

@@ -66,9 +66,8 @@ class Tally:
     def add(self, df: pl.DataFrame) -> None:
         """Counts a chunk's rows and merges its feasible ones into the front. Only what the
         tally keeps is copied whole: the front's newcomers and each type's best row."""
-        bits = df["violation_bits"].to_numpy()
         self.designs += df.height
-        self.fail_counts += np.array([np.count_nonzero(bits >> i & 1) for i in range(len(_core.CHECKS))])
+        self.fail_counts += _check_counts(df["violation_bits"].to_numpy())
         feasible = df["feasible"].to_numpy()
         self.feasible += int(np.count_nonzero(feasible))
         for t, d, f in df.group_by("spring_type").agg(pl.len(), pl.col("feasible").sum()).iter_rows():
@@ -115,6 +114,14 @@ class Tally:
             self._best(row)
         if other.front is not None:
             self._front(other.front)
+
+
+def _check_counts(bits: np.ndarray) -> np.ndarray:
+    """Rows failing each check, from the rows' violation bits (one bit per check of
+    ``_core.CHECKS``): the distinct values counted once, then spread to their bits."""
+    counts = np.bincount(bits, minlength=1)
+    codes = np.flatnonzero(counts)
+    return counts[codes] @ ((codes[:, None] >> np.arange(len(_core.CHECKS))) & 1)
 
 
 def _better(x: Any, y: Any, sense: str) -> bool:

@@ -21,11 +21,10 @@ pub enum Simd {
 /// chain (add, min, max) from step to step; K independent chains hide its latency, and
 /// more than four spill the state's registers. Chosen with the criterion throughput bench
 /// (same-session comparisons): on AVX2 lanes K = 2 gave 1.54 M designs/s, 4 gave
-/// 1.72–2.08 M, 8 gave 1.55–1.62 M (spills; AMD EPYC, 2026-12-14); on AVX-512 K = 2 and 4
-/// were within noise on an AMD EPYC, and on an Intel Xeon (Skylake-SP, 4-cycle min/max,
-/// 2026-12-19) K = 4 against 2 gave 1.41–1.58 against 1.20–1.28 M designs/s (thesis,
-/// lockup), 0.82 against 0.61 M (road load, lockup), 1.06–1.15 against 0.96–1.00 M (the
-/// sweep chunk bench, extension springs).
+/// 1.72–2.08 M, 8 gave 1.55–1.62 M (spills); on AVX-512 K = 2 and 4 were within noise on
+/// the machine of 2026-12-14, and on an Intel Xeon (Skylake-SP, a 512-bit add 2.33 ns;
+/// 2026-12-19) K = 4 against 2 gave 1.51–1.69 against 1.29–1.41 M designs/s (thesis,
+/// lockup), 0.75–0.83 against 0.61–0.66 M (road load, lockup), the builds alternated.
 const K: usize = 4;
 
 impl Simd {

@@ -1,9 +1,9 @@
 //! The drive-cycle kernel of MODEL.md section 4: many mechanisms over one cycle.
 //!
-//! Designs are processed in blocks (`Simd::lanes`: 32 on AVX-512, 16 on AVX2; structure of arrays, branch-free updates on
-//! explicit SIMD lanes, see `lane.rs`), blocks are spread over rayon threads. Each design is
-//! independent, so results are bit-identical for any thread count, batch size, order or
-//! lane width.
+//! Designs are processed in blocks (`Simd::lanes`: 32 on AVX-512, 16 on AVX2; structure
+//! of arrays, branch-free updates on explicit SIMD lanes, see `lane.rs`), blocks are spread
+//! over rayon threads. Each design is independent, so results are bit-identical for any
+//! thread count, batch size, order or lane width.
 //!
 //! - `cycle`: the cycle prepared for the kernel (forces per step, which steps are one-sided)
 //! - `batch`: mechanisms in, outcomes out

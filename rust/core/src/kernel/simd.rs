@@ -17,24 +17,27 @@ pub enum Simd {
     Scalar,
 }
 
-/// Vector registers per quantity of a block's state: K of [`run_block`]. θ's update is a
-/// chain (add, min, max) from step to step; K independent chains hide its latency, and
+/// Vector registers per quantity of a block's state (the K of [`run_block`]). θ's update
+/// is a chain (add, min, max) from step to step; independent chains hide its latency, and
 /// more than four spill the state's registers. Chosen with the criterion throughput bench
-/// (same-session comparisons): on AVX2 lanes K = 2 gave 1.54 M designs/s, 4 gave
-/// 1.72–2.08 M, 8 gave 1.55–1.62 M (spills); on AVX-512 K = 2 and 4 were within noise on
+/// (same-session comparisons): on AVX2 lanes 2 gave 1.54 M designs/s, 4 gave
+/// 1.72–2.08 M, 8 gave 1.55–1.62 M (spills); on AVX-512 2 and 4 were within noise on
 /// the machine of 2026-12-14, and on an Intel Xeon (Skylake-SP, a 512-bit add 2.33 ns;
-/// 2026-12-19) K = 4 against 2 gave 1.51–1.69 against 1.29–1.41 M designs/s (thesis,
+/// 2026-12-19) 4 against 2 gave 1.51–1.69 against 1.29–1.41 M designs/s (thesis,
 /// lockup), 0.75–0.83 against 0.61–0.66 M (road load, lockup), the builds alternated.
-const K: usize = 4;
+const REGISTERS: usize = 4;
+
+/// Designs a block holds on scalar lanes.
+const SCALAR_LANES: usize = 16;
 
 impl Simd {
-    /// Designs a block holds on these lanes: K registers of the lane width (32 on AVX-512,
-    /// 16 on AVX2), sixteen scalar lanes.
+    /// Designs a block holds on these lanes: [`REGISTERS`] of the lane width (32 on
+    /// AVX-512, 16 on AVX2), or [`SCALAR_LANES`].
     pub fn lanes(self) -> usize {
         match self {
-            Simd::Avx512 => K * 8,
-            Simd::Avx2 => K * 4,
-            Simd::Scalar => 16,
+            Simd::Avx512 => REGISTERS * 8,
+            Simd::Avx2 => REGISTERS * 4,
+            Simd::Scalar => SCALAR_LANES,
         }
     }
 }
@@ -77,7 +80,7 @@ pub(super) fn run_block_dispatch(cyc: &KernelCycle, policy: Policy, c: &[Coeffs]
         Simd::Avx512 => unsafe { run_block_avx512(cyc, policy, c, out) },
         #[cfg(target_arch = "x86_64")]
         Simd::Avx2 => unsafe { run_block_avx2(cyc, policy, c, out) },
-        _ => run_block_policy::<f64, 16>(cyc, policy, c, out),
+        _ => run_block_policy::<f64, SCALAR_LANES>(cyc, policy, c, out),
     }
 }
 
@@ -100,7 +103,7 @@ unsafe fn run_block_avx2(
     c: &[Coeffs],
     out: &mut [Outcome],
 ) {
-    run_block_policy::<F64x4, K>(cyc, policy, c, out)
+    run_block_policy::<F64x4, REGISTERS>(cyc, policy, c, out)
 }
 
 /// The block on AVX-512 lanes (no FMA: results equal the scalar lanes bit for bit).
@@ -112,6 +115,6 @@ unsafe fn run_block_avx512(
     c: &[Coeffs],
     out: &mut [Outcome],
 ) {
-    run_block_policy::<F64x8, K>(cyc, policy, c, out)
+    run_block_policy::<F64x8, REGISTERS>(cyc, policy, c, out)
 }
 

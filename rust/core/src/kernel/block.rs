@@ -4,12 +4,9 @@
 use super::batch::Outcome;
 use super::coeffs::{CoeffLanes, Coeffs};
 use super::cycle::KernelCycle;
+use super::simd::MAX_LANES;
 use super::step::{la_update, rb_update, sides, step, Demand, Road, Thesis, ENGAGE_TOL_RAD};
 use crate::lane::Lane;
-
-/// The most designs a block holds ([`super::Simd::lanes`]: four registers' worth of the
-/// lanes in use, or sixteen scalar lanes).
-pub const MAX_LANES: usize = 32;
 
 /// The running state of a block: K lanes of each quantity.
 struct BlockState<L: Lane, const K: usize> {

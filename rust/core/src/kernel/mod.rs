@@ -30,9 +30,8 @@ pub use step::{ENGAGE_TOL_RAD, MODE_IDLE, MODE_LA, MODE_RB};
 pub use trace::{trace, Trace};
 
 use crate::error::{check_finite, Cancel, Error, Result};
-use block::MAX_LANES;
 use coeffs::Coeffs;
-use simd::run_block_dispatch;
+use simd::{run_block_dispatch, MAX_LANES};
 
 /// How the clutches act (MODEL.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

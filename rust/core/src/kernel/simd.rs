@@ -30,6 +30,10 @@ const REGISTERS: usize = 4;
 /// Designs a block holds on scalar lanes.
 const SCALAR_LANES: usize = 16;
 
+/// The most designs a block holds ([`Simd::lanes`] on the widest lanes).
+pub(super) const MAX_LANES: usize = REGISTERS * 8;
+const _: () = assert!(SCALAR_LANES <= MAX_LANES);
+
 impl Simd {
     /// Designs a block holds on these lanes: [`REGISTERS`] of the lane width (32 on
     /// AVX-512, 16 on AVX2), or [`SCALAR_LANES`].

@@ -24,8 +24,48 @@ PUBLISHED = {
 }
 
 
+# heavy_duty/PROVENANCE.md: (samples, step s, distance km, stops, braking KE J/kg/km, SHA-256 prefix)
+HEAVY = {
+    "cbd_bus": (575, 1.0, 3.23, 14, 173, "ef41fc8959142877"),
+    "cshvr": (1781, 1.0, 10.81, 18, 170, "36c833ab0e20acd3"),
+    "hhddt_cruise": (20831, 0.1, 37.13, 6, 43, "8da3d29d58b57e0a"),
+    "manhattan": (1090, 1.0, 3.32, 20, 282, "3719ed7439c00854"),
+    "new_york_bus": (601, 1.0, 0.99, 11, 381, "87ed146fa8ac7f3d"),
+    "ny_garbage_truck": (586, 1.0, 0.61, 9, 145, "7ebf3a6c93bea96e"),
+    "nyc_composite": (1030, 1.0, 4.03, 19, 235, "57291ec3d7e258b5"),
+    "orange_county_bus": (1910, 1.0, 10.53, 31, 218, "e4d3efa121ff9739"),
+    "orange_county_refuse": (11622, 0.1, 4.30, 9, 183, "fdafdfc343399c54"),
+    "udds_hdv": (1061, 1.0, 8.94, 14, 137, "ed631d8fbf35f7f5"),
+    "william_h_martin_refuse": (15831, 0.1, 9.93, 21, 172, "b767a4c4a244f07c"),
+}
+
+
 def test_all_cycles_shipped():
-    assert rs.cycles() == sorted(PUBLISHED)
+    assert rs.cycles() == sorted([*PUBLISHED, *HEAVY])
+
+
+def test_heavy_duty_cycles_against_their_provenance():
+    """Each heavy-duty trace as its PROVENANCE.md (shipped in the package) describes it."""
+    text = resources.files("rbla_sweep").joinpath("data/cycles/heavy_duty/PROVENANCE.md").read_text()
+    table = {r["name"]: r for r in rs.cycle_table().iter_rows(named=True)}
+    for name, (samples, step, km, stops, ke_km, sha) in HEAVY.items():
+        data = resources.files("rbla_sweep").joinpath(f"data/cycles/heavy_duty/{name}.csv").read_bytes()
+        assert hashlib.sha256(data).hexdigest().startswith(sha) and sha in text
+        r = table[name]
+        assert r["kind"] == "heavy-duty" and (r["samples"], r["step_s"], r["stops"]) == (samples, step, stops)
+        assert round(r["distance_km"], 2) == km and round(r["braking_j_per_kg_km"]) == ke_km
+    udds = table["udds"]
+    assert udds["kind"] == "light-duty" and round(udds["braking_j_per_kg_km"]) == 175  # as the heavy file says
+
+
+def test_cycles_command_lists_kind_and_braking(capsys):
+    from rbla_sweep.cli import main
+
+    assert main(["cycles"]) == 0
+    lines = {ln.split()[0]: ln for ln in capsys.readouterr().out.splitlines()[1:]}
+    assert set(lines) == set(rs.cycles())
+    assert "heavy-duty" in lines["william_h_martin_refuse"] and "0.1s" in lines["william_h_martin_refuse"]
+    assert "light-duty" in lines["udds"] and "175 J/kg/km" in lines["udds"]
 
 
 @pytest.mark.parametrize("name", sorted(PUBLISHED))

@@ -9,7 +9,7 @@ Examples
 """
 
 from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
-from .cycles import Cycle, cycles
+from .cycles import Cycle, cycle_table, cycles
 from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, THESIS_DESIGN, ExtensionDesign, evaluate_design
 from .inspection import Inspection, inspect
 from .io import read_metadata
@@ -46,6 +46,7 @@ __all__ = [
     "TYPE_SPACES",
     "baseline",
     "cycles",
+    "cycle_table",
     "evaluate_design",
     "grid",
     "inspect",

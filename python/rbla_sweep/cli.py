@@ -18,12 +18,14 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _cmd_cycles(args: argparse.Namespace) -> int:
-    from .cycles import Cycle
+    from .cycles import cycle_table
 
-    for name in cycles():
-        c = Cycle.builtin(name)
-        cold = "  cold start" if c.cold_start else ""
-        print(f"{name:14s} {len(c):5d} samples {c.duration_s:6.0f} s {c.distance_m / 1000:7.3f} km{cold}")
+    print(f"{'cycle':24s} {'kind':10s} {'samples':>7s} {'step':>6s} {'duration':>9s} {'distance':>9s} "
+          f"{'stops':>5s} {'braking KE':>13s}")
+    for r in cycle_table().iter_rows(named=True):
+        cold = "  cold start" if r["cold_start"] else ""
+        print(f"{r['name']:24s} {r['kind']:10s} {r['samples']:7d} {r['step_s']:5.1f}s {r['duration_s']:7.0f} s "
+              f"{r['distance_km']:6.2f} km {r['stops']:5d} {r['braking_j_per_kg_km']:5.0f} J/kg/km{cold}")
     return 0
 
 

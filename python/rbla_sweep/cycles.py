@@ -9,30 +9,75 @@ from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
+import polars as pl
 
 from . import _core
 from ._core import CycleError
 
-__all__ = ["Cycle", "cycles"]
+__all__ = ["Cycle", "cycles", "cycle_table", "KINDS"]
 
 _DATA = "data/cycles"
+# where each kind of built-in cycle lives, under the package's data (each folder with its
+# PROVENANCE.md): the light-duty regulatory traces, and heavy_duty/ for buses and trucks
+KINDS = {"light-duty": _DATA, "heavy-duty": f"{_DATA}/heavy_duty"}
 # The shipped cycles that are run from a cold start: FTP-75, whose first bag is the
 # "cold transient" by definition (the car soaked 12 to 36 hours at 20-30 C, 40 CFR 86.132).
 # The others start warm, as the Test Car List's hot UDDS and HWFET do.
 COLD_START = frozenset({"ftp75"})
 
 
+def _folders() -> dict[str, str]:
+    """Each built-in cycle's name and the data folder it is in."""
+    found = {}
+    for folder in KINDS.values():
+        root = resources.files("rbla_sweep").joinpath(folder)
+        found.update({p.name[:-4]: folder for p in root.iterdir() if p.name.endswith(".csv")})
+    return found
+
+
 def cycles() -> list[str]:
-    """Names of the built-in drive cycles.
+    """Names of the built-in drive cycles, light- and heavy-duty (:func:`cycle_table` has
+    their kind, length and braking energy).
 
     Examples
     --------
     >>> import rbla_sweep as rs
-    >>> "udds" in rs.cycles()
+    >>> "udds" in rs.cycles() and "manhattan" in rs.cycles()
     True
     """
-    root = resources.files("rbla_sweep").joinpath(_DATA)
-    return sorted(p.name[:-4] for p in root.iterdir() if p.name.endswith(".csv"))
+    return sorted(_folders())
+
+
+def kind(name: str) -> str:
+    """"light-duty" or "heavy-duty" for a built-in cycle."""
+    folder = _folders()[name]
+    return next(k for k, f in KINDS.items() if f == folder)
+
+
+def cycle_table() -> pl.DataFrame:
+    """Every built-in cycle: its kind (light-duty, heavy-duty), samples, step, duration,
+    distance, top speed, stops (a step from moving to standing still) and the braking
+    kinetic energy per kg of vehicle and per km, Σ ½ max(0, v_{i−1}² − v_i²) / distance
+    (thesis eq. 5.4 per kg, before road load takes its share).
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> t = rs.cycle_table()
+    >>> t.filter(t["name"] == "manhattan").row(0, named=True)["braking_j_per_kg_km"] > 250
+    True
+    """
+    rows = []
+    for name in cycles():
+        c = Cycle.builtin(name)
+        v = c.speed_mps
+        rows.append({
+            "name": name, "kind": kind(name), "samples": len(c), "step_s": round(float(np.median(np.diff(c.time_s))), 6),
+            "duration_s": c.duration_s, "distance_km": c.distance_m / 1000, "top_speed_kmh": float(v.max() * 3.6),
+            "stops": int(np.sum((v[:-1] > 0) & (v[1:] == 0))),
+            "braking_j_per_kg_km": c.braking_ke_per_kg / (c.distance_m / 1000), "cold_start": c.cold_start,
+        })
+    return pl.DataFrame(rows)
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,12 +122,14 @@ class Cycle:
 
     @classmethod
     def builtin(cls, name: str) -> Cycle:
-        """One of the shipped cycles (see :func:`cycles` and PROVENANCE.md); FTP-75 starts
-        cold (:data:`COLD_START`)."""
-        known = cycles()
-        if name not in known:
-            raise CycleError(f"cycle {name!r}: unknown built-in cycle; known: {', '.join(known)}")
-        text = resources.files("rbla_sweep").joinpath(f"{_DATA}/{name}.csv").read_text()
+        """One of the shipped cycles (see :func:`cycles` and each folder's PROVENANCE.md:
+        ``data/cycles/`` light-duty, ``data/cycles/heavy_duty/`` heavy-duty, the three
+        refuse and cruise traces at 10 Hz, run at their own step); FTP-75 starts cold
+        (:data:`COLD_START`)."""
+        folders = _folders()
+        if name not in folders:
+            raise CycleError(f"cycle {name!r}: unknown built-in cycle; known: {', '.join(sorted(folders))}")
+        text = resources.files("rbla_sweep").joinpath(f"{folders[name]}/{name}.csv").read_text()
         return cls._parse(name, text, cold_start=name in COLD_START)
 
     @classmethod

@@ -107,6 +107,10 @@ pub static DESIGN_COLUMNS: [Column<DesignValue>; 36] = columns![DesignValue;
 /// What the cycle columns need of a design besides the kernel's outcome.
 #[derive(Debug, Clone, Copy)]
 pub struct ForCycle {
+    /// the total mass (vehicle and RBLA), kg, and J_RB, the inertia reflected to the axle
+    /// while braking, kg·m²
+    pub mass_kg: f64,
+    pub inertia_rb: f64,
     pub rbla_mass_kg: f64,
     pub countershaft_inertia_kgm2: f64,
     pub ratio_rb: f64,
@@ -119,6 +123,8 @@ impl ForCycle {
     pub fn of(e: &Evaluated) -> ForCycle {
         let m = &e.mechanism;
         ForCycle {
+            mass_kg: m.mass_kg,
+            inertia_rb: m.inertia_rb,
             rbla_mass_kg: e.rbla_mass_kg,
             countershaft_inertia_kgm2: e.countershaft_inertia_kgm2,
             ratio_rb: m.ratio_rb,
@@ -145,6 +151,8 @@ pub struct CycleRow {
     pub fuel_l_per_100km: f64,
     pub phys_mpg: f64,
     pub fuel_saved_pct: f64,
+    pub braking_offered_j: f64,
+    pub recovered_share: f64,
 }
 
 /// The figures of a design on a cycle from the kernel's outcome (the engagement counts are
@@ -152,6 +160,9 @@ pub struct CycleRow {
 pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome) -> CycleRow {
     // the thesis metric: E_LA / E_r (eq. 5.3) and mpg (eqs. 5.5-5.6)
     let mpg = v.thesis_mpg(o.e_la_j, cyc.e_r_j, d.rbla_mass_kg);
+    // the braking work the cycle offers the vehicle carrying this RBLA, at its wheels
+    let m_rb = d.mass_kg + d.inertia_rb / (v.wheel_radius_m * v.wheel_radius_m);
+    let offered = cyc.kernel.braking_work_j(d.mass_kg, m_rb);
     let mut row = CycleRow {
         e_rb_j: o.e_rb_j,
         e_la_j: o.e_la_j,
@@ -166,6 +177,8 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome) -> 
         fuel_l_per_100km: f64::NAN,
         phys_mpg: f64::NAN,
         fuel_saved_pct: f64::NAN,
+        braking_offered_j: offered,
+        recovered_share: share(o.e_la_j, offered),
     };
     if let Some(table) = &cyc.fuel {
         // lock-up loss ½ J_cs (R v̄ / r_w)² per engagement (MODEL.md section 4, losses): the
@@ -188,12 +201,19 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome) -> 
         row.fuel_l_per_100km = gallons * L_PER_GAL / (base.distance_m / 1e5);
         row.phys_mpg = base.distance_m / M_PER_MILE / gallons;
         row.fuel_saved_pct = 100.0 * (1.0 - fuel / base.fuel_j);
+        row.recovered_share = share(net, offered);
     }
     row
 }
 
+/// Energy returned at the wheel over the braking work offered there (0 when the cycle
+/// offers none: nothing to return).
+fn share(returned_j: f64, offered_j: f64) -> f64 {
+    if offered_j > 0.0 { returned_j / offered_j } else { 0.0 }
+}
+
 /// The columns of each cycle, in output order.
-pub static CYCLE_COLUMNS: [Column<CycleValue>; 13] = columns![CycleValue;
+pub static CYCLE_COLUMNS: [Column<CycleValue>; 15] = columns![CycleValue;
     "e_rb_j", "J", "E_RB, energy stored in the spring while braking", |r| r.e_rb_j;
     "e_la_j", "J", "E_LA, energy the spring returned to the wheel while launching", |r| r.e_la_j;
     "e_rb_wheel_j", "J", "braking work taken at the wheel, E_RB / η_RB", |r| r.e_rb_wheel_j;
@@ -207,6 +227,8 @@ pub static CYCLE_COLUMNS: [Column<CycleValue>; 13] = columns![CycleValue;
     "fuel_l_per_100km", "L/100 km", "fuel consumption with the RBLA", |r| r.fuel_l_per_100km, physical;
     "phys_mpg", "mpg", "fuel economy with the RBLA (physical model)", |r| r.phys_mpg, physical;
     "fuel_saved_pct", "%", "fuel saved against the base vehicle", |r| r.fuel_saved_pct, physical, saving;
+    "braking_offered_j", "J", "braking work the cycle offers at the wheels of the vehicle with the RBLA, Σ max(0, −F_RB) Δx", |r| r.braking_offered_j;
+    "recovered_share", "1", "energy returned at the wheel (after the lock-up losses under the physical model) over the braking work offered", |r| r.recovered_share, saving;
 ];
 
 /// EPA combined fuel economy: 55% city (UDDS), 45% highway (HWFET), weighted by fuel per

@@ -338,6 +338,8 @@ pub fn evaluate<S: Space>(
     let batch = &valid.0;
     let m = batch.len();
     let for_cycle = |i: usize| ForCycle {
+        mass_kg: batch.mass_kg[i],
+        inertia_rb: batch.inertia_rb[i],
         rbla_mass_kg: rbla[i],
         countershaft_inertia_kgm2: j_cs[i],
         ratio_rb: batch.ratio_rb[i],

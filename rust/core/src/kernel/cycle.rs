@@ -42,6 +42,10 @@ pub struct KernelCycle {
     /// it is (see `block::advance_side`). `active.len()` when no such step follows; for a
     /// general step the next one.
     pub idle_until: Vec<usize>,
+    /// The steps where some vehicle may brake (a_i, the road force per kg or the fixed
+    /// force negative), as (a_i Δx_i, per-kg road force · Δx_i, fixed force · Δx_i): the
+    /// terms of [`KernelCycle::braking_work_j`].
+    braking: Vec<[f64; 3]>,
 }
 
 impl KernelCycle {
@@ -92,7 +96,12 @@ impl KernelCycle {
                 min_mass_kg.is_some_and(|m| road_load && a < 0.0 && a + r <= 0.0 && m * (a + r) + aero[i] <= 0.0)
             })
             .collect();
+        let braking = (0..n)
+            .filter(|&i| steps.accel_mps2[i] < 0.0 || road[i] < 0.0 || aero[i] < 0.0)
+            .map(|i| [steps.accel_mps2[i] * steps.dx_m[i], road[i] * steps.dx_m[i], aero[i] * steps.dx_m[i]])
+            .collect();
         let mut c = KernelCycle {
+            braking,
             idle_until: Vec::new(),
             rb_only,
             min_mass_kg: min_mass_kg.unwrap_or(0.0),
@@ -108,6 +117,23 @@ impl KernelCycle {
         };
         c.idle_until = c.idle_until();
         c
+    }
+
+    /// The braking work the cycle offers at the wheels of a mechanism of total mass
+    /// `mass_kg` and effective mass `m_rb` with its RB clutch locked: Σ max(0, −F_RB,i) Δx_i
+    /// with F_RB,i = m_RB a_i + F_road,i (MODEL.md section 4), J. The kernel can take
+    /// braking work in exactly these steps (F_RB,i < 0), each at most |F_RB,i| Δx_i, so no
+    /// design's braking work taken at the wheel exceeds it. In the thesis model (no road
+    /// load) it is m_RB Σ ½ max(0, v_{i−1}² − v_i²), eq. 5.4 at m_RB.
+    pub fn braking_work_j(&self, mass_kg: f64, m_rb: f64) -> f64 {
+        // four sums side by side: the steps' terms are independent
+        let mut sums = [0.0; 4];
+        for chunk in self.braking.chunks(4) {
+            for (sum, [a, road, fixed]) in sums.iter_mut().zip(chunk) {
+                *sum += (-(m_rb * a + mass_kg * road + fixed)).max(0.0);
+            }
+        }
+        (sums[0] + sums[1]) + (sums[2] + sums[3])
     }
 
     /// [`KernelCycle::idle_until`] from the steps' sides.

@@ -45,6 +45,8 @@ class progress:
 def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
     from rich.table import Table
 
+    if s.get("cycles_from") == "the vehicle's duty cycles":
+        console.print(f"cycles: {', '.join(s['cycles'])} (the vehicle's duty cycles)")
     console.print(
         f"[bold]{s['designs']:,}[/] designs, [bold]{s['feasible']:,}[/] feasible, "
         f"front [bold]{s['front']:,}[/]; {s['wall_s']:.2f} s, {s['designs_per_s']:,.0f} designs/s"
@@ -71,11 +73,14 @@ def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
         mass = f"{best['rbla_mass_kg']:.1f}" if best else "–"
         types.add_row(name, f"{row['designs']:,}", f"{row['feasible']:,}", f"{row['front']:,}", value, mass)
     console.print(types)
+    _print_bounds(console, s)
     if out is not None:
         console.print(f"wrote {out}/designs.parquet and {out}/pareto.parquet")
 
 
 def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
+    if s.get("cycles_from") == "the vehicle's duty cycles":
+        console.print(f"cycles: {', '.join(s['cycles'])} (the vehicle's duty cycles)")
     console.print(f"[bold]{s['evaluations']:,}[/] evaluations in {s['wall_s']:.1f} s "
                   f"({s['evaluations_per_s']:,.0f}/s), {s['generations']} generations of {s['population']:,}")
     ph = s["phases_s"]
@@ -92,5 +97,23 @@ def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None)
         end = f"{p['end']:.6g}" if p["end"] is not None else "no feasible iterate"
         console.print(f"polish {p['subspace']}: {p['start']:.6g} -> {end}; active checks: "
                       f"{', '.join(p['active_checks']) or 'none'}; binding bounds: {', '.join(p['binding_bounds']) or 'none'}")
+    _print_bounds(console, s)
     wrote = f"; wrote {out}/optimized.parquet and {out}/history.parquet" if out is not None else ""
     console.print(f"front {s['front_start']} -> {s['front']} designs{wrote}")
+
+
+def _print_bounds(console: Console, s: dict[str, Any]) -> None:
+    """The best designs on a bound of the space (``summary["bounds"]``), and the checks
+    that stop them."""
+    from .bounds import warnings
+
+    for message in warnings(s.get("bounds", {})):
+        console.print(f"[yellow]warning:[/] {message}")
+    for objective, r in s.get("bounds", {}).items():
+        if r and r["too_coarse"]:
+            names = ", ".join(e["parameter"] for e in r["too_coarse"])
+            console.print(f"the best {objective} design sits on a dimension of two levels ({names}): too coarse to tell "
+                          "whether it is on a bound")
+        if r and r["binding_checks"]:
+            checks = ", ".join(f"{c['check']} ({c['value']:.4g} of {c['limit']:.4g})" for c in r["binding_checks"])
+            console.print(f"the best {objective} design is held by: {checks}")

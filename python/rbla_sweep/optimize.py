@@ -33,6 +33,7 @@ from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
 from .archive import RunningFront, hypervolume
+from .bounds import bounds_report, edges_of_spaces
 from .io import RunLock, atomic, check_complete, documented_table, mark_complete, read_metadata, remove_stale
 from .polish import polish
 from .space import Dimension, materials_for, resolve_spaces
@@ -40,7 +41,7 @@ from .subspace import Evaluate, Subspace, minimise
 from .sweep import MODELS, resolve_objectives, sample
 from .tally import pareto_mask
 from .values import safety_factor as check_safety
-from .vehicles import resolve_vehicle
+from .vehicles import resolve_vehicle, run_cycles
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
 
@@ -65,7 +66,7 @@ def optimize(
     seed: int = 0,
     params: dict[str, Dimension] | None = None,
     objectives: Sequence[tuple[str, str]] | None = None,
-    cycle: Cycle | str | Sequence[Cycle | str] = defaults.CYCLE,
+    cycle: Cycle | str | Sequence[Cycle | str] | None = None,
     vehicle: str | dict[str, Any] = defaults.VEHICLE,
     model: str = defaults.MODEL,
     policy: str = defaults.POLICY,
@@ -99,9 +100,10 @@ def optimize(
     if algorithm not in ALGORITHMS:
         raise ArgumentError(f"algorithm: must be one of {', '.join(ALGORITHMS)} (got {algorithm!r})")
     annual = check_annual_km(annual_km)
+    veh = resolve_vehicle(vehicle)
+    cycle, cycles_from = run_cycles(veh, cycle)
     cycs = resolve_cycles(cycle)
     names = [c.name for c in cycs]
-    veh = resolve_vehicle(vehicle)
     objs = resolve_objectives(objectives, frame(empty_raw(names), names, model), model)
     if algorithm == "pymoo-nsga3" and len(objs) < 2:
         raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")
@@ -192,6 +194,7 @@ def optimize(
         searched = done - used
         hv0 = hypervolume(f0, lo, hi) if lo is not None and hi is not None else 0.0
         summary = {
+            "cycles": names, "cycles_from": cycles_from,
             "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
             "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
             # where the time goes: the start sample (or reading --from), the generations, the
@@ -206,14 +209,17 @@ def optimize(
             "best": {c: _best_of(pareto, c, s) for c, s in objs},
             "subspaces": {s.label: int(p) for s, p in zip(subs, pops)},
             "polish": polished,
+            "bounds": bounds_report(pareto, objs, edges_of_spaces(spaces), context),
         }
         metadata = {
-            "tool": "rbla-sweep", "version": _core.__version__, "cycle": names[0], "cycles": names, "vehicle": veh,
+            "tool": "rbla-sweep", "version": _core.__version__, "cycle": names[0], "cycles": names,
+            "cycles_from": cycles_from, "vehicle": veh,
             "model": {"model": model, "policy": policy, "stress_model": stress_model, "safety_factor": safety_factor},
             "objectives": objs,
             "optimize": {"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed, "start": str(start) if start else "sobol",
                          "population_per_generation": int(pops.sum()), "generations": generations,
                          "even_share": _EVEN_SHARE, "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
+            "bounds": summary["bounds"],
         }
         hist = pl.DataFrame(history) if history else pl.DataFrame({"generation": [], "evaluations": []})
         if out is not None:

@@ -18,6 +18,7 @@ import pyarrow.parquet as pq
 
 from . import _core, defaults, faults
 from ._core import ArgumentError
+from .bounds import Edge, bounds_report, edges_of_levels, edges_of_spaces
 from .cluster import Job, run_shards
 from .columns import describe, empty_raw, frame, required_columns
 from .cycles import Cycle, resolve_cycles
@@ -26,7 +27,7 @@ from .io import RunLock, as_written, documented_table, mark_complete, remove_sta
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .values import safety_factor as check_safety
-from .vehicles import baseline, resolve_vehicle
+from .vehicles import baseline, resolve_vehicle, run_cycles
 
 __all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]
 
@@ -87,7 +88,8 @@ def grid(
 
     ``params`` overrides dimensions of the spring types' spaces
     (:data:`rbla_sweep.TYPE_SPACES`; ``spring_type`` selects types). Options (keyword):
-    cycle (a name, a path, a comma-separated list or a sequence: every design runs each),
+    cycle (a name, a path, a comma-separated list or a sequence: every design runs each;
+    default the vehicle's duty cycles, else UDDS),
     vehicle (a preset, a TOML path or a dict), model ("thesis" or "physical"), policy,
     stress_model ("material", "static" or "thesis"), safety_factor, objectives, keep ("all",
     "feasible" or "pareto"), chunk_size, progress (a callable (done, total)), fatigue (the
@@ -104,7 +106,8 @@ def grid(
     (True, True)
     """
     n_target = _count(n)
-    levels = plan(n_target, params)
+    spaces = resolve_spaces(params)
+    levels = build_grid(n_target, spaces)
     parts = core_levels(levels)
     sizes = dict(zip(levels, (int(x) for x in _core.grid_size(parts))))
     total = sum(sizes.values())
@@ -118,7 +121,7 @@ def grid(
 
     spec = {"kind": "grid", "requested": n_target, "designs": total, "designs_by_type": sizes,
             "parameters": {t: list(lv) for t, lv in levels.items()}, "levels": levels}
-    result = _sweep(evaluate, total, spec, **options)
+    result = _sweep(evaluate, total, spec, edges_of_levels(levels, spaces), **options)
     result.summary["levels"] = {t: {k: len(v) for k, v in lv.items()} for t, lv in levels.items()}
     return result
 
@@ -151,7 +154,8 @@ def sample(
         raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
     if method != "random" and n_target > 2**32:
         raise ArgumentError(f"n: {method} takes at most 2^32 designs (got {n_target})")
-    parts = core_ranges(resolve_spaces(params), n_target)
+    spaces = resolve_spaces(params)
+    parts = core_ranges(spaces, n_target)
 
     evaluate = Evaluator("sample", parts, method, seed)
 
@@ -159,7 +163,7 @@ def sample(
             "designs_by_type": {t: k for t, k, _ in parts},
             "parameters": {t: list(_core.spring_parameters(t)) for t, _, _ in parts},
             "ranges": {t: r for t, _, r in parts}}
-    return _sweep(evaluate, n_target, spec, **options)
+    return _sweep(evaluate, n_target, spec, edges_of_spaces(spaces), **options)
 
 
 METHODS = ("sobol", "lhs", "random")
@@ -191,8 +195,9 @@ def _sweep(
     evaluate: Evaluator,
     total: int,
     spec: dict[str, Any],
+    edges: dict[str, dict[str, Edge]],
     *,
-    cycle: Cycle | str | Sequence[Cycle | str] = defaults.CYCLE,
+    cycle: Cycle | str | Sequence[Cycle | str] | None = None,
     vehicle: str | dict[str, Any] = defaults.VEHICLE,
     model: str = defaults.MODEL,
     policy: str = defaults.POLICY,
@@ -210,7 +215,8 @@ def _sweep(
     resume: bool = False,
 ) -> SweepResult:
     """Evaluates designs 0..total chunk by chunk (in-process, or in shards on the Dask
-    ``client``), merges the front, streams the rows."""
+    ``client``), merges the front, streams the rows; ``edges``: the space's extent, for the
+    summary's report of the best designs on its bounds."""
     if keep not in KEEP:
         raise ArgumentError(f"keep: must be one of {', '.join(KEEP)} (got {keep!r})")
     if isinstance(chunk_size, bool) or not (isinstance(chunk_size, int) and 1 <= chunk_size <= MAX_CHUNK):
@@ -218,9 +224,10 @@ def _sweep(
     if model not in MODELS:
         raise ArgumentError(f"model: must be one of {', '.join(MODELS)} (got {model!r})")
     check_annual_km(annual_km)
+    veh = resolve_vehicle(vehicle)
+    cycle, cycles_from = run_cycles(veh, cycle)
     cycs = resolve_cycles(cycle)
     names = [c.name for c in cycs]
-    veh = resolve_vehicle(vehicle)
     base = [baseline(veh, c) for c in cycs] if model == "physical" else None
 
     def to_frame(raw: dict[str, Any], columns: set[str] | None = None) -> pl.DataFrame:
@@ -233,6 +240,7 @@ def _sweep(
         "version": _core.__version__,
         "cycle": names[0],
         "cycles": names,
+        "cycles_from": cycles_from,
         **({"cold_start": [c.name for c in cycs if c.cold_start]} if any(c.cold_start for c in cycs) else {}),
         "vehicle": veh,
         "model": {"model": model, "policy": policy, "stress_model": stress_model, "safety_factor": safety_factor},
@@ -294,6 +302,8 @@ def _sweep(
                                     stress_model=stress_model, safety_factor=safety_factor, annual_km=annual_km)
         wall = time.perf_counter() - t0
         summary = {
+            "cycles": names,
+            "cycles_from": cycles_from,
             "designs": total,
             "requested": spec.get("requested", total),
             "feasible": tally.feasible,
@@ -303,12 +313,14 @@ def _sweep(
             "designs_per_s": total / wall if wall > 0 else float("inf"),
             "best": {f"{c} ({s})": _best(front, c, s, [o for o, _ in objs]) for c, s in objs},
             "by_type": _by_type(tally.by_type, tally.best_by_type, front, objs),
+            "bounds": bounds_report(front, objs, edges, context),
         }
+        metadata["bounds"] = summary["bounds"]  # known once the front is: the pareto file's metadata has it
         designs = None
         if writer is not None:
             if keep == "pareto" and client is None:
                 writer.write(front)
-            writer.finish(front, summary)
+            writer.finish(front, summary, metadata)
         else:
             designs = front if keep == "pareto" else pl.concat(kept) if kept else front.clear()
         return SweepResult(pareto=front, designs=designs, summary=summary, metadata=metadata)
@@ -445,7 +457,9 @@ class _Writer:
             pending, self.pending = self.pending, None
             pending.result()  # re-raises a failed write here
 
-    def finish(self, front: pl.DataFrame, summary: dict[str, Any]) -> None:
+    def finish(self, front: pl.DataFrame, summary: dict[str, Any], metadata: dict[str, Any]) -> None:
+        """Closes the rows and writes the front with the run's ``metadata`` as it stands at
+        the end (the bounds report added) and its ``summary``."""
         if self.designs_file:
             if self.writer is None:  # nothing kept: still a valid, empty designs file
                 self.write(front.clear())
@@ -453,7 +467,8 @@ class _Writer:
             self._wait()
             self.writer.close()
         self.pool.shutdown()
-        meta = {**self.meta, b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
+        meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode(),
+                b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
         table = front.to_arrow()
         pq.write_table(documented_table(table, meta, self.required), self.tmp_pareto)
         # a folder holds one run: the rows of an earlier run of the other kind go

@@ -117,7 +117,7 @@ def _run_options(g: argparse.ArgumentParser) -> None:
     the output folder, --spec, and how much it says."""
     g.add_argument("--spec", default=None, metavar="SWEEP.toml", help="settings and params from a TOML file; flags override it")
     g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
-    g.add_argument("--cycle", default=None, help=f"built-in name or PATH.csv, or several separated by commas (default {defaults.CYCLE})")
+    g.add_argument("--cycle", default=None, help=f"built-in name or PATH.csv, or several separated by commas (default: the vehicle's duty cycles, else {defaults.CYCLE})")
     g.add_argument("--vehicle", default=None,
                    help=f"preset name, PATH.toml or testcar:MAKE MODEL|ROW (default {defaults.VEHICLE!r})")
     g.add_argument("--model", default=None, choices=["thesis", "physical"],

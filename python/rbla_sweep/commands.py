@@ -28,7 +28,7 @@ def _objectives(text: str | None) -> list[tuple[str, str]] | None:
 
 # Settings of a sweep: CLI flag (dest) → default when neither the flag nor --spec gives it.
 _SWEEP_DEFAULTS = {
-    "n": "1e6", "cycle": defaults.CYCLE, "vehicle": defaults.VEHICLE, "model": defaults.MODEL, "policy": defaults.POLICY,
+    "n": "1e6", "cycle": None, "vehicle": defaults.VEHICLE, "model": defaults.MODEL, "policy": defaults.POLICY,
     "stress_model": defaults.STRESS_MODEL, "safety_factor": 1.0, "keep": "all", "objectives": None, "seed": 0,
 }
 
@@ -85,7 +85,13 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     def announce(done: int, total: int) -> None:
         if done == 0 and not quiet:  # called once validation passed, before the first chunk
-            console.print(f"{settings['model']} model, vehicle {settings['vehicle']}, cycle {settings['cycle']}, "
+            from .vehicles import resolve_vehicle, run_cycles
+
+            cycles, whence = run_cycles(resolve_vehicle(settings["vehicle"]), settings["cycle"])
+            cycles = ",".join(cycles) if isinstance(cycles, list) else cycles
+            if whence == "the vehicle's duty cycles":
+                cycles += " (its duty cycles)"
+            console.print(f"{settings['model']} model, vehicle {settings['vehicle']}, cycle {cycles}, "
                           f"{settings['policy']} policy, {settings['stress_model']} stress model")
             if method == "grid":
                 console.print(f"grid: {total:,} designs (asked {float(settings['n']):,.0f})")

@@ -13,7 +13,15 @@ from .cycles import Cycle, resolve
 from .measured import resolve_test_car
 from .spec import read_toml
 
-__all__ = ["baseline", "load_vehicle", "resolve_vehicle", "vehicle", "vehicles"]
+__all__ = ["baseline", "load_vehicle", "resolve_vehicle", "vehicle", "vehicles", "DUTY_CYCLES", "run_cycles"]
+
+# The built-in cycles each heavy preset works on (cycles/heavy_duty/PROVENANCE.md): a run
+# with no cycle given uses them. A vehicle TOML or dict may name its own (`duty_cycles`).
+DUTY_CYCLES: dict[str, tuple[str, ...]] = {
+    "city-bus": ("manhattan", "orange_county_bus"),
+    "refuse-truck": ("ny_garbage_truck", "orange_county_refuse"),
+    "box-truck": ("cshvr", "nyc_composite"),
+}
 
 
 def vehicles() -> list[str]:
@@ -31,7 +39,7 @@ def vehicle(name: str = "thesis-sedan", **overrides: float) -> dict[str, Any]:
     >>> rs.vehicle()["mass_kg"]
     907.2
     """
-    v = dict(_core.vehicle_preset(name))
+    v = {**_core.vehicle_preset(name), "duty_cycles": list(DUTY_CYCLES.get(name, ()))}
     unknown = set(overrides) - set(v)
     if unknown:
         raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}")
@@ -69,6 +77,10 @@ def _check_field(key: str, x: Any) -> None:
     number."""
     if x is None and (key.startswith("coastdown_") or key == "gear_spread"):
         return
+    if key == "duty_cycles":
+        if not (isinstance(x, (list, tuple)) and all(isinstance(c, str) and c for c in x)):
+            raise ArgumentError(f"vehicle.duty_cycles: must be a list of cycle names or paths (got {x!r:.60})")
+        return
     if isinstance(x, bool) or not isinstance(x, (int, float)):
         raise ArgumentError(f"vehicle.{key}: must be a number (got {x!r:.40})")
     if not (abs(x) <= _LARGEST):  # NaN fails too
@@ -105,9 +117,24 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     raise ArgumentError(f"vehicle: expected a preset name, a .toml path or a dict (got {v!r})")
 
 
+def run_cycles(vehicle: Mapping[str, Any], cycle: Any) -> tuple[Any, str]:
+    """The cycles a run uses and where they come from: ``cycle`` when given ("given"),
+    else the vehicle's duty cycles ("the vehicle's duty cycles"), else the default cycle
+    ("default")."""
+    if cycle is not None:
+        return cycle, "given"
+    duty = list(vehicle.get("duty_cycles") or ())
+    if duty:
+        return duty, "the vehicle's duty cycles"
+    from . import defaults
+
+    return defaults.CYCLE, "default"
+
+
 def load_vehicle(path: str | Path) -> dict[str, Any]:
     """A user vehicle from TOML: ``name``, optionally ``preset`` (the preset it modifies,
-    default thesis-sedan) and any vehicle keys (see ``rbla-sweep vehicles --keys``)."""
+    default thesis-sedan), ``duty_cycles`` (the cycles a run uses when none is given) and
+    any vehicle keys (see ``rbla-sweep vehicles --keys``)."""
     raw = read_toml(Path(path))
     d = resolve_vehicle({**raw, "name": raw.get("name", Path(path).stem)})
     _core.thesis_mpg(d, 0.0, 1.0, 0.0)  # validates every key in the core (names the field)

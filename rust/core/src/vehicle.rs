@@ -264,10 +264,10 @@ impl Vehicle {
     /// The presets. `midsize-sedan` is the public FASTSim 2012 Ford Fusion (1644 kg test
     /// mass, C_d 0.393, 2.12 m², C_rr 0.007, r_w 0.326 m, 4 × 0.82 kg·m², 700 W, η 0.875,
     /// 130.5 kW 2.5 L engine; its 6F35 six-speed at 0.746 × 3.39 in top gear, 74 rpm per m/s);
-    /// the others are representative vehicles of their class (assumed values, not a
-    /// particular model): a compact car with a CVT, an SUV with an 8-speed, a delivery van
-    /// with a 10-speed, a city bus and a refuse truck of about 29,000 kg with diesels and
-    /// 6-speed automatics. Gasoline engines carry the fitted [`GASOLINE`] calibration,
+    /// the light ones after it are representative vehicles of their class (assumed values,
+    /// not a particular model): a compact car with a CVT, an SUV with an 8-speed, a delivery
+    /// van with a 10-speed; the heavy ones (a transit bus, a refuse truck, a box truck) are
+    /// built from public parameters, named at each. Gasoline engines carry the fitted [`GASOLINE`] calibration,
     /// diesels the assumed [`DIESEL`] one. `base_mpg` is each preset's own physical-model
     /// UDDS figure.
     pub fn presets() -> Vec<Vehicle> {
@@ -320,23 +320,50 @@ impl Vehicle {
                 (&GASOLINE, engine(3.5, 205e3, 6000.0, 10.0, 63.0), gas),
                 15.9,
             ),
+            // The heavy vehicles from the public parameters of cycles/heavy_duty/PROVENANCE.md
+            // (the sources named there), diesel engines under the assumed [`DIESEL`]
+            // calibration and converter automatics. A 40-ft transit bus, the Nova RTS-06 of
+            // ADVISOR's VEH_RTS06.m and WH_HEAVY.m: 12,156 kg curb + 1,837 kg (27
+            // passengers), C_d 0.79, 7.90 m², C_rr 0.00938, r_w 0.5 m; 250 kW (NREL T3CO's
+            // diesel transit bus) from 8.9 L; an Allison B400R-type six-speed at 0.65 in top
+            // over a 4.88 axle (60.6 rpm per m/s); 5 kW of auxiliaries besides traction
+            // (alternator, air compressor, fan; assumed, no air conditioning).
             Vehicle::road(
                 "city-bus",
-                15_000.0,
-                (0.008, 0.65, 8.0),
+                13_993.0,
+                (0.00938, 0.79, 7.90),
                 (0.5, 10.0, 6.0),
-                (0.85, 7000.0),
-                (&DIESEL, engine(8.9, 209e3, 2200.0, 6.0, 73.0), diesel),
-                5.7,
+                (0.85, 5_000.0),
+                (&DIESEL, engine(8.9, 250e3, 2200.0, 6.0, 60.6), diesel),
+                5.9,
             ),
+            // A refuse collection truck (Schmid et al., IEEE Trans. Transp. Electrification,
+            // 2020): 15,250 kg empty, 26,000 kg full, run half full over a route (20,625 kg);
+            // C_d 0.63, 8.58 m², C_rr 0.007; 235 kW diesel (11.9 L assumed); the body's
+            // hydraulics 10 kW on average and 2 kW of auxiliaries: 12 kW besides traction;
+            // an Allison 4500 RDS-type six-speed at 0.75 over a 6.14 axle on r_w 0.52 m
+            // (84.6 rpm per m/s).
             Vehicle::road(
                 "refuse-truck",
-                29_000.0,
-                (0.008, 0.70, 9.0),
+                20_625.0,
+                (0.007, 0.63, 8.58),
                 (0.52, 15.0, 10.0),
-                (0.85, 10_000.0),
-                (&DIESEL, engine(11.9, 276e3, 2100.0, 6.0, 85.0), diesel),
-                3.2,
+                (0.85, 12_000.0),
+                (&DIESEL, engine(11.9, 235e3, 2100.0, 6.0, 84.6), diesel),
+                4.2,
+            ),
+            // A Class 4 box truck, the Isuzu NPR HD of NREL FASTSim's vehicle database
+            // (Class_4_Box_Truck.csv): 6,590 kg, C_d 0.608, 8.686 m², C_rr 0.0127, 212 kW;
+            // a diesel of 6.7 L assumed, a six-speed automatic at 0.61 over a 5.38 axle on
+            // 19.5 in wheels, r_w 0.39 m (80.4 rpm per m/s); 2 kW of auxiliaries (assumed).
+            Vehicle::road(
+                "box-truck",
+                6_590.0,
+                (0.0127, 0.608, 8.686),
+                (0.39, 5.0, 6.0),
+                (0.85, 2_000.0),
+                (&DIESEL, engine(6.7, 212e3, 2600.0, 6.0, 80.4), diesel),
+                10.0,
             ),
         ]
     }

@@ -42,10 +42,12 @@ pub struct KernelCycle {
     /// it is (see `block::advance_side`). `active.len()` when no such step follows; for a
     /// general step the next one.
     pub idle_until: Vec<usize>,
-    /// The steps where some vehicle may brake (a_i, the road force per kg or the fixed
-    /// force negative), as (a_i Δx_i, per-kg road force · Δx_i, fixed force · Δx_i): the
-    /// terms of [`KernelCycle::braking_work_j`].
-    braking: Vec<[f64; 3]>,
+    /// The terms of [`KernelCycle::braking_work_j`], each (a_i Δx_i, per-kg road force ·
+    /// Δx_i, fixed force · Δx_i): summed over the steps where every mechanism brakes (those
+    /// of `rb_only` and, in the thesis model, every step with a_i < 0), and one per step
+    /// where some may (a_i, the road force per kg or the fixed force negative).
+    braking_sure: [f64; 3],
+    braking_maybe: Vec<[f64; 3]>,
 }
 
 impl KernelCycle {
@@ -96,12 +98,22 @@ impl KernelCycle {
                 min_mass_kg.is_some_and(|m| road_load && a < 0.0 && a + r <= 0.0 && m * (a + r) + aero[i] <= 0.0)
             })
             .collect();
-        let braking = (0..n)
-            .filter(|&i| steps.accel_mps2[i] < 0.0 || road[i] < 0.0 || aero[i] < 0.0)
-            .map(|i| [steps.accel_mps2[i] * steps.dx_m[i], road[i] * steps.dx_m[i], aero[i] * steps.dx_m[i]])
-            .collect();
+        // F_RB = m_RB a + m per_kg + fixed ≤ m (a + per_kg) + fixed ≤ 0 for every m ≥ the
+        // smallest mass when a < 0 and a + per_kg ≤ 0 (m_RB ≥ m), as for `rb_only`
+        let min_mass = min_mass_kg.unwrap_or(0.0);
+        let (mut braking_sure, mut braking_maybe) = ([0.0; 3], Vec::new());
+        for i in 0..n {
+            let (a, r, f) = (steps.accel_mps2[i], road[i], aero[i]);
+            let terms = [a * steps.dx_m[i], r * steps.dx_m[i], f * steps.dx_m[i]];
+            if a < 0.0 && a + r <= 0.0 && min_mass * (a + r) + f <= 0.0 {
+                braking_sure.iter_mut().zip(terms).for_each(|(s, t)| *s += t);
+            } else if a < 0.0 || r < 0.0 || f < 0.0 {
+                braking_maybe.push(terms);
+            }
+        }
         let mut c = KernelCycle {
-            braking,
+            braking_sure,
+            braking_maybe,
             idle_until: Vec::new(),
             rb_only,
             min_mass_kg: min_mass_kg.unwrap_or(0.0),
@@ -125,10 +137,12 @@ impl KernelCycle {
     /// braking work in exactly these steps (F_RB,i < 0), each at most |F_RB,i| Δx_i, so no
     /// design's braking work taken at the wheel exceeds it. In the thesis model (no road
     /// load) it is m_RB Σ ½ max(0, v_{i−1}² − v_i²), eq. 5.4 at m_RB.
+    /// `mass_kg` must be at least the smallest mass the cycle was built for.
     pub fn braking_work_j(&self, mass_kg: f64, m_rb: f64) -> f64 {
+        let [a, road, fixed] = self.braking_sure;
         // four sums side by side: the steps' terms are independent
-        let mut sums = [0.0; 4];
-        for chunk in self.braking.chunks(4) {
+        let mut sums = [-(m_rb * a + mass_kg * road + fixed), 0.0, 0.0, 0.0];
+        for chunk in self.braking_maybe.chunks(4) {
             for (sum, [a, road, fixed]) in sums.iter_mut().zip(chunk) {
                 *sum += (-(m_rb * a + mass_kg * road + fixed)).max(0.0);
             }

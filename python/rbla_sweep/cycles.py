@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from importlib import resources
 from collections.abc import Mapping, Sequence
@@ -26,8 +27,10 @@ KINDS = {"light-duty": _DATA, "heavy-duty": f"{_DATA}/heavy_duty"}
 COLD_START = frozenset({"ftp75"})
 
 
+@functools.cache
 def _folders() -> dict[str, str]:
-    """Each built-in cycle's name and the data folder it is in."""
+    """Each built-in cycle's name and the data folder it is in (the package's data does
+    not change while it runs: read once)."""
     found = {}
     for folder in KINDS.values():
         root = resources.files("rbla_sweep").joinpath(folder)

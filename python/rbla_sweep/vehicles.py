@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from . import _core
+from . import _core, defaults
 from ._core import ArgumentError
 from .cycles import Cycle, resolve
 from .measured import resolve_test_car
@@ -126,8 +126,6 @@ def run_cycles(vehicle: Mapping[str, Any], cycle: Any) -> tuple[Any, str]:
     duty = list(vehicle.get("duty_cycles") or ())
     if duty:
         return duty, "the vehicle's duty cycles"
-    from . import defaults
-
     return defaults.CYCLE, "default"
 
 

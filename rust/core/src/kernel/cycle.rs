@@ -89,23 +89,21 @@ impl KernelCycle {
             .iter()
             .map(|&i| road_load && steps.accel_mps2[i] >= 0.0 && road[i] >= 0.0 && aero[i] >= 0.0)
             .collect();
-        // F_LA = m_LA a + m per_kg + fixed ≤ m (a + per_kg) + fixed for a < 0 (m_LA ≥ m),
+        // no mechanism of total mass m ≥ `m_min` can launch in step i, and each brakes:
+        // F_M = m_M a + m per_kg + fixed ≤ m (a + per_kg) + fixed for a < 0 (m_M ≥ m),
         // which with a + per_kg ≤ 0 is largest at the smallest mass
-        let rb_only = active
-            .iter()
-            .map(|&i| {
-                let (a, r) = (steps.accel_mps2[i], road[i]);
-                min_mass_kg.is_some_and(|m| road_load && a < 0.0 && a + r <= 0.0 && m * (a + r) + aero[i] <= 0.0)
-            })
-            .collect();
-        // F_RB = m_RB a + m per_kg + fixed ≤ m (a + per_kg) + fixed ≤ 0 for every m ≥ the
-        // smallest mass when a < 0 and a + per_kg ≤ 0 (m_RB ≥ m), as for `rb_only`
+        let always_brakes = |i: usize, m_min: f64| {
+            let (a, r) = (steps.accel_mps2[i], road[i]);
+            a < 0.0 && a + r <= 0.0 && m_min * (a + r) + aero[i] <= 0.0
+        };
+        let rb_only = active.iter().map(|&i| min_mass_kg.is_some_and(|m| road_load && always_brakes(i, m))).collect();
+        // the braking work's terms: summed where every mechanism brakes, kept where some may
         let min_mass = min_mass_kg.unwrap_or(0.0);
         let (mut braking_sure, mut braking_maybe) = ([0.0; 3], Vec::new());
         for i in 0..n {
             let (a, r, f) = (steps.accel_mps2[i], road[i], aero[i]);
             let terms = [a * steps.dx_m[i], r * steps.dx_m[i], f * steps.dx_m[i]];
-            if a < 0.0 && a + r <= 0.0 && min_mass * (a + r) + f <= 0.0 {
+            if always_brakes(i, min_mass) {
                 braking_sure.iter_mut().zip(terms).for_each(|(s, t)| *s += t);
             } else if a < 0.0 || r < 0.0 || f < 0.0 {
                 braking_maybe.push(terms);

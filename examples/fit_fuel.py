@@ -35,25 +35,13 @@ import polars as pl
 from scipy.optimize import least_squares, minimize
 
 from rbla_sweep import _core
+from rbla_sweep.calibration import COLD_MAX, RANGES
 from rbla_sweep.measured import WARM, error_table, error_text, test_cars
 from rbla_sweep.measured import test_car_errors as car_errors
 
-# (name, lower bound, upper bound): physical ranges, not fitting conveniences
-BOUNDS = [
-    ("marginal_efficiency", 0.35, 0.45),        # Willans slope of spark-ignition engines
-    ("friction_mep_pa", 50e3, 300e3),           # friction + pumping at zero speed
-    ("friction_power_exponent", 0.0, 1.0),
-    ("enrichment_per_mpa", 0.0, 0.5),
-    ("engine_inertia_kgm2_per_l", 0.0, 0.12),   # engine, flywheel and converter
-    ("shift_rpm", 700.0, 1600.0),
-    ("manual_shift_rpm", 700.0, 2500.0),        # a driver upshifts later than a controller
-    ("shift_rpm_per_power", 0.0, 3000.0),
-    ("shift_rpm_per_mps2", 0.0, 2000.0),
-    ("launch_rpm", 900.0, 2000.0),
-    ("open_converter_efficiency", 0.8, 1.0),
-    ("accessory_w", 200.0, 800.0),              # electrical load with the air conditioning off
-    ("drivetrain_efficiency", 0.85, 0.98),      # gear meshes under load
-]
+# (name, lower bound, upper bound): physical ranges, not fitting conveniences; a vehicle's own
+# calibration (rbla-sweep calibrate) holds its values to the same
+BOUNDS = RANGES
 
 
 # thresholds in speed change the fuel in steps, not smoothly: scanned on a grid first, one
@@ -67,7 +55,6 @@ LOSS = "linear"
 
 MAX_POLISH = 400
 WARM_UP_S = 150.0  # the cold start's time constant, set (see main)
-COLD_MAX = 5.0  # a cold engine's friction at most six times the warm one's
 
 
 def _simplex(x: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:

@@ -141,9 +141,10 @@ def test_from_arrays_validates():
 
 
 def test_a_measured_trace_is_read_with_a_column_mapping(tmp_path):
-    from rbla_sweep.measured import measured_trace
+    from rbla_sweep.calibration import shipped_trace
 
-    cycle, fuel_j = measured_trace("hot_udds")
+    trace = shipped_trace("hot_udds")
+    cycle, fuel_j = trace.cycle, trace.step_fuel_j(rs.vehicle("midsize-sedan"))  # 33.7 kWh per gallon
     assert cycle.distance_m / 1609.344 == pytest.approx(7.48, abs=0.01)  # PROVENANCE.md
     assert len(fuel_j) == len(cycle) - 1 and (fuel_j >= 0).all()
     # 38.7 mpg as PROVENANCE.md integrates it (33.7 kWh per gallon)

@@ -33,8 +33,11 @@ def test_camry_example_draws_both_traces(tmp_path):
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert out.stat().st_size > 10_000
-    lines = [x for x in r.stdout.splitlines() if x.startswith("  ") and "predicted" in x]
-    assert [x.split()[0] for x in lines] == ["hot_udds", "hwfet_x2"]
+    lines = [x.split() for x in r.stdout.splitlines() if x.startswith(("  hot_udds", "  hwfet_x2"))]
+    assert [x[0] for x in lines] == ["hot_udds", "hwfet_x2"]
+    for x in lines:  # fleet's, own on both, own on the other alone: the calibration issue's bounds
+        fleet, both, other = (float(c.rstrip("%")) for c in x if c.endswith("%"))
+        assert abs(fleet) > 10 and abs(both) < 3 and abs(other) < 5
 
 
 @pytest.mark.slow

@@ -9,6 +9,7 @@ Examples
 """
 
 from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
+from .calibration import Calibration, calibrate
 from .cycles import Cycle, cycle_table, cycles
 from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, THESIS_DESIGN, ExtensionDesign, evaluate_design
 from .inspection import Inspection, inspect
@@ -24,6 +25,8 @@ from .measured import test_car_vehicle, test_cars
 from .vehicles import baseline, load_vehicle, vehicle, vehicles
 
 __all__ = [
+    "calibrate",
+    "Calibration",
     "test_car_vehicle",
     "test_cars",
     "optimize",

@@ -6,7 +6,7 @@ import argparse
 import sys
 from . import __version__, _core, defaults
 from ._core import ArgumentError, RblaError
-from .commands import cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
+from .commands import cmd_calibrate, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
 from .cycles import cycles
 from .design import THESIS_DESIGN, evaluate_design
 from .problem import MODELS, STRESS_MODELS
@@ -209,6 +209,28 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("dir", help="a sweep's output folder")
     rp.add_argument("-o", "--output", default="report.html", help="HTML file (default report.html)")
     rp.set_defaults(func=cmd_report)
+    ca = sub.add_parser("calibrate", help="fit a vehicle's fuel model to its own measured traces or test figures")
+    ca.add_argument("--vehicle", default=None,
+                    help=f"preset name, PATH.toml or testcar:MAKE MODEL|ROW|FILE.csv:ROW (default {defaults.VEHICLE!r})")
+    ca.add_argument("--trace", action="append", default=[], metavar="FILE.csv",
+                    help="a measured trace: time, speed and fuel flow per sample (give it again for more)")
+    ca.add_argument("--columns", default=None, metavar="MAP",
+                    help="the traces' column names to time_s, speed_mps|speed_kmh|speed_mph and fuel_ccps|fuel_gps: "
+                         "'Time[s]=time_s,Dyno_Spd[mph]=speed_mph,Eng_FuelFlow_Direct_DI[ccps]=fuel_ccps' "
+                         "(ANL D3's names are recognised without it)")
+    ca.add_argument("--from-test-car", action="store_true",
+                    help="fit to the test car's own measured figures (--vehicle testcar:...) instead of traces")
+    ca.add_argument("--figures", default=None, metavar="LIST",
+                    help="with --from-test-car: some of bag1,bag2,bag3,hwfet,us06 (default every one its row has)")
+    ca.add_argument("--prior", default=None,
+                    help="weight of the pull towards the starting values (default 0.05 for traces, 1.5 for figures)")
+    ca.add_argument("--out", default="calibrated.toml", help="the vehicle TOML to write (default ./calibrated.toml)")
+    ca.add_argument("--compare", action="store_true",
+                    help="also the default grid's best design under the fleet's calibration and under its own")
+    ca.add_argument("--n", default="2e5", help="designs in each --compare grid (default 2e5)")
+    ca.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    ca.add_argument("--json", action="store_true", help="print the fit as one JSON line")
+    ca.set_defaults(func=cmd_calibrate)
     s = sub.add_parser("simulate", help="simulate a type's default design, or the thesis' printed one, over a cycle")
     s.add_argument("--cycle", default=defaults.CYCLE, help=f"built-in name or PATH.csv (default {defaults.CYCLE})")
     s.add_argument("--vehicle", default=defaults.VEHICLE, help=f"as for grid (default {defaults.VEHICLE!r})")

@@ -13,7 +13,7 @@ from . import _core, defaults
 from ._core import ArgumentError
 from .console import print_optimize_summary, print_summary, progress
 
-__all__ = ["cmd_sweep", "cmd_optimize", "cmd_inspect", "cmd_plot", "cmd_report"]
+__all__ = ["cmd_sweep", "cmd_optimize", "cmd_inspect", "cmd_plot", "cmd_report", "cmd_calibrate"]
 
 def _objectives(text: str | None) -> list[tuple[str, str]] | None:
     """``mpg_gain_pct:max,rbla_mass_kg:min`` -> [(col, sense), ...]."""
@@ -255,3 +255,58 @@ def _save(fig: Any, out: Path) -> None:
     with atomic(out) as tmp, warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=r"Glyph .* missing from", category=UserWarning)
         fig.savefig(tmp, dpi=120)
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    """``rbla-sweep calibrate``: fit, print, write the vehicle TOML (and --compare)."""
+    from .calibration import FIGURES, calibrate, compare
+    from .console import json_line
+
+    if args.figures is not None and not args.from_test_car:
+        raise ArgumentError("--figures: picks a test car's figures; give --from-test-car with it")
+    if args.from_test_car and args.trace:
+        raise ArgumentError("--from-test-car: fits the test car's figures; give it or --trace, not both")
+    figures: Any = None
+    if args.from_test_car:
+        figures = True if args.figures is None else [f.strip() for f in args.figures.split(",") if f.strip()]
+        if figures == []:
+            raise ArgumentError(f"--figures: empty; give some of {', '.join(FIGURES)}")
+    prior = None if args.prior is None else _number("prior", args.prior)
+    n = _count_arg("n", args.n)
+    out = Path(args.out)
+    if out.suffix != ".toml":
+        raise ArgumentError(f"--out: a vehicle file ends in .toml (got {str(out)!r:.80})")
+    cal = calibrate(args.vehicle, traces=args.trace, columns=args.columns, figures=figures, prior=prior)
+    compared = compare(cal, n) if args.compare else None
+    cal.write(out)
+    if args.json:
+        print(json_line({**cal.summary(), "out": str(out), **({"compare": compared} if args.compare else {})}))
+    elif not args.quiet:
+        _print_calibration(cal, out, compared)
+    return 0
+
+
+def _print_calibration(cal: Any, out: Path, compared: dict[str, Any] | None) -> None:
+    print(f"{cal.start['name']}: fitted to {len(cal.measurements)} measurement(s) in {cal.evaluations} evaluations "
+          f"(prior {cal.prior:g})")
+    print(f"  {'parameter':26s} {'start':>11s} {'fitted':>11s}   range")
+    for p in cal.parameters:
+        flag = f"  pinned at its {p['at_bound']} bound" if p["at_bound"] else ""
+        print(f"  {p['name']:26s} {p['start']:11.5g} {p['fitted']:11.5g}   {p['lo']:g} .. {p['hi']:g}{flag}")
+    left = any("left_out_error_pct" in m for m in cal.measurements)
+    print(f"  {'measurement':26s} {'before':>8s} {'fitted':>8s}" + ("  fitted on the others" if left else "")
+          + "   (predicted / measured - 1)")
+    for m in cal.measurements:
+        other = f"  {m['left_out_error_pct']:+8.2f}%" if "left_out_error_pct" in m else ""
+        print(f"  {m['name'] + ' (' + m['quantity'] + ')':26s} {m['start_error_pct']:+7.2f}% {m['error_pct']:+7.2f}%{other}")
+    if compared is not None:
+        print("  the default grid's best fuel_saved_pct design, under the fleet's calibration and under its own:")
+        for label, what in (("fleet", "the fleet's calibration"), ("own", "its own calibration")):
+            r = compared[label]
+            if r is None:
+                print(f"    picked under {what}: no design saves fuel")
+                continue
+            d = r["design"]
+            print(f"    picked under {what}: {d['spring_type']} ({', '.join(f'{k} {v:.4g}' if isinstance(v, float) else f'{k} {v}' for k, v in d.items() if k != 'spring_type')})")
+            print(f"      fuel saved {r['fuel_saved_pct_fleet']:.2f} % under the fleet's, {r['fuel_saved_pct_own']:.2f} % under its own")
+    print(f"wrote {out} (use it as --vehicle {out})")

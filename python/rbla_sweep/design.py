@@ -93,6 +93,13 @@ THESIS_DESIGN: Mapping[str, Any] = MappingProxyType({
 })
 
 
+def row_design(row: Mapping[str, Any]) -> dict[str, Any]:
+    """The design of a run's row (a mapping of its columns): its spring type and the type's
+    parameters, as :func:`evaluate_design` takes it."""
+    t = row["spring_type"]
+    return {"spring_type": t, **{k: row[k] for k in _core.spring_parameters(t)}}
+
+
 def design_parameters(design: ExtensionDesign | Mapping[str, Any]) -> dict[str, Any]:
     """A design's spring type and full parameters: an ExtensionDesign, or a dict with
     ``spring_type`` (default extension) and any parameters, the rest from that type's

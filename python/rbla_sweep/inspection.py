@@ -17,7 +17,7 @@ import polars as pl
 from . import _core, defaults
 from ._core import ArgumentError
 from .cycles import Cycle, resolve
-from .design import ExtensionDesign, design_parameters, evaluate_design
+from .design import ExtensionDesign, design_parameters, evaluate_design, row_design
 from .fatigue import ANNUAL_KM, check_annual_km, life
 from .io import check_complete, read_metadata
 from .problem import problem_of
@@ -124,9 +124,7 @@ def _from_folder(folder: Path, design_id: int) -> tuple[dict[str, Any], dict[str
         rows = pl.scan_parquet(p).filter(pl.col("design_id") == design_id).collect()
         if rows.height:
             meta = read_metadata(p)
-            row = rows.row(0, named=True)
-            t = row["spring_type"]
-            params = {"spring_type": t, **{k: row[k] for k in _core.spring_parameters(t)}}
+            params = row_design(rows.row(0, named=True))
             model = meta.get("model", {})
             records = meta.get("cycle_records")
             cycle = Cycle.from_record(records[0]) if isinstance(records, list) and records else meta.get("cycle")

@@ -26,17 +26,10 @@ from ._core import ArgumentError
 from .cycles import Cycle
 from .values import user_file
 
-__all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "error_text", "resolve_test_car",
-           "measured_trace",
-           "TRANSMISSIONS", "MEASURED", "TRACES", "TRACE_CAR"]
+__all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "error_text", "resolve_test_car", "test_car_row",
+           "TRANSMISSIONS", "MEASURED"]
 
 FILE = "data/vehicles/epa_test_cars_2022.csv"
-# ANL's 2018 Camry XLE on the dynamometer (data/measured/PROVENANCE.md): trace → file
-TRACES = {"hot_udds": "61811012_hot_udds.csv", "hwfet_x2": "61811013_hwfet_x2.csv"}
-TRACE_COLUMNS = {"Time[s]": "time_s", "Dyno_Spd[mph]": "speed_mph"}
-# the traces carry no road load: the MY2022 Camry XLE/XSE row at 3,625 lb, the nearest
-# stated one (same platform and powertrain family; PROVENANCE.md)
-TRACE_CAR = "testcar:520"
 # EPA transmission codes (PROVENANCE.md): automatic, semi-automatic, automated manual,
 # manual, continuously variable
 TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
@@ -47,8 +40,8 @@ MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg", "f
 WARM = ("udds", "hwfet", "us06")
 BAG1_S = 505.0
 
-N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP, J_PER_KWH, L_PER_GAL = (
-    _core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB", "W_PER_HP", "J_PER_KWH", "L_PER_GAL"))  # units.rs
+N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP = (
+    _core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB", "W_PER_HP"))  # units.rs
 _NUMBERS = ("test_weight_lb", "target_a_lbf", "target_b_lbf_per_mph", "target_c_lbf_per_mph2", "displacement_l",
             "rated_hp", "gears", "n_v_ratio")
 # the most distinct names a misspelt car is matched against by similarity (a second here)
@@ -204,6 +197,11 @@ def error_text(errors: pl.DataFrame) -> str:
 def resolve_test_car(spec: str) -> dict[str, Any]:
     """``testcar:ROW`` (a row of the shipped file, from 0) or ``testcar:FILE.csv:ROW``, or
     ``testcar:MAKE MODEL`` (the first row whose make and model match, case-insensitive)."""
+    return test_car_vehicle(test_car_row(spec))
+
+
+def test_car_row(spec: str) -> dict[str, Any]:
+    """The Test Car List row ``spec`` names (as :func:`resolve_test_car` takes it)."""
     rest = spec.removeprefix("testcar:")
     path, _, key = rest.rpartition(":") if rest.count(":") else ("", "", rest)
     if path:
@@ -220,7 +218,7 @@ def resolve_test_car(spec: str) -> dict[str, Any]:
     if key.isascii() and key.isdigit():  # a row number in ASCII digits ('²' and '٣' are names)
         if int(key) >= cars.height:
             raise ArgumentError(f"vehicle {spec!r}: row {key} is beyond the file's {cars.height} rows")
-        return test_car_vehicle(cars.row(int(key), named=True))
+        return cars.row(int(key), named=True)
     match = cars.filter((pl.col("make") + " " + pl.col("model")).str.to_lowercase() == key.lower())
     if match.height == 0:
         names = (cars["make"] + " " + cars["model"]).drop_nulls().unique(maintain_order=True)
@@ -229,23 +227,9 @@ def resolve_test_car(spec: str) -> dict[str, Any]:
             near = difflib.get_close_matches(key.upper(), names, n=5)
         hint = f"; did you mean {', '.join(repr(n) for n in near)}?" if near else ""
         raise ArgumentError(f"vehicle {spec!r}: no car {key!r} in the list{hint} (rbla-sweep vehicles --test-cars lists them)")
-    return test_car_vehicle(match.row(0, named=True))
-
-
-def measured_trace(name: str) -> tuple[Cycle, np.ndarray]:
-    """One of the Camry's :data:`TRACES`: its speed trace as a cycle, and the fuel it
-    burned in each step (step i from sample i to i + 1, the flow's trapezoid), J of the
-    certification fuel (33.7 kWh per gallon, as the model counts it)."""
-    if name not in TRACES:
-        raise ArgumentError(f"trace {name!r}: unknown; known: {', '.join(TRACES)}")
-    with resources.as_file(resources.files("rbla_sweep").joinpath(f"data/measured/{TRACES[name]}")) as path:
-        cycle = Cycle.from_csv(path, columns=TRACE_COLUMNS)
-        flow = pl.read_csv(path)["Eng_FuelFlow_Direct_DI[ccps]"].to_numpy()  # cm³/s
-    j_per_cm3 = _core.vehicle_preset("midsize-sedan")["fuel_kwh_per_gal"] * J_PER_KWH / (L_PER_GAL * 1e3)
-    step_j = 0.5 * (flow[1:] + flow[:-1]) * np.diff(cycle.time_s) * j_per_cm3
-    return Cycle(name, cycle.time_s, cycle.speed_mps, cycle.grade_rad), step_j
+    return match.row(0, named=True)
 
 
 # named for what they return, not tests: pytest must not collect them where they are imported
-for _f in (test_cars, test_car_vehicle, test_car_errors):
+for _f in (test_cars, test_car_vehicle, test_car_errors, test_car_row):
     _f.__test__ = False  # type: ignore[attr-defined]

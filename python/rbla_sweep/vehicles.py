@@ -118,13 +118,16 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
         if not isinstance(preset, str):
             raise ArgumentError(f"vehicle.preset: must be a preset name (got {preset!r:.40})")
         base = vehicle(preset)
-        unknown = set(v) - set(base) - {"preset", "name"}
+        unknown = set(v) - set(base) - {"preset", "name", "calibration"}
         if unknown:
             raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(base)}")
         if "name" in v and not isinstance(v["name"], str):
             raise ArgumentError(f"vehicle.name: must be a string (got {v['name']!r:.40})")
+        if "calibration" in v and not isinstance(v["calibration"], Mapping):
+            raise ArgumentError(f"vehicle.calibration: must be a table, the record rbla-sweep calibrate writes "
+                                f"(got {v['calibration']!r:.40})")
         for k, x in v.items():
-            if k not in ("preset", "name"):
+            if k not in ("preset", "name", "calibration"):
                 _check_field(k, x)
         return {**base, "name": "custom", **{k: x for k, x in v.items() if k != "preset"}}
     raise ArgumentError(f"vehicle: expected a preset name, a .toml path or a dict (got {v!r})")
@@ -144,8 +147,9 @@ def run_cycles(vehicle: Mapping[str, Any], cycle: Any) -> tuple[Any, str]:
 
 def load_vehicle(path: str | Path) -> dict[str, Any]:
     """A user vehicle from TOML: ``name``, optionally ``preset`` (the preset it modifies,
-    default thesis-sedan), ``duty_cycles`` (the cycles a run uses when none is given) and
-    any vehicle keys (see ``rbla-sweep vehicles --keys``)."""
+    default thesis-sedan), ``duty_cycles`` (the cycles a run uses when none is given), any
+    vehicle keys (see ``rbla-sweep vehicles --keys``) and a ``[calibration]`` table (the
+    record of ``rbla-sweep calibrate``: kept, not used by the model)."""
     raw = read_toml(Path(path))
     d = resolve_vehicle({**raw, "name": raw.get("name", Path(path).stem)})
     _core.thesis_mpg(d, 0.0, 1.0, 0.0)  # validates every key in the core (names the field)

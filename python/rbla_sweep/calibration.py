@@ -1,0 +1,479 @@
+"""Calibration to one vehicle's own measurements: the fuel model's engine and driveline
+parameters fitted to what that vehicle burned, so that it predicts the cycles it was not
+measured on (``rbla-sweep calibrate``, :func:`calibrate`).
+
+Two kinds of measurement:
+
+- **traces**: a CSV per test with time, speed and fuel flow per sample (:func:`read_trace`;
+  ANL D3's column names are recognised), each run as its own cycle at its own step;
+- **test figures**: a Test Car List row's own measured mpg (:data:`FIGURES`: FTP-75's bags
+  1-3, HWFET, US06), each on its own cycle (bag 1 from a cold start).
+
+The fit. The parameters are those the fleet's calibration fits (:data:`RANGES`, the
+physical ranges ``examples/fit_fuel.py`` holds them to; the engine's inertia per litre of the
+vehicle's displacement; each range widened to take in the vehicle's own starting value, so a
+preset's stated value is never outside), and FTP-75 bag 1's cold-start friction where a cold
+bag is measured. The speed thresholds (fuel cut, converter lock-up) change the fuel in
+steps, not smoothly, and are held. scipy's ``least_squares`` (bounded trust region, from the
+vehicle's own values) minimises the sum of squares of:
+
+- per trace: log(predicted / measured total fuel), weight 1, and its curve: in each 10 s
+  window, (predicted − measured fuel) over the trace's mean window fuel, weighed so that
+  their root mean square counts :data:`CURVE_WEIGHT` (0.1) as much (a curve 10 % off in each
+  window weighs as a total 1 % off);
+- per figure: log(predicted / measured mpg), weight 1;
+- a prior holding each parameter to its starting value (the fleet's calibration for a
+  test car): w × (x − x₀) / (its range). A trace has a curve of a hundred windows and pins
+  the engine down; a handful of figures do not, so w (``prior``) is :data:`PRIOR` by kind,
+  0.05 for traces and 1.5 for figures, but for the parameters a car's figures do tell
+  apart (:data:`FREE`: the cold start's friction, which only bag 1 sees, and the accessory
+  load, a car's own in watts on every cycle), held at 0.05 (chosen on the shipped data,
+  README "Calibrating to a vehicle": with every parameter at 0.05, a fit on a car's bags
+  and HWFET predicted its US06 worse than the fleet's calibration by over 2 points in 16 %
+  of the cars).
+
+The result is a vehicle TOML every command takes (``--vehicle car.toml``), with the data's
+hashes, the fitted values and their ranges, and each measurement's error in its
+``[calibration]`` table; the same inputs write the same file, byte for byte.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import polars as pl
+
+from . import _core
+from ._core import ArgumentError
+from .cycles import Cycle
+from .values import read_user_text
+
+__all__ = ["calibrate", "Calibration", "Measurement", "read_trace", "figure_measurements", "RANGES", "FIGURES",
+           "PRIOR", "FREE", "COLD_MAX", "parse_columns", "compare",
+           "shipped_trace", "TRACES", "TRACE_CAR"]
+
+# (name, lower bound, upper bound): physical ranges, not fitting conveniences (the fleet's
+# calibration, examples/fit_fuel.py, holds its one set of values to the same)
+RANGES: list[tuple[str, float, float]] = [
+    ("marginal_efficiency", 0.35, 0.45),        # Willans slope of spark-ignition engines
+    ("friction_mep_pa", 50e3, 300e3),           # friction + pumping at zero speed
+    ("friction_power_exponent", 0.0, 1.0),
+    ("enrichment_per_mpa", 0.0, 0.5),
+    ("engine_inertia_kgm2_per_l", 0.0, 0.12),   # engine, flywheel and converter
+    ("shift_rpm", 700.0, 1600.0),
+    ("manual_shift_rpm", 700.0, 2500.0),        # a driver upshifts later than a controller
+    ("shift_rpm_per_power", 0.0, 3000.0),
+    ("shift_rpm_per_mps2", 0.0, 2000.0),
+    ("launch_rpm", 900.0, 2000.0),
+    ("open_converter_efficiency", 0.8, 1.0),
+    ("accessory_w", 200.0, 800.0),              # electrical load with the air conditioning off
+    ("drivetrain_efficiency", 0.85, 0.98),      # gear meshes under load
+]
+COLD_MAX = 5.0  # a cold engine's friction at most six times the warm one's
+# the prior's weight by kind of measurement (module text)
+PRIOR = {"trace": 0.05, "figure": 1.5}
+FREE: dict[str, float] = {"accessory_w": 0.05, "cold_friction_factor": 0.05}
+CURVE_WEIGHT = 0.1
+WINDOW_S = 10.0
+# the fit's evaluations at most, per parameter
+MAX_EVALUATIONS_PER_PARAMETER = 100
+# the density a flow in g/s is read at, g/cm³: US certification gasoline (E10) is about
+# 0.74-0.75; assumed, as no trace states its fuel's (a diesel's trace: give cm³/s)
+GASOLINE_G_PER_CM3 = 0.743
+# a measured total more than this factor from the model's start is taken for wrong units
+UNITS_FACTOR = 2.0
+# a trace that asks more than this share of the engine's rated power at the wheels (through
+# the driveline) cannot be driven by the vehicle
+POWER_MARGIN = 1.05
+
+J_PER_KWH, L_PER_GAL = _core.UNITS["J_PER_KWH"], _core.UNITS["L_PER_GAL"]  # units.rs
+# ANL's 2018 Camry XLE on the dynamometer (data/measured/PROVENANCE.md): trace → file
+TRACES = {"hot_udds": "61811012_hot_udds.csv", "hwfet_x2": "61811013_hwfet_x2.csv"}
+# the traces carry no road load: the MY2022 Camry XLE/XSE row at 3,625 lb, the nearest
+# stated one (same platform and powertrain family; PROVENANCE.md)
+TRACE_CAR = "testcar:520"
+# the roles of a trace's columns, and ANL D3's own names for them
+ROLES = ("time_s", "speed_mps", "speed_kmh", "speed_mph", "fuel_ccps", "fuel_gps")
+_D3 = [(re.compile(r"^Time\[s\]$"), "time_s"), (re.compile(r"^Dyno_Spd\[mph\]$"), "speed_mph"),
+       (re.compile(r"^Eng_FuelFlow\w*\[ccps\]$"), "fuel_ccps"), (re.compile(r"^Eng_FuelFlow\w*\[gps\]$"), "fuel_gps")]
+
+# a Test Car List row's measured figures: name → (its column, its cycle's source)
+FIGURES: dict[str, str] = {"bag1": "ftp_bag1_mpg", "bag2": "ftp_bag2_mpg", "bag3": "ftp_bag3_mpg",
+                           "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
+# FTP-75's bags in its shipped trace (cycles/PROVENANCE.md): bag 1 from a cold start, bag 2
+# the stabilised phase, bag 3 bag 1's trace again on a hot engine
+_BAGS_S = {"bag1": (0.0, 505.0, True), "bag2": (505.0, 1369.0, False), "bag3": (1369.0, 1874.0, False)}
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """One measured test: its cycle and what the vehicle burned on it, as fuel per step (a
+    trace, cm³ from sample i to i + 1) or as mpg (a figure), and where it comes from (a
+    file's SHA-256, or a test car's column)."""
+
+    name: str
+    kind: str  # "trace" | "figure"
+    cycle: Cycle
+    source: dict[str, Any]
+    step_fuel_cm3: np.ndarray | None = None
+    mpg: float | None = None
+
+    def step_fuel_j(self, vehicle: Mapping[str, Any]) -> np.ndarray:
+        """A trace's fuel per step in J of the vehicle's fuel (its ``fuel_kwh_per_gal``)."""
+        return self.step_fuel_cm3 * vehicle["fuel_kwh_per_gal"] * J_PER_KWH / (L_PER_GAL * 1e3)
+
+    def error_pct(self, vehicle: Mapping[str, Any]) -> float:
+        """Predicted over measured − 1, %: total fuel for a trace, mpg for a figure."""
+        if self.kind == "trace":
+            predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, False)["fuel_j"]
+            return 100 * (predicted / float(self.step_fuel_j(vehicle).sum()) - 1)
+        return 100 * (_core.baseline(dict(vehicle), self.cycle.arrays(), None, False)["mpg"] / self.mpg - 1)
+
+    def residuals(self, vehicle: Mapping[str, Any]) -> np.ndarray:
+        """The fit's residuals of this measurement (module text)."""
+        if self.kind == "figure":
+            return np.array([math.log(_core.baseline(dict(vehicle), self.cycle.arrays(), None, False)["mpg"] / self.mpg)])
+        predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, True)["step_fuel_j"]
+        measured = self.step_fuel_j(vehicle)
+        windows = _windows(self.cycle.time_s)
+        p, m = np.add.reduceat(predicted, windows), np.add.reduceat(measured, windows)
+        curve = CURVE_WEIGHT * (p - m) / m.mean() / math.sqrt(len(m))
+        return np.concatenate([[math.log(predicted.sum() / measured.sum())], curve])
+
+
+def _windows(time_s: np.ndarray) -> np.ndarray:
+    """The first step of each :data:`WINDOW_S` window of a trace's steps."""
+    k = np.floor((time_s[:-1] - time_s[0]) / WINDOW_S).astype(np.int64)
+    return np.flatnonzero(np.r_[True, k[1:] != k[:-1]])
+
+
+def parse_columns(text: str | Mapping[str, str] | None) -> dict[str, str] | None:
+    """``'Time[s]=time_s,Dyno_Spd[mph]=speed_mph,...'`` (or a mapping) as a mapping of a
+    file's column names to :data:`ROLES`."""
+    if text is None:
+        return None
+    if isinstance(text, Mapping):
+        pairs = list(text.items())
+    elif isinstance(text, str):
+        items = [item for item in text.split(",") if item.strip()]
+        bare = next((item for item in items if "=" not in item), None)
+        if bare is not None:
+            raise ArgumentError(f"columns: each item is FILE_COLUMN=ROLE (got {bare.strip()!r:.60})")
+        pairs = [item.rpartition("=")[::2] for item in items]
+    else:
+        raise ArgumentError(f"columns: a mapping or FILE_COLUMN=ROLE,... (got {text!r:.60})")
+    out = {}
+    for name, role in pairs:
+        if not isinstance(name, str) or not isinstance(role, str) or not name.strip():
+            raise ArgumentError(f"columns: each item is FILE_COLUMN=ROLE (got {name!r:.40}={role!r:.40})")
+        if role.strip() not in ROLES:
+            raise ArgumentError(f"columns: role {role.strip()!r:.40} of {name.strip()!r:.40} is not one of {', '.join(ROLES)}")
+        out[name.strip()] = role.strip()
+    return out
+
+
+def read_trace(path: str | Path, columns: str | Mapping[str, str] | None = None) -> Measurement:
+    """A measured trace from a CSV: time, speed and fuel flow per sample. ``columns`` maps
+    the file's column names to :data:`ROLES` (``time_s``, one of ``speed_mps|speed_kmh|
+    speed_mph``, one of ``fuel_ccps`` (cm³/s) or ``fuel_gps`` (g/s)); ANL D3's names are
+    recognised without it. The fuel per step is the flow's trapezoid."""
+    p = Path(path)
+    text = read_user_text(p, "trace", ArgumentError)
+    try:
+        names = pl.read_csv(io.StringIO(text), n_rows=0, infer_schema_length=0).columns
+    except pl.exceptions.PolarsError as e:
+        raise ArgumentError(f"trace {str(p)!r}: not a CSV with a header ({str(e)[:120]})") from None
+    given = parse_columns(columns) or {}
+    roles = dict(given)
+    for name in names:  # D3's names where the user gave none for that role
+        for pattern, role in _D3:
+            if pattern.match(name) and role not in roles.values() and name not in roles:
+                roles[name] = role
+    for name in roles:
+        if name not in names:
+            raise ArgumentError(f"trace {str(p)!r}: no column {name!r} (its columns: {', '.join(names)[:200]})")
+    for need, options in (("time", ("time_s",)), ("speed", ("speed_mps", "speed_kmh", "speed_mph")),
+                          ("fuel flow", ("fuel_ccps", "fuel_gps"))):
+        found = [n for n, r in roles.items() if r in options]
+        if len(found) != 1:
+            what = "no" if not found else "more than one"
+            raise ArgumentError(f"trace {str(p)!r}: {what} {need} column ({' or '.join(options)}); map the file's "
+                                f"with --columns NAME={options[0]},... (its columns: {', '.join(names)[:200]})")
+    fuel_col, fuel_role = next((n, r) for n, r in roles.items() if r.startswith("fuel_"))
+    cycle = Cycle.from_csv(p, columns={n: r for n, r in roles.items() if not r.startswith("fuel_")})
+    try:
+        flow = pl.read_csv(io.StringIO(text), columns=[fuel_col], schema_overrides={fuel_col: pl.Float64})[fuel_col]
+    except pl.exceptions.PolarsError as e:
+        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} is not numbers ({str(e)[:120]})") from None
+    if flow.len() != cycle.time_s.size or flow.null_count() or not np.all(np.isfinite(flow.to_numpy())):
+        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} must hold a finite number on every row")
+    q = flow.to_numpy()
+    if np.any(q < 0):
+        i = int(np.argmax(q < 0))
+        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} is negative ({q[i]:g}) at row {i + 2}")
+    cm3 = q if fuel_role == "fuel_ccps" else q / GASOLINE_G_PER_CM3
+    step = 0.5 * (cm3[1:] + cm3[:-1]) * np.diff(cycle.time_s)
+    if step.sum() <= 0:
+        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} sums to no fuel")
+    source = {"file": p.name, "sha256": hashlib.sha256(text.encode()).hexdigest(), "columns": dict(sorted(roles.items()))}
+    return Measurement(cycle.name, "trace", cycle, source, step_fuel_cm3=step)
+
+
+def shipped_trace(name: str) -> Measurement:
+    """One of the Camry's :data:`TRACES`, as :func:`read_trace` reads it, named by its key."""
+    if name not in TRACES:
+        raise ArgumentError(f"trace {name!r}: unknown; known: {', '.join(TRACES)}")
+    with resources.as_file(resources.files("rbla_sweep").joinpath(f"data/measured/{TRACES[name]}")) as path:
+        trace = read_trace(path)
+    return replace(trace, name=name, cycle=Cycle(name, trace.cycle.time_s, trace.cycle.speed_mps, trace.cycle.grade_rad))
+
+
+def _bag(name: str) -> Cycle:
+    ftp = Cycle.builtin("ftp75")
+    a, b, cold = _BAGS_S[name]
+    i, j = int(np.searchsorted(ftp.time_s, a)), int(np.searchsorted(ftp.time_s, b)) + 1
+    return Cycle.from_arrays(f"ftp75_{name}", ftp.time_s[i:j] - ftp.time_s[i], ftp.speed_mps[i:j], ftp.grade_rad[i:j],
+                             cold_start=cold)
+
+
+def figure_cycle(name: str) -> Cycle:
+    """The cycle a test figure was measured on."""
+    return _bag(name) if name in _BAGS_S else Cycle.builtin(name)
+
+
+def figure_measurements(row: Mapping[str, Any], figures: Sequence[str] | None = None) -> list[Measurement]:
+    """A Test Car List row's measured figures (``figures``, of :data:`FIGURES`; default every
+    one the row has)."""
+    car = f"{row.get('make', '?')} {row.get('model', '?')} ({row.get('test_vehicle_id', '?')})"
+    unknown = [f for f in figures or () if f not in FIGURES]
+    if unknown:
+        raise ArgumentError(f"figures: {unknown[0]!r:.40} is not a test figure; known: {', '.join(FIGURES)}")
+    out = []
+    for name in figures or FIGURES:
+        x = row.get(FIGURES[name])
+        if not (isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and x > 0):
+            if figures:
+                raise ArgumentError(f"figures: test car {car} has no {name} figure ({FIGURES[name]} is {x!r:.20})")
+            continue
+        out.append(Measurement(name, "figure", figure_cycle(name), {"test_car": car, "column": FIGURES[name]},
+                               mpg=float(x)))
+    if not out:
+        raise ArgumentError(f"figures: test car {car} has no measured figure to fit ({', '.join(FIGURES.values())})")
+    return out
+
+
+def parameters(vehicle: Mapping[str, Any], cold: bool) -> list[tuple[str, float, float]]:
+    """The vehicle fields the fit moves, each with its range (module text)."""
+    out = []
+    for name, lo, hi in RANGES:
+        if name == "manual_shift_rpm":  # the vehicle has one shift speed: its range is shift_rpm's, widened
+            continue
+        if name == "engine_inertia_kgm2_per_l":
+            name, lo, hi = "engine_inertia_kgm2", lo * vehicle["displacement_l"], hi * vehicle["displacement_l"]
+        if name == "open_converter_efficiency" and not vehicle["converter"]:
+            continue
+        x = float(vehicle[name])
+        out.append((name, min(lo, x), max(hi, x)))
+    if cold:
+        out.append(("cold_friction_factor", 0.0, max(COLD_MAX, float(vehicle["cold_friction_factor"]))))
+    return out
+
+
+@dataclass
+class Calibration:
+    """What :func:`calibrate` found: the fitted ``vehicle``, each fitted parameter
+    (``parameters``: name, start, fitted, lo, hi, at_bound), each measurement's error
+    before and after the fit and, with two or more, predicted by a fit on the others
+    (``measurements``), and how it was weighed (``prior``)."""
+
+    vehicle: dict[str, Any]
+    start: dict[str, Any]
+    parameters: list[dict[str, Any]]
+    measurements: list[dict[str, Any]]
+    prior: float
+    evaluations: int
+    record: dict[str, Any] = field(default_factory=dict)
+
+    def toml(self) -> str:
+        """The fitted vehicle as a TOML file every command takes, its ``[calibration]``
+        table the record of the fit."""
+        import tomli_w
+
+        v = {k: x for k, x in self.vehicle.items() if x is not None and k not in ("calibration",)}
+        if not v.get("duty_cycles"):
+            v.pop("duty_cycles", None)
+        body = tomli_w.dumps({**v, "calibration": self.record})
+        return (f"# {self.vehicle['name']}: its fuel model fitted to its own measurements by rbla-sweep calibrate\n"
+                f"# (rbla_sweep.calibration); use it wherever a vehicle goes: --vehicle FILE.toml\n" + body)
+
+    def write(self, path: str | Path) -> Path:
+        """Writes :meth:`toml` to ``path`` (whole or not at all), checked to read back as the
+        same vehicle."""
+        from .io import atomic
+        from .vehicles import load_vehicle
+
+        out = Path(path)
+        with atomic(out) as tmp:
+            tmp.write_text(self.toml(), encoding="utf-8")
+            back = load_vehicle(tmp)
+            same = {k: back.get(k) for k in self.vehicle if k not in ("name", "calibration")}
+            if same != {k: x for k, x in self.vehicle.items() if k not in ("name", "calibration")}:
+                raise ArgumentError(f"calibrate: {out} would not read back as the fitted vehicle")  # pragma: no cover
+        return out
+
+    def summary(self) -> dict[str, Any]:
+        return {"vehicle": self.vehicle["name"], "prior": self.prior, "evaluations": self.evaluations,
+                "parameters": self.parameters, "measurements": self.measurements}
+
+
+def _check_measurements(vehicle: Mapping[str, Any], data: Sequence[Measurement]) -> None:
+    """Refuses what the vehicle cannot drive or what is in the wrong units."""
+    seen: dict[str, str] = {}
+    for m in data:
+        key = m.source.get("sha256") or f"{m.source.get('test_car')}:{m.source.get('column')}"
+        if key in seen:
+            raise ArgumentError(f"trace {m.source.get('file', m.name)!r}: given twice (the same data as {seen[key]!r})")
+        seen[key] = m.source.get("file", m.name)
+        if m.kind != "trace":
+            continue
+        b = _core.baseline(dict(vehicle), m.cycle.arrays(), None, True)
+        power = b["step_wheel_work_j"] / np.diff(m.cycle.time_s)
+        limit = POWER_MARGIN * vehicle["rated_power_w"] * vehicle["drivetrain_efficiency"]
+        if power.max() > limit:
+            i = int(np.argmax(power))
+            raise ArgumentError(
+                f"trace {m.source['file']!r}: {vehicle['name']} cannot drive it: at t = {m.cycle.time_s[i]:g} s it needs "
+                f"{power[i] / 1e3:.0f} kW at the wheels, its engine gives {limit / 1e3:.0f} (the speed's units, or "
+                f"another vehicle?)")
+        measured = float(m.step_fuel_j(vehicle).sum())
+        ratio = measured / b["fuel_j"]
+        if not 1 / UNITS_FACTOR <= ratio <= UNITS_FACTOR:
+            km = m.cycle.distance_m / 1e3
+            raise ArgumentError(
+                f"trace {m.source['file']!r}: its measured fuel ({measured / 1e6 / km:.3g} MJ/km) is "
+                f"{ratio:.3g} times what {vehicle['name']} burns on it in the model ({b['fuel_j'] / 1e6 / km:.3g} "
+                f"MJ/km): check the units of its fuel flow and speed (--columns)")
+
+
+def _fit(vehicle: Mapping[str, Any], data: Sequence[Measurement], prior: float) -> tuple[dict[str, Any], int, np.ndarray]:
+    """The vehicle with its parameters fitted to ``data``; the evaluations; the fitted
+    values in :func:`parameters`' order."""
+    from scipy.optimize import least_squares
+
+    params = parameters(vehicle, any(m.cycle.cold_start for m in data))
+    names = [n for n, _, _ in params]
+    lo, hi = np.array([p[1] for p in params]), np.array([p[2] for p in params])
+    x0 = np.array([float(vehicle[n]) for n in names])
+    w = np.array([min(prior, FREE.get(n, prior)) for n in names])
+
+    def residuals(x: np.ndarray) -> np.ndarray:
+        v = {**vehicle, **dict(zip(names, x.tolist()))}
+        return np.concatenate([m.residuals(v) for m in data] + [w * (x - x0) / (hi - lo)])
+
+    fit = least_squares(residuals, x0, bounds=(lo, hi), x_scale=hi - lo, diff_step=1e-3,
+                        max_nfev=max(1, int(MAX_EVALUATIONS_PER_PARAMETER * len(names))))
+    if fit.status <= 0 or not np.all(np.isfinite(fit.fun)):
+        raise ArgumentError(f"calibrate: the fit did not converge in {fit.nfev} evaluations ({fit.message}); "
+                            f"the measurements may disagree with each other or with the vehicle")
+    return {**vehicle, **dict(zip(names, fit.x.tolist()))}, int(fit.nfev), fit.x
+
+
+def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = (),
+              columns: str | Mapping[str, str] | None = None, figures: Sequence[str] | bool | None = None,
+              prior: float | None = None, left_out: bool = True) -> Calibration:
+    """Fits ``vehicle``'s fuel model to its own measurements: ``traces`` (CSV files,
+    :func:`read_trace`; ``columns`` maps their column names) or, for a test car
+    (``testcar:...``), ``figures`` (True for every figure its row has, or a list of
+    :data:`FIGURES`). ``prior`` weighs the pull towards the starting values (default
+    :data:`PRIOR` by kind). With two or more measurements, each is also predicted by a fit on
+    the others (``left_out=False``: not). Returns a :class:`Calibration`; ``.write(path)``
+    writes the TOML.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> c = rs.calibrate("testcar:520", figures=["bag2", "hwfet"])  # a Camry: mpg predicted / measured - 1, %
+    >>> [(round(m["start_error_pct"], 1), round(m["error_pct"], 1)) for m in c.measurements]
+    [(-12.7, -4.4), (-11.8, -6.4)]
+    """
+    from . import defaults
+    from .measured import resolve_test_car, test_car_row
+    from .vehicles import resolve_vehicle
+
+    spec = defaults.VEHICLE if vehicle is None else vehicle
+    if figures and traces:
+        raise ArgumentError("calibrate: give traces or test figures, not both")
+    if figures:
+        if not (isinstance(spec, str) and spec.startswith("testcar:")):
+            raise ArgumentError(f"figures: the test figures are a test car's (--vehicle testcar:ROW|MAKE MODEL|FILE.csv:ROW; "
+                                f"got {str(spec)!r:.60})")
+        row = test_car_row(spec)
+        data = figure_measurements(row, None if figures is True else list(figures))
+        start = resolve_test_car(spec)
+    else:
+        if not traces:
+            raise ArgumentError("calibrate: nothing to fit: give one or more traces (--trace FILE) or, for a test car, "
+                                "its figures (--from-test-car)")
+        start = resolve_vehicle(spec)
+        data = [t if isinstance(t, Measurement) else read_trace(t, columns) for t in traces]
+    kind = data[0].kind
+    if prior is None:
+        prior = PRIOR[kind]
+    if isinstance(prior, bool) or not isinstance(prior, (int, float)) or not (math.isfinite(prior) and prior >= 0):
+        raise ArgumentError(f"prior: must be a number >= 0 (got {prior!r:.40})")
+    start = {k: x for k, x in start.items() if k != "calibration"}
+    _check_measurements(start, data)
+    fitted, evaluations, x = _fit(start, data, float(prior))
+    params = parameters(start, any(m.cycle.cold_start for m in data))
+    table = []
+    for (name, lo, hi), value in zip(params, x.tolist()):
+        at = "lower" if math.isclose(value, lo, rel_tol=1e-6, abs_tol=1e-9 * (hi - lo)) else \
+            "upper" if math.isclose(value, hi, rel_tol=1e-6, abs_tol=1e-9 * (hi - lo)) else None
+        table.append({"name": name, "start": float(start[name]), "fitted": value, "lo": lo, "hi": hi, "at_bound": at})
+    measured = []
+    for i, m in enumerate(data):
+        row = {"name": m.name, "kind": m.kind, "quantity": "fuel" if m.kind == "trace" else "mpg",
+               "start_error_pct": m.error_pct(start), "error_pct": m.error_pct(fitted)}
+        if left_out and len(data) > 1:  # predicted by a fit on the others
+            others, _, _ = _fit(start, [d for j, d in enumerate(data) if j != i], float(prior))
+            row["left_out_error_pct"] = m.error_pct(others)
+        measured.append(row)
+    fitted["name"] = f"{start['name']} (calibrated)"
+    record = {"rbla_sweep": _core.__version__, "started_from": str(spec) if not isinstance(spec, Mapping) else start["name"],
+              "prior": float(prior), "curve_weight": CURVE_WEIGHT, "window_s": WINDOW_S,
+              "data": [{**{k: v for k, v in m.source.items()}, "name": m.name, "kind": m.kind,
+                        **{k: v for k, v in r.items() if k.endswith("_pct")}} for m, r in zip(data, measured)],
+              "parameters": {p["name"]: {k: v for k, v in p.items() if k != "name" and v is not None} for p in table}}
+    return Calibration(fitted, start, table, measured, float(prior), evaluations, record)
+
+
+def compare(cal: Calibration, n: float = 2e5, cycle: Any = None) -> dict[str, Any]:
+    """What the calibration changes in the answer: the best ``fuel_saved_pct`` design of
+    the default grid of about ``n`` designs under the fleet's calibration (the vehicle as it
+    started) and under its own, each design's ``fuel_saved_pct`` under both (on the
+    vehicle's duty cycles, else the default cycle, or ``cycle``)."""
+    from .design import evaluate_design, row_design
+    from .sweep import grid
+
+    vehicles = {"fleet": cal.start, "own": cal.vehicle}
+    given = {} if cycle is None else {"cycle": cycle}
+    out: dict[str, Any] = {}
+    for label, veh in vehicles.items():
+        r = grid(n, vehicle=veh, keep="pareto", fatigue=False, **given)
+        front = r.pareto.filter(pl.col("fuel_saved_pct").is_not_nan())
+        if front.height == 0:
+            out[label] = None
+            continue
+        design = row_design(front.sort("fuel_saved_pct", descending=True).row(0, named=True))
+        out[label] = {"design": design, **{f"fuel_saved_pct_{k}": float(evaluate_design(design, vehicle=v, **given)["fuel_saved_pct"])
+                                           for k, v in vehicles.items()}}
+    return out

@@ -222,3 +222,11 @@ def test_the_test_figure_route_over_the_shipped_cars_meets_the_issue_bounds():
     median, p90 = float(own[own.index("|error|") + 1]), float(own[own.index("percentile") + 1])
     worse = float(next(x for x in lines if "worse than" in x).split()[-5])
     assert median <= 3.0 and p90 <= 7.0 and worse <= 5.0, r.stdout
+
+
+def test_a_hostile_trace_name_is_printed_as_text(tmp_path):
+    name = "trace\x1b[31mred.csv"
+    f = _synthetic(tmp_path, {**resolve_vehicle(TRACE_CAR), "friction_mep_pa": 95e3}, name)
+    r = _cli("calibrate", "--vehicle", TRACE_CAR, "--trace", str(f), "--out", "car.toml", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "\x1b" not in r.stdout and "trace\\x1b[31mred" in r.stdout

@@ -7,6 +7,7 @@ import sys
 from . import __version__, _core, defaults
 from ._core import ArgumentError, RblaError
 from .commands import cmd_calibrate, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
+from .console import printable
 from .cycles import cycles
 from .design import THESIS_DESIGN, evaluate_design
 from .problem import MODELS, STRESS_MODELS
@@ -246,12 +247,6 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def _printable(text: str) -> str:
-    """A message as one line a terminal shows as it is: control characters (escape
-    sequences from a hostile file name or header) escaped, newlines too."""
-    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
-
-
 class Terminated(BaseException):
     """SIGTERM, raised where the run is (as Ctrl-C is) so that it cleans up the same way."""
 
@@ -272,7 +267,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args))
     except RblaError as e:
-        print(f"rbla-sweep: error: {_printable(str(e))}", file=sys.stderr)
+        print(f"rbla-sweep: error: {printable(str(e))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("rbla-sweep: interrupted", file=sys.stderr)
@@ -287,7 +282,7 @@ def main(argv: list[str] | None = None) -> int:
         return 141
     except OSError as e:  # a full disk, a read-only folder, a directory where a file goes
         where = f" {e.filename}" if getattr(e, "filename", None) else ""
-        print(f"rbla-sweep: error: cannot write{_printable(str(where))}: {e.strerror or e}", file=sys.stderr)
+        print(f"rbla-sweep: error: cannot write{printable(str(where))}: {e.strerror or e}", file=sys.stderr)
         return 2
 
 

@@ -287,7 +287,9 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
 
 
 def _print_calibration(cal: Any, out: Path, compared: dict[str, Any] | None) -> None:
-    print(f"{cal.start['name']}: fitted to {len(cal.measurements)} measurement(s) in {cal.evaluations} evaluations "
+    from .console import printable
+
+    print(f"{printable(cal.start['name'])}: fitted to {len(cal.measurements)} measurement(s) in {cal.evaluations} evaluations "
           f"(prior {cal.prior:g})")
     print(f"  {'parameter':26s} {'start':>11s} {'fitted':>11s}   range")
     for p in cal.parameters:
@@ -298,7 +300,7 @@ def _print_calibration(cal: Any, out: Path, compared: dict[str, Any] | None) -> 
           + "   (predicted / measured - 1)")
     for m in cal.measurements:
         other = f"  {m['left_out_error_pct']:+8.2f}%" if "left_out_error_pct" in m else ""
-        print(f"  {m['name'] + ' (' + m['quantity'] + ')':26s} {m['start_error_pct']:+7.2f}% {m['error_pct']:+7.2f}%{other}")
+        print(f"  {printable(m['name']) + ' (' + m['quantity'] + ')':26s} {m['start_error_pct']:+7.2f}% {m['error_pct']:+7.2f}%{other}")
     if compared is not None:
         print("  the default grid's best fuel_saved_pct design, under the fleet's calibration and under its own:")
         for label, what in (("fleet", "the fleet's calibration"), ("own", "its own calibration")):
@@ -309,4 +311,4 @@ def _print_calibration(cal: Any, out: Path, compared: dict[str, Any] | None) -> 
             d = r["design"]
             print(f"    picked under {what}: {d['spring_type']} ({', '.join(f'{k} {v:.4g}' if isinstance(v, float) else f'{k} {v}' for k, v in d.items() if k != 'spring_type')})")
             print(f"      fuel saved {r['fuel_saved_pct_fleet']:.2f} % under the fleet's, {r['fuel_saved_pct_own']:.2f} % under its own")
-    print(f"wrote {out} (use it as --vehicle {out})")
+    print(f"wrote {printable(str(out))} (use it as --vehicle {printable(str(out))})")

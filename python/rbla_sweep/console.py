@@ -42,6 +42,12 @@ class progress:
             self.bar.__exit__(*exc)  # type: ignore[arg-type]
 
 
+def printable(text: str) -> str:
+    """Text as one line a terminal shows as it is: control characters (escape sequences
+    from a hostile file name or header) escaped, newlines too."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def json_line(obj: Any) -> str:
     """``obj`` as one line of valid JSON: NaN and infinities (a design that saves nothing,
     a fatigue life without damage) as null, which JSON has, where Python's json would

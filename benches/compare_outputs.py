@@ -10,7 +10,7 @@ designs/s, the tool version). Columns AFTER adds are listed, not failed. Exits 0
 folders agree, 1 with the first differences otherwise.
 
 Used to prove a refactor changes no result: run the same command on two builds, then
-compare (see the README's "Checking a change").
+compare (as docs/benchmarks.md does after each change).
 """
 
 from __future__ import annotations

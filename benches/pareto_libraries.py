@@ -27,7 +27,7 @@ def timed(f, *a, **kw):
 
 def main() -> None:
     n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
-    r = rs.sample(n, method="sobol", seed=0, model="thesis", vehicle="thesis-sedan")  # the README's figures
+    r = rs.sample(n, method="sobol", seed=0, model="thesis", vehicle="thesis-sedan")  # the figures of docs/benchmarks.md
     assert r.designs is not None
     sets = {
         "feasible rows": r.designs.filter(r.designs["feasible"]),

@@ -6,7 +6,7 @@ calibration predicting the same figure:
     python examples/calibrate_test_cars.py        # about 20 s
 
 Prints the median and 90th percentile |error| of both, and the share of cars its own fit
-predicts worse than the fleet's by over 2 points (the README's "Calibrating to a vehicle"
+predicts worse than the fleet's by over 2 points (docs/calibration.md's
 figures are this script's output).
 """
 

@@ -7,7 +7,7 @@ in tension (elastomer), at the best design's allowable.
 
     python examples/energy_density.py [N]     # N designs per type, default 20000
 
-Prints the README's table (markdown).
+Prints the table of docs/springs.md (markdown).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ beside it; then a picture of each front, fuel saved against RBLA mass:
 (a grid of the sized space is cheap, most of its designs failing a check before any cycle
 runs: 1e7 designs take about 5 s here).
 
-The README's "Heavy vehicles" table is this script's output at the defaults.
+The table of docs/heavy-vehicles.md is this script's output at the defaults.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from rbla_sweep.vehicles import DUTY_CYCLES
 
 ROOT = Path(__file__).resolve().parent.parent
 
-# published in-service fuel economy of the class, mpg (README, "Heavy vehicles")
+# published in-service fuel economy of the class, mpg (docs/heavy-vehicles.md)
 RANGES = {
     "city-bus": "2-4 (40-ft diesel transit buses)",
     "refuse-truck": "2-3 (refuse trucks in collection)",

@@ -1,6 +1,6 @@
 """Reproduce Nieman's (2014) study: the thesis sedan on UDDS, one steel extension spring on
 a drum, the thesis model (no road load, lossless gears, the mpg metric of eqs. 5.5-5.6)
-with the thesis' own checks (``--stress-model thesis``: the body shear with MODEL.md
+with the thesis' own checks (``--stress-model thesis``: the body shear with docs/model.md
 section 10's corrections against 500 MPa, 4 <= C <= 12, Table 5.1's bounds; no hook, no
 initial tension, no material size table), searched over the thesis bounds, and compared
 with the thesis' +8.4% (27.4 -> 29.7 mpg).

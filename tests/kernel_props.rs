@@ -1,4 +1,4 @@
-//! Property tests of MODEL.md section 4's invariants on the Rust kernel, over random
+//! Property tests of docs/model.md section 4's invariants on the Rust kernel, over random
 //! mechanisms and random valid cycles, and its independence of threads and batching.
 
 use proptest::prelude::*;

@@ -1,4 +1,4 @@
-"""A plain-numpy reference of the cycle kernel, written from MODEL.md section 4 line by
+"""A plain-numpy reference of the cycle kernel, written from docs/model.md section 4 line by
 line (vectorised over designs, looping over steps). The Rust kernel is held to it.
 
 Preload and hysteresis are written here in the spring's own terms (torque τ0 + κ θ,

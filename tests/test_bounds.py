@@ -89,7 +89,7 @@ def test_an_empty_front_reports_no_design():
 
 
 def _offered(cycle: rs.Cycle, vehicle: dict, mass_kg: np.ndarray, m_rb: np.ndarray, physical: bool) -> np.ndarray:
-    """Σ max(0, −F_RB,i) Δx_i, F_RB,i = m_RB a_i + F_road,i (MODEL.md section 4), in numpy."""
+    """Σ max(0, −F_RB,i) Δx_i, F_RB,i = m_RB a_i + F_road,i (docs/model.md section 4), in numpy."""
     t, v = cycle.time_s, cycle.speed_mps
     dt = np.diff(t)
     a, vbar = np.diff(v) / dt, 0.5 * (v[1:] + v[:-1])

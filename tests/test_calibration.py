@@ -64,6 +64,7 @@ def test_a_synthetic_trace_gives_back_its_vehicle(tmp_path):
     assert "left_out_error_pct" not in c.measurements[0]  # one trace: nothing to leave out
 
 
+@pytest.mark.slow
 def test_a_value_pinned_at_its_bound_is_flagged(tmp_path):
     car = resolve_vehicle(TRACE_CAR)
     truth = {**car, "friction_mep_pa": 20e3, "accessory_w": 150.0}  # both below their physical ranges
@@ -77,6 +78,7 @@ def test_a_value_pinned_at_its_bound_is_flagged(tmp_path):
     assert "pinned at its lower bound" in next(x for x in r.stdout.splitlines() if "friction_mep_pa" in x)
 
 
+@pytest.mark.slow
 def test_the_file_is_the_same_bytes_each_time_and_reads_back_as_the_vehicle(tmp_path):
     args = ["calibrate", "--vehicle", TRACE_CAR, "--trace", str(TRACE_FILES[0]), "--trace", str(TRACE_FILES[1]), "--quiet"]
     r1 = _cli(*args, "--out", "a.toml", cwd=tmp_path)
@@ -174,6 +176,7 @@ def test_test_figures_are_fitted_and_refused_where_they_are_not_a_test_cars():
         rs.calibrate("testcar:520", figures=True, prior=-1)
 
 
+@pytest.mark.slow
 def test_the_command_line_refuses_bad_input_with_status_2(tmp_path):
     for args, match in [
         (["--vehicle", "midsize-sedan"], "nothing to fit"),
@@ -191,6 +194,7 @@ def test_the_command_line_refuses_bad_input_with_status_2(tmp_path):
     assert not list(tmp_path.glob("*.toml"))  # nothing written on a refusal
 
 
+@pytest.mark.slow
 def test_json_and_compare(tmp_path):
     r = _cli("calibrate", "--vehicle", "testcar:520", "--from-test-car", "--figures", "bag2,hwfet", "--json",
              "--compare", "--n", "2e3", "--out", "car.toml", cwd=tmp_path)

@@ -53,7 +53,7 @@ def test_default_design_by_hand():
     hardware = sum(m for _, m in parts) + 2 * 3.0 + 5.0
     assert r["rbla_mass_kg"] == pytest.approx(hardware + m_spring, rel=1e-12)
     assert r["mass_kg"] == pytest.approx(veh["mass_kg"] + hardware + m_spring, rel=1e-12)
-    # J_RB (MODEL.md section 5)
+    # J_RB (docs/model.md section 5)
     (j_arb, _), (j_ala, _), (j_crb, _), (j_cla, _), (j_drum, _), (j_shaft, _) = parts
     j_spring = m_spring * d.drum_radius_m**2 / 3
     cs = j_crb + j_cla + j_drum + j_shaft + j_spring

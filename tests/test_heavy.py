@@ -11,7 +11,7 @@ from rbla_sweep.vehicles import DUTY_CYCLES, run_cycles
 from reference_fuel import reference_fuel
 
 # (vehicle, cycle): the published range of in-service fuel economy it is held to, mpg
-# (README, "Heavy vehicles": 40-ft diesel buses about 2-4 mpg, Class 4 step vans about 9-10;
+# (docs/heavy-vehicles.md: 40-ft diesel buses about 2-4 mpg, Class 4 step vans about 9-10;
 # the bus's suburban OCTA cycle and the step van's NYC composite lie outside by design of
 # the cycle, and are held to the range widened by a third)
 RANGES = {

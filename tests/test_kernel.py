@@ -1,4 +1,4 @@
-"""The Rust kernel against the numpy reference, and the invariants of MODEL.md section 4."""
+"""The Rust kernel against the numpy reference, and the invariants of docs/model.md section 4."""
 
 from __future__ import annotations
 

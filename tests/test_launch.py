@@ -1,4 +1,4 @@
-"""Pure launch: closed form (MODEL.md section 8) against the RK4 integration."""
+"""Pure launch: closed form (docs/model.md section 8) against the RK4 integration."""
 
 from __future__ import annotations
 

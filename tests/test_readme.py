@@ -1,4 +1,5 @@
-"""The README's commands are the ones CI and users run, and its examples run as written."""
+"""The README's commands are the ones CI and users run; the README's and the docs' examples
+run as written, and the docs build as a site with no broken link."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import pytest
 
 ROOT = Path(__file__).parent.parent
 README = (ROOT / "README.md").read_text()
+DOCS = {p.name: p.read_text() for p in sorted((ROOT / "docs").glob("*.md"))}
 
 
 def shell_blocks() -> list[str]:
@@ -29,10 +31,29 @@ def test_ci_runs_the_readme_test_command():
 
 
 @pytest.mark.slow
-def test_python_examples_run(tmp_path):
-    for code in re.findall(r"```python\n(.*?)```", README, flags=re.S):
+@pytest.mark.parametrize("page", ["README.md", *DOCS])
+def test_python_examples_run(tmp_path, page):
+    text = README if page == "README.md" else DOCS[page]
+    for code in re.findall(r"```python\n(.*?)```", text, flags=re.S):
         r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path)
         assert r.returncode == 0, code + r.stderr
+
+
+def test_the_readme_is_a_short_guide_linking_every_page():
+    assert len(README.splitlines()) <= 250
+    for name in DOCS:
+        if name != "index.md":
+            assert f"(docs/{name})" in README, name
+    assert "](#" not in README  # its sections moved to docs/: no link to a heading it no longer has
+
+
+@pytest.mark.slow
+def test_the_docs_build_strict(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-q", "-f", str(ROOT / "mkdocs.yml"),
+                        "-d", str(tmp_path / "site")], capture_output=True, text=True, timeout=300,
+                       env={**__import__("os").environ, "NO_MKDOCS_2_WARNING": "1"})
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "site" / "calibration" / "index.html").exists()
 
 
 @pytest.mark.slow
@@ -41,4 +62,17 @@ def test_energy_density_table_is_the_scripts_output():
     from energy_density import table
 
     for row in table(20_000):
-        assert row in README, row
+        assert row in DOCS["springs.md"], row
+
+
+def test_the_code_cites_only_documents_the_repository_holds():
+    cited = set()
+    for path in [*ROOT.glob("rust/**/*.rs"), *ROOT.glob("python/rbla_sweep/**/*.py"), *ROOT.glob("examples/*.py"),
+                 *ROOT.glob("benches/*.py"), *ROOT.glob("tests/*.py")]:
+        text = path.read_text(encoding="utf-8")
+        assert "MODEL" + ".md" not in text, f"{path}: cites the specification the repository does not hold"
+        cited |= set(re.findall(r"docs/([\w-]+\.md)", text))
+    assert "model.md" in cited
+    assert not {c for c in cited if c not in DOCS}, cited - set(DOCS)
+    sections = set(re.findall(r"^## (\d+)\. ", DOCS["model.md"], flags=re.M))
+    assert sections == {str(i) for i in range(1, 11)}

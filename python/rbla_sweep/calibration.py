@@ -28,7 +28,7 @@ vehicle's own values) minimises the sum of squares of:
   0.05 for traces and 1.5 for figures, but for the parameters a car's figures do tell
   apart (:data:`FREE`: the cold start's friction, which only bag 1 sees, and the accessory
   load, a car's own in watts on every cycle), held at 0.05 (chosen on the shipped data,
-  README "Calibrating to a vehicle": with every parameter at 0.05, a fit on a car's bags
+  docs/calibration.md: with every parameter at 0.05, a fit on a car's bags
   and HWFET predicted its US06 worse than the fleet's calibration by over 2 points in 16 %
   of the cars).
 

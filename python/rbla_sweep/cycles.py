@@ -1,4 +1,4 @@
-"""Drive cycles: the built-in regulatory traces and user CSV files (MODEL.md section 3)."""
+"""Drive cycles: the built-in regulatory traces and user CSV files (docs/model.md section 3)."""
 
 from __future__ import annotations
 

@@ -4,7 +4,7 @@ spec files and the Python API (``rs.grid``, ``rs.sample``, ``rs.optimize``,
 
 The default answers the question a user has, how much fuel a spring RBLA saves on a car:
 the physical model on a measured car. The car is the EPA Test Car List's 2022 Nissan
-Altima SR/Platinum (row 421 of the shipped file; README, "Measured cars"): a mid-size
+Altima SR/Platinum (row 421 of the shipped file; docs/measured-cars.md): a mid-size
 sedan, the class the thesis sized its design for, among the class's best sellers, at the
 class's middle test weight (3,750 lb), and one whose own measured figures the fuel model
 predicts within its fleet median error on both hot UDDS (+1.3 %) and HWFET (+1.7 %).

@@ -1,4 +1,4 @@
-"""One design end to end: geometry → mechanism (MODEL.md sections 5, 6) → cycle (section 4)
+"""One design end to end: geometry → mechanism (docs/model.md sections 5, 6) → cycle (section 4)
 → the thesis fuel-economy metric (section 7)."""
 
 from __future__ import annotations
@@ -78,7 +78,7 @@ DEFAULT_DESIGNS = MappingProxyType({t: MappingProxyType(d) for t, d in DEFAULT_D
 # extension spring of d_s 2.03 cm, D_s 8.13 cm and k 192.2 kgf/cm on a drum of r_d 2.54 cm,
 # wound x_smax 127.4 cm; axle gears d_RB 5.08 cm and d_LA 9.29 cm at R_RB 0.28 and R_LA
 # 0.16 (its ẍ_cmax 2.4 m/s² and l_s 223.8 cm follow from the rest). Its rate is the printed
-# k, so the active coils follow from k = G d⁴ / (8 D³ N_a) (MODEL.md section 10); its travel
+# k, so the active coils follow from k = G d⁴ / (8 D³ N_a) (docs/model.md section 10); its travel
 # is the printed x_smax (``travel_m``: θmax = x_smax / r_d), not a travel cut to the stress
 # limit, so its checks say how far the printed design is from feasible. The thesis names no
 # wire grade: hard-drawn A227 (every spring steel here has G = 79.3 GPa and 7850 kg/m³).

@@ -1,4 +1,4 @@
-"""A pure launch from rest (MODEL.md section 8): closed form and RK4 integration."""
+"""A pure launch from rest (docs/model.md section 8): closed form and RK4 integration."""
 
 from __future__ import annotations
 

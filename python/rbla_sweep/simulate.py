@@ -1,4 +1,4 @@
-"""Mechanisms over a drive cycle: the batched Rust kernel (MODEL.md section 4)."""
+"""Mechanisms over a drive cycle: the batched Rust kernel (docs/model.md section 4)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from .cycles import Cycle, resolve
 
 __all__ = ["simulate_mechanism", "trace_mechanism", "POLICIES", "MECHANISM"]
 
-# The kernel's description of one mechanism (MODEL.md section 2), as design dicts name it.
+# The kernel's description of one mechanism (docs/model.md section 2), as design dicts name it.
 MECHANISM = ("mass_kg", "kappa", "theta_max", "ratio_rb", "ratio_la", "inertia_rb", "inertia_la",
              "preload_nm", "release_efficiency", "rb_efficiency")
 

@@ -6,7 +6,7 @@ Two spaces (``space=`` of grid, sample, optimize, evaluate_design and inspect;
 ``--space`` on the command line):
 
 - ``"thesis"`` (the default): the ranges of :data:`rbla_sweep.TYPE_SPACES` and the bounds
-  of MODEL.md section 9, for every vehicle; the thesis study's rows bit for bit.
+  of docs/model.md section 9, for every vehicle; the thesis study's rows bit for bit.
 - ``"sized"``: from the vehicle's largest stop on the run's cycles (½ m v² of the fastest
   approach to rest, factor ``e`` against the thesis sedan's on UDDS, at least 1) and its
   wheel torque at a given deceleration (m r_w, factor ``t`` against the thesis sedan's, at
@@ -48,7 +48,7 @@ __all__ = ["SPACES", "Demand", "demand", "sized_spaces", "limits", "space_limits
 
 SPACES: tuple[str, ...] = ("thesis", "sized")
 
-# the thesis' spring package (MODEL.md section 9: 170 in), a car's unless it says otherwise
+# the thesis' spring package (docs/model.md section 9: 170 in), a car's unless it says otherwise
 PACKAGE_LENGTH_M = 4.318
 # strap travel over package length in the thesis (130 in of 170 in)
 _TRAVEL_SHARE = 3.302 / 4.318

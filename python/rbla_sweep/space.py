@@ -94,7 +94,7 @@ def _helical(spring_type: str, active_coils: Dimension, **drum: Dimension) -> di
                   active_coils=active_coils, **drum)
 
 
-# Default ranges: the thesis bounds of MODEL.md section 9 (SI) where the thesis has them
+# Default ranges: the thesis bounds of docs/model.md section 9 (SI) where the thesis has them
 # (wire capped at 12.7 mm, the largest any wire of the material table is made in); for the
 # other types ranges that span their practical sizes.
 TYPE_SPACES: dict[str, dict[str, Dimension]] = {

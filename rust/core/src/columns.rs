@@ -2,7 +2,7 @@
 //! and how it is computed) gives both the column names and their values, for a sweep's
 //! chunk and a single design alike.
 //!
-//! - [`DESIGN_COLUMNS`]: from the design alone (parameters, mechanism, figures; MODEL.md
+//! - [`DESIGN_COLUMNS`]: from the design alone (parameters, mechanism, figures; docs/model.md
 //!   sections 2, 5, 6, 9)
 //! - [`CYCLE_COLUMNS`]: per cycle, from the kernel's outcome: energies, the thesis metric
 //!   (section 7, eqs. 5.3–5.6) and the physical fuel model (sections 4 and 7)
@@ -181,14 +181,14 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome) -> 
         recovered_share: share(o.e_la_j, offered),
     };
     if let Some(table) = &cyc.fuel {
-        // lock-up loss ½ J_cs (R v̄ / r_w)² per engagement (MODEL.md section 4, losses): the
+        // lock-up loss ½ J_cs (R v̄ / r_w)² per engagement (docs/model.md section 4, losses): the
         // LA one comes out of what the spring delivers, the RB one out of the braking the
         // brakes would otherwise do
         let rw2 = v.wheel_radius_m * v.wheel_radius_m;
         let half = |r: f64, v2: f64| 0.5 * d.countershaft_inertia_kgm2 * r * r / rw2 * v2;
         let loss_la = half(d.ratio_la, o.engage_v2_la);
         let net = (o.e_la_j - loss_la).max(0.0);
-        // LA work at the wheel replaces engine work at the margin (MODEL.md section 7), the
+        // LA work at the wheel replaces engine work at the margin (docs/model.md section 7), the
         // first joules of each run of traction (fuel::LaunchMargin); the RBLA's mass costs
         // what the heavier base vehicle burns
         let per_j = table.launch_margin(net / f64::from(o.n_la_engagements.max(1)));

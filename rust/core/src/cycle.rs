@@ -1,4 +1,4 @@
-//! Drive cycles: speed traces (t_i, v_i) and the per-step quantities of MODEL.md section 3.
+//! Drive cycles: speed traces (t_i, v_i) and the per-step quantities of docs/model.md section 3.
 
 use crate::error::{Error, Result};
 
@@ -15,7 +15,7 @@ pub struct Cycle {
     pub cold_start: bool,
 }
 
-/// The step quantities of MODEL.md section 3, one entry per step i = 1..N, structure of
+/// The step quantities of docs/model.md section 3, one entry per step i = 1..N, structure of
 /// arrays so a kernel streams them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Steps {
@@ -62,7 +62,7 @@ const SPEED_COLUMNS: [(&str, f64); 3] = [
 ];
 
 impl Cycle {
-    /// Builds a cycle from arrays, checking the rules of MODEL.md section 3.
+    /// Builds a cycle from arrays, checking the rules of docs/model.md section 3.
     pub fn new(
         name: &str,
         time_s: Vec<f64>,
@@ -253,12 +253,12 @@ impl Cycle {
         self.time_s[self.time_s.len() - 1] - self.time_s[0]
     }
 
-    /// Trapezoidal distance Σ ½ (v_i + v_{i−1}) dt_i (MODEL.md section 3).
+    /// Trapezoidal distance Σ ½ (v_i + v_{i−1}) dt_i (docs/model.md section 3).
     pub fn distance_m(&self) -> f64 {
         self.steps().dx_m.iter().sum()
     }
 
-    /// The per-step quantities of MODEL.md section 3.
+    /// The per-step quantities of docs/model.md section 3.
     pub fn steps(&self) -> Steps {
         let n = self.time_s.len() - 1;
         let mut s = Steps {

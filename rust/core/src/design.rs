@@ -1,5 +1,5 @@
 //! One design, from geometry to what the kernel and the objectives need, with its
-//! feasibility checks (MODEL.md sections 5, 6 and 9).
+//! feasibility checks (docs/model.md sections 5, 6 and 9).
 
 use crate::fatigue::{rainflow, Counted};
 use crate::feasibility::{Check, Feasibility, Violations, BOUND_TOLERANCE};
@@ -104,7 +104,7 @@ impl Design {
         }
     }
 
-    /// Reduces the design to the countershaft (MODEL.md section 2) and runs the checks.
+    /// Reduces the design to the countershaft (docs/model.md section 2) and runs the checks.
     pub fn evaluate(&self, vehicle: &Vehicle, opts: &DesignOptions) -> Evaluated {
         self.evaluate_with(&self.limits(opts), vehicle, opts)
     }
@@ -157,7 +157,7 @@ impl Design {
         let peak_accel_rb = accel(t.ratio_rb, mp.inertia_rb);
         let peak_accel_la = accel(t.ratio_la, mp.inertia_la);
         let (clear_rb, clear_la) = t.clearance_margins_m(hw, lim.outer_radius_m);
-        // MODEL.md section 9: package length, the trains' clearance (beyond the gap, in
+        // docs/model.md section 9: package length, the trains' clearance (beyond the gap, in
         // units of the gap), the comfort acceleration, the trains' thesis bounds
         let mut checks = lim.checks;
         let max_length = opts.max_spring_length_m;

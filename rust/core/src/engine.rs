@@ -1,4 +1,4 @@
-//! The engine and transmission of the fuel model (MODEL.md section 7, the engine by speed
+//! The engine and transmission of the fuel model (docs/model.md section 7, the engine by speed
 //! and load): which engine speed the transmission picks for a demanded power, and what
 //! the engine burns at that speed and load.
 //!

@@ -12,7 +12,7 @@ pub enum Error {
         value: String,
         reason: String,
     },
-    /// A drive-cycle file or array that breaks the cycle rules of MODEL.md section 3.
+    /// A drive-cycle file or array that breaks the cycle rules of docs/model.md section 3.
     #[error("cycle {source_name}: {message}")]
     InvalidCycle {
         source_name: String,

@@ -1,4 +1,4 @@
-//! Feasibility (MODEL.md section 9 and the spring types' own checks, section 6): each check
+//! Feasibility (docs/model.md section 9 and the spring types' own checks, section 6): each check
 //! with its value, its limit and a signed, normalised margin.
 //!
 //! A check is one or more conditions "value ≤ limit" or "value ≥ limit". Each condition's
@@ -130,11 +130,11 @@ impl Violations {
     }
 }
 
-/// Spring index bounds 4 ≤ C ≤ 12 (MODEL.md section 9), for every space: a rule of
+/// Spring index bounds 4 ≤ C ≤ 12 (docs/model.md section 9), for every space: a rule of
 /// making coils, not a size.
 pub const SPRING_INDEX: (f64, f64) = (4.0, 12.0);
 
-/// The ranges a design's geometry is held to (MODEL.md section 9): the thesis' bounds, or
+/// The ranges a design's geometry is held to (docs/model.md section 9): the thesis' bounds, or
 /// those of a space sized to the vehicle (`rbla_sweep.sizing`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
@@ -152,7 +152,7 @@ pub struct Bounds {
 }
 
 impl Bounds {
-    /// The thesis bounds of MODEL.md section 9 (SI).
+    /// The thesis bounds of docs/model.md section 9 (SI).
     pub const THESIS: Bounds = Bounds {
         axle_gear_m: (0.0508, 0.1524),
         countershaft_gear_m: (0.0, f64::INFINITY),

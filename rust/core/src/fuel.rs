@@ -1,4 +1,4 @@
-//! The base vehicle's fuel over a cycle (MODEL.md section 7, the fuel model): wheel work
+//! The base vehicle's fuel over a cycle (docs/model.md section 7, the fuel model): wheel work
 //! from the road load and the inertia of the vehicle and its wheels, through the
 //! drivetrain (η_dt, and the torque converter or clutch while it slips at launch) to an engine whose
 //! fuel depends on its speed and load ([`crate::engine`]), fuel cut while the wheels need
@@ -174,7 +174,7 @@ impl FuelTable {
 /// of each run, where the converter slips and the engine works at light load. For a spring
 /// giving E per engagement: M(E) = Σ_runs Σ_i m_i w_i / Σ_runs Σ_i w_i with w_i the part of
 /// step i's wheel work W_i within the run's first E joules and m_i its marginal fuel
-/// (MODEL.md section 7: LA work replaces engine work at the margin). Tabulated at
+/// (docs/model.md section 7: LA work replaces engine work at the margin). Tabulated at
 /// geometric E.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LaunchMargin {

@@ -1,4 +1,4 @@
-//! A pure launch (MODEL.md section 8): a spring wound to θ0 releases through the LA train
+//! A pure launch (docs/model.md section 8): a spring wound to θ0 releases through the LA train
 //! into a vehicle at rest. Closed form (thesis eqs. 3.10–3.27, level road, no drag) and a
 //! fixed-step RK4 integration of the same launch with optional drag, rolling resistance
 //! and grade.
@@ -65,7 +65,7 @@ impl LaunchSetup {
         self.wheel_radius_m * self.wheel_radius_m * self.mass_kg + self.inertia_kgm2
     }
 
-    /// The closed form of MODEL.md section 8.
+    /// The closed form of docs/model.md section 8.
     pub fn closed_form(&self) -> Result<LaunchResult> {
         self.validate()?;
         let (rw, k, rd, r, x0) = (
@@ -89,7 +89,7 @@ impl LaunchSetup {
     /// fully released (or `steps` steps of the closed-form duration × 4 have passed).
     ///
     /// m_eff dv/dt = F_s(x) − C_rr m g cos ψ − m g sin ψ − ½ ρ C_d A v², with
-    /// F_s = R κ θ / r_w, θ = θ0 − R x / r_w (MODEL.md section 2), m_eff = m + J / r_w².
+    /// F_s = R κ θ / r_w, θ = θ0 − R x / r_w (docs/model.md section 2), m_eff = m + J / r_w².
     pub fn integrate(&self, res: &LaunchResistance, steps: usize) -> Result<LaunchResult> {
         self.validate()?;
         check_finite("crr", res.crr, false)?;

@@ -1,7 +1,7 @@
 //! rbla-core: the physics and the kernels of rbla-sweep, with no Python in them.
 //!
 //! The model is J. E. Nieman's spring regenerative brake / launch assist (MS thesis,
-//! University of Dayton, 2014) as restated in the project's MODEL.md; each module names
+//! University of Dayton, 2014) as restated in docs/model.md; each module names
 //! the section it implements.
 
 #[macro_use]

@@ -1,20 +1,20 @@
-//! Spring materials and allowable stress (MODEL.md section 6).
+//! Spring materials and allowable stress (docs/model.md section 6).
 //!
 //! Spring wire: minimum tensile strength S_ut = A / d^m (d in mm, S_ut in MPa), valid
 //! diameter ranges and relative costs from Shigley's Mechanical Engineering Design, 10th
 //! ed., Table 10-4 (stainless 302 in its three diameter pieces); moduli G = 79.3 GPa and
-//! E = 203 GPa for spring steels (MODEL.md section 6), G = 69.0 GPa and E = 193 GPa for
+//! E = 203 GPa for spring steels (docs/model.md section 6), G = 69.0 GPa and E = 193 GPa for
 //! stainless 302 (Shigley Table 10-5); density 7850 kg/m³ for steel (thesis practice,
-//! MODEL.md section 5), 7920 kg/m³ for 302. Static bending limits of torsion springs as a
+//! docs/model.md section 5), 7920 kg/m³ for 302. Static bending limits of torsion springs as a
 //! fraction of S_ut (Shigley Table 10-6): 0.78 cold-drawn carbon (A227, A228), 0.87
 //! hardened and tempered carbon and low alloy (A229, A232, A401), 0.61 austenitic stainless.
 //!
 //! Natural rubber (gum, lightly filled): typical handbook values, not a datasheet —
-//! density 1100 kg/m³ (MODEL.md section 6), a secant modulus of 1.2 MPa linearising the
+//! density 1100 kg/m³ (docs/model.md section 6), a secant modulus of 1.2 MPa linearising the
 //! tension curve up to the working strain, a static working strain of 400% (about 60% of a
 //! typical 700% elongation at break), 100% strain for long fatigue life, 15% hysteresis
 //! loss per load/unload cycle. At 400% the linearised cord stores ½ E ε² = 9.6 MJ/m³,
-//! 8.7 kJ/kg, near the 10 kJ/kg MODEL.md quotes. Users with measured data should edit this
+//! 8.7 kJ/kg, near the 10 kJ/kg docs/model.md quotes. Users with measured data should edit this
 //! table; the sweep takes the rest from it.
 
 use crate::error::{Error, Result};
@@ -203,7 +203,7 @@ impl Material {
     }
 }
 
-/// How the allowable stress is set (MODEL.md section 6).
+/// How the allowable stress is set (docs/model.md section 6).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum StressModel {
     /// The thesis' fixed endurance limit, τ ≤ 500 MPa (carried to bending by distortion

@@ -1,9 +1,9 @@
-//! Mass and inertia of the mechanism (MODEL.md section 5): steel solid cylinders for
+//! Mass and inertia of the mechanism (docs/model.md section 5): steel solid cylinders for
 //! gears, drum and countershaft; reflected inertias J_RB, J_LA; the RBLA's mass.
 
 use crate::material::STEEL_DENSITY_KGM3;
 
-/// The parts of the mechanism that are not swept, with MODEL.md section 5's defaults.
+/// The parts of the mechanism that are not swept, with docs/model.md section 5's defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hardware {
     pub gear_face_width_m: f64,
@@ -67,7 +67,7 @@ pub struct MassProperties {
 }
 
 impl Drivetrain {
-    /// d_c = d_a / R, since R = d_a / d_c (MODEL.md section 5).
+    /// d_c = d_a / R, since R = d_a / d_c (docs/model.md section 5).
     pub fn countershaft_gear_rb_m(&self) -> f64 {
         self.axle_gear_rb_m / self.ratio_rb
     }
@@ -76,7 +76,7 @@ impl Drivetrain {
     }
 
     /// Clearance of each train, (d_a + d_c)/2 − r_ax − r_env − gap (≥ 0 passes), with r_env
-    /// the radius of what the countershaft carries: the drum r_d (MODEL.md section 9), or
+    /// the radius of what the countershaft carries: the drum r_d (docs/model.md section 9), or
     /// the coils or barrel of a spring sitting on the countershaft.
     pub fn clearance_margins_m(&self, hw: &Hardware, envelope_radius_m: f64) -> (f64, f64) {
         let m = |da: f64, dc: f64| {
@@ -92,7 +92,7 @@ impl Drivetrain {
     ///
     /// J_RB = 2 J_w + 2 J_cl + J(d_a,RB) + R_RB² [J(d_c,RB) + J(d_c,LA) + J_drum + J_shaft
     ///        + J_spring,rot] + (R_RB / R_LA)² J(d_a,LA), and J_LA with RB and LA exchanged
-    /// (MODEL.md section 5; the countershaft's own inertia is added to the bracket). The
+    /// (docs/model.md section 5; the countershaft's own inertia is added to the bracket). The
     /// countershaft is `spring_width_m` (the drum's width, or the stack of springs on it)
     /// plus two gear faces long; r_d = 0 means no drum.
     pub fn mass_properties(

@@ -1,5 +1,5 @@
 //! The model options that are not swept: which model (thesis or physical), the stress
-//! model and design factor, the hardware and the limits of MODEL.md section 9.
+//! model and design factor, the hardware and the limits of docs/model.md section 9.
 
 use crate::error::{Error, Result};
 use crate::feasibility::Bounds;
@@ -10,7 +10,7 @@ use crate::units::G_MPS2;
 /// Which model a design is judged by.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Model {
-    /// The thesis: no road load, lossless gears, the thesis fuel-economy metric (MODEL.md
+    /// The thesis: no road load, lossless gears, the thesis fuel-economy metric (docs/model.md
     /// sections 4 and 7).
     Thesis,
     /// The vehicle's road load in the kernel, mesh and lock-up losses, the fuel model.
@@ -71,7 +71,7 @@ pub struct DesignOptions {
     pub max_travel_m: f64,
     /// a_comfort, largest acceleration the spring alone may give, m/s² (0.25 g)
     pub comfort_accel_mps2: f64,
-    /// η_mesh, efficiency of one gear mesh (MODEL.md section 4, losses): the RB train has
+    /// η_mesh, efficiency of one gear mesh (docs/model.md section 4, losses): the RB train has
     /// one mesh, the LA train two (through its idler); 1 in the thesis model
     pub mesh_efficiency: f64,
     /// a drum spring's travel as built (a printed design such as the thesis' x_smax), m,

@@ -1,4 +1,4 @@
-//! Vehicles: what the thesis metric and the physical model need of a car (MODEL.md
+//! Vehicles: what the thesis metric and the physical model need of a car (docs/model.md
 //! sections 4 and 7), and the presets with their sources.
 
 use crate::engine::{default_gear_spread, Calibration, DIESEL, GASOLINE};
@@ -24,7 +24,7 @@ pub struct Vehicle {
     pub base_mpg: f64,
     /// f, the mass penalty of thesis eq. 5.6, mpg per lb of RBLA
     pub mpg_penalty_per_lb: f64,
-    /// road load F = C_rr m g cos ψ + ½ ρ C_d A v² + m g sin ψ (MODEL.md section 4)
+    /// road load F = C_rr m g cos ψ + ½ ρ C_d A v² + m g sin ψ (docs/model.md section 4)
     pub rolling_resistance: f64,
     pub drag_coefficient: f64,
     pub frontal_area_m2: f64,
@@ -177,8 +177,8 @@ pub const PHYSICAL_RANGES: [(&str, f64, f64); 32] = [
 
 impl Vehicle {
     /// The thesis' 2000 lb sedan (Nieman 2014, ch. 5): 907.2 kg, 12 in rolling radius
-    /// (0.3048 m, MODEL.md section 10), 27.4 mpg on UDDS, 0.0029 mpg/lb (middle of the
-    /// thesis' 0.0018–0.0040 range). Wheel inertia 0.8 kg·m² (MODEL.md section 5). The
+    /// (0.3048 m, docs/model.md section 10), 27.4 mpg on UDDS, 0.0029 mpg/lb (middle of the
+    /// thesis' 0.0018–0.0040 range). Wheel inertia 0.8 kg·m² (docs/model.md section 5). The
     /// thesis has no road load or engine; for the physical model: a small sedan of C_d 0.33,
     /// 1.9 m², C_rr 0.009, 500 W accessories, η_dt 0.85, a 1.6 L 80 kW engine with a 5-speed
     /// manual gearbox at 30 rpm/mph in top gear (assumed).
@@ -507,13 +507,13 @@ impl Vehicle {
         Ok(())
     }
 
-    /// The thesis fuel-economy metric (eqs. 5.5–5.6, MODEL.md section 7):
+    /// The thesis fuel-economy metric (eqs. 5.5–5.6, docs/model.md section 7):
     /// η_f = η_f0 (1 + E_LA / E_r) − f W_RBLA, W_RBLA in lb. Returns mpg.
     pub fn thesis_mpg(&self, e_la_j: f64, e_r_j: f64, rbla_mass_kg: f64) -> f64 {
         self.base_mpg * (1.0 + e_la_j / e_r_j) - self.mpg_penalty_per_lb * rbla_mass_kg / KG_PER_LB
     }
 
-    /// Road load per step at total mass m: F_road = m · per_kg + fixed (MODEL.md section 4),
+    /// Road load per step at total mass m: F_road = m · per_kg + fixed (docs/model.md section 4),
     /// from C_rr and C_d A or from the coast-down line (A scaled by m / m₀, plus grade).
     pub fn road_load(&self, grade_rad: &[f64], vbar_mps: &[f64]) -> (Vec<f64>, Vec<f64>) {
         if self.has_coastdown() {

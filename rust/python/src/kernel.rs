@@ -166,7 +166,7 @@ pub fn rainflow<'py>(py: Python<'py>, series: PyReadonlyArray1<'py, f64>) -> Res
     counted_dict(py, &rbla_core::fatigue::rainflow(slice("series", &series)?))
 }
 
-/// Pure launch: closed form, or RK4 with `integrate=True` (MODEL.md section 8).
+/// Pure launch: closed form, or RK4 with `integrate=True` (docs/model.md section 8).
 #[pyfunction]
 #[pyo3(signature = (*, mass_kg, wheel_radius_m, inertia_kgm2, stiffness_n_per_m, drum_radius_m,
     ratio, deflection_m, integrate=false, crr=0.0, cda_m2=0.0, air_density_kgm3=1.2,

@@ -4,7 +4,7 @@
 use crate::error::{check_finite, Error, Result};
 use rayon::prelude::*;
 
-/// One mechanism as the kernel sees it (MODEL.md section 2).
+/// One mechanism as the kernel sees it (docs/model.md section 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mechanism {
     /// m, total vehicle mass including the RBLA, kg
@@ -23,7 +23,7 @@ pub struct Mechanism {
     /// extension spring's initial tension), N·m: torque = τ0 + κ θ for θ > 0
     pub preload_nm: f64,
     /// η_LA, the share of the energy the spring releases in LA that reaches the wheel
-    /// (its hysteresis and the LA train's meshes; MODEL.md section 4, losses): torque at the
+    /// (its hysteresis and the LA train's meshes; docs/model.md section 4, losses): torque at the
     /// wheel from η_LA (τ0 + κ θ)
     pub release_efficiency: f64,
     /// η_RB, the share of the work taken from the wheel in RB that the spring stores (the
@@ -233,7 +233,7 @@ pub struct Outcome {
     pub n_rb_engagements: u32,
     pub n_la_engagements: u32,
     /// Σ v̄² over the steps that start an engagement of each mode, m²/s² (road load only;
-    /// the clutch lock-up loss of MODEL.md section 4 is ½ J_cs (R / r_w)² times it)
+    /// the clutch lock-up loss of docs/model.md section 4 is ½ J_cs (R / r_w)² times it)
     pub engage_v2_rb: f64,
     pub engage_v2_la: f64,
 }

@@ -8,13 +8,13 @@ use crate::kernel::lane::Lane;
 ///
 /// The kernel works in the shifted angle φ = θ + θ0, θ0 = τ0 / κ, in which the winding
 /// torque is κ φ and the stored energy ½ κ (φ² − θ0²): a preloaded spring is a linear one
-/// whose travel runs from θ0 to θmax + θ0, so every update of MODEL.md section 4 keeps its
+/// whose travel runs from θ0 to θmax + θ0, so every update of docs/model.md section 4 keeps its
 /// form with 0 replaced by θ0. Unloading (LA) uses κ_LA = η_h κ.
 #[derive(Debug, Clone, Copy, Default)]
 pub(super) struct Coeffs {
     /// m (road load acts on the total mass)
     pub m: f64,
-    /// m_M = m + J_M / r_w² (MODEL.md section 2)
+    /// m_M = m + J_M / r_w² (docs/model.md section 2)
     pub m_rb: f64,
     pub m_la: f64,
     /// countershaft angle per metre of travel, R / r_w

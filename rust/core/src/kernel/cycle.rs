@@ -1,4 +1,4 @@
-//! A drive cycle prepared for the kernel (MODEL.md sections 3 and 4): per-step forces and
+//! A drive cycle prepared for the kernel (docs/model.md sections 3 and 4): per-step forces and
 //! which steps each kind of update may take.
 
 use super::RoadLoad;
@@ -131,7 +131,7 @@ impl KernelCycle {
 
     /// The braking work the cycle offers at the wheels of a mechanism of total mass
     /// `mass_kg` and effective mass `m_rb` with its RB clutch locked: Σ max(0, −F_RB,i) Δx_i
-    /// with F_RB,i = m_RB a_i + F_road,i (MODEL.md section 4), J. The kernel can take
+    /// with F_RB,i = m_RB a_i + F_road,i (docs/model.md section 4), J. The kernel can take
     /// braking work in exactly these steps (F_RB,i < 0), each at most |F_RB,i| Δx_i, so no
     /// design's braking work taken at the wheel exceeds it. In the thesis model (no road
     /// load) it is m_RB Σ ½ max(0, v_{i−1}² − v_i²), eq. 5.4 at m_RB.

@@ -1,4 +1,4 @@
-//! The drive-cycle kernel of MODEL.md section 4: many mechanisms over one cycle.
+//! The drive-cycle kernel of docs/model.md section 4: many mechanisms over one cycle.
 //!
 //! Designs are processed in blocks (`Simd::lanes`: 32 on AVX-512, 16 on AVX2; structure
 //! of arrays, branch-free updates on explicit SIMD lanes, see `lane.rs`), blocks are spread
@@ -34,7 +34,7 @@ use crate::error::{check_finite, Cancel, Error, Result};
 use coeffs::Coeffs;
 use simd::{run_block_dispatch, MAX_LANES};
 
-/// How the clutches act (MODEL.md section 4).
+/// How the clutches act (docs/model.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Policy {
     /// Clutches are locked or open; the RBLA never brakes or pushes harder than asked.
@@ -54,7 +54,7 @@ impl std::str::FromStr for Policy {
     }
 }
 
-/// Road-load coefficients (MODEL.md section 4):
+/// Road-load coefficients (docs/model.md section 4):
 /// F_road = C_rr m g cos ψ + ½ ρ_a C_d A v̄² + m g sin ψ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RoadLoad {

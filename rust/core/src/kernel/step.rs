@@ -1,4 +1,4 @@
-//! One step of MODEL.md section 4 for `L::WIDTH` designs, branch-free (selects only), so
+//! One step of docs/model.md section 4 for `L::WIDTH` designs, branch-free (selects only), so
 //! the same code serves scalar and SIMD lanes.
 //!
 //! Each half of the update, RB and LA, is written once ([`rb_update`], [`la_update`]), for
@@ -16,7 +16,7 @@ pub const MODE_IDLE: u8 = 0;
 pub const MODE_RB: u8 = 1;
 pub const MODE_LA: u8 = 2;
 
-/// A step is *engaged* when it moves the countershaft by more than this (MODEL.md
+/// A step is *engaged* when it moves the countershaft by more than this (docs/model.md
 /// section 4 says θ' ≠ θ). At a clutch-release tie (θ already at θ_cap, or the spring
 /// just balancing the demand) two correct evaluations of the same formula can differ by an
 /// ulp; a nanoradian threshold keeps such rounding moves from counting as engagements,

@@ -1,4 +1,4 @@
-//! Rubber cords pulling a strap on the drum (MODEL.md section 6).
+//! Rubber cords pulling a strap on the drum (docs/model.md section 6).
 
 use std::f64::consts::PI;
 

@@ -1,5 +1,5 @@
 //! Helical springs of round wire: extension (the thesis' choice) and compression on the
-//! drum, torsion on the countershaft (MODEL.md section 6; Shigley's Mechanical Engineering
+//! drum, torsion on the countershaft (docs/model.md section 6; Shigley's Mechanical Engineering
 //! Design, 10th ed., chapter 10).
 
 use std::f64::consts::PI;
@@ -37,7 +37,7 @@ impl Helical {
         self.coil_d_m / self.wire_d_m
     }
 
-    /// k = G d⁴ / (8 D³ N_a) (MODEL.md sections 6 and 10: the thesis' printed 64 belongs
+    /// k = G d⁴ / (8 D³ N_a) (docs/model.md sections 6 and 10: the thesis' printed 64 belongs
     /// to the coil radius).
     pub fn rate_n_per_m(&self) -> f64 {
         let (d, dm) = (self.wire_d_m, self.coil_d_m);
@@ -115,7 +115,7 @@ impl Helical {
     /// and hook bending σ_A = F [K_A 16 D / (π d³) + 4 / (π d²)] at F = F_i + k x, free
     /// length with two full-loop hooks L₀ = (N_a + 1) d + 2 (D − d) (Shigley eq. 10-39),
     /// a coil of wire per hook. Under the thesis' stress model, the thesis' spring exactly:
-    /// no initial tension and no hook, the body shear τ = K_W G d x / (π D² N_a) (MODEL.md
+    /// no initial tension and no hook, the body shear τ = K_W G d x / (π D² N_a) (docs/model.md
     /// section 10's correction of its eq.) against 500 MPa.
     pub(crate) fn extension(&self, opts: &DesignOptions) -> Elastic {
         let sut = self.strength_pa();
@@ -207,7 +207,7 @@ impl Helical {
 
     /// Helical torsion spring on the countershaft, one leg on the shaft and one on the
     /// housing, straight tangent legs of one coil diameter each: N_a = N_b + (l₁ + l₂)/(3π D)
-    /// (Shigley eq. 10-47), κ = E d⁴ / (64 D N_a) per rad (MODEL.md section 6), bending
+    /// (Shigley eq. 10-47), κ = E d⁴ / (64 D N_a) per rad (docs/model.md section 6), bending
     /// σ = K_i 32 M / (π d³). Winding N_b turns by θ shrinks the coils to
     /// D' = D N_b / (N_b + θ/2π) (Shigley eq. 10-46), which must clear the countershaft
     /// with [`ARBOR_CLEARANCE`]; the close-wound body grows a wire diameter per turn wound.

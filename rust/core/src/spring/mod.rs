@@ -1,4 +1,4 @@
-//! Spring types reduced to a torsional spring on the countershaft (MODEL.md sections 2, 6).
+//! Spring types reduced to a torsional spring on the countershaft (docs/model.md sections 2, 6).
 //!
 //! Every type maps its geometry and material to one [`Limits`]: κ (and a preload torque),
 //! θmax and what sets it, mass, rotating inertia, peak stress and safety factor, package
@@ -321,7 +321,7 @@ impl Elastic {
             checks.at_least(Check::Travel, u, f64::MIN_POSITIVE, 1.0);
         }
         Limits {
-            // strap on drum: κ = k r_d², τ0 = F_i r_d, θ = x / r_d (MODEL.md section 2)
+            // strap on drum: κ = k r_d², τ0 = F_i r_d, θ = x / r_d (docs/model.md section 2)
             kappa: self.rate * scale * scale,
             preload_nm: self.preload * scale,
             theta_max: u / scale,

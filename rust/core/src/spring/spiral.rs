@@ -1,4 +1,4 @@
-//! Flat spiral (power) spring in a barrel on the countershaft (MODEL.md section 6): the
+//! Flat spiral (power) spring in a barrel on the countershaft (docs/model.md section 6): the
 //! inner end on the shaft as arbor, the outer end on the fixed barrel.
 
 use std::f64::consts::PI;
@@ -21,7 +21,7 @@ pub struct Spiral {
 }
 
 impl Spiral {
-    /// κ = E b t³ / (12 L) per rad (the strip as a beam in pure bending, MODEL.md section 6).
+    /// κ = E b t³ / (12 L) per rad (the strip as a beam in pure bending, docs/model.md section 6).
     pub fn rate_nm_per_rad(&self) -> f64 {
         self.material.youngs_modulus_pa * self.width_m * self.thickness_m.powi(3)
             / (12.0 * self.length_m)

@@ -1,0 +1,43 @@
+site_name: rbla-sweep
+site_description: Design-space sweeps of spring regenerative brake and launch assist (RBLA) mechanisms
+docs_dir: docs
+theme:
+  name: material
+  features:
+    - navigation.sections
+    - content.code.copy
+markdown_extensions:
+  - tables
+  - admonition
+  - toc:
+      permalink: true
+validation:
+  links:
+    not_found: warn
+    anchors: warn
+exclude_docs: |
+  *.py
+nav:
+  - Home: index.md
+  - Running:
+      - Sweeps: sweeps.md
+      - Optimize: optimize.md
+      - Dask: dask.md
+      - Pictures and the report: plots.md
+      - Failure behaviour: failures.md
+      - Command line: cli.md
+      - Python: python.md
+      - Output columns: COLUMNS.md
+  - The model:
+      - The model as implemented: model.md
+      - Spring types: springs.md
+      - The physical model: physical-model.md
+      - Drive cycles: cycles.md
+  - Vehicles:
+      - Heavy vehicles: heavy-vehicles.md
+      - Measured cars: measured-cars.md
+      - Calibrating to a vehicle: calibration.md
+  - Validation and performance:
+      - Reproducing the thesis: thesis.md
+      - Benchmarks: benchmarks.md
+      - Layout: layout.md

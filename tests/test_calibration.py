@@ -14,7 +14,8 @@ import pytest
 
 import rbla_sweep as rs
 from rbla_sweep import calibration
-from rbla_sweep.calibration import TRACE_CAR, read_trace, shipped_trace
+from rbla_sweep import measurements
+from rbla_sweep.measurements import TRACE_CAR, read_trace, shipped_trace
 from rbla_sweep.vehicles import load_vehicle, resolve_vehicle
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -107,7 +108,7 @@ def test_column_roles_and_units_are_read_as_given(tmp_path):
     d3 = read_trace(TRACE_FILES[0])
     t, q, mph = np.loadtxt(TRACE_FILES[0], delimiter=",", skiprows=1).T
     f = tmp_path / "own.csv"
-    rows = "\n".join(f"{float(a)!r},{float(v) * 1.609344!r},{float(x) * calibration.GASOLINE_G_PER_CM3!r}"
+    rows = "\n".join(f"{float(a)!r},{float(v) * 1.609344!r},{float(x) * measurements.GASOLINE_G_PER_CM3!r}"
                      for a, v, x in zip(t, mph, q))
     f.write_text("t,v,m\n" + rows + "\n")
     own = read_trace(f, columns="t=time_s,v=speed_kmh,m=fuel_gps")

@@ -141,7 +141,7 @@ def test_from_arrays_validates():
 
 
 def test_a_measured_trace_is_read_with_a_column_mapping(tmp_path):
-    from rbla_sweep.calibration import shipped_trace
+    from rbla_sweep.measurements import shipped_trace
 
     trace = shipped_trace("hot_udds")
     cycle, fuel_j = trace.cycle, trace.step_fuel_j(rs.vehicle("midsize-sedan"))  # 33.7 kWh per gallon

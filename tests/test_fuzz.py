@@ -187,7 +187,7 @@ CAR_COLUMNS = ["make", "model", "test_vehicle_id", "test_weight_lb", "target_a_l
        drop=st.sets(st.sampled_from(CAR_COLUMNS), max_size=2), key=st.sampled_from(["0", "1", "ACURA ILX", "²", "x"]))
 @pytest.mark.slow
 def test_test_car_files(tmp_path_factory, cells, drop, key):
-    from rbla_sweep.measured import test_cars
+    from rbla_sweep.car_list import test_cars
 
     row = test_cars().row(0, named=True)
     values = {c: (cells[i] if i % 3 == 0 else str(row[c])) for i, c in enumerate(CAR_COLUMNS) if c not in drop}

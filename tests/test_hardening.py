@@ -233,7 +233,7 @@ def test_overflow_and_wrong_types_are_argument_errors(call, field):
     ("hot_udds_mpg", 1e-300, "base_mpg"),
 ])
 def test_a_test_car_row_is_held_to_the_vehicle_checks(column, value, field):
-    from rbla_sweep.measured import test_cars
+    from rbla_sweep.car_list import test_cars
 
     row = test_cars().row(0, named=True)
     with pytest.raises(rs.ArgumentError, match=rf"vehicle\.{field}: must lie in .*from the row's {column}"):
@@ -244,7 +244,7 @@ def test_a_test_car_row_is_held_to_the_vehicle_checks(column, value, field):
 def test_a_test_car_file_row_out_of_range_exits_2(tmp_path):
     import polars as pl
 
-    from rbla_sweep.measured import test_cars
+    from rbla_sweep.car_list import test_cars
 
     path = tmp_path / "cars.csv"
     test_cars().head(1).with_columns(pl.lit(1e300).alias("target_a_lbf")).write_csv(path)
@@ -390,11 +390,11 @@ def test_a_misspelt_car_in_a_huge_list_skips_the_similarity_search(tmp_path, mon
     the substring hint is tried (the similarity search must not run)."""
     import difflib
 
-    from rbla_sweep import measured
+    from rbla_sweep import car_list
     from rbla_sweep.vehicles import resolve_vehicle
 
     path = tmp_path / "cars.csv"
-    path.write_text("make,model\n" + "".join(f"MAKE{i},M{i}\n" for i in range(measured._CLOSE_MATCH_NAMES + 1)))
+    path.write_text("make,model\n" + "".join(f"MAKE{i},M{i}\n" for i in range(car_list._CLOSE_MATCH_NAMES + 1)))
 
     def refuse(*_, **__):
         raise AssertionError("a similarity search over every name")

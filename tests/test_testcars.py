@@ -12,9 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rbla_sweep as rs
-from rbla_sweep.measured import error_table
+from rbla_sweep.car_list import error_table
 from rbla_sweep.vehicles import resolve_vehicle
-from rbla_sweep.measured import test_car_errors as car_errors
+from rbla_sweep.car_list import test_car_errors as car_errors
 
 
 def test_a_row_is_a_vehicle_everywhere():

@@ -21,7 +21,7 @@ from .simulate import POLICIES, simulate_mechanism, trace_mechanism
 from .space import DEFAULT_SPACE, SPRING_TYPES, TYPE_SPACES, Dimension
 from .spec import load_spec
 from .sweep import SweepResult, grid, sample
-from .measured import test_car_vehicle, test_cars
+from .car_list import test_car_vehicle, test_cars
 from .vehicles import baseline, load_vehicle, vehicle, vehicles
 
 __all__ = [

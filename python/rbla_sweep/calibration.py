@@ -39,13 +39,9 @@ hashes, the fitted values and their ranges, and each measurement's error in its
 
 from __future__ import annotations
 
-import hashlib
-import io
 import math
-import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field, replace
-from importlib import resources
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -54,12 +50,9 @@ import polars as pl
 
 from . import _core
 from ._core import ArgumentError
-from .cycles import Cycle
-from .values import read_user_text
+from .measurements import CURVE_WEIGHT, WINDOW_S, Measurement, figure_measurements, read_trace
 
-__all__ = ["calibrate", "Calibration", "Measurement", "read_trace", "figure_measurements", "RANGES", "FIGURES",
-           "PRIOR", "FREE", "COLD_MAX", "parse_columns", "compare",
-           "shipped_trace", "TRACES", "TRACE_CAR"]
+__all__ = ["calibrate", "Calibration", "compare", "parameters", "RANGES", "PRIOR", "FREE", "COLD_MAX"]
 
 # (name, lower bound, upper bound): physical ranges, not fitting conveniences (the fleet's
 # calibration, examples/fit_fuel.py, holds its one set of values to the same)
@@ -82,194 +75,13 @@ COLD_MAX = 5.0  # a cold engine's friction at most six times the warm one's
 # the prior's weight by kind of measurement (module text)
 PRIOR = {"trace": 0.05, "figure": 1.5}
 FREE: dict[str, float] = {"accessory_w": 0.05, "cold_friction_factor": 0.05}
-CURVE_WEIGHT = 0.1
-WINDOW_S = 10.0
 # the fit's evaluations at most, per parameter
 MAX_EVALUATIONS_PER_PARAMETER = 100
-# the density a flow in g/s is read at, g/cm³: US certification gasoline (E10) is about
-# 0.74-0.75; assumed, as no trace states its fuel's (a diesel's trace: give cm³/s)
-GASOLINE_G_PER_CM3 = 0.743
 # a measured total more than this factor from the model's start is taken for wrong units
 UNITS_FACTOR = 2.0
 # a trace that asks more than this share of the engine's rated power at the wheels (through
 # the driveline) cannot be driven by the vehicle
 POWER_MARGIN = 1.05
-
-J_PER_KWH, L_PER_GAL = _core.UNITS["J_PER_KWH"], _core.UNITS["L_PER_GAL"]  # units.rs
-# ANL's 2018 Camry XLE on the dynamometer (data/measured/PROVENANCE.md): trace → file
-TRACES = {"hot_udds": "61811012_hot_udds.csv", "hwfet_x2": "61811013_hwfet_x2.csv"}
-# the traces carry no road load: the MY2022 Camry XLE/XSE row at 3,625 lb, the nearest
-# stated one (same platform and powertrain family; PROVENANCE.md)
-TRACE_CAR = "testcar:520"
-# the roles of a trace's columns, and ANL D3's own names for them
-ROLES = ("time_s", "speed_mps", "speed_kmh", "speed_mph", "fuel_ccps", "fuel_gps")
-_D3 = [(re.compile(r"^Time\[s\]$"), "time_s"), (re.compile(r"^Dyno_Spd\[mph\]$"), "speed_mph"),
-       (re.compile(r"^Eng_FuelFlow\w*\[ccps\]$"), "fuel_ccps"), (re.compile(r"^Eng_FuelFlow\w*\[gps\]$"), "fuel_gps")]
-
-# a Test Car List row's measured figures: name → (its column, its cycle's source)
-FIGURES: dict[str, str] = {"bag1": "ftp_bag1_mpg", "bag2": "ftp_bag2_mpg", "bag3": "ftp_bag3_mpg",
-                           "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
-# FTP-75's bags in its shipped trace (cycles/PROVENANCE.md): bag 1 from a cold start, bag 2
-# the stabilised phase, bag 3 bag 1's trace again on a hot engine
-_BAGS_S = {"bag1": (0.0, 505.0, True), "bag2": (505.0, 1369.0, False), "bag3": (1369.0, 1874.0, False)}
-
-
-@dataclass(frozen=True)
-class Measurement:
-    """One measured test: its cycle and what the vehicle burned on it, as fuel per step (a
-    trace, cm³ from sample i to i + 1) or as mpg (a figure), and where it comes from (a
-    file's SHA-256, or a test car's column)."""
-
-    name: str
-    kind: str  # "trace" | "figure"
-    cycle: Cycle
-    source: dict[str, Any]
-    step_fuel_cm3: np.ndarray | None = None
-    mpg: float | None = None
-
-    def step_fuel_j(self, vehicle: Mapping[str, Any]) -> np.ndarray:
-        """A trace's fuel per step in J of the vehicle's fuel (its ``fuel_kwh_per_gal``)."""
-        return self.step_fuel_cm3 * vehicle["fuel_kwh_per_gal"] * J_PER_KWH / (L_PER_GAL * 1e3)
-
-    def error_pct(self, vehicle: Mapping[str, Any]) -> float:
-        """Predicted over measured − 1, %: total fuel for a trace, mpg for a figure."""
-        if self.kind == "trace":
-            predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, False)["fuel_j"]
-            return 100 * (predicted / float(self.step_fuel_j(vehicle).sum()) - 1)
-        return 100 * (_core.baseline(dict(vehicle), self.cycle.arrays(), None, False)["mpg"] / self.mpg - 1)
-
-    def residuals(self, vehicle: Mapping[str, Any]) -> np.ndarray:
-        """The fit's residuals of this measurement (module text)."""
-        if self.kind == "figure":
-            return np.array([math.log(_core.baseline(dict(vehicle), self.cycle.arrays(), None, False)["mpg"] / self.mpg)])
-        predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, True)["step_fuel_j"]
-        measured = self.step_fuel_j(vehicle)
-        windows = _windows(self.cycle.time_s)
-        p, m = np.add.reduceat(predicted, windows), np.add.reduceat(measured, windows)
-        curve = CURVE_WEIGHT * (p - m) / m.mean() / math.sqrt(len(m))
-        return np.concatenate([[math.log(predicted.sum() / measured.sum())], curve])
-
-
-def _windows(time_s: np.ndarray) -> np.ndarray:
-    """The first step of each :data:`WINDOW_S` window of a trace's steps."""
-    k = np.floor((time_s[:-1] - time_s[0]) / WINDOW_S).astype(np.int64)
-    return np.flatnonzero(np.r_[True, k[1:] != k[:-1]])
-
-
-def parse_columns(text: str | Mapping[str, str] | None) -> dict[str, str] | None:
-    """``'Time[s]=time_s,Dyno_Spd[mph]=speed_mph,...'`` (or a mapping) as a mapping of a
-    file's column names to :data:`ROLES`."""
-    if text is None:
-        return None
-    if isinstance(text, Mapping):
-        pairs = list(text.items())
-    elif isinstance(text, str):
-        items = [item for item in text.split(",") if item.strip()]
-        bare = next((item for item in items if "=" not in item), None)
-        if bare is not None:
-            raise ArgumentError(f"columns: each item is FILE_COLUMN=ROLE (got {bare.strip()!r:.60})")
-        pairs = [item.rpartition("=")[::2] for item in items]
-    else:
-        raise ArgumentError(f"columns: a mapping or FILE_COLUMN=ROLE,... (got {text!r:.60})")
-    out = {}
-    for name, role in pairs:
-        if not isinstance(name, str) or not isinstance(role, str) or not name.strip():
-            raise ArgumentError(f"columns: each item is FILE_COLUMN=ROLE (got {name!r:.40}={role!r:.40})")
-        if role.strip() not in ROLES:
-            raise ArgumentError(f"columns: role {role.strip()!r:.40} of {name.strip()!r:.40} is not one of {', '.join(ROLES)}")
-        out[name.strip()] = role.strip()
-    return out
-
-
-def read_trace(path: str | Path, columns: str | Mapping[str, str] | None = None) -> Measurement:
-    """A measured trace from a CSV: time, speed and fuel flow per sample. ``columns`` maps
-    the file's column names to :data:`ROLES` (``time_s``, one of ``speed_mps|speed_kmh|
-    speed_mph``, one of ``fuel_ccps`` (cm³/s) or ``fuel_gps`` (g/s)); ANL D3's names are
-    recognised without it. The fuel per step is the flow's trapezoid."""
-    p = Path(path)
-    text = read_user_text(p, "trace", ArgumentError)
-    try:
-        names = pl.read_csv(io.StringIO(text), n_rows=0, infer_schema_length=0).columns
-    except pl.exceptions.PolarsError as e:
-        raise ArgumentError(f"trace {str(p)!r}: not a CSV with a header ({str(e)[:120]})") from None
-    given = parse_columns(columns) or {}
-    roles = dict(given)
-    for name in names:  # D3's names where the user gave none for that role
-        for pattern, role in _D3:
-            if pattern.match(name) and role not in roles.values() and name not in roles:
-                roles[name] = role
-    for name in roles:
-        if name not in names:
-            raise ArgumentError(f"trace {str(p)!r}: no column {name!r} (its columns: {', '.join(names)[:200]})")
-    for need, options in (("time", ("time_s",)), ("speed", ("speed_mps", "speed_kmh", "speed_mph")),
-                          ("fuel flow", ("fuel_ccps", "fuel_gps"))):
-        found = [n for n, r in roles.items() if r in options]
-        if len(found) != 1:
-            what = "no" if not found else "more than one"
-            raise ArgumentError(f"trace {str(p)!r}: {what} {need} column ({' or '.join(options)}); map the file's "
-                                f"with --columns NAME={options[0]},... (its columns: {', '.join(names)[:200]})")
-    fuel_col, fuel_role = next((n, r) for n, r in roles.items() if r.startswith("fuel_"))
-    cycle = Cycle.from_csv(p, columns={n: r for n, r in roles.items() if not r.startswith("fuel_")})
-    try:
-        flow = pl.read_csv(io.StringIO(text), columns=[fuel_col], schema_overrides={fuel_col: pl.Float64})[fuel_col]
-    except pl.exceptions.PolarsError as e:
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} is not numbers ({str(e)[:120]})") from None
-    if flow.len() != cycle.time_s.size or flow.null_count() or not np.all(np.isfinite(flow.to_numpy())):
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} must hold a finite number on every row")
-    q = flow.to_numpy()
-    if np.any(q < 0):
-        i = int(np.argmax(q < 0))
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} is negative ({q[i]:g}) at row {i + 2}")
-    cm3 = q if fuel_role == "fuel_ccps" else q / GASOLINE_G_PER_CM3
-    step = 0.5 * (cm3[1:] + cm3[:-1]) * np.diff(cycle.time_s)
-    if step.sum() <= 0:
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} sums to no fuel")
-    source = {"file": p.name, "sha256": hashlib.sha256(text.encode()).hexdigest(), "columns": dict(sorted(roles.items()))}
-    return Measurement(cycle.name, "trace", cycle, source, step_fuel_cm3=step)
-
-
-def shipped_trace(name: str) -> Measurement:
-    """One of the Camry's :data:`TRACES`, as :func:`read_trace` reads it, named by its key."""
-    if name not in TRACES:
-        raise ArgumentError(f"trace {name!r}: unknown; known: {', '.join(TRACES)}")
-    with resources.as_file(resources.files("rbla_sweep").joinpath(f"data/measured/{TRACES[name]}")) as path:
-        trace = read_trace(path)
-    return replace(trace, name=name, cycle=Cycle(name, trace.cycle.time_s, trace.cycle.speed_mps, trace.cycle.grade_rad))
-
-
-def _bag(name: str) -> Cycle:
-    ftp = Cycle.builtin("ftp75")
-    a, b, cold = _BAGS_S[name]
-    i, j = int(np.searchsorted(ftp.time_s, a)), int(np.searchsorted(ftp.time_s, b)) + 1
-    return Cycle.from_arrays(f"ftp75_{name}", ftp.time_s[i:j] - ftp.time_s[i], ftp.speed_mps[i:j], ftp.grade_rad[i:j],
-                             cold_start=cold)
-
-
-def figure_cycle(name: str) -> Cycle:
-    """The cycle a test figure was measured on."""
-    return _bag(name) if name in _BAGS_S else Cycle.builtin(name)
-
-
-def figure_measurements(row: Mapping[str, Any], figures: Sequence[str] | None = None) -> list[Measurement]:
-    """A Test Car List row's measured figures (``figures``, of :data:`FIGURES`; default every
-    one the row has)."""
-    car = f"{row.get('make', '?')} {row.get('model', '?')} ({row.get('test_vehicle_id', '?')})"
-    unknown = [f for f in figures or () if f not in FIGURES]
-    if unknown:
-        raise ArgumentError(f"figures: {unknown[0]!r:.40} is not a test figure; known: {', '.join(FIGURES)}")
-    out = []
-    for name in figures or FIGURES:
-        x = row.get(FIGURES[name])
-        if not (isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and x > 0):
-            if figures:
-                raise ArgumentError(f"figures: test car {car} has no {name} figure ({FIGURES[name]} is {x!r:.20})")
-            continue
-        out.append(Measurement(name, "figure", figure_cycle(name), {"test_car": car, "column": FIGURES[name]},
-                               mpg=float(x)))
-    if not out:
-        raise ArgumentError(f"figures: test car {car} has no measured figure to fit ({', '.join(FIGURES.values())})")
-    return out
-
 
 def parameters(vehicle: Mapping[str, Any], cold: bool) -> list[tuple[str, float, float]]:
     """The vehicle fields the fit moves, each with its range (module text)."""
@@ -406,7 +218,7 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     [(-12.7, -4.4), (-11.8, -6.4)]
     """
     from . import defaults
-    from .measured import resolve_test_car, test_car_row
+    from .car_list import resolve_test_car, test_car_row
     from .vehicles import resolve_vehicle
 
     spec = defaults.VEHICLE if vehicle is None else vehicle

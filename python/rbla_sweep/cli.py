@@ -46,7 +46,7 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
     print(f"default vehicle: {defaults.VEHICLE} (a measured car; --test-cars lists them all, "
           "--vehicle testcar:MAKE MODEL picks one)")
     if args.test_cars:
-        from .measured import error_table, test_car_errors
+        from .car_list import error_table, test_car_errors
 
         errors = test_car_errors()
         print("\nEPA Test Car List (MY2022, unadjusted, shipped): physical model against measured mpg")

@@ -259,7 +259,8 @@ def _save(fig: Any, out: Path) -> None:
 
 def cmd_calibrate(args: argparse.Namespace) -> int:
     """``rbla-sweep calibrate``: fit, print, write the vehicle TOML (and --compare)."""
-    from .calibration import FIGURES, calibrate, compare
+    from .calibration import calibrate, compare
+    from .measurements import FIGURES
     from .console import json_line
 
     if args.figures is not None and not args.from_test_car:

@@ -10,7 +10,7 @@ from typing import Any
 from . import _core, defaults
 from ._core import ArgumentError
 from .cycles import Cycle, resolve
-from .measured import resolve_test_car
+from .car_list import resolve_test_car
 from .spec import read_toml
 
 __all__ = ["baseline", "load_vehicle", "resolve_vehicle", "vehicle", "vehicles", "DUTY_CYCLES", "run_cycles"]
@@ -105,7 +105,7 @@ def _check_field(key: str, x: Any) -> None:
 def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     """A vehicle dict from a preset name, a TOML file (``preset = NAME`` to start from, then
     any of its keys), a measured car (``testcar:ROW``, ``testcar:MAKE MODEL`` or
-    ``testcar:FILE.csv:ROW``, see :mod:`rbla_sweep.measured`), or a dict of overrides of the
+    ``testcar:FILE.csv:ROW``, see :mod:`rbla_sweep.car_list`), or a dict of overrides of the
     default preset."""
     if isinstance(v, str) and v.startswith("testcar:"):
         return resolve_test_car(v)

@@ -11,6 +11,18 @@ markdown_extensions:
   - admonition
   - toc:
       permalink: true
+plugins:
+  - search
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [python]
+          options:
+            docstring_style: numpy
+            show_source: false
+            show_root_heading: true
+            heading_level: 3
+            show_signature_annotations: false
 validation:
   links:
     not_found: warn
@@ -27,6 +39,7 @@ nav:
       - Failure behaviour: failures.md
       - Command line: cli.md
       - Python: python.md
+      - Python API: api.md
       - Output columns: COLUMNS.md
   - The model:
       - The model as implemented: model.md

@@ -54,6 +54,8 @@ def test_the_docs_build_strict(tmp_path):
                        env={**__import__("os").environ, "NO_MKDOCS_2_WARNING": "1"})
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "site" / "calibration" / "index.html").exists()
+    api = (tmp_path / "site" / "api" / "index.html").read_text()
+    assert "rbla_sweep.calibration.calibrate" in api and "Fits" in api  # the pages from the docstrings
 
 
 @pytest.mark.slow

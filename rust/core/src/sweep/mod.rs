@@ -1,20 +1,22 @@
 //! A sweep's work: designs `start..end` of a space evaluated into one chunk of columns, all
-//! in Rust (index → [`Params`] → [`Design`] → [`Evaluated`] → kernel → the columns of
-//! [`crate::columns`]). Every design is independent, so a chunk's rows are identical
-//! for any thread count or chunk size.
+//! in Rust (index → [`Params`] → [`Design`] → [`crate::design::Evaluated`] → kernel → the
+//! columns of [`crate::columns`]) in two passes: the designs (`designs.rs`: parameters to
+//! mechanism, figures and checks) and the drive cycles (`cycles.rs`: the kernel and the
+//! objectives). Every design is independent, so a chunk's rows are identical for any thread
+//! count or chunk size.
+
+mod cycles;
+mod designs;
 
 use rayon::prelude::*;
 
+use crate::columns::{run_columns, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::context::SweepContext;
-use crate::design::{Design, Evaluated};
+use crate::design::Design;
 use crate::error::{Cancel, Error, Result};
-use crate::feasibility::Check;
-use crate::kernel::{simulate_valid, MechanismBatch, Outcomes, Valid};
-use crate::columns::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::params::Params;
-use crate::space::{Cursor, Space, Typed};
-use crate::options::DesignOptions;
-use crate::spring::{Limits, Spring, SpringType, ThetaLimit};
+use crate::space::{Space, Typed};
+use crate::spring::SpringType;
 
 /// One evaluated chunk of a sweep, structure of arrays.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -48,21 +50,6 @@ impl Chunk {
 
 /// Most designs one chunk may hold.
 pub const MAX_CHUNK: u64 = 1 << 22;
-
-/// Designs of the objectives' parallel blocks in [`evaluate`].
-const EVAL_BLOCK: usize = 8192;
-
-/// Designs a rayon task evaluates in one run, in order (and between two looks at the
-/// cancel flag).
-const EVAL_RUN: usize = 512;
-
-/// One task's run of a chunk's rows: where it starts, and its part of each column filled.
-struct Run<'a> {
-    at: usize,
-    floats: Vec<&'a mut [f64]>,
-    /// spring type, material, n_springs, θ limit, violations
-    codes: (&'a mut [u8], &'a mut [u8], &'a mut [u32], &'a mut [u8], &'a mut [u32]),
-}
 
 /// Which designs of a space a chunk evaluates: a range of design ids, or listed ones (the
 /// rows of a front).
@@ -194,265 +181,11 @@ pub fn evaluate<S: Space>(
     cancel: &Cancel,
 ) -> Result<Chunk> {
     ids.check(space.size())?;
-    let n = ids.len();
-    let zeros = |on: bool| if on { vec![0.0; n] } else { Vec::new() };
-    let mut floats: Vec<Vec<f64>> = wanted.design.iter().map(|&on| zeros(on)).collect();
-    let mut mass_kg = vec![0.0; n];
-    let mut margin_cols: Vec<Vec<f64>> = Check::ALL.iter().map(|_| zeros(margins)).collect();
-    let mut chunk = Chunk {
-        design_id: (0..n).map(|j| ids.get(j) as i64).collect(),
-        spring_type: vec![0; n],
-        material: vec![0; n],
-        n_springs: vec![0; n],
-        theta_limit: vec![0; n],
-        violations: vec![0; n],
-        ..Default::default()
-    };
-    let limit_code = |l| ThetaLimit::ALL.iter().position(|x| *x == l).unwrap_or(0) as u8;
-    // Each rayon task evaluates a run of designs in order and writes each design's values
-    // straight into its rows of the columns filled: the wanted design columns, the mass and
-    // (if asked) the margins; the columns are split into runs, one per task.
-    let on: Vec<usize> = (0..DESIGN_COLUMNS.len()).filter(|&c| wanted.design[c]).collect();
-    let mut filled: Vec<&mut Vec<f64>> = floats.iter_mut().zip(&wanted.design).filter(|(_, &on)| on).map(|(c, _)| c).collect();
-    filled.push(&mut mass_kg);
-    if margins {
-        filled.extend(margin_cols.iter_mut());
-    }
-    let mut float_runs: Vec<_> = filled.into_iter().map(|c| c.chunks_mut(EVAL_RUN)).collect();
-    let mut code_runs = (
-        chunk.spring_type.chunks_mut(EVAL_RUN),
-        chunk.material.chunks_mut(EVAL_RUN),
-        chunk.n_springs.chunks_mut(EVAL_RUN),
-        chunk.theta_limit.chunks_mut(EVAL_RUN),
-        chunk.violations.chunks_mut(EVAL_RUN),
-    );
-    let runs: Vec<Run<'_>> = (0..n.div_ceil(EVAL_RUN))
-        .map(|r| Run {
-            at: r * EVAL_RUN,
-            floats: float_runs.iter_mut().map(|c| c.next().expect("a run of each column")).collect(),
-            codes: (
-                code_runs.0.next().expect("a run"),
-                code_runs.1.next().expect("a run"),
-                code_runs.2.next().expect("a run"),
-                code_runs.3.next().expect("a run"),
-                code_runs.4.next().expect("a run"),
-            ),
-        })
-        .collect();
-    let all_valid = runs
-        .into_par_iter()
-        .map(|run| {
-            cancel.check()?;
-            let Run { at, mut floats, codes: (types, materials, springs, limits, violations) } = run;
-            let (mut cursor, mut last) = (Cursor::default(), SpringLimits::default());
-            // what the kernel's batch validation would say of each mechanism, checked here
-            // while the design is in cache instead of in a pass over the chunk's columns
-            let mut valid = true;
-            for j in 0..types.len() {
-                // a task takes its designs in order: a grid's next one by counting up
-                let (t, p) = space.point_from(&mut cursor, ids.get(at + j));
-                let d = Design::from_parameters(t, &p);
-                let e = d.evaluate_with(last.of(&d, &ctx.options), &ctx.vehicle, &ctx.options);
-                let values = design_values(&p, &e);
-                for (col, &c) in floats.iter_mut().zip(&on) {
-                    col[j] = values[c];
-                }
-                floats[on.len()][j] = e.mechanism.mass_kg;
-                if margins {
-                    for (col, m) in floats[on.len() + 1..].iter_mut().zip(e.checks.margins()) {
-                        col[j] = m;
-                    }
-                }
-                (types[j], materials[j], springs[j]) = (t.code(), p.material as u8, p.n_springs as u32);
-                (limits[j], violations[j]) = (limit_code(e.theta_limit), e.violations().bits());
-                valid &= e.mechanism.is_valid();
-            }
-            Ok(valid)
-        })
-        .try_reduce(|| true, |a, b| Ok(a && b))?;
-    if margins {
-        chunk.margins = margin_cols;
-    }
-    chunk.floats = floats;
-    let column = |name: &str| chunk.float(name).expect("a design column");
-    let batch = MechanismBatch {
-        mass_kg: &mass_kg,
-        kappa: column("kappa"),
-        theta_max: column("theta_max"),
-        ratio_rb: column("ratio_rb"),
-        ratio_la: column("ratio_la"),
-        inertia_rb: column("inertia_rb"),
-        inertia_la: column("inertia_la"),
-        preload_nm: column("preload_nm"),
-        release_efficiency: column("release_efficiency"),
-        rb_efficiency: column("rb_efficiency"),
-    };
-    let invalid = |e: Error| match batch.first_invalid() {
-        None => Error::arg("design", ids.get(0), &e.to_string()),
-        Some((i, column)) => {
-            // name what the user gave: the design's parameters, not the kernel's inputs
-            let (t, p) = space.point(ids.get(i));
-            let given: Vec<String> = t
-                .parameters()
-                .iter()
-                .map(|&n| match n {
-                    "material" => format!("material={}", crate::material::MATERIALS[p.material as usize].name),
-                    _ => format!("{n}={}", short(p.get(n).unwrap_or(f64::NAN))),
-                })
-                .collect();
-            let why = format!(
-                "the {} spring with {} cannot be evaluated (its {column} is not a finite positive number): \
-                 the parameters lie outside what the model computes",
-                t.name(),
-                given.join(", ")
-            );
-            Error::arg("design_id", ids.get(i), &why)
-        }
-    };
-    // every design is validated, whichever are simulated: the same error for any `wanted`
-    let valid = if all_valid { Valid(batch) } else { batch.validated().map_err(invalid)? };
-    // the rows simulated: all, or only the feasible ones, their mechanisms gathered; a
-    // space whose neighbours are not alike (a sample, a list) gathered in groups of alike
-    // designs for the kernel's blocks
-    let mut simulated: Option<Vec<usize>> = if wanted.feasible_only {
-        let s: Vec<usize> = (0..n).filter(|&i| chunk.violations[i] == 0).collect();
-        (s.len() < n).then_some(s)
-    } else {
-        None
-    };
-    if !S::ORDERED {
-        let mut rows = simulated.take().unwrap_or_else(|| (0..n).collect());
-        valid.0.group_alike(&mut rows);
-        simulated = Some(rows);
-    }
-    let (rbla, j_cs) = (column("rbla_mass_kg"), column("countershaft_inertia_kgm2"));
-    let gathered = simulated.as_ref().map(|s| {
-        let pick = |c: &[f64]| s.iter().map(|&i| c[i]).collect::<Vec<f64>>();
-        (valid.0.columns().map(|(_, c, _)| pick(c)), [rbla, j_cs].map(pick))
-    });
-    let (valid, rbla, j_cs) = match &gathered {
-        None => (valid, rbla, j_cs),
-        // gathered from columns that passed validation
-        Some((mechanisms, [rbla, j_cs])) => (Valid(MechanismBatch::from_columns(mechanisms)), &rbla[..], &j_cs[..]),
-    };
-    let batch = &valid.0;
-    let m = batch.len();
-    let for_cycle = |i: usize| ForCycle {
-        mass_kg: batch.mass_kg[i],
-        inertia_rb: batch.inertia_rb[i],
-        rbla_mass_kg: rbla[i],
-        countershaft_inertia_kgm2: j_cs[i],
-        ratio_rb: batch.ratio_rb[i],
-        ratio_la: batch.ratio_la[i],
-        rb_efficiency: batch.rb_efficiency[i],
-        release_efficiency: batch.release_efficiency[i],
-    };
-    let mut outs = Vec::with_capacity(ctx.cycles.len());
-    for cyc in &ctx.cycles {
-        let mut out = Outcomes::zeros(m);
-        simulate_valid(&cyc.kernel, &valid, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
-            Error::Cancelled => e,
-            _ => Error::arg("design", ids.get(0), &e.to_string()),
-        })?;
-        outs.push(out);
-    }
-    // the objectives block by block through reused row buffers, appended to the columns
-    let runs = run_columns(&ctx.cycle_names());
-    let run_cycles = RunCycle::of(&ctx.cycles);
-    let columns = |on: &[bool]| on.iter().map(|&on| if on { Vec::with_capacity(m) } else { Vec::new() }).collect::<Vec<Vec<f64>>>();
-    let mut outcomes: Vec<Vec<Vec<f64>>> = wanted.cycles.iter().map(|on| columns(on)).collect();
-    let mut run = columns(&wanted.run);
-    let mut rows: Vec<Vec<CycleRow>> = ctx.cycles.iter().map(|_| Vec::with_capacity(EVAL_BLOCK)).collect();
-    let mut run_rows: Vec<RunRow> = Vec::with_capacity(EVAL_BLOCK);
-    for b in (0..m).step_by(EVAL_BLOCK) {
-        let e = (b + EVAL_BLOCK).min(m);
-        for (k, cyc) in ctx.cycles.iter().enumerate() {
-            let out = &outs[k];
-            (b..e).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect_into_vec(&mut rows[k]);
-            let block = &rows[k];
-            let on = &wanted.cycles[k];
-            outcomes[k]
-                .par_iter_mut()
-                .zip(CYCLE_COLUMNS.par_iter())
-                .zip(on.par_iter())
-                .filter(|(_, &on)| on)
-                .for_each(|((col, c), _)| col.extend(block.iter().map(c.value)));
-        }
-        if wanted.run.iter().any(|&on| on) {
-            (0..e - b)
-                .into_par_iter()
-                .map_init(Vec::new, |design, j| {
-                    design.clear();
-                    design.extend(rows.iter().map(|r| r[j]));
-                    run_row(&run_cycles, design)
-                })
-                .collect_into_vec(&mut run_rows);
-            run.par_iter_mut()
-                .zip(runs.par_iter())
-                .zip(wanted.run.par_iter())
-                .filter(|(_, &on)| on)
-                .for_each(|((col, c), _)| col.extend(run_rows.iter().map(c.value)));
-        }
-    }
-    let engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements));
-    if let Some(s) = &simulated {
-        // back to every row: NaN, and no engagement, where a design was not simulated
-        let spread_all = |cols: &mut Vec<Vec<f64>>, on: &[bool]| {
-            for (col, _) in cols.iter_mut().zip(on).filter(|(_, &on)| on) {
-                *col = spread_rows(col, s, n, f64::NAN);
-            }
-        };
-        for (cols, on) in outcomes.iter_mut().zip(&wanted.cycles) {
-            spread_all(cols, on);
-        }
-        spread_all(&mut run, &wanted.run);
-        chunk.engagements = engagements.map(|(rb, la)| (spread_rows(&rb, s, n, 0), spread_rows(&la, s, n, 0))).collect();
-    } else {
-        chunk.engagements = engagements.collect();
-    }
-    chunk.outcomes = outcomes;
-    chunk.run = run;
+    let (mut chunk, mass_kg, all_valid) = designs::evaluate_designs(space, ctx, ids, wanted, margins, cancel)?;
+    let valid = designs::validated(space, ids, &chunk, &mass_kg, all_valid)?;
+    let driven = cycles::drive(ctx, ids, wanted, &chunk, valid, S::ORDERED, cancel)?;
+    (chunk.outcomes, chunk.run, chunk.engagements) = (driven.outcomes, driven.run, driven.engagements);
     Ok(chunk)
-}
-
-/// `values` of rows `at` (each at most once, in any order) of `n` rows, `fill` in the others.
-fn spread_rows<T: Copy>(values: &[T], at: &[usize], n: usize, fill: T) -> Vec<T> {
-    let mut out = vec![fill; n];
-    for (&i, &v) in at.iter().zip(values) {
-        out[i] = v;
-    }
-    out
-}
-
-/// The spring limits of the design evaluated last on a rayon task. A grid's gear-train
-/// dimensions vary fastest, so runs of hundreds of designs share a spring and drum: their
-/// limits (the spring's stress, travel and geometry, a third of a design's evaluation) are
-/// worked out once per run, the same values as afresh.
-#[derive(Default)]
-struct SpringLimits(Option<(Spring, f64, Limits)>);
-
-impl SpringLimits {
-    fn of(&mut self, d: &Design, opts: &DesignOptions) -> &Limits {
-        let key = (d.spring, d.drivetrain.drum_radius_m);
-        if !matches!(&self.0, Some((spring, drum, _)) if (*spring, *drum) == key) {
-            self.0 = Some((key.0, key.1, d.limits(opts)));
-        }
-        &self.0.as_ref().expect("set above").2
-    }
-}
-
-/// A number as a user would write it: plain in 1e-3..1e6, else in exponent form.
-fn short(x: f64) -> String {
-    if x == 0.0 || (1e-3..1e6).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
-
-/// A design's values of the [`DESIGN_COLUMNS`], in their order.
-fn design_values(p: &Params, e: &Evaluated) -> [f64; DESIGN_COLUMNS.len()] {
-    std::array::from_fn(|c| (DESIGN_COLUMNS[c].value)(p, e))
 }
 
 /// One design's history over the context's first cycle (its model: road load or not).

@@ -1,0 +1,146 @@
+//! The second pass of a chunk: the validated mechanisms over each drive cycle (the kernel,
+//! docs/model.md section 4) and the objectives of each design on each cycle and over the
+//! run (docs/model.md section 7), as the chunk's cycle and run columns.
+
+use rayon::prelude::*;
+
+use super::{Chunk, Ids, Wanted};
+use crate::columns::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS};
+use crate::context::SweepContext;
+use crate::error::{Cancel, Error, Result};
+use crate::kernel::{simulate_valid, MechanismBatch, Outcomes, Valid};
+
+/// Designs of the objectives' parallel blocks in [`drive`].
+const EVAL_BLOCK: usize = 8192;
+
+/// What the drive cycles give a chunk: per cycle the [`CYCLE_COLUMNS`] and the engagements,
+/// and the run's columns, in the chunk's rows (NaN where a design was not simulated).
+pub(super) struct Driven {
+    pub outcomes: Vec<Vec<Vec<f64>>>,
+    pub run: Vec<Vec<f64>>,
+    pub engagements: Vec<(Vec<u32>, Vec<u32>)>,
+}
+
+/// The chunk's `valid` mechanisms over the context's cycles, into the `wanted` columns;
+/// `ordered`: a chunk's neighbouring designs are alike (a grid's), else they are gathered in
+/// groups of alike designs for the kernel's blocks.
+pub(super) fn drive(
+    ctx: &SweepContext,
+    ids: Ids<'_>,
+    wanted: &Wanted,
+    chunk: &Chunk,
+    valid: Valid<'_>,
+    ordered: bool,
+    cancel: &Cancel,
+) -> Result<Driven> {
+    let n = chunk.design_id.len();
+    let column = |name: &str| chunk.float(name).expect("a design column");
+    // the rows simulated: all, or only the feasible ones, their mechanisms gathered; a
+    // space whose neighbours are not alike (a sample, a list) gathered in groups of alike
+    // designs for the kernel's blocks
+    let mut simulated: Option<Vec<usize>> = if wanted.feasible_only {
+        let s: Vec<usize> = (0..n).filter(|&i| chunk.violations[i] == 0).collect();
+        (s.len() < n).then_some(s)
+    } else {
+        None
+    };
+    if !ordered {
+        let mut rows = simulated.take().unwrap_or_else(|| (0..n).collect());
+        valid.0.group_alike(&mut rows);
+        simulated = Some(rows);
+    }
+    let (rbla, j_cs) = (column("rbla_mass_kg"), column("countershaft_inertia_kgm2"));
+    let gathered = simulated.as_ref().map(|s| {
+        let pick = |c: &[f64]| s.iter().map(|&i| c[i]).collect::<Vec<f64>>();
+        (valid.0.columns().map(|(_, c, _)| pick(c)), [rbla, j_cs].map(pick))
+    });
+    let (valid, rbla, j_cs) = match &gathered {
+        None => (valid, rbla, j_cs),
+        // gathered from columns that passed validation
+        Some((mechanisms, [rbla, j_cs])) => (Valid(MechanismBatch::from_columns(mechanisms)), &rbla[..], &j_cs[..]),
+    };
+    let batch = &valid.0;
+    let m = batch.len();
+    let for_cycle = |i: usize| ForCycle {
+        mass_kg: batch.mass_kg[i],
+        inertia_rb: batch.inertia_rb[i],
+        rbla_mass_kg: rbla[i],
+        countershaft_inertia_kgm2: j_cs[i],
+        ratio_rb: batch.ratio_rb[i],
+        ratio_la: batch.ratio_la[i],
+        rb_efficiency: batch.rb_efficiency[i],
+        release_efficiency: batch.release_efficiency[i],
+    };
+    let mut outs = Vec::with_capacity(ctx.cycles.len());
+    for cyc in &ctx.cycles {
+        let mut out = Outcomes::zeros(m);
+        simulate_valid(&cyc.kernel, &valid, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
+            Error::Cancelled => e,
+            _ => Error::arg("design", ids.get(0), &e.to_string()),
+        })?;
+        outs.push(out);
+    }
+    // the objectives block by block through reused row buffers, appended to the columns
+    let runs = run_columns(&ctx.cycle_names());
+    let run_cycles = RunCycle::of(&ctx.cycles);
+    let columns = |on: &[bool]| on.iter().map(|&on| if on { Vec::with_capacity(m) } else { Vec::new() }).collect::<Vec<Vec<f64>>>();
+    let mut outcomes: Vec<Vec<Vec<f64>>> = wanted.cycles.iter().map(|on| columns(on)).collect();
+    let mut run = columns(&wanted.run);
+    let mut rows: Vec<Vec<CycleRow>> = ctx.cycles.iter().map(|_| Vec::with_capacity(EVAL_BLOCK)).collect();
+    let mut run_rows: Vec<RunRow> = Vec::with_capacity(EVAL_BLOCK);
+    for b in (0..m).step_by(EVAL_BLOCK) {
+        let e = (b + EVAL_BLOCK).min(m);
+        for (k, cyc) in ctx.cycles.iter().enumerate() {
+            let out = &outs[k];
+            (b..e).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect_into_vec(&mut rows[k]);
+            let block = &rows[k];
+            let on = &wanted.cycles[k];
+            outcomes[k]
+                .par_iter_mut()
+                .zip(CYCLE_COLUMNS.par_iter())
+                .zip(on.par_iter())
+                .filter(|(_, &on)| on)
+                .for_each(|((col, c), _)| col.extend(block.iter().map(c.value)));
+        }
+        if wanted.run.iter().any(|&on| on) {
+            (0..e - b)
+                .into_par_iter()
+                .map_init(Vec::new, |design, j| {
+                    design.clear();
+                    design.extend(rows.iter().map(|r| r[j]));
+                    run_row(&run_cycles, design)
+                })
+                .collect_into_vec(&mut run_rows);
+            run.par_iter_mut()
+                .zip(runs.par_iter())
+                .zip(wanted.run.par_iter())
+                .filter(|(_, &on)| on)
+                .for_each(|((col, c), _)| col.extend(run_rows.iter().map(c.value)));
+        }
+    }
+    let engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements));
+    if let Some(s) = &simulated {
+        // back to every row: NaN, and no engagement, where a design was not simulated
+        let spread_all = |cols: &mut Vec<Vec<f64>>, on: &[bool]| {
+            for (col, _) in cols.iter_mut().zip(on).filter(|(_, &on)| on) {
+                *col = spread_rows(col, s, n, f64::NAN);
+            }
+        };
+        for (cols, on) in outcomes.iter_mut().zip(&wanted.cycles) {
+            spread_all(cols, on);
+        }
+        spread_all(&mut run, &wanted.run);
+        let engagements = engagements.map(|(rb, la)| (spread_rows(&rb, s, n, 0), spread_rows(&la, s, n, 0))).collect();
+        return Ok(Driven { outcomes, run, engagements });
+    }
+    Ok(Driven { outcomes, run, engagements: engagements.collect() })
+}
+
+/// `values` of rows `at` (each at most once, in any order) of `n` rows, `fill` in the others.
+fn spread_rows<T: Copy>(values: &[T], at: &[usize], n: usize, fill: T) -> Vec<T> {
+    let mut out = vec![fill; n];
+    for (&i, &v) in at.iter().zip(values) {
+        out[i] = v;
+    }
+    out
+}

@@ -3,18 +3,15 @@ arrive, stream the rows to Parquet (written to a temporary name, renamed on succ
 
 from __future__ import annotations
 
-import json
-import os
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import polars as pl
-import pyarrow.parquet as pq
 
 from . import _core, faults
 from ._core import ArgumentError
@@ -22,12 +19,12 @@ from .bounds import Edge, bounds_report, edges_of_levels, edges_of_spaces
 from .cluster import Job, run_shards
 from .columns import describe, empty_raw, frame, required_columns
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .io import RunLock, as_written, documented_table, publish, remove_stale, rows_writer, temporary
 from .problem import MODELS, Problem, problem_of
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .values import out_folder, progress_callback
 from .vehicles import baseline
+from .writer import RunWriter
 
 __all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]
 
@@ -252,10 +249,10 @@ def _sweep(
         metadata["shards"] = {"size": shard_size, "count": -(-total // shard_size)}
     kept: list[pl.DataFrame] = []
     tally = Tally(objs)
-    writer: _Writer | None = None
+    writer: RunWriter | None = None
     try:
         # taken inside the try: a Ctrl-C right after the folder's lock is taken still frees it
-        writer = (_Writer(Path(out), metadata, evaluate.kind, required_columns(names, model), designs_file=client is None)
+        writer = (RunWriter(Path(out), metadata, evaluate.kind, required_columns(names, model), designs_file=client is None)
                   if out is not None else None)
         t0 = time.perf_counter()
         if progress is not None:
@@ -400,86 +397,3 @@ def _count(n: int | float | str) -> int:
     if x > MAX_DESIGNS:
         raise ArgumentError(f"n: at most {MAX_DESIGNS:.0e} designs (got {str(n)[:40]!r})")
     return int(x)
-
-
-class _Writer:
-    """Streams tables to DIR/designs.parquet and DIR/pareto.parquet through temporary
-    files; nothing appears under the final names unless the run finishes. Writes run on a
-    background thread (pyarrow releases the GIL) while Rust evaluates the next chunk; at
-    most one write is pending, so memory stays bounded."""
-
-    def __init__(self, out: Path, metadata: dict[str, Any], kind: str, required: list[str],
-                 designs_file: bool = True) -> None:
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-            probe = out / f".rbla-write-test-{os.getpid()}"
-            probe.touch()
-            probe.unlink()
-        except OSError as e:
-            raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
-        self.out = out
-        self.lock = RunLock(out)  # the folder is this run's until it finishes or fails
-        try:
-            remove_stale(out)  # what runs killed with kill -9 left
-            remove_stale(out / "designs")
-            self.meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
-            self.tmp_designs = temporary(out / "designs.parquet")
-            self.tmp_pareto = temporary(out / "pareto.parquet")
-            self.writer: pq.ParquetWriter | None = None
-            self.designs_file = designs_file  # False: the rows are parts under out/designs/ (Dask)
-            self.kind = kind
-            self.required = required  # the table's columns never null (columns.required_columns)
-            self.pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-parquet")
-            self.pending: Future[None] | None = None
-        except BaseException:  # interrupted while setting up: the folder is free again
-            self.lock.release()
-            raise
-
-    def write(self, df: pl.DataFrame) -> None:
-        table = df.to_arrow()
-        if self.writer is None:
-            self.writer = rows_writer(self.tmp_designs, table.schema, self.meta, self.kind, self.required)
-        self._wait()
-        self.pending = self.pool.submit(self.writer.write_table, as_written(table, self.writer))
-
-    def _wait(self) -> None:
-        if self.pending is not None:
-            pending, self.pending = self.pending, None
-            pending.result()  # re-raises a failed write here
-
-    def finish(self, front: pl.DataFrame, summary: dict[str, Any], metadata: dict[str, Any]) -> None:
-        """Closes the rows and writes the front with the run's ``metadata`` as it stands at
-        the end (the bounds report added) and its ``summary``."""
-        if self.designs_file:
-            if self.writer is None:  # nothing kept: still a valid, empty designs file
-                self.write(front.clear())
-            assert self.writer is not None
-            self._wait()
-            self.writer.close()
-        self.pool.shutdown()
-        meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode(),
-                b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
-        table = front.to_arrow()
-        pq.write_table(documented_table(table, meta, self.required), self.tmp_pareto)
-        if self.designs_file:
-            os.replace(self.tmp_designs, self.out / "designs.parquet")
-        faults.point("publish")
-        os.replace(self.tmp_pareto, self.out / "pareto.parquet")
-        rows = ["designs.parquet"] if self.designs_file else ["designs/"]
-        publish(self.out, [*rows, "pareto.parquet"])  # a folder holds one run: an earlier one's files go
-        self.lock.release()
-
-    def abort(self) -> None:
-        try:
-            self._wait()
-        except Exception:  # noqa: BLE001 - cleanup of a failed run must not mask its error
-            pass
-        self.pool.shutdown()
-        if self.writer is not None:
-            try:
-                self.writer.close()
-            except Exception:  # noqa: BLE001 - cleanup of a failed run must not mask its error
-                pass
-        for p in (self.tmp_designs, self.tmp_pareto):
-            p.unlink(missing_ok=True)
-        self.lock.release()

@@ -52,6 +52,8 @@ def test_the_camry_is_within_the_issue_bounds_on_its_own_traces():
         assert abs(m["error_pct"]) < 3  # fitted on both
         assert abs(m["left_out_error_pct"]) < 5  # predicted by a fit on the other alone
     assert c.vehicle["friction_mep_pa"] < c.start["friction_mep_pa"]
+    for m in by.values():  # the curve counts too: its windows closer after the fit
+        assert 0 < m["curve_rms_pct"] < m["start_curve_rms_pct"]
 
 
 def test_a_synthetic_trace_gives_back_its_vehicle(tmp_path):

@@ -255,6 +255,8 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     for i, m in enumerate(data):
         row = {"name": m.name, "kind": m.kind, "quantity": "fuel" if m.kind == "trace" else "mpg",
                "start_error_pct": m.error_pct(start), "error_pct": m.error_pct(fitted)}
+        if m.kind == "trace":  # the second-by-second curve's error, before and after
+            row.update(start_curve_rms_pct=m.curve_rms_pct(start), curve_rms_pct=m.curve_rms_pct(fitted))
         if left_out and len(data) > 1:  # predicted by a fit on the others
             others, _, _ = _fit(start, [d for j, d in enumerate(data) if j != i], float(prior))
             row["left_out_error_pct"] = m.error_pct(others)

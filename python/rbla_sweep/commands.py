@@ -301,7 +301,10 @@ def _print_calibration(cal: Any, out: Path, compared: dict[str, Any] | None) -> 
           + "   (predicted / measured - 1)")
     for m in cal.measurements:
         other = f"  {m['left_out_error_pct']:+8.2f}%" if "left_out_error_pct" in m else ""
-        print(f"  {printable(m['name']) + ' (' + m['quantity'] + ')':26s} {m['start_error_pct']:+7.2f}% {m['error_pct']:+7.2f}%{other}")
+        curve = (f"   its 10 s windows' rms error {m['start_curve_rms_pct']:.1f}% -> {m['curve_rms_pct']:.1f}%"
+                 if "curve_rms_pct" in m else "")
+        print(f"  {printable(m['name']) + ' (' + m['quantity'] + ')':26s} {m['start_error_pct']:+7.2f}% {m['error_pct']:+7.2f}%"
+              f"{other}{curve}")
     if compared is not None:
         print("  the default grid's best fuel_saved_pct design, under the fleet's calibration and under its own:")
         for label, what in (("fleet", "the fleet's calibration"), ("own", "its own calibration")):

@@ -81,12 +81,21 @@ class Measurement:
         """The fit's residuals of this measurement (module text)."""
         if self.kind == "figure":
             return np.array([math.log(_core.baseline(dict(vehicle), self.cycle.arrays(), None, False)["mpg"] / self.mpg)])
+        total, curve = self._trace_residuals(vehicle)
+        return np.concatenate([[total], CURVE_WEIGHT * curve / math.sqrt(len(curve))])
+
+    def curve_rms_pct(self, vehicle: Mapping[str, Any]) -> float:
+        """A trace's curve error: the root mean square of each window's (predicted −
+        measured) fuel over the mean window's, %."""
+        return 100 * float(np.sqrt(np.mean(self._trace_residuals(vehicle)[1] ** 2)))
+
+    def _trace_residuals(self, vehicle: Mapping[str, Any]) -> tuple[float, np.ndarray]:
+        """log(predicted / measured total), and each window's error over the mean window."""
         predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, True)["step_fuel_j"]
         measured = self.step_fuel_j(vehicle)
         windows = _windows(self.cycle.time_s)
         p, m = np.add.reduceat(predicted, windows), np.add.reduceat(measured, windows)
-        curve = CURVE_WEIGHT * (p - m) / m.mean() / math.sqrt(len(m))
-        return np.concatenate([[math.log(predicted.sum() / measured.sum())], curve])
+        return math.log(predicted.sum() / measured.sum()), (p - m) / m.mean()
 
 
 def _windows(time_s: np.ndarray) -> np.ndarray:

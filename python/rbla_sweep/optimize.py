@@ -137,49 +137,18 @@ def optimize(
         subs = [s for s in subs if s.free]
         if not subs:
             raise ArgumentError("params: every dimension is fixed; there is nothing to search")
-        counts = np.array([s.rows_of(front0).height for s in subs], dtype=float)
-        by_front = counts / counts.sum() if counts.sum() else np.full(len(subs), 1 / len(subs))
-        share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * by_front
-        # one objective: 5% of the budget for the local polish of the best designs found
-        reserve = total // 20 if len(objs) == 1 else 0
-        budget = total - used - reserve
-        per_gen = int(np.clip(budget // 40, 50, 20_000))
-        pops = np.maximum(8, np.round(share * per_gen)).astype(int)
-        generations = max(1, budget // int(pops.sum()))
+        pops, generations, reserve = _plan(subs, front0, total, used, len(objs))
         evaluate = Evaluate(context, objs, names)
         algos = [algorithm_for(algorithm, s, pops[i], _starts(s, front0, kept0, pops[i]), len(objs), seed + 7919 * i)
                  for i, s in enumerate(subs)]
         f0 = minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
         running = RunningFront(f0, objs, max(len(s.names) for s in subs))
         pool = ThreadPoolExecutor(max_workers=min(len(subs), os.cpu_count() or 1), thread_name_prefix="rbla-breed")
-        best: dict[tuple[int, float], tuple[float, np.ndarray]] = {}  # one objective: the polish's starts
-        history = []
-        done = used
         if progress is not None:
-            progress(done, total)
+            progress(used, total)
         t_search = time.perf_counter()
-        asked = [(u, s.decode(u)) for s, u in ((s, a.ask()) for s, a in zip(subs, algos))]
-        for gen in range(1, generations + 1):
-            results = evaluate([(s, rows) for s, (_, rows) in zip(subs, asked)])
-            parts = []
-            for i, ((f, _, ok), (u, rows)) in enumerate(zip(results, asked)):
-                if ok.any():
-                    parts.append((i, f[ok], rows[ok]))
-                    if reserve:
-                        _best_by_material(best, i, subs[i], rows[ok], f[ok], u[ok])
-            running.add(gen, parts)
-            # each sub-space's survival and next offspring, the sub-spaces side by side (the
-            # core releases the GIL; each population has its own random stream)
-            more, evaluated = gen < generations, asked
-            asked = list(pool.map(lambda i: _breed(algos[i], subs[i], evaluated[i][0], *results[i][:2], more),
-                                  range(len(subs))))
-            faults.point("generation")
-            n_gen = sum(len(f) for f, _, _ in results)
-            n_feasible, evaluate.feasible = evaluate.feasible, 0
-            done += n_gen
-            history.append({"generation": gen, "evaluations": done, "feasible_share": n_feasible / n_gen})
-            if progress is not None:
-                progress(done, total)
+        history, best, done = _generations(subs, algos, evaluate, running, pool, generations, bool(reserve),
+                                           used, total, progress)
         t_polish = time.perf_counter()
         searched_in_generations = done - used
         polished: list[dict[str, Any]] = []
@@ -221,9 +190,10 @@ def optimize(
         metadata = {
             "tool": "rbla-sweep", "version": _core.__version__, **p.metadata(),
             "objectives": objs,
-            "optimize": {"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed, "start": str(start) if start else "sobol",
-                         "population_per_generation": int(pops.sum()), "generations": generations,
-                         "even_share": _EVEN_SHARE, "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
+            "optimize": {"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed,
+                         "start": str(start) if start else "sobol", "population_per_generation": int(pops.sum()),
+                         "generations": generations, "even_share": _EVEN_SHARE,
+                         "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
             "bounds": summary["bounds"],
         }
         hist = pl.DataFrame(history) if history else pl.DataFrame({"generation": [], "evaluations": []})
@@ -237,6 +207,54 @@ def optimize(
             running.close()
         if lock is not None:
             lock.release()
+
+
+def _plan(subs: list[Subspace], front0: pl.DataFrame, total: int, used: int, n_objectives: int) -> tuple[np.ndarray, int, int]:
+    """Each sub-space's population (a share of each generation, part even and part by its
+    rows on the start front), the generations, and the evaluations kept back for the polish
+    (one objective: 5 % of the budget)."""
+    counts = np.array([s.rows_of(front0).height for s in subs], dtype=float)
+    by_front = counts / counts.sum() if counts.sum() else np.full(len(subs), 1 / len(subs))
+    share = _EVEN_SHARE / len(subs) + (1 - _EVEN_SHARE) * by_front
+    reserve = total // 20 if n_objectives == 1 else 0
+    budget = total - used - reserve
+    per_gen = int(np.clip(budget // 40, 50, 20_000))
+    pops = np.maximum(8, np.round(share * per_gen)).astype(int)
+    return pops, max(1, budget // int(pops.sum())), reserve
+
+
+def _generations(subs: list[Subspace], algos: list[Any], evaluate: Evaluate, running: RunningFront,
+                 pool: ThreadPoolExecutor, generations: int, polish: bool, done: int, total: int,
+                 progress: Callable[[int, int], None] | None
+                 ) -> tuple[list[dict[str, Any]], dict[tuple[int, float], tuple[float, np.ndarray]], int]:
+    """The search's generations: each sub-space's offspring evaluated, the running front
+    updated, the next offspring bred. Returns the history (a row per generation), the best
+    designs by material for the polish (if ``polish``) and the evaluations done."""
+    best: dict[tuple[int, float], tuple[float, np.ndarray]] = {}  # one objective: the polish's starts
+    history = []
+    asked = [(u, s.decode(u)) for s, u in ((s, a.ask()) for s, a in zip(subs, algos))]
+    for gen in range(1, generations + 1):
+        results = evaluate([(s, rows) for s, (_, rows) in zip(subs, asked)])
+        parts = []
+        for i, ((f, _, ok), (u, rows)) in enumerate(zip(results, asked)):
+            if ok.any():
+                parts.append((i, f[ok], rows[ok]))
+                if polish:
+                    _best_by_material(best, i, subs[i], rows[ok], f[ok], u[ok])
+        running.add(gen, parts)
+        # each sub-space's survival and next offspring, the sub-spaces side by side (the
+        # core releases the GIL; each population has its own random stream)
+        more, evaluated = gen < generations, asked
+        asked = list(pool.map(lambda i: _breed(algos[i], subs[i], evaluated[i][0], *results[i][:2], more),
+                              range(len(subs))))
+        faults.point("generation")
+        n_gen = sum(len(f) for f, _, _ in results)
+        n_feasible, evaluate.feasible = evaluate.feasible, 0
+        done += n_gen
+        history.append({"generation": gen, "evaluations": done, "feasible_share": n_feasible / n_gen})
+        if progress is not None:
+            progress(done, total)
+    return history, best, done
 
 
 def _breed(a: Any, sub: Subspace, u: np.ndarray, f: np.ndarray, g: np.ndarray, more: bool) -> tuple[np.ndarray, np.ndarray]:

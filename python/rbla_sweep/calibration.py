@@ -83,6 +83,7 @@ UNITS_FACTOR = 2.0
 # the driveline) cannot be driven by the vehicle
 POWER_MARGIN = 1.05
 
+
 def parameters(vehicle: Mapping[str, Any], cold: bool) -> list[tuple[str, float, float]]:
     """The vehicle fields the fit moves, each with its range (module text)."""
     out = []
@@ -277,9 +278,10 @@ def compare(cal: Calibration, n: float = 2e5, cycle: Any = None) -> dict[str, An
     vehicle's duty cycles, else the default cycle, or ``cycle``)."""
     from .design import evaluate_design, row_design
     from .sweep import grid
+    from .vehicles import run_cycles
 
     vehicles = {"fleet": cal.start, "own": cal.vehicle}
-    given = {} if cycle is None else {"cycle": cycle}
+    given = {"cycle": run_cycles(cal.start, cycle)[0]}  # the grid's cycles and the designs' the same
     out: dict[str, Any] = {}
     for label, veh in vehicles.items():
         r = grid(n, vehicle=veh, keep="pareto", fatigue=False, **given)

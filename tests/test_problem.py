@@ -51,3 +51,18 @@ def test_a_problem_is_taken_instead_of_its_keywords():
 def test_a_problem_checks_every_argument(kw, field):
     with pytest.raises(rs.RblaError, match=field):
         rs.problem(**kw)
+
+
+def test_sweeps_and_searches_write_the_same_run_metadata(tmp_path):
+    import rbla_sweep as rs
+
+    rs.grid(2000, out=tmp_path / "g", keep="pareto", fatigue=False)
+    rs.optimize(3000, out=tmp_path / "o", fatigue=False)
+    g = rs.read_metadata(tmp_path / "g" / "pareto.parquet")
+    o = rs.read_metadata(tmp_path / "o" / "optimized.parquet")
+    shared = {"tool", "version", "cycle", "cycles", "cycles_from", "cycle_records", "vehicle", "model", "space",
+              "baseline", "objectives", "fatigue"}
+    assert shared <= set(g) and shared <= set(o)
+    for k in shared - {"objectives"}:
+        assert g[k] == o[k], k  # one problem, one function building what they say of it
+    assert g["baseline"]["udds"]["mpg"] > 0

@@ -187,15 +187,15 @@ def optimize(
             "polish": polished,
             "bounds": bounds_report(pareto, objs, edges_of_spaces(spaces), context),
         }
-        metadata = {
-            "tool": "rbla-sweep", "version": _core.__version__, **p.metadata(),
-            "objectives": objs,
-            "optimize": {"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed,
-                         "start": str(start) if start else "sobol", "population_per_generation": int(pops.sum()),
-                         "generations": generations, "even_share": _EVEN_SHARE,
-                         "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
-            "bounds": summary["bounds"],
-        }
+        metadata = p.run_metadata(
+            objectives=objs,
+            optimize={"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed,
+                      "start": str(start) if start else "sobol", "population_per_generation": int(pops.sum()),
+                      "generations": generations, "even_share": _EVEN_SHARE,
+                      "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
+            fatigue={"annual_km": annual} if fatigue else None,
+            bounds=summary["bounds"],
+        )
         hist = pl.DataFrame(history) if history else pl.DataFrame({"generation": [], "evaluations": []})
         if out is not None:
             _write(Path(out), pareto, hist, metadata, summary)

@@ -22,7 +22,7 @@ from .simulate import POLICIES
 from .sizing import check_space, space_limits, type_spaces
 from .space import Dimension
 from .values import safety_factor as check_safety
-from .vehicles import resolve_vehicle, run_cycles
+from .vehicles import baseline, resolve_vehicle, run_cycles
 
 __all__ = ["Problem", "problem", "problem_of", "MODELS", "STRESS_MODELS", "PROBLEM_KEYS"]
 
@@ -89,6 +89,13 @@ class Problem:
                       "safety_factor": self.safety_factor},
             "space": self.space,
         }
+
+    def run_metadata(self, **run: Any) -> dict[str, Any]:
+        """The metadata every run writes, built here once: the tool and its version, the
+        problem (:meth:`metadata`) and, under the physical model, the base vehicle's own
+        figures on each cycle (``baseline``), then what the run adds (``run``)."""
+        base = dict(zip(self.names, (baseline(self.vehicle, c) for c in self.cycles))) if self.model == "physical" else None
+        return {"tool": "rbla-sweep", "version": _core.__version__, **self.metadata(), "baseline": base, **run}
 
 
 def _choice(name: str, x: Any, allowed: tuple[str, ...]) -> str:

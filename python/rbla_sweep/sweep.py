@@ -23,7 +23,6 @@ from .problem import MODELS, Problem, problem_of
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .tally import Tally
 from .values import out_folder, progress_callback
-from .vehicles import baseline
 from .writer import RunWriter
 
 __all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]
@@ -222,23 +221,14 @@ def _sweep(
     check_annual_km(annual_km)
     out, progress = out_folder(out), progress_callback(progress)
     veh, cycs, names, model = p.vehicle, p.cycles, p.names, p.model
-    base = [baseline(veh, c) for c in cycs] if model == "physical" else None
 
     def to_frame(raw: dict[str, Any], columns: set[str] | None = None) -> pl.DataFrame:
         return frame(raw, names, model, columns)
 
     objs = resolve_objectives(objectives, to_frame(empty_raw(names)), model)
     cyc = cycs[0]
-    metadata = {
-        "tool": "rbla-sweep",
-        "version": _core.__version__,
-        **p.metadata(),
-        "baseline": dict(zip(names, base)) if base is not None else None,
-        spec["kind"]: spec,
-        "objectives": objs,
-        "keep": keep,
-        "fatigue": {"annual_km": annual_km} if fatigue else None,
-    }
+    metadata = p.run_metadata(**{spec["kind"]: spec}, objectives=objs, keep=keep,
+                              fatigue={"annual_km": annual_km} if fatigue else None)
     ctx = p.context_args()  # a Dask shard prepares its own context from these
     context = p.context  # prepared once per run, and validated
     if client is not None:

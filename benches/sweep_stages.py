@@ -23,11 +23,12 @@ from pathlib import Path
 
 import rbla_sweep as rs
 from rbla_sweep import _core
+from rbla_sweep.chunks import _whole_front, tally_columns
 from rbla_sweep.columns import empty_raw, frame, required_columns
 from rbla_sweep.cycles import resolve_cycles
 from rbla_sweep.io import as_written, rows_writer
 from rbla_sweep.space import core_levels
-from rbla_sweep.sweep import CHUNK, Evaluator, _tally_columns, _whole_front, plan, resolve_objectives
+from rbla_sweep.sweep import CHUNK, Evaluator, plan, resolve_objectives
 from rbla_sweep.tally import Tally
 from rbla_sweep.vehicles import resolve_vehicle
 
@@ -44,7 +45,7 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
     t["context"] = time.perf_counter() - t0
     objs = resolve_objectives(None, frame(empty_raw(names), names, model), model)
     tally, evaluate, writer = Tally(objs), Evaluator("grid", parts), None
-    narrow = sorted(_tally_columns(objs)) if keep == "pareto" else None
+    narrow = sorted(tally_columns(objs)) if keep == "pareto" else None
     for start in range(0, total, CHUNK):
         end = min(total, start + CHUNK)
         a = time.perf_counter()

@@ -248,10 +248,10 @@ def test_a_design_worse_than_no_rbla_makes_no_front():
 def test_a_front_only_run_tallies_narrow_tables_and_gives_the_same_front(monkeypatch, kw):
     """keep="pareto" builds each chunk's table with the tally's columns only and the front's
     rows whole: the front and the summary are those of the whole tables."""
-    from rbla_sweep import sweep
+    from rbla_sweep import chunks
 
     narrow = rs.sample(100_000, keep="pareto", chunk_size=16_384, **kw)
-    monkeypatch.setattr(sweep, "_tally_columns", lambda objs: None)
+    monkeypatch.setattr(chunks, "tally_columns", lambda objs: None)
     whole = rs.sample(100_000, keep="pareto", chunk_size=16_384, **kw)
     # and every design through the drive cycles (keep="all" simulates the infeasible too)
     every = rs.sample(100_000, keep="all", chunk_size=16_384, **kw)
@@ -295,11 +295,11 @@ def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(mode
 
 
 def test_the_next_chunk_is_evaluated_while_this_one_is_tallied():
-    """sweep._ahead: chunks in order, the next one's evaluation under way while the caller
+    """chunks._ahead: chunks in order, the next one's evaluation under way while the caller
     works on this one; a caller that stops early stops the pipeline."""
     import threading
 
-    from rbla_sweep.sweep import _ahead
+    from rbla_sweep.chunks import _ahead
 
     started = {s: threading.Event() for s in (0, 10, 20)}
 

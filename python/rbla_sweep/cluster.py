@@ -19,6 +19,7 @@ import pyarrow.parquet as pq
 
 from . import _core
 from ._core import ArgumentError
+from .chunks import kept_chunks
 from .columns import empty_raw, frame, required_columns
 from .io import as_written, atomic, rows_writer
 from .tally import Tally
@@ -62,11 +63,9 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
     context = _core.SweepContext(**job.ctx)  # prepared once per shard
     with atomic(path) as tmp:
         try:
-            for s in range(start, end, job.chunk_size):
-                raw = job.evaluate(s, min(end, s + job.chunk_size), context, feasible_only=job.keep != "all")
-                df = frame(raw, job.cycles, job.model)
-                tally.add(df)
-                rows = df if job.keep == "all" else df.filter(pl.col("feasible")) if job.keep == "feasible" else None
+            # the run's path (chunks.py), as the in-process run takes it
+            for _, rows in kept_chunks(job.evaluate, context, start, end, job.chunk_size, job.cycles, job.model,
+                                       job.keep, job.objectives, tally):
                 if rows is not None and rows.height:
                     writer = _write(writer, tmp, rows, meta, job.evaluate.kind, required)
             if job.keep == "pareto" and tally.front is not None:

@@ -4,8 +4,7 @@ arrive, stream the rows to Parquet (written to a temporary name, renamed on succ
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,6 +20,7 @@ from .columns import describe, empty_raw, frame, required_columns
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .problem import MODELS, Problem, problem_of
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
+from .chunks import kept_chunks
 from .tally import Tally
 from .values import out_folder, progress_callback
 from .writer import RunWriter
@@ -250,30 +250,16 @@ def _sweep(
         if client is not None:
             job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
-        # keeping only the front, a chunk holds what the tally reads, and the designs of the
-        # final front are evaluated again whole (issue 15: no column that is not written);
-        # keeping no infeasible row, only the feasible designs run the cycles (no row read)
-        narrow = _tally_columns(objs) if keep == "pareto" else None
-
-        def chunk(start: int) -> dict[str, Any]:
-            return evaluate(start, min(total, start + chunk_size), context,
-                            columns=None if narrow is None else sorted(narrow), feasible_only=keep != "all")
-
-        for start, raw in _ahead(chunk, range(0, total if client is None else 0, chunk_size)):
-            end = min(total, start + chunk_size)
-            df = to_frame(raw, narrow)
-            tally.add(df)
-            rows = df if keep == "all" else df.filter(pl.col("feasible")) if keep == "feasible" else None
-            if rows is not None:
-                if writer is not None:
-                    writer.write(rows)
-                else:
-                    kept.append(rows)
-            faults.point("chunk")
-            if progress is not None:
-                progress(end, total)
-        if narrow is not None and client is None:
-            tally.front = _whole_front(tally.front, lambda ids: to_frame(evaluate(0, 0, context, ids=ids)), chunk_size)
+        if client is None:  # the run's path (chunks.py), as each Dask shard takes it
+            for end, rows in kept_chunks(evaluate, context, 0, total, chunk_size, names, model, keep, objs, tally):
+                if rows is not None:
+                    if writer is not None:
+                        writer.write(rows)
+                    else:
+                        kept.append(rows)
+                faults.point("chunk")
+                if progress is not None:
+                    progress(end, total)
         front = (tally.front if tally.front is not None else to_frame(empty_raw(names))).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, p.on([cyc]), annual_km=annual_km)
@@ -306,38 +292,6 @@ def _sweep(
         if writer is not None:
             writer.abort()
         raise
-
-
-def _ahead(evaluate: Callable[[int], dict[str, Any]], starts: Sequence[int]) -> Iterator[tuple[int, dict[str, Any]]]:
-    """Each start with its chunk, in order, the next chunk evaluated on a thread while the
-    caller tallies and writes this one (the core releases the GIL: its evaluation overlaps
-    the Python work instead of waiting for it). A consumer that stops early waits for the
-    chunk under way, if any (the core cannot be stopped from another thread)."""
-    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="rbla-evaluate") as pool:
-        pending = pool.submit(evaluate, starts[0]) if len(starts) else None
-        for i, start in enumerate(starts):
-            assert pending is not None
-            raw = pending.result()
-            pending = pool.submit(evaluate, starts[i + 1]) if i + 1 < len(starts) else None
-            yield start, raw
-
-
-def _tally_columns(objs: Sequence[tuple[str, str]]) -> set[str]:
-    """The columns a :class:`Tally` reads: counts, checks, the front's objectives and each
-    type's best design as the summary shows it."""
-    return {"design_id", "spring_type", "feasible", "violation_bits", "mpg_gain_pct", "rbla_mass_kg",
-            "spring_length_m", *(c for c, _ in objs)}
-
-
-def _whole_front(front: pl.DataFrame | None, rows: Callable[[np.ndarray], pl.DataFrame],
-                 chunk_size: int) -> pl.DataFrame | None:
-    """The rows of ``front`` (the tally's, narrow) with every column: its designs evaluated
-    again whole by ``rows``, a chunk at a time (each design's values do not depend on the
-    chunk it is evaluated in)."""
-    if front is None:
-        return None
-    ids = np.sort(front["design_id"].to_numpy())
-    return pl.concat([rows(ids[i:i + chunk_size]) for i in range(0, max(len(ids), 1), chunk_size)])
 
 
 def _by_type(counts: dict[str, dict[str, int]], best: dict[str, dict[str, Any]], front: pl.DataFrame,

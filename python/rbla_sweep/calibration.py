@@ -48,9 +48,11 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from . import _core
+from . import _core, defaults
 from ._core import ArgumentError
+from .car_list import resolve_test_car, test_car_row
 from .measurements import CURVE_WEIGHT, WINDOW_S, Measurement, figure_measurements, read_trace
+from .vehicles import resolve_vehicle
 
 __all__ = ["calibrate", "Calibration", "compare", "parameters", "RANGES", "PRIOR", "FREE", "COLD_MAX"]
 
@@ -177,9 +179,10 @@ def _check_measurements(vehicle: Mapping[str, Any], data: Sequence[Measurement])
                 f"MJ/km): check the units of its fuel flow and speed (--columns)")
 
 
-def _fit(vehicle: Mapping[str, Any], data: Sequence[Measurement], prior: float) -> tuple[dict[str, Any], int, np.ndarray]:
-    """The vehicle with its parameters fitted to ``data``; the evaluations; the fitted
-    values in :func:`parameters`' order."""
+def _fit(vehicle: Mapping[str, Any], data: Sequence[Measurement],
+         prior: float) -> tuple[dict[str, Any], int, list[tuple[str, float, float, float]]]:
+    """The vehicle with its parameters fitted to ``data``; the evaluations; each fitted
+    parameter as (name, lower bound, upper bound, value), in :func:`parameters`' order."""
     from scipy.optimize import least_squares
 
     params = parameters(vehicle, any(m.cycle.cold_start for m in data))
@@ -197,7 +200,8 @@ def _fit(vehicle: Mapping[str, Any], data: Sequence[Measurement], prior: float) 
     if fit.status <= 0 or not np.all(np.isfinite(fit.fun)):
         raise ArgumentError(f"calibrate: the fit did not converge in {fit.nfev} evaluations ({fit.message}); "
                             f"the measurements may disagree with each other or with the vehicle")
-    return {**vehicle, **dict(zip(names, fit.x.tolist()))}, int(fit.nfev), fit.x
+    values = fit.x.tolist()
+    return {**vehicle, **dict(zip(names, values))}, int(fit.nfev), [(*p, x) for p, x in zip(params, values)]
 
 
 def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = (),
@@ -218,10 +222,6 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     >>> [(round(m["start_error_pct"], 1), round(m["error_pct"], 1)) for m in c.measurements]
     [(-12.7, -4.4), (-11.8, -6.4)]
     """
-    from . import defaults
-    from .car_list import resolve_test_car, test_car_row
-    from .vehicles import resolve_vehicle
-
     spec = defaults.VEHICLE if vehicle is None else vehicle
     if figures and traces:
         raise ArgumentError("calibrate: give traces or test figures, not both")
@@ -245,10 +245,9 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
         raise ArgumentError(f"prior: must be a number >= 0 (got {prior!r:.40})")
     start = {k: x for k, x in start.items() if k != "calibration"}
     _check_measurements(start, data)
-    fitted, evaluations, x = _fit(start, data, float(prior))
-    params = parameters(start, any(m.cycle.cold_start for m in data))
+    fitted, evaluations, found = _fit(start, data, float(prior))
     table = []
-    for (name, lo, hi), value in zip(params, x.tolist()):
+    for name, lo, hi, value in found:
         at = "lower" if math.isclose(value, lo, rel_tol=1e-6, abs_tol=1e-9 * (hi - lo)) else \
             "upper" if math.isclose(value, hi, rel_tol=1e-6, abs_tol=1e-9 * (hi - lo)) else None
         table.append({"name": name, "start": float(start[name]), "fitted": value, "lo": lo, "hi": hi, "at_bound": at})

@@ -35,10 +35,12 @@ FILE = "data/vehicles/epa_test_cars_2022.csv"
 TRANSMISSIONS = ("A", "SA", "AM", "AMS", "M", "CVT", "SCV", "AV", "AV-S")
 # measured column of each cycle the model is held to (hot UDDS: no cold start in the model)
 MEASURED = {"udds": "hot_udds_mpg", "hwfet": "hwfet_mpg", "us06": "us06_mpg", "ftp75_bag1": "ftp_bag1_mpg"}
-# the warm cycles the fuel model's targets are on, and FTP-75's first bag: its first 505 s
-# (PROVENANCE.md), from a cold start
+# the warm cycles the fuel model's targets are on
 WARM = ("udds", "hwfet", "us06")
-BAG1_S = 505.0
+# FTP-75's bags in its shipped trace (cycles/PROVENANCE.md), s: bag 1 from a cold start, bag 2
+# the stabilised phase, bag 3 bag 1's trace again on a hot engine
+FTP_BAGS_S = {"ftp75_bag1": (0.0, 505.0, True), "ftp75_bag2": (505.0, 1369.0, False),
+              "ftp75_bag3": (1369.0, 1874.0, False)}
 
 N_PER_LBF, MPS_PER_MPH, KG_PER_LB, W_PER_HP = (
     _core.UNITS[k] for k in ("N_PER_LBF", "MPS_PER_MPH", "KG_PER_LB", "W_PER_HP"))  # units.rs
@@ -136,11 +138,14 @@ def test_car_vehicle(row: Mapping[str, Any], calibration: Mapping[str, float] | 
 
 
 def measured_cycle(name: str) -> Cycle:
-    """The cycle behind a :data:`MEASURED` column: a shipped one, or FTP-75's cold first bag."""
-    if name == "ftp75_bag1":
+    """The cycle a Test Car List figure was measured on: a shipped one, or one of
+    :data:`FTP_BAGS_S` (its time from 0)."""
+    if name in FTP_BAGS_S:
         ftp = Cycle.builtin("ftp75")
-        n = int(np.searchsorted(ftp.time_s, BAG1_S)) + 1
-        return Cycle.from_arrays(name, ftp.time_s[:n], ftp.speed_mps[:n], ftp.grade_rad[:n], cold_start=True)
+        a, b, cold = FTP_BAGS_S[name]
+        i, j = int(np.searchsorted(ftp.time_s, a)), int(np.searchsorted(ftp.time_s, b)) + 1
+        return Cycle.from_arrays(name, ftp.time_s[i:j] - ftp.time_s[i], ftp.speed_mps[i:j], ftp.grade_rad[i:j],
+                                 cold_start=cold)
     return Cycle.builtin(name)
 
 

@@ -21,6 +21,7 @@ import polars as pl
 
 from . import _core
 from ._core import ArgumentError
+from .car_list import measured_cycle
 from .cycles import Cycle
 from .values import read_user_text
 
@@ -45,12 +46,9 @@ ROLES = ("time_s", "speed_mps", "speed_kmh", "speed_mph", "fuel_ccps", "fuel_gps
 _D3 = [(re.compile(r"^Time\[s\]$"), "time_s"), (re.compile(r"^Dyno_Spd\[mph\]$"), "speed_mph"),
        (re.compile(r"^Eng_FuelFlow\w*\[ccps\]$"), "fuel_ccps"), (re.compile(r"^Eng_FuelFlow\w*\[gps\]$"), "fuel_gps")]
 
-# a Test Car List row's measured figures: name → (its column, its cycle's source)
+# a Test Car List row's measured figures: name → its column
 FIGURES: dict[str, str] = {"bag1": "ftp_bag1_mpg", "bag2": "ftp_bag2_mpg", "bag3": "ftp_bag3_mpg",
                            "hwfet": "hwfet_mpg", "us06": "us06_mpg"}
-# FTP-75's bags in its shipped trace (cycles/PROVENANCE.md): bag 1 from a cold start, bag 2
-# the stabilised phase, bag 3 bag 1's trace again on a hot engine
-_BAGS_S = {"bag1": (0.0, 505.0, True), "bag2": (505.0, 1369.0, False), "bag3": (1369.0, 1874.0, False)}
 
 
 @dataclass(frozen=True)
@@ -185,17 +183,9 @@ def shipped_trace(name: str) -> Measurement:
     return replace(trace, name=name, cycle=Cycle(name, trace.cycle.time_s, trace.cycle.speed_mps, trace.cycle.grade_rad))
 
 
-def _bag(name: str) -> Cycle:
-    ftp = Cycle.builtin("ftp75")
-    a, b, cold = _BAGS_S[name]
-    i, j = int(np.searchsorted(ftp.time_s, a)), int(np.searchsorted(ftp.time_s, b)) + 1
-    return Cycle.from_arrays(f"ftp75_{name}", ftp.time_s[i:j] - ftp.time_s[i], ftp.speed_mps[i:j], ftp.grade_rad[i:j],
-                             cold_start=cold)
-
-
 def figure_cycle(name: str) -> Cycle:
-    """The cycle a test figure was measured on."""
-    return _bag(name) if name in _BAGS_S else Cycle.builtin(name)
+    """The cycle a test figure was measured on (FTP-75's bags: ``car_list.FTP_BAGS_S``)."""
+    return measured_cycle(f"ftp75_{name}" if name.startswith("bag") else name)
 
 
 def figure_measurements(row: Mapping[str, Any], figures: Sequence[str] | None = None) -> list[Measurement]:

@@ -222,10 +222,8 @@ def _sweep(
     out, progress = out_folder(out), progress_callback(progress)
     veh, cycs, names, model = p.vehicle, p.cycles, p.names, p.model
 
-    def to_frame(raw: dict[str, Any], columns: set[str] | None = None) -> pl.DataFrame:
-        return frame(raw, names, model, columns)
-
-    objs = resolve_objectives(objectives, to_frame(empty_raw(names)), model)
+    empty = frame(empty_raw(names), names, model)
+    objs = resolve_objectives(objectives, empty, model)
     cyc = cycs[0]
     metadata = p.run_metadata(**{spec["kind"]: spec}, objectives=objs, keep=keep,
                               fatigue={"annual_km": annual_km} if fatigue else None)
@@ -250,7 +248,7 @@ def _sweep(
         if client is not None:
             job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
-        if client is None:  # the run's path (chunks.py), as each Dask shard takes it
+        else:  # the run's path (chunks.py), as each Dask shard takes it
             for end, rows in kept_chunks(evaluate, context, 0, total, chunk_size, names, model, keep, objs, tally):
                 if rows is not None:
                     if writer is not None:
@@ -260,7 +258,7 @@ def _sweep(
                 faults.point("chunk")
                 if progress is not None:
                     progress(end, total)
-        front = (tally.front if tally.front is not None else to_frame(empty_raw(names))).sort("design_id")
+        front = (tally.front if tally.front is not None else empty).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, p.on([cyc]), annual_km=annual_km)
         wall = time.perf_counter() - t0

@@ -10,6 +10,7 @@ import polars as pl
 import pytest
 
 import rbla_sweep as rs
+from rbla_sweep import sizing
 from rbla_sweep.bounds import Edge, bounds_report, warnings
 from rbla_sweep.cli import main
 from rbla_sweep.io import read_metadata
@@ -77,6 +78,37 @@ def test_an_optimize_reports_its_bounds():
     r = rs.optimize(3_000, seed=2, params={**ELASTOMER, "n_springs": D(1, 2, integer=True)}, fatigue=False)
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     assert any(e["parameter"] == "n_springs" and e["side"] == "upper" for e in best["at_bounds"])
+
+
+def test_a_best_design_stopped_by_the_vehicles_own_limit_is_named_and_not_warned(tmp_path, capsys):
+    # an elastomer grid of the sized space: its best axle gears are the smallest the car's axle takes
+    r = rs.grid(1e5, space="sized", params=ELASTOMER, fatigue=False)
+    best = r.summary["bounds"]["fuel_saved_pct (max)"]
+    floor = sizing.min_axle_gear_m(rs.problem().vehicle)
+    own = {e["parameter"]: e for e in best["at_vehicle_limits"]}
+    assert own["axle_gear_rb_m"]["limit"] == "min_axle_gear_m" and own["axle_gear_rb_m"]["value"] == floor
+    assert best["at_bounds"] == [] and best["message"] is None
+    assert main(["grid", "--n", "1e5", "--space", "sized", "--param", "spring_type=elastomer", "--keep", "pareto",
+                 "--out", str(tmp_path / "g")]) == 0
+    said = " ".join(capsys.readouterr().err.split())
+    assert "stopped by the vehicle's own limits: min_axle_gear_m (axle_gear_rb_m" in said and "warning" not in said
+    # the same range given by the user is the user's bound, not the vehicle's
+    gear = D(floor, 0.326, log=True)
+    r = rs.grid(1e5, space="sized", params={**ELASTOMER, "axle_gear_rb_m": gear, "axle_gear_la_m": gear}, fatigue=False)
+    best = r.summary["bounds"]["fuel_saved_pct (max)"]
+    assert "lower bound of axle_gear_rb_m" in best["message"] and best["at_vehicle_limits"] == []
+
+
+def test_an_edge_of_the_vehicles_own_is_reported_apart():
+    front = pl.DataFrame({"design_id": [0], "spring_type": ["elastomer"], "axle_gear_rb_m": [0.064], "gain": [0.1]})
+    edges = {"elastomer": {"axle_gear_rb_m": Edge(0.064, 0.326, log=True, levels=5, limits=("min_axle_gear_m", None))}}
+    r = bounds_report(front, [("gain", "max")], edges)["gain (max)"]
+    assert r["at_bounds"] == [] and r["message"] is None
+    assert [(e["parameter"], e["side"], e["limit"]) for e in r["at_vehicle_limits"]] == [
+        ("axle_gear_rb_m", "lower", "min_axle_gear_m")]
+    # the other end is the space's
+    r = bounds_report(front.with_columns(axle_gear_rb_m=pl.lit(0.326)), [("gain", "max")], edges)["gain (max)"]
+    assert r["at_vehicle_limits"] == [] and "upper bound of axle_gear_rb_m" in r["message"]
 
 
 def test_an_empty_front_reports_no_design():

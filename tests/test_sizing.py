@@ -13,6 +13,7 @@ import pytest
 import rbla_sweep as rs
 from rbla_sweep import sizing
 from rbla_sweep.space import TYPE_SPACES
+from rbla_sweep.sweep import plan
 
 BUS = dict(vehicle="city-bus", cycle="manhattan", model="physical")
 
@@ -43,9 +44,26 @@ def test_the_sized_space_grows_with_the_vehicle():
     lim = dict(sizing.limits(bus))
     assert lim["max_spring_length_m"] == [bus["package_length_m"]]
     assert lim["max_rbla_mass_kg"] == [pytest.approx(0.1 * bus["mass_kg"])]
-    # gears up to the wheel's radius on both shafts: the ratios between their quotients
+    # gears up to the wheel's radius on both shafts, the axle's down to the smallest its axle
+    # takes; the ratios from the largest countershaft gear on the thesis' 2 in axle gear to
+    # the largest axle gear on a ½ in pinion
     lo, hi = lim["axle_gear_m"]
-    assert hi == bus["wheel_radius_m"] and lim["ratio"] == [pytest.approx(lo / hi), pytest.approx(hi / lo)]
+    assert hi == bus["wheel_radius_m"] and lo == sizing.min_axle_gear_m(bus)
+    assert lim["ratio"] == [pytest.approx(0.0508 / hi), pytest.approx(hi / 0.0127)]
+    # a grid gives a cord's or a strip's size one level (the pair's section is what counts)
+    levels = plan(1e5, space="sized", vehicle="city-bus")
+    assert len(levels["elastomer"]["cord_d_m"]) == 1 and len(levels["spiral"]["strip_width_m"]) == 1
+    assert levels["elastomer"]["cord_d_m"][0] == pytest.approx(np.sqrt(0.003 * 0.05))
+
+
+def test_the_smallest_axle_gear_grows_with_the_wheel_torque_and_is_the_vehicles_own(tmp_path):
+    car, bus = rs.vehicle("thesis-sedan"), rs.vehicle("city-bus")
+    assert sizing.min_axle_gear_m(car) == 0.0508  # the thesis' 2 in on the thesis sedan
+    t = bus["mass_kg"] * bus["wheel_radius_m"] / (car["mass_kg"] * car["wheel_radius_m"])
+    assert sizing.min_axle_gear_m(bus) == pytest.approx(0.0508 * t ** (1 / 3))  # a shaft: d ∝ T^(1/3)
+    p = tmp_path / "bus.toml"
+    p.write_text('preset = "city-bus"\nmin_axle_gear_m = 0.2\n')
+    assert dict(sizing.limits(rs.load_vehicle(p)))["axle_gear_m"][0] == 0.2
 
 
 def test_every_kept_design_of_a_sized_run_keeps_the_vehicles_limits():

@@ -38,6 +38,7 @@ class Edge:
     log: bool = False
     integer: bool = False
     levels: int | None = None
+    limits: tuple[str | None, str | None] = (None, None)  # Dimension.limits
 
     @property
     def too_coarse(self) -> bool:
@@ -80,7 +81,7 @@ def edges_of_levels(levels: Mapping[str, Mapping[str, Sequence[Any]]],
         for name, values in lv.items():
             if _numeric(name) and len(values) > 1:
                 d = spaces[t][name]
-                out[t][name] = Edge(float(min(values)), float(max(values)), d.log, d.integer, len(values))
+                out[t][name] = Edge(float(min(values)), float(max(values)), d.log, d.integer, len(values), d.limits)
     return out
 
 
@@ -96,9 +97,9 @@ def edges_of_spaces(spaces: Mapping[str, Mapping[str, Dimension]]) -> dict[str, 
             if d.values is not None or d.count is not None:
                 values = [float(v) for v in d.levels()]
                 if len(values) > 1:
-                    out[t][name] = Edge(min(values), max(values), d.log, d.integer, len(values))
+                    out[t][name] = Edge(min(values), max(values), d.log, d.integer, len(values), d.limits)
             elif d.hi > d.lo:
-                out[t][name] = Edge(float(d.lo), float(d.hi), d.log, d.integer)
+                out[t][name] = Edge(float(d.lo), float(d.hi), d.log, d.integer, limits=d.limits)
     return out
 
 
@@ -128,8 +129,10 @@ def bounds_report(front: pl.DataFrame, objectives: Sequence[tuple[str, str]], ed
                   context: _core.SweepContext | None = None) -> dict[str, Any]:
     """For the best design of each objective on ``front``: the swept parameters on an edge
     of their range (``at_bounds``), the grid dimensions too coarse to tell (``too_coarse``:
-    two levels), the checks that bind (``binding_checks``, from ``context``), and a
-    ``message`` (None when no parameter is on an edge).
+    two levels), those on an edge that is a limit of the vehicle's own
+    (``at_vehicle_limits``, each with the vehicle field that sets it: the design is stopped
+    by the vehicle, not by the space), the checks that bind (``binding_checks``, from
+    ``context``), and a ``message`` (None when no parameter is on an edge of the space).
 
     Examples
     --------
@@ -147,7 +150,7 @@ def bounds_report(front: pl.DataFrame, objectives: Sequence[tuple[str, str]], ed
             report[f"{col} ({sense})"] = None
             continue
         t = row["spring_type"]
-        on, coarse = [], []
+        on, coarse, own = [], [], []
         for name, edge in edges.get(t, {}).items():
             x = row.get(name)
             if x is None:
@@ -157,7 +160,11 @@ def bounds_report(front: pl.DataFrame, objectives: Sequence[tuple[str, str]], ed
                 continue
             entry = {"parameter": name, "side": side, "value": float(x), "lo": edge.lo, "hi": edge.hi,
                      "levels": edge.levels}
-            (coarse if edge.too_coarse else on).append(entry)
+            limit = edge.limits[side == "upper"]
+            if limit is not None:  # the vehicle's own limit: the design is stopped by the vehicle
+                own.append({**entry, "limit": limit})
+            else:
+                (coarse if edge.too_coarse else on).append(entry)
         message = None
         if on:
             parts = []
@@ -171,7 +178,7 @@ def bounds_report(front: pl.DataFrame, objectives: Sequence[tuple[str, str]], ed
                        f"widen with --param {first['parameter']}={_fmt(lo)}:{_fmt(hi)}")
         report[f"{col} ({sense})"] = {
             "design_id": row["design_id"], "spring_type": t, "at_bounds": on, "too_coarse": coarse,
-            "binding_checks": _binding_checks(row, context), "message": message,
+            "at_vehicle_limits": own, "binding_checks": _binding_checks(row, context), "message": message,
         }
     return report
 

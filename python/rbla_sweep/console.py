@@ -148,3 +148,6 @@ def _print_bounds(console: Console, s: dict[str, Any]) -> None:
         if r and r["binding_checks"]:
             checks = ", ".join(f"{c['check']} ({c['value']:.4g} of {c['limit']:.4g})" for c in r["binding_checks"])
             console.print(f"the best {objective} design is held by: {checks}")
+        if r and r.get("at_vehicle_limits"):
+            own = ", ".join(f"{e['limit']} ({e['parameter']} {e['value']:.4g})" for e in r["at_vehicle_limits"])
+            console.print(f"the best {objective} design is stopped by the vehicle's own limits: {own}")

@@ -12,20 +12,28 @@ Two spaces (``space=`` of grid, sample, optimize, evaluate_design and inspect;
   wheel torque at a given deceleration (m r_w, factor ``t`` against the thesis sedan's, at
   least 1; of the vehicle alone, so a design is the same design on every cycle):
 
-  * springs in parallel up to 8 × e times the thesis' count (its 8 steel springs, 32 cords);
+  * springs in parallel up to 8 × e times the thesis' count (its 8 steel springs, 32 cords),
+    log-spaced;
   * wire and bar from the thinnest to the thickest any material is made in (hot-coiled
-    51CrV4 bar to 60 mm), strip to 10 mm, rubber cords to 50 mm;
-  * cord and strip lengths up to the vehicle's package length;
+    51CrV4 bar to 60 mm), strip to 10 mm thick and 0.3 m wide, rubber cords to 50 mm; a
+    grid gives the cords' diameter and the strips' width one level (a store depends on
+    them only through the section its count makes: see ``weight=0`` below);
+  * cord lengths up to the vehicle's package length;
   * drums of 25.4 mm to 0.6 √t m: a drum big enough for the rope that carries a large
     store's pull;
-  * gears of 50.8 mm up to the wheel's radius in diameter (half the wheel's radius left
-    beneath the axle) on both shafts, so ratios between their quotients; each train's face
-    width the one its teeth need;
+  * axle gears from the smallest the vehicle's axle takes (``min_axle_gear_m``: the
+    thesis' 2 in on the thesis sedan, grown as a shaft's diameter with the wheel torque,
+    t^(1/3)) up to the wheel's radius in diameter (half the wheel's radius left beneath the
+    axle), both ends the vehicle's own; countershaft gears up to the same and down to what
+    their teeth allow (ratios from 2 in over the wheel's radius to the wheel's radius over
+    ½ in); each train's face width the one its teeth need;
   * the vehicle's own limits: its package length (``package_length_m``, the longest spring
     and, in the thesis' proportion 130/170, the longest strap), the largest RBLA mass it
-    may carry (``max_rbla_mass_kg``, default a tenth of its mass), and the strength of the
-    load path (each train's gear teeth, the drum's rope: ``rbla_sweep._core.LIMIT_NAMES``'s
-    ``load_path``), all checked;
+    may carry (``max_rbla_mass_kg``, default a tenth of its mass), its axle's smallest gear,
+    and the strength of the load path (each train's gear teeth, the drum's rope:
+    ``rbla_sweep._core.LIMIT_NAMES``'s ``load_path``), all checked; a best design on a
+    range's end that is the vehicle's own is reported as stopped by the vehicle
+    (``Dimension.limits``, :mod:`rbla_sweep.bounds`), not as on a bound of the space;
   * the rate bounds of the thesis' drum springs (570–22,600 N/m, a sedan's) dropped.
 
   The comfort acceleration stays 0.25 g (a limit of the people aboard, not of the size).
@@ -54,6 +62,19 @@ PACKAGE_LENGTH_M = 4.318
 _TRAVEL_SHARE = 3.302 / 4.318
 # the largest RBLA mass as a share of the vehicle's, where the vehicle does not say
 MASS_SHARE = 0.1
+# the thesis' smallest gear (docs/model.md section 9: 2 in)
+THESIS_GEAR_MIN_M = 0.0508
+# the smallest countershaft pinion a sized space offers, ½ in: the gear teeth check stops a
+# store's pinion well above it (Lewis on an 18-tooth pinion carries T ≤ 2.4e6 d³ N·m, a
+# sixteenth of what the solid shaft beneath it carries in torsion at yield)
+SMALLEST_PINION_M = 0.0127
+# A store of rubber cords depends on their count and diameter only through n d² (force,
+# mass and inertia all go as the cords' total section), a stack of spiral springs on theirs
+# only through n b (the stack's width): a grid over both would spend its levels on designs
+# that are the same design, and put its best on the edges of the pair (the most of the
+# thinnest). A grid gives the size one level, the middle of its range (weight 0), and the
+# count carries the section; a search keeps both free (measured: a continuous section
+# searches better than a count alone, and a wider count range worse).
 
 
 @dataclass(frozen=True)
@@ -115,6 +136,15 @@ def max_rbla_mass_kg(vehicle: Mapping[str, Any]) -> float:
     return float(x) if x is not None else MASS_SHARE * float(vehicle["mass_kg"])
 
 
+def min_axle_gear_m(vehicle: Mapping[str, Any]) -> float:
+    """The smallest axle gear the vehicle's axle takes: its own, or the thesis' 2 in on the
+    thesis sedan (docs/model.md section 9) grown as the axle's shaft does with the wheel
+    torque it carries, d ∝ T^(1/3) (a solid shaft in torsion, τ = 16 T / (π d³): Shigley,
+    10th ed., eq. 3-37)."""
+    x = vehicle.get("min_axle_gear_m")
+    return float(x) if x is not None else THESIS_GEAR_MIN_M * _torque_factor(vehicle) ** (1 / 3)
+
+
 def _largest_size_m(spring_type: str) -> float:
     sizes = {m["name"]: m["size_max_m"] for m in _core.material_table()}
     return max(sizes[m] for m in materials_for(spring_type, sized=True))
@@ -130,11 +160,15 @@ def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, D
     # sizes and the springs' count matter as much as the ratios (the thesis space gives
     # ratios 1.3, gears 0.4, counts 0.6); measured, a grid of 1e7 designs then keeps the
     # bus's and the Altima's best designs off every edge
-    gear = Dimension(*lim["axle_gear_m"], log=True)
+    # the axle gear's ends are the vehicle's: its axle below (min_axle_gear_m), the road
+    # beneath above (a gear of the wheel's radius leaves half of it under the axle)
+    top = "wheel_radius_m" if lim["axle_gear_m"][1] == float(vehicle["wheel_radius_m"]) else None
+    gear = Dimension(*lim["axle_gear_m"], log=True, limits=("min_axle_gear_m", top))
     ratio = Dimension(*lim["ratio"], log=True)
     trains = {"axle_gear_rb_m": gear, "axle_gear_la_m": gear, "ratio_rb": ratio, "ratio_la": ratio}
     drum = Dimension(*lim["drum_radius_m"], log=True)
-    steel_n = Dimension(1, math.ceil(64 * e), integer=True)
+    # the counts log-spaced: a store's size, like every size here, in ratios
+    steel_n = Dimension(1, math.ceil(64 * e), integer=True, log=True)
     out: dict[str, dict[str, Dimension]] = {}
     for st, base in TYPE_SPACES.items():
         dims = {**base, **{k: v for k, v in trains.items() if k in base}}
@@ -144,14 +178,14 @@ def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, D
         if "wire_d_m" in dims:
             dims["wire_d_m"] = Dimension(base["wire_d_m"].lo, _largest_size_m(st), log=True)
         if st == "elastomer":
-            dims["n_springs"] = Dimension(1, math.ceil(256 * e), integer=True)
-            dims["cord_d_m"] = Dimension(base["cord_d_m"].lo, _largest_size_m(st), log=True)
+            dims["n_springs"] = Dimension(1, math.ceil(256 * e), integer=True, log=True)
+            dims["cord_d_m"] = Dimension(base["cord_d_m"].lo, _largest_size_m(st), log=True, weight=0)
             dims["cord_length_m"] = Dimension(base["cord_length_m"].lo, package, log=True)
         else:
             dims["n_springs"] = steel_n
         if st == "spiral":
             dims["strip_thickness_m"] = Dimension(base["strip_thickness_m"].lo, 0.01, log=True)
-            dims["strip_width_m"] = Dimension(base["strip_width_m"].lo, 0.3, log=True)
+            dims["strip_width_m"] = Dimension(base["strip_width_m"].lo, 0.3, log=True, weight=0)
             dims["strip_length_m"] = Dimension(base["strip_length_m"].lo, 30.0 * max(1.0, e), log=True)
         out[st] = {k: dims[k] for k in base}  # the type's parameter order
     return out
@@ -163,11 +197,15 @@ def limits(vehicle: Mapping[str, Any]) -> list[tuple[str, list[float]]]:
     t = _torque_factor(vehicle)
     package = package_length_m(vehicle)
     gear_hi = max(0.1524, float(vehicle["wheel_radius_m"]))
+    gear_lo = min(min_axle_gear_m(vehicle), gear_hi)
     wire = max(_largest_size_m(st) for st in ("extension", "compression", "torsion"))
     return [
-        ("axle_gear_m", [0.0508, gear_hi]),
+        ("axle_gear_m", [gear_lo, gear_hi]),
         ("countershaft_gear_m", [0.0, gear_hi]),
-        ("ratio", [0.0508 / gear_hi, gear_hi / 0.0508]),  # R = d_a / d_c, both gears in range
+        # R = d_a / d_c: down to the largest countershaft gear on the thesis' smallest axle
+        # gear, up to the largest axle gear on a ½ in pinion (the gear teeth check sets how
+        # small a pinion the store's torque allows)
+        ("ratio", [THESIS_GEAR_MIN_M / gear_hi, gear_hi / SMALLEST_PINION_M]),
         ("drum_radius_m", [0.0254, 0.6 * math.sqrt(t)]),
         ("wire_d_m", [0.0008, wire]),
         ("coil_d_m", [0.0, 12.0 * wire]),  # the largest wire at the largest index

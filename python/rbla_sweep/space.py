@@ -29,7 +29,11 @@ class Dimension:
     integer: bool = False
     count: int | None = None  # None: the engine chooses
     values: tuple[Any, ...] | None = None  # explicit levels (categorical or fixed)
-    weight: float = 1.0  # share of the level budget when the engine chooses
+    weight: float = 1.0  # share of the level budget when the engine chooses (0: one level)
+    # the vehicle's own limit each end of the range is, if any (a space sized to the
+    # vehicle: rbla_sweep.sizing), e.g. ("min_axle_gear_m", None): a best design there is
+    # stopped by the vehicle, not by the space
+    limits: tuple[str | None, str | None] = (None, None)
 
     def levels(self, count: int | None = None) -> list[Any]:
         if self.values is not None:
@@ -253,6 +257,7 @@ def resolve_spaces(params: dict[str, Dimension] | None,
 def allocate(space: dict[str, Dimension], n: int) -> dict[str, int]:
     """Level counts per dimension whose product is as close to ``n`` as the grid allows."""
     fixed = {k: len(d.levels()) for k, d in space.items() if d.values is not None or d.count is not None}
+    fixed.update({k: 1 for k, d in space.items() if k not in fixed and d.weight == 0})  # the middle of its range
     free = [k for k in space if k not in fixed]
     budget = n / math.prod(fixed.values())
     if not free or budget <= 1:

@@ -29,8 +29,9 @@ DUTY_CYCLES: dict[str, tuple[str, ...]] = {
 # m), and `max_rbla_mass_kg`, the largest RBLA mass it may carry (None: a tenth of its own
 # mass). The heavy presets' packages are assumed, about their wheelbases less the room the
 # axles' own hardware takes: a 40-ft bus's 7.3 m, a refuse truck's 5.3 m, a Class 4 box
-# truck's 4.3 m.
-OWN_LIMITS = ("package_length_m", "max_rbla_mass_kg")
+# truck's 4.3 m. `min_axle_gear_m`, the smallest axle gear its axle takes (None: the
+# thesis' 2 in on the thesis sedan, scaled with the wheel torque: rbla_sweep.sizing).
+OWN_LIMITS = ("package_length_m", "max_rbla_mass_kg", "min_axle_gear_m")
 PACKAGE_LENGTH_M: dict[str, float] = {"city-bus": 6.0, "refuse-truck": 4.5, "box-truck": 3.5}
 
 
@@ -50,7 +51,7 @@ def vehicle(name: str = "thesis-sedan", **overrides: float) -> dict[str, Any]:
     907.2
     """
     v = {**_core.vehicle_preset(name), "duty_cycles": list(DUTY_CYCLES.get(name, ())),
-         "package_length_m": PACKAGE_LENGTH_M.get(name), "max_rbla_mass_kg": None}
+         "package_length_m": PACKAGE_LENGTH_M.get(name), "max_rbla_mass_kg": None, "min_axle_gear_m": None}
     unknown = set(overrides) - set(v)
     if unknown:
         raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}")

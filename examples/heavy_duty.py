@@ -1,13 +1,14 @@
 """Heavy vehicles against a car: for each heavy preset on each of its duty cycles (and the
-midsize sedan on UDDS for contrast), in the space sized to the vehicle (``space="sized"``),
+midsize sedan and the default car on UDDS for contrast), in the space sized to the vehicle
+(``space="sized"``, the physical model's default),
 the baseline against its published range, the braking energy the cycle offers, and the best
 design's fuel saved, mass, spring and recovered_share from ``optimize`` with the grid's best
 beside it; then a picture of each front, fuel saved against RBLA mass:
 
-    python examples/heavy_duty.py [--evals N] [--grid N] [OUT.png]   # default 1e6, 1e7, docs/heavy_duty.png
+    python examples/heavy_duty.py [--evals N] [--grid N] [OUT.png]   # default 1e6, 1e6, docs/heavy_duty.png
 
 (a grid of the sized space is cheap, most of its designs failing a check before any cycle
-runs: 1e7 designs take about 5 s here).
+runs: 1e6 designs take about half a second here).
 
 The table of docs/heavy-vehicles.md is this script's output at the defaults.
 """
@@ -21,7 +22,8 @@ import numpy as np
 import polars as pl
 
 import rbla_sweep as rs
-from rbla_sweep.vehicles import DUTY_CYCLES
+from rbla_sweep import defaults
+from rbla_sweep.vehicles import DUTY_CYCLES, resolve_vehicle
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -31,8 +33,11 @@ RANGES = {
     "refuse-truck": "2-3 (refuse trucks in collection)",
     "box-truck": "9-10 (Class 4 step vans)",
     "midsize-sedan": "-",
+    "default-car": "-",
 }
-RUNS = [(v, c) for v, cycles in DUTY_CYCLES.items() for c in cycles] + [("midsize-sedan", "udds")]
+# (label, vehicle, cycle): each heavy preset on its duty cycles, then two cars on UDDS
+RUNS = ([(v, v, c) for v, cycles in DUTY_CYCLES.items() for c in cycles]
+        + [("midsize-sedan", "midsize-sedan", "udds"), ("default-car", defaults.VEHICLE, "udds")])
 
 
 def front_2d(front: pl.DataFrame) -> pl.DataFrame:
@@ -47,24 +52,27 @@ def front_2d(front: pl.DataFrame) -> pl.DataFrame:
 
 
 def _edges(report: dict | None) -> str:
-    """The parameters a run's best design sits on the edge of, or "none"."""
+    """The parameters a run's best design sits on the edge of the space of, or "none"; and
+    the vehicle's own limits that stop it."""
     if not report:
         return "-"
-    return ", ".join(f"{e['parameter']} ({e['side']})" for e in report["at_bounds"]) or "none"
+    space = ", ".join(f"{e['parameter']} ({e['side']})" for e in report["at_bounds"]) or "none"
+    own = sorted({e["limit"] for e in report["at_vehicle_limits"]})
+    return space + (f" (vehicle: {', '.join(own)})" if own else "")
 
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--evals", type=float, default=1e6)
-    p.add_argument("--grid", type=float, default=1e7)
+    p.add_argument("--grid", type=float, default=1e6)
     p.add_argument("out", nargs="?", default=str(ROOT / "docs" / "heavy_duty.png"))
     args = p.parse_args()
     table = rs.cycle_table()
     print(f"{'vehicle':14s} {'cycle':21s} {'baseline mpg':>12s}  {'range':33s} {'braking kJ/km':>13s} "
           f"{'fuel saved':>10s} {'grid':>7s} {'RBLA kg':>8s} {'spring':22s} {'recovered':>9s}  on bounds (optimize; grid)")
     fronts = []
-    for v, c in RUNS:
-        veh = rs.vehicle(v)
+    for label, v, c in RUNS:
+        veh = resolve_vehicle(v)
         base = rs.baseline(v, c)["mpg"]
         braking = table.filter(pl.col("name") == c)["braking_j_per_kg_km"][0] * veh["mass_kg"] / 1e3
         opt = rs.optimize(args.evals, vehicle=v, cycle=c, model="physical", space="sized", fatigue=False)
@@ -73,14 +81,14 @@ def main() -> None:
         g = grid.summary["best"]["fuel_saved_pct (max)"]
         grid_best = f"{g['fuel_saved_pct']:6.2f}%" if g else "   none"
         if front.height == 0:
-            print(f"{v:14s} {c:21s} {base:12.2f}  {RANGES[v]:33s} {braking:13.1f}  no feasible design")
+            print(f"{label:14s} {c:21s} {base:12.2f}  {RANGES[label]:33s} {braking:13.1f}  no feasible design")
             continue
         best = front.sort("fuel_saved_pct", descending=True).row(0, named=True)
         edges = "; ".join(_edges(r.summary["bounds"]["fuel_saved_pct (max)"]) for r in (opt, grid))
         spring = f"{best['spring_type']}, {best['material']}"
-        print(f"{v:14s} {c:21s} {base:12.2f}  {RANGES[v]:33s} {braking:13.1f} {best['fuel_saved_pct']:9.2f}% "
+        print(f"{label:14s} {c:21s} {base:12.2f}  {RANGES[label]:33s} {braking:13.1f} {best['fuel_saved_pct']:9.2f}% "
               f"{grid_best:>7s} {best['rbla_mass_kg']:8.0f} {spring:22s} {best['recovered_share']:9.3f}  {edges}")
-        fronts.append((f"{v} / {c}", front_2d(front)))
+        fronts.append((f"{label} / {c}", front_2d(front)))
     try:
         import matplotlib
         matplotlib.use("Agg")

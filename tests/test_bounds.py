@@ -17,13 +17,14 @@ from rbla_sweep.io import read_metadata
 
 D = rs.Dimension
 ELASTOMER = {"spring_type": D(values=("elastomer",))}
-# the default car's best cord design of a 20,000-design grid, all but its cord count fixed
+# the default car's best cord design of a 20,000-design grid of the thesis space, all but
+# its cord count fixed
 CORD = {"cord_d_m": 0.04, "cord_length_m": 2.0, "drum_radius_m": 0.0254, "axle_gear_rb_m": 0.1016,
         "axle_gear_la_m": 0.0508, "ratio_rb": 0.6309573444801932, "ratio_la": 0.46415888336127786}
 
 
 def test_a_grid_whose_best_design_must_sit_on_an_upper_bound_says_so():
-    r = rs.grid(3_000, params={"n_springs": D(1, 2, integer=True)}, fatigue=False)
+    r = rs.grid(3_000, params={"n_springs": D(1, 2, integer=True)}, space="thesis", fatigue=False)
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     on = {e["parameter"]: e for e in best["at_bounds"]}
     # two cords are better than one, and 1:2 holds every whole number: a real bound
@@ -35,7 +36,7 @@ def test_a_grid_whose_best_design_must_sit_on_an_upper_bound_says_so():
 def test_a_grid_whose_best_design_is_interior_says_nothing():
     fixed = {k: D(values=(v,)) for k, v in CORD.items()}
     r = rs.grid(100, params={**ELASTOMER, **fixed, "n_springs": D(1, 200, integer=True, count=9)},
-                objectives=[("fuel_saved_pct", "max")], fatigue=False)
+                objectives=[("fuel_saved_pct", "max")], space="thesis", fatigue=False)
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     assert r.pareto.row(0, named=True)["n_springs"] not in (1, 200)
     assert best["at_bounds"] == [] and best["message"] is None and warnings(r.summary["bounds"]) == []
@@ -44,14 +45,14 @@ def test_a_grid_whose_best_design_is_interior_says_nothing():
 def test_two_levels_of_a_range_are_too_coarse_to_tell():
     r = rs.grid(100, params={**ELASTOMER, **{k: D(values=(v,)) for k, v in CORD.items() if k != "cord_d_m"},
                              "n_springs": D(values=(26,)), "cord_d_m": D(0.01, 0.04, count=2)},
-                objectives=[("fuel_saved_pct", "max")], fatigue=False)
+                objectives=[("fuel_saved_pct", "max")], space="thesis", fatigue=False)
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     assert [e["parameter"] for e in best["too_coarse"]] == ["cord_d_m"] and best["message"] is None
 
 
 def test_binding_checks_are_named():
     fixed = {k: D(values=(v,)) for k, v in CORD.items()}
-    r = rs.grid(100, params={**ELASTOMER, **fixed, "n_springs": D(values=(26,))}, fatigue=False)
+    r = rs.grid(100, params={**ELASTOMER, **fixed, "n_springs": D(values=(26,))}, space="thesis", fatigue=False)
     checks = {c["check"] for c in r.summary["bounds"]["fuel_saved_pct (max)"]["binding_checks"]}
     assert "stress" in checks  # the cords are stretched to their allowable strain
 
@@ -65,17 +66,17 @@ def test_a_sampled_range_is_on_a_bound_within_one_percent(x, side):
 
 def test_the_report_is_in_the_summary_json_and_metadata(tmp_path, capsys):
     out = tmp_path / "run"
-    assert main(["grid", "--n", "20000", "--param", "n_springs=1:2", "--out", str(out), "--json"]) == 0
+    assert main(["grid", "--n", "20000", "--space", "thesis", "--param", "n_springs=1:2", "--out", str(out), "--json"]) == 0
     said = json.loads(capsys.readouterr().out)
     assert said["bounds"]["fuel_saved_pct (max)"]["message"].startswith("the best fuel_saved_pct design")
     assert read_metadata(out / "pareto.parquet")["bounds"] == said["bounds"]
-    assert main(["grid", "--n", "20000", "--param", "n_springs=1:2", "--out", str(out)]) == 0
+    assert main(["grid", "--n", "20000", "--space", "thesis", "--param", "n_springs=1:2", "--out", str(out)]) == 0
     assert "warning: the best fuel_saved_pct design is at the upper bound of n_springs" in " ".join(
         capsys.readouterr().err.split())
 
 
 def test_an_optimize_reports_its_bounds():
-    r = rs.optimize(3_000, seed=2, params={**ELASTOMER, "n_springs": D(1, 2, integer=True)}, fatigue=False)
+    r = rs.optimize(3_000, seed=2, params={**ELASTOMER, "n_springs": D(1, 2, integer=True)}, space="thesis", fatigue=False)
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     assert any(e["parameter"] == "n_springs" and e["side"] == "upper" for e in best["at_bounds"])
 

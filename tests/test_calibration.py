@@ -200,7 +200,7 @@ def test_the_command_line_refuses_bad_input_with_status_2(tmp_path):
 @pytest.mark.slow
 def test_json_and_compare(tmp_path):
     r = _cli("calibrate", "--vehicle", "testcar:520", "--from-test-car", "--figures", "bag2,hwfet", "--json",
-             "--compare", "--n", "2e3", "--out", "car.toml", cwd=tmp_path)
+             "--compare", "--n", "1e6", "--out", "car.toml", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert [m["name"] for m in s["measurements"]] == ["bag2", "hwfet"]

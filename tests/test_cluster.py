@@ -90,14 +90,14 @@ def test_a_killed_worker_changes_nothing(client, tmp_path):
 
 @pytest.mark.slow
 def test_resume_after_an_interrupted_run(client, tmp_path):
-    want = rs.grid(50_000, fatigue=False)
+    want = rs.grid(50_000, fatigue=False, space="thesis")
 
     def stop_after_two_shards(done, total):
         if done >= 2 * 5_000:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        rs.grid(50_000, fatigue=False, out=tmp_path, client=client, shard_size=5_000, progress=stop_after_two_shards)
+        rs.grid(50_000, fatigue=False, space="thesis", out=tmp_path, client=client, shard_size=5_000, progress=stop_after_two_shards)
     assert not (tmp_path / "pareto.parquet").exists()  # the run did not finish
     # tasks already running when the run stopped may still finish their parts: let them, then
     # keep exactly two finished parts, whichever they are, so the state resumed from does not
@@ -111,13 +111,13 @@ def test_resume_after_an_interrupted_run(client, tmp_path):
     for extra in finished[2:]:
         extra.unlink()
     kept = {p.name: p.stat().st_mtime_ns for p in finished[:2]}
-    got = rs.grid(50_000, fatigue=False, out=tmp_path, client=client, shard_size=5_000, resume=True)
+    got = rs.grid(50_000, fatigue=False, space="thesis", out=tmp_path, client=client, shard_size=5_000, resume=True)
     for name, mtime in kept.items():  # finished shards were read, not run again
         assert (tmp_path / "designs" / name).stat().st_mtime_ns == mtime
     assert parts(tmp_path).equals(want.designs)
     assert got.pareto.equals(want.pareto)
     # a part of another run (other settings) is not taken for this one's
-    other = rs.grid(50_000, fatigue=False, out=tmp_path, client=client, shard_size=5_000, resume=True,
+    other = rs.grid(50_000, fatigue=False, space="thesis", out=tmp_path, client=client, shard_size=5_000, resume=True,
                     policy="ideal")
     assert not other.pareto.equals(got.pareto)
 

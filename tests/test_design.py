@@ -12,6 +12,11 @@ RHO = 7850.0
 
 # the thesis' car and metric (the defaults are the physical model on a measured car)
 THESIS = dict(model="thesis", vehicle="thesis-sedan")
+# the design these figures were worked by hand for: eight hard-drawn springs of 7.1 mm (the
+# default design before the default space was sized to the vehicle)
+BY_HAND = rs.ExtensionDesign(wire_d_m=0.0071, coil_d_m=0.0767, active_coils=94.0, material="hard_drawn_a227",
+                             n_springs=8, drum_radius_m=0.0292, ratio_rb=0.582, ratio_la=0.402, axle_gear_rb_m=0.143,
+                             axle_gear_la_m=0.051)
 
 
 def disc(d, w):
@@ -19,7 +24,7 @@ def disc(d, w):
 
 
 def test_default_design_by_hand():
-    d = rs.DEFAULT_DESIGN
+    d = BY_HAND
     r = rs.evaluate_design(d, stress_model="thesis", **THESIS)
     veh = rs.vehicle()
     # spring: k = G d⁴ / (8 D³ N_a); κ = n k r_d²
@@ -67,13 +72,18 @@ def test_default_design_by_hand():
 
 def test_default_designs_are_feasible():
     for t in rs.SPRING_TYPES:
-        r = rs.evaluate_design({"spring_type": t})
+        r = rs.evaluate_design({"spring_type": t})  # the default problem
         assert r["feasible"], (t, r["violations"])
-        assert r["spring_type"] == t and r["mpg_gain_pct"] > 0
+        assert r["spring_type"] == t
+        thesis = rs.evaluate_design({"spring_type": t}, vehicle="thesis-sedan", model="thesis")
+        assert thesis["feasible"], (t, thesis["violations"])
+        # they gain by the thesis metric in both, but for compression (no compression spring
+        # of the default problem's sample gains: design.DEFAULT_DESIGNS)
+        assert (thesis["mpg_gain_pct"] > 0 and r["mpg_gain_pct"] > 0) or t == "compression"
 
 
 def test_checks_are_named():
-    bad = rs.DEFAULT_DESIGN.replace(coil_d_m=rs.DEFAULT_DESIGN.wire_d_m * 14, ratio_rb=20.0, drum_radius_m=0.2)
+    bad = BY_HAND.replace(coil_d_m=BY_HAND.wire_d_m * 14, ratio_rb=20.0, drum_radius_m=0.2)
     r = rs.evaluate_design(bad)
     assert not r["feasible"]
     names = set(r["violations"].split(","))
@@ -82,21 +92,21 @@ def test_checks_are_named():
 
 
 def test_travel_limit_binds_for_long_soft_springs():
-    r = rs.evaluate_design(rs.DEFAULT_DESIGN.replace(active_coils=400.0))
+    r = rs.evaluate_design(BY_HAND.replace(active_coils=400.0))
     assert r["theta_limit"] in ("travel", "length")
     assert r["spring_length_m"] <= 4.318 + 1e-12
 
 
 def test_stress_models_order():
-    thesis = rs.evaluate_design(stress_model="thesis")
-    static = rs.evaluate_design(stress_model="static")
-    material = rs.evaluate_design(stress_model="material")
+    thesis = rs.evaluate_design(BY_HAND, stress_model="thesis")
+    static = rs.evaluate_design(BY_HAND, stress_model="static")
+    material = rs.evaluate_design(BY_HAND, stress_model="material")
     # static body limit 0.45 S_ut, S_ut = 1783 / 7.1^0.190 MPa for hard-drawn A227
     assert static["allowable_stress_pa"] == pytest.approx(0.45 * 1783 / 7.1**0.190 * 1e6, rel=1e-12)
     # the material model takes the lower of static and fatigue: here the static limit, since
     # Goodman through Zimmerli's point gives 2 · 446.7 · 823.2 / 1269.9 = 579.1 MPa > 552.9
     assert material["allowable_stress_pa"] == static["allowable_stress_pa"]
-    thin = rs.DEFAULT_DESIGN.replace(material="music_wire_a228", wire_d_m=0.002, coil_d_m=0.02)
+    thin = BY_HAND.replace(material="music_wire_a228", wire_d_m=0.002, coil_d_m=0.02)
     # 2 mm music wire: fatigue 537.4 MPa governs (static 899.8 MPa)
     assert rs.evaluate_design(thin, stress_model="material")["allowable_stress_pa"] == pytest.approx(537.4e6, rel=3e-4)
     assert 400e6 < material["allowable_stress_pa"] < 600e6
@@ -104,12 +114,12 @@ def test_stress_models_order():
 
 
 def test_safety_factor_scales_the_allowable():
-    one = rs.evaluate_design(stress_model="static")
-    two = rs.evaluate_design(stress_model="static", safety_factor=2.0)
+    one = rs.evaluate_design(BY_HAND, stress_model="static")
+    two = rs.evaluate_design(BY_HAND, stress_model="static", safety_factor=2.0)
     assert two["allowable_stress_pa"] == pytest.approx(one["allowable_stress_pa"] / 2, rel=1e-12)
     assert two["safety_factor"] == pytest.approx(2.0, rel=1e-12)  # stress-limited: exactly n
     with pytest.raises(rs.ArgumentError, match="safety_factor"):
-        rs.evaluate_design(safety_factor=0.5)
+        rs.evaluate_design(BY_HAND, safety_factor=0.5)
 
 
 @pytest.mark.parametrize(
@@ -119,11 +129,11 @@ def test_safety_factor_scales_the_allowable():
 )
 def test_bad_design_arguments(change, name):
     with pytest.raises(rs.ArgumentError, match=name):
-        rs.evaluate_design(rs.DEFAULT_DESIGN.replace(**change))
+        rs.evaluate_design(BY_HAND.replace(**change))
 
 
 def test_coil_inside_its_wire_is_infeasible():
-    r = rs.evaluate_design(rs.DEFAULT_DESIGN.replace(coil_d_m=0.005))
+    r = rs.evaluate_design(BY_HAND.replace(coil_d_m=0.005))
     assert not r["feasible"] and "spring_index" in r["violations"]
 
 

@@ -81,5 +81,5 @@ def test_heavy_duty_study_prints_every_vehicle_and_draws_the_fronts(tmp_path):
     assert [(x[0], x[1]) for x in rows] == [
         ("city-bus", "manhattan"), ("city-bus", "orange_county_bus"), ("refuse-truck", "ny_garbage_truck"),
         ("refuse-truck", "orange_county_refuse"), ("box-truck", "cshvr"), ("box-truck", "nyc_composite"),
-        ("midsize-sedan", "udds")]
+        ("midsize-sedan", "udds"), ("default-car", "udds")]
     assert out.stat().st_size > 10_000

@@ -59,8 +59,10 @@ def sn(material, size_m, loading):
 
 def test_miner_damage_by_hand():
     # a torsion spring sized to the static limit cycles above its endurance limit
-    x = rs.inspect({"spring_type": "torsion"}, stress_model="static")
-    d = rs.DEFAULT_DESIGNS["torsion"]
+    d = {"spring_type": "torsion", "material": "oil_tempered_a229", "n_springs": 2, "wire_d_m": 0.009,
+         "spring_index": 10.6, "active_coils": 160.0, "axle_gear_rb_m": 0.088, "axle_gear_la_m": 0.108,
+         "ratio_rb": 0.414, "ratio_la": 0.51}
+    x = rs.inspect(d, stress_model="static")
     s1000, se, su = sn(d["material"], d["wire_d_m"], "bending")
     b = math.log10(se / s1000) / 3
     damage = 0.0
@@ -82,7 +84,7 @@ def test_miner_damage_by_hand():
 def test_material_model_designs_of_steel_never_tire():
     """Sized to the lower of the static and the zero-to-peak Goodman limit, every cycle of
     a steel spring that never unloads below zero sits at or under its endurance limit."""
-    r = rs.sample(4000, method="sobol", seed=5, keep="feasible")
+    r = rs.sample(4000, method="sobol", seed=5, keep="feasible", space="thesis")
     assert r.designs is not None
     steel = r.designs.filter(pl.col("spring_type") != "elastomer")
     on = dict(vehicle="thesis-sedan", model="thesis", cycle="udds", policy="lockup")
@@ -93,7 +95,7 @@ def test_material_model_designs_of_steel_never_tire():
 
 
 def test_front_gets_fatigue_columns_that_match_inspect(tmp_path):
-    r = rs.grid(20_000, stress_model="static", out=tmp_path)
+    r = rs.grid(20_000, stress_model="static", space="thesis", out=tmp_path)
     front = pl.read_parquet(tmp_path / "pareto.parquet")
     assert {"fatigue_damage_per_run", "fatigue_life_km", "fatigue_life_years"} <= set(front.columns)
     row = front.sort("fatigue_damage_per_run", descending=True).row(0, named=True)
@@ -109,7 +111,7 @@ def cli(*args):
 
 @pytest.mark.slow
 def test_inspect_cli(tmp_path):
-    assert cli("grid", "--n", "5000", "--out", str(tmp_path), "--quiet").returncode == 0
+    assert cli("grid", "--n", "5000", "--space", "thesis", "--out", str(tmp_path), "--quiet").returncode == 0
     front = pl.read_parquet(tmp_path / "pareto.parquet")
     ok = cli("inspect", str(tmp_path), "--design-id", str(front["design_id"][0]), "--json")
     assert ok.returncode == 0, ok.stderr

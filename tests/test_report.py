@@ -19,7 +19,7 @@ CHROMIUM, DRIVER = shutil.which("chromium"), shutil.which("chromedriver")
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("run")
-    r = rs.grid(20_000, out=out)
+    r = rs.grid(20_000, space="thesis", out=out)  # a front at 20,000 designs
     page = out / "report.html"
     done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
                           capture_output=True, text=True)

@@ -30,7 +30,7 @@ def test_sample_values_lie_in_their_ranges(method):
     assert d is not None
     # the designs are shared equally between the types, each type's own parameters only
     assert d.group_by("spring_type").len().sort("spring_type")["len"].to_list() == [800] * 5
-    for t, space in rs.TYPE_SPACES.items():
+    for t, space in rs.problem().type_spaces().items():  # the default problem's space
         mine = d.filter(pl.col("spring_type") == t)
         for name, dim in space.items():
             if name == "material":
@@ -44,8 +44,9 @@ def test_sample_values_lie_in_their_ranges(method):
         for name in others & set(d.columns):
             assert mine[name].null_count() == mine.height, (t, name)
     # log-spaced dimensions are sampled uniformly in log: the median is near the geometric mean
+    ratio = rs.problem().type_spaces()["extension"]["ratio_rb"]
     med = np.median(np.log(d["ratio_rb"].to_numpy()))
-    assert abs(med - 0.5 * (np.log(0.1) + np.log(10.0))) < 0.25
+    assert abs(med - 0.5 * (np.log(ratio.lo) + np.log(ratio.hi))) < 0.25
 
 
 def test_lhs_fills_every_stratum():

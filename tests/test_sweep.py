@@ -174,7 +174,7 @@ def test_cli_says_what_it_runs(tmp_path):
 
 @pytest.mark.slow
 def test_cli_json_summary(tmp_path):
-    r = cli("grid", "--n", "20000", "--out", str(tmp_path / "o"), "--json", "--param", "spring_type=elastomer")
+    r = cli("grid", "--n", "20000", "--space", "thesis", "--out", str(tmp_path / "o"), "--json", "--param", "spring_type=elastomer")
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert abs(s["designs"] / 20000 - 1) <= 0.1 and s["front"] >= 1
@@ -241,8 +241,9 @@ def test_a_design_worse_than_no_rbla_makes_no_front():
     assert eligible(values, [("fuel_j", "min"), ("rbla_mass_kg", "min")]).tolist() == [True, True, True, False]
 
 
-@pytest.mark.parametrize("kw", [dict(), dict(model="physical", vehicle="compact-car", cycle="udds,hwfet"),
-                                dict(model="physical", vehicle="midsize-sedan", cycle="udds,us06",
+@pytest.mark.parametrize("kw", [dict(space="thesis"), dict(model="physical", vehicle="compact-car", cycle="udds,hwfet",
+                                                             space="thesis"),
+                                dict(model="physical", vehicle="midsize-sedan", cycle="udds,us06", space="thesis",
                                      objectives=[("fuel_saved_pct_worst", "max"), ("rbla_mass_kg", "min")])])
 @pytest.mark.slow
 def test_a_front_only_run_tallies_narrow_tables_and_gives_the_same_front(monkeypatch, kw):

@@ -270,7 +270,7 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     return Calibration(fitted, start, table, measured, float(prior), evaluations, record)
 
 
-def compare(cal: Calibration, n: float = 2e5, cycle: Any = None) -> dict[str, Any]:
+def compare(cal: Calibration, n: float = 1e6, cycle: Any = None) -> dict[str, Any]:
     """What the calibration changes in the answer: the best ``fuel_saved_pct`` design of
     the default grid of about ``n`` designs under the fleet's calibration (the vehicle as it
     started) and under its own, each design's ``fuel_saved_pct`` under both (on the

@@ -131,8 +131,9 @@ def _run_options(g: argparse.ArgumentParser) -> None:
                    help="allowable stress: thesis (500 MPa), static, material (static and fatigue; default)")
     g.add_argument("--safety-factor", default=None, help="design factor on every stress limit (default 1)")
     g.add_argument("--space", default=None, choices=["thesis", "sized"],
-                   help="the design space: thesis (the thesis' ranges and bounds; default) or sized to the vehicle "
-                        "and its cycles (wider ranges, its package and mass limits, the gears' and rope's strength)")
+                   help="the design space: sized to the vehicle and its cycles (its package, mass and axle limits, "
+                        "the gears' and rope's strength; default under the physical model) or thesis (the thesis' "
+                        "ranges and bounds; default under the thesis model)")
     g.add_argument("--param", action="append", default=[], metavar="NAME=SPEC",
                    help="narrow, widen or fix a dimension: NAME=LO:HI[:N], NAME=VALUE or NAME=A,B,C")
     g.add_argument("--objectives", default=None,
@@ -228,7 +229,7 @@ def build_parser() -> argparse.ArgumentParser:
     ca.add_argument("--out", default="calibrated.toml", help="the vehicle TOML to write (default ./calibrated.toml)")
     ca.add_argument("--compare", action="store_true",
                     help="also the default grid's best design under the fleet's calibration and under its own")
-    ca.add_argument("--n", default="2e5", help="designs in each --compare grid (default 2e5)")
+    ca.add_argument("--n", default="1e6", help="designs in each --compare grid (default 1e6)")
     ca.add_argument("--quiet", action="store_true", help="print nothing but errors")
     ca.add_argument("--json", action="store_true", help="print the fit as one JSON line")
     ca.set_defaults(func=cmd_calibrate)

@@ -8,14 +8,20 @@ Altima SR/Platinum (row 421 of the shipped file; docs/measured-cars.md): a mid-s
 sedan, the class the thesis sized its design for, among the class's best sellers, at the
 class's middle test weight (3,750 lb), and one whose own measured figures the fuel model
 predicts within its fleet median error on both hot UDDS (+1.3 %) and HWFET (+1.7 %).
-``--model thesis --vehicle thesis-sedan`` reproduces the thesis."""
+``--model thesis --vehicle thesis-sedan`` reproduces the thesis.
+
+The design space follows the model: the thesis model searches the thesis' ranges and bounds
+(docs/model.md section 9), the physical model a space sized to the vehicle and its cycles,
+where the load path (gear teeth, the drum's rope) is checked and a best design is stopped by
+the vehicle's own limits rather than by the box (rbla_sweep.sizing)."""
 
 from __future__ import annotations
 
-__all__ = ["VEHICLE", "MODEL", "CYCLE", "POLICY", "STRESS_MODEL"]
+__all__ = ["VEHICLE", "MODEL", "CYCLE", "POLICY", "STRESS_MODEL", "SPACE_OF_MODEL"]
 
 VEHICLE = "testcar:NISSAN ALTIMA SR/PLATINUM"
 MODEL = "physical"
 CYCLE = "udds"
 POLICY = "lockup"
 STRESS_MODEL = "material"
+SPACE_OF_MODEL = {"thesis": "thesis", "physical": "sized"}

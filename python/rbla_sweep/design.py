@@ -25,20 +25,20 @@ __all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIG
 class ExtensionDesign:
     """A helical extension spring design (the thesis' type): springs on a drum, two trains.
 
-    The defaults are a feasible design found by a search over the thesis bounds for the
-    thesis sedan on UDDS with a modest mass; a starting point, not an optimum (the sweep
-    finds those). Other types are given as dicts (see :data:`DEFAULT_DESIGNS`)."""
+    The defaults are a feasible design of the default problem and of the thesis' (see
+    :data:`DEFAULT_DESIGNS`); a starting point, not an optimum (the sweep finds those).
+    Other types are given as dicts."""
 
-    wire_d_m: float = 0.0071
-    coil_d_m: float = 0.0767
-    active_coils: float = 94.0
-    material: str = "hard_drawn_a227"
-    n_springs: int = 8
-    drum_radius_m: float = 0.0292
-    ratio_rb: float = 0.582
-    ratio_la: float = 0.402
-    axle_gear_rb_m: float = 0.143
-    axle_gear_la_m: float = 0.051
+    wire_d_m: float = 0.00852
+    coil_d_m: float = 0.085
+    active_coils: float = 115.0
+    material: str = "oil_tempered_a229"
+    n_springs: int = 1
+    drum_radius_m: float = 0.0391
+    ratio_rb: float = 1.36
+    ratio_la: float = 0.937
+    axle_gear_rb_m: float = 0.119
+    axle_gear_la_m: float = 0.0837
 
     def replace(self, **changes: Any) -> ExtensionDesign:
         return replace(self, **changes)
@@ -52,23 +52,29 @@ class ExtensionDesign:
 
 DEFAULT_DESIGN = ExtensionDesign()
 
-# One feasible design of each type (material stress model, thesis sedan, UDDS): the best
-# mpg gain under 90 kg of RBLA in a 1e6-design Sobol sample of the default space, rounded;
-# starting points for `evaluate_design`, not optima.
+# One feasible design of each type, both in the default problem (the measured Altima on
+# UDDS, the physical model, the space sized to it) and in the thesis' (the thesis sedan, the
+# thesis model and space): of a 3e5-design Sobol sample of the thesis space (compression: 1e6
+# of the sized), the design with the most fuel saved in the default problem under 90 kg of
+# RBLA that gains by the thesis metric in both, rounded to three figures; starting points
+# for `evaluate_design`, not optima. Only the cords save fuel on this car: every steel
+# spring's mass costs more than it returns, and no compression spring of the sample gains
+# even by the thesis metric (this one, among the best: -0.27 % here, -0.35 % in the
+# thesis' problem).
 DEFAULT_DESIGNS: Mapping[str, Mapping[str, Any]] = {
     "extension": DEFAULT_DESIGN.parameters(),
-    "compression": {"spring_type": "compression", "material": "chrome_silicon_a401", "n_springs": 8,
-                    "wire_d_m": 0.0094, "spring_index": 9.9, "active_coils": 16.0, "drum_radius_m": 0.0299,
-                    "axle_gear_rb_m": 0.126, "axle_gear_la_m": 0.151, "ratio_rb": 1.0, "ratio_la": 0.475},
-    "torsion": {"spring_type": "torsion", "material": "oil_tempered_a229", "n_springs": 2, "wire_d_m": 0.009,
-                "spring_index": 10.6, "active_coils": 160.0, "axle_gear_rb_m": 0.088, "axle_gear_la_m": 0.108,
-                "ratio_rb": 0.414, "ratio_la": 0.51},
-    "spiral": {"spring_type": "spiral", "material": "chrome_vanadium_a232", "n_springs": 8, "strip_thickness_m": 0.0009,
-               "strip_width_m": 0.083, "strip_length_m": 13.3, "axle_gear_rb_m": 0.122, "axle_gear_la_m": 0.0755,
-               "ratio_rb": 1.08, "ratio_la": 0.355},
-    "elastomer": {"spring_type": "elastomer", "material": "natural_rubber", "n_springs": 15, "cord_d_m": 0.025,
-                  "cord_length_m": 0.99, "drum_radius_m": 0.0428, "axle_gear_rb_m": 0.109, "axle_gear_la_m": 0.0742,
-                  "ratio_rb": 0.32, "ratio_la": 0.259},
+    "compression": {"spring_type": "compression", "material": "oil_tempered_a229", "n_springs": 1,
+                    "wire_d_m": 0.00408, "spring_index": 9.33, "active_coils": 21.1, "drum_radius_m": 0.0257,
+                    "axle_gear_rb_m": 0.124, "axle_gear_la_m": 0.0813, "ratio_rb": 3.62, "ratio_la": 2.61},
+    "torsion": {"spring_type": "torsion", "material": "hard_drawn_a227", "n_springs": 1, "wire_d_m": 0.00567,
+                "spring_index": 11.4, "active_coils": 179.0, "axle_gear_rb_m": 0.0922, "axle_gear_la_m": 0.0743,
+                "ratio_rb": 2.56, "ratio_la": 1.44},
+    "spiral": {"spring_type": "spiral", "material": "stainless_302", "n_springs": 8, "strip_thickness_m": 0.000591,
+               "strip_width_m": 0.0797, "strip_length_m": 7.38, "axle_gear_rb_m": 0.116, "axle_gear_la_m": 0.103,
+               "ratio_rb": 1.64, "ratio_la": 1.72},
+    "elastomer": {"spring_type": "elastomer", "material": "natural_rubber", "n_springs": 94, "cord_d_m": 0.00811,
+                  "cord_length_m": 1.85, "drum_radius_m": 0.0582, "axle_gear_rb_m": 0.0974, "axle_gear_la_m": 0.0643,
+                  "ratio_rb": 0.625, "ratio_la": 0.414},
 }
 # read-only: a user's change would change every later use (issue 31, case 20)
 DEFAULT_DESIGNS = MappingProxyType({t: MappingProxyType(d) for t, d in DEFAULT_DESIGNS.items()})

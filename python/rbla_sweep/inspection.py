@@ -68,7 +68,7 @@ def inspect(
     --------
     >>> import rbla_sweep as rs
     >>> x = rs.inspect({"spring_type": "torsion"}, stress_model="static")
-    >>> x.fatigue["damage_per_run"] > 0, x.trace.height
+    >>> x.fatigue["damage_per_run"] >= 0, x.trace.height
     (True, 1369)
     """
     run: dict[str, Any] = {}

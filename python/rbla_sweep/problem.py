@@ -129,9 +129,10 @@ def problem(
     given, cycles_from = run_cycles(veh, cycle)
     cycles = tuple(resolve_cycles(given))
     check_cycle_names([c.name for c in cycles])
-    return Problem(veh, cycles, cycles_from, _choice("model", model, MODELS), _choice("policy", policy, POLICIES),
+    model = _choice("model", model, MODELS)
+    return Problem(veh, cycles, cycles_from, model, _choice("policy", policy, POLICIES),
                    _choice("stress_model", stress_model, STRESS_MODELS), check_safety(safety_factor),
-                   check_space(space))
+                   check_space(space, model))
 
 
 def problem_of(options: dict[str, Any]) -> Problem:

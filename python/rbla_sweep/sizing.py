@@ -5,9 +5,9 @@ bus is not offered a sedan's store.
 Two spaces (``space=`` of grid, sample, optimize, evaluate_design and inspect;
 ``--space`` on the command line):
 
-- ``"thesis"`` (the default): the ranges of :data:`rbla_sweep.TYPE_SPACES` and the bounds
+- ``"thesis"`` (the default under the thesis model): the ranges of :data:`rbla_sweep.TYPE_SPACES` and the bounds
   of docs/model.md section 9, for every vehicle; the thesis study's rows bit for bit.
-- ``"sized"``: from the vehicle's largest stop on the run's cycles (½ m v² of the fastest
+- ``"sized"`` (the default under the physical model): from the vehicle's largest stop on the run's cycles (½ m v² of the fastest
   approach to rest, factor ``e`` against the thesis sedan's on UDDS, at least 1) and its
   wheel torque at a given deceleration (m r_w, factor ``t`` against the thesis sedan's, at
   least 1; of the vehicle alone, so a design is the same design on every cycle):
@@ -19,8 +19,8 @@ Two spaces (``space=`` of grid, sample, optimize, evaluate_design and inspect;
     grid gives the cords' diameter and the strips' width one level (a store depends on
     them only through the section its count makes: see ``weight=0`` below);
   * cord lengths up to the vehicle's package length;
-  * drums of 25.4 mm to 0.6 √t m: a drum big enough for the rope that carries a large
-    store's pull;
+  * drums of 25.4 mm up to half the wheel's radius (on the countershaft beside the axle,
+    as the gears, half the wheel's radius left beneath it: the vehicle's own end);
   * axle gears from the smallest the vehicle's axle takes (``min_axle_gear_m``: the
     thesis' 2 in on the thesis sedan, grown as a shaft's diameter with the wheel torque,
     t^(1/3)) up to the wheel's radius in diameter (half the wheel's radius left beneath the
@@ -49,6 +49,7 @@ from typing import Any
 
 from . import _core
 from ._core import ArgumentError
+from .defaults import SPACE_OF_MODEL
 from .cycles import Cycle, resolve
 from .space import TYPE_SPACES, Dimension, materials_for
 
@@ -105,10 +106,12 @@ def _reference() -> Demand:
     return demand(_core.vehicle_preset("thesis-sedan"), ["udds"])
 
 
-def check_space(space: str | None) -> str:
-    """The space's name: ``space``, "thesis" when None."""
+def check_space(space: str | None, model: str = "thesis") -> str:
+    """The space's name: ``space``, or when None the one ``model`` searches
+    (``defaults.SPACE_OF_MODEL``: the thesis' under the thesis model, sized under the
+    physical)."""
     if space is None:
-        return "thesis"
+        return SPACE_OF_MODEL[model]
     if space not in SPACES:
         raise ArgumentError(f"space: must be one of {', '.join(SPACES)} (got {space!r:.40})")
     return space
@@ -166,7 +169,7 @@ def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, D
     gear = Dimension(*lim["axle_gear_m"], log=True, limits=("min_axle_gear_m", top))
     ratio = Dimension(*lim["ratio"], log=True)
     trains = {"axle_gear_rb_m": gear, "axle_gear_la_m": gear, "ratio_rb": ratio, "ratio_la": ratio}
-    drum = Dimension(*lim["drum_radius_m"], log=True)
+    drum = Dimension(*lim["drum_radius_m"], log=True, limits=(None, top))
     # the counts log-spaced: a store's size, like every size here, in ratios
     steel_n = Dimension(1, math.ceil(64 * e), integer=True, log=True)
     out: dict[str, dict[str, Dimension]] = {}
@@ -194,7 +197,6 @@ def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, D
 def limits(vehicle: Mapping[str, Any]) -> list[tuple[str, list[float]]]:
     """The sized space's limits for the core (``SweepContext(limits=...)``): of the
     vehicle alone."""
-    t = _torque_factor(vehicle)
     package = package_length_m(vehicle)
     gear_hi = max(0.1524, float(vehicle["wheel_radius_m"]))
     gear_lo = min(min_axle_gear_m(vehicle), gear_hi)
@@ -206,7 +208,8 @@ def limits(vehicle: Mapping[str, Any]) -> list[tuple[str, list[float]]]:
         # gear, up to the largest axle gear on a ½ in pinion (the gear teeth check sets how
         # small a pinion the store's torque allows)
         ("ratio", [THESIS_GEAR_MIN_M / gear_hi, gear_hi / SMALLEST_PINION_M]),
-        ("drum_radius_m", [0.0254, 0.6 * math.sqrt(t)]),
+        # the drum beside the axle, as the gears: half the wheel's radius left beneath it
+        ("drum_radius_m", [0.0254, max(0.1524, float(vehicle["wheel_radius_m"])) / 2]),
         ("wire_d_m", [0.0008, wire]),
         ("coil_d_m", [0.0, 12.0 * wire]),  # the largest wire at the largest index
         ("rate_n_per_m", [0.0, 1e12]),

@@ -40,7 +40,7 @@ class Dimension:
             return list(self.values)
         n = count if count is not None else (self.count or 1)
         if n == 1:  # the middle of the range
-            pts = np.array([math.sqrt(self.lo * self.hi) if self.log else 0.5 * (self.lo + self.hi)])
+            pts = np.array([math.sqrt(self.lo) * math.sqrt(self.hi) if self.log else 0.5 * (self.lo + self.hi)])  # no underflow
         elif self.log:
             pts = np.geomspace(self.lo, self.hi, n)
         else:
@@ -275,13 +275,14 @@ def allocate(space: dict[str, Dimension], n: int) -> dict[str, int]:
             best = (err, dict(zip(free, combo)))
     assert best is not None
     counts = best[1]
-    # integer dimensions that hit their cap hand the rest of the budget to the others
+    # integer dimensions that hit their cap hand the rest of the budget to the others, a
+    # level at a time while that brings the grid closer to the budget
     for _ in range(40):
         prod = math.prod(counts.values())
         if prod >= 0.95 * budget:
             break
         k = min((k for k in free if counts[k] < space[k].max_count), key=lambda k: counts[k] / space[k].weight, default=None)
-        if k is None:
+        if k is None or abs(math.log(prod * (counts[k] + 1) / counts[k] / budget)) >= abs(math.log(prod / budget)):
             break
         counts[k] += 1
     return {**fixed, **counts}

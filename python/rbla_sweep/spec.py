@@ -9,7 +9,7 @@
     policy = "lockup"            # lockup | ideal
     stress_model = "material"    # thesis | static | material
     safety_factor = 1.0          # design factor on every stress limit
-    space = "thesis"             # thesis | sized (to the vehicle)
+    space = "sized"              # sized (to the vehicle) | thesis; default: the model's
     keep = "all"                 # all | feasible | pareto
     objectives = ["fuel_saved_pct:max", "rbla_mass_kg:min", "spring_length_m:min"]
 

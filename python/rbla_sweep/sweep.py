@@ -101,7 +101,7 @@ def grid(
     Examples
     --------
     >>> import rbla_sweep as rs
-    >>> r = rs.grid(20_000)
+    >>> r = rs.grid(20_000, space="thesis")  # the default space, sized to the car, wants 1e6
     >>> r.summary["designs"] > 18_000, r.pareto.height > 0
     (True, True)
     """

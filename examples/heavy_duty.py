@@ -81,7 +81,7 @@ def main() -> None:
         g = grid.summary["best"]["fuel_saved_pct (max)"]
         grid_best = f"{g['fuel_saved_pct']:6.2f}%" if g else "   none"
         if front.height == 0:
-            print(f"{label:14s} {c:21s} {base:12.2f}  {RANGES[label]:33s} {braking:13.1f}  no feasible design")
+            print(f"{label:14s} {c:21s} {base:12.2f}  {RANGES[label]:33s} {braking:13.1f}  no design saves fuel")
             continue
         best = front.sort("fuel_saved_pct", descending=True).row(0, named=True)
         edges = "; ".join(_edges(r.summary["bounds"]["fuel_saved_pct (max)"]) for r in (opt, grid))

@@ -112,6 +112,27 @@ def test_an_edge_of_the_vehicles_own_is_reported_apart():
     assert r["at_vehicle_limits"] == [] and "upper bound of axle_gear_rb_m" in r["message"]
 
 
+def test_a_cord_count_on_its_edge_is_no_bound_while_the_diameter_can_stand_in():
+    # n d² is what a store of cords depends on: the most cords of a middling diameter is the
+    # same store as fewer, thicker ones inside the range
+    row = {"design_id": [0], "spring_type": ["elastomer"], "n_springs": [480], "cord_d_m": [0.012], "gain": [0.1]}
+    edges = {"elastomer": {"n_springs": Edge(1, 480, log=True, integer=True),
+                           "cord_d_m": Edge(0.003, 0.05, log=True)}}
+    r = bounds_report(pl.DataFrame(row), [("gain", "max")], edges)["gain (max)"]
+    assert r["at_bounds"] == [] and r["message"] is None
+    # both at their largest: the section can grow no more, a bound
+    r = bounds_report(pl.DataFrame({**row, "cord_d_m": [0.05]}), [("gain", "max")], edges)["gain (max)"]
+    assert {e["parameter"] for e in r["at_bounds"]} == {"n_springs", "cord_d_m"}
+    # the diameter not swept (a grid's one level): the count's edge is the section's
+    r = bounds_report(pl.DataFrame(row), [("gain", "max")], {"elastomer": {"n_springs": edges["elastomer"]["n_springs"]}})
+    assert [e["parameter"] for e in r["gain (max)"]["at_bounds"]] == ["n_springs"]
+    # a steel spring's count has no such partner
+    steel = {"design_id": [0], "spring_type": ["torsion"], "n_springs": [480], "wire_d_m": [0.012], "gain": [0.1]}
+    r = bounds_report(pl.DataFrame(steel), [("gain", "max")], {"torsion": {
+        "n_springs": Edge(1, 480, log=True, integer=True), "wire_d_m": Edge(0.003, 0.05, log=True)}})
+    assert [e["parameter"] for e in r["gain (max)"]["at_bounds"]] == ["n_springs"]
+
+
 def test_an_empty_front_reports_no_design():
     front = pl.DataFrame({"design_id": [], "spring_type": [], "gain": []},
                          schema={"design_id": pl.Int64, "spring_type": pl.String, "gain": pl.Float64})

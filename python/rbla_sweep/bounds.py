@@ -6,8 +6,9 @@ For the best design of each objective: every swept parameter of its spring type 
 edge of its range (on a grid, the first or last level of a dimension with three or more
 levels, while a two-level dimension is too coarse to tell unless it holds every whole
 number of its range; in a sample or a search, within
-1 % of the range, measured in log where the dimension is log-spaced), and every check
-that binds (margin within 1 % of its limit, ≤ 0 passing: a limit of the design or of the
+1 % of the range, measured in log where the dimension is log-spaced; a cord count or
+diameter that the other of the pair can stand in for is not on a bound: SECTION_PAIRS),
+and every check that binds (margin within 1 % of its limit, ≤ 0 passing: a limit of the design or of the
 vehicle, not of the space)."""
 
 from __future__ import annotations
@@ -66,6 +67,26 @@ class Edge:
             return (self.lo, self.hi * 2) if side == "upper" else (self.lo / 2, self.hi)
         span = self.hi - self.lo
         return (self.lo, self.hi + span) if side == "upper" else (max(self.lo - span, self.lo / 2), self.hi)
+
+
+# Pairs of parameters a store depends on only through one product: rubber cords through
+# their section n d², a stack of spiral springs through its width n b (force, mass and
+# inertia all go as it: docs/springs.md). One of a pair on an edge, while the other is swept
+# and not on the same edge, is the same design as one inside the range with the other moved:
+# not a bound.
+SECTION_PAIRS: dict[str, tuple[str, str]] = {"elastomer": ("n_springs", "cord_d_m"),
+                                             "spiral": ("n_springs", "strip_width_m")}
+
+
+def _traded(spring_type: str, name: str, side: str, row: Mapping[str, Any], edges: Mapping[str, Edge]) -> bool:
+    """Whether ``name`` on its ``side`` edge can be traded for its pair's other parameter
+    (:data:`SECTION_PAIRS`): that one swept and not on the same side."""
+    pair = SECTION_PAIRS.get(spring_type, ())
+    if name not in pair:
+        return False
+    other = pair[1 - pair.index(name)]
+    edge, x = edges.get(other), row.get(other)
+    return edge is not None and x is not None and edge.side(float(x)) != side
 
 
 def _numeric(name: str) -> bool:
@@ -163,7 +184,7 @@ def bounds_report(front: pl.DataFrame, objectives: Sequence[tuple[str, str]], ed
             limit = edge.limits[side == "upper"]
             if limit is not None:  # the vehicle's own limit: the design is stopped by the vehicle
                 own.append({**entry, "limit": limit})
-            else:
+            elif not _traded(t, name, side, row, edges.get(t, {})):
                 (coarse if edge.too_coarse else on).append(entry)
         message = None
         if on:

@@ -11,6 +11,7 @@ Examples
 from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
 from .calibration import Calibration, calibrate
 from .cycles import Cycle, cycle_table, cycles
+from .fleet import FleetResult, fleet
 from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, THESIS_DESIGN, ExtensionDesign, evaluate_design
 from .inspection import Inspection, inspect
 from .io import read_metadata
@@ -27,6 +28,8 @@ from .vehicles import baseline, load_vehicle, vehicle, vehicles
 __all__ = [
     "calibrate",
     "Calibration",
+    "fleet",
+    "FleetResult",
     "test_car_vehicle",
     "test_cars",
     "optimize",

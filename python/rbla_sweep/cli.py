@@ -6,7 +6,7 @@ import argparse
 import sys
 from . import __version__, _core, defaults
 from ._core import ArgumentError, RblaError
-from .commands import cmd_calibrate, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
+from .commands import cmd_calibrate, cmd_fleet, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
 from .console import printable
 from .cycles import cycles
 from .design import THESIS_DESIGN, evaluate_design
@@ -116,14 +116,16 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_options(g: argparse.ArgumentParser) -> None:
-    """The options every run takes: the problem (cycle, vehicle, model, space, objectives),
-    the output folder, --spec, and how much it says."""
-    g.add_argument("--spec", default=None, metavar="SWEEP.toml", help="settings and params from a TOML file; flags override it")
-    g.add_argument("--out", default="rbla-out", help="output folder (default ./rbla-out)")
+def _run_options(g: argparse.ArgumentParser, vehicle: bool = True, out: str = "rbla-out") -> None:
+    """The options every run takes: the problem (cycle, vehicle unless a fleet's, model,
+    space, objectives), the output folder, --spec (not a fleet's), and how much it says."""
+    if vehicle:
+        g.add_argument("--spec", default=None, metavar="SWEEP.toml", help="settings and params from a TOML file; flags override it")
+    g.add_argument("--out", default=out, help=f"output folder (default ./{out})")
     g.add_argument("--cycle", default=None, help=f"built-in name or PATH.csv, or several separated by commas (default: the vehicle's duty cycles, else {defaults.CYCLE})")
-    g.add_argument("--vehicle", default=None,
-                   help=f"preset name, PATH.toml or testcar:MAKE MODEL|ROW (default {defaults.VEHICLE!r})")
+    if vehicle:
+        g.add_argument("--vehicle", default=None,
+                       help=f"preset name, PATH.toml or testcar:MAKE MODEL|ROW (default {defaults.VEHICLE!r})")
     g.add_argument("--model", default=None, choices=list(MODELS),
                    help="physical (road load, losses, fuel model; default) or thesis (no road load, lossless, thesis mpg)")
     g.add_argument("--policy", default=None, choices=["lockup", "ideal"], help="default lockup")
@@ -189,6 +191,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="nsga2 (on arrays; default), or pymoo's NSGA2 or NSGA3 through ask/tell")
     _run_options(o)
     o.set_defaults(func=cmd_optimize, n=None, method=None, keep=None)
+    f = sub.add_parser("fleet", help="which vehicles gain most: an optimize of each vehicle of a fleet")
+    f.add_argument("--vehicles", default="presets", metavar="presets|testcars|FILE.csv|NAME,NAME,...",
+                   help="the fleet: every preset (default), every buildable car of the shipped Test Car List, "
+                        "a file in its format, or vehicle names (presets, testcar:..., PATH.toml)")
+    f.add_argument("--evals", default=None, help="evaluations per vehicle (default 1e5)")
+    f.add_argument("--seed", default=None, help="the same for every vehicle (default 0)")
+    f.add_argument("--resume", action="store_true", help="read the fronts already written for the same settings")
+    _run_options(f, vehicle=False, out="rbla-fleet")
+    f.set_defaults(func=cmd_fleet, n=None, method=None, keep=None, spec=None, vehicle=None)
     i = sub.add_parser("inspect", help="one design of a sweep in detail, with its fatigue life")
     i.add_argument("dir", help="a sweep's output folder")
     i.add_argument("--design-id", type=int, required=True, help="the design_id of the row")

@@ -13,7 +13,7 @@ from . import _core, defaults
 from ._core import ArgumentError
 from .console import print_optimize_summary, print_summary, progress
 
-__all__ = ["cmd_sweep", "cmd_optimize", "cmd_inspect", "cmd_plot", "cmd_report", "cmd_calibrate"]
+__all__ = ["cmd_sweep", "cmd_optimize", "cmd_fleet", "cmd_inspect", "cmd_plot", "cmd_report", "cmd_calibrate"]
 
 def _objectives(text: str | None) -> list[tuple[str, str]] | None:
     """``mpg_gain_pct:max,rbla_mass_kg:min`` -> [(col, sense), ...]."""
@@ -72,6 +72,22 @@ def cmd_optimize(args: argparse.Namespace) -> int:
         r = optimize(args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]),
                      out=args.out, algorithm=args.algorithm, progress=bar, **_problem(settings, params))
     return _said(args, console, r.summary, print_optimize_summary)
+
+
+def cmd_fleet(args: argparse.Namespace) -> int:
+    """``rbla-sweep fleet``: an optimize of each vehicle of a fleet, one row each."""
+    from rich.console import Console
+
+    from .console import print_fleet_summary
+    from .fleet import fleet
+
+    _, settings, params = _settings(args)
+    problem = {k: v for k, v in _problem(settings, params).items() if k != "vehicle"}
+    console = Console(stderr=True)
+    with progress(console, quiet=args.quiet or args.json) as bar:
+        r = fleet(args.vehicles, evals=args.evals if args.evals is not None else 1e5, seed=_seed(settings["seed"]),
+                  out=args.out, resume=args.resume, progress=bar, **problem)
+    return _said(args, console, {**r.summary, "skipped_rows": r.skipped}, print_fleet_summary)
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:

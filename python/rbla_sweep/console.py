@@ -133,6 +133,28 @@ def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None)
     console.print(f"front {s['front_start']} -> {s['front']} designs{wrote}")
 
 
+def print_fleet_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
+    """A fleet run: how many vehicles, those that gain most, the rows skipped and why."""
+    from rich.table import Table
+
+    console.print(f"{s['vehicles']:,} vehicles, {s['evaluations_per_vehicle']:,} evaluations each (seed {s['seed']}); "
+                  f"{s['skipped']:,} rows skipped")
+    if s["best"]:
+        first = next(k for k in s["best"][0] if k not in ("vehicle", "rbla_mass_kg"))
+        t = Table(title="the vehicles that gain most")
+        for col in ("vehicle", f"best {first}", "its rbla_mass_kg"):
+            t.add_column(col)
+        for b in s["best"]:
+            t.add_row(printable(b["vehicle"]), f"{b[first]:.4g}", f"{b['rbla_mass_kg']:.1f}")
+        console.print(t)
+    for row in s.get("skipped_rows", [])[:5]:
+        console.print(f"skipped row {row['row']} ({printable(row['name'])}): {printable(row['reason'])}")
+    if s["skipped"] > 5:
+        console.print(f"... and {s['skipped'] - 5:,} more (fleet.parquet's metadata lists them)")
+    if out:
+        console.print(f"wrote {printable(str(out))}/fleet.parquet and {printable(str(out))}/fronts/")
+
+
 def _print_bounds(console: Console, s: dict[str, Any]) -> None:
     """The best designs on a bound of the space (``summary["bounds"]``), and the checks
     that stop them."""

@@ -159,8 +159,11 @@ def _holder(path: Path) -> int | None:
         return None
 
 
-# every result file a run of any kind writes; "designs/" stands for a Dask run's parts
-RESULT_FILES = ("designs.parquet", "designs/", "pareto.parquet", "optimized.parquet", "history.parquet")
+# every result file a run of any kind writes; a name ending in "/" stands for a folder of
+# parts (a Dask run's rows, a fleet's fronts), each matched by its pattern in PARTS
+RESULT_FILES = ("designs.parquet", "designs/", "pareto.parquet", "optimized.parquet", "history.parquet",
+                "fleet.parquet", "fronts/")
+PARTS = {"designs/": "part-*.parquet", "fronts/": "vehicle-*.parquet"}
 
 
 def publish(folder: Path, files: list[str]) -> None:
@@ -170,8 +173,8 @@ def publish(folder: Path, files: list[str]) -> None:
     for name in RESULT_FILES:
         if name in files:
             continue
-        if name == "designs/":
-            for part in (folder / "designs").glob("part-*.parquet"):
+        if name in PARTS:
+            for part in (folder / name).glob(PARTS[name]):
                 part.unlink()
         else:
             (folder / name).unlink(missing_ok=True)
@@ -179,10 +182,10 @@ def publish(folder: Path, files: list[str]) -> None:
 
 
 def _sizes(folder: Path, files: list[str]) -> dict[str, int]:
-    """The size of each of a run's files ("designs/": each of its parts)."""
+    """The size of each of a run's files (a folder of parts: each of its parts)."""
     out = {}
     for name in files:
-        paths = sorted((folder / "designs").glob("part-*.parquet")) if name == "designs/" else [folder / name]
+        paths = sorted((folder / name).glob(PARTS[name])) if name in PARTS else [folder / name]
         out.update({str(p.relative_to(folder)): p.stat().st_size for p in paths})
     return out
 

@@ -1,0 +1,304 @@
+"""Fleets (issue "Fleets"): vehicles as a dimension. For each vehicle of a fleet, the
+problem built for it (its cycles given, or its duty cycles; the space sized to it under the
+physical model), an :func:`rbla_sweep.optimize` of N evaluations with the same seed, and one
+row of what it gains: who it is, its baseline, the braking energy its cycles offer, the best
+design of each objective and the knee of its front (the most fuel saved per kg of RBLA).
+
+The fronts are one file per vehicle, ``fronts/vehicle-NNNNNN.parquet`` (NNNNNN: its index in
+the fleet), each with a ``vehicle`` column: each is written when its vehicle finishes, which
+is what ``resume`` keys on (a front whose settings match is read, not searched again). Each
+has the columns of its own vehicle's cycles: read them as one table with
+``pl.concat([pl.read_parquet(p) for p in paths], how="diagonal_relaxed")`` (DuckDB:
+``read_parquet('DIR/fronts/*.parquet', union_by_name = true)``). ``fleet.parquet`` is
+written last, then ``complete.json``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import polars as pl
+import pyarrow.parquet as pq
+
+from . import _core
+from ._core import ArgumentError
+from .car_list import MEASURED, test_car_vehicle, test_cars
+from .columns import empty_raw, frame
+from .cycles import cycle_table
+from .io import RunLock, documented_table, publish, read_metadata, remove_stale, temporary
+from .optimize import _evals, optimize
+from .problem import Problem, problem
+from .space import Dimension
+from .sweep import resolve_objectives
+from .values import out_folder, progress_callback, user_file
+from .vehicles import DUTY_CYCLES, baseline, resolve_vehicle, vehicles
+
+__all__ = ["fleet", "FleetResult", "Member", "members", "FLEETS"]
+
+# the fleets named by a word: every preset, every buildable car of the shipped Test Car List
+FLEETS = ("presets", "testcars")
+FRONTS = "fronts"
+
+
+@dataclass(frozen=True)
+class Member:
+    """One vehicle of a fleet: its index in the fleet, the vehicle, and who it is."""
+
+    index: int
+    vehicle: dict[str, Any]
+    make: str | None = None
+    model: str | None = None
+    vehicle_class: str | None = None
+    measured_udds_mpg: float | None = None
+
+
+@dataclass
+class FleetResult:
+    """A fleet run: one row per vehicle (``table``), every vehicle's front with a ``vehicle``
+    column (``fronts``), the rows that could not be built (``skipped``: row, name, reason)
+    and the summary."""
+
+    table: pl.DataFrame
+    fronts: pl.DataFrame
+    skipped: list[dict[str, Any]]
+    summary: dict[str, Any]
+
+
+def _number(x: Any) -> float | None:
+    return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) and x == x and x > 0 else None
+
+
+def _from_list(cars: pl.DataFrame, source: str) -> tuple[list[Member], list[dict[str, Any]]]:
+    """Each buildable row of a Test Car List as a member; the others skipped, with why."""
+    kept, skipped = [], []
+    for i, row in enumerate(cars.iter_rows(named=True)):
+        try:
+            v = test_car_vehicle(row)
+        except ArgumentError as e:
+            skipped.append({"row": i, "name": f"{row.get('make')} {row.get('model')}", "reason": str(e)})
+            continue
+        kept.append(Member(len(kept), v, row.get("make"), row.get("model"), row.get("vehicle_type"),
+                           _number(row.get(MEASURED["udds"]))))
+    if not kept:
+        raise ArgumentError(f"vehicles: no row of {source} can be built as a vehicle ({len(skipped)} skipped; "
+                            f"the first: {skipped[0]['reason'] if skipped else 'the file has no rows'})")
+    return kept, skipped
+
+
+def members(vehicles_: str | Sequence[str | Mapping[str, Any]]) -> tuple[list[Member], list[dict[str, Any]]]:
+    """The vehicles of a fleet and the rows skipped: "presets" (every preset), "testcars"
+    (every buildable car of the shipped Test Car List), a FILE.csv in that list's format,
+    or names (a comma-separated string or a list: presets, ``testcar:...``, vehicle TOMLs,
+    or vehicle dicts), each of which must build."""
+    if isinstance(vehicles_, str) and vehicles_ == "presets":
+        return [Member(i, resolve_vehicle(n), vehicle_class="heavy-duty" if n in DUTY_CYCLES else "light-duty")
+                for i, n in enumerate(vehicles())], []
+    if isinstance(vehicles_, str) and vehicles_ == "testcars":
+        return _from_list(test_cars(), "the shipped Test Car List")
+    if isinstance(vehicles_, str) and vehicles_.lower().endswith(".csv"):
+        path = user_file(vehicles_, "vehicles: a Test Car List file")
+        try:
+            cars = pl.read_csv(path, infer_schema_length=None)
+        except (OSError, pl.exceptions.PolarsError) as e:
+            raise ArgumentError(f"vehicles: cannot read {vehicles_!r} as CSV ({e})") from None
+        missing = [c for c in ("make", "model") if c not in cars.columns]
+        if missing:
+            raise ArgumentError(f"vehicles: {vehicles_!r} has no column {missing[0]!r} (not a Test Car List)")
+        return _from_list(cars, repr(vehicles_))
+    names = [n.strip() for n in vehicles_.split(",")] if isinstance(vehicles_, str) else list(vehicles_)
+    if not names or any(isinstance(n, str) and not n for n in names):
+        raise ArgumentError(f"vehicles: {', '.join(FLEETS)}, a FILE.csv or vehicle names (got {vehicles_!r:.60})")
+    out = []
+    for i, n in enumerate(names):
+        v = resolve_vehicle(n)
+        heavy = isinstance(n, str) and n in DUTY_CYCLES
+        out.append(Member(i, v, vehicle_class="heavy-duty" if heavy else None))
+    return out, []
+
+
+def _key(settings: Mapping[str, Any], vehicle: Mapping[str, Any]) -> str:
+    """What a vehicle's front depends on: the run's settings and the vehicle itself."""
+    text = json.dumps({"settings": settings, "vehicle": vehicle}, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _pick(row: Mapping[str, Any], first: str) -> dict[str, Any]:
+    """What a fleet row says of one design: its type, material and parameters, its saving
+    in the first objective, RBLA mass and recovered share."""
+    t = row["spring_type"]
+    return {"spring_type": t, **{k: row[k] for k in _core.spring_parameters(t)},
+            first: row[first], "rbla_mass_kg": row["rbla_mass_kg"], "recovered_share": row.get("recovered_share")}
+
+
+def _row(m: Member, p: Problem, front: pl.DataFrame, objectives: list[tuple[str, str]]) -> dict[str, Any]:
+    """One vehicle's row of ``fleet.parquet``."""
+    base = [baseline(p.vehicle, c) for c in p.cycles]
+    fuel_j, metres = sum(b["fuel_j"] for b in base), sum(b["distance_m"] for b in base)
+    table = cycle_table()
+    per_kg = sum(float(table.filter(pl.col("name") == c.name)["braking_j_per_kg_km"][0]) * c.distance_m
+                 for c in p.cycles) / metres if all(c.name in table["name"] for c in p.cycles) else None
+    mpg = sum(b["mpg"] * b["distance_m"] for b in base) and metres / sum(b["distance_m"] / b["mpg"] for b in base)
+    first = objectives[0][0]
+    row: dict[str, Any] = {
+        "vehicle_index": m.index, "vehicle": p.vehicle["name"], "make": m.make, "model": m.model,
+        "vehicle_class": m.vehicle_class, "test_weight_kg": float(p.vehicle["mass_kg"]),
+        "measured_udds_mpg": m.measured_udds_mpg, "cycles": ",".join(p.names), "space": p.space,
+        "baseline_mpg": mpg, "baseline_fuel_j_per_km": fuel_j / metres * 1e3,
+        "braking_j_per_km": per_kg * float(p.vehicle["mass_kg"]) if per_kg is not None else None,
+        "front": front.height, "objective": first,
+    }
+    saving = front.filter(pl.col(first).is_not_nan() & (pl.col(first) > 0)) if front.height else front
+    best = saving.sort(first, descending=True).row(0, named=True) if saving.height else None
+    for key, value in (_pick(best, first) if best else {}).items():
+        row[key if key in ("spring_type", "material", first, "rbla_mass_kg", "recovered_share") else f"best_{key}"] = value
+    for col, sense in objectives:
+        rows = front.filter(pl.col(col).is_not_nan()) if front.height else front
+        pick = rows.sort(col, descending=sense == "max").row(0, named=True) if rows.height else None
+        row[f"best_by_{col}"] = _pick(pick, first) if pick else None
+    knee = (saving.with_columns(per_kg=pl.col(first) / pl.col("rbla_mass_kg")).sort("per_kg", descending=True)
+            .row(0, named=True) if saving.height else None)
+    row["knee"] = _pick(knee, first) if knee else None
+    row["knee_saved_per_kg"] = knee[first] / knee["rbla_mass_kg"] if knee else None
+    return row
+
+
+def fleet(
+    vehicles: str | Sequence[str | Mapping[str, Any]] = "presets",
+    *,
+    evals: int | float = 1e5,
+    seed: int = 0,
+    cycle: Any = None,
+    objectives: Sequence[tuple[str, str]] | None = None,
+    params: dict[str, Dimension] | None = None,
+    model: str | None = None,
+    policy: str | None = None,
+    stress_model: str | None = None,
+    safety_factor: float | None = None,
+    space: str | None = None,
+    out: str | Path | None = None,
+    resume: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> FleetResult:
+    """Which vehicles gain most from an RBLA: for each vehicle of ``vehicles`` (see
+    :func:`members`) an optimize of ``evals`` evaluations (the same ``seed`` for every one;
+    the problem's keywords as :func:`rbla_sweep.problem`'s, ``cycle`` None: each vehicle's
+    duty cycles, else UDDS). With ``out``: ``out/fleet.parquet``, ``out/fronts/`` and
+    ``out/complete.json``; ``resume`` reads the fronts already written for the same
+    settings instead of searching again. ``progress(done, total)`` counts vehicles.
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> f = rs.fleet("midsize-sedan,city-bus", evals=6_000)
+    >>> f.table["vehicle"].to_list(), f.table["front"].min() > 0
+    (['midsize-sedan', 'city-bus'], True)
+    """
+    total = _evals(evals)
+    if isinstance(seed, bool) or not (isinstance(seed, int) and 0 <= seed < 2**32):
+        raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
+    if not isinstance(resume, bool):
+        raise ArgumentError(f"resume: True or False (got {resume!r:.40})")
+    out, progress = out_folder(out), progress_callback(progress)
+    if resume and out is None:
+        raise ArgumentError("resume: needs out (the folder whose fronts are resumed)")
+    ms, skipped = members(vehicles)
+    kw = dict(cycle=cycle, model=model, policy=policy, stress_model=stress_model, safety_factor=safety_factor,
+              space=space)
+    kw = {k: v for k, v in kw.items() if v is not None}
+    problems = [problem(vehicle=m.vehicle, **kw) for m in ms]  # every vehicle checked before any runs
+    settings = {"evals": total, "seed": seed, "objectives": objectives, "params": repr(params), **kw,
+                "version": _core.__version__}
+    lock = _take(out, clear=not resume) if out is not None else None
+    rows, fronts, written = [], [], set()
+    try:
+        for done, (m, p) in enumerate(zip(ms, problems), 1):
+            key = _key(settings, p.vehicle)
+            path = out / FRONTS / f"vehicle-{m.index:06d}.parquet" if out is not None else None
+            front = _resumed(path, key) if resume and path is not None else None
+            objs = resolve_objectives(objectives, frame(empty_raw(p.names), p.names, p.model), p.model)
+            if front is None:
+                r = optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False)
+                front = r.pareto.with_columns(pl.lit(m.index).alias("vehicle_index"), pl.lit(p.vehicle["name"]).alias("vehicle"))
+                if path is not None:
+                    _write(path, front, {"fleet_key": key, "vehicle_index": m.index, "vehicle": p.vehicle["name"],
+                                         **p.run_metadata(kind="fleet-front")})
+            if path is not None:
+                written.add(path.name)
+            rows.append(_row(m, p, front, objs))
+            fronts.append(front)
+            if progress is not None:
+                progress(done, len(ms))
+        table = pl.DataFrame(rows, infer_schema_length=None)
+        summary = {"vehicles": len(ms), "skipped": len(skipped), "evaluations_per_vehicle": total, "seed": seed,
+                   "best": _best_vehicles(table)}
+        if out is not None:
+            meta = {"tool": "rbla-sweep", "version": _core.__version__, "kind": "fleet", "settings": settings,
+                    "skipped": skipped}
+            for other in (out / FRONTS).glob("vehicle-*.parquet"):  # an earlier fleet's, beyond this one
+                if other.name not in written:
+                    other.unlink()
+            _write(out / "fleet.parquet", table, meta, summary)
+            publish(out, ["fleet.parquet", f"{FRONTS}/"])
+    finally:
+        if lock is not None:
+            lock.release()
+    return FleetResult(table, pl.concat(fronts, how="diagonal_relaxed") if fronts else pl.DataFrame(), skipped, summary)
+
+
+def _best_vehicles(table: pl.DataFrame) -> list[dict[str, Any]]:
+    """The five vehicles that gain most in the first objective."""
+    first = table["objective"][0] if table.height else None
+    if first is None or first not in table.columns:
+        return []
+    top = table.filter(pl.col(first).is_not_null()).sort(first, descending=True).head(5)
+    return [{"vehicle": r["vehicle"], first: r[first], "rbla_mass_kg": r["rbla_mass_kg"]} for r in top.iter_rows(named=True)]
+
+
+def _take(out: Path, clear: bool) -> RunLock:
+    """The output folder, locked for this run, cleared of dead runs' temporaries and (when
+    ``clear``: not resuming) of an earlier run's fronts."""
+    try:
+        (out / FRONTS).mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
+    lock = RunLock(out)
+    try:
+        remove_stale(out)
+        remove_stale(out / FRONTS)
+        for old in (out / FRONTS).glob("vehicle-*.parquet") if clear else ():
+            old.unlink()
+    except BaseException:
+        lock.release()
+        raise
+    return lock
+
+
+def _resumed(path: Path, key: str) -> pl.DataFrame | None:
+    """A vehicle's front written for the same settings, else None (it is searched again)."""
+    if not path.exists():
+        return None
+    try:
+        if read_metadata(path).get("fleet_key") != key:
+            return None
+        return pl.read_parquet(path)
+    except (ArgumentError, OSError, pl.exceptions.PolarsError):
+        return None
+
+
+def _write(path: Path, table: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any] | None = None) -> None:
+    """``table`` to ``path`` through a temporary name, with the run ``metadata``."""
+    meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
+    if summary is not None:
+        meta[b"rbla_sweep_summary"] = json.dumps(summary, default=str).encode()
+    tmp = temporary(path)
+    try:
+        pq.write_table(documented_table(table.to_arrow(), meta), tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)

@@ -34,6 +34,7 @@ nav:
   - Running:
       - Sweeps: sweeps.md
       - Optimize: optimize.md
+      - Fleets: fleet.md
       - Dask: dask.md
       - Pictures and the report: plots.md
       - Failure behaviour: failures.md

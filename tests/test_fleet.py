@@ -123,3 +123,11 @@ def test_the_table_reads_in_pyarrow_and_duckdb(tmp_path):
     duckdb = pytest.importorskip("duckdb")
     got = duckdb.sql(f"select vehicle, knee.rbla_mass_kg from '{tmp_path / 'fleet.parquet'}'").fetchall()
     assert got[0][0] == "midsize-sedan" and np.isfinite(got[0][1])
+
+
+@pytest.mark.slow
+def test_two_dask_workers_give_the_same_table(tmp_path, two):
+    pytest.importorskip("distributed")
+    r = cli("fleet", "--vehicles", TWO, "--evals", str(EVALS), "--workers", "2", "--quiet", "--out", str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    assert pl.read_parquet(tmp_path / "fleet.parquet").equals(two.table)

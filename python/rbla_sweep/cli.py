@@ -198,6 +198,9 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--evals", default=None, help="evaluations per vehicle (default 1e5)")
     f.add_argument("--seed", default=None, help="the same for every vehicle (default 0)")
     f.add_argument("--resume", action="store_true", help="read the fronts already written for the same settings")
+    f.add_argument("--workers", default=None, help="run on a local Dask cluster of N worker processes, a vehicle a task")
+    f.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="run on an existing Dask cluster (--out must be storage the driver can write)")
     _run_options(f, vehicle=False, out="rbla-fleet")
     f.set_defaults(func=cmd_fleet, n=None, method=None, keep=None, spec=None, vehicle=None)
     i = sub.add_parser("inspect", help="one design of a sweep in detail, with its fatigue life")

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -84,9 +86,9 @@ def cmd_fleet(args: argparse.Namespace) -> int:
     _, settings, params = _settings(args)
     problem = {k: v for k, v in _problem(settings, params).items() if k != "vehicle"}
     console = Console(stderr=True)
-    with progress(console, quiet=args.quiet or args.json) as bar:
+    with _client(args) as client, progress(console, quiet=args.quiet or args.json) as bar:
         r = fleet(args.vehicles, evals=args.evals if args.evals is not None else 1e5, seed=_seed(settings["seed"]),
-                  out=args.out, resume=args.resume, progress=bar, **problem)
+                  out=args.out, resume=args.resume, client=client, progress=bar, **problem)
     return _said(args, console, {**r.summary, "skipped_rows": r.skipped}, print_fleet_summary)
 
 
@@ -129,28 +131,35 @@ def cmd_sweep(args: argparse.Namespace) -> int:
                    resume=args.resume)
     if args.shard_size is not None:
         options["shard_size"] = _count_arg("shard-size", args.shard_size)
-    if args.workers is not None and args.scheduler is not None:
-        raise ArgumentError("--workers and --scheduler: give one (a local cluster, or an existing one)")
     if (args.workers is None and args.scheduler is None) and (args.resume or args.shard_size is not None):
         raise ArgumentError("--resume and --shard-size: for Dask runs (--workers N or --scheduler ADDR)")
-    client = None
-    if args.workers is not None or args.scheduler is not None:
-        from .cluster import connect, local_cluster
-
-        client = local_cluster(_count_arg("workers", args.workers)) if args.workers is not None else connect(args.scheduler)
-    try:
-        with progress(console, quiet=quiet) as bar:
-            if method == "grid":
-                result = grid(settings["n"], client=client, **options)
-            else:
-                result = sample(settings["n"], method=method, seed=_seed(settings["seed"]), client=client, **options)
-    finally:
-        if client is not None:
-            cluster = client.cluster if args.workers is not None else None
-            client.close()
-            if cluster is not None:
-                cluster.close()
+    with _client(args) as client, progress(console, quiet=quiet) as bar:
+        if method == "grid":
+            result = grid(settings["n"], client=client, **options)
+        else:
+            result = sample(settings["n"], method=method, seed=_seed(settings["seed"]), client=client, **options)
     return _said(args, console, result.summary, print_summary)
+
+
+@contextmanager
+def _client(args: argparse.Namespace) -> Iterator[Any]:
+    """The Dask client --workers N (a local cluster, closed after) or --scheduler ADDR asks
+    for, else None."""
+    if args.workers is not None and args.scheduler is not None:
+        raise ArgumentError("--workers and --scheduler: give one (a local cluster, or an existing one)")
+    if args.workers is None and args.scheduler is None:
+        yield None
+        return
+    from .cluster import connect, local_cluster
+
+    client = local_cluster(_count_arg("workers", args.workers)) if args.workers is not None else connect(args.scheduler)
+    try:
+        yield client
+    finally:
+        cluster = client.cluster if args.workers is not None else None
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def _said(args: argparse.Namespace, console: Any, summary: dict[str, Any], show: Any) -> int:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -39,7 +39,7 @@ from .sweep import resolve_objectives
 from .values import out_folder, progress_callback, user_file
 from .vehicles import DUTY_CYCLES, baseline, resolve_vehicle, vehicles
 
-__all__ = ["fleet", "FleetResult", "Member", "members", "FLEETS"]
+__all__ = ["fleet", "FleetResult", "Member", "members", "search_front", "FLEETS"]
 
 # the fleets named by a word: every preset, every buildable car of the shipped Test Car List
 FLEETS = ("presets", "testcars")
@@ -183,6 +183,7 @@ def fleet(
     space: str | None = None,
     out: str | Path | None = None,
     resume: bool = False,
+    client: Any = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> FleetResult:
     """Which vehicles gain most from an RBLA: for each vehicle of ``vehicles`` (see
@@ -190,7 +191,8 @@ def fleet(
     the problem's keywords as :func:`rbla_sweep.problem`'s, ``cycle`` None: each vehicle's
     duty cycles, else UDDS). With ``out``: ``out/fleet.parquet``, ``out/fronts/`` and
     ``out/complete.json``; ``resume`` reads the fronts already written for the same
-    settings instead of searching again. ``progress(done, total)`` counts vehicles.
+    settings instead of searching again. ``client``: a Dask client, one task per vehicle
+    (the same table). ``progress(done, total)`` counts vehicles.
 
     Examples
     --------
@@ -215,31 +217,39 @@ def fleet(
     settings = {"evals": total, "seed": seed, "objectives": objectives, "params": repr(params), **kw,
                 "version": _core.__version__}
     lock = _take(out, clear=not resume) if out is not None else None
-    rows, fronts, written = [], [], set()
+    search = (total, seed, params, objectives, kw)
+    found: dict[int, pl.DataFrame] = {}
     try:
-        for done, (m, p) in enumerate(zip(ms, problems), 1):
+        pending = []
+        for m, p in zip(ms, problems):
             key = _key(settings, p.vehicle)
-            path = out / FRONTS / f"vehicle-{m.index:06d}.parquet" if out is not None else None
-            front = _resumed(path, key) if resume and path is not None else None
-            objs = resolve_objectives(objectives, frame(empty_raw(p.names), p.names, p.model), p.model)
-            if front is None:
-                r = optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False)
-                front = r.pareto.with_columns(pl.lit(m.index).alias("vehicle_index"), pl.lit(p.vehicle["name"]).alias("vehicle"))
-                if path is not None:
-                    _write(path, front, {"fleet_key": key, "vehicle_index": m.index, "vehicle": p.vehicle["name"],
-                                         **p.run_metadata(kind="fleet-front")})
-            if path is not None:
-                written.add(path.name)
-            rows.append(_row(m, p, front, objs))
-            fronts.append(front)
+            prior = _resumed(_front_path(out, m), key) if resume and out is not None else None
+            if prior is not None:
+                found[m.index] = prior
+            else:
+                pending.append((m, p, key))
+        done = len(found)
+        if progress is not None and done:
+            progress(done, len(ms))
+        for m, p, key, front in _searched(pending, search, client):
+            front = front.with_columns(pl.lit(m.index).alias("vehicle_index"), pl.lit(p.vehicle["name"]).alias("vehicle"))
+            if out is not None:
+                _write(_front_path(out, m), front, {"fleet_key": key, "vehicle_index": m.index,
+                                                    "vehicle": p.vehicle["name"], **p.run_metadata(kind="fleet-front")})
+            found[m.index] = front
+            done += 1
             if progress is not None:
                 progress(done, len(ms))
+        fronts = [found[m.index] for m in ms]
+        rows = [_row(m, p, f, resolve_objectives(objectives, frame(empty_raw(p.names), p.names, p.model), p.model))
+                for m, p, f in zip(ms, problems, fronts)]
         table = pl.DataFrame(rows, infer_schema_length=None)
         summary = {"vehicles": len(ms), "skipped": len(skipped), "evaluations_per_vehicle": total, "seed": seed,
                    "best": _best_vehicles(table)}
         if out is not None:
             meta = {"tool": "rbla-sweep", "version": _core.__version__, "kind": "fleet", "settings": settings,
                     "skipped": skipped}
+            written = {_front_path(out, m).name for m in ms}
             for other in (out / FRONTS).glob("vehicle-*.parquet"):  # an earlier fleet's, beyond this one
                 if other.name not in written:
                     other.unlink()
@@ -249,6 +259,38 @@ def fleet(
         if lock is not None:
             lock.release()
     return FleetResult(table, pl.concat(fronts, how="diagonal_relaxed") if fronts else pl.DataFrame(), skipped, summary)
+
+
+def _front_path(out: Path, m: Member) -> Path:
+    return out / FRONTS / f"vehicle-{m.index:06d}.parquet"
+
+
+def search_front(vehicle: dict[str, Any], search: tuple[Any, ...]) -> pl.DataFrame:
+    """One vehicle's front: its problem built again (where a Dask task runs) and searched."""
+    total, seed, params, objectives, kw = search
+    p = problem(vehicle=vehicle, **kw)
+    return optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False).pareto
+
+
+def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...],
+              client: Any) -> Iterator[tuple[Member, Problem, str, pl.DataFrame]]:
+    """Each pending vehicle with its front: in this process in fleet order, or one Dask task
+    per vehicle in the order they finish (the same fronts: a search depends on its vehicle
+    and settings alone)."""
+    if client is None:
+        for m, p, key in pending:
+            yield m, p, key, search_front(p.vehicle, search)
+        return
+    from distributed import as_completed
+
+    futures = {client.submit(search_front, p.vehicle, search, key=f"rbla-fleet-{key}", retries=3, pure=False): (m, p, key)
+               for m, p, key in pending}
+    try:
+        for fut in as_completed(futures):
+            yield (*futures[fut], fut.result())
+    except BaseException:
+        client.cancel(list(futures))
+        raise
 
 
 def _best_vehicles(table: pl.DataFrame) -> list[dict[str, Any]]:

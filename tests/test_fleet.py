@@ -106,6 +106,12 @@ def test_the_cli(tmp_path):
     s = json.loads(r.stdout)
     assert s["vehicles"] == 2 and s["skipped"] == 0 and s["best"][0]["vehicle"] == "city-bus"
     assert pl.read_parquet(tmp_path / "f" / "fleet.parquet").height == 2
+    for color in ("vehicle_class", "spring_type"):
+        png = tmp_path / f"{color}.png"
+        r = cli("plot", "fleet", str(tmp_path / "f"), "-o", str(png), "--color", color)
+        assert r.returncode == 0 and png.stat().st_size > 10_000, r.stderr
+    bad = cli("plot", "fleet", str(tmp_path / "f"), "-o", str(tmp_path / "x.png"), "--color", "nope")
+    assert bad.returncode == 2 and "nope" in bad.stderr and "Traceback" not in bad.stderr
     for args, said in [(("--vehicles", "nope"), "vehicle"), (("--vehicles", TWO, "--evals", "0"), "evals"),
                        (("--vehicles", str(tmp_path / "missing.csv")), "missing.csv"),
                        (("--vehicles", ",,"), "vehicles")]:

@@ -64,6 +64,7 @@ __all__ = [
     "load_spec",
     "load_vehicle",
     "pareto_figure",
+    "fleet_figure",
     "pure_launch",
     "read_metadata",
     "sample",
@@ -76,7 +77,7 @@ __all__ = [
 
 def __getattr__(name: str) -> object:
     # the plots import matplotlib: only when a picture is asked for (keeps the CLI quick)
-    if name in ("pareto_figure", "inspect_figure"):
+    if name in ("pareto_figure", "inspect_figure", "fleet_figure"):
         from . import plots
 
         return getattr(plots, name)

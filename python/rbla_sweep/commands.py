@@ -242,11 +242,15 @@ def cmd_inspect(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    """`plot pareto DIR -o front.png`: the front of a sweep as a PNG."""
-    from .plots import pareto_figure
+    """`plot pareto DIR -o front.png`: the front of a sweep as a PNG; `plot fleet DIR -o
+    fleet.png`: a fleet's savings."""
+    from .plots import fleet_figure, pareto_figure
 
     out = _png(args.output)
-    fig = pareto_figure(args.dir, x=args.x, y=args.y, color=args.color)
+    if args.what == "fleet":
+        fig = fleet_figure(args.dir, color=args.color)
+    else:
+        fig = pareto_figure(args.dir, x=args.x, y=args.y, color=args.color)
     _save(fig, out)
     print(f"wrote {out}")
     return 0

@@ -17,11 +17,12 @@ import polars as pl  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from ._core import ArgumentError  # noqa: E402
-from .io import front_file, read_metadata  # noqa: E402
+from .fleet import FleetResult  # noqa: E402
+from .io import check_complete, front_file, read_metadata  # noqa: E402
 from .space import SPRING_TYPES  # noqa: E402
 from .sweep import SweepResult  # noqa: E402
 
-__all__ = ["pareto_figure", "inspect_figure", "LABELS"]
+__all__ = ["pareto_figure", "inspect_figure", "fleet_figure", "LABELS"]
 
 # Axis labels with units for the columns one plots most.
 LABELS = {
@@ -150,4 +151,48 @@ def inspect_figure(x: Any, *, zoom_s: float = 120.0) -> Figure:
     d = x.design
     fig.suptitle(f"{d['spring_type']} spring, {d['material']}: {d['rbla_mass_kg']:.1f} kg RBLA, "
                  f"E_LA {d['e_la_j'] / 1e3:.1f} kJ on {d['cycle']}", fontsize=10)
+    return fig
+
+
+def fleet_figure(source: Any, *, color: str = "vehicle_class") -> Figure:
+    """Which vehicles gain (a :class:`rbla_sweep.FleetResult` or a fleet's output folder):
+    each vehicle's best saving in the first objective against its test weight and against
+    the braking energy per km its cycles offer, coloured by ``color`` (``vehicle_class`` or
+    ``spring_type``, or any column of ``fleet.parquet``).
+
+    Examples
+    --------
+    >>> import rbla_sweep as rs
+    >>> fig = rs.fleet_figure(rs.fleet("midsize-sedan,city-bus", evals=6_000))
+    >>> [ax.get_xlabel() for ax in fig.axes]
+    ['test weight (kg)', 'braking energy its cycles offer (kJ/km)']
+    """
+    if isinstance(source, FleetResult):
+        table = source.table
+    else:
+        folder = Path(source)
+        if not (folder / "fleet.parquet").exists():
+            raise ArgumentError(f"plot fleet: {str(folder)!r} has no fleet.parquet (not a fleet's output folder)")
+        check_complete(folder)
+        table = pl.read_parquet(folder / "fleet.parquet")
+    if color not in table.columns:
+        raise ArgumentError(f"plot fleet: no column {color!r} in fleet.parquet; columns: {', '.join(table.columns)}")
+    y = table["objective"][0] if table.height else "fuel_saved_pct"
+    fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.5), layout="constrained", sharey=True)
+    shown = table.filter(pl.col(y).is_not_null()) if y in table.columns else table.clear()
+    for key, group in sorted(shown.group_by(color), key=lambda kv: str(kv[0][0])):
+        name = str(key[0])
+        for ax, x, scale in ((axes[0], "test_weight_kg", 1.0), (axes[1], "braking_j_per_km", 1e-3)):
+            ax.scatter(group[x] * scale, group[y], s=16, color=COLORS.get(name), edgecolor="k", lw=0.3, label=name)
+    axes[0].set_xlabel("test weight (kg)")
+    axes[1].set_xlabel("braking energy its cycles offer (kJ/km)")
+    axes[0].set_ylabel(_label(y))
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # the decades only: no crowded labels
+        ax.axhline(0, color="0.5", lw=0.5)
+        ax.grid(True, lw=0.3, alpha=0.5)
+    if axes[0].get_legend_handles_labels()[1]:
+        axes[0].legend(fontsize=8, frameon=False, title=color, title_fontsize=8)
+    fig.suptitle(f"Best {y} of each vehicle ({table.height} vehicles, {shown.height} that gain)", fontsize=10)
     return fig

@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 
+import polars as pl
 import pytest
 
 import rbla_sweep as rs
@@ -149,3 +150,47 @@ def test_the_report_of_a_small_run_holds_its_front(tmp_path):
     assert "<html" in page.lower() and "thesis-sedan" in page
     assert r.pareto.height >= 1 and all(f'"design_id": {i}' in page or f'"design_id":{i}' in page
                                         for i in r.pareto["design_id"])
+
+
+@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
+@pytest.mark.slow
+def test_a_fleets_report_in_a_real_browser(tmp_path):
+    """A fleet's page: its vehicles by weight and braking energy, a click on one draws its
+    front; a vehicle named like markup shows as text; nothing fetched, no console errors."""
+    from selenium import webdriver
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    out = tmp_path / "fleet"
+    f = rs.fleet([{**rs.vehicle("midsize-sedan"), "name": HOSTILE}, "city-bus"], evals=6_000, out=out)
+    page = tmp_path / "fleet.html"
+    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert HOSTILE not in page.read_text().split('<script id="data"')[0]
+    driver = _driver()
+    try:
+        driver.get(page.as_uri())
+        WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
+        points = driver.find_elements(By.CSS_SELECTOR, "#front .scatterlayer .point")
+        assert len(points) == 2 * f.table.height  # each vehicle on both panels
+        assert len(driver.find_elements(By.CSS_SELECTOR, "#front-table tbody tr")) == f.table.height
+        webdriver.ActionChains(driver).move_to_element(points[0]).click().perform()
+        WebDriverWait(driver, 10).until(lambda d: d.find_element(By.ID, "detail").get_attribute("data-design-id"))
+        chosen = int(driver.find_element(By.ID, "detail").get_attribute("data-design-id"))
+        WebDriverWait(driver, 10).until(lambda d: d.find_elements(By.CSS_SELECTOR, "#extra .scatterlayer .point"))
+        drawn = driver.find_elements(By.CSS_SELECTOR, "#extra .scatterlayer .point")
+        assert len(drawn) == f.table.filter(pl.col("vehicle_index") == chosen)["front"][0]  # its front
+        driver.find_element(By.CSS_SELECTOR, "#front-table th[data-col='test_weight_kg']").click()
+        first = driver.find_element(By.CSS_SELECTOR, "#front-table tbody tr").get_attribute("data-id")
+        assert int(first) == f.table.sort("test_weight_kg")["vehicle_index"][0]
+        cells = [td.text for td in driver.find_elements(By.CSS_SELECTOR, "#front-table td")]
+        assert HOSTILE in cells and driver.execute_script("return document.body.dataset.xss") is None
+        assert not driver.find_elements(By.CSS_SELECTOR, "#front-table img, #detail img")
+        errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
+        assert not errors, errors
+        requests = [json.loads(e["message"])["message"] for e in driver.get_log("performance")]
+        urls = [m["params"]["request"]["url"] for m in requests if m["method"] == "Network.requestWillBeSent"]
+        assert all(u.startswith(("file:", "data:")) for u in urls), urls
+    finally:
+        driver.quit()

@@ -23,11 +23,11 @@ import polars as pl
 
 from ._core import ArgumentError
 from .inspection import inspect
-from .io import atomic, front_file, read_metadata
+from .io import atomic, check_complete, front_file, read_metadata
 from .plots import inspect_figure
 from .space import SPRING_TYPES
 
-__all__ = ["report_html", "write_report"]
+__all__ = ["report_html", "fleet_report_html", "write_report"]
 
 _TABLE_COLUMNS = ["design_id", "spring_type", "material", "n_springs", "mpg_gain_pct", "fuel_saved_pct", "rbla_mass_kg",
                   "spring_mass_kg", "spring_length_m", "kappa", "theta_max", "ratio_rb", "ratio_la", "e_la_j",
@@ -68,9 +68,7 @@ def report_html(folder: str | Path) -> str:
         cols.insert(4, y_col)
     if "origin" in front.columns:  # an optimize run's front: where each design came from
         cols[1:1] = ["origin", "generation"]
-    # JSON has no NaN or infinity: a non-finite figure (an infinite fatigue life) shows as null
-    rows = [{"key": i, **{k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in r.items()}}
-            for i, r in enumerate(front.select(cols).to_dicts())]
+    rows = [{"key": i, **_finite(r)} for i, r in enumerate(front.select(cols).to_dicts())]  # an infinite life: null
     traces = []
     for t in SPRING_TYPES:
         mine = [r for r in rows if r["spring_type"] == t]
@@ -93,20 +91,90 @@ def report_html(folder: str | Path) -> str:
         fig = inspect_figure(inspect(folder, design_id=int(row["design_id"])))
         pictures.append((objective, int(row["design_id"]), _png(fig)))
         plt.close(fig)
-    page = _TEMPLATE
     replacements = {
         "@TITLE@": html.escape(f"rbla-sweep report: {folder.name}"),
         "@PLOTLY@": get_plotlyjs(),
         "@META@": html.escape(json.dumps(meta, indent=1, default=str)),
         "@SUMMARY@": _summary_table(summary, meta),
-        "@DATA@": json.dumps({"traces": traces, "layout": layout, "rows": rows, "columns": cols},
-                             default=str, allow_nan=False).replace("</", "<\\/"),
-        "@PICTURES@": "\n".join(
+        "@DATA@": _json({"traces": traces, "layout": layout, "rows": rows, "columns": cols, "id": "design_id"}),
+        "@PICTURES@": "<h2>The best design per objective</h2>" + "\n".join(
             f'<figure><img alt="design {i}" src="data:image/png;base64,{png}"><figcaption>best in '
             f"{html.escape(o)}: design {i}</figcaption></figure>" for o, i, png in pictures),
+        "@H_PLOT@": "Pareto front", "@H_DETAIL@": "Selected design", "@H_TABLE@": "The front, sortable",
     }
-    # one pass: a replacement's text (a vehicle named "@DATA@") is never scanned again
-    return re.sub("|".join(map(re.escape, replacements)), lambda m: replacements[m.group(0)], page)
+    return _fill(replacements)
+
+
+_FLEET_COLUMNS = ["vehicle_index", "vehicle", "make", "model", "vehicle_class", "test_weight_kg", "measured_udds_mpg",
+                  "baseline_mpg", "braking_j_per_km", "cycles", "spring_type", "material", "rbla_mass_kg",
+                  "recovered_share", "knee_saved_per_kg", "front"]
+
+
+def _finite(row: dict[str, Any]) -> dict[str, Any]:
+    # JSON has no NaN or infinity: a non-finite figure shows as null
+    return {k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in row.items()}
+
+
+def fleet_report_html(folder: str | Path) -> str:
+    """The report of the fleet in ``folder`` as one HTML string: each vehicle's best saving
+    against its test weight and against the braking energy per km its cycles offer, by
+    class; the table of vehicles, sortable; a click on a vehicle draws its front."""
+    import pyarrow.parquet as pq
+    from plotly.offline import get_plotlyjs
+
+    folder = Path(folder)
+    check_complete(folder)
+    path = folder / "fleet.parquet"
+    table, meta = pl.read_parquet(path), read_metadata(path)
+    summary = json.loads((pq.read_schema(path).metadata or {}).get(b"rbla_sweep_summary", b"{}"))
+    first = table["objective"][0] if table.height else "fuel_saved_pct"
+    cols = [c for c in _FLEET_COLUMNS if c in table.columns]
+    cols.insert(cols.index("rbla_mass_kg") if "rbla_mass_kg" in cols else len(cols), first)
+    rows = [{"key": i, **_finite(r)} for i, r in enumerate(table.select(cols).to_dicts())]
+    traces = []
+    for cls in sorted({str(r["vehicle_class"]) for r in rows}):
+        mine = [r for r in rows if str(r["vehicle_class"]) == cls and r[first] is not None]
+        for n, (x_col, axis) in enumerate((("test_weight_kg", "x"), ("braking_j_per_km", "x2"))):
+            traces.append({"type": "scatter", "mode": "markers", "name": html.escape(cls), "legendgroup": html.escape(cls),
+                           "showlegend": n == 0, "xaxis": axis, "x": [r[x_col] for r in mine], "y": [r[first] for r in mine],
+                           "customdata": [r["key"] for r in mine], "text": [html.escape(str(r["vehicle"])) for r in mine],
+                           "hovertemplate": "%{text}<br>%{x:.4g}<br>" + html.escape(first) + " %{y:.4g}<extra></extra>",
+                           "marker": {"size": 8, "line": {"width": 0.5, "color": "#333"}}})
+    layout = {"xaxis": {"type": "log", "domain": [0, 0.46], "title": {"text": "test weight (kg)"}},
+              "xaxis2": {"type": "log", "domain": [0.54, 1], "title": {"text": "braking energy its cycles offer (J/km)"}},
+              "yaxis": {"title": {"text": html.escape(first)}}, "hovermode": "closest", "margin": {"t": 30}, "height": 480}
+    extra = {}
+    for r in rows:  # each vehicle's own front, drawn when it is chosen
+        front = folder / "fronts" / f"vehicle-{int(r['vehicle_index']):06d}.parquet"
+        f = pl.read_parquet(front, columns=["rbla_mass_kg", first]) if front.exists() else pl.DataFrame()
+        extra[r["key"]] = {
+            "traces": [{"type": "scatter", "mode": "markers", "x": f["rbla_mass_kg"].to_list() if f.height else [],
+                        "y": f[first].to_list() if f.height else [], "marker": {"size": 6}}],
+            "layout": {"title": {"text": "front of " + html.escape(str(r["vehicle"]))}, "height": 360,
+                       "xaxis": {"title": {"text": "rbla_mass_kg"}}, "yaxis": {"title": {"text": html.escape(first)}}}}
+    said = "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(str(summary[k]))}</td></tr>"
+                   for k in ("vehicles", "skipped", "evaluations_per_vehicle", "seed") if k in summary)
+    return _fill({
+        "@TITLE@": html.escape(f"rbla-sweep fleet report: {folder.name}"),
+        "@PLOTLY@": get_plotlyjs(),
+        "@META@": html.escape(json.dumps(meta, indent=1, default=str)),
+        "@SUMMARY@": f"<table class=summary>{said}</table>",
+        "@DATA@": _json({"traces": traces, "layout": layout, "rows": rows, "columns": cols, "id": "vehicle_index",
+                         "extra": extra}),
+        "@PICTURES@": "",
+        "@H_PLOT@": "Which vehicles gain", "@H_DETAIL@": "Selected vehicle", "@H_TABLE@": "The vehicles, sortable",
+    })
+
+
+def _json(data: dict[str, Any]) -> str:
+    """The page's data as JSON safe inside a script element."""
+    return json.dumps(data, default=str, allow_nan=False).replace("</", "<\\/")
+
+
+def _fill(replacements: dict[str, str]) -> str:
+    """The page with each placeholder replaced, in one pass: a replacement's text (a vehicle
+    named "@DATA@") is never scanned again."""
+    return re.sub("|".join(map(re.escape, replacements)), lambda m: replacements[m.group(0)], _TEMPLATE)
 
 
 def _summary_table(s: dict[str, Any], meta: dict[str, Any]) -> str:
@@ -132,7 +200,7 @@ def write_report(folder: str | Path, output: str | Path) -> Path:
         raise ArgumentError(f"-o: {str(output)!r} must end in .html")
     if not out.parent.is_dir():
         raise ArgumentError(f"-o: folder {str(out.parent)!r} does not exist")
-    text = report_html(folder)
+    text = fleet_report_html(folder) if (Path(folder) / "fleet.parquet").exists() else report_html(folder)
     with atomic(out) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return out
@@ -155,11 +223,11 @@ figure { display: inline-block; margin: 0.5em; } img { max-width: 560px; }
 </head><body>
 <h1>@TITLE@</h1>
 <h2>Summary</h2>@SUMMARY@
-<h2>Pareto front</h2>
+<h2>@H_PLOT@</h2>
 <div id="front"></div>
-<h3>Selected design</h3><div id="detail">Click a point of the front or a row of the table.</div>
-<h2>The front, sortable</h2><div id="table-box"><table id="front-table"></table></div>
-<h2>The best design per objective</h2>@PICTURES@
+<h3>@H_DETAIL@</h3><div id="detail">Click a point or a row of the table.</div><div id="extra"></div>
+<h2>@H_TABLE@</h2><div id="table-box"><table id="front-table"></table></div>
+@PICTURES@
 <h2>Run metadata</h2><pre>@META@</pre>
 <script id="data" type="application/json">@DATA@</script>
 <script>
@@ -174,7 +242,8 @@ function select(key) {
   if (!r) return;
   document.getElementById("detail").innerHTML = "<table>" + data.columns.map(
     c => "<tr><th>" + esc(c) + "</th><td>" + fmt(r[c]) + "</td></tr>").join("") + "</table>";
-  document.getElementById("detail").dataset.designId = String(r.design_id);
+  document.getElementById("detail").dataset.designId = String(r[data.id]);
+  if (data.extra && data.extra[key]) Plotly.react("extra", data.extra[key].traces, data.extra[key].layout);
   for (const tr of document.querySelectorAll("#front-table tbody tr"))
     tr.classList.toggle("selected", tr.dataset.key === String(key));
 }
@@ -187,7 +256,7 @@ function renderTable() {
   });
   const head = "<thead><tr>" + data.columns.map((c, i) => "<th data-i='" + i + "' data-col='" + esc(c) + "'>" + esc(c) +
     (c === sortKey ? (ascending ? " ▲" : " ▼") : "") + "</th>").join("") + "</tr></thead>";
-  const body = "<tbody>" + rows.map(r => "<tr data-key='" + Number(r.key) + "' data-id='" + esc(r.design_id) + "'>" +
+  const body = "<tbody>" + rows.map(r => "<tr data-key='" + Number(r.key) + "' data-id='" + esc(r[data.id]) + "'>" +
     data.columns.map(c => "<td>" + fmt(r[c]) + "</td>").join("") + "</tr>").join("") + "</tbody>";
   const t = document.getElementById("front-table");
   t.innerHTML = head + body;

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import pytest
 
+import rbla_sweep as rs
+
 ROOT = Path(__file__).parent.parent
 
 
@@ -82,4 +84,16 @@ def test_heavy_duty_study_prints_every_vehicle_and_draws_the_fronts(tmp_path):
         ("city-bus", "manhattan"), ("city-bus", "orange_county_bus"), ("refuse-truck", "ny_garbage_truck"),
         ("refuse-truck", "orange_county_refuse"), ("box-truck", "cshvr"), ("box-truck", "nyc_composite"),
         ("midsize-sedan", "udds"), ("default-car", "udds")]
+    assert out.stat().st_size > 10_000
+
+
+@pytest.mark.slow
+def test_fleet_study_reads_finished_fleets_and_draws_them(tmp_path):
+    fleet = tmp_path / "fleet"
+    rs.fleet("thesis-sedan,compact-car,midsize-sedan,box-truck,city-bus", evals=6_000, out=fleet)
+    out = tmp_path / "fleet.png"
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "fleet_study.py"), "--cars", str(fleet),
+                        "--presets", str(fleet), str(out)], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "5 test cars, best fuel_saved_pct: median" in r.stdout and "all three" in r.stdout
     assert out.stat().st_size > 10_000

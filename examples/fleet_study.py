@@ -75,6 +75,9 @@ def main() -> None:
     for i, name in enumerate(EXPLAINERS):
         print(f"  {name:24s} {r_squared(x[:, [i]], saved):.2f}")
     print(f"  {'all three':24s} {r_squared(x, saved):.2f}")
+    # not a property of the car: how large a store its search reached
+    reached = cars["rbla_mass_kg"].fill_null(0.0).to_numpy()[:, None]
+    print(f"  {'rbla_mass_kg (found)':24s} {r_squared(reached, saved):.2f}")
     both = pl.concat([cars, presets], how="diagonal_relaxed")
     fig = rs.fleet_figure(rs.FleetResult(both, pl.DataFrame(), [], {}))
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)

@@ -52,6 +52,7 @@ def test_each_vehicle_is_its_own_optimize(two):
     assert bus.select(alone.pareto.columns).equals(alone.pareto)
 
 
+@pytest.mark.slow
 def test_stopped_and_resumed_gives_the_same_table(tmp_path, two):
     def stop_after_one(done, total):
         if done == 1:

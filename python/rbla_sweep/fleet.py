@@ -30,7 +30,6 @@ from . import _core
 from ._core import ArgumentError
 from .car_list import MEASURED, test_car_vehicle, test_cars
 from .columns import empty_raw, frame
-from .cycles import cycle_table
 from .io import RunLock, documented_table, publish, read_metadata, remove_stale, temporary
 from .optimize import _evals, optimize
 from .problem import Problem, problem
@@ -140,17 +139,16 @@ def _row(m: Member, p: Problem, front: pl.DataFrame, objectives: list[tuple[str,
     """One vehicle's row of ``fleet.parquet``."""
     base = [baseline(p.vehicle, c) for c in p.cycles]
     fuel_j, metres = sum(b["fuel_j"] for b in base), sum(b["distance_m"] for b in base)
-    table = cycle_table()
-    per_kg = sum(float(table.filter(pl.col("name") == c.name)["braking_j_per_kg_km"][0]) * c.distance_m
-                 for c in p.cycles) / metres if all(c.name in table["name"] for c in p.cycles) else None
-    mpg = sum(b["mpg"] * b["distance_m"] for b in base) and metres / sum(b["distance_m"] / b["mpg"] for b in base)
+    # the braking kinetic energy its cycles offer per kg, per km (as rbla-sweep cycles lists it)
+    per_kg = sum(c.braking_ke_per_kg for c in p.cycles) / (metres / 1e3)
+    mpg = metres / sum(b["distance_m"] / b["mpg"] for b in base)  # its cycles' distance over their fuel
     first = objectives[0][0]
     row: dict[str, Any] = {
         "vehicle_index": m.index, "vehicle": p.vehicle["name"], "make": m.make, "model": m.model,
         "vehicle_class": m.vehicle_class, "test_weight_kg": float(p.vehicle["mass_kg"]),
         "measured_udds_mpg": m.measured_udds_mpg, "cycles": ",".join(p.names), "space": p.space,
         "baseline_mpg": mpg, "baseline_fuel_j_per_km": fuel_j / metres * 1e3,
-        "braking_j_per_km": per_kg * float(p.vehicle["mass_kg"]) if per_kg is not None else None,
+        "braking_j_per_km": per_kg * float(p.vehicle["mass_kg"]),
         "front": front.height, "objective": first,
     }
     saving = front.filter(pl.col(first).is_not_nan() & (pl.col(first) > 0)) if front.height else front

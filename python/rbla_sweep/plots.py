@@ -163,7 +163,7 @@ def fleet_figure(source: Any, *, color: str = "vehicle_class") -> Figure:
     Examples
     --------
     >>> import rbla_sweep as rs
-    >>> fig = rs.fleet_figure(rs.fleet("midsize-sedan,city-bus", evals=6_000))
+    >>> fig = rs.fleet_figure(rs.fleet("city-bus", evals=3_000))
     >>> [ax.get_xlabel() for ax in fig.axes]
     ['test weight (kg)', 'braking energy its cycles offer (kJ/km)']
     """

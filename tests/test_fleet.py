@@ -114,6 +114,7 @@ def test_the_cli(tmp_path):
     bad = cli("plot", "fleet", str(tmp_path / "f"), "-o", str(tmp_path / "x.png"), "--color", "nope")
     assert bad.returncode == 2 and "nope" in bad.stderr and "Traceback" not in bad.stderr
     for args, said in [(("--vehicles", "nope"), "vehicle"), (("--vehicles", TWO, "--evals", "0"), "evals"),
+                       (("--vehicles", TWO, "--objectives", "nope:max"), "nope"),
                        (("--vehicles", str(tmp_path / "missing.csv")), "missing.csv"),
                        (("--vehicles", ",,"), "vehicles")]:
         bad = cli("fleet", *args, "--out", str(tmp_path / "g"))

@@ -212,6 +212,7 @@ def fleet(
               space=space)
     kw = {k: v for k, v in kw.items() if v is not None}
     problems = [problem(vehicle=m.vehicle, **kw) for m in ms]  # every vehicle checked before any runs
+    objs = [resolve_objectives(objectives, frame(empty_raw(p.names), p.names, p.model), p.model) for p in problems]
     settings = {"evals": total, "seed": seed, "objectives": objectives, "params": repr(params), **kw,
                 "version": _core.__version__}
     lock = _take(out, clear=not resume) if out is not None else None
@@ -239,8 +240,7 @@ def fleet(
             if progress is not None:
                 progress(done, len(ms))
         fronts = [found[m.index] for m in ms]
-        rows = [_row(m, p, f, resolve_objectives(objectives, frame(empty_raw(p.names), p.names, p.model), p.model))
-                for m, p, f in zip(ms, problems, fronts)]
+        rows = [_row(m, p, f, o) for m, p, f, o in zip(ms, problems, fronts, objs)]
         table = pl.DataFrame(rows, infer_schema_length=None)
         summary = {"vehicles": len(ms), "skipped": len(skipped), "evaluations_per_vehicle": total, "seed": seed,
                    "best": _best_vehicles(table)}
@@ -281,8 +281,8 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
         return
     from distributed import as_completed
 
-    futures = {client.submit(search_front, p.vehicle, search, key=f"rbla-fleet-{key}", retries=3, pure=False): (m, p, key)
-               for m, p, key in pending}
+    futures = {client.submit(search_front, p.vehicle, search, key=f"rbla-fleet-{key}-{m.index}", retries=3,
+                             pure=False): (m, p, key) for m, p, key in pending}
     try:
         for fut in as_completed(futures):
             yield (*futures[fut], fut.result())

@@ -161,8 +161,8 @@ def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, D
     package = lim["max_spring_length_m"][0]
     # a grid's levels shared evenly (weight 1): where the load path is checked, the gears'
     # sizes and the springs' count matter as much as the ratios (the thesis space gives
-    # ratios 1.3, gears 0.4, counts 0.6); measured, a grid of 1e7 designs then keeps the
-    # bus's and the Altima's best designs off every edge
+    # ratios 1.3, gears 0.4, counts 0.6); measured (examples/heavy_duty.py), a grid of 1e6
+    # designs then keeps every heavy vehicle's and the Altima's best off the space's edges
     # the axle gear's ends are the vehicle's: its axle below (min_axle_gear_m), the road
     # beneath above (a gear of the wheel's radius leaves half of it under the axle)
     top = "wheel_radius_m" if lim["axle_gear_m"][1] == float(vehicle["wheel_radius_m"]) else None

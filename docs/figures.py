@@ -1,6 +1,6 @@
 """Makes the README's pictures from a real run: docs/front.png (the Pareto front of
-`rbla-sweep grid --n 2e5`) and docs/inspect.png (its best design by the thesis metric
-under 100 kg of RBLA).
+`rbla-sweep grid --n 2e5 --model thesis --vehicle thesis-sedan`, the thesis' own problem)
+and docs/inspect.png (its best design by the thesis metric under 100 kg of RBLA).
 
     python docs/figures.py
 """
@@ -19,7 +19,7 @@ HERE = Path(__file__).parent
 
 def main() -> None:
     out = Path(tempfile.mkdtemp())
-    r = rs.grid(2e5, out=out)
+    r = rs.grid(2e5, model="thesis", vehicle="thesis-sedan", out=out)
     rs.pareto_figure(out).savefig(HERE / "front.png", dpi=100)
     light = r.pareto.filter(pl.col("rbla_mass_kg") < 100).sort("mpg_gain_pct", descending=True)
     x = rs.inspect(out, design_id=int(light["design_id"][0]))

@@ -18,6 +18,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,6 +44,8 @@ __all__ = ["fleet", "FleetResult", "Member", "members", "search_front", "FLEETS"
 # the fleets named by a word: every preset, every buildable car of the shipped Test Car List
 FLEETS = ("presets", "testcars")
 FRONTS = "fronts"
+# vehicles searched at once in one process (measured: see docs/fleet.md, throughput)
+SEARCHES_AT_ONCE = 2
 
 
 @dataclass(frozen=True)
@@ -276,8 +279,18 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
     per vehicle in the order they finish (the same fronts: a search depends on its vehicle
     and settings alone)."""
     if client is None:
-        for m, p, key in pending:
-            yield m, p, key, search_front(p.vehicle, search)
+        # two searches at once: one's Python (breeding, its front) runs while the other's
+        # designs are in the core, which releases the GIL; each search is its own (its own
+        # context and random streams), so the fronts do not depend on it
+        with ThreadPoolExecutor(max_workers=SEARCHES_AT_ONCE, thread_name_prefix="rbla-fleet") as pool:
+            futures = [pool.submit(search_front, p.vehicle, search) for _, p, _ in pending]
+            try:
+                for (m, p, key), fut in zip(pending, futures):
+                    yield m, p, key, fut.result()
+            except BaseException:  # stopped: what has not started does not start
+                for fut in futures:
+                    fut.cancel()
+                raise
         return
     from distributed import as_completed
 

@@ -51,6 +51,15 @@ def _driver():
     return webdriver.Chrome(service=Service(DRIVER), options=opts)
 
 
+def _no_error_and_nothing_fetched(driver):
+    """No console errors, and nothing fetched but the page itself."""
+    errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
+    assert not errors, errors
+    requests = [json.loads(e["message"])["message"] for e in driver.get_log("performance")]
+    urls = [m["params"]["request"]["url"] for m in requests if m["method"] == "Network.requestWillBeSent"]
+    assert all(u.startswith(("file:", "data:")) for u in urls), urls
+
+
 @pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
 @pytest.mark.slow
 def test_report_in_a_real_browser(report, tmp_path):
@@ -80,12 +89,7 @@ def test_report_in_a_real_browser(report, tmp_path):
         assert int(first) == result.pareto.sort("rbla_mass_kg", "design_id")["design_id"][0]
         driver.save_screenshot(str(tmp_path / "report.png"))
         assert (tmp_path / "report.png").stat().st_size > 10_000
-        # no console errors, and nothing fetched but the page itself
-        errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
-        assert not errors, errors
-        requests = [json.loads(e["message"])["message"] for e in driver.get_log("performance")]
-        urls = [m["params"]["request"]["url"] for m in requests if m["method"] == "Network.requestWillBeSent"]
-        assert all(u.startswith(("file:", "data:")) for u in urls), urls
+        _no_error_and_nothing_fetched(driver)
     finally:
         driver.quit()
 
@@ -187,10 +191,6 @@ def test_a_fleets_report_in_a_real_browser(tmp_path):
         cells = [td.text for td in driver.find_elements(By.CSS_SELECTOR, "#front-table td")]
         assert HOSTILE in cells and driver.execute_script("return document.body.dataset.xss") is None
         assert not driver.find_elements(By.CSS_SELECTOR, "#front-table img, #detail img")
-        errors = [e for e in driver.get_log("browser") if e["level"] in ("SEVERE", "ERROR")]
-        assert not errors, errors
-        requests = [json.loads(e["message"])["message"] for e in driver.get_log("performance")]
-        urls = [m["params"]["request"]["url"] for m in requests if m["method"] == "Network.requestWillBeSent"]
-        assert all(u.startswith(("file:", "data:")) for u in urls), urls
+        _no_error_and_nothing_fetched(driver)
     finally:
         driver.quit()

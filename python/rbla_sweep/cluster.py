@@ -21,7 +21,7 @@ from . import _core
 from ._core import ArgumentError
 from .chunks import kept_chunks
 from .columns import empty_raw, frame, required_columns
-from .io import as_written, atomic, rows_writer
+from .io import as_written, atomic, clear_parts, rows_writer
 from .tally import Tally
 
 __all__ = ["Job", "run_shards", "local_cluster", "connect"]
@@ -126,8 +126,7 @@ def run_shards(client: Any, job: Job, total: int, shard_size: int, out: Path, re
     parts_dir.mkdir(parents=True, exist_ok=True)
     shards = [(i, s, min(total, s + shard_size)) for i, s in enumerate(range(0, total, shard_size))]
     if not resume:  # parts of an earlier run must not mix with this one's
-        for old in parts_dir.glob("part-*.parquet"):
-            old.unlink()
+        clear_parts(out, "designs/")
     tally, done = Tally(job.objectives), 0
     pending = []
     for i, s, e in shards:

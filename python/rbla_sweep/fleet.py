@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
@@ -31,12 +30,13 @@ from . import _core
 from ._core import ArgumentError
 from .car_list import MEASURED, test_car_vehicle, test_cars
 from .columns import empty_raw, frame
-from .io import RunLock, documented_table, publish, read_metadata, remove_stale, temporary
+from .io import atomic, clear_parts, documented_table, publish, read_metadata, take_folder
 from .optimize import _evals, optimize
 from .problem import Problem, problem
 from .space import Dimension
 from .sweep import resolve_objectives
 from .values import out_folder, progress_callback, user_file
+from .values import seed as check_seed
 from .vehicles import DUTY_CYCLES, baseline, resolve_vehicle, vehicles
 
 __all__ = ["fleet", "FleetResult", "Member", "members", "search_front", "FLEETS"]
@@ -78,7 +78,8 @@ def _number(x: Any) -> float | None:
 
 def _from_list(cars: pl.DataFrame, source: str) -> tuple[list[Member], list[dict[str, Any]]]:
     """Each buildable row of a Test Car List as a member; the others skipped, with why."""
-    kept, skipped = [], []
+    kept: list[Member] = []
+    skipped: list[dict[str, Any]] = []
     for i, row in enumerate(cars.iter_rows(named=True)):
         try:
             v = test_car_vehicle(row)
@@ -203,8 +204,7 @@ def fleet(
     (['midsize-sedan', 'city-bus'], True)
     """
     total = _evals(evals)
-    if isinstance(seed, bool) or not (isinstance(seed, int) and 0 <= seed < 2**32):
-        raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
+    check_seed(seed)
     if not isinstance(resume, bool):
         raise ArgumentError(f"resume: True or False (got {resume!r:.40})")
     out, progress = out_folder(out), progress_callback(progress)
@@ -218,10 +218,12 @@ def fleet(
     objs = [resolve_objectives(objectives, frame(empty_raw(p.names), p.names, p.model), p.model) for p in problems]
     settings = {"evals": total, "seed": seed, "objectives": objectives, "params": repr(params), **kw,
                 "version": _core.__version__}
-    lock = _take(out, clear=not resume) if out is not None else None
+    lock = take_folder(out, FRONTS) if out is not None else None
     search = (total, seed, params, objectives, kw)
     found: dict[int, pl.DataFrame] = {}
     try:
+        if out is not None and not resume:  # an earlier run's fronts must not mix with this one's
+            clear_parts(out, f"{FRONTS}/")
         pending = []
         for m, p in zip(ms, problems):
             key = _key(settings, p.vehicle)
@@ -294,13 +296,13 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
         return
     from distributed import as_completed
 
-    futures = {client.submit(search_front, p.vehicle, search, key=f"rbla-fleet-{key}-{m.index}", retries=3,
-                             pure=False): (m, p, key) for m, p, key in pending}
+    tasks = {client.submit(search_front, p.vehicle, search, key=f"rbla-fleet-{key}-{m.index}", retries=3,
+                           pure=False): (m, p, key) for m, p, key in pending}
     try:
-        for fut in as_completed(futures):
-            yield (*futures[fut], fut.result())
+        for task in as_completed(tasks):
+            yield (*tasks[task], task.result())
     except BaseException:
-        client.cancel(list(futures))
+        client.cancel(list(tasks))
         raise
 
 
@@ -311,25 +313,6 @@ def _best_vehicles(table: pl.DataFrame) -> list[dict[str, Any]]:
         return []
     top = table.filter(pl.col(first).is_not_null()).sort(first, descending=True).head(5)
     return [{"vehicle": r["vehicle"], first: r[first], "rbla_mass_kg": r["rbla_mass_kg"]} for r in top.iter_rows(named=True)]
-
-
-def _take(out: Path, clear: bool) -> RunLock:
-    """The output folder, locked for this run, cleared of dead runs' temporaries and (when
-    ``clear``: not resuming) of an earlier run's fronts."""
-    try:
-        (out / FRONTS).mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
-    lock = RunLock(out)
-    try:
-        remove_stale(out)
-        remove_stale(out / FRONTS)
-        for old in (out / FRONTS).glob("vehicle-*.parquet") if clear else ():
-            old.unlink()
-    except BaseException:
-        lock.release()
-        raise
-    return lock
 
 
 def _resumed(path: Path, key: str) -> pl.DataFrame | None:
@@ -349,9 +332,5 @@ def _write(path: Path, table: pl.DataFrame, metadata: dict[str, Any], summary: d
     meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
     if summary is not None:
         meta[b"rbla_sweep_summary"] = json.dumps(summary, default=str).encode()
-    tmp = temporary(path)
-    try:
+    with atomic(path) as tmp:
         pq.write_table(documented_table(table.to_arrow(), meta), tmp)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)

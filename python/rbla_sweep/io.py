@@ -19,7 +19,7 @@ from . import _core, faults
 from .columns import DESIGN_COLUMNS, describe
 
 __all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "RunLock", "mark_complete",
-           "publish", "RESULT_FILES",
+           "publish", "RESULT_FILES", "take_folder", "clear_parts",
            "check_complete", "LOCK", "COMPLETE", "dictionary_columns", "rows_writer", "as_written"]
 
 LOCK = ".rbla-lock"  # holds the pid of the run that owns the folder
@@ -174,11 +174,34 @@ def publish(folder: Path, files: list[str]) -> None:
         if name in files:
             continue
         if name in PARTS:
-            for part in (folder / name).glob(PARTS[name]):
-                part.unlink()
+            clear_parts(folder, name)
         else:
             (folder / name).unlink(missing_ok=True)
     mark_complete(folder, files)
+
+
+def clear_parts(folder: Path, name: str) -> None:
+    """Removes the parts of the folder of parts ``name`` (a key of :data:`PARTS`)."""
+    for part in (folder / name).glob(PARTS[name]):
+        part.unlink()
+
+
+def take_folder(out: Path, parts: str | None = None) -> RunLock:
+    """The output folder ``out`` (and its folder of ``parts``), made if need be, locked for
+    this run, cleared of dead runs' temporaries."""
+    try:
+        (out / parts if parts else out).mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise _core.ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
+    lock = RunLock(out)
+    try:
+        remove_stale(out)
+        if parts:
+            remove_stale(out / parts)
+    except BaseException:
+        lock.release()
+        raise
+    return lock
 
 
 def _sizes(folder: Path, files: list[str]) -> dict[str, int]:

@@ -35,7 +35,7 @@ from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
 from .archive import RunningFront, hypervolume
 from .bounds import bounds_report, edges_of_spaces
-from .io import RunLock, documented_table, publish, remove_stale, temporary
+from .io import RunLock, documented_table, publish, take_folder, temporary
 from .polish import polish
 from .problem import Problem, problem_of
 from .space import Dimension, materials_for, resolve_spaces
@@ -44,6 +44,7 @@ from .subspace import Evaluate, Subspace, minimise
 from .sweep import resolve_objectives, sample
 from .tally import pareto_mask
 from .values import out_folder, progress_callback
+from .values import seed as check_seed
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
 
@@ -98,8 +99,7 @@ def optimize(
     (True, True)
     """
     total = _evals(evals)
-    if isinstance(seed, bool) or not (isinstance(seed, int) and 0 <= seed < 2**32):  # as sample refuses True
-        raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
+    check_seed(seed)
     if algorithm not in ALGORITHMS:
         raise ArgumentError(f"algorithm: must be one of {', '.join(ALGORITHMS)} (got {algorithm!r})")
     annual = check_annual_km(annual_km)
@@ -125,7 +125,7 @@ def optimize(
     pool: ThreadPoolExecutor | None = None
     try:
         # inside the try: a Ctrl-C right after the folder is taken still frees it
-        lock = _take(Path(out)) if out is not None else None  # the folder is this run's until it ends
+        lock = take_folder(Path(out)) if out is not None else None  # the folder is this run's until it ends
         # the start: a sweep's front, or a Sobol sample's
         if start is None:
             used = max(1, total // 10)
@@ -374,21 +374,6 @@ def _refined(front0: pl.DataFrame, found: list[tuple[int, np.ndarray, np.ndarray
     front = both.filter(pl.Series(pareto_mask(both, objs)))
     return front.unique(subset=[c for c in front.columns if c not in ("design_id", "origin", "generation")],
                         keep="first", maintain_order=True)
-
-
-def _take(out: Path) -> RunLock:
-    """The output folder, made if need be, locked for this run, cleared of dead runs' temporaries."""
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise ArgumentError(f"out: cannot write to {str(out)!r} ({e.strerror or e})") from None
-    lock = RunLock(out)
-    try:
-        remove_stale(out)
-    except BaseException:
-        lock.release()
-        raise
-    return lock
 
 
 def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any]) -> None:

@@ -23,6 +23,7 @@ from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spac
 from .chunks import kept_chunks
 from .tally import Tally
 from .values import out_folder, progress_callback
+from .values import seed as check_seed
 from .writer import RunWriter
 
 __all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]
@@ -151,8 +152,7 @@ def sample(
     n_target = _count(n)
     if method not in METHODS:
         raise ArgumentError(f"method: must be one of {', '.join(METHODS)} (got {method!r})")
-    if isinstance(seed, bool) or not (isinstance(seed, int) and 0 <= seed < 2**32):
-        raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {seed!r})")
+    check_seed(seed)
     if method != "random" and n_target > 2**32:
         raise ArgumentError(f"n: {method} takes at most 2^32 designs (got {n_target})")
     p = problem_of(options)

@@ -26,6 +26,13 @@ def out_folder(out: Any) -> Path | None:
     return None if out is None else Path(out)
 
 
+def seed(x: Any) -> int:
+    """A run's seed: a whole number in 0..2^32 (True, a bool, is refused)."""
+    if isinstance(x, bool) or not (isinstance(x, int) and 0 <= x < 2**32):
+        raise ArgumentError(f"seed: must be a whole number in 0..2^32 (got {x!r})")
+    return x
+
+
 def progress_callback(progress: Any) -> Any:
     """A run's progress: None or a callable (done, total)."""
     if progress is not None and not callable(progress):

@@ -2,8 +2,10 @@
 
     python benches/compare_outputs.py BEFORE_DIR AFTER_DIR
 
-Every Parquet file of BEFORE (``designs.parquet``, ``pareto.parquet``, ``designs/part-*``)
-must exist in AFTER with the same columns, the same dtypes and the same values: floats are
+Every table of BEFORE (the rows, ``pareto.parquet``, ``optimized.parquet``, ...) must exist
+in AFTER with the same columns, the same dtypes and the same values. The rows are one table
+however they were written (``designs.parquet`` before 2026-12-21, the parts of ``designs/``
+since): compared row for row, whatever the parts. Floats are
 compared by their bit patterns (so NaN equals NaN and -0.0 differs from 0.0), nulls by
 position. The run metadata is compared too, except what a run cannot repeat (wall time,
 designs/s, the tool version). Columns AFTER adds are listed, not failed. Exits 0 when the
@@ -29,8 +31,22 @@ VOLATILE = {"wall_s", "designs_per_s", "evaluations_per_s", "search_evaluations_
             "started", "finished"}
 
 
+ROWS = Path("designs")  # the rows' table, in either layout
+
+
 def _files(folder: Path) -> list[Path]:
-    return sorted(p.relative_to(folder) for p in folder.rglob("*.parquet") if not p.name.startswith("."))
+    """The tables of ``folder``: its Parquet files, the rows as one (``ROWS``)."""
+    files = {p.relative_to(folder) for p in folder.rglob("*.parquet") if not p.name.startswith(".")}
+    rows = {p for p in files if p == Path("designs.parquet") or p.parent == ROWS}
+    return sorted((files - rows) | ({ROWS} if rows else set()))
+
+
+def _paths(folder: Path, rel: Path) -> list[Path]:
+    """The files of table ``rel`` in ``folder`` (none: [])."""
+    if rel != ROWS:
+        return [folder / rel] if (folder / rel).exists() else []
+    one = folder / "designs.parquet"
+    return [one] if one.exists() else sorted((folder / ROWS).glob("part-*.parquet"))
 
 
 def _strip(x: Any) -> Any:
@@ -42,7 +58,7 @@ def _strip(x: Any) -> Any:
 
 
 def _metadata(path: Path) -> dict[str, Any]:
-    meta = pq.read_schema(path).metadata or {}
+    meta = pq.read_metadata(path).metadata or {}
     return {k.decode(): _strip(json.loads(v)) for k, v in meta.items() if k.startswith(b"rbla_sweep")}
 
 
@@ -66,11 +82,11 @@ def compare(before: Path, after: Path) -> list[str]:
     if not files:
         return [f"{before}: no Parquet files"]
     for rel in files:
-        a_path, b_path = before / rel, after / rel
-        if not b_path.exists():
+        a_paths, b_paths = _paths(before, rel), _paths(after, rel)
+        if not b_paths:
             problems.append(f"{rel}: missing in {after}")
             continue
-        a, b = pl.read_parquet(a_path), pl.read_parquet(b_path)
+        a, b = pl.read_parquet(a_paths), pl.read_parquet(b_paths)
         if a.height != b.height:
             problems.append(f"{rel}: {a.height} rows before, {b.height} after")
             continue
@@ -83,7 +99,7 @@ def compare(before: Path, after: Path) -> list[str]:
         for c in a.columns:
             if c in b.columns and not _same_column(a[c], b[c]):
                 problems.append(f"{rel}: column {c} differs ({a[c].dtype} vs {b[c].dtype})")
-        ma, mb = _metadata(a_path), _metadata(b_path)
+        ma, mb = _metadata(a_paths[0]), _metadata(b_paths[0])
         if ma != mb:
             keys = sorted({k for m in (ma, mb) for v in m.values() if isinstance(v, dict) for k in v})
             diff = [k for k in keys if any(ma.get(m, {}).get(k) != mb.get(m, {}).get(k) for m in ma)]

@@ -85,8 +85,8 @@ def test_every_column_a_run_writes_is_in_the_dictionary(tmp_path):
     r = cli("grid", "--n", "300", "--model", "physical", "--vehicle", "midsize-sedan", "--cycle", "udds,hwfet",
             "--out", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
-    for name in ("designs", "pareto"):
-        schema = pq.read_schema(out / f"{name}.parquet")
+    for path in (*(out / "designs").glob("part-*.parquet"), out / "pareto.parquet"):
+        schema = pq.read_schema(path)
         for field in schema:
             entry = describe(field.name)
             assert entry is not None, field.name

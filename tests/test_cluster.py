@@ -36,9 +36,9 @@ def parts(out):
 def test_grid_on_dask_equals_in_process(client, tmp_path, shard_size):
     here = rs.grid(60_000, out=tmp_path / "here")
     there = rs.grid(60_000, out=tmp_path / "there", client=client, shard_size=shard_size)
-    assert parts(tmp_path / "there").equals(pl.read_parquet(tmp_path / "here" / "designs.parquet"))
-    # the parts' fields as the single file's: documented, required where never null
-    one = pq.read_schema(tmp_path / "here" / "designs.parquet").remove_metadata()
+    assert parts(tmp_path / "there").equals(pl.read_parquet(tmp_path / "here" / "designs"))
+    # the parts' fields as the in-process run's: documented, required where never null
+    one = pq.read_schema(next((tmp_path / "here" / "designs").glob("part-*.parquet"))).remove_metadata()
     assert all(pq.read_schema(p).remove_metadata().equals(one, check_metadata=True)
                for p in (tmp_path / "there" / "designs").glob("part-*.parquet"))
     assert there.pareto.equals(here.pareto)
@@ -46,10 +46,12 @@ def test_grid_on_dask_equals_in_process(client, tmp_path, shard_size):
     assert there.summary["by_type"] == here.summary["by_type"]
     meta = rs.read_metadata(tmp_path / "there" / "pareto.parquet")
     # one folder holds one run: an in-process run there replaces the parts, and back
+    small = rs.grid(2_000).designs
+    assert small is not None
     rs.grid(2_000, out=tmp_path / "there")
-    assert not list((tmp_path / "there" / "designs").glob("part-*"))
+    assert parts(tmp_path / "there").equals(small)
     rs.grid(2_000, out=tmp_path / "there", client=client, shard_size=1_000)
-    assert not (tmp_path / "there" / "designs.parquet").exists()
+    assert parts(tmp_path / "there").equals(small)
     assert meta["shards"] == {"size": shard_size, "count": -(-here.summary["designs"] // shard_size)}
 
 
@@ -58,7 +60,7 @@ def test_sample_on_dask_equals_in_process(client, tmp_path):
     here = rs.sample(30_000, method="sobol", seed=3, keep="feasible", out=tmp_path / "a")
     there = rs.sample(30_000, method="sobol", seed=3, keep="feasible", out=tmp_path / "b", client=client,
                       shard_size=4_096)
-    assert parts(tmp_path / "b").equals(pl.read_parquet(tmp_path / "a" / "designs.parquet"))
+    assert parts(tmp_path / "b").equals(pl.read_parquet(tmp_path / "a" / "designs"))
     assert there.pareto.equals(here.pareto)
 
 
@@ -157,7 +159,7 @@ def test_a_local_cluster_opens_no_dashboard_port():
 
 @pytest.mark.slow
 def test_a_design_of_a_dask_run_can_be_inspected(client, tmp_path):
-    """Issue 31, case 5: inspect reads a Dask run's parts, not only designs.parquet."""
+    """Issue 31, case 5: inspect reads a Dask run's parts."""
     out = tmp_path / "dask"
     rs.grid(6_000, out=out, client=client, shard_size=2_000)
     row = parts(out).filter(pl.col("feasible")).row(0, named=True)
@@ -167,10 +169,11 @@ def test_a_design_of_a_dask_run_can_be_inspected(client, tmp_path):
 
 def test_a_shard_writes_the_rows_an_in_process_run_does(tmp_path):
     """A shard task run directly (no Dask: the fast tier's check of the shard's path): its
-    part holds the in-process grid's rows of its range, and records its shard for --resume."""
+    parts, one per chunk, hold the in-process grid's rows of its range, and its last part
+    records the shard for --resume."""
     import json
 
-    from rbla_sweep.cluster import PART_KEY, Job, part_path, run_shard
+    from rbla_sweep.cluster import PART_KEY, Job, run_shard
     from rbla_sweep.space import core_levels
     from rbla_sweep.sweep import Evaluator, plan
 
@@ -181,7 +184,10 @@ def test_a_shard_writes_the_rows_an_in_process_run_does(tmp_path):
               "all", 64, {"run": "test"})
     (tmp_path / "designs").mkdir()
     tally = run_shard(job, 3, 100, 250, str(tmp_path))
-    part = pl.read_parquet(part_path(tmp_path, 3))
-    assert part.equals(here.designs.filter(pl.col("design_id").is_between(100, 249)))
-    done = json.loads(pq.read_metadata(part_path(tmp_path, 3)).metadata[PART_KEY])
-    assert (done["index"], done["start"], done["end"]) == (3, 100, 250) and tally.designs == 150
+    names = sorted(p.name for p in (tmp_path / "designs").iterdir())
+    assert names == ["part-0000000000100.parquet", "part-0000000000164.parquet", "part-0000000000228.parquet"]
+    rows = pl.read_parquet(tmp_path / "designs")
+    assert rows.equals(here.designs.filter(pl.col("design_id").is_between(100, 249)))
+    done = json.loads(pq.read_metadata(tmp_path / "designs" / names[-1]).metadata[PART_KEY.encode()])
+    assert (done["index"], done["start"], done["end"], done["parts"]) == (3, 100, 250, names) and tally.designs == 150
+    assert all(PART_KEY.encode() not in (pq.read_metadata(tmp_path / "designs" / n).metadata or {}) for n in names[:-1])

@@ -67,7 +67,7 @@ def test_ctrl_c_or_sigterm_at_a_chunk_leaves_nothing(tmp_path, runs, sig, code, 
     """Ctrl-C or SIGTERM while a run is writing (the next chunk under way on its thread)."""
     out = tmp_path / "o"
     p = stopped_at(runs, "chunk:2", tmp_path, *RUN, "--out", str(out))
-    assert any(x.name.startswith(".designs.parquet.tmp-") for x in out.iterdir())  # mid-file
+    assert any(x.name.startswith(".designs.tmp-") and any(x.iterdir()) for x in out.iterdir())  # parts written
     p.send_signal(sig)
     _, err = p.communicate(timeout=120)
     assert p.returncode == code and word in err and "Traceback" not in err
@@ -107,11 +107,11 @@ def test_kill_9_at_a_chunk_leaves_nothing_read_as_a_run_and_the_next_run_cleans_
     p.kill()
     p.communicate(timeout=60)
     left = sorted(x.name for x in out.iterdir())
-    assert LOCK in left and COMPLETE not in left and "designs.parquet" not in left
+    assert LOCK in left and COMPLETE not in left and "designs" not in left
     readers_refuse(out, tmp_path)
     r = cli("grid", "--n", "300", "--out", str(out), "--quiet")  # the dead run's lock and temporaries go
     assert r.returncode == 0, r.stderr
-    assert sorted(x.name for x in out.iterdir()) == [COMPLETE, "designs.parquet", "pareto.parquet"]
+    assert sorted(x.name for x in out.iterdir()) == [COMPLETE, "designs", "pareto.parquet"]
 
 
 @pytest.mark.slow
@@ -122,7 +122,7 @@ def test_kill_9_while_a_reused_folder_is_published_is_not_read_as_finished(tmp_p
     p.kill()
     p.communicate(timeout=60)
     # the new designs are in place, the old front still beside them: no reader takes that
-    assert (out / "designs.parquet").exists() and (out / "pareto.parquet").exists() and not (out / COMPLETE).exists()
+    assert (out / "designs").is_dir() and (out / "pareto.parquet").exists() and not (out / COMPLETE).exists()
     readers_refuse(out, tmp_path)
     assert cli("grid", "--n", "300", "--out", str(out), "--quiet").returncode == 0
     assert cli("inspect", str(out), "--design-id", "0").returncode == 0

@@ -123,12 +123,13 @@ def test_the_cli(tmp_path):
 
 
 def test_the_table_reads_in_pyarrow_and_duckdb(tmp_path):
-    rs.fleet("midsize-sedan", evals=1_500, out=tmp_path)
+    rs.fleet("midsize-sedan", evals=1_500, out=tmp_path, space="thesis")  # a front at 1,500 evaluations
     import pyarrow.parquet as pq
 
     t = pq.read_table(tmp_path / "fleet.parquet")
     assert t.num_rows == 1 and "knee" in t.column_names
-    duckdb = pytest.importorskip("duckdb")
+    import duckdb
+
     got = duckdb.sql(f"select vehicle, knee.rbla_mass_kg from '{tmp_path / 'fleet.parquet'}'").fetchall()
     assert got[0][0] == "midsize-sedan" and np.isfinite(got[0][1])
 

@@ -75,7 +75,7 @@ def test_cli_arguments(tmp_path_factory, command, pairs):
         assert e.code == 2
         return
     if _ended_cleanly(code, err):
-        assert not (out / "pareto.parquet").exists() and not (out / "designs.parquet").exists()
+        assert not (out / "pareto.parquet").exists() and not (out / "designs").exists()
 
 
 CELLS = st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(repr), st.sampled_from(["", "x", "1e400", "-0"]),
@@ -203,7 +203,7 @@ def test_test_car_files(tmp_path_factory, cells, drop, key):
 
 
 @SOME
-@given(target=st.sampled_from(["pareto.parquet", "designs.parquet", "complete.json"]),
+@given(target=st.sampled_from(["pareto.parquet", "designs/part-0000000000000.parquet", "complete.json"]),
        how=st.sampled_from(["truncate", "garbage", "empty", "remove", "json_list", "json_text"]),
        at=st.floats(0.0, 1.0), reader=st.sampled_from(["report", "plot", "inspect", "optimize"]))
 @pytest.mark.slow

@@ -75,12 +75,15 @@ def test_a_run_removes_what_dead_runs_left(tmp_path):
     dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True, text=True)
     stale = out / f".designs.parquet.tmp-{int(dead.stdout)}.parquet"
     stale.write_bytes(b"half a file")
+    stale_parts = out / f".designs.tmp-{int(dead.stdout)}"  # a run's parts, never renamed to designs/
+    stale_parts.mkdir()
+    (stale_parts / "part-0000000000000.parquet").write_bytes(b"a part")
     other = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"])
     try:
         live = out / f".designs.parquet.tmp-{other.pid}.parquet"  # a live process's: kept
         live.write_bytes(b"in progress")
         rs.grid(300, out=out, fatigue=False)
-        assert not stale.exists() and live.exists()
+        assert not stale.exists() and not stale_parts.exists() and live.exists()
     finally:
         other.kill()
         other.wait()
@@ -104,7 +107,7 @@ def test_a_folder_in_use_is_refused_and_a_dead_runs_lock_taken_over(tmp_path):
     # its process is gone: the next run takes the folder over, and leaves no lock
     r = cli("grid", "--n", "300", "--out", str(out), "--quiet")
     assert r.returncode == 0, r.stderr
-    assert sorted(p.name for p in out.iterdir()) == ["complete.json", "designs.parquet", "pareto.parquet"]
+    assert sorted(p.name for p in out.iterdir()) == ["complete.json", "designs", "pareto.parquet"]
 
 
 def _spec(tmp_path, text: str):

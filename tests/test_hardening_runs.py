@@ -30,7 +30,7 @@ def test_a_run_into_a_folder_of_another_kind_leaves_only_its_own_files(tmp_path)
     assert sorted(p.name for p in out.iterdir()) == ["complete.json", "history.parquet", "optimized.parquet"]
     assert rs.io.front_file(out).name == "optimized.parquet"
     rs.grid(2000, out=out, keep="pareto", **THESIS)
-    assert sorted(p.name for p in out.iterdir()) == ["complete.json", "designs.parquet", "pareto.parquet"]
+    assert sorted(p.name for p in out.iterdir()) == ["complete.json", "designs", "pareto.parquet"]
 
 
 def test_a_run_over_a_user_trace_is_read_again_on_that_trace(tmp_path):
@@ -44,13 +44,13 @@ def test_a_run_over_a_user_trace_is_read_again_on_that_trace(tmp_path):
     rs.grid(2000, cycle=str(path), out=out, keep="feasible", model="thesis", vehicle="thesis-sedan", fatigue=False)
     import polars as pl
 
-    design_id = int(pl.read_parquet(out / "designs.parquet")["design_id"][0])
+    design_id = int(pl.read_parquet(out / "designs")["design_id"][0])
     x = rs.inspect(out, design_id=design_id)
     assert np.array_equal(x.trace["speed_mps"].to_numpy(), speeds[1:])
     path.unlink()
     again = rs.inspect(out, design_id=design_id)
     assert again.trace.equals(x.trace)
-    meta = rs.read_metadata(out / "designs.parquet")
+    meta = rs.read_metadata(out / "designs")
     assert meta["cycle_records"][0]["fingerprint"] == rs.Cycle.from_arrays("udds", udds.time_s, speeds).fingerprint
     # a built-in cycle is recorded by its fingerprint alone
     rs.grid(2000, out=tmp_path / "b", keep="pareto", **THESIS)
@@ -200,7 +200,7 @@ def test_readers_refuse_a_folder_whose_files_are_not_its_runs(tmp_path, alter):
     elif alter == "rewrite":
         pl.read_parquet(pareto).drop("spring_type").write_parquet(pareto)
     else:
-        (out / "designs.parquet").unlink()
+        next((out / "designs").glob("part-*.parquet")).unlink()
     for args in (["report", str(out), "-o", str(tmp_path / "r.html")], ["plot", "pareto", str(out), "-o", str(tmp_path / "f.png")],
                  ["inspect", str(out), "--design-id", "0"]):
         r = cli(*args)

@@ -186,7 +186,7 @@ def test_cli_physical_run_writes_both_models_columns(tmp_path):
     r = cli("grid", "--n", "3000", "--model", "physical", "--vehicle", "midsize-sedan", "--cycle", "udds,hwfet",
             "--out", str(tmp_path), "--quiet")
     assert r.returncode == 0, r.stderr
-    d = pl.read_parquet(tmp_path / "designs.parquet")
+    d = pl.read_parquet(tmp_path / "designs")
     for col in ("mpg", "mpg_gain_pct", "phys_mpg", "fuel_l_per_100km", "fuel_saved_pct", "phys_mpg_udds",
                 "fuel_saved_pct_hwfet", "fuel_saved_pct_combined", "fuel_saved_pct_worst", "e_la_j_hwfet"):
         assert col in d.columns, col

@@ -91,7 +91,7 @@ def test_plot_commands(run, tmp_path):
 @pytest.mark.slow
 def test_inspect_checks_agree_with_the_violations(run):
     result, out = run
-    d = pl.read_parquet(out / "designs.parquet")
+    d = pl.read_parquet(out / "designs")
     for row in d.sample(40, seed=1).iter_rows(named=True):
         x = rs.inspect(out, design_id=row["design_id"])
         failing = {c for c, m in zip(x.checks["check"], x.checks["margin"]) if not m <= 0}

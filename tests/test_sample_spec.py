@@ -102,9 +102,9 @@ def test_spec_file_drives_a_run_and_flags_override(tmp_path):
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     assert s["designs"] == 2000  # the flag wins over n = 3000
-    meta = rs.read_metadata(tmp_path / "o" / "designs.parquet")
+    meta = rs.read_metadata(tmp_path / "o" / "designs")
     assert meta["sample"]["method"] == "lhs" and meta["sample"]["seed"] == 5 and meta["keep"] == "feasible"
-    d = pl.read_parquet(tmp_path / "o" / "designs.parquet")
+    d = pl.read_parquet(tmp_path / "o" / "designs")
     assert d["feasible"].all() and d["n_springs"].unique().to_list() == [4]
     assert d["ratio_la"].min() >= 0.2 and d["ratio_la"].max() <= 2.0
 

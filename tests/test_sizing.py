@@ -115,7 +115,7 @@ def test_a_design_from_a_sized_run_is_inspected_in_that_space(tmp_path):
 
     out = tmp_path / "run"
     rs.sample(5_000, space="sized", keep="feasible", fatigue=False, out=out, **BUS)
-    rows = pl.read_parquet(out / "designs.parquet")
+    rows = pl.read_parquet(out / "designs")
     # a design beyond the thesis' bounds: a gear or a drum larger than 152.4 mm
     beyond = rows.filter((pl.col("axle_gear_rb_m") > 0.1524) | (pl.col("axle_gear_la_m") > 0.1524)
                          | (pl.col("drum_radius_m") > 0.1524))

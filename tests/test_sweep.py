@@ -71,7 +71,7 @@ def test_design_ids_decode_to_the_same_design():
 @pytest.mark.parametrize("keep", ["all", "pareto"])
 def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
     rs.grid(3000, model="thesis", vehicle="thesis-sedan", keep=keep, out=tmp_path)
-    for name in ("designs.parquet", "pareto.parquet"):
+    for name in (next((tmp_path / "designs").glob("part-*.parquet")).relative_to(tmp_path), "pareto.parquet"):
         schema = pq.read_schema(tmp_path / name)
         required = {f.name for f in schema if not f.nullable}
         assert {"design_id", "spring_type", "violations", "kappa", "mpg_gain_pct", "e_la_j", "n_la_engagements"} <= required
@@ -82,14 +82,28 @@ def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
         assert all(df[c].null_count() == 0 for c in required)
         assert df["wire_d_m"].null_count() > 0 and df["fuel_saved_pct"].null_count() == df.height
     # a null where the file declares none is refused, not written
-    from rbla_sweep.io import as_written, rows_writer
+    from rbla_sweep.io import write_parquet
 
-    table = pl.read_parquet(tmp_path / "designs.parquet").to_arrow()
-    with rows_writer(tmp_path / "x.parquet", table.schema, {}, "grid", ["kappa"]) as w:
-        w.write_table(as_written(table, w))
-        bad = pl.from_arrow(table).with_columns(kappa=pl.lit(None, dtype=pl.Float64)).to_arrow()
-        with pytest.raises(Exception, match="kappa.*non-nullable"):
-            w.write_table(as_written(bad, w))
+    rows = pl.read_parquet(tmp_path / "designs")
+    write_parquet(tmp_path / "x.parquet", rows, {}, ["kappa"])
+    assert pl.read_parquet(tmp_path / "x.parquet").equals(rows)
+    with pytest.raises(pl.exceptions.PolarsError, match="nullable is false but array contained 1 NULLs"):
+        write_parquet(tmp_path / "y.parquet", rows.with_columns(kappa=pl.Series([None] + [1.0] * (rows.height - 1))),
+                      {}, ["kappa"])
+
+
+def test_the_rows_read_as_one_table_in_polars_pyarrow_and_duckdb(tmp_path):
+    import duckdb
+
+    r = rs.grid(3000, model="thesis", vehicle="thesis-sedan", out=tmp_path, chunk_size=1000, fatigue=False)
+    assert r.designs is None and len(list((tmp_path / "designs").glob("part-*.parquet"))) == 3
+    want = rs.grid(3000, model="thesis", vehicle="thesis-sedan", fatigue=False).designs
+    assert want is not None and pl.read_parquet(tmp_path / "designs").equals(want)
+    assert pl.from_arrow(pq.read_table(tmp_path / "designs")).equals(want)
+    got = duckdb.sql(f"select design_id, spring_type, mpg_gain_pct from read_parquet('{tmp_path}/designs/*.parquet') "
+                     "order by design_id").pl()
+    assert got.cast({"design_id": pl.UInt64}).equals(want.select("design_id", "spring_type", "mpg_gain_pct"))
+    assert rs.read_metadata(tmp_path / "designs")["grid"]["designs"] == want.height
 
 
 def test_chunk_size_does_not_change_results():
@@ -108,7 +122,7 @@ def test_thread_count_does_not_change_results(tmp_path):
         d = tmp_path / threads
         subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "4000", "--out", str(d), "--quiet"],
                        check=True, env=env)
-        outs.append((pl.read_parquet(d / "designs.parquet"), pl.read_parquet(d / "pareto.parquet")))
+        outs.append((pl.read_parquet(d / "designs"), pl.read_parquet(d / "pareto.parquet")))
     assert outs[0][0].equals(outs[1][0]) and outs[0][1].equals(outs[1][1])
 
 
@@ -145,7 +159,7 @@ def test_front_merged_by_chunks_equals_front_of_all():
 
 def test_output_files_and_metadata(tmp_path):
     r = rs.grid(3000, out=tmp_path / "o", keep="feasible")
-    d = pl.read_parquet(tmp_path / "o" / "designs.parquet")
+    d = pl.read_parquet(tmp_path / "o" / "designs")
     p = pl.read_parquet(tmp_path / "o" / "pareto.parquet")
     assert d["feasible"].all() and d.height == r.summary["feasible"]
     assert p.height == r.summary["front"]
@@ -340,19 +354,22 @@ def test_each_types_best_ignores_nan_and_breaks_ties_by_design_id():
         assert {k: r["design_id"] for k, r in t.best_by_type.items()} == want, sense
 
 
-def test_a_grid_stores_its_levels_as_dictionaries_and_a_sample_its_values_plainly(tmp_path):
+def test_the_rows_store_names_as_dictionaries_and_compress_a_grids_levels(tmp_path):
     import pyarrow.parquet as pq
 
-    def encodings(path, column):
+    def chunks(path, column):
         meta = pq.ParquetFile(path).metadata
         i = meta.schema.names.index(column)
-        return {e for g in range(meta.num_row_groups) for e in meta.row_group(g).column(i).encodings}
+        return [meta.row_group(g).column(i) for g in range(meta.num_row_groups)]
 
     rs.grid(3000, keep="all", out=tmp_path / "grid", fatigue=False)
     rs.sample(3000, keep="all", out=tmp_path / "sample", fatigue=False)
-    grid, sample = tmp_path / "grid" / "designs.parquet", tmp_path / "sample" / "designs.parquet"
-    # the codes and names: dictionaries in both; a swept level only in the grid's rows
-    for path in (grid, sample):
-        assert "RLE_DICTIONARY" in encodings(path, "spring_type") and "RLE_DICTIONARY" in encodings(path, "material")
-    assert "RLE_DICTIONARY" in encodings(grid, "ratio_rb")
-    assert "RLE_DICTIONARY" not in encodings(sample, "ratio_rb")
+    grid, sample = (next((tmp_path / k / "designs").glob("part-*.parquet")) for k in ("grid", "sample"))
+    for path in (grid, sample):  # the names: dictionaries
+        for column in ("spring_type", "material"):
+            assert all("RLE_DICTIONARY" in c.encodings and c.compression == "SNAPPY" for c in chunks(path, column))
+    # a grid's few levels of a parameter compress to a fraction; a sample's distinct values do not
+    def ratio(path):
+        return sum(c.total_compressed_size for c in chunks(path, "ratio_rb")) / sum(
+            c.total_uncompressed_size for c in chunks(path, "ratio_rb"))
+    assert ratio(grid) < 0.3 < ratio(sample)

@@ -173,7 +173,7 @@ def build_parser() -> argparse.ArgumentParser:
             g.set_defaults(method=None, seed=None)
         _run_options(g)
         g.add_argument("--keep", default=None, choices=["all", "feasible", "pareto"],
-                       help="which rows go to designs.parquet (default all)")
+                       help="which rows go to DIR/designs/ (default all)")
         g.add_argument("--workers", default=None,
                        help="run on a local Dask cluster of N worker processes (one thread each)")
         g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",

@@ -1,9 +1,9 @@
 """Sweeps on a Dask cluster: the design space cut into shards of index ranges, one task per
 shard. A task ships the space's description and two integers, evaluates its range in Rust
-chunk by chunk, writes one Parquet part (``designs/part-000123.parquet``, to a temporary
-name, renamed when complete) and returns its tally (front, counts); the driver merges the
-tallies as they arrive. Parts carry the run's fingerprint, so ``resume`` skips the shards
-whose parts already exist and validate."""
+chunk by chunk, writes a Parquet part per chunk (``designs/part-0000001048576.parquet``, each
+to a temporary name, renamed when complete) and returns its tally (front, counts); the driver merges the
+tallies as they arrive. A shard's last part carries the run's fingerprint and the shard's parts, so
+``resume`` skips the shards whose parts all exist and validate."""
 
 from __future__ import annotations
 
@@ -21,12 +21,13 @@ from . import _core
 from ._core import ArgumentError
 from .chunks import kept_chunks
 from .columns import empty_raw, frame, required_columns
-from .io import as_written, atomic, clear_parts, rows_writer
+from .io import PARTS, clear_parts, file_metadata
 from .tally import Tally
+from .writer import Parts, part_name, part_start
 
 __all__ = ["Job", "run_shards", "local_cluster", "connect"]
 
-PART_KEY = b"rbla_sweep_part"
+PART_KEY = "rbla_sweep_part"
 
 
 @dataclass
@@ -49,46 +50,44 @@ class Job:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def part_path(out: Path, index: int) -> Path:
-    return out / "designs" / f"part-{index:06d}.parquet"
-
-
 def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
-    """One task: designs start..end to one part, atomically; returns its tally."""
+    """One task: designs start..end to parts of ``out/designs/``, a part per chunk (writer.py),
+    each atomically; the last part written carries the shard's record (which shard of which
+    run, its parts and its tally: what resume reads). Returns the tally."""
     tally = Tally(job.objectives)
-    path = part_path(Path(out), index)
-    meta = {b"rbla_sweep": json.dumps(job.metadata, default=str).encode()}
-    writer: pq.ParquetWriter | None = None
-    required = required_columns(job.cycles, job.model)
+    parts = Parts(Path(out) / "designs", file_metadata(job.metadata), required_columns(job.cycles, job.model))
     context = _core.SweepContext(**job.ctx)  # prepared once per shard
-    with atomic(path) as tmp:
-        try:
-            # the run's path (chunks.py), as the in-process run takes it
-            for _, rows in kept_chunks(job.evaluate, context, start, end, job.chunk_size, job.cycles, job.model,
-                                       job.keep, job.objectives, tally):
-                if rows is not None and rows.height:
-                    writer = _write(writer, tmp, rows, meta, job.evaluate.kind, required)
-            if job.keep == "pareto" and tally.front is not None:
-                writer = _write(writer, tmp, tally.front, meta, job.evaluate.kind, required)
-            if writer is None:  # nothing kept: an empty part still marks the shard done
-                empty = frame(empty_raw(job.cycles), job.cycles, job.model)
-                writer = _write(writer, tmp, empty, meta, job.evaluate.kind, required)
-            # the part's own record, for --resume: which shard, of which run, and its tally
-            done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end, "tally": _summary(tally)}
-            writer.add_key_value_metadata({PART_KEY: json.dumps(done, default=str).encode()})
-        finally:
-            if writer is not None:
-                writer.close()
+    held: tuple[int, pl.DataFrame] | None = None  # the last part, written last, with the record
+    starts: list[int] = []
+    try:
+        s = start
+        # the run's path (chunks.py), as the in-process run takes it
+        for e, rows in kept_chunks(job.evaluate, context, start, end, job.chunk_size, job.cycles, job.model,
+                                   job.keep, job.objectives, tally):
+            if rows is not None and rows.height:
+                if held is not None:
+                    parts.write(*held)
+                held = (s, rows)
+                starts.append(s)
+            s = e
+        if held is None:  # keep pareto: the shard's front; nothing kept: an empty part marks the shard done
+            front = tally.front if tally.front is not None else frame(empty_raw(job.cycles), job.cycles, job.model)
+            held = (start, front)
+            starts.append(start)
+        done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end,
+                "parts": [part_name(x) for x in starts], "tally": _summary(tally)}
+        parts.write(*held, own={PART_KEY: json.dumps(done, default=str)})
+        parts.close()
+    except BaseException:
+        parts.abort()
+        raise
     return tally
 
 
-def _write(writer: pq.ParquetWriter | None, tmp: Path, df: pl.DataFrame, meta: dict[bytes, bytes],
-           kind: str, required: list[str]) -> pq.ParquetWriter:
-    table = df.to_arrow()
-    if writer is None:
-        writer = rows_writer(tmp, table.schema, meta, kind, required)
-    writer.write_table(as_written(table, writer))
-    return writer
+def _shard_parts(out: Path, start: int, end: int) -> list[Path]:
+    """The parts under ``out/designs/`` of the designs start..end, in order."""
+    return [p for p in sorted((out / "designs").glob(PARTS["designs/"]))
+            if (first := part_start(p.name)) is not None and start <= first < end]
 
 
 def _summary(t: Any) -> dict[str, Any]:
@@ -96,15 +95,16 @@ def _summary(t: Any) -> dict[str, Any]:
             "by_type": t.by_type, "best_by_type": t.best_by_type}
 
 
-def _resumed(job: Job, path: Path, index: int, start: int, end: int) -> Any | None:
-    """The tally of a part written by this run for this shard, or None (missing, from
-    another run or layout, or unreadable)."""
+def _resumed(job: Job, paths: list[Path], index: int, start: int, end: int) -> Any | None:
+    """The tally of this shard from its parts ``paths``, when this run wrote them all, or
+    None (missing, cut short, from another run or layout, or unreadable)."""
     try:
-        done = json.loads((pq.read_metadata(path).metadata or {})[PART_KEY])
-        if (done["fingerprint"], done["index"], done["start"], done["end"]) != (job.fingerprint(), index, start, end):
+        done = json.loads((pq.read_metadata(paths[-1]).metadata or {})[PART_KEY.encode()])
+        if (done["fingerprint"], done["index"], done["start"], done["end"], done["parts"]) != (
+                job.fingerprint(), index, start, end, [p.name for p in paths]):
             return None
-        rows = pl.read_parquet(path)
-    except (OSError, KeyError, ValueError):
+        rows = pl.read_parquet(paths)
+    except (OSError, KeyError, ValueError, IndexError, pl.exceptions.PolarsError):
         return None
     t = Tally(job.objectives)
     s = done["tally"]
@@ -130,11 +130,14 @@ def run_shards(client: Any, job: Job, total: int, shard_size: int, out: Path, re
     tally, done = Tally(job.objectives), 0
     pending = []
     for i, s, e in shards:
-        prior = _resumed(job, part_path(out, i), i, s, e) if resume else None
+        mine = _shard_parts(out, s, e) if resume else []
+        prior = _resumed(job, mine, i, s, e) if mine else None
         if prior is not None:
             tally.merge(prior)
             done += e - s
         else:
+            for p in mine:  # a shard cut short, or another run's: written again whole
+                p.unlink()
             pending.append((i, s, e))
     if progress is not None:
         progress(done, total)

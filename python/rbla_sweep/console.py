@@ -104,7 +104,7 @@ def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
     console.print(types)
     _print_bounds(console, s)
     if out is not None:
-        console.print(f"wrote {out}/designs.parquet and {out}/pareto.parquet")
+        console.print(f"wrote {out}/designs/ and {out}/pareto.parquet")
 
 
 def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None) -> None:

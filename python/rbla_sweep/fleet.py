@@ -30,7 +30,7 @@ from . import _core
 from ._core import ArgumentError
 from .car_list import MEASURED, test_car_vehicle, test_cars
 from .columns import empty_raw, frame
-from .io import atomic, clear_parts, documented_table, publish, read_metadata, take_folder
+from .io import atomic, clear_parts, file_metadata, publish, read_metadata, take_folder, write_parquet
 from .optimize import _evals, optimize
 from .problem import Problem, problem
 from .space import Dimension
@@ -329,8 +329,5 @@ def _resumed(path: Path, key: str) -> pl.DataFrame | None:
 
 def _write(path: Path, table: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any] | None = None) -> None:
     """``table`` to ``path`` through a temporary name, with the run ``metadata``."""
-    meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode()}
-    if summary is not None:
-        meta[b"rbla_sweep_summary"] = json.dumps(summary, default=str).encode()
     with atomic(path) as tmp:
-        pq.write_table(documented_table(table.to_arrow(), meta), tmp)
+        write_parquet(tmp, table, file_metadata(metadata, summary))

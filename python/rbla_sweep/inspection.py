@@ -19,7 +19,7 @@ from ._core import ArgumentError
 from .cycles import Cycle, resolve
 from .design import ExtensionDesign, design_parameters, evaluate_design, row_design
 from .fatigue import ANNUAL_KM, check_annual_km, life
-from .io import check_complete, read_metadata
+from .io import check_complete, read_metadata, rows_files
 from .problem import problem_of
 
 __all__ = ["Inspection", "inspect"]
@@ -112,11 +112,11 @@ def inspect(
 
 
 def _from_folder(folder: Path, design_id: int) -> tuple[dict[str, Any], dict[str, Any]]:
-    """A design of a finished sweep and the run's problem: its rows in designs.parquet (or a
-    Dask run's parts), else its front; the cycle as the run recorded it."""
-    files = [folder / "designs.parquet", *sorted((folder / "designs").glob("part-*.parquet")), folder / "pareto.parquet"]
+    """A design of a finished sweep and the run's problem: its rows in designs/, else its
+    front; the cycle as the run recorded it."""
+    files = [*rows_files(folder), folder / "pareto.parquet"]
     if not any(p.exists() for p in files):
-        raise ArgumentError(f"{str(folder)!r}: no designs.parquet, designs/ or pareto.parquet (not a sweep output folder)")
+        raise ArgumentError(f"{str(folder)!r}: no designs/ or pareto.parquet (not a sweep output folder)")
     check_complete(folder)
     for p in files:
         if not p.exists():

@@ -7,39 +7,25 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Collection, Iterator
+import shutil
+from collections.abc import Collection, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+import polars as pl
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from . import _core, faults
-from .columns import DESIGN_COLUMNS, describe
+from .columns import describe
 
 __all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "RunLock", "mark_complete",
            "publish", "RESULT_FILES", "take_folder", "clear_parts",
-           "check_complete", "LOCK", "COMPLETE", "dictionary_columns", "rows_writer", "as_written"]
+           "check_complete", "LOCK", "COMPLETE", "file_metadata", "write_parquet", "rows_files"]
 
 LOCK = ".rbla-lock"  # holds the pid of the run that owns the folder
 COMPLETE = "complete.json"  # written last: the folder holds one finished run
-
-# Columns with few distinct values: dictionary encoding shrinks them. Names, flags and
-# counts always; a grid's swept parameters too (a few levels each), not a sample's, whose
-# every value is its own. A dictionary tried on nearly distinct values only costs: on the
-# computed float columns it doubled the write of a 1e6-row grid table (0.95 s vs 0.59 s),
-# on a 1e6-row Sobol sample's parameters 2.27 CPU-s against 0.98 (and a larger file).
-CODE_COLUMNS = ["spring_type", "violations", "material", "n_springs", "theta_limit", "feasible", "violation_bits",
-                "n_rb_engagements", "n_la_engagements"]
-LEVEL_COLUMNS = [*(c for c in _core.PARAMETERS if c in DESIGN_COLUMNS and c not in CODE_COLUMNS), "coil_d_m"]
-
-
-def dictionary_columns(kind: str) -> list[str]:
-    """The columns the rows of a sweep of ``kind`` ("grid" or "sample") store as
-    dictionaries."""
-    return CODE_COLUMNS + LEVEL_COLUMNS if kind == "grid" else list(CODE_COLUMNS)
-
 
 def temporary(path: Path) -> Path:
     """The temporary name ``path`` is written under: hidden, beside it (so the rename stays
@@ -63,7 +49,10 @@ def remove_stale(folder: Path) -> list[Path]:
         m = _TEMPORARY.match(p.name)
         if m and not _alive(int(m.group(1))):
             try:
-                p.unlink()
+                if p.is_dir() and not p.is_symlink():  # a folder of parts being written
+                    shutil.rmtree(p)
+                else:
+                    p.unlink()
                 removed.append(p)
             except OSError:
                 pass
@@ -175,9 +164,21 @@ def publish(folder: Path, files: list[str]) -> None:
             continue
         if name in PARTS:
             clear_parts(folder, name)
+            try:
+                (folder / name).rmdir()  # the folder too, when nothing else is in it
+            except OSError:
+                pass
         else:
             (folder / name).unlink(missing_ok=True)
     mark_complete(folder, files)
+
+
+def rows_files(folder: Path) -> list[Path]:
+    """The files of a finished sweep's rows in design order: the parts of ``designs/``, or
+    the one ``designs.parquet`` of a run by a version before 2026-12-21 (none: [])."""
+    if (folder / "designs.parquet").exists():
+        return [folder / "designs.parquet"]
+    return sorted((folder / "designs").glob(PARTS["designs/"]))
 
 
 def clear_parts(folder: Path, name: str) -> None:
@@ -258,47 +259,61 @@ def front_file(folder: str | Path) -> Path:
                               "(not a finished sweep or optimize output folder)")
 
 
-def read_metadata(path: str | Path) -> dict[str, Any]:
-    """The run metadata stored in a designs or pareto Parquet file; an ArgumentError names
-    a file that is not a run's (unreadable, without the metadata, or with other than a
-    table of it)."""
+def read_metadata(path: str | Path, entry: str | None = None) -> dict[str, Any]:
+    """The run metadata stored in a run's Parquet file (or a folder of its parts, such as
+    DIR/designs/: every part has it), from its key-value metadata (:func:`file_metadata`);
+    ``entry``: another of its entries ("summary": a finished run's summary, {} when the file
+    has none). An ArgumentError names a file that is not a run's (unreadable, without the
+    metadata, or with other than a table of it)."""
+    if Path(path).is_dir():
+        path = next(iter(sorted(Path(path).glob("part-*.parquet"))), path)
+    key = "rbla_sweep" + (f"_{entry}" if entry else "")
     try:
-        meta = json.loads((pq.read_schema(path).metadata or {})[b"rbla_sweep"])
-    except (OSError, KeyError, ValueError, pa.ArrowException):
+        found = (pq.read_metadata(path).metadata or {}).get(key.encode())
+        meta = json.loads(found) if found is not None or entry is None else {}
+    except (OSError, TypeError, ValueError, pa.ArrowException):
         raise _core.ArgumentError(f"{str(path)!r}: not a run's file (no readable run metadata)") from None
     if not isinstance(meta, dict):
         raise _core.ArgumentError(f"{str(path)!r}: not a run's file (its run metadata is not a table)")
     return meta
 
 
-# Values a column writer takes at a time (pyarrow's default is 1,024): the writer checks
-# the page size, updates the statistics and copies into the page once a batch, for each of
-# a run's ~60 columns. In batches of 65,536 the file is the same size, its pages as large;
-# callgrind over `grid --n 2e5 --model thesis --vehicle thesis-sedan` (one Rayon thread):
-# the run's instructions 4,192 M -> 4,090 M, most of it fewer block copies (issue 15).
-WRITE_BATCH_ROWS = 65_536
+# Parquet's compression: snappy (pyarrow's default, which wrote these files before); polars'
+# default, zstd, makes a 1e6-row grid's rows a third smaller for three times the CPU (0.93
+# against 0.31 CPU-s, measured 2026-12-21).
+COMPRESSION = "snappy"
 
 
-def rows_writer(path: Path, schema: pa.Schema, metadata: dict[bytes, bytes], kind: str,
-                required: Collection[str]) -> pq.ParquetWriter:
-    """A Parquet writer of a run's rows to ``path``: ``schema`` documented, with the file
-    ``metadata``, its ``required`` columns not nullable, the columns of
-    :func:`dictionary_columns` stored as dictionaries, values encoded
-    :data:`WRITE_BATCH_ROWS` at a time. Give it tables through :func:`as_written`."""
-    return pq.ParquetWriter(path, documented(schema.with_metadata(metadata), required),
-                            use_dictionary=dictionary_columns(kind), write_batch_size=WRITE_BATCH_ROWS)
+def file_metadata(metadata: Mapping[str, Any], summary: Mapping[str, Any] | None = None,
+                  **more: Any) -> dict[str, str]:
+    """A run file's key-value metadata: the run's ``metadata`` (``rbla_sweep``), its
+    ``summary`` when known (``rbla_sweep_summary``) and any ``more`` (``rbla_sweep_<key>``),
+    each as JSON text."""
+    out = {"rbla_sweep": json.dumps(metadata, default=str)}
+    if summary is not None:
+        out["rbla_sweep_summary"] = json.dumps(summary, default=str)
+    out.update({f"rbla_sweep_{k}": json.dumps(v, default=str) for k, v in more.items()})
+    return out
 
 
-def as_written(table: pa.Table, writer: pq.ParquetWriter) -> pa.Table:
-    """``table``'s columns under ``writer``'s schema (its field metadata and nullability),
-    not cast."""
-    return pa.Table.from_arrays(table.columns, schema=writer.schema)
-
-
-def documented_table(table: pa.Table, metadata: dict[bytes, bytes], required: Collection[str] = ()) -> pa.Table:
-    """``table`` under its :func:`documented` schema with file ``metadata``: the same
-    columns, not cast (a cast would load ``pyarrow.compute``, 0.1 s of every run)."""
-    return pa.Table.from_arrays(table.columns, schema=documented(table.schema.with_metadata(metadata), required))
+def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], required: Collection[str] = ()) -> None:
+    """The one writer of the package's Parquet files: ``df`` to ``path`` by polars' encoder
+    (the columns encoded in parallel: a 1e6-row grid's rows in 0.19 s against pyarrow's
+    0.44 s, one thread, measured 2026-12-21), under its :func:`documented` schema (each
+    column's unit and meaning, the ``required`` columns not nullable: a null there is refused,
+    not written) with the file ``metadata`` (:func:`file_metadata`) in both the Parquet
+    key-value metadata and the Arrow schema. The caller gives ``path`` a temporary name
+    (:func:`atomic`); an OSError names ``path``."""
+    schema = documented(df.head(0).to_arrow().schema.with_metadata(dict(metadata)), required)
+    try:
+        df.write_parquet(path, compression=COMPRESSION, metadata=dict(metadata), arrow_schema=schema)
+    except (OSError, pl.exceptions.ComputeError) as e:
+        # polars gives no errno: its message ends "... (os error N)[: path]"
+        code = re.search(r"\(os error (\d+)\)", str(e))
+        if code is None and not isinstance(e, OSError):
+            raise
+        errno_ = int(code.group(1)) if code else e.errno  # type: ignore[union-attr]
+        raise OSError(errno_, os.strerror(errno_) if errno_ else str(e), str(path)) from None
 
 
 def documented(schema: pa.Schema, required: Collection[str] = ()) -> pa.Schema:

@@ -35,7 +35,7 @@ from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
 from .archive import RunningFront, hypervolume
 from .bounds import bounds_report, edges_of_spaces
-from .io import RunLock, documented_table, publish, take_folder, temporary
+from .io import RunLock, file_metadata, publish, take_folder, temporary, write_parquet
 from .polish import polish
 from .problem import Problem, problem_of
 from .space import Dimension, materials_for, resolve_spaces
@@ -380,19 +380,17 @@ def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dic
     """Both files under temporary names, then both renamed into place, or neither (issue 31,
     case 10): a write that fails leaves no file of this run and names the one it could not
     write."""
-    meta = {b"rbla_sweep": json.dumps(metadata, default=str).encode(),
-            b"rbla_sweep_summary": json.dumps(summary, default=str).encode()}
-    tables = {"optimized.parquet": documented_table(pareto.to_arrow(), meta),
-              "history.parquet": history.to_arrow().replace_schema_metadata(meta)}
+    meta = file_metadata(metadata, summary)
+    tables = {"optimized.parquet": pareto, "history.parquet": history}
     tmps = {name: temporary(out / name) for name in tables}
     try:
         for name, table in tables.items():
             if (out / name).is_dir():
                 raise IsADirectoryError(errno.EISDIR, "a directory is in the way", str(out / name))
             try:
-                pq.write_table(table, tmps[name])
-            except OSError as e:  # pyarrow names no file
-                raise OSError(e.errno, e.strerror or str(e), str(out / name)) from None
+                write_parquet(tmps[name], table, meta)
+            except OSError as e:
+                raise OSError(e.errno, e.strerror, str(out / name)) from None
         for name in tables:
             os.replace(tmps[name], out / name)
     finally:

@@ -18,7 +18,7 @@ from matplotlib.figure import Figure  # noqa: E402
 
 from ._core import ArgumentError  # noqa: E402
 from .fleet import FleetResult  # noqa: E402
-from .io import check_complete, front_file, read_metadata  # noqa: E402
+from .io import check_complete, front_file, read_metadata, rows_files  # noqa: E402
 from .space import SPRING_TYPES  # noqa: E402
 from .sweep import SweepResult  # noqa: E402
 
@@ -54,8 +54,7 @@ def _load(source: Any) -> tuple[pl.DataFrame, pl.DataFrame | None, dict[str, Any
         return source.pareto, cloud, source.metadata
     folder = Path(source)
     pareto = front_file(folder)
-    files = [str(folder / "designs.parquet")] if (folder / "designs.parquet").exists() else (
-        [str(p) for p in sorted((folder / "designs").glob("part-*.parquet"))])
+    files = [str(p) for p in rows_files(folder)]
     cloud = None
     if files:
         cloud = pl.scan_parquet(files).filter(pl.col("feasible")).collect()

@@ -55,10 +55,7 @@ def report_html(folder: str | Path) -> str:
     folder = Path(folder)
     pareto = front_file(folder)  # a sweep's front or an optimize run's refined front
     front = pl.read_parquet(pareto)
-    meta = read_metadata(pareto)
-    import pyarrow.parquet as pq
-
-    summary = json.loads((pq.read_schema(pareto).metadata or {}).get(b"rbla_sweep_summary", b"{}"))
+    meta, summary = read_metadata(pareto), read_metadata(pareto, "summary")
     objs = [tuple(o) for o in meta.get("objectives", [])]
     x_col = "rbla_mass_kg"
     y_col = objs[0][0] if objs else "mpg_gain_pct"
@@ -119,14 +116,12 @@ def fleet_report_html(folder: str | Path) -> str:
     """The report of the fleet in ``folder`` as one HTML string: each vehicle's best saving
     against its test weight and against the braking energy per km its cycles offer, by
     class; the table of vehicles, sortable; a click on a vehicle draws its front."""
-    import pyarrow.parquet as pq
     from plotly.offline import get_plotlyjs
 
     folder = Path(folder)
     check_complete(folder)
     path = folder / "fleet.parquet"
-    table, meta = pl.read_parquet(path), read_metadata(path)
-    summary = json.loads((pq.read_schema(path).metadata or {}).get(b"rbla_sweep_summary", b"{}"))
+    table, meta, summary = pl.read_parquet(path), read_metadata(path), read_metadata(path, "summary")
     first = table["objective"][0] if table.height else "fuel_saved_pct"
     cols = [c for c in _FLEET_COLUMNS if c in table.columns]
     cols.insert(cols.index("rbla_mass_kg") if "rbla_mass_kg" in cols else len(cols), first)

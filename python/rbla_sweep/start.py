@@ -4,7 +4,7 @@ front that lie in the space searched, evaluated again under the search's own pro
 A start computed under other settings (another safety factor, stress model, vehicle or
 cycle, or a user trace named like a built-in one) seeds the search with its designs, never
 with its figures: every start row the refined front keeps is this run's own evaluation
-(issue 31, cases 1 and 2). The start's other feasible designs (``designs.parquet``) seed
+(issue 31, cases 1 and 2). The start's other feasible designs (its rows in ``designs/``) seed
 the populations only, filtered by the space alike."""
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import polars as pl
 from . import _core
 from ._core import ArgumentError
 from .columns import frame
-from .io import check_complete
+from .io import check_complete, rows_files
 from .space import Dimension
 
 __all__ = ["start_front", "kept_feasible", "in_space"]
@@ -107,9 +107,9 @@ def start_front(path: Path, spaces: dict[str, dict[str, Dimension]], context: _c
 
 
 def kept_feasible(path: Path, spaces: dict[str, dict[str, Dimension]]) -> pl.DataFrame | None:
-    """The feasible designs the sweep kept (designs.parquet or its Dask parts) that lie in
-    the space, the columns a start needs only; None if it kept none."""
-    files = [path / "designs.parquet"] if (path / "designs.parquet").exists() else sorted((path / "designs").glob("part-*.parquet"))
+    """The feasible designs the sweep kept (its rows in designs/) that lie in the space, the
+    columns a start needs only; None if it kept none."""
+    files = rows_files(path)
     if not files:
         return None
     columns = ["design_id", "spring_type", "material", *sorted({p for sp in spaces.values() for p in sp if p != "material"})]

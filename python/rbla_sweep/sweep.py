@@ -95,8 +95,9 @@ def grid(
     "sized"), or instead of these a ``problem`` (:func:`rbla_sweep.problem`); objectives, keep ("all",
     "feasible" or "pareto"), chunk_size, progress (a callable (done, total)), fatigue (the
     second pass on the front; default True), annual_km, and out: with it the kept rows stream
-    to ``out/designs.parquet`` and the front to ``out/pareto.parquet`` (each written to a
-    temporary name and renamed on success); without it, the kept designs come back in
+    to ``out/designs/`` (a Parquet part per chunk: read it whole with
+    ``pl.read_parquet("out/designs/")``) and the front to ``out/pareto.parquet`` (each written
+    under a temporary name and renamed on success); without it, the kept designs come back in
     memory.
 
     Examples
@@ -240,7 +241,7 @@ def _sweep(
     writer: RunWriter | None = None
     try:
         # taken inside the try: a Ctrl-C right after the folder's lock is taken still frees it
-        writer = (RunWriter(Path(out), metadata, evaluate.kind, required_columns(names, model), designs_file=client is None)
+        writer = (RunWriter(Path(out), metadata, required_columns(names, model), rows=client is None)
                   if out is not None else None)
         t0 = time.perf_counter()
         if progress is not None:
@@ -249,15 +250,17 @@ def _sweep(
             job = Job(evaluate, ctx, names, model, objs, keep, chunk_size, metadata)
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
         else:  # the run's path (chunks.py), as each Dask shard takes it
+            start = 0
             for end, rows in kept_chunks(evaluate, context, 0, total, chunk_size, names, model, keep, objs, tally):
-                if rows is not None:
+                if rows is not None and rows.height:
                     if writer is not None:
-                        writer.write(rows)
+                        writer.write(start, rows)
                     else:
                         kept.append(rows)
                 faults.point("chunk")
                 if progress is not None:
                     progress(end, total)
+                start = end
         front = (tally.front if tally.front is not None else empty).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, p.on([cyc]), annual_km=annual_km)
@@ -281,7 +284,7 @@ def _sweep(
         designs = None
         if writer is not None:
             if keep == "pareto" and client is None:
-                writer.write(front)
+                writer.write(0, front)
             writer.finish(front, summary, metadata)
         else:
             designs = front if keep == "pareto" else pl.concat(kept) if kept else front.clear()

@@ -26,11 +26,12 @@ from rbla_sweep import _core
 from rbla_sweep.chunks import _whole_front, tally_columns
 from rbla_sweep.columns import empty_raw, frame, required_columns
 from rbla_sweep.cycles import resolve_cycles
-from rbla_sweep.io import as_written, rows_writer
+from rbla_sweep.io import write_parquet
 from rbla_sweep.space import core_levels
 from rbla_sweep.sweep import CHUNK, Evaluator, plan, resolve_objectives
 from rbla_sweep.tally import Tally
 from rbla_sweep.vehicles import resolve_vehicle
+from rbla_sweep.writer import part_name
 
 
 def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str) -> None:
@@ -44,7 +45,7 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
     context = _core.SweepContext(veh, [c.arrays() for c in cycles], model=model)
     t["context"] = time.perf_counter() - t0
     objs = resolve_objectives(None, frame(empty_raw(names), names, model), model)
-    tally, evaluate, writer = Tally(objs), Evaluator("grid", parts), None
+    tally, evaluate, required = Tally(objs), Evaluator("grid", parts), required_columns(names, model)
     narrow = sorted(tally_columns(objs)) if keep == "pareto" else None
     for start in range(0, total, CHUNK):
         end = min(total, start + CHUNK)
@@ -55,12 +56,8 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
         c = time.perf_counter()
         tally.add(df)
         d = time.perf_counter()
-        if narrow is None:
-            table = df.to_arrow()
-            if writer is None:
-                writer = rows_writer(folder / f"{model}.parquet", table.schema, {}, "grid",
-                                     required_columns(names, model))
-            writer.write_table(as_written(table, writer))
+        if narrow is None:  # the part a run writes (writer.Parts, here in this thread)
+            write_parquet(folder / part_name(start), df, {}, required)
         e = time.perf_counter()
         t["rust"] += b - a
         t["table"] += c - b
@@ -70,8 +67,6 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
         e = time.perf_counter()
         _whole_front(tally.front, lambda ids: frame(evaluate(0, 0, context, ids=ids), names, model), CHUNK)
         t["write"] += time.perf_counter() - e
-    if writer is not None:
-        writer.close()
     wall = time.perf_counter() - t0
     shares = ", ".join(f"{k} {v:.2f} s ({100 * v / wall:.0f}%)" for k, v in t.items())
     print(f"{model:8s} {keep:6s} {total:,} designs in {wall:.2f} s ({total / wall / 1e6:.2f} M/s; the core alone "

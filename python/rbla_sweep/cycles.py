@@ -135,8 +135,7 @@ class Cycle:
         folders = _folders()
         if name not in folders:
             raise CycleError(f"cycle {name!r}: unknown built-in cycle; known: {', '.join(sorted(folders))}")
-        text = resources.files("rbla_sweep").joinpath(f"{folders[name]}/{name}.csv").read_text()
-        return cls._parse(name, text, cold_start=name in COLD_START)
+        return _shipped(name)
 
     @classmethod
     def from_csv(cls, path: str | Path, columns: Mapping[str, str] | None = None, cold_start: bool = False) -> Cycle:
@@ -178,7 +177,7 @@ class Cycle:
         """Σ ½ max(0, v_{i−1}² − v_i²), J/kg: E_w of thesis eq. 5.4 per kg."""
         return float(0.5 * np.sum(np.maximum(0.0, -np.diff(self.speed_mps**2))))
 
-    @property
+    @functools.cached_property
     def fingerprint(self) -> str:
         """SHA-256 of the trace's arrays and its cold start: equal fingerprints, the same
         cycle whatever its name."""
@@ -230,6 +229,14 @@ class Cycle:
             f"Cycle({self.name!r}, {len(self)} samples, {self.duration_s:.0f} s, "
             f"{self.distance_m / 1000:.3f} km{', cold start' if self.cold_start else ''})"
         )
+
+
+@functools.cache
+def _shipped(name: str) -> Cycle:
+    """The shipped cycle ``name``, read once a process (a Cycle cannot change: its arrays
+    are read-only)."""
+    text = resources.files("rbla_sweep").joinpath(f"{_folders()[name]}/{name}.csv").read_text()
+    return Cycle._parse(name, text, cold_start=name in COLD_START)
 
 
 def _cold_start(name: str, x: object) -> bool:

@@ -106,7 +106,7 @@ def optimize(
     out, progress = out_folder(out), progress_callback(progress)
     p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle, model=model, policy=policy,
                         stress_model=stress_model, safety_factor=safety_factor, space=space))
-    veh, cycs, names, model = p.vehicle, p.cycles, p.names, p.model
+    names, model = p.names, p.model
     objs = resolve_objectives(objectives, frame(empty_raw(names), names, model), model)
     if algorithm == "pymoo-nsga3" and len(objs) < 2:
         raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")
@@ -163,7 +163,7 @@ def optimize(
         t_front = time.perf_counter()
         pareto = _refined(front0, running.found(), subs, context, names, model, objs, generations)
         if fatigue:
-            pareto = fatigue_columns(pareto, p.on(cycs[:1]), annual_km=annual)
+            pareto = fatigue_columns(pareto, p, annual_km=annual)  # over its first cycle
         wall = time.perf_counter() - t0
         searched = done - used
         hv0 = hypervolume(f0, lo, hi) if lo is not None and hi is not None else 0.0

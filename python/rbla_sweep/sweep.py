@@ -221,11 +221,10 @@ def _sweep(
         raise ArgumentError(f"chunk_size: must be a whole number in 1..{MAX_CHUNK} (got {chunk_size!r})")
     check_annual_km(annual_km)
     out, progress = out_folder(out), progress_callback(progress)
-    veh, cycs, names, model = p.vehicle, p.cycles, p.names, p.model
+    names, model = p.names, p.model
 
     empty = frame(empty_raw(names), names, model)
     objs = resolve_objectives(objectives, empty, model)
-    cyc = cycs[0]
     metadata = p.run_metadata(**{spec["kind"]: spec}, objectives=objs, keep=keep,
                               fatigue={"annual_km": annual_km} if fatigue else None)
     ctx = p.context_args()  # a Dask shard prepares its own context from these
@@ -263,7 +262,7 @@ def _sweep(
                 start = end
         front = (tally.front if tally.front is not None else empty).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
-            front = fatigue_columns(front, p.on([cyc]), annual_km=annual_km)
+            front = fatigue_columns(front, p, annual_km=annual_km)
         wall = time.perf_counter() - t0
         summary = {
             "cycles": names,

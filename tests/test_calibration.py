@@ -90,6 +90,9 @@ def test_the_file_is_the_same_bytes_each_time_and_reads_back_as_the_vehicle(tmp_
     assert r1.stdout == "" and r2.stdout == ""
     a, b = (tmp_path / "a.toml").read_bytes(), (tmp_path / "b.toml").read_bytes()
     assert a == b
+    text = a.decode()
+    assert "\n[road_load]\n" in text and "\n[engine]\n" in text and "\n[transmission]\n" in text  # grouped
+    assert "\nidle_rpm" not in text.split("\n[", 1)[0]  # no engine key among the vehicle's own
     v = load_vehicle(tmp_path / "a.toml")
     record = v["calibration"]
     assert [d["sha256"] for d in record["data"]] == [

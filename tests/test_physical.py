@@ -158,6 +158,36 @@ def cli(*args):
     return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
+def test_a_vehicle_file_groups_its_keys_by_component_or_gives_them_flat(tmp_path):
+    from rbla_sweep.vehicles import COMPONENTS, flat, grouped, resolve_vehicle
+
+    assert set(COMPONENTS) == {"road_load", "engine", "transmission"}
+    assert "idle_rpm" in COMPONENTS["engine"] and "gears" in COMPONENTS["transmission"]
+    v = rs.vehicle("suv")
+    assert flat(grouped(v)) == v and "idle_rpm" not in grouped(v) and grouped(v)["engine"]["idle_rpm"] == v["idle_rpm"]
+    tables = tmp_path / "tables.toml"
+    tables.write_text('preset = "suv"\nmass_kg = 2200.0\n[road_load]\ndrag_coefficient = 0.35\n'
+                      "[engine]\nidle_rpm = 700.0\n[transmission]\ngears = 6\nconverter = 0\n")
+    flat_file = tmp_path / "flat.toml"  # the form written before the components: still read
+    flat_file.write_text('preset = "suv"\nmass_kg = 2200.0\ndrag_coefficient = 0.35\nidle_rpm = 700.0\n'
+                         "gears = 6\nconverter = 0\n")
+    a, b = rs.load_vehicle(tables), rs.load_vehicle(flat_file)
+    assert {k: x for k, x in a.items() if k != "name"} == {k: x for k, x in b.items() if k != "name"}
+    assert (a["mass_kg"], a["drag_coefficient"], a["idle_rpm"], a["gears"], a["converter"]) == (2200.0, 0.35, 700.0, 6, 0)
+    assert rs.baseline(a, "udds")["fuel_j"] == rs.baseline(b, "udds")["fuel_j"] != rs.baseline("suv", "udds")["fuel_j"]
+    # a dict may group them too
+    assert resolve_vehicle({"preset": "suv", "engine": {"idle_rpm": 700.0}})["idle_rpm"] == 700.0
+    for text, words in (("[engine]\ngears = 6\n", ["vehicle.engine.gears", "belongs in transmission"]),
+                        ("idle_rpm = 700.0\n[engine]\nidle_rpm = 600.0\n", ["vehicle.idle_rpm", "given twice"]),
+                        ("engine = 3\n", ["vehicle.engine", "must be a table"]),
+                        ("[transmission]\nconverter = 0.5\n", ["vehicle.converter", "1 (yes) or 0 (no)"])):
+        bad = tmp_path / "bad.toml"
+        bad.write_text('preset = "suv"\n' + text)
+        with pytest.raises(rs.ArgumentError) as e:
+            rs.load_vehicle(bad)
+        assert all(w in str(e.value) for w in words), (text, str(e.value))
+
+
 @pytest.mark.slow
 def test_vehicle_files_and_coastdown(tmp_path):
     good = tmp_path / "van.toml"

@@ -39,6 +39,25 @@ def test_python_examples_run(tmp_path, page):
         assert r.returncode == 0, code + r.stderr
 
 
+def test_toml_examples_read(tmp_path):
+    """Every TOML block of the README and the docs parses; a vehicle file (one with a
+    preset) loads as a vehicle."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+
+    import rbla_sweep as rs
+
+    blocks = [b for text in (README, *DOCS.values()) for b in re.findall(r"```toml\n(.*?)```", text, flags=re.S)]
+    assert blocks
+    for i, block in enumerate(blocks):
+        raw = tomllib.loads(block)
+        if "preset" in raw:
+            (tmp_path / f"v{i}.toml").write_text(block)
+            assert rs.load_vehicle(tmp_path / f"v{i}.toml")["name"] == f"v{i}"
+
+
 def test_the_readme_is_a_short_guide_linking_every_page():
     assert len(README.splitlines()) <= 250
     for name in DOCS:

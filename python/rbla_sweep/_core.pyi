@@ -5,13 +5,14 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'DESIGN_COLUMNS', 'GASOLINE_CALIBRATION', 'LIMIT_NAMES', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'SweepContext', 'THETA_LIMITS', 'UNITS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'crowding', 'designs_chunk', 'evaluate_design', 'fatigue_batch', 'fatigue_detail', 'fronts', 'grid_chunk', 'grid_size', 'launch', 'material_table', 'materials', 'nsga2_offspring', 'nsga2_survive', 'parse_cycle_csv', 'rainflow', 'run_columns', 'sample_chunk', 'simd', 'simulate', 'spring_parameters', 'test_car', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'DESIGN_COLUMNS', 'GASOLINE_CALIBRATION', 'LIMIT_NAMES', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'SweepContext', 'THETA_LIMITS', 'UNITS', 'VEHICLE_COMPONENTS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'crowding', 'designs_chunk', 'evaluate_design', 'fatigue_batch', 'fatigue_detail', 'fronts', 'grid_chunk', 'grid_size', 'launch', 'material_table', 'materials', 'nsga2_offspring', 'nsga2_survive', 'parse_cycle_csv', 'rainflow', 'run_columns', 'sample_chunk', 'simd', 'simulate', 'spring_parameters', 'test_car', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
 
 __version__: str
 CHECKS: list[str]
 DESIGN_COLUMNS: list[str]
 CYCLE_COLUMNS: list[str]
 COMBINED_WEIGHTS: list[tuple[str, float]]
+VEHICLE_COMPONENTS: list[tuple[str, str]]
 VEHICLE_FIELDS: list[str]
 UNITS: dict[str, float]
 GASOLINE_CALIBRATION: dict[str, float]

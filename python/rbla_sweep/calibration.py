@@ -52,7 +52,7 @@ from . import _core, defaults
 from ._core import ArgumentError
 from .car_list import resolve_test_car, test_car_row
 from .measurements import CURVE_WEIGHT, WINDOW_S, Measurement, figure_measurements, read_trace
-from .vehicles import resolve_vehicle
+from .vehicles import grouped, resolve_vehicle
 
 __all__ = ["calibrate", "Calibration", "compare", "parameters", "RANGES", "PRIOR", "FREE", "COLD_MAX"]
 
@@ -126,7 +126,7 @@ class Calibration:
         v = {k: x for k, x in self.vehicle.items() if x is not None and k not in ("calibration",)}
         if not v.get("duty_cycles"):
             v.pop("duty_cycles", None)
-        body = tomli_w.dumps({**v, "calibration": self.record})
+        body = tomli_w.dumps({**grouped(v), "calibration": self.record})
         return (f"# {self.vehicle['name']}: its fuel model fitted to its own measurements by rbla-sweep calibrate\n"
                 f"# (rbla_sweep.calibration); use it wherever a vehicle goes: --vehicle FILE.toml\n" + body)
 

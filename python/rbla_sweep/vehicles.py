@@ -83,6 +83,51 @@ def baseline(vehicle: str | dict[str, Any] = defaults.VEHICLE, cycle: Cycle | st
 _LARGEST = 1e9
 
 
+# The vehicle's components and the keys each holds (the core's Vehicle: its road load,
+# engine and transmission): a vehicle file or dict may group its keys in tables named after
+# them, or give them flat; a vehicle dict is flat.
+COMPONENTS: dict[str, tuple[str, ...]] = {}
+for _key, _component in _core.VEHICLE_COMPONENTS:
+    if _component:
+        COMPONENTS[_component] = (*COMPONENTS.get(_component, ()), _key)
+
+
+def flat(v: Mapping[str, Any]) -> dict[str, Any]:
+    """``v`` with the keys of its component tables (``road_load``, ``engine``,
+    ``transmission``) brought to the top; an ArgumentError names a key in the wrong table
+    and a key given twice."""
+    out = {k: x for k, x in v.items() if k not in COMPONENTS}
+    for component, keys in COMPONENTS.items():
+        table = v.get(component)
+        if table is None:
+            continue
+        if not isinstance(table, Mapping):
+            raise ArgumentError(f"vehicle.{component}: must be a table of {', '.join(keys)} (got {table!r:.40})")
+        for k, x in table.items():
+            if k not in keys:
+                home = next((c for c, ks in COMPONENTS.items() if k in ks), None)
+                where = f"; it belongs in {home}" if home else ""
+                raise ArgumentError(f"vehicle.{component}.{k}: not a key of the {component}{where}; "
+                                    f"its keys: {', '.join(keys)}")
+            if k in out:
+                raise ArgumentError(f"vehicle.{k}: given twice (flat and in {component})")
+            out[k] = x
+    return out
+
+
+def grouped(v: Mapping[str, Any]) -> dict[str, Any]:
+    """The flat vehicle ``v`` with its components' keys in their tables (the form a vehicle
+    file is written in: the vehicle's own keys first, then ``road_load``, ``engine`` and
+    ``transmission``)."""
+    mine = {k for keys in COMPONENTS.values() for k in keys}
+    out: dict[str, Any] = {k: x for k, x in v.items() if k not in mine}
+    for component, keys in COMPONENTS.items():
+        table = {k: v[k] for k in keys if k in v}
+        if table:
+            out[component] = table
+    return out
+
+
 def _check_field(key: str, x: Any) -> None:
     """A vehicle value as given: a real number (not a bool, not NaN), within bounds; a
     coast-down coefficient or the gear spread may be None (not given); n_wheels a whole
@@ -115,6 +160,7 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     if isinstance(v, str):
         return vehicle(v)
     if isinstance(v, Mapping):
+        v = flat(v)
         preset = v.get("preset", "thesis-sedan")
         if not isinstance(preset, str):
             raise ArgumentError(f"vehicle.preset: must be a preset name (got {preset!r:.40})")
@@ -149,8 +195,10 @@ def run_cycles(vehicle: Mapping[str, Any], cycle: Any) -> tuple[Any, str]:
 def load_vehicle(path: str | Path) -> dict[str, Any]:
     """A user vehicle from TOML: ``name``, optionally ``preset`` (the preset it modifies,
     default thesis-sedan), ``duty_cycles`` (the cycles a run uses when none is given), any
-    vehicle keys (see ``rbla-sweep vehicles --keys``) and a ``[calibration]`` table (the
-    record of ``rbla-sweep calibrate``: kept, not used by the model)."""
+    vehicle keys (see ``rbla-sweep vehicles --keys``), flat or in the tables of the
+    components that hold them (``[road_load]``, ``[engine]``, ``[transmission]``), and a
+    ``[calibration]`` table (the record of ``rbla-sweep calibrate``: kept, not used by the
+    model)."""
     raw = read_toml(Path(path))
     d = resolve_vehicle({**raw, "name": raw.get("name", Path(path).stem)})
     _core.thesis_mpg(d, 0.0, 1.0, 0.0)  # validates every key in the core (names the field)

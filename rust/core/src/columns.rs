@@ -194,7 +194,7 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome) -> 
         let per_j = table.launch_margin(net / f64::from(o.n_la_engagements.max(1)));
         let fuel = table.fuel_at(v.mass_kg + d.rbla_mass_kg) - net * per_j;
         let base = table.base;
-        let gallons = fuel / (v.fuel_kwh_per_gal * J_PER_KWH);
+        let gallons = fuel / (v.engine.fuel_kwh_per_gal * J_PER_KWH);
         row.clutch_loss_j = loss_la + half(d.ratio_rb, o.engage_v2_rb);
         row.e_la_net_j = net;
         row.fuel_j = fuel;

@@ -97,7 +97,7 @@ impl CycleContext {
     /// tabulated up to 3 t of RBLA (beyond, linear).
     pub fn physical(vehicle: &Vehicle, cycle: &Cycle) -> CycleContext {
         let steps = cycle.steps();
-        let (per_kg, fixed) = vehicle.road_load(&steps.grade_rad, &steps.vbar_mps);
+        let (per_kg, fixed) = vehicle.road_load_steps(&steps.grade_rad, &steps.vbar_mps);
         CycleContext {
             name: cycle.name.clone(),
             kernel: KernelCycle::with_road_forces(&steps, per_kg, fixed, vehicle.mass_kg),

@@ -47,7 +47,68 @@
 //! litre) are fitted once, on the shipped EPA Test Car List file only, by
 //! `examples/fit_fuel.py`; nothing is fitted per vehicle.
 
-use crate::vehicle::Vehicle;
+/// The engine of a vehicle (a component of [`crate::vehicle::Vehicle`]): its size and
+/// rating, its fuel model (the Willans line, friction and pumping, the cold start), its
+/// fuel and the accessory load it carries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Engine {
+    /// displacement V_d, L; rated power, W, at rated speed, rpm
+    pub displacement_l: f64,
+    pub rated_power_w: f64,
+    pub rated_rpm: f64,
+    /// e, the Willans line's marginal efficiency
+    pub marginal_efficiency: f64,
+    /// p_f0, friction and pumping mean effective pressure at zero speed, Pa, and α, its
+    /// growth with specific power
+    pub friction_mep_pa: f64,
+    pub friction_power_exponent: f64,
+    /// q, the Willans line's loss of efficiency with load, per MPa of p_me
+    pub enrichment_per_mpa: f64,
+    /// J_e, engine and converter inertia, kg·m²
+    pub engine_inertia_kgm2: f64,
+    pub idle_rpm: f64,
+    /// accessory load on the engine while it runs, W
+    pub accessory_w: f64,
+    pub fuel_kwh_per_gal: f64,
+    /// below this speed a decelerating car idles instead of cutting fuel, m/s
+    pub fuel_cut_speed_mps: f64,
+    /// a cold start's extra friction and pumping at the start, over the warm engine's, and
+    /// the warm-up's time constant, s ([`cold_friction`])
+    pub cold_friction_factor: f64,
+    pub warm_up_s: f64,
+}
+
+/// The transmission of a vehicle (a component of [`crate::vehicle::Vehicle`]): the
+/// drivetrain's efficiency, the ratios, the shift rule and the launch device.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Transmission {
+    /// η_dt, wheel work per unit of engine work
+    pub drivetrain_efficiency: f64,
+    /// fixed ratios (0: continuously variable), engine rpm per m/s in top gear, first over
+    /// top gear (NaN: typical for the gear count)
+    pub gears: f64,
+    pub top_gear_rpm_per_mps: f64,
+    pub gear_spread: f64,
+    /// the shift rule: lowest engine speed, rpm, raised by `shift_rpm_per_power` at rated
+    /// power and by `shift_rpm_per_mps2` per m/s² of acceleration
+    pub shift_rpm: f64,
+    pub shift_rpm_per_power: f64,
+    pub shift_rpm_per_mps2: f64,
+    /// engine speed while the torque converter or the clutch slips at launch, rpm
+    pub launch_rpm: f64,
+    /// a torque converter (true), or a friction clutch (manuals and automated manuals)
+    pub converter: bool,
+    /// below this speed a torque converter runs open, at this efficiency
+    pub converter_lockup_mps: f64,
+    pub open_converter_efficiency: f64,
+}
+
+impl Transmission {
+    /// First over top gear: the transmission's own, or typical for its gear count.
+    pub fn spread(&self) -> f64 {
+        if self.gear_spread.is_nan() { default_gear_spread(self.gears) } else { self.gear_spread }
+    }
+}
 
 /// The engine delivers at most this share of the power on the line through rated power
 /// at rated speed; the shift rule keeps that margin (assumed, not fitted).
@@ -85,7 +146,7 @@ macro_rules! calibration {
             $($(#[$doc])* pub $name: f64,)*
         }
 
-        named_fields!(Calibration, CALIBRATION_FIELDS, [$($name),*]);
+        named_fields!(Calibration, CALIBRATION_FIELDS, "calibration", [$($name),*]);
     };
 }
 
@@ -170,6 +231,64 @@ pub const DIESEL: Calibration = Calibration {
     drivetrain_efficiency: 0.9,
 };
 
+/// An engine and its transmission, as the presets and the Test Car List give them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Powertrain {
+    pub displacement_l: f64,
+    pub rated_power_w: f64,
+    pub rated_rpm: f64,
+    /// fixed ratios; 0 for a CVT
+    pub gears: f64,
+    pub top_gear_rpm_per_mps: f64,
+    /// a torque converter (automatics and most CVTs; not manuals or automated manuals)
+    pub converter: bool,
+    /// shifted by the driver (a manual gearbox), not by a controller
+    pub manual: bool,
+}
+
+impl Engine {
+    /// The engine of `pt` under the fuel's calibration `cal`, carrying `accessory_w` and
+    /// burning a fuel of `fuel_kwh_per_gal`.
+    pub fn calibrated(cal: &Calibration, pt: &Powertrain, accessory_w: f64, fuel_kwh_per_gal: f64) -> Self {
+        Engine {
+            displacement_l: pt.displacement_l,
+            rated_power_w: pt.rated_power_w,
+            rated_rpm: pt.rated_rpm,
+            marginal_efficiency: cal.marginal_efficiency,
+            friction_mep_pa: cal.friction_mep_pa,
+            friction_power_exponent: cal.friction_power_exponent,
+            enrichment_per_mpa: cal.enrichment_per_mpa,
+            engine_inertia_kgm2: cal.engine_inertia_kgm2_per_l * pt.displacement_l,
+            idle_rpm: cal.idle_rpm,
+            accessory_w,
+            fuel_kwh_per_gal,
+            fuel_cut_speed_mps: cal.fuel_cut_speed_mps,
+            cold_friction_factor: cal.cold_friction_factor,
+            warm_up_s: cal.warm_up_s,
+        }
+    }
+}
+
+impl Transmission {
+    /// The transmission of `pt` under the fuel's calibration `cal` (its shift rule: a
+    /// driver's for a manual gearbox), with the drivetrain's `drivetrain_efficiency`.
+    pub fn calibrated(cal: &Calibration, pt: &Powertrain, drivetrain_efficiency: f64) -> Self {
+        Transmission {
+            drivetrain_efficiency,
+            gears: pt.gears,
+            top_gear_rpm_per_mps: pt.top_gear_rpm_per_mps,
+            gear_spread: f64::NAN,
+            shift_rpm: if pt.manual { cal.manual_shift_rpm } else { cal.shift_rpm },
+            shift_rpm_per_power: cal.shift_rpm_per_power,
+            shift_rpm_per_mps2: cal.shift_rpm_per_mps2,
+            launch_rpm: cal.launch_rpm,
+            converter: pt.converter,
+            converter_lockup_mps: cal.converter_lockup_mps,
+            open_converter_efficiency: cal.open_converter_efficiency,
+        }
+    }
+}
+
 /// The engine's operating point for one step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {
@@ -181,18 +300,18 @@ pub struct OperatingPoint {
 
 /// Engine speed and launch efficiency at vehicle speed `v_mps`, acceleration `a_mps2`,
 /// wheel power `p_wheel_w` (≥ 0).
-pub fn operating_point(veh: &Vehicle, v_mps: f64, a_mps2: f64, p_wheel_w: f64) -> OperatingPoint {
+pub fn operating_point(engine: &Engine, tr: &Transmission, v_mps: f64, a_mps2: f64, p_wheel_w: f64) -> OperatingPoint {
     let p = p_wheel_w.max(0.0);
-    let load = (p / veh.rated_power_w).min(1.0);
-    let need = (veh.shift_rpm + veh.shift_rpm_per_power * load + veh.shift_rpm_per_mps2 * a_mps2.max(0.0))
-        .max(veh.rated_rpm * p / (POWER_RESERVE * veh.rated_power_w));
-    let top = v_mps * veh.top_gear_rpm_per_mps;
-    let spread = veh.spread();
-    let gear_rpm = if veh.gears < 1.0 {
+    let load = (p / engine.rated_power_w).min(1.0);
+    let need = (tr.shift_rpm + tr.shift_rpm_per_power * load + tr.shift_rpm_per_mps2 * a_mps2.max(0.0))
+        .max(engine.rated_rpm * p / (POWER_RESERVE * engine.rated_power_w));
+    let top = v_mps * tr.top_gear_rpm_per_mps;
+    let spread = tr.spread();
+    let gear_rpm = if tr.gears < 1.0 {
         need.clamp(top, top * spread)
     } else {
         // the highest gear whose engine speed reaches `need`; first gear if none does
-        let n = veh.gears.round() as i32;
+        let n = tr.gears.round() as i32;
         let step = spread.powf(1.0 / (n - 1).max(1) as f64);
         let mut rpm = top;
         let mut g = n;
@@ -202,19 +321,19 @@ pub fn operating_point(veh: &Vehicle, v_mps: f64, a_mps2: f64, p_wheel_w: f64) -
         }
         rpm
     };
-    let rpm = gear_rpm.max(veh.launch_rpm);
+    let rpm = gear_rpm.max(tr.launch_rpm);
     let s = (gear_rpm / rpm).max(1e-6);
-    let launch_efficiency = if veh.converter == 0.0 {
+    let launch_efficiency = if !tr.converter {
         s
     } else {
-        let open = if v_mps < veh.converter_lockup_mps { veh.open_converter_efficiency } else { 1.0 };
+        let open = if v_mps < tr.converter_lockup_mps { tr.open_converter_efficiency } else { 1.0 };
         (s * (2.0 - s)).min(open)
     };
     OperatingPoint { rpm, launch_efficiency }
 }
 
 /// Friction and pumping power of the engine turning at `rpm`, W.
-pub fn friction_w(veh: &Vehicle, rpm: f64) -> f64 {
+pub fn friction_w(veh: &Engine, rpm: f64) -> f64 {
     let vd = veh.displacement_l * 1e-3;
     let k = rpm / 1000.0;
     let factor = (veh.rated_power_w / vd / REFERENCE_SPECIFIC_POWER).powf(veh.friction_power_exponent);
@@ -223,20 +342,20 @@ pub fn friction_w(veh: &Vehicle, rpm: f64) -> f64 {
 
 /// Brake mean effective pressure of a four-stroke engine giving `p_engine_w` at `rpm`,
 /// p_me = P_e / (V_d n / 2) with n in rev/s, MPa.
-fn bmep_mpa(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> f64 {
+fn bmep_mpa(veh: &Engine, p_engine_w: f64, rpm: f64) -> f64 {
     let swept_m3_per_s = veh.displacement_l * 1e-3 * rpm / 120.0;
     p_engine_w / swept_m3_per_s * 1e-6
 }
 
 /// How many times the warm engine's friction and pumping a cold-started engine has `t_s`
 /// after its start, 1 + c e^(−t/τ) (1 on a warm start).
-pub fn cold_friction(veh: &Vehicle, cold_start: bool, t_s: f64) -> f64 {
+pub fn cold_friction(veh: &Engine, cold_start: bool, t_s: f64) -> f64 {
     if cold_start { 1.0 + veh.cold_friction_factor * (-t_s / veh.warm_up_s).exp() } else { 1.0 }
 }
 
 /// Fuel power of the engine giving brake power `p_engine_w` (≥ 0) at `rpm` with `cold`
 /// times its warm friction ([`cold_friction`]), W, and its derivative in the brake power.
-pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64, cold: f64) -> (f64, f64) {
+pub fn fuel_power_w(veh: &Engine, p_engine_w: f64, rpm: f64, cold: f64) -> (f64, f64) {
     let bmep_mpa = bmep_mpa(veh, p_engine_w, rpm);
     let q = veh.enrichment_per_mpa;
     let fuel = (p_engine_w * (1.0 + q * bmep_mpa) + cold * friction_w(veh, rpm)) / veh.marginal_efficiency;
@@ -245,91 +364,11 @@ pub fn fuel_power_w(veh: &Vehicle, p_engine_w: f64, rpm: f64, cold: f64) -> (f64
 
 /// The Willans line's loss at high load, q p_me P_e, W of work (a part of
 /// [`fuel_power_w`]'s numerator, for the bookkeeping).
-pub fn enrichment_w(veh: &Vehicle, p_engine_w: f64, rpm: f64) -> f64 {
+pub fn enrichment_w(veh: &Engine, p_engine_w: f64, rpm: f64) -> f64 {
     veh.enrichment_per_mpa * bmep_mpa(veh, p_engine_w, rpm) * p_engine_w
 }
 
 /// Fuel power at idle with the accessories on and `cold` times the warm friction, W.
-pub fn idle_fuel_w(veh: &Vehicle, cold: f64) -> f64 {
+pub fn idle_fuel_w(veh: &Engine, cold: f64) -> f64 {
     fuel_power_w(veh, veh.accessory_w, veh.idle_rpm, cold).0
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::vehicle::Powertrain;
-
-    #[test]
-    fn the_highest_gear_that_keeps_the_engine_above_the_shift_line() {
-        let v = Vehicle::preset("midsize-sedan").unwrap();
-        // cruising fast: top gear
-        let op = operating_point(&v, 30.0, 0.0, 15e3);
-        assert!((op.rpm - 30.0 * v.top_gear_rpm_per_mps).abs() < 1e-9 && op.launch_efficiency == 1.0);
-        // creeping: the converter slips at launch_rpm, efficiency below 1
-        let op = operating_point(&v, 0.5, 1.0, 2e3);
-        assert_eq!(op.rpm, v.launch_rpm);
-        assert!(op.launch_efficiency > 0.0 && op.launch_efficiency < 1.0);
-        // more power never lowers the engine speed
-        let mut last = 0.0;
-        for p in [0.0, 5e3, 20e3, 50e3, 100e3] {
-            let rpm = operating_point(&v, 15.0, 0.5, p).rpm;
-            assert!(rpm >= last);
-            last = rpm;
-        }
-    }
-
-    #[test]
-    fn a_slipping_clutch_passes_its_torque_and_a_driver_shifts_later() {
-        let automatic = Vehicle::preset("midsize-sedan").unwrap();
-        let mut clutch = automatic.clone();
-        clutch.converter = 0.0;
-        // creeping at a speed ratio s: the converter multiplies torque, the clutch does not
-        let (a, c) = (operating_point(&automatic, 0.5, 1.0, 2e3), operating_point(&clutch, 0.5, 1.0, 2e3));
-        let s = 0.5 * automatic.top_gear_rpm_per_mps * automatic.spread() / automatic.launch_rpm;
-        assert!((c.launch_efficiency - s).abs() < 1e-12 && c.launch_efficiency < a.launch_efficiency, "{c:?} {a:?}");
-        let powertrain = |manual| Powertrain {
-            displacement_l: 2.0, rated_power_w: 100e3, rated_rpm: 6000.0, gears: 6.0, top_gear_rpm_per_mps: 60.0,
-            converter: false, manual,
-        };
-        let manual = automatic.clone().test_car(&GASOLINE, powertrain(true));
-        let automated = automatic.test_car(&GASOLINE, powertrain(false));
-        assert_eq!((manual.shift_rpm, automated.shift_rpm), (GASOLINE.manual_shift_rpm, GASOLINE.shift_rpm));
-        assert!(operating_point(&manual, 12.0, 0.0, 5e3).rpm > operating_point(&automated, 12.0, 0.0, 5e3).rpm);
-    }
-
-    #[test]
-    fn a_cold_engine_starts_with_more_friction_and_warms_up() {
-        let v = Vehicle::preset("midsize-sedan").unwrap();
-        assert_eq!(cold_friction(&v, false, 0.0), 1.0);
-        assert_eq!(cold_friction(&v, true, 0.0), 1.0 + v.cold_friction_factor);
-        let late = cold_friction(&v, true, 10.0 * v.warm_up_s);
-        assert!(late > 1.0 && late - 1.0 < 1e-4 * v.cold_friction_factor);
-        let (warm, slope) = fuel_power_w(&v, 10e3, 1500.0, 1.0);
-        let (cold, cold_slope) = fuel_power_w(&v, 10e3, 1500.0, 2.0);
-        assert!((cold - warm - friction_w(&v, 1500.0) / v.marginal_efficiency).abs() < 1e-9 * cold);
-        assert_eq!(slope, cold_slope); // friction does not change the marginal fuel
-    }
-
-    #[test]
-    fn a_cvt_holds_the_shift_line_inside_its_ratio_span() {
-        let mut v = Vehicle::preset("midsize-sedan").unwrap();
-        v.gears = 0.0;
-        let op = operating_point(&v, 15.0, 0.0, 8e3);
-        let top = 15.0 * v.top_gear_rpm_per_mps;
-        assert!(op.rpm >= top && op.rpm <= top * v.spread());
-    }
-
-    #[test]
-    fn fuel_grows_with_load_and_speed_and_its_slope_is_its_derivative() {
-        let v = Vehicle::preset("midsize-sedan").unwrap();
-        let (f1, d1) = fuel_power_w(&v, 10e3, 1500.0, 1.0);
-        let central = (fuel_power_w(&v, 10e3 + 1.0, 1500.0, 1.0).0 - fuel_power_w(&v, 10e3 - 1.0, 1500.0, 1.0).0) / 2.0;
-        assert!((central - d1).abs() < 1e-9 * d1, "{central} {d1}");
-        assert!(fuel_power_w(&v, 10e3, 2500.0, 1.0).0 > f1 && fuel_power_w(&v, 20e3, 1500.0, 1.0).0 > f1);
-        // brake efficiency below the marginal one, and below 45% anywhere
-        for (p, n) in [(5e3, 1200.0), (30e3, 2000.0), (100e3, 5000.0)] {
-            let eff = p / fuel_power_w(&v, p, n, 1.0).0;
-            assert!(eff < v.marginal_efficiency && eff < 0.45, "{eff}");
-        }
-    }
 }

@@ -49,7 +49,7 @@ pub struct FuelUse {
 
 impl FuelUse {
     pub fn gallons(&self, v: &Vehicle) -> f64 {
-        self.fuel_j / (v.fuel_kwh_per_gal * J_PER_KWH)
+        self.fuel_j / (v.engine.fuel_kwh_per_gal * J_PER_KWH)
     }
     pub fn mpg(&self, v: &Vehicle) -> f64 {
         self.distance_m / M_PER_MILE / self.gallons(v)
@@ -72,48 +72,48 @@ pub struct StepFuel {
 /// The vehicle at total mass `mass_kg` over the cycle's steps: the totals, and each
 /// step's fuel and marginal cost if `per_step` is given.
 pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: Option<&mut Vec<StepFuel>>) -> FuelUse {
-    let (per_kg, fixed) = v.road_load(&steps.grade_rad, &steps.vbar_mps);
+    let (per_kg, fixed) = v.road_load_steps(&steps.grade_rad, &steps.vbar_mps);
     let m_eff = mass_kg + v.n_wheels * v.wheel_inertia_kgm2 / (v.wheel_radius_m * v.wheel_radius_m);
     let rad = std::f64::consts::PI / 30.0;
     // idling, the engine carries the accessories alone
-    let idle_friction_w = friction_w(v, v.idle_rpm);
-    let idle_enrichment_w = enrichment_w(v, v.accessory_w, v.idle_rpm);
+    let idle_friction_w = friction_w(&v.engine, v.engine.idle_rpm);
+    let idle_enrichment_w = enrichment_w(&v.engine, v.engine.accessory_w, v.engine.idle_rpm);
     let mut u = FuelUse::default();
-    let mut w_prev = v.idle_rpm * rad;
+    let mut w_prev = v.engine.idle_rpm * rad;
     let mut t_s = 0.0; // since the engine started, at the step's start
     for i in 0..steps.len() {
         let (dt, vbar, a) = (steps.dt_s[i], steps.vbar_mps[i], steps.accel_mps2[i]);
-        let cold = cold_friction(v, steps.cold_start, t_s);
+        let cold = cold_friction(&v.engine, steps.cold_start, t_s);
         t_s += dt;
         u.distance_m += steps.dx_m[i];
         let work = (m_eff * a + mass_kg * per_kg[i] + fixed[i]) * steps.dx_m[i];
-        let op = operating_point(v, vbar, a, work / dt);
+        let op = operating_point(&v.engine, &v.transmission, vbar, a, work / dt);
         let w = op.rpm * rad;
-        let spin_up = (0.5 * v.engine_inertia_kgm2 * (w * w - w_prev * w_prev)).max(0.0);
+        let spin_up = (0.5 * v.engine.engine_inertia_kgm2 * (w * w - w_prev * w_prev)).max(0.0);
         w_prev = w;
         let mut step = StepFuel { fuel_j: 0.0, wheel_work_j: 0.0, marginal: 0.0 };
         if vbar > 0.0 && work > 0.0 {
-            let drive = work / (v.drivetrain_efficiency * op.launch_efficiency);
-            let p_e = (drive + spin_up) / dt + v.accessory_w;
-            let (fuel_w, slope) = fuel_power_w(v, p_e, op.rpm, cold);
-            let friction = cold * friction_w(v, op.rpm) * dt;
-            step = StepFuel { fuel_j: fuel_w * dt, wheel_work_j: work, marginal: slope / (v.drivetrain_efficiency * op.launch_efficiency) };
+            let drive = work / (v.transmission.drivetrain_efficiency * op.launch_efficiency);
+            let p_e = (drive + spin_up) / dt + v.engine.accessory_w;
+            let (fuel_w, slope) = fuel_power_w(&v.engine, p_e, op.rpm, cold);
+            let friction = cold * friction_w(&v.engine, op.rpm) * dt;
+            step = StepFuel { fuel_j: fuel_w * dt, wheel_work_j: work, marginal: slope / (v.transmission.drivetrain_efficiency * op.launch_efficiency) };
             u.traction_s += dt;
             u.wheel_work_j += work;
             u.engine_work_j += p_e * dt;
-            u.launch_loss_j += drive - work / v.drivetrain_efficiency;
+            u.launch_loss_j += drive - work / v.transmission.drivetrain_efficiency;
             u.inertia_j += spin_up;
-            u.accessory_j += v.accessory_w * dt;
+            u.accessory_j += v.engine.accessory_w * dt;
             u.friction_j += friction;
-            u.enrichment_j += enrichment_w(v, p_e, op.rpm) * dt;
-        } else if vbar > v.fuel_cut_speed_mps {
+            u.enrichment_j += enrichment_w(&v.engine, p_e, op.rpm) * dt;
+        } else if vbar > v.engine.fuel_cut_speed_mps {
             u.cut_s += dt;
         } else {
             // stopped, or rolling too slowly to cut fuel: idling with the accessories on
-            step.fuel_j = idle_fuel_w(v, cold) * dt;
+            step.fuel_j = idle_fuel_w(&v.engine, cold) * dt;
             u.idle_s += dt;
-            u.engine_work_j += v.accessory_w * dt;
-            u.accessory_j += v.accessory_w * dt;
+            u.engine_work_j += v.engine.accessory_w * dt;
+            u.accessory_j += v.engine.accessory_w * dt;
             u.friction_j += cold * idle_friction_w * dt;
             u.enrichment_j += idle_enrichment_w * dt;
         }
@@ -275,10 +275,10 @@ mod tests {
             let v = Vehicle::preset("midsize-sedan").unwrap();
             let u = cycle_fuel(&v, &builtin(name), v.mass_kg);
             // fuel · e = engine work + enrichment + friction; engine work = what it drove
-            let e = v.marginal_efficiency;
+            let e = v.engine.marginal_efficiency;
             let want = (u.engine_work_j + u.enrichment_j + u.friction_j) / e;
             assert!((u.fuel_j - want).abs() <= 1e-9 * u.fuel_j, "{name}");
-            let drove = u.wheel_work_j / v.drivetrain_efficiency + u.launch_loss_j + u.inertia_j + u.accessory_j;
+            let drove = u.wheel_work_j / v.transmission.drivetrain_efficiency + u.launch_loss_j + u.inertia_j + u.accessory_j;
             assert!((u.engine_work_j - drove).abs() <= 1e-9 * u.engine_work_j, "{name}");
             assert!(u.launch_loss_j > 0.0 && u.inertia_j > 0.0 && u.enrichment_j > 0.0 && u.cut_s > 0.0);
             let time: f64 = builtin(name).dt_s.iter().sum();

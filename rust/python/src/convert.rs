@@ -52,7 +52,7 @@ pub fn vehicle(d: &Bound<'_, PyDict>) -> Res<Vehicle> {
         } else {
             item.extract::<f64>().map_err(|_| argument(format!("vehicle.{k}: must be a number")))?
         };
-        v.set_field(k, x);
+        v.set_field(k, x)?;
     }
     v.validate()?;
     Ok(v)

@@ -113,7 +113,7 @@ pub fn test_car<'py>(
         for k in c.keys() {
             let k: String = k.extract().map_err(|_| argument("calibration: keys must be strings"))?;
             let x = get(c, "calibration", &k)?;
-            if !cal.set_field(&k, x) {
+            if !cal.set_field(&k, x)? {
                 return Err(argument(format!("calibration.{k}: unknown; known: {}", CALIBRATION_FIELDS.join(", "))));
             }
         }

@@ -2,8 +2,11 @@
 //! sections 4 and 7); the presets with their sources are in `presets.rs`.
 
 mod presets;
+#[cfg(test)]
+mod powertrain_tests;
 
-use crate::engine::{default_gear_spread, Calibration};
+pub use crate::engine::Powertrain;
+use crate::engine::{Calibration, Engine, Transmission};
 use crate::units::{G_MPS2, KG_PER_LB};
 use crate::error::{check_finite, Error, Result};
 
@@ -13,6 +16,10 @@ pub const GASOLINE_KWH_PER_GAL: f64 = 33.7;
 /// Data Center fuel properties).
 pub const DIESEL_KWH_PER_GAL: f64 = 37.66;
 
+/// A vehicle: what the thesis metric needs of it (its mass, wheels and the thesis' fuel
+/// economy figures) and, for the physical model, its components: the road load, the
+/// engine and the transmission (those of the presets and test cars filled from a fuel's
+/// [`Calibration`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
     pub name: String,
@@ -26,118 +33,75 @@ pub struct Vehicle {
     pub base_mpg: f64,
     /// f, the mass penalty of thesis eq. 5.6, mpg per lb of RBLA
     pub mpg_penalty_per_lb: f64,
-    /// road load F = C_rr m g cos ψ + ½ ρ C_d A v² + m g sin ψ (docs/model.md section 4)
+    pub road_load: RoadLoad,
+    pub engine: Engine,
+    pub transmission: Transmission,
+}
+
+/// The road load F = C_rr m g cos ψ + ½ ρ C_d A v² + m g sin ψ (docs/model.md section 4),
+/// or the coast-down line F = A + B v + C v² at the test mass when given (NaN: not given;
+/// A scales with the mass), used instead of C_rr and C_d A.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoadLoad {
     pub rolling_resistance: f64,
     pub drag_coefficient: f64,
     pub frontal_area_m2: f64,
     pub air_density_kgm3: f64,
-    /// coast-down coefficients F = A + B v + C v² at the test mass, used instead of C_rr and
-    /// C_d A when given (NaN: not given); A scales with the mass
     pub coastdown_a_n: f64,
     pub coastdown_b_n_per_mps: f64,
     pub coastdown_c_n_per_mps2: f64,
-    /// η_dt, wheel work per unit of engine work
-    pub drivetrain_efficiency: f64,
-    /// accessory load on the engine while it runs, W
-    pub accessory_w: f64,
-    /// e, the Willans line's marginal efficiency ([`crate::engine`])
-    pub marginal_efficiency: f64,
-    pub fuel_kwh_per_gal: f64,
-    /// the engine ([`crate::engine`]): displacement V_d, L; rated power, W, at rated speed, rpm
-    pub displacement_l: f64,
-    pub rated_power_w: f64,
-    pub rated_rpm: f64,
-    /// p_f0, friction and pumping mean effective pressure at zero speed, Pa, and α, its
-    /// growth with specific power
-    pub friction_mep_pa: f64,
-    pub friction_power_exponent: f64,
-    /// q, the Willans line's loss of efficiency with load, per MPa of p_me
-    pub enrichment_per_mpa: f64,
-    /// J_e, engine and converter inertia, kg·m²
-    pub engine_inertia_kgm2: f64,
-    pub idle_rpm: f64,
-    /// the transmission: fixed ratios (0: continuously variable), engine rpm per m/s in top
-    /// gear, first over top gear (NaN: typical for the gear count)
-    pub gears: f64,
-    pub top_gear_rpm_per_mps: f64,
-    pub gear_spread: f64,
-    /// the shift rule: lowest engine speed, rpm, raised by `shift_rpm_per_power` at rated
-    /// power and by `shift_rpm_per_mps2` per m/s² of acceleration
-    pub shift_rpm: f64,
-    pub shift_rpm_per_power: f64,
-    pub shift_rpm_per_mps2: f64,
-    /// engine speed while the torque converter or the clutch slips at launch, rpm
-    pub launch_rpm: f64,
-    /// 1 for a torque converter, 0 for a friction clutch (manuals and automated manuals)
-    pub converter: f64,
-    /// below this speed a torque converter runs open, at this efficiency
-    pub converter_lockup_mps: f64,
-    pub open_converter_efficiency: f64,
-    /// below this speed a decelerating car idles instead of cutting fuel, m/s
-    pub fuel_cut_speed_mps: f64,
-    /// a cold start's extra friction and pumping at the start, over the warm engine's, and
-    /// the warm-up's time constant, s ([`crate::engine::cold_friction`])
-    pub cold_friction_factor: f64,
-    pub warm_up_s: f64,
 }
 
-// The numeric fields of a vehicle, as its dicts and TOML files name them.
-named_fields!(Vehicle, VEHICLE_FIELDS, [
-    mass_kg,
-    wheel_radius_m,
-    wheel_inertia_kgm2,
-    n_wheels,
-    base_mpg,
-    mpg_penalty_per_lb,
-    rolling_resistance,
-    drag_coefficient,
-    frontal_area_m2,
-    air_density_kgm3,
-    coastdown_a_n,
-    coastdown_b_n_per_mps,
-    coastdown_c_n_per_mps2,
-    drivetrain_efficiency,
-    accessory_w,
-    marginal_efficiency,
-    fuel_kwh_per_gal,
-    displacement_l,
-    rated_power_w,
-    rated_rpm,
-    friction_mep_pa,
-    friction_power_exponent,
-    enrichment_per_mpa,
-    engine_inertia_kgm2,
-    idle_rpm,
-    gears,
-    top_gear_rpm_per_mps,
-    gear_spread,
-    shift_rpm,
-    shift_rpm_per_power,
-    shift_rpm_per_mps2,
-    launch_rpm,
-    converter,
-    converter_lockup_mps,
-    open_converter_efficiency,
-    fuel_cut_speed_mps,
-    cold_friction_factor,
-    warm_up_s,
+impl RoadLoad {
+    /// Whether the coast-down coefficients replace C_rr and C_d A.
+    pub fn has_coastdown(&self) -> bool {
+        !self.coastdown_a_n.is_nan() || !self.coastdown_b_n_per_mps.is_nan() || !self.coastdown_c_n_per_mps2.is_nan()
+    }
+}
+
+// The numeric fields of a vehicle, as its dicts and TOML files name them: flat, whichever
+// component holds them (a TOML file may also group them by component: rbla_sweep.vehicles).
+named_fields!(Vehicle, VEHICLE_FIELDS, "vehicle", [
+    mass_kg => mass_kg,
+    wheel_radius_m => wheel_radius_m,
+    wheel_inertia_kgm2 => wheel_inertia_kgm2,
+    n_wheels => n_wheels,
+    base_mpg => base_mpg,
+    mpg_penalty_per_lb => mpg_penalty_per_lb,
+    rolling_resistance => road_load.rolling_resistance,
+    drag_coefficient => road_load.drag_coefficient,
+    frontal_area_m2 => road_load.frontal_area_m2,
+    air_density_kgm3 => road_load.air_density_kgm3,
+    coastdown_a_n => road_load.coastdown_a_n,
+    coastdown_b_n_per_mps => road_load.coastdown_b_n_per_mps,
+    coastdown_c_n_per_mps2 => road_load.coastdown_c_n_per_mps2,
+    drivetrain_efficiency => transmission.drivetrain_efficiency,
+    accessory_w => engine.accessory_w,
+    marginal_efficiency => engine.marginal_efficiency,
+    fuel_kwh_per_gal => engine.fuel_kwh_per_gal,
+    displacement_l => engine.displacement_l,
+    rated_power_w => engine.rated_power_w,
+    rated_rpm => engine.rated_rpm,
+    friction_mep_pa => engine.friction_mep_pa,
+    friction_power_exponent => engine.friction_power_exponent,
+    enrichment_per_mpa => engine.enrichment_per_mpa,
+    engine_inertia_kgm2 => engine.engine_inertia_kgm2,
+    idle_rpm => engine.idle_rpm,
+    gears => transmission.gears,
+    top_gear_rpm_per_mps => transmission.top_gear_rpm_per_mps,
+    gear_spread => transmission.gear_spread,
+    shift_rpm => transmission.shift_rpm,
+    shift_rpm_per_power => transmission.shift_rpm_per_power,
+    shift_rpm_per_mps2 => transmission.shift_rpm_per_mps2,
+    launch_rpm => transmission.launch_rpm,
+    converter => transmission.converter,
+    converter_lockup_mps => transmission.converter_lockup_mps,
+    open_converter_efficiency => transmission.open_converter_efficiency,
+    fuel_cut_speed_mps => engine.fuel_cut_speed_mps,
+    cold_friction_factor => engine.cold_friction_factor,
+    warm_up_s => engine.warm_up_s,
 ]);
 
-
-/// An engine and its transmission, as the presets and the Test Car List give them.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Powertrain {
-    pub displacement_l: f64,
-    pub rated_power_w: f64,
-    pub rated_rpm: f64,
-    /// fixed ratios; 0 for a CVT
-    pub gears: f64,
-    pub top_gear_rpm_per_mps: f64,
-    /// a torque converter (automatics and most CVTs; not manuals or automated manuals)
-    pub converter: bool,
-    /// shifted by the driver (a manual gearbox), not by a controller
-    pub manual: bool,
-}
 
 /// The physical range of each vehicle field (checked by [`Vehicle::validate`] after the
 /// fields' own rules): (name, lowest, highest). The presets and the measured cars span
@@ -179,31 +143,14 @@ pub const PHYSICAL_RANGES: [(&str, f64, f64); 32] = [
 
 impl Vehicle {
     /// This vehicle with `engine` calibrated by `cal` (every field of the engine, the
-    /// transmission and the shift rule; the accessory load and η_dt stay the vehicle's).
-    pub fn with_powertrain(mut self, cal: &Calibration, engine: Powertrain) -> Self {
-        self.displacement_l = engine.displacement_l;
-        self.rated_power_w = engine.rated_power_w;
-        self.rated_rpm = engine.rated_rpm;
-        self.gears = engine.gears;
-        self.top_gear_rpm_per_mps = engine.top_gear_rpm_per_mps;
-        self.gear_spread = f64::NAN;
-        self.marginal_efficiency = cal.marginal_efficiency;
-        self.friction_mep_pa = cal.friction_mep_pa;
-        self.friction_power_exponent = cal.friction_power_exponent;
-        self.enrichment_per_mpa = cal.enrichment_per_mpa;
-        self.engine_inertia_kgm2 = cal.engine_inertia_kgm2_per_l * engine.displacement_l;
-        self.idle_rpm = cal.idle_rpm;
-        self.shift_rpm = if engine.manual { cal.manual_shift_rpm } else { cal.shift_rpm };
-        self.shift_rpm_per_power = cal.shift_rpm_per_power;
-        self.shift_rpm_per_mps2 = cal.shift_rpm_per_mps2;
-        self.launch_rpm = cal.launch_rpm;
-        self.converter = if engine.converter { 1.0 } else { 0.0 };
-        self.converter_lockup_mps = cal.converter_lockup_mps;
-        self.open_converter_efficiency = cal.open_converter_efficiency;
-        self.fuel_cut_speed_mps = cal.fuel_cut_speed_mps;
-        self.cold_friction_factor = cal.cold_friction_factor;
-        self.warm_up_s = cal.warm_up_s;
-        self
+    /// transmission and the shift rule; the accessory load, the fuel and η_dt stay the
+    /// vehicle's).
+    pub fn with_powertrain(self, cal: &Calibration, engine: Powertrain) -> Self {
+        Vehicle {
+            engine: Engine::calibrated(cal, &engine, self.engine.accessory_w, self.engine.fuel_kwh_per_gal),
+            transmission: Transmission::calibrated(cal, &engine, self.transmission.drivetrain_efficiency),
+            ..self
+        }
     }
 
     /// A Test Car List car: this vehicle (its test weight and coast-down road load) with
@@ -211,17 +158,10 @@ impl Vehicle {
     /// of `cal` (the test runs with the air conditioning off, and the coast-down already
     /// holds the driveline's spin losses).
     pub fn test_car(self, cal: &Calibration, engine: Powertrain) -> Self {
-        Vehicle { accessory_w: cal.accessory_w, drivetrain_efficiency: cal.drivetrain_efficiency, ..self.with_powertrain(cal, engine) }
-    }
-
-    /// First over top gear: the vehicle's own, or typical for its gear count.
-    pub fn spread(&self) -> f64 {
-        if self.gear_spread.is_nan() { default_gear_spread(self.gears) } else { self.gear_spread }
-    }
-
-    /// Whether the coast-down coefficients replace C_rr and C_d A.
-    pub fn has_coastdown(&self) -> bool {
-        !self.coastdown_a_n.is_nan() || !self.coastdown_b_n_per_mps.is_nan() || !self.coastdown_c_n_per_mps2.is_nan()
+        let mut v = self.with_powertrain(cal, engine);
+        v.engine.accessory_w = cal.accessory_w;
+        v.transmission.drivetrain_efficiency = cal.drivetrain_efficiency;
+        v
     }
 
     pub fn validate(&self) -> Result<()> {
@@ -231,49 +171,46 @@ impl Vehicle {
         check_finite("vehicle.n_wheels", self.n_wheels, true)?;
         check_finite("vehicle.base_mpg", self.base_mpg, true)?;
         check_finite("vehicle.mpg_penalty_per_lb", self.mpg_penalty_per_lb, false)?;
-        check_finite("vehicle.rolling_resistance", self.rolling_resistance, false)?;
-        check_finite("vehicle.drag_coefficient", self.drag_coefficient, false)?;
-        check_finite("vehicle.frontal_area_m2", self.frontal_area_m2, false)?;
-        check_finite("vehicle.air_density_kgm3", self.air_density_kgm3, false)?;
-        check_finite("vehicle.accessory_w", self.accessory_w, false)?;
+        check_finite("vehicle.rolling_resistance", self.road_load.rolling_resistance, false)?;
+        check_finite("vehicle.drag_coefficient", self.road_load.drag_coefficient, false)?;
+        check_finite("vehicle.frontal_area_m2", self.road_load.frontal_area_m2, false)?;
+        check_finite("vehicle.air_density_kgm3", self.road_load.air_density_kgm3, false)?;
+        check_finite("vehicle.accessory_w", self.engine.accessory_w, false)?;
         // (field, strictly positive): finite and > 0, or finite and >= 0
         for (name, x, positive) in [
-            ("displacement_l", self.displacement_l, true),
-            ("rated_power_w", self.rated_power_w, true),
-            ("rated_rpm", self.rated_rpm, true),
-            ("idle_rpm", self.idle_rpm, true),
-            ("top_gear_rpm_per_mps", self.top_gear_rpm_per_mps, true),
-            ("shift_rpm", self.shift_rpm, true),
-            ("launch_rpm", self.launch_rpm, true),
-            ("warm_up_s", self.warm_up_s, true),
-            ("friction_mep_pa", self.friction_mep_pa, false),
-            ("enrichment_per_mpa", self.enrichment_per_mpa, false),
-            ("engine_inertia_kgm2", self.engine_inertia_kgm2, false),
-            ("shift_rpm_per_power", self.shift_rpm_per_power, false),
-            ("shift_rpm_per_mps2", self.shift_rpm_per_mps2, false),
-            ("converter_lockup_mps", self.converter_lockup_mps, false),
-            ("fuel_cut_speed_mps", self.fuel_cut_speed_mps, false),
-            ("cold_friction_factor", self.cold_friction_factor, false),
+            ("displacement_l", self.engine.displacement_l, true),
+            ("rated_power_w", self.engine.rated_power_w, true),
+            ("rated_rpm", self.engine.rated_rpm, true),
+            ("idle_rpm", self.engine.idle_rpm, true),
+            ("top_gear_rpm_per_mps", self.transmission.top_gear_rpm_per_mps, true),
+            ("shift_rpm", self.transmission.shift_rpm, true),
+            ("launch_rpm", self.transmission.launch_rpm, true),
+            ("warm_up_s", self.engine.warm_up_s, true),
+            ("friction_mep_pa", self.engine.friction_mep_pa, false),
+            ("enrichment_per_mpa", self.engine.enrichment_per_mpa, false),
+            ("engine_inertia_kgm2", self.engine.engine_inertia_kgm2, false),
+            ("shift_rpm_per_power", self.transmission.shift_rpm_per_power, false),
+            ("shift_rpm_per_mps2", self.transmission.shift_rpm_per_mps2, false),
+            ("converter_lockup_mps", self.transmission.converter_lockup_mps, false),
+            ("fuel_cut_speed_mps", self.engine.fuel_cut_speed_mps, false),
+            ("cold_friction_factor", self.engine.cold_friction_factor, false),
         ] {
             check_finite(&format!("vehicle.{name}"), x, positive)?;
         }
-        if !self.friction_power_exponent.is_finite() {
-            return Err(Error::arg("vehicle.friction_power_exponent", self.friction_power_exponent, "must be finite"));
+        if !self.engine.friction_power_exponent.is_finite() {
+            return Err(Error::arg("vehicle.friction_power_exponent", self.engine.friction_power_exponent, "must be finite"));
         }
-        if !(self.open_converter_efficiency > 0.0 && self.open_converter_efficiency <= 1.0) {
-            return Err(Error::arg("vehicle.open_converter_efficiency", self.open_converter_efficiency, "must lie in (0, 1]"));
+        if !(self.transmission.open_converter_efficiency > 0.0 && self.transmission.open_converter_efficiency <= 1.0) {
+            return Err(Error::arg("vehicle.open_converter_efficiency", self.transmission.open_converter_efficiency, "must lie in (0, 1]"));
         }
-        if !(self.converter == 0.0 || self.converter == 1.0) {
-            return Err(Error::arg("vehicle.converter", self.converter, "must be 1 (a torque converter) or 0 (a friction clutch)"));
+        if !(self.transmission.gears >= 0.0 && self.transmission.gears <= 20.0 && self.transmission.gears.fract() == 0.0) {
+            return Err(Error::arg("vehicle.gears", self.transmission.gears, "must be a whole number from 0 (continuously variable) to 20"));
         }
-        if !(self.gears >= 0.0 && self.gears <= 20.0 && self.gears.fract() == 0.0) {
-            return Err(Error::arg("vehicle.gears", self.gears, "must be a whole number from 0 (continuously variable) to 20"));
+        if !(self.transmission.gear_spread.is_nan() || (self.transmission.gear_spread >= 1.0 && self.transmission.gear_spread.is_finite())) {
+            return Err(Error::arg("vehicle.gear_spread", self.transmission.gear_spread, "must be >= 1 (first over top gear), or not given"));
         }
-        if !(self.gear_spread.is_nan() || (self.gear_spread >= 1.0 && self.gear_spread.is_finite())) {
-            return Err(Error::arg("vehicle.gear_spread", self.gear_spread, "must be >= 1 (first over top gear), or not given"));
-        }
-        check_finite("vehicle.fuel_kwh_per_gal", self.fuel_kwh_per_gal, true)?;
-        for (name, x) in [("drivetrain_efficiency", self.drivetrain_efficiency), ("marginal_efficiency", self.marginal_efficiency)] {
+        check_finite("vehicle.fuel_kwh_per_gal", self.engine.fuel_kwh_per_gal, true)?;
+        for (name, x) in [("drivetrain_efficiency", self.transmission.drivetrain_efficiency), ("marginal_efficiency", self.engine.marginal_efficiency)] {
             if !(x > 0.0 && x <= 1.0) {
                 return Err(Error::arg(&format!("vehicle.{name}"), x, "must lie in (0, 1]"));
             }
@@ -287,8 +224,8 @@ impl Vehicle {
                 return Err(Error::arg(&format!("vehicle.{name}"), format!("{x:?}"), &format!("must lie in {lo}..{hi}")));
             }
         }
-        if self.has_coastdown() {
-            let (a, b, c) = (self.coastdown_a_n, self.coastdown_b_n_per_mps, self.coastdown_c_n_per_mps2);
+        if self.road_load.has_coastdown() {
+            let (a, b, c) = (self.road_load.coastdown_a_n, self.road_load.coastdown_b_n_per_mps, self.road_load.coastdown_c_n_per_mps2);
             let given: Vec<&str> = [("coastdown_a_n", a), ("coastdown_b_n_per_mps", b), ("coastdown_c_n_per_mps2", c)]
                 .iter()
                 .filter(|(_, x)| !x.is_nan())
@@ -321,17 +258,17 @@ impl Vehicle {
 
     /// Road load per step at total mass m: F_road = m · per_kg + fixed (docs/model.md section 4),
     /// from C_rr and C_d A or from the coast-down line (A scaled by m / m₀, plus grade).
-    pub fn road_load(&self, grade_rad: &[f64], vbar_mps: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        if self.has_coastdown() {
-            let a_per_kg = self.coastdown_a_n / self.mass_kg;
+    pub fn road_load_steps(&self, grade_rad: &[f64], vbar_mps: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        if self.road_load.has_coastdown() {
+            let a_per_kg = self.road_load.coastdown_a_n / self.mass_kg;
             (
                 grade_rad.iter().map(|&psi| a_per_kg + G_MPS2 * psi.sin()).collect(),
-                vbar_mps.iter().map(|&v| self.coastdown_b_n_per_mps * v + self.coastdown_c_n_per_mps2 * v * v).collect(),
+                vbar_mps.iter().map(|&v| self.road_load.coastdown_b_n_per_mps * v + self.road_load.coastdown_c_n_per_mps2 * v * v).collect(),
             )
         } else {
-            let cda = 0.5 * self.air_density_kgm3 * self.drag_coefficient * self.frontal_area_m2;
+            let cda = 0.5 * self.road_load.air_density_kgm3 * self.road_load.drag_coefficient * self.road_load.frontal_area_m2;
             (
-                grade_rad.iter().map(|&psi| G_MPS2 * (self.rolling_resistance * psi.cos() + psi.sin())).collect(),
+                grade_rad.iter().map(|&psi| G_MPS2 * (self.road_load.rolling_resistance * psi.cos() + psi.sin())).collect(),
                 vbar_mps.iter().map(|&v| cda * v * v).collect(),
             )
         }
@@ -354,15 +291,15 @@ mod tests {
     #[test]
     fn coastdown_that_turns_negative_is_refused() {
         let mut v = Vehicle::preset("midsize-sedan").unwrap();
-        v.coastdown_a_n = 100.0;
-        v.coastdown_b_n_per_mps = 1.0;
-        v.coastdown_c_n_per_mps2 = 0.4;
+        v.road_load.coastdown_a_n = 100.0;
+        v.road_load.coastdown_b_n_per_mps = 1.0;
+        v.road_load.coastdown_c_n_per_mps2 = 0.4;
         assert!(v.validate().is_ok());
-        v.coastdown_b_n_per_mps = -20.0; // 400 > 4 · 100 · 0.4 = 160
+        v.road_load.coastdown_b_n_per_mps = -20.0; // 400 > 4 · 100 · 0.4 = 160
         let e = v.validate().unwrap_err().to_string();
         assert!(e.contains("coastdown_b_n_per_mps") && e.contains("negative"), "{e}");
-        v.coastdown_b_n_per_mps = 1.0;
-        v.coastdown_a_n = -5.0;
+        v.road_load.coastdown_b_n_per_mps = 1.0;
+        v.road_load.coastdown_a_n = -5.0;
         assert!(v.validate().is_err());
     }
 
@@ -370,9 +307,17 @@ mod tests {
     fn every_field_round_trips() {
         let mut v = Vehicle::thesis_sedan();
         for (i, f) in VEHICLE_FIELDS.iter().enumerate() {
-            assert!(v.set_field(f, i as f64 + 0.5));
-            assert_eq!(v.field(f), Some(i as f64 + 0.5));
+            let x = if *f == "converter" { (i % 2) as f64 } else { i as f64 + 0.5 };
+            assert!(v.set_field(f, x).unwrap());
+            assert_eq!(v.field(f), Some(x));
         }
-        assert!(!v.set_field("colour", 1.0) && v.field("colour").is_none());
+        assert!(!v.set_field("colour", 1.0).unwrap() && v.field("colour").is_none());
+        assert_eq!(Vehicle::component_of("idle_rpm"), Some("engine"));
+        assert_eq!(Vehicle::component_of("coastdown_a_n"), Some("road_load"));
+        assert_eq!(Vehicle::component_of("mass_kg"), Some(""));
+        assert_eq!(Vehicle::component_of("colour"), None);
+        // a bool takes 1 or 0 only, and says so
+        let e = v.set_field("converter", 0.5).unwrap_err().to_string();
+        assert!(e.contains("vehicle.converter") && e.contains("1 (yes) or 0 (no)"), "{e}");
     }
 }

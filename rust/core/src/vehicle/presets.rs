@@ -1,8 +1,8 @@
 //! The vehicle presets, each with its sources: the thesis' sedan, a measured mid-size sedan,
 //! representative light vehicles of their classes, and heavy vehicles from public data.
 
-use super::{Powertrain, Vehicle, DIESEL_KWH_PER_GAL, GASOLINE_KWH_PER_GAL};
-use crate::engine::{Calibration, DIESEL, GASOLINE};
+use super::{Powertrain, RoadLoad, Vehicle, DIESEL_KWH_PER_GAL, GASOLINE_KWH_PER_GAL};
+use crate::engine::{Calibration, Engine, Transmission, DIESEL, GASOLINE};
 use crate::error::{Error, Result};
 
 impl Vehicle {
@@ -22,40 +22,18 @@ impl Vehicle {
             n_wheels: 4.0,
             base_mpg: 27.4,
             mpg_penalty_per_lb: 0.0029,
-            rolling_resistance: 0.009,
-            drag_coefficient: 0.33,
-            frontal_area_m2: 1.9,
-            air_density_kgm3: 1.2,
-            coastdown_a_n: f64::NAN,
-            coastdown_b_n_per_mps: f64::NAN,
-            coastdown_c_n_per_mps2: f64::NAN,
-            drivetrain_efficiency: 0.85,
-            accessory_w: 500.0,
-            marginal_efficiency: f64::NAN,
-            fuel_kwh_per_gal: GASOLINE_KWH_PER_GAL,
-            displacement_l: f64::NAN,
-            rated_power_w: f64::NAN,
-            rated_rpm: f64::NAN,
-            friction_mep_pa: f64::NAN,
-            friction_power_exponent: f64::NAN,
-            enrichment_per_mpa: f64::NAN,
-            engine_inertia_kgm2: f64::NAN,
-            idle_rpm: f64::NAN,
-            gears: f64::NAN,
-            top_gear_rpm_per_mps: f64::NAN,
-            gear_spread: f64::NAN,
-            shift_rpm: f64::NAN,
-            shift_rpm_per_power: f64::NAN,
-            shift_rpm_per_mps2: f64::NAN,
-            launch_rpm: f64::NAN,
-            converter: f64::NAN,
-            converter_lockup_mps: f64::NAN,
-            open_converter_efficiency: f64::NAN,
-            fuel_cut_speed_mps: f64::NAN,
-            cold_friction_factor: f64::NAN,
-            warm_up_s: f64::NAN,
+            road_load: RoadLoad {
+                rolling_resistance: 0.009,
+                drag_coefficient: 0.33,
+                frontal_area_m2: 1.9,
+                air_density_kgm3: 1.2,
+                coastdown_a_n: f64::NAN,
+                coastdown_b_n_per_mps: f64::NAN,
+                coastdown_c_n_per_mps2: f64::NAN,
+            },
+            engine: Engine::calibrated(&GASOLINE, &engine, 500.0, GASOLINE_KWH_PER_GAL),
+            transmission: Transmission::calibrated(&GASOLINE, &engine, 0.85),
         }
-        .with_powertrain(&GASOLINE, engine)
     }
 
     /// A road vehicle from its road load and powertrain; thesis-metric fields are those of
@@ -70,6 +48,7 @@ impl Vehicle {
         (cal, engine, fuel_kwh_per_gal): (&Calibration, Powertrain, f64),
         base_mpg: f64,
     ) -> Self {
+        let base = Vehicle::thesis_sedan();
         Vehicle {
             name: name.into(),
             mass_kg,
@@ -77,15 +56,11 @@ impl Vehicle {
             wheel_inertia_kgm2,
             n_wheels,
             base_mpg,
-            rolling_resistance,
-            drag_coefficient,
-            frontal_area_m2,
-            drivetrain_efficiency,
-            accessory_w,
-            fuel_kwh_per_gal,
-            ..Vehicle::thesis_sedan()
+            road_load: RoadLoad { rolling_resistance, drag_coefficient, frontal_area_m2, ..base.road_load },
+            engine: Engine::calibrated(cal, &engine, accessory_w, fuel_kwh_per_gal),
+            transmission: Transmission::calibrated(cal, &engine, drivetrain_efficiency),
+            ..base
         }
-        .with_powertrain(cal, engine)
     }
 
     /// The presets. `midsize-sedan` is the public FASTSim 2012 Ford Fusion (1644 kg test

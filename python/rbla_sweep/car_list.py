@@ -24,7 +24,7 @@ import polars as pl
 from . import _core
 from ._core import ArgumentError
 from .cycles import Cycle
-from .values import user_file
+from .inputs import user_file
 
 __all__ = ["test_cars", "test_car_vehicle", "test_car_errors", "error_table", "error_text", "resolve_test_car", "test_car_row",
            "TRANSMISSIONS", "MEASURED"]

@@ -16,7 +16,7 @@ import polars as pl
 
 from . import _core
 from ._core import CycleError
-from .values import read_user_text
+from .inputs import read_user_text
 
 __all__ = ["Cycle", "cycles", "cycle_table", "KINDS"]
 

@@ -16,7 +16,7 @@ from .columns import frame
 from .cycles import Cycle
 from .problem import Problem, problem_of
 from .space import core_design, materials_for
-from .values import real
+from .inputs import real
 
 __all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIGN", "design_parameters", "evaluate_design"]
 

@@ -35,8 +35,8 @@ from .optimize import _evals, optimize
 from .problem import Problem, problem
 from .space import Dimension
 from .sweep import resolve_objectives
-from .values import out_folder, progress_callback, user_file
-from .values import seed as check_seed
+from .inputs import out_folder, progress_callback, user_file
+from .inputs import seed as check_seed
 from .vehicles import DUTY_CYCLES, baseline, resolve_vehicle, vehicles
 
 __all__ = ["fleet", "FleetResult", "Member", "members", "search_front", "FLEETS"]

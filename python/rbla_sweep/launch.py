@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from . import _core
-from .values import real, whole
+from .inputs import real, whole
 
 __all__ = ["pure_launch", "integrate_launch"]
 

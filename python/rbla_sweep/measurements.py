@@ -23,7 +23,7 @@ from . import _core
 from ._core import ArgumentError
 from .car_list import measured_cycle
 from .cycles import Cycle
-from .values import read_user_text
+from .inputs import read_user_text
 
 __all__ = ["Measurement", "read_trace", "parse_columns", "shipped_trace", "figure_cycle", "figure_measurements",
            "FIGURES", "ROLES", "TRACES", "TRACE_CAR", "CURVE_WEIGHT", "WINDOW_S", "GASOLINE_G_PER_CM3"]

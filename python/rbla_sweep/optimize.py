@@ -33,7 +33,7 @@ from .cycles import Cycle
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
-from .archive import RunningFront, hypervolume
+from .running_front import RunningFront, hypervolume
 from .bounds import bounds_report, edges_of_spaces
 from .io import RunLock, file_metadata, publish, take_folder, temporary, write_parquet
 from .polish import polish
@@ -43,8 +43,8 @@ from .start import kept_feasible, start_front
 from .subspace import Evaluate, Subspace, minimise
 from .sweep import resolve_objectives, sample
 from .tally import pareto_mask
-from .values import out_folder, progress_callback
-from .values import seed as check_seed
+from .inputs import out_folder, progress_callback
+from .inputs import seed as check_seed
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
 

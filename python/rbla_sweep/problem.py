@@ -21,7 +21,7 @@ from .cycles import Cycle, resolve_cycles
 from .simulate import POLICIES
 from .sizing import check_space, space_limits, type_spaces
 from .space import Dimension
-from .values import safety_factor as check_safety
+from .inputs import safety_factor as check_safety
 from .vehicles import baseline, resolve_vehicle, run_cycles
 
 __all__ = ["Problem", "problem", "problem_of", "MODELS", "STRESS_MODELS", "PROBLEM_KEYS"]

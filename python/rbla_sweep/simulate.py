@@ -10,7 +10,7 @@ import polars as pl
 
 from . import _core
 from ._core import ArgumentError
-from .values import real
+from .inputs import real
 from .cycles import Cycle, resolve
 
 __all__ = ["simulate_mechanism", "trace_mechanism", "POLICIES", "MECHANISM"]

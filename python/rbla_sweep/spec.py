@@ -27,7 +27,7 @@ from typing import Any
 
 from ._core import ArgumentError
 from .space import DEFAULT_SPACE, Dimension, parse_param
-from .values import read_user_text
+from .inputs import read_user_text
 
 if sys.version_info >= (3, 11):
     import tomllib

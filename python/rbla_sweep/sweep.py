@@ -22,8 +22,8 @@ from .problem import MODELS, Problem, problem_of
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
 from .chunks import kept_chunks
 from .tally import Tally
-from .values import out_folder, progress_callback
-from .values import seed as check_seed
+from .inputs import out_folder, progress_callback
+from .inputs import seed as check_seed
 from .writer import RunWriter
 
 __all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]

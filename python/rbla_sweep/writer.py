@@ -91,7 +91,10 @@ class RunWriter:
         self.lock = take_folder(out)  # the folder is this run's until it finishes or fails
         try:
             designs = out / ROWS
-            if designs.is_dir() and any(not p.match(PARTS[ROWS]) for p in designs.iterdir()):
+            # this run's parts replace the folder's: nothing else may be in it (a run's hidden
+            # temporaries aside: a Dask worker's, which the next Dask run clears)
+            if rows and designs.is_dir() and any(not p.match(PARTS[ROWS]) and not p.name.startswith(".")
+                                                 for p in designs.iterdir()):
                 raise ArgumentError(f"out: {str(designs)!r} holds files that are not a run's parts; "
                                     "move them or choose another folder")
             self.staging = temporary(out / ROWS.rstrip("/"))  # .designs.tmp-PID
@@ -118,6 +121,11 @@ class RunWriter:
             designs = self.out / ROWS
             if designs.is_dir():  # an earlier run's parts: this run's replace them
                 clear_parts(self.out, ROWS)
+                for p in designs.iterdir():  # and what its workers left
+                    if p.is_dir() and not p.is_symlink():
+                        shutil.rmtree(p)
+                    else:
+                        p.unlink()
             os.replace(self.staging, designs)
         faults.point("publish")
         os.replace(self.tmp_pareto, self.out / "pareto.parquet")

@@ -106,6 +106,18 @@ def test_the_rows_read_as_one_table_in_polars_pyarrow_and_duckdb(tmp_path):
     assert rs.read_metadata(tmp_path / "designs")["grid"]["designs"] == want.height
 
 
+def test_the_rows_files_of_a_folder_in_either_layout(tmp_path):
+    from rbla_sweep.io import rows_files
+
+    assert rows_files(tmp_path) == []
+    (tmp_path / "designs").mkdir()
+    for name in ("part-0000000131072.parquet", "part-0000000000000.parquet", ".part-0000000262144.parquet.tmp-1"):
+        (tmp_path / "designs" / name).write_bytes(b"")
+    assert [p.name for p in rows_files(tmp_path)] == ["part-0000000000000.parquet", "part-0000000131072.parquet"]
+    (tmp_path / "designs.parquet").write_bytes(b"")  # a run by a version before the parts
+    assert rows_files(tmp_path) == [tmp_path / "designs.parquet"]
+
+
 def test_chunk_size_does_not_change_results():
     a = rs.grid(5000, chunk_size=1 << 17)
     b = rs.grid(5000, chunk_size=777)

@@ -8,7 +8,6 @@ from . import __version__, _core, defaults
 from ._core import ArgumentError, RblaError
 from .commands import cmd_calibrate, cmd_fleet, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
 from .console import printable
-from .cycles import cycles
 from .design import THESIS_DESIGN, evaluate_design
 from .problem import MODELS, STRESS_MODELS
 from .space import SPRING_TYPES

@@ -284,15 +284,12 @@ def read_metadata(path: str | Path, entry: str | None = None) -> dict[str, Any]:
 COMPRESSION = "snappy"
 
 
-def file_metadata(metadata: Mapping[str, Any], summary: Mapping[str, Any] | None = None,
-                  **more: Any) -> dict[str, str]:
-    """A run file's key-value metadata: the run's ``metadata`` (``rbla_sweep``), its
-    ``summary`` when known (``rbla_sweep_summary``) and any ``more`` (``rbla_sweep_<key>``),
-    each as JSON text."""
+def file_metadata(metadata: Mapping[str, Any], summary: Mapping[str, Any] | None = None) -> dict[str, str]:
+    """A run file's key-value metadata: the run's ``metadata`` (``rbla_sweep``) and its
+    ``summary`` when known (``rbla_sweep_summary``), each as JSON text."""
     out = {"rbla_sweep": json.dumps(metadata, default=str)}
     if summary is not None:
         out["rbla_sweep_summary"] = json.dumps(summary, default=str)
-    out.update({f"rbla_sweep_{k}": json.dumps(v, default=str) for k, v in more.items()})
     return out
 
 
@@ -301,8 +298,9 @@ def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], req
     (the columns encoded in parallel: a 1e6-row grid's rows in 0.19 s against pyarrow's
     0.44 s, one thread, measured 2026-12-21), under its :func:`documented` schema (each
     column's unit and meaning, the ``required`` columns not nullable: a null there is refused,
-    not written) with the file ``metadata`` (:func:`file_metadata`) in both the Parquet
-    key-value metadata and the Arrow schema. The caller gives ``path`` a temporary name
+    not written) with the file ``metadata`` (:func:`file_metadata`) as its key-value
+    metadata (:func:`read_metadata`; the Arrow schema carries it too, but polars drops it
+    from a table with struct columns). The caller gives ``path`` a temporary name
     (:func:`atomic`); an OSError names ``path``."""
     schema = documented(df.head(0).to_arrow().schema.with_metadata(dict(metadata)), required)
     try:

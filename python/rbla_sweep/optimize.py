@@ -13,7 +13,6 @@ share of that front (80%) and evenly (20%)."""
 from __future__ import annotations
 
 import errno
-import json
 import os
 import time
 from collections.abc import Callable, Sequence
@@ -24,7 +23,6 @@ from typing import Any
 
 import numpy as np
 import polars as pl
-import pyarrow.parquet as pq
 
 from . import _core, faults
 from ._core import ArgumentError

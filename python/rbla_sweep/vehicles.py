@@ -117,8 +117,7 @@ def flat(v: Mapping[str, Any]) -> dict[str, Any]:
 
 def grouped(v: Mapping[str, Any]) -> dict[str, Any]:
     """The flat vehicle ``v`` with its components' keys in their tables (the form a vehicle
-    file is written in: the vehicle's own keys first, then ``road_load``, ``engine`` and
-    ``transmission``)."""
+    file is written in: the vehicle's own keys first, then a table per component)."""
     mine = {k for keys in COMPONENTS.values() for k in keys}
     out: dict[str, Any] = {k: x for k, x in v.items() if k not in mine}
     for component, keys in COMPONENTS.items():

@@ -19,7 +19,7 @@ import polars as pl
 
 from . import faults
 from ._core import ArgumentError
-from .io import PARTS, atomic, clear_parts, file_metadata, publish, take_folder, temporary, write_parquet
+from .io import PARTS, atomic, clear_parts, file_metadata, publish, remove_stale, take_folder, temporary, write_parquet
 
 __all__ = ["RunWriter", "Parts", "part_name", "part_start", "ROWS"]
 
@@ -90,6 +90,7 @@ class RunWriter:
         self.out, self.required, self.rows = out, required, rows
         self.lock = take_folder(out)  # the folder is this run's until it finishes or fails
         try:
+            remove_stale(out / ROWS)  # what runs killed with kill -9 left among the parts
             designs = out / ROWS
             # this run's parts replace the folder's: nothing else may be in it (a run's hidden
             # temporaries aside: a Dask worker's, which the next Dask run clears)

@@ -311,7 +311,8 @@ def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(mode
     assert 0 < ok.sum() < total
     for k in _core.DESIGN_COLUMNS + ["design_id", "violations", "spring_type", "theta_limit"]:
         np.testing.assert_array_equal(some[k], every[k], err_msg=k)
-    for a, b in [*zip(every["cycles"], some["cycles"]), (every["run"], some["run"])]:
+    assert {"e_la_j", "e_la_j_udds", "e_la_j_hwfet", "n_la_engagements_hwfet"} <= every["outcomes"].keys()
+    for a, b in [(every["outcomes"], some["outcomes"]), (every["run"], some["run"])]:
         assert a.keys() == b.keys() and a
         for k in a:
             np.testing.assert_array_equal(b[k][ok], a[k][ok], err_msg=k)

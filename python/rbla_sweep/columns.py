@@ -103,20 +103,17 @@ def _violation_names(bits: int) -> str:
 
 
 def outcome_names(cycles: list[str]) -> list[str]:
-    """The outcome columns of a run over ``cycles``: the first cycle's under their own
-    names; with several cycles each cycle's with a ``_<cycle>`` suffix as well, then the
-    run's (the core's run columns: EPA combined when UDDS and HWFET both run, ``_worst``)."""
-    names = list(OUTCOME_COLUMNS)
-    if len(cycles) > 1:
-        names += [f"{c}_{cyc}" for cyc in cycles for c in OUTCOME_COLUMNS]
-    return names + list(_core.run_columns(cycles))
+    """The outcome columns of a run over ``cycles``, as the core names them: the first
+    cycle's under their own names; with several cycles each cycle's with a ``_<cycle>``
+    suffix as well, then the run's (EPA combined when UDDS and HWFET both run, ``_worst``)."""
+    names = _core.table_columns(cycles)
+    return names[names.index("theta_limit") + 1:-1]
 
 
 def check_cycle_names(cycles: list[str]) -> None:
     """Refuses cycle names that would name two columns alike (issue 31, case 15): with udds
     and a file gain_pct.csv, the second cycle's ``mpg`` column would be ``mpg_gain_pct``."""
-    names = ["design_id", "spring_type", "feasible", "violations", "material", "n_springs", *DESIGN_COLUMNS,
-             "theta_limit", *outcome_names(cycles), "violation_bits"]
+    names = _core.table_columns(cycles)
     seen: set[str] = set()
     for n in names:
         if n in seen:
@@ -130,17 +127,9 @@ def frame(raw: dict[str, Any], cycles: list[str], model: str, columns: Collectio
     ``columns``, only those of its columns (in the table's order), each exactly as in the
     whole table."""
     raw = dict(raw)
-    per_cycle = raw.pop("cycles")
-    run = raw.pop("run")
-    viol = raw.pop("violations")
-    outcomes: dict[str, np.ndarray] = dict(per_cycle[0])
-    if len(cycles) > 1:
-        for cyc, cols in zip(cycles, per_cycle):
-            outcomes.update({f"{k}_{cyc}": v for k, v in cols.items()})
-    outcomes.update(run)
-    arrays = {**raw, **outcomes}
-    order = ["design_id", "spring_type", "feasible", "violations", "material", "n_springs", *DESIGN_COLUMNS,
-             "theta_limit", *outcome_names(cycles), "violation_bits"]
+    outcomes, run, viol = raw.pop("outcomes"), raw.pop("run"), raw.pop("violations")
+    arrays = {**raw, **outcomes, **run}
+    order = _core.table_columns(cycles)  # the table's columns in order, named by the core
     if columns is not None:
         order = [c for c in order if c in columns]
     derived = {"feasible": lambda: pl.Series("feasible", viol == 0),
@@ -187,8 +176,8 @@ def empty_raw(cycles: list[str]) -> dict[str, Any]:
     raw: dict[str, Any] = {k: np.zeros(0) for k in DESIGN_COLUMNS}
     raw.update(design_id=np.zeros(0, np.int64), spring_type=np.zeros(0, np.uint8), material=np.zeros(0, np.uint8),
                n_springs=np.zeros(0, np.uint32), theta_limit=np.zeros(0, np.uint8), violations=np.zeros(0, np.uint32))
-    one = {k: np.zeros(0) for k in _core.CYCLE_COLUMNS}
-    one.update(n_rb_engagements=np.zeros(0, np.uint32), n_la_engagements=np.zeros(0, np.uint32))
-    raw["cycles"] = [dict(one) for _ in cycles]
-    raw["run"] = {k: np.zeros(0) for k in _core.run_columns(cycles)}
+    run = set(_core.run_columns(cycles))
+    raw["outcomes"] = {k: np.zeros(0, np.uint32) if k.startswith(("n_rb_engagements", "n_la_engagements")) else np.zeros(0)
+                       for k in outcome_names(cycles) if k not in run}
+    raw["run"] = {k: np.zeros(0) for k in run}
     return raw

@@ -136,7 +136,7 @@ def optimize(
         if not subs:
             raise ArgumentError("params: every dimension is fixed; there is nothing to search")
         pops, generations, reserve = _plan(subs, front0, total, used, len(objs))
-        evaluate = Evaluate(context, objs, names)
+        evaluate = Evaluate(context, objs)
         algos = [algorithm_for(algorithm, s, pops[i], _starts(s, front0, kept0, pops[i]), len(objs), seed + 7919 * i)
                  for i, s in enumerate(subs)]
         f0 = minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))

@@ -98,16 +98,11 @@ class Subspace:
         return df.filter(pl.col("spring_type") == self.spring_type, pl.col("material").is_in(list(self.materials)))
 
 
-def column(raw: dict[str, Any], name: str, cycles: list[str]) -> np.ndarray:
+def column(raw: dict[str, Any], name: str) -> np.ndarray:
     """An objective's values from a raw chunk, without building the table."""
-    if name in raw["run"]:
-        return raw["run"][name]
-    if name in raw["cycles"][0]:
-        return raw["cycles"][0][name]
-    for i, cyc in enumerate(cycles):
-        base = name.removesuffix(f"_{cyc}")
-        if base != name and base in raw["cycles"][i]:
-            return raw["cycles"][i][base]
+    for part in ("run", "outcomes"):
+        if name in raw[part]:
+            return raw[part][name]
     return raw[name]
 
 
@@ -126,8 +121,8 @@ def constraints(margins: np.ndarray) -> np.ndarray:
 class Evaluate:
     """One batch of designs of several sub-spaces through the core: objectives, margins."""
 
-    def __init__(self, context: _core.SweepContext, objs: list[tuple[str, str]], cycles: list[str]) -> None:
-        self.context, self.objs, self.cycles = context, objs, cycles
+    def __init__(self, context: _core.SweepContext, objs: list[tuple[str, str]]) -> None:
+        self.context, self.objs = context, objs
         self.feasible = 0  # feasible designs evaluated so far
 
     def __call__(self, batches: list[tuple[Subspace, np.ndarray]]) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
@@ -137,7 +132,7 @@ class Evaluate:
         parts = [(t, np.ascontiguousarray(np.vstack(r))) for t, r in by_type.items()]
         # the objectives, checks and margins only (the front's rows are evaluated whole later)
         raw = _core.designs_chunk(parts, self.context, margins=True, columns=[c for c, _ in self.objs])
-        values = np.column_stack([column(raw, c, self.cycles) for c, _ in self.objs])
+        values = np.column_stack([column(raw, c) for c, _ in self.objs])
         feasible = raw["violations"] == 0
         self.feasible += int(feasible.sum())
         feasible &= eligible(values, self.objs)  # what may make a front

@@ -311,6 +311,44 @@ pub fn run_columns(names: &[&str]) -> Vec<&'static Column<RunValue>> {
     RUN_COLUMNS.iter().filter(|c| combined || !c.name.ends_with("_combined")).collect()
 }
 
+/// The engagement counts, a cycle's whole-number outcomes (after its [`CYCLE_COLUMNS`]).
+pub const ENGAGEMENT_COLUMNS: [&str; 2] = ["n_rb_engagements", "n_la_engagements"];
+
+/// A cycle column's name in the table of a run over several cycles: `NAME_CYCLE` (the
+/// first cycle's also under its own name). The naming rule, here once.
+pub fn cycle_column(name: &str, cycle: &str) -> String {
+    format!("{name}_{cycle}")
+}
+
+/// The per-cycle outcome columns of a run over cycles named `names`, in the table's order:
+/// (the name in the table, the cycle's index, the column's own name). The first cycle's
+/// under their own names; with several cycles, then every cycle's by [`cycle_column`].
+pub fn cycle_outcomes(names: &[&str]) -> Vec<(String, usize, &'static str)> {
+    let own = || CYCLE_COLUMNS.iter().map(|c| c.name).chain(ENGAGEMENT_COLUMNS);
+    let mut out: Vec<_> = own().map(|c| (c.to_string(), 0, c)).collect();
+    if names.len() > 1 {
+        for (k, cycle) in names.iter().enumerate() {
+            out.extend(own().map(|c| (cycle_column(c, cycle), k, c)));
+        }
+    }
+    out
+}
+
+/// Every column of the table of a run over cycles named `names`, in its order: who the
+/// design is and whether it passes, its parameters and figures, what sets θmax, its
+/// outcomes on each cycle, the run's, and the failing checks' bits.
+pub fn table_columns(names: &[&str]) -> Vec<String> {
+    let head = ["design_id", "spring_type", "feasible", "violations", "material", "n_springs"];
+    head.iter()
+        .map(|c| c.to_string())
+        .chain(DESIGN_COLUMNS.iter().map(|c| c.name.to_string()))
+        .chain(["theta_limit".to_string()])
+        .chain(cycle_outcomes(names).into_iter().map(|(name, _, _)| name))
+        .chain(run_columns(names).iter().map(|c| c.name.to_string()))
+        .chain(["violation_bits".to_string()])
+        .collect()
+}
+
 /// A column that is not a computed float: its name, unit and meaning.
 pub struct Doc {
     pub name: &'static str,
@@ -355,6 +393,18 @@ mod tests {
         names.dedup();
         assert_eq!(names.len(), n, "a column name twice");
         assert!(DESIGN_COLUMNS.iter().all(|c| !c.meaning.is_empty() && !c.unit.is_empty()));
+    }
+
+    #[test]
+    fn the_table_names_each_cycles_columns_once() {
+        let one = table_columns(&["udds"]);
+        assert!(one.contains(&"e_la_j".to_string()) && !one.iter().any(|c| c.ends_with("_udds")));
+        let two = table_columns(&["udds", "hwfet"]);
+        for c in ["e_la_j", "e_la_j_udds", "e_la_j_hwfet", "n_la_engagements_hwfet", "fuel_saved_pct_combined"] {
+            assert_eq!(two.iter().filter(|x| *x == c).count(), 1, "{c}");
+        }
+        assert_eq!((two.first().unwrap().as_str(), two.last().unwrap().as_str()), ("design_id", "violation_bits"));
+        assert!(cycle_outcomes(&["udds", "hwfet"]).iter().any(|(n, k, c)| n == "gain_hwfet" && *k == 1 && *c == "gain"));
     }
 
     #[test]

@@ -81,6 +81,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::designs_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::grid_size, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::table_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::column_table, m)?)?;
     m.add_function(wrap_pyfunction!(search::crowding, m)?)?;
     m.add_function(wrap_pyfunction!(search::fronts, m)?)?;

@@ -1,12 +1,17 @@
 //! Sweeps: the context built once per run (a Python object the chunks reuse), chunks of a
 //! grid, a sample or an explicit list of designs as dicts of arrays, and the column table.
 
+use std::collections::HashMap;
+
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
 use rbla_core::context::SweepContext;
-use rbla_core::columns::{run_columns as core_run_columns, CODE_COLUMNS, CYCLE_COLUMNS, DESIGN_COLUMNS, FATIGUE_COLUMNS, RUN_COLUMNS};
+use rbla_core::columns::{
+    cycle_outcomes, run_columns as core_run_columns, table_columns as core_table_columns, CODE_COLUMNS, CYCLE_COLUMNS,
+    DESIGN_COLUMNS, ENGAGEMENT_COLUMNS, FATIGUE_COLUMNS, RUN_COLUMNS,
+};
 use rbla_core::options::Model;
 use rbla_core::sample;
 use rbla_core::space::{Grid, Points, Space, Typed};
@@ -98,18 +103,27 @@ fn chunk_dict<'py, S: Space>(
         d.set_item(c.name, col.into_pyarray(py))?;
     }
     d.set_item("violations", chunk.violations.into_pyarray(py))?;
-    // per cycle, in the context's order: a dict of CYCLE_COLUMNS and the engagements
-    let per_cycle = PyList::empty(py);
+    // every cycle's outcomes under their names in the table (the first cycle's array under
+    // both of its names, one array)
+    let mut arrays: Vec<HashMap<&str, Bound<'py, PyAny>>> = Vec::new();
     for (cols, (n_rb, n_la)) in chunk.outcomes.into_iter().zip(chunk.engagements) {
-        let c = PyDict::new(py);
-        for (column, col) in CYCLE_COLUMNS.iter().zip(cols).filter(|(_, col)| filled(col)) {
-            c.set_item(column.name, col.into_pyarray(py))?;
-        }
-        c.set_item("n_rb_engagements", n_rb.into_pyarray(py))?;
-        c.set_item("n_la_engagements", n_la.into_pyarray(py))?;
-        per_cycle.append(c)?;
+        let mut c: HashMap<&str, Bound<'py, PyAny>> = CYCLE_COLUMNS
+            .iter()
+            .zip(cols)
+            .filter(|(_, col)| filled(col))
+            .map(|(column, col)| (column.name, col.into_pyarray(py).into_any()))
+            .collect();
+        c.insert(ENGAGEMENT_COLUMNS[0], n_rb.into_pyarray(py).into_any());
+        c.insert(ENGAGEMENT_COLUMNS[1], n_la.into_pyarray(py).into_any());
+        arrays.push(c);
     }
-    d.set_item("cycles", per_cycle)?;
+    let outcomes = PyDict::new(py);
+    for (name, k, column) in cycle_outcomes(&ctx.0.cycle_names()) {
+        if let Some(a) = arrays.get(k).and_then(|c| c.get(column)) {
+            outcomes.set_item(name, a)?;
+        }
+    }
+    d.set_item("outcomes", outcomes)?;
     let run = PyDict::new(py);
     for (c, col) in core_run_columns(&ctx.0.cycle_names()).into_iter().zip(chunk.run).filter(|(_, col)| filled(col)) {
         run.set_item(c.name, col.into_pyarray(py))?;
@@ -227,6 +241,13 @@ pub fn grid_size(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Vec<u64>> {
 pub fn run_columns(cycles: Vec<String>) -> Vec<&'static str> {
     let names: Vec<&str> = cycles.iter().map(String::as_str).collect();
     core_run_columns(&names).iter().map(|c| c.name).collect()
+}
+
+/// Every column of the table of a run over the cycles named, in its order.
+#[pyfunction]
+pub fn table_columns(cycles: Vec<String>) -> Vec<String> {
+    let names: Vec<&str> = cycles.iter().map(String::as_str).collect();
+    core_table_columns(&names)
 }
 
 /// Every output column the core defines, as dicts of name, unit, meaning, kind ("code",

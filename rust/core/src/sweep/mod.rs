@@ -10,7 +10,7 @@ mod designs;
 
 use rayon::prelude::*;
 
-use crate::columns::{run_columns, CYCLE_COLUMNS, DESIGN_COLUMNS};
+use crate::columns::{cycle_column, run_columns, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::context::SweepContext;
 use crate::design::Design;
 use crate::error::{Cancel, Error, Result};
@@ -140,7 +140,7 @@ impl Wanted {
                 .iter()
                 .enumerate()
                 .map(|(k, cyc)| {
-                    CYCLE_COLUMNS.iter().map(|c| (k == 0 && named(c.name)) || named(&format!("{}_{cyc}", c.name))).collect()
+                    CYCLE_COLUMNS.iter().map(|c| (k == 0 && named(c.name)) || named(&cycle_column(c.name, cyc))).collect()
                 })
                 .collect(),
             run: run_columns(&cycles).iter().map(|c| named(c.name)).collect(),

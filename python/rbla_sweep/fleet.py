@@ -268,9 +268,14 @@ def _front_path(out: Path, m: Member) -> Path:
 
 
 def search_front(vehicle: dict[str, Any], search: tuple[Any, ...]) -> pl.DataFrame:
-    """One vehicle's front: its problem built again (where a Dask task runs) and searched."""
-    total, seed, params, objectives, kw = search
-    p = problem(vehicle=vehicle, **kw)
+    """One vehicle's front where a Dask task runs: its problem built again and searched."""
+    return _front(problem(vehicle=vehicle, **search[-1]), search)
+
+
+def _front(p: Problem, search: tuple[Any, ...]) -> pl.DataFrame:
+    """The front of the search ``search`` (evaluations, seed, params, objectives, the
+    problem's keywords) of problem ``p``."""
+    total, seed, params, objectives, _ = search
     return optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False).pareto
 
 
@@ -284,7 +289,7 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
         # designs are in the core, which releases the GIL; each search is its own (its own
         # context and random streams), so the fronts do not depend on it
         with ThreadPoolExecutor(max_workers=SEARCHES_AT_ONCE, thread_name_prefix="rbla-fleet") as pool:
-            futures = [pool.submit(search_front, p.vehicle, search) for _, p, _ in pending]
+            futures = [pool.submit(_front, p, search) for _, p, _ in pending]
             try:
                 for (m, p, key), fut in zip(pending, futures):
                     yield m, p, key, fut.result()

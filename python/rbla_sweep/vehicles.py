@@ -86,10 +86,11 @@ _LARGEST = 1e9
 # The vehicle's components and the keys each holds (the core's Vehicle: its road load,
 # engine and transmission): a vehicle file or dict may group its keys in tables named after
 # them, or give them flat; a vehicle dict is flat.
-COMPONENTS: dict[str, tuple[str, ...]] = {}
-for _key, _component in _core.VEHICLE_COMPONENTS:
-    if _component:
-        COMPONENTS[_component] = (*COMPONENTS.get(_component, ()), _key)
+COMPONENTS: dict[str, tuple[str, ...]] = {
+    c: tuple(k for k, kc in _core.VEHICLE_COMPONENTS if kc == c)
+    for c in dict.fromkeys(c for _, c in _core.VEHICLE_COMPONENTS if c)
+}
+COMPONENT_KEYS = frozenset(k for keys in COMPONENTS.values() for k in keys)  # the keys a component holds
 
 
 def flat(v: Mapping[str, Any]) -> dict[str, Any]:
@@ -118,8 +119,7 @@ def flat(v: Mapping[str, Any]) -> dict[str, Any]:
 def grouped(v: Mapping[str, Any]) -> dict[str, Any]:
     """The flat vehicle ``v`` with its components' keys in their tables (the form a vehicle
     file is written in: the vehicle's own keys first, then a table per component)."""
-    mine = {k for keys in COMPONENTS.values() for k in keys}
-    out: dict[str, Any] = {k: x for k, x in v.items() if k not in mine}
+    out: dict[str, Any] = {k: x for k, x in v.items() if k not in COMPONENT_KEYS}
     for component, keys in COMPONENTS.items():
         table = {k: v[k] for k in keys if k in v}
         if table:

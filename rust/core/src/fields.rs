@@ -39,7 +39,7 @@ impl FieldValue for bool {
 /// The component of a field's path as `stringify!` writes it ("engine . idle_rpm" or
 /// "engine.idle_rpm": "engine"; "mass_kg": "").
 pub fn component(path: &'static str) -> &'static str {
-    path.split('.').next().filter(|_| path.contains('.')).map(str::trim).unwrap_or("")
+    path.split_once('.').map_or("", |(component, _)| component.trim())
 }
 
 /// The error of a by-name field given a value it cannot hold.

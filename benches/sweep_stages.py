@@ -24,7 +24,7 @@ from pathlib import Path
 import rbla_sweep as rs
 from rbla_sweep import _core
 from rbla_sweep.chunks import _whole_front, tally_columns
-from rbla_sweep.columns import empty_raw, frame, required_columns
+from rbla_sweep.columns import empty, frame, required_columns
 from rbla_sweep.cycles import resolve_cycles
 from rbla_sweep.io import write_parquet
 from rbla_sweep.space import core_levels
@@ -44,7 +44,7 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
     t0 = time.perf_counter()
     context = _core.SweepContext(veh, [c.arrays() for c in cycles], model=model)
     t["context"] = time.perf_counter() - t0
-    objs = resolve_objectives(None, frame(empty_raw(names), names, model), model)
+    objs = resolve_objectives(None, empty(names, model), model)
     tally, evaluate, required = Tally(objs), Evaluator("grid", parts), required_columns(names, model)
     narrow = sorted(tally_columns(objs)) if keep == "pareto" else None
     for start in range(0, total, CHUNK):
@@ -52,7 +52,7 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
         a = time.perf_counter()
         raw = evaluate(start, end, context, columns=narrow, feasible_only=keep != "all")
         b = time.perf_counter()
-        df = frame(raw, names, model, narrow)
+        df = frame(raw)
         c = time.perf_counter()
         tally.add(df)
         d = time.perf_counter()
@@ -65,7 +65,7 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
         t["write"] += e - d
     if narrow is not None:  # the final front's designs evaluated again whole
         e = time.perf_counter()
-        _whole_front(tally.front, lambda ids: frame(evaluate(0, 0, context, ids=ids), names, model), CHUNK)
+        _whole_front(tally.front, lambda ids: frame(evaluate(0, 0, context, ids=ids)), CHUNK)
         t["write"] += time.perf_counter() - e
     wall = time.perf_counter() - t0
     shares = ", ".join(f"{k} {v:.2f} s ({100 * v / wall:.0f}%)" for k, v in t.items())

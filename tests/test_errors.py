@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import polars as pl
 import pytest
 
 import rbla_sweep as rs
@@ -74,7 +75,7 @@ def test_given_designs_are_checked_and_named():
     ctx = _context()
     t = "torsion"
     good = rs.space.core_design(t, {k: v for k, v in rs.DEFAULT_DESIGNS[t].items() if k != "spring_type"})
-    assert rs._core.designs_chunk([(t, np.array([good, good]))], ctx)["design_id"].tolist() == [0, 1]
+    assert pl.DataFrame(rs._core.designs_chunk([(t, np.array([good, good]))], ctx))["design_id"].to_list() == [0, 1]
     with pytest.raises(rs.ArgumentError, match=r"designs\[0\]: .*parameters"):
         rs._core.designs_chunk([(t, np.array([good[:-1]]))], ctx)
     with pytest.raises(rs.ArgumentError, match=r"designs\[0\]\.material"):

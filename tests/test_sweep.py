@@ -92,6 +92,45 @@ def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
                       {}, ["kappa"])
 
 
+@pytest.mark.parametrize("model", ["thesis", "physical"])
+def test_the_core_hands_over_its_table_as_arrow(model):
+    """A chunk comes from the core as an Arrow table (the PyCapsule interface): the run's
+    columns in order under the core's names, its name columns as codes into the names it
+    gives, null exactly in the columns it declares nullable; any Arrow reader takes it."""
+    import pyarrow as pa
+
+    from rbla_sweep import _core
+    from rbla_sweep.columns import frame
+
+    p = rs.problem(model=model, vehicle="thesis-sedan" if model == "thesis" else "midsize-sedan", cycle="udds,hwfet",
+                   space="thesis")
+    parts = rs.space.core_levels(rs.sweep.plan(3000))
+    n = sum(_core.grid_size(parts))
+    table = _core.grid_chunk(parts, p.context, 0, n)
+    assert len(table) == n and table.column_names == _core.table_columns(p.names)
+    batch = pa.record_batch(table)  # pyarrow reads the same capsule polars does
+    assert batch.schema.names == table.column_names and batch.num_rows == n
+    assert batch.schema.field("spring_type").type == pa.uint8() and set(table.names) == {
+        "spring_type", "material", "theta_limit", "violations"}
+    df = frame(table)
+    assert all(df[k].dtype == pl.String for k in table.names)
+    assert df["spring_type"].to_list() == [_core.SPRING_TYPES[c] for c in batch.column("spring_type").to_pylist()]
+    bits = batch.column("violation_bits").to_numpy()
+    checks = [",".join(c for i, c in enumerate(_core.CHECKS) if b >> i & 1) for b in bits]
+    assert df["violations"].to_list() == checks and (df["feasible"].to_numpy() == (bits == 0)).all()
+    required = set(_core.required_columns(p.names, model))
+    assert all(df[c].null_count() == 0 for c in required)
+    nullable = [c for c in df.columns if c not in required]
+    assert all(batch.schema.field(c).nullable == (c not in required) for c in df.columns)
+    assert "wire_d_m" in nullable and df["wire_d_m"].null_count() > 0
+    assert ("fuel_saved_pct_hwfet" in nullable) == (model == "thesis")
+    # the first cycle's columns under both of their names hold the same values
+    assert df["e_la_j"].equals(df["e_la_j_udds"], check_names=False)
+    # a selection: those columns alone, in the table's order
+    some = frame(_core.grid_chunk(parts, p.context, 0, n, columns=["mpg_gain_pct", "design_id", "spring_type"]))
+    assert some.columns == ["design_id", "spring_type", "mpg_gain_pct"] and some.equals(df.select(some.columns))
+
+
 def test_the_rows_read_as_one_table_in_polars_pyarrow_and_duckdb(tmp_path):
     import duckdb
 
@@ -295,6 +334,7 @@ def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(mode
     simulates every design, the infeasible ones' outcomes NaN with no engagements, their
     design columns and checks unchanged."""
     from rbla_sweep import _core
+    from rbla_sweep.columns import outcome_names
     from rbla_sweep.cycles import resolve_cycles
     from rbla_sweep.space import core_levels
     from rbla_sweep.sweep import plan
@@ -305,21 +345,21 @@ def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(mode
     ctx = _core.SweepContext(resolve_vehicle(veh), [c.arrays() for c in cycles], model=model)
     parts = core_levels(plan(20_000))
     total = sum(_core.grid_size(parts))
-    every = _core.grid_chunk(parts, ctx, 0, total)
-    some = _core.grid_chunk(parts, ctx, 0, total, feasible_only=True)
-    ok = every["violations"] == 0
+    every = pl.DataFrame(_core.grid_chunk(parts, ctx, 0, total))
+    some = pl.DataFrame(_core.grid_chunk(parts, ctx, 0, total, feasible_only=True))
+    ok = every["feasible"].to_numpy()
     assert 0 < ok.sum() < total
     for k in _core.DESIGN_COLUMNS + ["design_id", "violations", "spring_type", "theta_limit"]:
-        np.testing.assert_array_equal(some[k], every[k], err_msg=k)
-    assert {"e_la_j", "e_la_j_udds", "e_la_j_hwfet", "n_la_engagements_hwfet"} <= every["outcomes"].keys()
-    for a, b in [(every["outcomes"], some["outcomes"]), (every["run"], some["run"])]:
-        assert a.keys() == b.keys() and a
-        for k in a:
-            np.testing.assert_array_equal(b[k][ok], a[k][ok], err_msg=k)
-            if k.startswith("n_"):
-                assert (b[k][~ok] == 0).all(), k
-            else:
-                assert np.isnan(b[k][~ok]).all(), k
+        assert some[k].equals(every[k]), k
+    outcomes = outcome_names([c.name for c in cycles])
+    assert {"e_la_j", "e_la_j_udds", "e_la_j_hwfet", "n_la_engagements_hwfet", "gain_worst"} <= set(outcomes)
+    for k in outcomes:
+        a, b = every[k].to_numpy(), some[k].to_numpy()  # a null (the thesis model's) as NaN
+        np.testing.assert_array_equal(b[ok], a[ok], err_msg=k)
+        if k.startswith("n_"):
+            assert (b[~ok] == 0).all(), k
+        else:
+            assert np.isnan(b[~ok]).all(), k
 
 
 def test_the_next_chunk_is_evaluated_while_this_one_is_tallied():

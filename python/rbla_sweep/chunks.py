@@ -20,8 +20,8 @@ from .tally import Tally
 __all__ = ["kept_chunks", "tally_columns"]
 
 
-def kept_chunks(evaluate: Any, context: Any, start: int, end: int, chunk_size: int, names: Sequence[str], model: str,
-                keep: str, objectives: Sequence[tuple[str, str]], tally: Tally) -> Iterator[tuple[int, pl.DataFrame | None]]:
+def kept_chunks(evaluate: Any, context: Any, start: int, end: int, chunk_size: int, keep: str,
+                objectives: Sequence[tuple[str, str]], tally: Tally) -> Iterator[tuple[int, pl.DataFrame | None]]:
     """Each chunk's end and the rows of it ``keep`` keeps (None when only the front is
     kept), ``tally`` holding the counts and the front so far; once the chunks are done, the
     tally's front whole (every column)."""
@@ -32,11 +32,11 @@ def kept_chunks(evaluate: Any, context: Any, start: int, end: int, chunk_size: i
                         feasible_only=keep != "all")
 
     for s, raw in _ahead(chunk, range(start, end, chunk_size)):
-        df = frame(raw, names, model, narrow)
+        df = frame(raw)
         tally.add(df)
         yield min(end, s + chunk_size), df if keep == "all" else df.filter(pl.col("feasible")) if keep == "feasible" else None
     if narrow is not None:
-        tally.front = _whole_front(tally.front, lambda ids: frame(evaluate(0, 0, context, ids=ids), names, model),
+        tally.front = _whole_front(tally.front, lambda ids: frame(evaluate(0, 0, context, ids=ids)),
                                    chunk_size)
 
 

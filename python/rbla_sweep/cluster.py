@@ -20,7 +20,7 @@ import pyarrow.parquet as pq
 from . import _core
 from ._core import ArgumentError
 from .chunks import kept_chunks
-from .columns import empty_raw, frame, required_columns
+from .columns import empty, required_columns
 from .io import PARTS, clear_parts, file_metadata
 from .tally import Tally
 from .writer import Parts, part_name, part_start
@@ -62,8 +62,8 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
     try:
         s = start
         # the run's path (chunks.py), as the in-process run takes it
-        for e, rows in kept_chunks(job.evaluate, context, start, end, job.chunk_size, job.cycles, job.model,
-                                   job.keep, job.objectives, tally):
+        for e, rows in kept_chunks(job.evaluate, context, start, end, job.chunk_size, job.keep, job.objectives,
+                                   tally):
             if rows is not None and rows.height:
                 if held is not None:
                     parts.write(*held)
@@ -71,7 +71,7 @@ def run_shard(job: Job, index: int, start: int, end: int, out: str) -> Any:
                 starts.append(s)
             s = e
         if held is None:  # keep pareto: the shard's front; nothing kept: an empty part marks the shard done
-            front = tally.front if tally.front is not None else frame(empty_raw(job.cycles), job.cycles, job.model)
+            front = tally.front if tally.front is not None else empty(job.cycles, job.model)
             held = (start, front)
             starts.append(start)
         done = {"fingerprint": job.fingerprint(), "index": index, "start": start, "end": end,

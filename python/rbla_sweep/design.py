@@ -172,8 +172,7 @@ def evaluate_design(
     context = p.context if travel is None else _core.SweepContext(**p.context_args(travel))
     # the row a sweep writes, from the core's one-design entry point, and the design's checks
     own = _core.evaluate_design(t, params, context)  # checks the parameters, naming a bad one
-    raw = _core.designs_chunk([(t, np.array([core_design(t, params)]))], context)
-    row = frame(raw, context.cycles, model).row(0, named=True)
+    row = frame(_core.designs_chunk([(t, np.array([core_design(t, params)]))], context)).row(0, named=True)
     return {
         **row,
         **params,

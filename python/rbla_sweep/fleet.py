@@ -28,7 +28,7 @@ import polars as pl
 from . import _core
 from ._core import ArgumentError
 from .car_list import MEASURED, test_car_vehicle, test_cars
-from .columns import empty_raw, frame
+from .columns import empty
 from .io import atomic, clear_parts, file_metadata, publish, read_metadata, take_folder, write_parquet
 from .optimize import _evals, optimize
 from .problem import Problem, problem
@@ -214,7 +214,7 @@ def fleet(
               space=space)
     kw = {k: v for k, v in kw.items() if v is not None}
     problems = [problem(vehicle=m.vehicle, **kw) for m in ms]  # every vehicle checked before any runs
-    objs = [resolve_objectives(objectives, frame(empty_raw(p.names), p.names, p.model), p.model) for p in problems]
+    objs = [resolve_objectives(objectives, empty(p.names, p.model), p.model) for p in problems]
     settings = {"evals": total, "seed": seed, "objectives": objectives, "params": repr(params), **kw,
                 "version": _core.__version__}
     lock = take_folder(out, FRONTS) if out is not None else None

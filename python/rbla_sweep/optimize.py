@@ -26,7 +26,7 @@ import polars as pl
 
 from . import _core, faults
 from ._core import ArgumentError
-from .columns import empty_raw, frame
+from .columns import empty, frame
 from .cycles import Cycle
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .algorithms import ALGORITHMS
@@ -105,7 +105,7 @@ def optimize(
     p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle, model=model, policy=policy,
                         stress_model=stress_model, safety_factor=safety_factor, space=space))
     names, model = p.names, p.model
-    objs = resolve_objectives(objectives, frame(empty_raw(names), names, model), model)
+    objs = resolve_objectives(objectives, empty(names, model), model)
     if algorithm == "pymoo-nsga3" and len(objs) < 2:
         raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")
     spaces = resolve_spaces(params, p.type_spaces())
@@ -363,7 +363,7 @@ def _refined(front0: pl.DataFrame, found: list[tuple[int, np.ndarray, np.ndarray
         gens = np.concatenate([g for v in by_type.values() for g, _ in v])
         # a searched design has no index in a sweep: design_id is null, origin says where it came
         # from (the polish's generation is the one after the search's last)
-        searched = frame(_core.designs_chunk(parts, context), cycles, model).with_columns(
+        searched = frame(_core.designs_chunk(parts, context)).with_columns(
             pl.lit(None, pl.Int64).alias("design_id"), pl.Series("generation", gens.astype(np.int64)))
         searched = searched.with_columns(origin=pl.when(pl.col("generation") > last).then(pl.lit("polish"))
                                          .otherwise(pl.lit("search")))

@@ -6,7 +6,6 @@ minimised objectives and constraints G ≤ 0 (each check's signed margin)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 import polars as pl
@@ -98,14 +97,6 @@ class Subspace:
         return df.filter(pl.col("spring_type") == self.spring_type, pl.col("material").is_in(list(self.materials)))
 
 
-def column(raw: dict[str, Any], name: str) -> np.ndarray:
-    """An objective's values from a raw chunk, without building the table."""
-    for part in ("run", "outcomes"):
-        if name in raw[part]:
-            return raw[part][name]
-    return raw[name]
-
-
 def minimise(values: np.ndarray, objs: Sequence[tuple[str, str]]) -> np.ndarray:
     """Objective columns (n, k) as pymoo minimises them; NaN (not computed) as +inf-like."""
     f = np.where([s == "max" for _, s in objs], -values, values)
@@ -131,8 +122,8 @@ class Evaluate:
             by_type.setdefault(sub.spring_type, []).append(rows)
         parts = [(t, np.ascontiguousarray(np.vstack(r))) for t, r in by_type.items()]
         # the objectives, checks and margins only (the front's rows are evaluated whole later)
-        raw = _core.designs_chunk(parts, self.context, margins=True, columns=[c for c, _ in self.objs])
-        values = np.column_stack([column(raw, c) for c, _ in self.objs])
+        raw = _core.search_batch(parts, self.context, [c for c, _ in self.objs])
+        values = raw["values"]
         feasible = raw["violations"] == 0
         self.feasible += int(feasible.sum())
         feasible &= eligible(values, self.objs)  # what may make a front

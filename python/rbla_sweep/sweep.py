@@ -16,7 +16,7 @@ from . import _core, faults
 from ._core import ArgumentError
 from .bounds import Edge, bounds_report, edges_of_levels, edges_of_spaces
 from .cluster import Job, run_shards
-from .columns import describe, empty_raw, frame, required_columns
+from .columns import describe, empty, required_columns
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .problem import MODELS, Problem, problem_of
 from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
@@ -223,8 +223,8 @@ def _sweep(
     out, progress = out_folder(out), progress_callback(progress)
     names, model = p.names, p.model
 
-    empty = frame(empty_raw(names), names, model)
-    objs = resolve_objectives(objectives, empty, model)
+    table = empty(names, model)
+    objs = resolve_objectives(objectives, table, model)
     metadata = p.run_metadata(**{spec["kind"]: spec}, objectives=objs, keep=keep,
                               fatigue={"annual_km": annual_km} if fatigue else None)
     ctx = p.context_args()  # a Dask shard prepares its own context from these
@@ -250,7 +250,7 @@ def _sweep(
             tally = run_shards(client, job, total, shard_size, Path(out), resume, progress)
         else:  # the run's path (chunks.py), as each Dask shard takes it
             start = 0
-            for end, rows in kept_chunks(evaluate, context, 0, total, chunk_size, names, model, keep, objs, tally):
+            for end, rows in kept_chunks(evaluate, context, 0, total, chunk_size, keep, objs, tally):
                 if rows is not None and rows.height:
                     if writer is not None:
                         writer.write(start, rows)
@@ -260,7 +260,7 @@ def _sweep(
                 if progress is not None:
                     progress(end, total)
                 start = end
-        front = (tally.front if tally.front is not None else empty).sort("design_id")
+        front = (tally.front if tally.front is not None else table).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, p, annual_km=annual_km)
         wall = time.perf_counter() - t0

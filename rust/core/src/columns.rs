@@ -14,6 +14,7 @@ use crate::design::Evaluated;
 use crate::kernel::Outcome;
 use crate::params::Params;
 use crate::context::CycleContext;
+use crate::options::Model;
 use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::vehicle::Vehicle;
 
@@ -28,6 +29,9 @@ pub struct Column<F> {
     pub physical_only: bool,
     /// a saving against the base vehicle: ≤ 0 means the RBLA does worse than none
     pub saving: bool,
+    /// NaN (null in the table) for the spring types without it: a type's own parameter
+    /// or a figure only some types have
+    pub optional: bool,
 }
 
 macro_rules! columns {
@@ -39,11 +43,13 @@ macro_rules! columns {
             value: $value,
             physical_only: columns!(@has physical $($flag)*),
             saving: columns!(@has saving $($flag)*),
+            optional: columns!(@has optional $($flag)*),
         }),*]
     };
     (@has $want:ident) => { false };
     (@has physical physical $($rest:ident)*) => { true };
     (@has saving saving $($rest:ident)*) => { true };
+    (@has optional optional $($rest:ident)*) => { true };
     (@has $want:ident $other:ident $($rest:ident)*) => { columns!(@has $want $($rest)*) };
 }
 
@@ -66,16 +72,16 @@ fn rate(e: &Evaluated, on_drum: bool) -> f64 {
 /// The design's float columns in output order: the parameters (NaN where a type has
 /// none), the mechanism the kernel runs, the design's figures.
 pub static DESIGN_COLUMNS: [Column<DesignValue>; 36] = columns![DesignValue;
-    "wire_d_m", "m", "wire diameter d", |p, _| p.wire_d_m;
-    "coil_d_m", "m", "mean coil diameter D = C d", |p, _| p.wire_d_m * p.spring_index;
-    "spring_index", "1", "spring index C = D / d", |p, _| p.spring_index;
-    "active_coils", "1", "active coils N_a", |p, _| p.active_coils;
-    "strip_thickness_m", "m", "spiral spring strip thickness", |p, _| p.strip_thickness_m;
-    "strip_width_m", "m", "spiral spring strip width", |p, _| p.strip_width_m;
-    "strip_length_m", "m", "spiral spring strip length", |p, _| p.strip_length_m;
-    "cord_d_m", "m", "elastomer cord diameter", |p, _| p.cord_d_m;
-    "cord_length_m", "m", "elastomer cord free length", |p, _| p.cord_length_m;
-    "drum_radius_m", "m", "drum radius r_d (springs on the drum)", |p, _| p.drum_radius_m;
+    "wire_d_m", "m", "wire diameter d", |p, _| p.wire_d_m, optional;
+    "coil_d_m", "m", "mean coil diameter D = C d", |p, _| p.wire_d_m * p.spring_index, optional;
+    "spring_index", "1", "spring index C = D / d", |p, _| p.spring_index, optional;
+    "active_coils", "1", "active coils N_a", |p, _| p.active_coils, optional;
+    "strip_thickness_m", "m", "spiral spring strip thickness", |p, _| p.strip_thickness_m, optional;
+    "strip_width_m", "m", "spiral spring strip width", |p, _| p.strip_width_m, optional;
+    "strip_length_m", "m", "spiral spring strip length", |p, _| p.strip_length_m, optional;
+    "cord_d_m", "m", "elastomer cord diameter", |p, _| p.cord_d_m, optional;
+    "cord_length_m", "m", "elastomer cord free length", |p, _| p.cord_length_m, optional;
+    "drum_radius_m", "m", "drum radius r_d (springs on the drum)", |p, _| p.drum_radius_m, optional;
     "axle_gear_rb_m", "m", "RB train's axle gear pitch diameter", |p, _| p.axle_gear_rb_m;
     "axle_gear_la_m", "m", "LA train's axle gear pitch diameter", |p, _| p.axle_gear_la_m;
     "ratio_rb", "1", "R_RB, countershaft/axle speed ratio while braking", |_, e| e.mechanism.ratio_rb;
@@ -88,9 +94,9 @@ pub static DESIGN_COLUMNS: [Column<DesignValue>; 36] = columns![DesignValue;
     "inertia_rb", "kg·m²", "J_RB, inertia reflected to the axle while braking", |_, e| e.mechanism.inertia_rb;
     "inertia_la", "kg·m²", "J_LA, inertia reflected to the axle while launching", |_, e| e.mechanism.inertia_la;
     "countershaft_inertia_kgm2", "kg·m²", "J_cs, what a clutch spins up at lock-up", |_, e| e.countershaft_inertia_kgm2;
-    "spring_rate_n_per_m", "N/m", "rate of one spring on the drum", |_, e| rate(e, true);
-    "spring_rate_nm_per_rad", "N·m/rad", "rate of one spring on the countershaft", |_, e| rate(e, false);
-    "travel_m", "m", "strap travel at θmax (springs on the drum)", |_, e| e.travel_m;
+    "spring_rate_n_per_m", "N/m", "rate of one spring on the drum", |_, e| rate(e, true), optional;
+    "spring_rate_nm_per_rad", "N·m/rad", "rate of one spring on the countershaft", |_, e| rate(e, false), optional;
+    "travel_m", "m", "strap travel at θmax (springs on the drum)", |_, e| e.travel_m, optional;
     "spring_mass_kg", "kg", "mass of all the springs", |_, e| e.spring_mass_kg;
     "rbla_mass_kg", "kg", "mass the RBLA adds to the vehicle (springs and hardware)", |_, e| e.rbla_mass_kg;
     "peak_stress_pa", "Pa", "the body's stress at θmax (nominal E ε for an elastomer)", |_, e| e.peak_stress_pa;
@@ -320,33 +326,80 @@ pub fn cycle_column(name: &str, cycle: &str) -> String {
     format!("{name}_{cycle}")
 }
 
-/// The per-cycle outcome columns of a run over cycles named `names`, in the table's order:
-/// (the name in the table, the cycle's index, the column's own name). The first cycle's
-/// under their own names; with several cycles, then every cycle's by [`cycle_column`].
-pub fn cycle_outcomes(names: &[&str]) -> Vec<(String, usize, &'static str)> {
-    let own = || CYCLE_COLUMNS.iter().map(|c| c.name).chain(ENGAGEMENT_COLUMNS);
-    let mut out: Vec<_> = own().map(|c| (c.to_string(), 0, c)).collect();
-    if names.len() > 1 {
-        for (k, cycle) in names.iter().enumerate() {
-            out.extend(own().map(|c| (cycle_column(c, cycle), k, c)));
-        }
-    }
-    out
+/// Where a column of a run's table takes its values from in a [`crate::sweep::Chunk`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Source {
+    DesignId,
+    /// [`crate::spring::SpringType`]'s name, from its code
+    SpringType,
+    /// no failing check
+    Feasible,
+    /// the failing checks' names, comma-separated
+    Violations,
+    /// the material's name, from its index
+    Material,
+    NSprings,
+    /// [`DESIGN_COLUMNS`]`[i]`
+    Design(usize),
+    /// [`crate::spring::ThetaLimit`]'s name, from its index
+    ThetaLimit,
+    /// cycle `k`'s [`CYCLE_COLUMNS`]`[i]`
+    Cycle(usize, usize),
+    /// cycle `k`'s [`ENGAGEMENT_COLUMNS`]`[i]`
+    Engagement(usize, usize),
+    /// [`run_columns`]`[i]` of the run's cycles
+    Run(usize),
+    ViolationBits,
 }
 
-/// Every column of the table of a run over cycles named `names`, in its order: who the
-/// design is and whether it passes, its parameters and figures, what sets θmax, its
-/// outcomes on each cycle, the run's, and the failing checks' bits.
+/// One column of a run's table: its name, where its values come from, and whether it may
+/// hold nulls (a NaN of the chunk is null in the table). No other column is ever null.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableColumn {
+    pub name: String,
+    pub source: Source,
+    pub nullable: bool,
+}
+
+/// The table of a run of `model` over cycles named `names`, column by column in its order:
+/// who the design is and whether it passes, its parameters and figures, what sets θmax, its
+/// outcomes on each cycle (the first cycle's under their own names; with several cycles
+/// then every cycle's as `NAME_CYCLE`, [`cycle_column`]), the run's, and the failing
+/// checks' bits. Nullable: a column some spring types lack, and under the thesis model the
+/// physical model's.
+pub fn table(names: &[&str], model: Model) -> Vec<TableColumn> {
+    let thesis = model == Model::Thesis;
+    let column = |name: &str, source, nullable| TableColumn { name: name.to_string(), source, nullable };
+    let mut t = vec![
+        column("design_id", Source::DesignId, false),
+        column("spring_type", Source::SpringType, false),
+        column("feasible", Source::Feasible, false),
+        column("violations", Source::Violations, false),
+        column("material", Source::Material, false),
+        column("n_springs", Source::NSprings, false),
+    ];
+    let nullable = |c: &Column<_>| c.optional || (thesis && c.physical_only);
+    t.extend(DESIGN_COLUMNS.iter().enumerate().map(|(i, c)| column(c.name, Source::Design(i), nullable(c))));
+    t.push(column("theta_limit", Source::ThetaLimit, false));
+    let own = |k: usize, name: &dyn Fn(&str) -> String| {
+        let cycle = CYCLE_COLUMNS.iter().enumerate().map(move |(i, c)| column(&name(c.name), Source::Cycle(k, i), thesis && c.physical_only));
+        let engagements = ENGAGEMENT_COLUMNS.iter().enumerate().map(move |(i, c)| column(&name(c), Source::Engagement(k, i), false));
+        cycle.chain(engagements).collect::<Vec<_>>()
+    };
+    t.extend(own(0, &|c| c.to_string()));
+    if names.len() > 1 {
+        for (k, cycle) in names.iter().enumerate() {
+            t.extend(own(k, &|c| cycle_column(c, cycle)));
+        }
+    }
+    t.extend(run_columns(names).iter().enumerate().map(|(i, c)| column(c.name, Source::Run(i), thesis && c.physical_only)));
+    t.push(column("violation_bits", Source::ViolationBits, false));
+    t
+}
+
+/// Every column of the table of a run over cycles named `names`, in its order ([`table`]).
 pub fn table_columns(names: &[&str]) -> Vec<String> {
-    let head = ["design_id", "spring_type", "feasible", "violations", "material", "n_springs"];
-    head.iter()
-        .map(|c| c.to_string())
-        .chain(DESIGN_COLUMNS.iter().map(|c| c.name.to_string()))
-        .chain(["theta_limit".to_string()])
-        .chain(cycle_outcomes(names).into_iter().map(|(name, _, _)| name))
-        .chain(run_columns(names).iter().map(|c| c.name.to_string()))
-        .chain(["violation_bits".to_string()])
-        .collect()
+    table(names, Model::Physical).into_iter().map(|c| c.name).collect()
 }
 
 /// A column that is not a computed float: its name, unit and meaning.
@@ -404,7 +457,8 @@ mod tests {
             assert_eq!(two.iter().filter(|x| *x == c).count(), 1, "{c}");
         }
         assert_eq!((two.first().unwrap().as_str(), two.last().unwrap().as_str()), ("design_id", "violation_bits"));
-        assert!(cycle_outcomes(&["udds", "hwfet"]).iter().any(|(n, k, c)| n == "gain_hwfet" && *k == 1 && *c == "gain"));
+        let gain = table(&["udds", "hwfet"], Model::Physical).into_iter().find(|c| c.name == "gain_hwfet").unwrap();
+        assert_eq!(gain.source, Source::Cycle(1, CYCLE_COLUMNS.iter().position(|c| c.name == "gain").unwrap()));
     }
 
     #[test]
@@ -425,6 +479,23 @@ mod tests {
         assert_eq!(flags("mpg_gain_pct"), (false, true));
         assert_eq!(flags("fuel_j"), (true, false));
         assert_eq!(flags("e_la_j"), (false, false));
+    }
+
+    #[test]
+    fn nulls_only_where_a_type_or_the_model_lacks_the_value() {
+        // a parameter is NaN for the spring types without it; one every type has, never
+        use crate::spring::SpringType;
+        for c in DESIGN_COLUMNS.iter().filter(|c| crate::PARAMETERS.contains(&c.name)) {
+            let everywhere = SpringType::ALL.iter().all(|t| t.parameters().contains(&c.name));
+            assert_eq!(c.optional, !everywhere, "{}", c.name);
+        }
+        let nullable = |model, name: &str| table(&["udds", "hwfet"], model).into_iter().find(|c| c.name == name).unwrap().nullable;
+        assert!(nullable(Model::Thesis, "fuel_saved_pct_hwfet") && nullable(Model::Thesis, "phys_mpg_combined"));
+        assert!(!nullable(Model::Physical, "fuel_saved_pct_hwfet") && !nullable(Model::Physical, "phys_mpg_combined"));
+        assert!(nullable(Model::Physical, "cord_d_m") && !nullable(Model::Thesis, "rbla_mass_kg"));
+        for c in ["design_id", "spring_type", "feasible", "violations", "n_la_engagements_udds", "gain_worst"] {
+            assert!(!nullable(Model::Thesis, c), "{c}");
+        }
     }
 
     #[test]

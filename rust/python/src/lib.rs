@@ -7,6 +7,7 @@
 //! - `vehicles`: presets and the base vehicle's fuel
 //! - `design`: one design's figures and checks, materials, spring parameters
 //! - `sweep`: the run's context, chunks of grids, samples and given designs, the columns
+//! - `table`: a chunk as the run's table, handed over as Arrow
 //! - `fatigue`: fatigue of chosen designs and of one in detail
 //! - `search`: the optimiser's per-generation bookkeeping (crowding distance)
 
@@ -17,6 +18,7 @@ mod fatigue;
 mod kernel;
 mod search;
 mod sweep;
+mod table;
 mod vehicles;
 
 use pyo3::prelude::*;
@@ -35,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ArgumentError", py.get_type::<errors::ArgumentError>())?;
     m.add("CycleError", py.get_type::<errors::CycleError>())?;
     m.add_class::<sweep::Context>()?;
+    m.add_class::<table::Table>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("CHECKS", check_names())?;
     m.add("PARAMETERS", PARAMETERS.to_vec())?;
@@ -79,6 +82,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::grid_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sample_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::designs_chunk, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::search_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::empty_table, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::required_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::grid_size, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::table_columns, m)?)?;

@@ -1,7 +1,9 @@
 //! Sweeps: the context built once per run (a Python object the chunks reuse), chunks of a
-//! grid, a sample or an explicit list of designs as dicts of arrays, and the column table.
+//! grid, a sample or an explicit list of designs as the run's table (table.rs), the
+//! optimiser's batches, and the column table.
 
 use std::collections::HashMap;
+use std::mem::take;
 
 use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
@@ -9,18 +11,19 @@ use pyo3::types::PyDict;
 
 use rbla_core::context::SweepContext;
 use rbla_core::columns::{
-    cycle_outcomes, run_columns as core_run_columns, table_columns as core_table_columns, CODE_COLUMNS, CYCLE_COLUMNS,
-    DESIGN_COLUMNS, ENGAGEMENT_COLUMNS, FATIGUE_COLUMNS, RUN_COLUMNS,
+    run_columns as core_run_columns, table as layout, table_columns as core_table_columns, Source, CODE_COLUMNS,
+    CYCLE_COLUMNS, DESIGN_COLUMNS, FATIGUE_COLUMNS, RUN_COLUMNS,
 };
 use rbla_core::options::Model;
 use rbla_core::sample;
 use rbla_core::space::{Grid, Points, Space, Typed};
-use rbla_core::sweep::{evaluate, Ids, Wanted};
+use rbla_core::sweep::{evaluate, Chunk, Ids, Wanted};
 use rbla_core::error::check_finite;
 use rbla_core::{Check, Cycle};
 
 use crate::convert::{self, dict, spring_type, CycleArrays};
-use crate::errors::{detached, Res};
+use crate::errors::{argument, detached, Res};
+use crate::table::{table, Table};
 
 /// What every chunk of a run shares, prepared once: the vehicle, the model's options, each
 /// cycle ready for the kernel (with the base vehicle's fuel under the physical model).
@@ -74,68 +77,36 @@ impl Context {
     }
 }
 
-/// Evaluates designs start..end of a space, GIL released, as a dict of arrays.
-fn chunk_dict<'py, S: Space>(
-    py: Python<'py>,
+/// Evaluates designs of a space, GIL released, into the `columns` wanted (every one by
+/// default), with each check's margin if `margins`.
+fn evaluated<S: Space>(
+    py: Python<'_>,
     space: &Typed<S>,
     ctx: &Context,
     ids: Ids<'_>,
-    columns: Option<Vec<String>>,
+    columns: Option<&[String]>,
     margins: bool,
     feasible_only: bool,
-) -> Res<Bound<'py, PyDict>> {
-    let wanted = match &columns {
+) -> Res<Chunk> {
+    let wanted = match columns {
         None => Wanted::all(&ctx.0),
         Some(names) => Wanted::only(&ctx.0, names),
     };
     let wanted = if feasible_only { wanted.feasible_only() } else { wanted };
-    let chunk = detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, margins, cancel))?;
-    let n = chunk.design_id.len();
-    // the columns filled (all of them without a selection; an empty chunk has them all)
-    let filled = |col: &Vec<f64>| col.len() == n;
-    let d = PyDict::new(py);
-    d.set_item("design_id", chunk.design_id.into_pyarray(py))?;
-    d.set_item("spring_type", chunk.spring_type.into_pyarray(py))?;
-    d.set_item("theta_limit", chunk.theta_limit.into_pyarray(py))?;
-    d.set_item("material", chunk.material.into_pyarray(py))?;
-    d.set_item("n_springs", chunk.n_springs.into_pyarray(py))?;
-    for (c, col) in DESIGN_COLUMNS.iter().zip(chunk.floats).filter(|(_, col)| filled(col)) {
-        d.set_item(c.name, col.into_pyarray(py))?;
-    }
-    d.set_item("violations", chunk.violations.into_pyarray(py))?;
-    // every cycle's outcomes under their names in the table (the first cycle's array under
-    // both of its names, one array)
-    let mut arrays: Vec<HashMap<&str, Bound<'py, PyAny>>> = Vec::new();
-    for (cols, (n_rb, n_la)) in chunk.outcomes.into_iter().zip(chunk.engagements) {
-        let mut c: HashMap<&str, Bound<'py, PyAny>> = CYCLE_COLUMNS
-            .iter()
-            .zip(cols)
-            .filter(|(_, col)| filled(col))
-            .map(|(column, col)| (column.name, col.into_pyarray(py).into_any()))
-            .collect();
-        c.insert(ENGAGEMENT_COLUMNS[0], n_rb.into_pyarray(py).into_any());
-        c.insert(ENGAGEMENT_COLUMNS[1], n_la.into_pyarray(py).into_any());
-        arrays.push(c);
-    }
-    let outcomes = PyDict::new(py);
-    for (name, k, column) in cycle_outcomes(&ctx.0.cycle_names()) {
-        if let Some(a) = arrays.get(k).and_then(|c| c.get(column)) {
-            outcomes.set_item(name, a)?;
-        }
-    }
-    d.set_item("outcomes", outcomes)?;
-    let run = PyDict::new(py);
-    for (c, col) in core_run_columns(&ctx.0.cycle_names()).into_iter().zip(chunk.run).filter(|(_, col)| filled(col)) {
-        run.set_item(c.name, col.into_pyarray(py))?;
-    }
-    d.set_item("run", run)?;
-    if margins {
-        // a (designs, checks) matrix, checks in CHECKS order
-        let flat: Vec<f64> = (0..n).flat_map(|i| chunk.margins.iter().map(move |c| c[i])).collect();
-        let m = numpy::PyArray1::from_vec(py, flat).reshape([n, Check::ALL.len()])?;
-        d.set_item("margins", m)?;
-    }
-    Ok(d)
+    Ok(detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, margins, cancel))?)
+}
+
+/// Evaluates designs of a space as the run's table (only the `columns` named, if given).
+fn chunk_table<S: Space>(
+    py: Python<'_>,
+    space: &Typed<S>,
+    ctx: &Context,
+    ids: Ids<'_>,
+    columns: Option<Vec<String>>,
+    feasible_only: bool,
+) -> Res<Table> {
+    let chunk = evaluated(py, space, ctx, ids, columns.as_deref(), false, feasible_only)?;
+    table(chunk, &ctx.0.cycle_names(), ctx.0.model, columns.as_deref())
 }
 
 fn typed_grid(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Typed<Grid>> {
@@ -166,9 +137,9 @@ pub fn grid_chunk<'py>(
     columns: Option<Vec<String>>,
     ids: Option<Vec<u64>>,
     feasible_only: bool,
-) -> Res<Bound<'py, PyDict>> {
+) -> Res<Table> {
     let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
-    chunk_dict(py, &typed_grid(parts)?, context, which, columns, false, feasible_only)
+    chunk_table(py, &typed_grid(parts)?, context, which, columns, feasible_only)
 }
 
 /// Evaluates designs start..end of a sample: one (spring type, designs, ranges) part per
@@ -188,7 +159,7 @@ pub fn sample_chunk<'py>(
     columns: Option<Vec<String>>,
     ids: Option<Vec<u64>>,
     feasible_only: bool,
-) -> Res<Bound<'py, PyDict>> {
+) -> Res<Table> {
     let method: sample::Method = method.parse()?;
     let parts = parts
         .into_iter()
@@ -200,23 +171,13 @@ pub fn sample_chunk<'py>(
         })
         .collect::<Res<Vec<_>>>()?;
     let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
-    chunk_dict(py, &Typed::new(parts)?, context, which, columns, false, feasible_only)
+    chunk_table(py, &Typed::new(parts)?, context, which, columns, feasible_only)
 }
 
-/// Evaluates given designs: one (spring type, designs matrix) part per type, each row a design's
-/// parameters in its type's order (material as an index into the material table); the
-/// rows a sweep writes, design_id numbering the designs in the order given, and with
-/// `margins` a (designs, checks) matrix of each check's signed margin (≤ 0 passes, −inf
-/// where it does not apply); `columns` as for `grid_chunk`.
-#[pyfunction]
-#[pyo3(signature = (parts, context, *, margins=false, columns=None))]
-pub fn designs_chunk<'py>(
-    py: Python<'py>,
-    parts: Vec<(String, PyReadonlyArray2<'py, f64>)>,
-    context: &Context,
-    margins: bool,
-    columns: Option<Vec<String>>,
-) -> Res<Bound<'py, PyDict>> {
+/// Given designs: one (spring type, designs matrix) part per type, each row a design's
+/// parameters in its type's order (material as an index into the material table),
+/// design_id numbering the designs in the order given.
+fn points(parts: Vec<(String, PyReadonlyArray2<'_, f64>)>) -> Res<Typed<Points>> {
     let parts = parts
         .into_iter()
         .map(|(t, designs)| {
@@ -225,9 +186,74 @@ pub fn designs_chunk<'py>(
             Ok((t, Points::new(t, &rows)?))
         })
         .collect::<Res<Vec<_>>>()?;
-    let space = Typed::new(parts)?;
-    let n = space.size();
-    chunk_dict(py, &space, context, Ids::Range(0, n), columns, margins, false)
+    Ok(Typed::new(parts)?)
+}
+
+/// Evaluates given designs (parts as for the optimiser's `search_batch`) as the rows a
+/// sweep writes; `columns` as for `grid_chunk`.
+#[pyfunction]
+#[pyo3(signature = (parts, context, *, columns=None))]
+pub fn designs_chunk(
+    py: Python<'_>,
+    parts: Vec<(String, PyReadonlyArray2<'_, f64>)>,
+    context: &Context,
+    columns: Option<Vec<String>>,
+) -> Res<Table> {
+    let space = points(parts)?;
+    chunk_table(py, &space, context, Ids::Range(0, space.size()), columns, false)
+}
+
+/// The optimiser's evaluation of given designs (one (spring type, designs matrix) part per
+/// type, each row a design's parameters in its type's order, material as an index into
+/// the material table): a dict of "values" (designs, objectives) of the table's columns
+/// named `objectives`, "violations" (the failing checks' bits) and "margins" (designs,
+/// checks): each check's signed margin (≤ 0 passes, −inf where it does not apply), in
+/// CHECKS order.
+#[pyfunction]
+pub fn search_batch<'py>(
+    py: Python<'py>,
+    parts: Vec<(String, PyReadonlyArray2<'py, f64>)>,
+    context: &Context,
+    objectives: Vec<String>,
+) -> Res<Bound<'py, PyDict>> {
+    let space = points(parts)?;
+    let mut chunk = evaluated(py, &space, context, Ids::Range(0, space.size()), Some(&objectives), true, false)?;
+    let n = chunk.design_id.len();
+    let sources: HashMap<String, Source> =
+        layout(&context.0.cycle_names(), context.0.model).into_iter().map(|c| (c.name, c.source)).collect();
+    let mut values = vec![0.0; n * objectives.len()];
+    for (j, name) in objectives.iter().enumerate() {
+        let column: Vec<f64> = match sources.get(name) {
+            Some(Source::Design(i)) => take(&mut chunk.floats[*i]),
+            Some(Source::Cycle(k, i)) => take(&mut chunk.outcomes[*k][*i]),
+            Some(Source::Run(i)) => take(&mut chunk.run[*i]),
+            _ => return Err(argument(format!("objectives: {name:?} is not a computed number column of the table"))),
+        };
+        for (i, x) in column.into_iter().enumerate() {
+            values[i * objectives.len() + j] = x;
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("values", numpy::PyArray1::from_vec(py, values).reshape([n, objectives.len()])?)?;
+    d.set_item("violations", take(&mut chunk.violations).into_pyarray(py))?;
+    // a (designs, checks) matrix, checks in CHECKS order
+    let flat: Vec<f64> = (0..n).flat_map(|i| chunk.margins.iter().map(move |c| c[i])).collect();
+    d.set_item("margins", numpy::PyArray1::from_vec(py, flat).reshape([n, Check::ALL.len()])?)?;
+    Ok(d)
+}
+
+/// A table of no rows with every column of a run of `model` over the cycles named.
+#[pyfunction]
+pub fn empty_table(cycles: Vec<String>, model: &str) -> Res<Table> {
+    let names: Vec<&str> = cycles.iter().map(String::as_str).collect();
+    table(Chunk::empty(&names), &names, model.parse()?, None)
+}
+
+/// The columns of the table of a run of `model` over the cycles named that are never null.
+#[pyfunction]
+pub fn required_columns(cycles: Vec<String>, model: &str) -> Res<Vec<String>> {
+    let names: Vec<&str> = cycles.iter().map(String::as_str).collect();
+    Ok(layout(&names, model.parse()?).into_iter().filter(|c| !c.nullable).map(|c| c.name).collect())
 }
 
 /// Number of designs of each part of a grid; validates the levels.

@@ -42,6 +42,18 @@ pub struct Chunk {
 }
 
 impl Chunk {
+    /// A chunk of no designs with every column, of a run over cycles named `names` (an
+    /// empty table's columns).
+    pub fn empty(names: &[&str]) -> Chunk {
+        Chunk {
+            floats: vec![Vec::new(); DESIGN_COLUMNS.len()],
+            outcomes: vec![vec![Vec::new(); CYCLE_COLUMNS.len()]; names.len()],
+            engagements: vec![(Vec::new(), Vec::new()); names.len()],
+            run: vec![Vec::new(); run_columns(names).len()],
+            ..Chunk::default()
+        }
+    }
+
     /// The design column called `name`.
     pub fn float(&self, name: &str) -> Option<&[f64]> {
         DESIGN_COLUMNS.iter().position(|c| c.name == name).map(|i| &self.floats[i][..])

@@ -104,51 +104,102 @@ def optimize(
     out, progress = out_folder(out), progress_callback(progress)
     p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle, model=model, policy=policy,
                         stress_model=stress_model, safety_factor=safety_factor, space=space))
-    names, model = p.names, p.model
-    objs = resolve_objectives(objectives, empty(names, model), model)
+    objs = resolve_objectives(objectives, empty(p.names, p.model), p.model)
     if algorithm == "pymoo-nsga3" and len(objs) < 2:
         raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")
     spaces = resolve_spaces(params, p.type_spaces())
-    context = p.context
     t0 = time.perf_counter()
     # a sweep's front to start from, read and evaluated again before the folder is taken: a
     # start that cannot be used leaves a finished run in --out as it was
-    start_counts = None
+    start_counts, used, kept0 = None, 0, None
     if start is not None:
         start_dir = _start_folder(start, out)
-        (front0, start_counts), used = start_front(start_dir, spaces, context, names, model), 0
+        front0, start_counts = start_front(start_dir, spaces, p.context, p.names, p.model)
         kept0 = kept_feasible(start_dir, spaces)
     lock: RunLock | None = None
-    running: RunningFront | None = None
-    pool: ThreadPoolExecutor | None = None
     try:
         # inside the try: a Ctrl-C right after the folder is taken still frees it
         lock = take_folder(Path(out)) if out is not None else None  # the folder is this run's until it ends
-        # the start: a sweep's front, or a Sobol sample's
-        if start is None:
+        if start is None:  # the start: a Sobol sample's front
             used = max(1, total // 10)
-            kept0 = None
             front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, problem=p,
                             objectives=objs).pareto
-        subs = [Subspace(t, [m for m in sp["material"].levels() if m in materials_for(t, sized=True)], sp)
-                for t, sp in spaces.items()]
-        subs = [s for s in subs if s.free]
-        if not subs:
-            raise ArgumentError("params: every dimension is fixed; there is nothing to search")
-        pops, generations, reserve = _plan(subs, front0, total, used, len(objs))
-        evaluate = Evaluate(context, objs)
-        algos = [algorithm_for(algorithm, s, pops[i], _starts(s, front0, kept0, pops[i]), len(objs), seed + 7919 * i)
-                 for i, s in enumerate(subs)]
-        f0 = minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs) if front0.height else np.zeros((0, len(objs)))
-        running = RunningFront(f0, objs, max(len(s.names) for s in subs))
-        pool = ThreadPoolExecutor(max_workers=min(len(subs), os.cpu_count() or 1), thread_name_prefix="rbla-breed")
+        run = _search(p, spaces, objs, front0, kept0, algorithm, seed, used, total, progress)
+        # the refined front: the start front and the searched designs on the running front, as rows
+        t_front = time.perf_counter()
+        pareto = _refined(front0, run.found, run.subs, p.context, p.names, p.model, objs, run.generations)
+        if fatigue:
+            pareto = fatigue_columns(pareto, p, annual_km=annual)  # over its first cycle
+        wall = time.perf_counter() - t0
+        phases = {"start": run.started - t0, "search": run.polishing - run.started, "polish": t_front - run.polishing,
+                  "front": wall - (t_front - t0)}
+        summary = _summary(p, objs, spaces, run, front0, pareto, used, start_counts, wall, phases)
+        metadata = p.run_metadata(
+            objectives=objs,
+            optimize={"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed,
+                      "start": str(start) if start else "sobol", "population_per_generation": int(run.pops.sum()),
+                      "generations": run.generations, "even_share": _EVEN_SHARE,
+                      "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
+            fatigue={"annual_km": annual} if fatigue else None,
+            bounds=summary["bounds"],
+        )
+        hist = pl.DataFrame(run.history) if run.history else pl.DataFrame({"generation": [], "evaluations": []})
+        if out is not None:
+            _write(Path(out), pareto, hist, metadata, summary)
+        return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
+    finally:
+        if lock is not None:
+            lock.release()
+
+
+@dataclass
+class _Run:
+    """What a search found: its sub-spaces and their populations, the generations run, the
+    history (a row per generation, with the running front's figures), the designs on the
+    running front (by sub-space), the start front's objectives and the scale the figures
+    use, the polish's results, the evaluations done (the start's included) and when the
+    generations started and ended (``time.perf_counter``)."""
+
+    subs: list[Subspace]
+    pops: np.ndarray
+    generations: int
+    history: list[dict[str, Any]]
+    found: list[tuple[int, np.ndarray, np.ndarray]]
+    f0: np.ndarray
+    lo: np.ndarray | None
+    hi: np.ndarray | None
+    polished: list[dict[str, Any]]
+    done: int
+    in_generations: int
+    started: float
+    polishing: float
+
+
+def _search(p: Problem, spaces: dict[str, Any], objs: list[tuple[str, str]], front0: pl.DataFrame,
+            kept0: pl.DataFrame | None, algorithm: str, seed: int, used: int, total: int,
+            progress: Callable[[int, int], None] | None) -> _Run:
+    """The search from the start front ``front0`` (``used`` evaluations spent on it), one
+    ``algorithm`` instance per sub-space, then the polish of one objective's best designs."""
+    subs = [Subspace(t, [m for m in sp["material"].levels() if m in materials_for(t, sized=True)], sp)
+            for t, sp in spaces.items()]
+    subs = [s for s in subs if s.free]
+    if not subs:
+        raise ArgumentError("params: every dimension is fixed; there is nothing to search")
+    pops, generations, reserve = _plan(subs, front0, total, used, len(objs))
+    evaluate = Evaluate(p.context, objs)
+    algos = [algorithm_for(algorithm, s, pops[i], _starts(s, front0, kept0, pops[i]), len(objs), seed + 7919 * i)
+             for i, s in enumerate(subs)]
+    f0 = (minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs)
+          if front0.height else np.zeros((0, len(objs))))
+    running = RunningFront(f0, objs, max(len(s.names) for s in subs))
+    pool = ThreadPoolExecutor(max_workers=min(len(subs), os.cpu_count() or 1), thread_name_prefix="rbla-breed")
+    try:
         if progress is not None:
             progress(used, total)
-        t_search = time.perf_counter()
+        started = time.perf_counter()
         history, best, done = _generations(subs, algos, evaluate, running, pool, generations, bool(reserve),
                                            used, total, progress)
-        t_polish = time.perf_counter()
-        searched_in_generations = done - used
+        polishing, in_generations = time.perf_counter(), done - used
         polished: list[dict[str, Any]] = []
         if reserve and best:
             polished, spent, parts = _polish_best(best, subs, evaluate, reserve)
@@ -156,55 +207,39 @@ def optimize(
             done += spent
         for row, figures in zip(history, running.figures()):  # (the polish's figures are not a generation's)
             row.update(figures)
-        lo, hi = running.lo, running.hi
-        # the refined front: the start front and the searched designs on the running front, as rows
-        t_front = time.perf_counter()
-        pareto = _refined(front0, running.found(), subs, context, names, model, objs, generations)
-        if fatigue:
-            pareto = fatigue_columns(pareto, p, annual_km=annual)  # over its first cycle
-        wall = time.perf_counter() - t0
-        searched = done - used
-        hv0 = hypervolume(f0, lo, hi) if lo is not None and hi is not None else 0.0
-        summary = {
-            "cycles": names, "cycles_from": p.cycles_from, "space": p.space,
-            "evaluations": done, "start_evaluations": used, "generations": generations, "population": int(pops.sum()),
-            "wall_s": wall, "evaluations_per_s": done / wall if wall > 0 else float("inf"),
-            # where the time goes: the start sample (or reading --from), the generations, the
-            # polish (small sequential batches), the refined front's rows (and their fatigue)
-            "phases_s": {"start": t_search - t0, "search": t_polish - t_search, "polish": t_front - t_polish,
-                         "front": wall - (t_front - t0)},
-            "search_evaluations_per_s": searched_in_generations / (t_polish - t_search) if t_polish > t_search else float("inf"),
-            "hypervolume_start": hv0, "hypervolume": history[-1]["hypervolume"] if history else hv0,
-            "hypervolume_reference": "objectives minimised, scaled so the start front spans [0, 1]; reference point 1.1",
-            "front_start": front0.height, "front": pareto.height, "searched": searched,
-            # a sweep's front: its designs in the space, evaluated again under this run's problem
-            **({"start": start_counts} if start_counts is not None else {}),
-            "best_start": {c: _best_of(front0, c, s) for c, s in objs},
-            "best": {c: _best_of(pareto, c, s) for c, s in objs},
-            "subspaces": {s.label: int(p) for s, p in zip(subs, pops)},
-            "polish": polished,
-            "bounds": bounds_report(pareto, objs, edges_of_spaces(spaces), context),
-        }
-        metadata = p.run_metadata(
-            objectives=objs,
-            optimize={"algorithm": algorithm, "about": ALGORITHMS[algorithm], "evals": total, "seed": seed,
-                      "start": str(start) if start else "sobol", "population_per_generation": int(pops.sum()),
-                      "generations": generations, "even_share": _EVEN_SHARE,
-                      "parameters": {t: list(_core.spring_parameters(t)) for t in spaces}},
-            fatigue={"annual_km": annual} if fatigue else None,
-            bounds=summary["bounds"],
-        )
-        hist = pl.DataFrame(history) if history else pl.DataFrame({"generation": [], "evaluations": []})
-        if out is not None:
-            _write(Path(out), pareto, hist, metadata, summary)
-        return OptimizeResult(pareto=pareto, history=hist, summary=summary, metadata=metadata)
+        return _Run(subs, pops, generations, history, running.found(), f0, running.lo, running.hi, polished, done,
+                    in_generations, started, polishing)
     finally:
-        if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
-        if running is not None:
-            running.close()
-        if lock is not None:
-            lock.release()
+        pool.shutdown(wait=True, cancel_futures=True)
+        running.close()
+
+
+def _summary(p: Problem, objs: list[tuple[str, str]], spaces: dict[str, Any], run: _Run, front0: pl.DataFrame,
+             pareto: pl.DataFrame, used: int, start_counts: dict[str, Any] | None, wall: float,
+             phases: dict[str, float]) -> dict[str, Any]:
+    """A search's summary: what it spent, where the time went, how far it moved the front."""
+    hv0 = hypervolume(run.f0, run.lo, run.hi) if run.lo is not None and run.hi is not None else 0.0
+    search_s = phases["search"]
+    return {
+        "cycles": p.names, "cycles_from": p.cycles_from, "space": p.space,
+        "evaluations": run.done, "start_evaluations": used, "generations": run.generations,
+        "population": int(run.pops.sum()),
+        "wall_s": wall, "evaluations_per_s": run.done / wall if wall > 0 else float("inf"),
+        # where the time goes: the start sample (or reading --from), the generations, the
+        # polish (small sequential batches), the refined front's rows (and their fatigue)
+        "phases_s": phases,
+        "search_evaluations_per_s": run.in_generations / search_s if search_s > 0 else float("inf"),
+        "hypervolume_start": hv0, "hypervolume": run.history[-1]["hypervolume"] if run.history else hv0,
+        "hypervolume_reference": "objectives minimised, scaled so the start front spans [0, 1]; reference point 1.1",
+        "front_start": front0.height, "front": pareto.height, "searched": run.done - used,
+        # a sweep's front: its designs in the space, evaluated again under this run's problem
+        **({"start": start_counts} if start_counts is not None else {}),
+        "best_start": {c: _best_of(front0, c, s) for c, s in objs},
+        "best": {c: _best_of(pareto, c, s) for c, s in objs},
+        "subspaces": {s.label: int(n) for s, n in zip(run.subs, run.pops)},
+        "polish": run.polished,
+        "bounds": bounds_report(pareto, objs, edges_of_spaces(spaces), p.context),
+    }
 
 
 def _plan(subs: list[Subspace], front0: pl.DataFrame, total: int, used: int, n_objectives: int) -> tuple[np.ndarray, int, int]:

@@ -7,7 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rbla_core::kernel::{
-    simulate, simulate_into, trace, MechanismBatch, Outcomes, Policy, RoadLoad,
+    simulate, simulate_valid, trace, MechanismBatch, Outcomes, Policy, RoadLoad,
 };
 use rbla_core::spring::SpringType;
 use rbla_core::context::SweepContext;
@@ -96,7 +96,7 @@ fn throughput(cr: &mut Criterion) {
         for policy in [Policy::Lockup, Policy::Ideal] {
             let id = BenchmarkId::new(format!("{model}, {policy:?}, udds"), N);
             g.bench_with_input(id, &policy, |bn, &p| {
-                bn.iter(|| simulate_into(&kc, &b, RW, p, out.as_mut(), &Cancel::new()).unwrap())
+                bn.iter(|| simulate_valid(&kc, &b.validated().unwrap(), RW, p, out.as_mut(), &Cancel::new()).unwrap())
             });
         }
     }

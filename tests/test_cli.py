@@ -2,14 +2,9 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import pytest
 
-
-def cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
+from command import cli, refused
 
 
 @pytest.mark.slow
@@ -38,7 +33,7 @@ def test_simulate_the_thesis_design_as_printed():
     assert rows["theta_limit"] == "given" and rows["feasible"] == "False" and rows["violations"].startswith("stress")
     assert abs(float(rows["mpg_gain_pct"]) - 8.39) < 0.5
     r = cli("simulate", "--design", "thesis", "--spring-type", "torsion")
-    assert r.returncode == 2 and "--spring-type" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "--spring-type")
 
 
 @pytest.mark.slow

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
-import sys
 import threading
 import time
 
@@ -16,6 +14,8 @@ import pytest
 
 import rbla_sweep as rs
 from rbla_sweep.cluster import local_cluster
+
+from command import cli
 
 
 @pytest.fixture(scope="module")
@@ -124,8 +124,6 @@ def test_resume_after_an_interrupted_run(client, tmp_path):
     assert not other.pareto.equals(got.pareto)
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
 @pytest.mark.slow

@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import polars as pl
@@ -17,6 +15,8 @@ from hypothesis import strategies as st
 
 import rbla_sweep as rs
 from rbla_sweep import _core
+
+from command import cli
 
 
 def counted(series):
@@ -105,8 +105,6 @@ def test_front_gets_fatigue_columns_that_match_inspect(tmp_path):
     assert r.metadata["fatigue"] == {"annual_km": 20_000.0}
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
 @pytest.mark.slow

@@ -17,9 +17,7 @@ import pytest
 
 from rbla_sweep.io import COMPLETE, LOCK
 
-
-def cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True, timeout=300)
+from command import cli
 
 
 @pytest.fixture

@@ -5,8 +5,6 @@ that cannot be built listed, not fatal."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import polars as pl
@@ -14,6 +12,8 @@ import pytest
 
 import rbla_sweep as rs
 from rbla_sweep.fleet import members
+
+from command import cli
 
 TWO = "midsize-sedan,city-bus"
 EVALS = 6_000  # enough for a front of the sedan in the sized space
@@ -96,8 +96,6 @@ def test_a_test_car_file_with_rows_that_cannot_be_built(tmp_path):
     assert len(ms) + len(skipped) == rs.test_cars().height and len(ms) > 500
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
 @pytest.mark.slow

@@ -12,9 +12,7 @@ import pytest
 
 import rbla_sweep as rs
 
-
-def cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True, timeout=120)
+from command import cli, refused
 
 
 @pytest.mark.parametrize("call, field", [
@@ -126,7 +124,7 @@ def _spec(tmp_path, text: str):
 ])
 def test_more_cli_mistakes_exit_2(tmp_path, args, field):
     r = cli(*args) if "--out" in args else cli(*args, "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and field in r.stderr and "Traceback" not in r.stderr, r.stderr
+    refused(r, field)
 
 
 @pytest.mark.parametrize("text, field", [
@@ -135,7 +133,7 @@ def test_more_cli_mistakes_exit_2(tmp_path, args, field):
 ])
 def test_a_spec_with_wrong_types_is_refused(tmp_path, text, field):
     r = cli("grid", "--spec", _spec(tmp_path, text), "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and field in r.stderr and "Traceback" not in r.stderr, r.stderr
+    refused(r, field)
 
 
 @pytest.mark.parametrize("key, value", [("mass_kg", True), ("n_wheels", 0.5), ("coastdown_c_n_per_mps2", float("nan")),
@@ -151,7 +149,7 @@ def test_a_cycle_named_like_a_run_column_is_refused(tmp_path):
     worst = tmp_path / "worst.csv"
     worst.write_text(resources.files("rbla_sweep").joinpath("data/cycles/udds.csv").read_text())
     r = cli("grid", "--n", "300", "--cycle", f"udds,{worst}", "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and "worst" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "worst")
 
 
 def test_control_characters_in_a_message_are_escaped(tmp_path):
@@ -193,7 +191,7 @@ def test_a_cycle_no_road_vehicle_drives_is_refused(tmp_path, text, why):
     bad = tmp_path / "c.csv"
     bad.write_text(text)
     r = cli("grid", "--n", "300", "--cycle", str(bad), "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and why in r.stderr and "Traceback" not in r.stderr, r.stderr
+    refused(r, why)
 
 
 @pytest.mark.slow
@@ -253,7 +251,7 @@ def test_a_test_car_file_row_out_of_range_exits_2(tmp_path):
     path = tmp_path / "cars.csv"
     test_cars().head(1).with_columns(pl.lit(1e300).alias("target_a_lbf")).write_csv(path)
     r = cli("simulate", "--vehicle", f"testcar:{path}:0")
-    assert r.returncode == 2 and "target_a_lbf" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "target_a_lbf")
 
 
 @pytest.mark.parametrize("key, value", [("friction_power_exponent", -1e4), ("rated_rpm", 1e7), ("mass_kg", 1e8),
@@ -263,7 +261,7 @@ def test_a_vehicle_value_outside_its_physical_range_is_refused(tmp_path, key, va
     path = tmp_path / "car.toml"
     path.write_text(f'preset = "midsize-sedan"\n{key} = {value!r}\n')
     r = cli("grid", "--n", "300", "--vehicle", str(path), "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and f"vehicle.{key}" in r.stderr and "Traceback" not in r.stderr
+    refused(r, f"vehicle.{key}")
     assert not (tmp_path / "o").exists()
     with pytest.raises(rs.ArgumentError, match=f"vehicle.{key}"):
         rs.baseline({"preset": "midsize-sedan", key: value}, "udds")

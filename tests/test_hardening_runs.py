@@ -5,17 +5,12 @@ test_hardening.py."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
 import rbla_sweep as rs
 
-
-def cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True, timeout=120)
+from command import cli, refused
 
 
 THESIS = dict(model="thesis", vehicle="thesis-sedan", fatigue=False)
@@ -64,7 +59,7 @@ def test_a_cycle_name_that_makes_a_column_twice_is_refused(tmp_path):
     path = tmp_path / "gain_pct.csv"
     path.write_text("time_s,speed_mps\n0,0\n1,5\n2,10\n3,5\n4,0\n")
     r = cli("grid", "--n", "300", "--cycle", f"udds,{path}", "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and "gain_pct" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "gain_pct")
     with pytest.raises(rs.CycleError, match="gain_pct"):
         rs.optimize(300, cycle=["udds", str(path)])
 
@@ -88,7 +83,7 @@ def test_a_failed_search_write_leaves_no_file_and_names_the_one_it_could_not_wri
     out = tmp_path / "o"
     (out / "optimized.parquet").mkdir(parents=True)
     r = cli("optimize", "--evals", "300", "--model", "thesis", "--vehicle", "thesis-sedan", "--out", str(out))
-    assert r.returncode == 2 and "optimized.parquet" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "optimized.parquet")
     assert sorted(p.name for p in out.iterdir()) == ["optimized.parquet"]
 
 
@@ -108,7 +103,7 @@ def test_files_a_user_gives_are_read_safely(tmp_path, make):
     if make == "bom":
         assert r.returncode == 0, r.stderr
     else:
-        assert r.returncode == 2 and str(spec) in r.stderr and "Traceback" not in r.stderr
+        refused(r, str(spec))
     for what in ("--cycle", "--vehicle"):
         if make == "dev_zero":
             link = tmp_path / ("z.csv" if what == "--cycle" else "z.toml")
@@ -260,7 +255,7 @@ def test_optimize_refuses_the_sweep_settings_of_a_spec(tmp_path):
     spec = tmp_path / "s.toml"
     spec.write_text('n = 5000\nmethod = "lhs"\n')
     r = cli("optimize", "--spec", str(spec), "--evals", "300", "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and "method, n" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "method, n")
 
 
 def _user_udds(tmp_path, name="udds.csv", scale=1.2):

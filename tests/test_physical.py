@@ -3,9 +3,6 @@ cycles in one sweep."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import polars as pl
 import pytest
@@ -14,6 +11,8 @@ import rbla_sweep as rs
 from rbla_sweep.vehicles import resolve_vehicle
 
 from reference_fuel import reference_fuel, reference_launch_margin
+
+from command import cli, refused
 
 
 @pytest.mark.parametrize(("cycle", "fastsim_mpg"), [("udds", 34.4), ("hwfet", 47.0)])
@@ -154,8 +153,6 @@ def test_physical_model_saves_less_than_the_thesis_metric_claims():
     assert p["fuel_saved_pct"] < t["mpg_gain_pct"]
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
 def test_a_vehicle_file_groups_its_keys_by_component_or_gives_them_flat(tmp_path):
@@ -208,7 +205,7 @@ def test_vehicle_files_and_coastdown(tmp_path):
     typo = tmp_path / "typo.toml"
     typo.write_text("mass_kgs = 1.0\n")
     r = cli("grid", "--n", "100", "--vehicle", str(typo), "--out", str(tmp_path / "q"))
-    assert r.returncode == 2 and "mass_kgs" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "mass_kgs")
 
 
 @pytest.mark.slow

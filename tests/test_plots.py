@@ -3,14 +3,13 @@ figure objects, not pixels)."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import polars as pl
 import pytest
 
 import rbla_sweep as rs
+
+from command import cli
 
 # the thesis metric's front (the axis labels below are its)
 THESIS = dict(model="thesis", vehicle="thesis-sedan")
@@ -69,8 +68,6 @@ def test_inspect_figure_holds_the_history(run):
     assert len(zoom.get_lines()[0].get_xdata()) <= 121
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
 @pytest.mark.slow

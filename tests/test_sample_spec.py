@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import polars as pl
@@ -12,6 +10,8 @@ import pytest
 
 import rbla_sweep as rs
 from rbla_sweep.space import DEFAULT_SPACE
+
+from command import cli, refused
 
 @pytest.mark.parametrize("method", rs.sweep.METHODS)
 @pytest.mark.slow
@@ -86,8 +86,6 @@ def test_bad_samples(kwargs, fragment):
         rs.sample(n, **kwargs)
 
 
-def cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
 @pytest.mark.slow
@@ -131,7 +129,7 @@ def test_bad_spec_files_exit_2(tmp_path, text, fragment):
     spec = tmp_path / "bad.toml"
     spec.write_text(text)
     r = cli("grid", "--spec", str(spec), "--out", str(tmp_path / "o"))
-    assert r.returncode == 2 and fragment in r.stderr and "Traceback" not in r.stderr
+    refused(r, fragment)
     assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
 
 

@@ -4,9 +4,6 @@ and the load path's strength, and a run's designs are judged under its own space
 
 from __future__ import annotations
 
-import subprocess
-import sys
-
 import numpy as np
 import pytest
 
@@ -127,8 +124,7 @@ def test_a_design_from_a_sized_run_is_inspected_in_that_space(tmp_path):
 
 
 def test_the_cli_takes_the_space_and_refuses_an_unknown_one(tmp_path):
-    def cli(*args):
-        return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
+    from command import cli
 
     ok = cli("grid", "--n", "2000", "--space", "sized", "--keep", "pareto", "--json", "--out", str(tmp_path / "g"))
     assert ok.returncode == 0, ok.stderr

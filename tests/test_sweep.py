@@ -19,6 +19,8 @@ from rbla_sweep.io import read_metadata
 from rbla_sweep.sweep import DEFAULT_OBJECTIVES
 from rbla_sweep.tally import pareto_mask
 
+from command import cli, refused
+
 
 @pytest.mark.parametrize("n", [1_000, 10_000, 100_000, 1_000_000, 10_000_000])
 def test_grid_size_within_ten_percent(n):
@@ -226,8 +228,6 @@ def test_output_files_and_metadata(tmp_path):
     assert not [f for f in os.listdir(tmp_path / "o") if f.startswith(".")]
 
 
-def cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True)
 
 
 @pytest.mark.slow
@@ -290,7 +290,7 @@ def test_cli_bad_cycle_file_and_unwritable_out(tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("x")
     r = cli("grid", "--n", "100", "--out", str(blocker / "sub"))
-    assert r.returncode == 2 and "out" in r.stderr and "Traceback" not in r.stderr
+    refused(r, "out")
 
 
 def test_a_design_worse_than_no_rbla_makes_no_front():

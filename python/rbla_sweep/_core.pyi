@@ -30,6 +30,8 @@ class Table:
     """A run's rows as Arrow columns (the PyCapsule interface): ``pl.DataFrame(table)``."""
     @property
     def column_names(self) -> list[str]: ...
+    @property
+    def names(self) -> dict[str, list[str]]: ...
     def __len__(self) -> int: ...
     def __arrow_c_array__(self, requested_schema: object | None = None) -> tuple[object, object]: ...
 
@@ -56,62 +58,16 @@ _F64 = npt.NDArray[np.float64]
 
 def parse_cycle_csv(name: str, text: str, columns: list[tuple[str, str]] | None = None) -> tuple[_F64, _F64, _F64]: ...
 def validate_cycle(name: str, time_s: _F64, speed_mps: _F64, grade_rad: _F64 | None = None) -> None: ...
+_CycleArrays = tuple[str, _F64, _F64, _F64, bool]
 def simulate(
-    name: str,
-    time_s: _F64,
-    speed_mps: _F64,
-    grade_rad: _F64,
-    *,
-    wheel_radius_m: float,
-    mass_kg: _F64,
-    kappa: _F64,
-    theta_max: _F64,
-    ratio_rb: _F64,
-    ratio_la: _F64,
-    inertia_rb: _F64,
-    inertia_la: _F64,
-    preload_nm: _F64,
-    release_efficiency: _F64,
-    rb_efficiency: _F64,
-    policy: str,
+    cycle: _CycleArrays, mechanisms: dict[str, _F64], *, wheel_radius_m: float, policy: str,
     road_load: tuple[float, float, float] | None = None,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def trace(
-    name: str,
-    time_s: _F64,
-    speed_mps: _F64,
-    grade_rad: _F64,
-    *,
-    wheel_radius_m: float,
-    mass_kg: float,
-    kappa: float,
-    theta_max: float,
-    ratio_rb: float,
-    ratio_la: float,
-    inertia_rb: float,
-    inertia_la: float,
-    preload_nm: float = 0.0,
-    release_efficiency: float = 1.0,
-    rb_efficiency: float = 1.0,
-    policy: str = "lockup",
+    cycle: _CycleArrays, mechanism: dict[str, float], *, wheel_radius_m: float, policy: str = "lockup",
     road_load: tuple[float, float, float] | None = None,
 ) -> dict[str, npt.NDArray[Any]]: ...
-def launch(
-    *,
-    mass_kg: float,
-    wheel_radius_m: float,
-    inertia_kgm2: float,
-    stiffness_n_per_m: float,
-    drum_radius_m: float,
-    ratio: float,
-    deflection_m: float,
-    integrate: bool = False,
-    crr: float = 0.0,
-    cda_m2: float = 0.0,
-    air_density_kgm3: float = 1.2,
-    grade_rad: float = 0.0,
-    steps: int = 2000,
-) -> dict[str, float]: ...
+def launch(setup: dict[str, float], *, integrate: bool = False, steps: int = 2000) -> dict[str, float]: ...
 def vehicle_preset(name: str) -> dict[str, Any]: ...
 def vehicle_presets() -> list[str]: ...
 def test_car(vehicle: dict[str, Any], engine: dict[str, float], calibration: dict[str, float] | None = None) -> dict[str, Any]: ...

@@ -34,7 +34,7 @@ def pure_launch(
     >>> round(r["top_speed_mps"], 3), r["peak_force_n"]
     (2.32, 5000.0)
     """
-    return dict(_core.launch(**_setup(mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
+    return dict(_core.launch(_setup(mass_kg=mass_kg, wheel_radius_m=wheel_radius_m, inertia_kgm2=inertia_kgm2,
                                       stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
                                       deflection_m=deflection_m)))
 
@@ -75,4 +75,4 @@ def integrate_launch(
                    stiffness_n_per_m=stiffness_n_per_m, drum_radius_m=drum_radius_m, ratio=ratio,
                    deflection_m=deflection_m, crr=crr, cda_m2=cda_m2, air_density_kgm3=air_density_kgm3,
                    grade_rad=grade_rad)
-    return dict(_core.launch(**setup, integrate=True, steps=whole("steps", steps, 1, 10_000_000)))
+    return dict(_core.launch(setup, integrate=True, steps=whole("steps", steps, 1, 10_000_000)))

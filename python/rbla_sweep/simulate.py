@@ -127,13 +127,8 @@ def simulate_mechanism(
             rb_efficiency=rb_efficiency,
         )
     )
-    out = _core.simulate(
-        cyc.name, cyc.time_s, cyc.speed_mps, cyc.grade_rad,  # the kernel burns no fuel: no cold start
-        wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
-        policy=_policy(policy),
-        road_load=_road_load(road_load),
-        **arrays,
-    )
+    out = _core.simulate(cyc.arrays(), arrays, wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
+                         policy=_policy(policy), road_load=_road_load(road_load))
     e_r = float(base_mass_kg) * cyc.positive_ke_per_kg
     return pl.DataFrame(out).with_columns((pl.col("e_la_j") / e_r).alias("gain"))
 
@@ -179,13 +174,8 @@ def trace_mechanism(
         mass_kg=mass_kg, kappa=kappa, theta_max=theta_max, ratio_rb=ratio_rb,
         ratio_la=ratio_la, inertia_rb=inertia_rb, inertia_la=inertia_la, preload_nm=preload_nm,
         release_efficiency=release_efficiency, rb_efficiency=rb_efficiency).items()}
-    out = _core.trace(
-        cyc.name, cyc.time_s, cyc.speed_mps, cyc.grade_rad,  # the kernel burns no fuel: no cold start
-        wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
-        policy=_policy(policy),
-        road_load=_road_load(road_load),
-        **scalars,
-    )
+    out = _core.trace(cyc.arrays(), scalars, wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
+                      policy=_policy(policy), road_load=_road_load(road_load))
     return pl.DataFrame(
         {
             "time_s": cyc.time_s[1:],

@@ -1,5 +1,7 @@
 //! Arguments from Python to the core's types; each error names the argument.
 
+use std::collections::HashMap;
+
 use numpy::PyReadonlyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -10,6 +12,7 @@ use rbla_core::sample;
 use rbla_core::space::check_level;
 use rbla_core::spring::SpringType;
 use rbla_core::vehicle::VEHICLE_FIELDS;
+use rbla_core::kernel::MECHANISM_FIELDS;
 use rbla_core::{Cycle, KernelCycle, RoadLoad, Vehicle};
 
 use crate::errors::{argument, Res};
@@ -28,6 +31,23 @@ pub fn cycle(c: &CycleArrays<'_>) -> Res<Cycle> {
     let (name, t, v, g, cold_start) = c;
     let grade = Some(slice("grade_rad", g)?.to_vec());
     Ok(Cycle::new(name, slice("time_s", t)?.to_vec(), slice("speed_mps", v)?.to_vec(), grade)?.with_cold_start(*cold_start))
+}
+
+/// A mechanism dict's columns in field order ([`MECHANISM_FIELDS`]), each value made a
+/// column by `column`; `what` names the argument in an error (a key missing or unknown).
+pub fn mechanism_columns<T>(
+    d: &HashMap<String, T>,
+    what: &str,
+    column: impl Fn(&str, &T) -> Res<Vec<f64>>,
+) -> Res<[Vec<f64>; 10]> {
+    if let Some(k) = d.keys().find(|k| !MECHANISM_FIELDS.contains(&k.as_str())) {
+        return Err(argument(format!("{what}: unknown key {k:?} (known: {})", MECHANISM_FIELDS.join(", "))));
+    }
+    let mut columns: [Vec<f64>; 10] = Default::default();
+    for (c, name) in columns.iter_mut().zip(MECHANISM_FIELDS) {
+        *c = column(name, d.get(name).ok_or_else(|| argument(format!("{what}: missing {name}")))?)?;
+    }
+    Ok(columns)
 }
 
 /// A cycle prepared for the kernel, with the road load if given as (crr, cda_m2,

@@ -1,5 +1,7 @@
 //! The cycle kernel, the launch model and rainflow counting, for arrays from Python.
 
+use std::collections::HashMap;
+
 use numpy::{IntoPyArray, PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -8,8 +10,8 @@ use rbla_core::fatigue::Counted;
 use rbla_core::launch::{LaunchResistance, LaunchSetup};
 use rbla_core::{kernel, Cycle, MechanismBatch, Outcomes, Policy};
 
-use crate::convert::{dict, kernel_cycle, slice};
-use crate::errors::{detached, Res};
+use crate::convert::{self, dict, kernel_cycle, slice, CycleArrays};
+use crate::errors::{argument, detached, Res};
 
 type Arr<'py> = Bound<'py, PyArray1<f64>>;
 
@@ -43,50 +45,25 @@ pub fn validate_cycle(
     Ok(())
 }
 
-/// The batched kernel: equal-length mechanism arrays in, a dict of result arrays out.
+/// The batched kernel: a cycle (as `Cycle.arrays()` gives it) and a dict of equal-length
+/// mechanism arrays (`kernel::MECHANISM_FIELDS`) in, a dict of result arrays out.
 #[pyfunction]
-#[pyo3(signature = (name, time_s, speed_mps, grade_rad, *, wheel_radius_m, mass_kg, kappa,
-    theta_max, ratio_rb, ratio_la, inertia_rb, inertia_la, preload_nm, release_efficiency,
-    rb_efficiency, policy, road_load=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (cycle, mechanisms, *, wheel_radius_m, policy, road_load=None))]
 pub fn simulate<'py>(
     py: Python<'py>,
-    name: &str,
-    time_s: PyReadonlyArray1<'py, f64>,
-    speed_mps: PyReadonlyArray1<'py, f64>,
-    grade_rad: PyReadonlyArray1<'py, f64>,
+    cycle: CycleArrays<'py>,
+    mechanisms: HashMap<String, PyReadonlyArray1<'py, f64>>,
     wheel_radius_m: f64,
-    mass_kg: PyReadonlyArray1<'py, f64>,
-    kappa: PyReadonlyArray1<'py, f64>,
-    theta_max: PyReadonlyArray1<'py, f64>,
-    ratio_rb: PyReadonlyArray1<'py, f64>,
-    ratio_la: PyReadonlyArray1<'py, f64>,
-    inertia_rb: PyReadonlyArray1<'py, f64>,
-    inertia_la: PyReadonlyArray1<'py, f64>,
-    preload_nm: PyReadonlyArray1<'py, f64>,
-    release_efficiency: PyReadonlyArray1<'py, f64>,
-    rb_efficiency: PyReadonlyArray1<'py, f64>,
     policy: &str,
     road_load: Option<(f64, f64, f64)>,
 ) -> Res<Bound<'py, PyDict>> {
     let policy: Policy = policy.parse()?;
-    let c = Cycle::new(name, slice("time_s", &time_s)?.to_vec(), slice("speed_mps", &speed_mps)?.to_vec(),
-                       Some(slice("grade_rad", &grade_rad)?.to_vec()))?;
-    let batch = MechanismBatch {
-        preload_nm: slice("preload_nm", &preload_nm)?,
-        release_efficiency: slice("release_efficiency", &release_efficiency)?,
-        rb_efficiency: slice("rb_efficiency", &rb_efficiency)?,
-        mass_kg: slice("mass_kg", &mass_kg)?,
-        kappa: slice("kappa", &kappa)?,
-        theta_max: slice("theta_max", &theta_max)?,
-        ratio_rb: slice("ratio_rb", &ratio_rb)?,
-        ratio_la: slice("ratio_la", &ratio_la)?,
-        inertia_rb: slice("inertia_rb", &inertia_rb)?,
-        inertia_la: slice("inertia_la", &inertia_la)?,
-    };
+    let c = convert::cycle(&cycle)?;
+    let columns = convert::mechanism_columns(&mechanisms, "mechanisms", |name, a| Ok(slice(name, a)?.to_vec()))?;
+    let batch = MechanismBatch::from_columns(&columns);
     let out = detached(py, |cancel| {
         let mut out = Outcomes::zeros(batch.len());
-        kernel::simulate_into(&kernel_cycle(&c, road_load)?, &batch, wheel_radius_m, policy, out.as_mut(), cancel)?;
+        kernel::simulate_valid(&kernel_cycle(&c, road_load)?, &batch.validated()?, wheel_radius_m, policy, out.as_mut(), cancel)?;
         Ok(out)
     })?;
     let d = PyDict::new(py);
@@ -100,47 +77,22 @@ pub fn simulate<'py>(
     Ok(d)
 }
 
-/// One mechanism's step-by-step history: dict of theta_rad, mode, spring_energy_j.
+/// One mechanism's step-by-step history over a cycle: its figures (`kernel::MECHANISM_FIELDS`) as
+/// a dict of numbers in, a dict of theta_rad, mode, spring_energy_j out.
 #[pyfunction]
-#[pyo3(signature = (name, time_s, speed_mps, grade_rad, *, wheel_radius_m, mass_kg, kappa,
-    theta_max, ratio_rb, ratio_la, inertia_rb, inertia_la, preload_nm=0.0, release_efficiency=1.0,
-    rb_efficiency=1.0, policy="lockup", road_load=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (cycle, mechanism, *, wheel_radius_m, policy="lockup", road_load=None))]
 pub fn trace<'py>(
     py: Python<'py>,
-    name: &str,
-    time_s: PyReadonlyArray1<'py, f64>,
-    speed_mps: PyReadonlyArray1<'py, f64>,
-    grade_rad: PyReadonlyArray1<'py, f64>,
+    cycle: CycleArrays<'py>,
+    mechanism: HashMap<String, f64>,
     wheel_radius_m: f64,
-    mass_kg: f64,
-    kappa: f64,
-    theta_max: f64,
-    ratio_rb: f64,
-    ratio_la: f64,
-    inertia_rb: f64,
-    inertia_la: f64,
-    preload_nm: f64,
-    release_efficiency: f64,
-    rb_efficiency: f64,
     policy: &str,
     road_load: Option<(f64, f64, f64)>,
 ) -> Res<Bound<'py, PyDict>> {
     let policy: Policy = policy.parse()?;
-    let c = Cycle::new(name, slice("time_s", &time_s)?.to_vec(), slice("speed_mps", &speed_mps)?.to_vec(),
-                       Some(slice("grade_rad", &grade_rad)?.to_vec()))?;
-    let mech = kernel::Mechanism {
-        mass_kg,
-        kappa,
-        theta_max,
-        ratio_rb,
-        ratio_la,
-        inertia_rb,
-        inertia_la,
-        preload_nm,
-        release_efficiency,
-        rb_efficiency,
-    };
+    let c = convert::cycle(&cycle)?;
+    let columns = convert::mechanism_columns(&mechanism, "mechanism", |_, &x| Ok(vec![x]))?;
+    let mech = MechanismBatch::from_columns(&columns).get(0);
     let tr = detached(py, |_| kernel::trace(&kernel_cycle(&c, road_load)?, &mech, wheel_radius_m, policy))?;
     trace_dict(py, tr)
 }
@@ -167,29 +119,33 @@ pub fn rainflow<'py>(py: Python<'py>, series: PyReadonlyArray1<'py, f64>) -> Res
 }
 
 /// Pure launch: closed form, or RK4 with `integrate=True` (docs/model.md section 8).
+/// `setup`: the fields of `LaunchSetup` and, for the integration, the resistance
+/// (crr, cda_m2, air_density_kgm3, grade_rad: none, in air of 1.2 kg/m³, if not given).
 #[pyfunction]
-#[pyo3(signature = (*, mass_kg, wheel_radius_m, inertia_kgm2, stiffness_n_per_m, drum_radius_m,
-    ratio, deflection_m, integrate=false, crr=0.0, cda_m2=0.0, air_density_kgm3=1.2,
-    grade_rad=0.0, steps=2000))]
-#[allow(clippy::too_many_arguments)]
-pub fn launch<'py>(
-    py: Python<'py>,
-    mass_kg: f64,
-    wheel_radius_m: f64,
-    inertia_kgm2: f64,
-    stiffness_n_per_m: f64,
-    drum_radius_m: f64,
-    ratio: f64,
-    deflection_m: f64,
-    integrate: bool,
-    crr: f64,
-    cda_m2: f64,
-    air_density_kgm3: f64,
-    grade_rad: f64,
-    steps: usize,
-) -> Res<Bound<'py, PyDict>> {
-    let s = LaunchSetup { mass_kg, wheel_radius_m, inertia_kgm2, stiffness_n_per_m, drum_radius_m, ratio, deflection_m };
-    let res = LaunchResistance { crr, cda_m2, air_density_kgm3, grade_rad };
+#[pyo3(signature = (setup, *, integrate=false, steps=2000))]
+pub fn launch<'py>(py: Python<'py>, setup: HashMap<String, f64>, integrate: bool, steps: usize) -> Res<Bound<'py, PyDict>> {
+    const KNOWN: [&str; 11] = ["mass_kg", "wheel_radius_m", "inertia_kgm2", "stiffness_n_per_m", "drum_radius_m", "ratio",
+        "deflection_m", "crr", "cda_m2", "air_density_kgm3", "grade_rad"];
+    if let Some(k) = setup.keys().find(|k| !KNOWN.contains(&k.as_str())) {
+        return Err(argument(format!("setup: unknown key {k:?} (known: {})", KNOWN.join(", "))));
+    }
+    let get = |k: &str| setup.get(k).copied().ok_or_else(|| argument(format!("setup: missing {k}")));
+    let or = |k: &str, default: f64| setup.get(k).copied().unwrap_or(default);
+    let s = LaunchSetup {
+        mass_kg: get("mass_kg")?,
+        wheel_radius_m: get("wheel_radius_m")?,
+        inertia_kgm2: get("inertia_kgm2")?,
+        stiffness_n_per_m: get("stiffness_n_per_m")?,
+        drum_radius_m: get("drum_radius_m")?,
+        ratio: get("ratio")?,
+        deflection_m: get("deflection_m")?,
+    };
+    let res = LaunchResistance {
+        crr: or("crr", 0.0),
+        cda_m2: or("cda_m2", 0.0),
+        air_density_kgm3: or("air_density_kgm3", 1.2),
+        grade_rad: or("grade_rad", 0.0),
+    };
     let r = detached(py, |_| if integrate { s.integrate(&res, steps) } else { s.closed_form() })?;
     dict(py, [
         ("top_speed_mps", r.top_speed_mps),

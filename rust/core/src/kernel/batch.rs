@@ -67,9 +67,22 @@ pub struct MechanismBatch<'a> {
     pub rb_efficiency: &'a [f64],
 }
 
+/// A mechanism's figures in field order (the columns of [`MechanismBatch::from_columns`]).
+pub const MECHANISM_FIELDS: [&str; 10] = [
+    "mass_kg",
+    "kappa",
+    "theta_max",
+    "ratio_rb",
+    "ratio_la",
+    "inertia_rb",
+    "inertia_la",
+    "preload_nm",
+    "release_efficiency",
+    "rb_efficiency",
+];
+
 impl<'a> MechanismBatch<'a> {
-    /// A batch over the columns in field order (mass_kg, kappa, theta_max, ratio_rb,
-    /// ratio_la, inertia_rb, inertia_la, preload_nm, release_efficiency, rb_efficiency).
+    /// A batch over the columns in field order ([`MECHANISM_FIELDS`]).
     pub fn from_columns(c: &'a [Vec<f64>; 10]) -> Self {
         MechanismBatch {
             mass_kg: &c[0],

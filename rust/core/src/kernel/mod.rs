@@ -24,7 +24,7 @@ mod trace;
 
 use rayon::prelude::*;
 
-pub use batch::{Mechanism, MechanismBatch, Outcome, Outcomes, OutcomesMut, Valid};
+pub use batch::{Mechanism, MechanismBatch, Outcome, Outcomes, OutcomesMut, Valid, MECHANISM_FIELDS};
 pub use cycle::KernelCycle;
 pub use simd::{simd, Simd};
 pub use step::{ENGAGE_TOL_RAD, MODE_IDLE, MODE_LA, MODE_RB};
@@ -76,22 +76,10 @@ impl RoadLoad {
 /// a multiple of every block's size.
 const TASK_DESIGNS: usize = 1024;
 
-/// Simulates every mechanism of `batch` over `cyc`, writing into `out` (all slices of the
-/// batch's length). Validates the batch first; once `cancel` is set, the tasks not yet
-/// started are skipped and the result is [`Error::Cancelled`].
-pub fn simulate_into(
-    cyc: &KernelCycle,
-    batch: &MechanismBatch<'_>,
-    wheel_radius_m: f64,
-    policy: Policy,
-    out: OutcomesMut<'_>,
-    cancel: &Cancel,
-) -> Result<()> {
-    simulate_valid(cyc, &batch.validated()?, wheel_radius_m, policy, out, cancel)
-}
-
-/// [`simulate_into`] for a batch already validated (a sweep runs one batch over several
-/// cycles: one pass over its memory, not one per cycle).
+/// Simulates every mechanism of a batch validated once ([`MechanismBatch::validated`]: a
+/// sweep runs one batch over several cycles) over `cyc`, writing into `out` (all slices of
+/// the batch's length). Once `cancel` is set, the tasks not yet started are skipped and
+/// the result is [`Error::Cancelled`].
 pub fn simulate_valid(
     cyc: &KernelCycle,
     valid: &Valid<'_>,
@@ -175,7 +163,7 @@ pub fn simulate(
     policy: Policy,
 ) -> Result<Outcomes> {
     let mut out = Outcomes::zeros(batch.len());
-    simulate_into(cyc, batch, wheel_radius_m, policy, out.as_mut(), &Cancel::new())?;
+    simulate_valid(cyc, &batch.validated()?, wheel_radius_m, policy, out.as_mut(), &Cancel::new())?;
     Ok(out)
 }
 

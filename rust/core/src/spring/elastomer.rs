@@ -2,7 +2,7 @@
 
 use std::f64::consts::PI;
 
-use super::{Elastic, StressLine, ThetaLimit};
+use super::{Elastic, StressLine};
 use crate::feasibility::{Check, Feasibility};
 use crate::options::DesignOptions;
 use crate::material::{Loading, Material};
@@ -37,18 +37,8 @@ impl Elastomer {
             on_drum: true,
             rate: self.rate_n_per_m(),
             preload: 0.0,
-            stresses: [
-                // counted in strain: the loading does not enter an elastomer's line
-                Some(StressLine::new(
-                    opts,
-                    m,
-                    f64::NAN,
-                    Loading::Shear,
-                    (0.0, e / self.free_length_m),
-                    ThetaLimit::Stress,
-                )),
-                None,
-            ],
+            // counted in strain: the loading does not enter an elastomer's line
+            stresses: [Some(StressLine::body(opts, m, f64::NAN, Loading::Shear, e / self.free_length_m)), None],
             geometric: None,
             body_length_m: self.free_length_m,
             growth: 1.0,

@@ -175,17 +175,7 @@ impl Helical {
             on_drum: true,
             rate: k,
             preload: 0.0,
-            stresses: [
-                Some(StressLine::new(
-                    opts,
-                    self.material,
-                    sut,
-                    Loading::Shear,
-                    (0.0, tau_per_n * k),
-                    ThetaLimit::Stress,
-                )),
-                None,
-            ],
+            stresses: [Some(StressLine::body(opts, self.material, sut, Loading::Shear, tau_per_n * k)), None],
             geometric: Some((
                 (critical - solid) / (1.0 + CLASH_ALLOWANCE),
                 ThetaLimit::Buckling,
@@ -227,17 +217,7 @@ impl Helical {
             on_drum: false,
             rate: kappa,
             preload: 0.0,
-            stresses: [
-                Some(StressLine::new(
-                    opts,
-                    self.material,
-                    sut,
-                    Loading::Bending,
-                    (0.0, sigma_per_rad),
-                    ThetaLimit::Stress,
-                )),
-                None,
-            ],
+            stresses: [Some(StressLine::body(opts, self.material, sut, Loading::Bending, sigma_per_rad)), None],
             geometric: Some((theta_arbor, ThetaLimit::Arbor)),
             body_length_m: (nb + 1.0) * d,
             growth: d / (2.0 * PI),

@@ -239,6 +239,12 @@ impl StressLine {
             sn: SnCurve::at(material, sut, loading),
         }
     }
+
+    /// A body's stress σ(u) = per_unit u (no stress before deflection), which sets θmax
+    /// where it binds: [`StressLine::new`] for the types without preload.
+    pub(crate) fn body(opts: &DesignOptions, material: &Material, sut: f64, loading: Loading, per_unit: f64) -> StressLine {
+        StressLine::new(opts, material, sut, loading, (0.0, per_unit), ThetaLimit::Stress)
+    }
 }
 
 /// What a type computes before the common reduction in [`Elastic::limits`]: deflection u is

@@ -14,6 +14,7 @@ use crate::columns::{cycle_column, run_columns, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use crate::context::SweepContext;
 use crate::design::Design;
 use crate::error::{Cancel, Error, Result};
+use crate::kernel::MECHANISM_FIELDS;
 use crate::params::Params;
 use crate::space::{Space, Typed};
 use crate::spring::SpringType;
@@ -114,20 +115,11 @@ pub struct Wanted {
     feasible_only: bool,
 }
 
-/// The design columns the kernel and the objectives read.
-const MECHANISM_COLUMNS: [&str; 11] = [
-    "kappa",
-    "theta_max",
-    "ratio_rb",
-    "ratio_la",
-    "inertia_rb",
-    "inertia_la",
-    "preload_nm",
-    "release_efficiency",
-    "rb_efficiency",
-    "rbla_mass_kg",
-    "countershaft_inertia_kgm2",
-];
+/// The design columns the kernel and the objectives read: the mechanism's (its mass is
+/// the vehicle's and the RBLA's, [`MECHANISM_FIELDS`]) and what the cycle columns add.
+fn read_by_the_cycles(name: &str) -> bool {
+    MECHANISM_FIELDS.contains(&name) || ["rbla_mass_kg", "countershaft_inertia_kgm2"].contains(&name)
+}
 
 impl Wanted {
     /// Every column.
@@ -147,7 +139,7 @@ impl Wanted {
         let named = |n: &str| names.iter().any(|x| x == n);
         let cycles = ctx.cycle_names();
         Wanted {
-            design: DESIGN_COLUMNS.iter().map(|c| named(c.name) || MECHANISM_COLUMNS.contains(&c.name)).collect(),
+            design: DESIGN_COLUMNS.iter().map(|c| named(c.name) || read_by_the_cycles(c.name)).collect(),
             cycles: cycles
                 .iter()
                 .enumerate()

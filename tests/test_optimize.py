@@ -26,6 +26,17 @@ def test_the_same_seed_gives_the_same_front(algorithm):
     assert a.pareto["feasible"].all() and a.summary["hypervolume"] >= a.summary["hypervolume_start"]
 
 
+def test_the_breeding_threads_do_not_change_the_front():
+    """Each sub-space breeds from its own random stream: one thread or several, the same
+    search (the fleet breeds on one); a count that is not a whole number >= 1 is refused."""
+    a = rs.optimize(3000, seed=3, fatigue=False, breeding_threads=1, **SMALL)
+    b = rs.optimize(3000, seed=3, fatigue=False, breeding_threads=2, **SMALL)
+    assert a.pareto.equals(b.pareto) and a.history.equals(b.history)
+    for bad in (0, 1.5, True):
+        with pytest.raises(rs.ArgumentError, match="breeding_threads"):
+            rs.optimize(3000, breeding_threads=bad, **SMALL)
+
+
 @pytest.mark.slow
 def test_the_thread_count_does_not_change_the_rows(tmp_path):
     # 2,547 extension springs a generation, so that breeding spans several blocks of its streams

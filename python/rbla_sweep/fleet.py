@@ -44,7 +44,7 @@ __all__ = ["fleet", "FleetResult", "Member", "members", "search_front", "FLEETS"
 FLEETS = ("presets", "testcars")
 FRONTS = "fronts"
 # vehicles searched at once in one process (measured: see docs/fleet.md, throughput)
-SEARCHES_AT_ONCE = 2
+SEARCHES_AT_ONCE = 4
 
 
 @dataclass(frozen=True)
@@ -276,7 +276,10 @@ def _front(p: Problem, search: tuple[Any, ...]) -> pl.DataFrame:
     """The front of the search ``search`` (evaluations, seed, params, objectives, the
     problem's keywords) of problem ``p``."""
     total, seed, params, objectives, _ = search
-    return optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False).pareto
+    # one breeding thread: searches run side by side (SEARCHES_AT_ONCE here, or a Dask worker's tasks),
+    # and more only contend for the GIL (0.88× the wall time of ten cars, measured)
+    return optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False,
+                    breeding_threads=1).pareto
 
 
 def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...],

@@ -43,6 +43,7 @@ from .sweep import resolve_objectives, sample
 from .tally import pareto_mask
 from .inputs import out_folder, progress_callback
 from .inputs import seed as check_seed
+from .inputs import whole
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
 
@@ -80,6 +81,7 @@ def optimize(
     annual_km: float = ANNUAL_KM,
     algorithm: str = "nsga2",
     progress: Callable[[int, int], None] | None = None,
+    breeding_threads: int | None = None,
 ) -> OptimizeResult:
     """Searches the design space for a better front than a sweep's, with at most ``evals``
     evaluations in all (a start sample included). ``start``: a sweep's output folder whose
@@ -87,7 +89,9 @@ def optimize(
     ``algorithm``: one of :data:`ALGORITHMS`. Options as for :func:`rbla_sweep.grid` (the
     problem's keywords default as :func:`rbla_sweep.problem`'s, or a ``problem``); with
     ``out`` the refined front goes to ``out/optimized.parquet`` and the history to
-    ``out/history.parquet``.
+    ``out/history.parquet``. ``breeding_threads``: how many sub-spaces breed their next
+    generation at once (default one a core); 1 where several searches share the machine
+    (:func:`rbla_sweep.fleet` runs two at once: their breeding threads only contend).
 
     Examples
     --------
@@ -101,6 +105,7 @@ def optimize(
     if algorithm not in ALGORITHMS:
         raise ArgumentError(f"algorithm: must be one of {', '.join(ALGORITHMS)} (got {algorithm!r})")
     annual = check_annual_km(annual_km)
+    threads = (os.cpu_count() or 1) if breeding_threads is None else whole("breeding_threads", breeding_threads, 1, 1024)
     out, progress = out_folder(out), progress_callback(progress)
     p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle, model=model, policy=policy,
                         stress_model=stress_model, safety_factor=safety_factor, space=space))
@@ -124,7 +129,7 @@ def optimize(
             used = max(1, total // 10)
             front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, problem=p,
                             objectives=objs).pareto
-        run = _search(p, spaces, objs, front0, kept0, algorithm, seed, used, total, progress)
+        run = _search(p, spaces, objs, front0, kept0, algorithm, seed, used, total, progress, threads)
         # the refined front: the start front and the searched designs on the running front, as rows
         t_front = time.perf_counter()
         pareto = _refined(front0, run.found, run.subs, p.context, p.names, p.model, objs, run.generations)
@@ -177,9 +182,10 @@ class _Run:
 
 def _search(p: Problem, spaces: dict[str, Any], objs: list[tuple[str, str]], front0: pl.DataFrame,
             kept0: pl.DataFrame | None, algorithm: str, seed: int, used: int, total: int,
-            progress: Callable[[int, int], None] | None) -> _Run:
+            progress: Callable[[int, int], None] | None, threads: int) -> _Run:
     """The search from the start front ``front0`` (``used`` evaluations spent on it), one
-    ``algorithm`` instance per sub-space, then the polish of one objective's best designs."""
+    ``algorithm`` instance per sub-space (``threads`` of them breeding at once), then the
+    polish of one objective's best designs."""
     subs = [Subspace(t, [m for m in sp["material"].levels() if m in materials_for(t, sized=True)], sp)
             for t, sp in spaces.items()]
     subs = [s for s in subs if s.free]
@@ -192,7 +198,7 @@ def _search(p: Problem, spaces: dict[str, Any], objs: list[tuple[str, str]], fro
     f0 = (minimise(np.column_stack([front0[c].cast(pl.Float64).to_numpy() for c, _ in objs]), objs)
           if front0.height else np.zeros((0, len(objs))))
     running = RunningFront(f0, objs, max(len(s.names) for s in subs))
-    pool = ThreadPoolExecutor(max_workers=min(len(subs), os.cpu_count() or 1), thread_name_prefix="rbla-breed")
+    pool = ThreadPoolExecutor(max_workers=min(len(subs), threads), thread_name_prefix="rbla-breed")
     try:
         if progress is not None:
             progress(used, total)

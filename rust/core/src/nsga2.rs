@@ -143,12 +143,19 @@ pub fn offspring(x: &[f64], d: usize, rank: &[u32], crowd: &[f64], n: usize, see
     assert!(m > 0 && d > 0 && x.len() == m * d && crowd.len() == m, "a population of m rows of d variables");
     let matings = n.div_ceil(2);
     let mut out = vec![0.0; matings * 2 * d];
-    out.par_chunks_mut(BLOCK * 2 * d).enumerate().for_each(|(b, block)| {
+    let mate_block = |(b, block): (usize, &mut [f64])| {
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed.wrapping_add((b as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)));
         for pair in block.chunks_exact_mut(2 * d) {
             mate(x, d, rank, crowd, v, &mut rng, pair);
         }
-    });
+    };
+    if matings <= BLOCK {
+        // one block: on the calling thread (a rayon round trip costs more, and waits behind
+        // any other work of the pool)
+        out.chunks_mut(BLOCK * 2 * d).enumerate().for_each(mate_block);
+    } else {
+        out.par_chunks_mut(BLOCK * 2 * d).enumerate().for_each(mate_block);
+    }
     out.truncate(n * d);
     out
 }

@@ -73,7 +73,12 @@ pub fn fronts(f: &[f64], k: usize, max_fronts: usize) -> Vec<u32> {
 fn lexicographic(f: &[u64], k: usize) -> Vec<usize> {
     let n = f.len() / k;
     let mut first: Vec<u128> = (0..n).map(|i| u128::from(f[i * k]) << 64 | i as u128).collect();
-    first.par_sort_unstable(); // keys are distinct: the same order on any number of threads
+    // keys are distinct: the same order on any number of threads
+    if n < PARALLEL_FROM {
+        first.sort_unstable();
+    } else {
+        first.par_sort_unstable();
+    }
     let mut order: Vec<usize> = first.iter().map(|&x| x as u64 as usize).collect();
     let row = |i: usize| &f[i * k..(i + 1) * k];
     let mut start = 0;
@@ -191,6 +196,10 @@ pub(crate) fn key(x: f64) -> u64 {
     }
 }
 
+/// Fewest points [`crowding`] spreads over threads (a population of the optimiser, a few
+/// thousand points, runs on the calling thread).
+pub const PARALLEL_FROM: usize = 1 << 14;
+
 /// Crowding distance of each of the `n` points `f` (row-major, `k` objectives) within its
 /// front `rank`: per objective, the gap between a point's neighbours in its front over the
 /// front's range, averaged over the objectives; a front's end points, and every point of a
@@ -201,37 +210,38 @@ pub fn crowding(f: &[f64], k: usize, rank: &[u32]) -> Vec<f64> {
     let n = rank.len();
     assert_eq!(f.len(), n * k, "f must hold n rows of k objectives");
     assert!(n < 1 << 32, "at most 2^32 points");
-    // per objective, in parallel: (front, value, point) packed in one integer, so that one
-    // integer sort orders by front, then value, ties by the point's index: lexsort's order
-    // (−0 and 0 tie); the gaps are then summed in the objectives' order, as in sequence
-    let gaps: Vec<Vec<f64>> = (0..k)
-        .into_par_iter()
-        .map(|m| {
-            let value = |i: usize| f[i * k + m];
-            let mut order: Vec<u128> =
-                (0..n).map(|i| u128::from(rank[i]) << 96 | u128::from(key(value(i) + 0.0)) << 32 | i as u128).collect();
-            order.sort_unstable();
-            let point = |j: usize| (order[j] as u32) as usize;
-            let mut gap = vec![0.0; n];
-            let mut first = 0;
-            while first < n {
-                let r = order[first] >> 96;
-                let last = (first..n).find(|&j| order[j] >> 96 != r).unwrap_or(n) - 1;
-                let span = value(point(last)) - value(point(first));
-                for j in first..=last {
-                    gap[point(j)] = if j == first || j == last {
-                        f64::INFINITY
-                    } else if span > 0.0 {
-                        (value(point(j + 1)) - value(point(j - 1))) / span
-                    } else {
-                        0.0
-                    };
-                }
-                first = last + 1;
+    // per objective (in parallel for a large population: a small one's rayon round trip
+    // costs more than its sorts, and waits behind any other work of the pool): (front,
+    // value, point) packed in one integer, so that one integer sort orders by front, then
+    // value, ties by the point's index: lexsort's order (−0 and 0 tie); the gaps are then
+    // summed in the objectives' order, as in sequence
+    let gaps_of = |m: usize| {
+        let value = |i: usize| f[i * k + m];
+        let mut order: Vec<u128> =
+            (0..n).map(|i| u128::from(rank[i]) << 96 | u128::from(key(value(i) + 0.0)) << 32 | i as u128).collect();
+        order.sort_unstable();
+        let point = |j: usize| (order[j] as u32) as usize;
+        let mut gap = vec![0.0; n];
+        let mut first = 0;
+        while first < n {
+            let r = order[first] >> 96;
+            let last = (first..n).find(|&j| order[j] >> 96 != r).unwrap_or(n) - 1;
+            let span = value(point(last)) - value(point(first));
+            for j in first..=last {
+                gap[point(j)] = if j == first || j == last {
+                    f64::INFINITY
+                } else if span > 0.0 {
+                    (value(point(j + 1)) - value(point(j - 1))) / span
+                } else {
+                    0.0
+                };
             }
-            gap
-        })
-        .collect();
+            first = last + 1;
+        }
+        gap
+    };
+    let gaps: Vec<Vec<f64>> =
+        if n < PARALLEL_FROM { (0..k).map(gaps_of).collect() } else { (0..k).into_par_iter().map(gaps_of).collect() };
     let mut total = vec![0.0; n];
     for gap in &gaps {
         for (t, g) in total.iter_mut().zip(gap) {

@@ -27,12 +27,12 @@ def kept_chunks(evaluate: Any, context: Any, start: int, end: int, chunk_size: i
     tally's front whole (every column)."""
     narrow = tally_columns(objectives) if keep == "pareto" else None
 
-    def chunk(s: int) -> dict[str, Any]:
+    def chunk(s: int) -> Any:
         return evaluate(s, min(end, s + chunk_size), context, columns=None if narrow is None else sorted(narrow),
                         feasible_only=keep != "all")
 
-    for s, raw in _ahead(chunk, range(start, end, chunk_size)):
-        df = frame(raw)
+    for s, table in _ahead(chunk, range(start, end, chunk_size)):
+        df = frame(table)
         tally.add(df)
         yield min(end, s + chunk_size), df if keep == "all" else df.filter(pl.col("feasible")) if keep == "feasible" else None
     if narrow is not None:
@@ -47,7 +47,7 @@ def tally_columns(objs: Sequence[tuple[str, str]]) -> set[str]:
             "spring_length_m", *(c for c, _ in objs)}
 
 
-def _ahead(evaluate: Callable[[int], dict[str, Any]], starts: Sequence[int]) -> Iterator[tuple[int, dict[str, Any]]]:
+def _ahead(evaluate: Callable[[int], Any], starts: Sequence[int]) -> Iterator[tuple[int, Any]]:
     """Each start with its chunk, in order, the next chunk evaluated on a thread while the
     caller tallies and writes this one (the core releases the GIL: its evaluation overlaps
     the Python work instead of waiting for it). A consumer that stops early waits for the

@@ -276,8 +276,8 @@ def _front(p: Problem, search: tuple[Any, ...]) -> pl.DataFrame:
     """The front of the search ``search`` (evaluations, seed, params, objectives, the
     problem's keywords) of problem ``p``."""
     total, seed, params, objectives, _ = search
-    # one breeding thread: searches run side by side (SEARCHES_AT_ONCE here, or a Dask worker's tasks),
-    # and more only contend for the GIL (0.88× the wall time of ten cars, measured)
+    # one breeding thread: searches run side by side (SEARCHES_AT_ONCE here, a Dask
+    # worker's tasks), and more only contend for the GIL (docs/fleet.md, throughput)
     return optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False,
                     breeding_threads=1).pareto
 
@@ -288,7 +288,7 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
     per vehicle in the order they finish (the same fronts: a search depends on its vehicle
     and settings alone)."""
     if client is None:
-        # two searches at once: one's Python (breeding, its front) runs while the other's
+        # several searches at once: one's Python (breeding, its front) runs while another's
         # designs are in the core, which releases the GIL; each search is its own (its own
         # context and random streams), so the fronts do not depend on it
         with ThreadPoolExecutor(max_workers=SEARCHES_AT_ONCE, thread_name_prefix="rbla-fleet") as pool:

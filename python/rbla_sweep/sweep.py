@@ -181,9 +181,9 @@ class Evaluator:
         self.kind, self.parts, self.method, self.seed = kind, parts, method, seed
 
     def __call__(self, start: int, end: int, context: _core.SweepContext, columns: Sequence[str] | None = None,
-                 ids: Sequence[int] | None = None, feasible_only: bool = False) -> dict[str, Any]:
-        """Designs start..end (or the design ``ids``), every column or only ``columns``
-        (and the mechanism's); with ``feasible_only`` the drive cycles run for the feasible
+                 ids: Sequence[int] | None = None, feasible_only: bool = False) -> _core.Table:
+        """Designs start..end (or the design ``ids``) as the run's table, every column or only
+        ``columns``; with ``feasible_only`` the drive cycles run for the feasible
         designs only (the others' outcomes NaN: for a run that keeps none of their rows)."""
         cols = None if columns is None else list(columns)
         ids = None if ids is None else [int(i) for i in ids]

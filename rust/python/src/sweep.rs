@@ -106,7 +106,8 @@ fn chunk_table<S: Space>(
     feasible_only: bool,
 ) -> Res<Table> {
     let chunk = evaluated(py, space, ctx, ids, columns.as_deref(), false, feasible_only)?;
-    table(chunk, &ctx.0.cycle_names(), ctx.0.model, columns.as_deref())
+    // built with the GIL released too, while the run's thread tallies the previous chunk
+    py.detach(|| table(chunk, &ctx.0.cycle_names(), ctx.0.model, columns.as_deref()))
 }
 
 fn typed_grid(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Typed<Grid>> {

@@ -303,3 +303,19 @@ def test_the_crowding_distance_is_the_numpy_reference_bit_for_bit(seed):
     np.testing.assert_array_equal(rs._core.crowding(f, rank), _crowding_reference(f, rank))
     with pytest.raises(rs.ArgumentError, match="rank"):
         rs._core.crowding(f, -rank - 1)
+
+
+def test_a_batch_reads_a_column_under_either_of_its_names():
+    """With several cycles the first cycle's columns have two names (plain and
+    NAME_CYCLE): objectives naming both read the same values, not one and then zeros."""
+    from rbla_sweep import _core
+    from rbla_sweep.space import core_design
+
+    p = rs.problem(model="physical", vehicle="midsize-sedan", cycle="udds,hwfet", space="thesis")
+    t = "torsion"
+    design = core_design(t, {k: v for k, v in rs.DEFAULT_DESIGNS[t].items() if k != "spring_type"})
+    r = _core.search_batch([(t, np.array([design, design]))], p.context, ["fuel_saved_pct", "fuel_saved_pct_udds"])
+    assert r["values"].shape == (2, 2) and (r["values"][:, 0] == r["values"][:, 1]).all()
+    assert (r["values"][:, 0] != 0).all()
+    with pytest.raises(rs.ArgumentError, match="not a computed number column"):
+        _core.search_batch([(t, np.array([design]))], p.context, ["spring_type"])

@@ -41,9 +41,8 @@ from .start import kept_feasible, start_front
 from .subspace import Evaluate, Subspace, minimise
 from .sweep import resolve_objectives, sample
 from .tally import pareto_mask
-from .inputs import out_folder, progress_callback
+from .inputs import out_folder, progress_callback, whole
 from .inputs import seed as check_seed
-from .inputs import whole
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
 
@@ -91,7 +90,7 @@ def optimize(
     ``out`` the refined front goes to ``out/optimized.parquet`` and the history to
     ``out/history.parquet``. ``breeding_threads``: how many sub-spaces breed their next
     generation at once (default one a core); 1 where several searches share the machine
-    (:func:`rbla_sweep.fleet` runs two at once: their breeding threads only contend).
+    (:func:`rbla_sweep.fleet` runs several at once: more breeding threads only contend).
 
     Examples
     --------

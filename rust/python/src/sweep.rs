@@ -224,13 +224,17 @@ pub fn search_batch<'py>(
         layout(&context.0.cycle_names(), context.0.model).into_iter().map(|c| (c.name, c.source)).collect();
     let mut values = vec![0.0; n * objectives.len()];
     for (j, name) in objectives.iter().enumerate() {
-        let column: Vec<f64> = match sources.get(name) {
-            Some(Source::Design(i)) => take(&mut chunk.floats[*i]),
-            Some(Source::Cycle(k, i)) => take(&mut chunk.outcomes[*k][*i]),
-            Some(Source::Run(i)) => take(&mut chunk.run[*i]),
-            _ => return Err(argument(format!("objectives: {name:?} is not a computed number column of the table"))),
+        // read, not moved: two names may be one column (the first cycle's, plain and NAME_CYCLE)
+        let column: Option<&[f64]> = match sources.get(name) {
+            Some(Source::Design(i)) => Some(&chunk.floats[*i]),
+            Some(Source::Cycle(k, i)) => Some(&chunk.outcomes[*k][*i]),
+            Some(Source::Run(i)) => Some(&chunk.run[*i]),
+            _ => None,
         };
-        for (i, x) in column.into_iter().enumerate() {
+        let column = column
+            .filter(|c| c.len() == n)
+            .ok_or_else(|| argument(format!("objectives: {name:?} is not a computed number column of the table")))?;
+        for (i, &x) in column.iter().enumerate() {
             values[i * objectives.len() + j] = x;
         }
     }

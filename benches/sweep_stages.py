@@ -4,7 +4,7 @@ thesis model and the physical model (midsize-sedan, udds,hwfet).
 
     python benches/sweep_stages.py [N]        # default 1e6; writes to a temporary folder
 
-Stages: rust (the core's grid_chunk: design evaluation, kernel, objectives, columns),
+Stages: rust (the core's DesignSpace.chunk: design evaluation, kernel, objectives, columns),
 table (the chunk as the output table), tally (feasible rows, front merge, counts), write
 (Parquet, synchronous here; a real run overlaps it with the next chunk). Each model twice:
 keeping every row (`--keep all`), and keeping only the front (`--keep pareto`: the core
@@ -39,13 +39,14 @@ def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str
     names = [c.name for c in cycles]
     veh = resolve_vehicle(vehicle)
     parts = core_levels(plan(n))
-    total = sum(int(x) for x in _core.grid_size(parts))
+    evaluate = Evaluator("grid", parts)
+    total = sum(evaluate.space.sizes)
     t = {"context": 0.0, "rust": 0.0, "table": 0.0, "tally": 0.0, "write": 0.0}
     t0 = time.perf_counter()
     context = _core.SweepContext(veh, [c.arrays() for c in cycles], model=model)
     t["context"] = time.perf_counter() - t0
     objs = resolve_objectives(None, empty(names, model), model)
-    tally, evaluate, required = Tally(objs), Evaluator("grid", parts), required_columns(names, model)
+    tally, required = Tally(objs), required_columns(names, model)
     narrow = sorted(tally_columns(objs)) if keep == "pareto" else None
     for start in range(0, total, CHUNK):
         end = min(total, start + CHUNK)

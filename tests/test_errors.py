@@ -75,14 +75,14 @@ def test_given_designs_are_checked_and_named():
     ctx = _context()
     t = "torsion"
     good = rs.space.core_design(t, {k: v for k, v in rs.DEFAULT_DESIGNS[t].items() if k != "spring_type"})
-    assert pl.DataFrame(rs._core.designs_chunk([(t, np.array([good, good]))], ctx))["design_id"].to_list() == [0, 1]
+    assert pl.DataFrame(rs._core.DesignSpace.designs([(t, np.array([good, good]))]).chunk(ctx))["design_id"].to_list() == [0, 1]
     with pytest.raises(rs.ArgumentError, match=r"designs\[0\]: .*parameters"):
-        rs._core.designs_chunk([(t, np.array([good[:-1]]))], ctx)
+        rs._core.DesignSpace.designs([(t, np.array([good[:-1]]))])
     with pytest.raises(rs.ArgumentError, match=r"designs\[0\]\.material"):
-        rs._core.designs_chunk([(t, np.array([[99.0, *good[1:]]]))], ctx)
+        rs._core.DesignSpace.designs([(t, np.array([[99.0, *good[1:]]]))])
     n = rs._core.spring_parameters(t).index("n_springs")
     with pytest.raises(rs.ArgumentError, match=r"designs\[1\]\.n_springs: must be a whole number"):
-        rs._core.designs_chunk([(t, np.array([good, [*good[:n], 1.5, *good[n + 1:]]]))], ctx)
+        rs._core.DesignSpace.designs([(t, np.array([good, [*good[:n], 1.5, *good[n + 1:]]]))])
 
 
 @pytest.mark.parametrize("kw, field", [({"model": "nope"}, "model"), ({"policy": "x"}, "policy"),
@@ -100,4 +100,4 @@ def test_a_malformed_sample_range_is_an_argument_error(spec):
     t, n, ranges = parts[0]
     ranges = [spec, *ranges[1:]]
     with pytest.raises(rs.ArgumentError, match="material"):
-        rs._core.sample_chunk([(t, n, ranges)], "sobol", 0, _context(), 0, 1)
+        rs._core.DesignSpace.sample([(t, n, ranges)], "sobol", 0)

@@ -38,9 +38,10 @@ def test_a_huge_chunk_is_refused_before_it_is_allocated(end):
     parts = rs.space.core_levels(rs.sweep.plan(1000))
     ctx = rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()])
     big = [(t, [lv[:1] * 60 for lv in levels]) for t, levels in parts[:1]]  # 60 levels a dimension: 6e17 designs
-    assert sum(rs._core.grid_size(big)) > end
+    space = rs._core.DesignSpace.grid(big)
+    assert sum(space.sizes) > end
     with pytest.raises(rs.ArgumentError, match="designs a chunk"):
-        rs._core.grid_chunk(big, ctx, 0, end)
+        space.chunk(ctx, 0, end)
 
 
 @pytest.mark.parametrize("args, field", [

@@ -107,8 +107,9 @@ def test_the_core_hands_over_its_table_as_arrow(model):
     p = rs.problem(model=model, vehicle="thesis-sedan" if model == "thesis" else "midsize-sedan", cycle="udds,hwfet",
                    space="thesis")
     parts = rs.space.core_levels(rs.sweep.plan(3000))
-    n = sum(_core.grid_size(parts))
-    table = _core.grid_chunk(parts, p.context, 0, n)
+    space = _core.DesignSpace.grid(parts)
+    n = sum(space.sizes)
+    table = space.chunk(p.context)
     assert len(table) == n and table.column_names == _core.table_columns(p.names)
     batch = pa.record_batch(table)  # pyarrow reads the same capsule polars does
     assert batch.schema.names == table.column_names and batch.num_rows == n
@@ -129,7 +130,7 @@ def test_the_core_hands_over_its_table_as_arrow(model):
     # the first cycle's columns under both of their names hold the same values
     assert df["e_la_j"].equals(df["e_la_j_udds"], check_names=False)
     # a selection: those columns alone, in the table's order
-    some = frame(_core.grid_chunk(parts, p.context, 0, n, columns=["mpg_gain_pct", "design_id", "spring_type"]))
+    some = frame(space.chunk(p.context, 0, n, columns=["mpg_gain_pct", "design_id", "spring_type"]))
     assert some.columns == ["design_id", "spring_type", "mpg_gain_pct"] and some.equals(df.select(some.columns))
 
 
@@ -330,7 +331,7 @@ def test_a_front_only_run_tallies_narrow_tables_and_gives_the_same_front(monkeyp
 
 @pytest.mark.parametrize("model", ["thesis", "physical"])
 def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(model):
-    """grid_chunk(feasible_only=True): the feasible rows bit for bit those of a chunk that
+    """DesignSpace.chunk(feasible_only=True): the feasible rows bit for bit those of a chunk that
     simulates every design, the infeasible ones' outcomes NaN with no engagements, their
     design columns and checks unchanged."""
     from rbla_sweep import _core
@@ -344,9 +345,10 @@ def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(mode
     veh = "thesis-sedan" if model == "thesis" else "midsize-sedan"
     ctx = _core.SweepContext(resolve_vehicle(veh), [c.arrays() for c in cycles], model=model)
     parts = core_levels(plan(20_000))
-    total = sum(_core.grid_size(parts))
-    every = pl.DataFrame(_core.grid_chunk(parts, ctx, 0, total))
-    some = pl.DataFrame(_core.grid_chunk(parts, ctx, 0, total, feasible_only=True))
+    space = _core.DesignSpace.grid(parts)
+    total = sum(space.sizes)
+    every = pl.DataFrame(space.chunk(ctx))
+    some = pl.DataFrame(space.chunk(ctx, feasible_only=True))
     ok = every["feasible"].to_numpy()
     assert 0 < ok.sum() < total
     for k in _core.DESIGN_COLUMNS + ["design_id", "violations", "spring_type", "theta_limit"]:

@@ -137,7 +137,7 @@ def _binding_checks(row: dict[str, Any], context: _core.SweepContext | None) -> 
         return []
     t = row["spring_type"]
     params = {k: row[k] for k in _core.spring_parameters(t)}
-    checks = _core.evaluate_design(t, params, context)["checks"]
+    checks = _core.Design(t, params, context).figures()["checks"]
     return [{"check": name, "value": value, "limit": limit, "margin": margin}
             for name, (value, limit, margin) in checks.items() if -NEAR <= margin <= 0]
 

@@ -103,7 +103,7 @@ def check_cycle_names(cycles: list[str]) -> None:
 
 
 def frame(table: _core.Table) -> pl.DataFrame:
-    """The core's table of a chunk (``_core.grid_chunk`` and the like) as a DataFrame: its
+    """The core's table of a chunk (``_core.DesignSpace.chunk``) as a DataFrame: its
     Arrow columns taken over without a copy, each name column's codes replaced by the
     names the core gives (``table.names``; in polars' own memory, so a row kept, such as
     the front's, does not hold the chunk's buffers)."""

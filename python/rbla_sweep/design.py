@@ -171,8 +171,8 @@ def evaluate_design(
                             f"they take {', '.join(materials_for(t, sized=True))}")
     context = p.context if travel is None else _core.SweepContext(**p.context_args(travel))
     # the row a sweep writes, from the core's one-design entry point, and the design's checks
-    own = _core.evaluate_design(t, params, context)  # checks the parameters, naming a bad one
-    row = frame(_core.designs_chunk([(t, np.array([core_design(t, params)]))], context)).row(0, named=True)
+    own = _core.Design(t, params, context).figures()  # checks the parameters, naming a bad one
+    row = frame(_core.DesignSpace.designs([(t, np.array([core_design(t, params)]))]).chunk(context)).row(0, named=True)
     return {
         **row,
         **params,

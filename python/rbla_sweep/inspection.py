@@ -89,7 +89,7 @@ def inspect(
     figures = evaluate_design(params, problem=p)
     t = params["spring_type"]
     own = {k: v for k, v in params.items() if k != "spring_type"}
-    f = _core.fatigue_detail(t, own, p.context)
+    f = _core.Design(t, own, p.context).fatigue()
     damage = f["damage"]
     fatigue = {
         **life(max(damage), cyc.distance_m, annual),

@@ -403,7 +403,7 @@ def _refined(front0: pl.DataFrame, found: list[tuple[int, np.ndarray, np.ndarray
         gens = np.concatenate([g for v in by_type.values() for g, _ in v])
         # a searched design has no index in a sweep: design_id is null, origin says where it came
         # from (the polish's generation is the one after the search's last)
-        searched = frame(_core.designs_chunk(parts, context)).with_columns(
+        searched = frame(_core.DesignSpace.designs(parts).chunk(context)).with_columns(
             pl.lit(None, pl.Int64).alias("design_id"), pl.Series("generation", gens.astype(np.int64)))
         searched = searched.with_columns(origin=pl.when(pl.col("generation") > last).then(pl.lit("polish"))
                                          .otherwise(pl.lit("search")))

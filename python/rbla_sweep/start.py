@@ -96,7 +96,7 @@ def start_front(path: Path, spaces: dict[str, dict[str, Dimension]], context: _c
         parts.append((t, np.ascontiguousarray(np.column_stack(cols))))
         ids.append(rows["design_id"].cast(pl.Int64) if "design_id" in rows.columns
                    else pl.Series("design_id", [None] * rows.height, pl.Int64))
-    again = frame(_core.designs_chunk(parts, context)).with_columns(
+    again = frame(_core.DesignSpace.designs(parts).chunk(context)).with_columns(
         pl.concat(ids).alias("design_id"))
     feasible = again.filter(pl.col("feasible"))
     counts = {"on_its_front": front.height, "in_space": mine.height, "feasible": feasible.height}

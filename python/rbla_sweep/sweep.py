@@ -112,15 +112,14 @@ def grid(
     spaces = resolve_spaces(params, p.type_spaces())
     levels = build_grid(n_target, spaces)
     parts = core_levels(levels)
-    sizes = dict(zip(levels, (int(x) for x in _core.grid_size(parts))))
+    evaluate = Evaluator("grid", parts)
+    sizes = dict(zip(levels, evaluate.space.sizes))
     total = sum(sizes.values())
     # the smallest grid has a level of everything (a few hundred designs); explicit level
     # counts can make many more than asked: refuse that before running it
     if total > max(10 * n_target, 10_000):
         raise ArgumentError(f"params: the levels given make a grid of {total:,} designs, more than n = {n_target:,}; "
                             "raise n or give fewer levels")
-
-    evaluate = Evaluator("grid", parts)
 
     spec = {"kind": "grid", "requested": n_target, "designs": total, "designs_by_type": sizes,
             "parameters": {t: list(lv) for t, lv in levels.items()}, "levels": levels}
@@ -173,25 +172,32 @@ METHODS = ("sobol", "lhs", "random")
 
 
 class Evaluator:
-    """Evaluates designs start..end of a grid or a sample in Rust under a run's
-    :class:`_core.SweepContext`, from the space's description alone (plain lists: it
-    pickles to a Dask worker as a few kB)."""
+    """A grid's or a sample's designs start..end evaluated in Rust under a run's
+    :class:`_core.SweepContext`. It holds the space's description alone (plain lists: it
+    pickles to a Dask worker as a few kB) and builds the core's :class:`_core.DesignSpace`
+    from it once in each process."""
 
     def __init__(self, kind: str, parts: list[Any], method: str | None = None, seed: int | None = None) -> None:
         self.kind, self.parts, self.method, self.seed = kind, parts, method, seed
+        self._space: _core.DesignSpace | None = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {**self.__dict__, "_space": None}
+
+    @property
+    def space(self) -> _core.DesignSpace:
+        if self._space is None:
+            self._space = (_core.DesignSpace.grid(self.parts) if self.kind == "grid" else
+                           _core.DesignSpace.sample(self.parts, self.method or "sobol", self.seed or 0))
+        return self._space
 
     def __call__(self, start: int, end: int, context: _core.SweepContext, columns: Sequence[str] | None = None,
                  ids: Sequence[int] | None = None, feasible_only: bool = False) -> _core.Table:
         """Designs start..end (or the design ``ids``) as the run's table, every column or only
         ``columns``; with ``feasible_only`` the drive cycles run for the feasible
         designs only (the others' outcomes NaN: for a run that keeps none of their rows)."""
-        cols = None if columns is None else list(columns)
-        ids = None if ids is None else [int(i) for i in ids]
-        if self.kind == "grid":
-            return _core.grid_chunk(self.parts, context, start, end, columns=cols, ids=ids,
-                                    feasible_only=feasible_only)
-        return _core.sample_chunk(self.parts, self.method or "sobol", self.seed or 0, context, start, end,
-                                  columns=cols, ids=ids, feasible_only=feasible_only)
+        return self.space.chunk(context, start, end, columns=None if columns is None else list(columns),
+                                ids=None if ids is None else [int(i) for i in ids], feasible_only=feasible_only)
 
 
 def _sweep(

@@ -1,15 +1,21 @@
-//! One design: its figures and checks, the materials and the spring types' parameters.
+//! One design: its figures, checks and fatigue in detail, the materials and the spring
+//! types' parameters.
 
+use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use rbla_core::columns::DESIGN_COLUMNS;
 use rbla_core::feasibility::Check;
 use rbla_core::material::{Strength, MATERIALS};
-use rbla_core::columns::DESIGN_COLUMNS;
+use rbla_core::params::Params;
+use rbla_core::spring::SpringType;
+use rbla_core::sweep::trace_of;
 use rbla_core::Design;
 
 use crate::convert;
-use crate::errors::Res;
+use crate::errors::{detached, Res};
+use crate::kernel::{counted_dict, trace_dict};
 use crate::sweep::Context;
 
 /// The material names, in code order.
@@ -57,38 +63,62 @@ pub fn spring_parameters(spring_type: &str) -> Res<Vec<&'static str>> {
 }
 
 /// One design of a spring type under a context's vehicle and model options, without its
-/// cycle: `params` holds that type's parameters (material by name). Returns the design
-/// columns, the mechanism's total mass, the clearances, what sets θmax, and every check
-/// that applies as name → (value, limit, margin), margin ≤ 0 passing.
-#[pyfunction]
-pub fn evaluate_design<'py>(
-    py: Python<'py>,
-    spring_type: &str,
-    params: &Bound<'py, PyDict>,
-    context: &Context,
-) -> Res<Bound<'py, PyDict>> {
-    let (t, p) = convert::design(spring_type, params)?;
-    let ctx = &context.0;
-    let e = Design::from_parameters(t, &p).evaluate(&ctx.vehicle, &ctx.options);
-    let d = PyDict::new(py);
-    for c in &DESIGN_COLUMNS {
-        d.set_item(c.name, (c.value)(&p, &e))?;
+/// cycle: `params` holds that type's parameters (material by name), checked once here.
+#[pyclass(frozen, name = "Design", module = "rbla_sweep._core")]
+pub struct OneDesign {
+    spring_type: SpringType,
+    params: Params,
+    context: Py<Context>,
+}
+
+#[pymethods]
+impl OneDesign {
+    #[new]
+    fn new(spring_type: &str, params: &Bound<'_, PyDict>, context: Py<Context>) -> Res<Self> {
+        let (spring_type, params) = convert::design(spring_type, params)?;
+        Ok(OneDesign { spring_type, params, context })
     }
-    d.set_item("mass_kg", e.mechanism.mass_kg)?;
-    d.set_item("clearance_rb_m", e.clearance_rb_m)?;
-    d.set_item("clearance_la_m", e.clearance_la_m)?;
-    d.set_item("spring_type", t.name())?;
-    d.set_item("theta_limit", e.theta_limit.name())?;
-    d.set_item("feasible", e.violations().is_empty())?;
-    d.set_item("violations", e.violations().names())?;
-    let checks = PyDict::new(py);
-    for (c, f) in Check::ALL.iter().zip(&e.checks.figures) {
-        if f.margin != f64::NEG_INFINITY {
-            checks.set_item(c.name(), (f.value, f.limit, f.margin))?;
+
+    /// The design columns, the mechanism's total mass, the clearances, what sets θmax, and
+    /// every check that applies as name → (value, limit, margin), margin ≤ 0 passing.
+    fn figures<'py>(&self, py: Python<'py>) -> Res<Bound<'py, PyDict>> {
+        let (t, p, ctx) = (self.spring_type, &self.params, &self.context.get().0);
+        let e = Design::from_parameters(t, p).evaluate(&ctx.vehicle, &ctx.options);
+        let d = PyDict::new(py);
+        for c in &DESIGN_COLUMNS {
+            d.set_item(c.name, (c.value)(p, &e))?;
         }
+        d.set_item("mass_kg", e.mechanism.mass_kg)?;
+        d.set_item("clearance_rb_m", e.clearance_rb_m)?;
+        d.set_item("clearance_la_m", e.clearance_la_m)?;
+        d.set_item("spring_type", t.name())?;
+        d.set_item("theta_limit", e.theta_limit.name())?;
+        d.set_item("feasible", e.violations().is_empty())?;
+        d.set_item("violations", e.violations().names())?;
+        let checks = PyDict::new(py);
+        for (c, f) in Check::ALL.iter().zip(&e.checks.figures) {
+            if f.margin != f64::NEG_INFINITY {
+                checks.set_item(c.name(), (f.value, f.limit, f.margin))?;
+            }
+        }
+        d.set_item("checks", checks)?;
+        Ok(d)
     }
-    d.set_item("checks", checks)?;
-    Ok(d)
+
+    /// Its fatigue over the context's first cycle (damage per stress, the body's stress
+    /// history and rainflow cycles) with its trace.
+    fn fatigue<'py>(&self, py: Python<'py>) -> Res<Bound<'py, PyDict>> {
+        let (t, p, ctx) = (self.spring_type, &self.params, &self.context.get().0);
+        let (f, tr) = detached(py, |_| {
+            let tr = trace_of(ctx, t, p)?;
+            Ok((Design::from_parameters(t, p).fatigue(&ctx.options, &tr.theta_rad), tr))
+        })?;
+        let d = trace_dict(py, tr)?;
+        d.set_item("damage", f.damage.clone())?;
+        d.set_item("stress_pa", f.stress_pa.into_pyarray(py))?;
+        d.set_item("cycles", counted_dict(py, &f.cycles)?)?;
+        Ok(d)
+    }
 }
 
 /// The thesis fuel-economy metric (eqs. 5.5–5.6), mpg.

@@ -1,5 +1,5 @@
-//! Fatigue of chosen designs over a context's first cycle (the sweep's second pass) and of
-//! one design in detail.
+//! Fatigue of chosen designs over a context's first cycle (the sweep's second pass; one
+//! design in detail is design.rs's).
 
 use numpy::{IntoPyArray, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -8,13 +8,10 @@ use pyo3::types::PyDict;
 use rbla_core::params::{Params, PARAMETERS};
 use rbla_core::space::check_level;
 use rbla_core::spring::SpringType;
-use rbla_core::sweep::{fatigue_of, trace_of};
+use rbla_core::sweep::fatigue_of;
 use rbla_core::design::damage_per_run;
-use rbla_core::Design;
 
-use crate::convert;
 use crate::errors::{argument, detached, Res};
-use crate::kernel::{counted_dict, trace_dict};
 use crate::sweep::Context;
 
 /// Fatigue per run of designs given as spring-type codes and a matrix of parameters (one
@@ -55,27 +52,5 @@ pub fn fatigue_batch<'py>(
     d.set_item("body_damage", col(0).into_pyarray(py))?;
     d.set_item("hook_damage", col(1).into_pyarray(py))?;
     d.set_item("damage_per_run", res.iter().map(|damage| damage_per_run(damage)).collect::<Vec<_>>().into_pyarray(py))?;
-    Ok(d)
-}
-
-/// One design in detail: its fatigue over the context's first cycle (damage per stress,
-/// the body's stress history and rainflow cycles) with its trace.
-#[pyfunction]
-pub fn fatigue_detail<'py>(
-    py: Python<'py>,
-    spring_type: &str,
-    params: &Bound<'py, PyDict>,
-    context: &Context,
-) -> Res<Bound<'py, PyDict>> {
-    let (t, p) = convert::design(spring_type, params)?;
-    let ctx = &context.0;
-    let (f, tr) = detached(py, |_| {
-        let tr = trace_of(ctx, t, &p)?;
-        Ok((Design::from_parameters(t, &p).fatigue(&ctx.options, &tr.theta_rad), tr))
-    })?;
-    let d = trace_dict(py, tr)?;
-    d.set_item("damage", f.damage.clone())?;
-    d.set_item("stress_pa", f.stress_pa.into_pyarray(py))?;
-    d.set_item("cycles", counted_dict(py, &f.cycles)?)?;
     Ok(d)
 }

@@ -5,10 +5,11 @@
 //! - `convert`: arguments to core types (cycles, vehicles, design parameters, samples)
 //! - `kernel`: the cycle kernel, traces, the launch model, rainflow
 //! - `vehicles`: presets and the base vehicle's fuel
-//! - `design`: one design's figures and checks, materials, spring parameters
-//! - `sweep`: the run's context, chunks of grids, samples and given designs, the columns
+//! - `design`: one design's figures, checks and fatigue in detail, materials, spring parameters
+//! - `space`: a run's design space (a grid, a sample, given designs) and its chunks
+//! - `sweep`: the run's context, the optimiser's batches, the columns
 //! - `table`: a chunk as the run's table, handed over as Arrow
-//! - `fatigue`: fatigue of chosen designs and of one in detail
+//! - `fatigue`: fatigue of chosen designs
 //! - `search`: the optimiser's per-generation bookkeeping (crowding distance)
 
 mod convert;
@@ -17,6 +18,7 @@ mod errors;
 mod fatigue;
 mod kernel;
 mod search;
+mod space;
 mod sweep;
 mod table;
 mod vehicles;
@@ -38,6 +40,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CycleError", py.get_type::<errors::CycleError>())?;
     m.add_class::<sweep::Context>()?;
     m.add_class::<table::Table>()?;
+    m.add_class::<space::DesignSpace>()?;
+    m.add_class::<design::OneDesign>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("CHECKS", check_names())?;
     m.add("PARAMETERS", PARAMETERS.to_vec())?;
@@ -77,15 +81,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(design::materials, m)?)?;
     m.add_function(wrap_pyfunction!(design::material_table, m)?)?;
     m.add_function(wrap_pyfunction!(design::spring_parameters, m)?)?;
-    m.add_function(wrap_pyfunction!(design::evaluate_design, m)?)?;
     m.add_function(wrap_pyfunction!(design::thesis_mpg, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::grid_chunk, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::sample_chunk, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::designs_chunk, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::search_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::empty_table, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::required_columns, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::grid_size, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::table_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::column_table, m)?)?;
@@ -94,6 +93,5 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(search::nsga2_survive, m)?)?;
     m.add_function(wrap_pyfunction!(search::nsga2_offspring, m)?)?;
     m.add_function(wrap_pyfunction!(fatigue::fatigue_batch, m)?)?;
-    m.add_function(wrap_pyfunction!(fatigue::fatigue_detail, m)?)?;
     Ok(())
 }

@@ -1,6 +1,6 @@
-//! Sweeps: the context built once per run (a Python object the chunks reuse), chunks of a
-//! grid, a sample or an explicit list of designs as the run's table (table.rs), the
-//! optimiser's batches, and the column table.
+//! Sweeps: the context built once per run (a Python object the chunks reuse), the
+//! evaluation of a space's designs (whose chunks space.rs hands out as the run's table),
+//! the optimiser's batches, and the column table.
 
 use std::collections::HashMap;
 use std::mem::take;
@@ -15,13 +15,12 @@ use rbla_core::columns::{
     CYCLE_COLUMNS, DESIGN_COLUMNS, FATIGUE_COLUMNS, RUN_COLUMNS,
 };
 use rbla_core::options::Model;
-use rbla_core::sample;
-use rbla_core::space::{Grid, Points, Space, Typed};
+use rbla_core::space::{Space, Typed};
 use rbla_core::sweep::{evaluate, Chunk, Ids, Wanted};
 use rbla_core::error::check_finite;
 use rbla_core::{Check, Cycle};
 
-use crate::convert::{self, dict, spring_type, CycleArrays};
+use crate::convert::{self, dict, CycleArrays};
 use crate::errors::{argument, detached, Res};
 use crate::table::{table, Table};
 
@@ -79,7 +78,7 @@ impl Context {
 
 /// Evaluates designs of a space, GIL released, into the `columns` wanted (every one by
 /// default), with each check's margin if `margins`.
-fn evaluated<S: Space>(
+pub fn evaluated<S: Space>(
     py: Python<'_>,
     space: &Typed<S>,
     ctx: &Context,
@@ -96,114 +95,6 @@ fn evaluated<S: Space>(
     Ok(detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, margins, cancel))?)
 }
 
-/// Evaluates designs of a space as the run's table (only the `columns` named, if given).
-fn chunk_table<S: Space>(
-    py: Python<'_>,
-    space: &Typed<S>,
-    ctx: &Context,
-    ids: Ids<'_>,
-    columns: Option<Vec<String>>,
-    feasible_only: bool,
-) -> Res<Table> {
-    let chunk = evaluated(py, space, ctx, ids, columns.as_deref(), false, feasible_only)?;
-    // built with the GIL released too, while the run's thread tallies the previous chunk
-    py.detach(|| table(chunk, &ctx.0.cycle_names(), ctx.0.model, columns.as_deref()))
-}
-
-fn typed_grid(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Typed<Grid>> {
-    let parts = parts
-        .into_iter()
-        .map(|(t, levels)| {
-            let t = spring_type(&t)?;
-            Ok((t, Grid::new(t, levels)?))
-        })
-        .collect::<Res<Vec<_>>>()?;
-    Ok(Typed::new(parts)?)
-}
-
-/// Evaluates designs start..end of a grid: one (spring type, level lists) part per type,
-/// level lists in the type's parameter order. `columns`: only these output columns (and
-/// the mechanism's); `ids`: these designs instead of start..end; `feasible_only`: the
-/// drive cycles run for the feasible designs only, the others' outcome columns NaN and
-/// their engagements 0 (for a run that keeps no infeasible row).
-#[pyfunction]
-#[pyo3(signature = (parts, context, start, end, *, columns=None, ids=None, feasible_only=false))]
-#[allow(clippy::too_many_arguments)]
-pub fn grid_chunk<'py>(
-    py: Python<'py>,
-    parts: Vec<(String, Vec<Vec<f64>>)>,
-    context: &Context,
-    start: u64,
-    end: u64,
-    columns: Option<Vec<String>>,
-    ids: Option<Vec<u64>>,
-    feasible_only: bool,
-) -> Res<Table> {
-    let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
-    chunk_table(py, &typed_grid(parts)?, context, which, columns, feasible_only)
-}
-
-/// Evaluates designs start..end of a sample: one (spring type, designs, ranges) part per
-/// type, ranges in the type's parameter order; `columns`, `ids` and `feasible_only` as for
-/// `grid_chunk`.
-#[pyfunction]
-#[pyo3(signature = (parts, method, seed, context, start, end, *, columns=None, ids=None, feasible_only=false))]
-#[allow(clippy::too_many_arguments)]
-pub fn sample_chunk<'py>(
-    py: Python<'py>,
-    parts: Vec<(String, u64, Vec<Bound<'py, PyAny>>)>,
-    method: &str,
-    seed: u32,
-    context: &Context,
-    start: u64,
-    end: u64,
-    columns: Option<Vec<String>>,
-    ids: Option<Vec<u64>>,
-    feasible_only: bool,
-) -> Res<Table> {
-    let method: sample::Method = method.parse()?;
-    let parts = parts
-        .into_iter()
-        .map(|(t, n, ranges)| {
-            let t = spring_type(&t)?;
-            let names = t.parameters();
-            let ranges = names.iter().zip(&ranges).map(|(d, r)| convert::sample_range(d, r)).collect::<Res<Vec<_>>>()?;
-            Ok((t, sample::Sample::new(t, ranges, n, method, seed)?))
-        })
-        .collect::<Res<Vec<_>>>()?;
-    let which = ids.as_deref().map_or(Ids::Range(start, end), Ids::List);
-    chunk_table(py, &Typed::new(parts)?, context, which, columns, feasible_only)
-}
-
-/// Given designs: one (spring type, designs matrix) part per type, each row a design's
-/// parameters in its type's order (material as an index into the material table),
-/// design_id numbering the designs in the order given.
-fn points(parts: Vec<(String, PyReadonlyArray2<'_, f64>)>) -> Res<Typed<Points>> {
-    let parts = parts
-        .into_iter()
-        .map(|(t, designs)| {
-            let t = spring_type(&t)?;
-            let rows: Vec<Vec<f64>> = designs.as_array().rows().into_iter().map(|r| r.to_vec()).collect();
-            Ok((t, Points::new(t, &rows)?))
-        })
-        .collect::<Res<Vec<_>>>()?;
-    Ok(Typed::new(parts)?)
-}
-
-/// Evaluates given designs (parts as for the optimiser's `search_batch`) as the rows a
-/// sweep writes; `columns` as for `grid_chunk`.
-#[pyfunction]
-#[pyo3(signature = (parts, context, *, columns=None))]
-pub fn designs_chunk(
-    py: Python<'_>,
-    parts: Vec<(String, PyReadonlyArray2<'_, f64>)>,
-    context: &Context,
-    columns: Option<Vec<String>>,
-) -> Res<Table> {
-    let space = points(parts)?;
-    chunk_table(py, &space, context, Ids::Range(0, space.size()), columns, false)
-}
-
 /// The optimiser's evaluation of given designs (one (spring type, designs matrix) part per
 /// type, each row a design's parameters in its type's order, material as an index into
 /// the material table): a dict of "values" (designs, objectives) of the table's columns
@@ -217,7 +108,7 @@ pub fn search_batch<'py>(
     context: &Context,
     objectives: Vec<String>,
 ) -> Res<Bound<'py, PyDict>> {
-    let space = points(parts)?;
+    let space = crate::space::points(parts)?;
     let mut chunk = evaluated(py, &space, context, Ids::Range(0, space.size()), Some(&objectives), true, false)?;
     let n = chunk.design_id.len();
     let sources: HashMap<String, Source> =
@@ -259,12 +150,6 @@ pub fn empty_table(cycles: Vec<String>, model: &str) -> Res<Table> {
 pub fn required_columns(cycles: Vec<String>, model: &str) -> Res<Vec<String>> {
     let names: Vec<&str> = cycles.iter().map(String::as_str).collect();
     Ok(layout(&names, model.parse()?).into_iter().filter(|c| !c.nullable).map(|c| c.name).collect())
-}
-
-/// Number of designs of each part of a grid; validates the levels.
-#[pyfunction]
-pub fn grid_size(parts: Vec<(String, Vec<Vec<f64>>)>) -> Res<Vec<u64>> {
-    Ok(typed_grid(parts)?.sizes().into_iter().map(|(_, n)| n).collect())
 }
 
 /// The run columns of a run over the cycles named (EPA combined, worst cycle).

@@ -146,7 +146,7 @@ fn sweep_chunk(cr: &mut Criterion) {
         let n = N.min(space.size());
         g.throughput(Throughput::Elements(n));
         g.bench_function(BenchmarkId::new(t.name(), n), |bn| {
-            bn.iter(|| evaluate_range(&space, &ctx, 0, n, false, &Cancel::new()).unwrap())
+            bn.iter(|| evaluate_range(&space, &ctx, 0, n, &Cancel::new()).unwrap())
         });
     }
     g.finish();

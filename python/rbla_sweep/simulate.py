@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -38,10 +39,13 @@ def _road_load(road_load: Mapping[str, float] | None) -> tuple[float, float, flo
         raise ArgumentError(f"road_load: values must be numbers (got {dict(road_load)!r})") from None
 
 
-def _policy(policy: str) -> str:
+def _drive(cycle: Cycle, wheel_radius_m: float, policy: str, road_load: Mapping[str, float] | None) -> dict[str, Any]:
+    """How the kernel drives a mechanism: the cycle, the wheel radius, the clutch policy and
+    the road load (``_core.simulate`` and ``_core.trace`` take it as one dict)."""
     if policy not in POLICIES:
         raise ArgumentError(f"policy: must be one of {', '.join(POLICIES)} (got {policy!r})")
-    return policy
+    return {"cycle": cycle.arrays(), "wheel_radius_m": real("wheel_radius_m", wheel_radius_m), "policy": policy,
+            "road_load": _road_load(road_load)}
 
 
 def _broadcast(args: dict[str, npt.ArrayLike]) -> dict[str, npt.NDArray[np.float64]]:
@@ -127,13 +131,9 @@ def simulate_mechanism(
             rb_efficiency=rb_efficiency,
         )
     )
-    out = _core.simulate(cyc.arrays(), arrays, wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
-                         policy=_policy(policy), road_load=_road_load(road_load))
+    out = _core.simulate(_drive(cyc, wheel_radius_m, policy, road_load), arrays)
     e_r = float(base_mass_kg) * cyc.positive_ke_per_kg
     return pl.DataFrame(out).with_columns((pl.col("e_la_j") / e_r).alias("gain"))
-
-
-_scalar = real
 
 
 _MODES = np.array(["idle", "rb", "la"])
@@ -170,12 +170,11 @@ def trace_mechanism(
     1369
     """
     cyc = resolve(cycle)
-    scalars = {k: _scalar(k, v) for k, v in dict(
+    scalars = {k: real(k, v) for k, v in dict(
         mass_kg=mass_kg, kappa=kappa, theta_max=theta_max, ratio_rb=ratio_rb,
         ratio_la=ratio_la, inertia_rb=inertia_rb, inertia_la=inertia_la, preload_nm=preload_nm,
         release_efficiency=release_efficiency, rb_efficiency=rb_efficiency).items()}
-    out = _core.trace(cyc.arrays(), scalars, wheel_radius_m=_scalar("wheel_radius_m", wheel_radius_m),
-                      policy=_policy(policy), road_load=_road_load(road_load))
+    out = _core.trace(_drive(cyc, wheel_radius_m, policy, road_load), scalars)
     return pl.DataFrame(
         {
             "time_s": cyc.time_s[1:],

@@ -13,7 +13,7 @@ use rbla_core::space::check_level;
 use rbla_core::spring::SpringType;
 use rbla_core::vehicle::VEHICLE_FIELDS;
 use rbla_core::kernel::MECHANISM_FIELDS;
-use rbla_core::{Cycle, KernelCycle, RoadLoad, Vehicle};
+use rbla_core::{Cycle, KernelCycle, Policy, RoadLoad, Vehicle};
 
 use crate::errors::{argument, Res};
 
@@ -50,11 +50,39 @@ pub fn mechanism_columns<T>(
     Ok(columns)
 }
 
-/// A cycle prepared for the kernel, with the road load if given as (crr, cda_m2,
-/// air_density_kgm3).
-pub fn kernel_cycle(c: &Cycle, road_load: Option<(f64, f64, f64)>) -> rbla_core::Result<KernelCycle> {
-    let road = road_load.map(|(crr, cda_m2, air_density_kgm3)| RoadLoad { crr, cda_m2, air_density_kgm3 });
-    KernelCycle::new(&c.steps(), road)
+/// How the kernel drives a mechanism: over a cycle, on wheels of a radius, under a clutch
+/// policy, against the road load (none under the thesis model).
+pub struct Drive {
+    cycle: Cycle,
+    road_load: Option<RoadLoad>,
+    pub wheel_radius_m: f64,
+    pub policy: Policy,
+}
+
+impl Drive {
+    /// The cycle prepared for the kernel, with the road load.
+    pub fn kernel_cycle(&self) -> rbla_core::Result<KernelCycle> {
+        KernelCycle::new(&self.cycle.steps(), self.road_load)
+    }
+}
+
+/// A drive from a dict of "cycle" (as `Cycle.arrays()` gives it), "wheel_radius_m",
+/// "policy" and "road_load" ((crr, cda_m2, air_density_kgm3), or None).
+pub fn drive(d: &Bound<'_, PyDict>) -> Res<Drive> {
+    let item = |k: &str| -> Res<Bound<'_, PyAny>> {
+        d.get_item(k)?.ok_or_else(|| argument(format!("drive: missing {k}")))
+    };
+    let bad = |k: &str, what: &str| argument(format!("drive.{k}: must be {what}"));
+    let arrays: CycleArrays = item("cycle")?.extract().map_err(|_| bad("cycle", "a cycle's arrays"))?;
+    let wheel_radius_m: f64 = item("wheel_radius_m")?.extract().map_err(|_| bad("wheel_radius_m", "a number"))?;
+    let policy: String = item("policy")?.extract().map_err(|_| bad("policy", "a name"))?;
+    let road: Option<(f64, f64, f64)> = item("road_load")?.extract().map_err(|_| bad("road_load", "three numbers or None"))?;
+    Ok(Drive {
+        cycle: cycle(&arrays)?,
+        road_load: road.map(|(crr, cda_m2, air_density_kgm3)| RoadLoad { crr, cda_m2, air_density_kgm3 }),
+        wheel_radius_m,
+        policy: policy.parse()?,
+    })
 }
 
 /// A vehicle from a dict with every key of VEHICLE_FIELDS (None for "not given", the

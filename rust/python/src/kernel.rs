@@ -8,9 +8,9 @@ use pyo3::types::PyDict;
 
 use rbla_core::fatigue::Counted;
 use rbla_core::launch::{LaunchResistance, LaunchSetup};
-use rbla_core::{kernel, Cycle, MechanismBatch, Outcomes, Policy};
+use rbla_core::{kernel, Cycle, MechanismBatch, Outcomes};
 
-use crate::convert::{self, dict, kernel_cycle, slice, CycleArrays};
+use crate::convert::{self, dict, slice};
 use crate::errors::{argument, detached, Res};
 
 type Arr<'py> = Bound<'py, PyArray1<f64>>;
@@ -45,25 +45,21 @@ pub fn validate_cycle(
     Ok(())
 }
 
-/// The batched kernel: a cycle (as `Cycle.arrays()` gives it) and a dict of equal-length
-/// mechanism arrays (`kernel::MECHANISM_FIELDS`) in, a dict of result arrays out.
+/// The batched kernel: a drive (`convert::drive`) and a dict of equal-length mechanism
+/// arrays (`kernel::MECHANISM_FIELDS`) in, a dict of result arrays out.
 #[pyfunction]
-#[pyo3(signature = (cycle, mechanisms, *, wheel_radius_m, policy, road_load=None))]
 pub fn simulate<'py>(
     py: Python<'py>,
-    cycle: CycleArrays<'py>,
+    drive: &Bound<'py, PyDict>,
     mechanisms: HashMap<String, PyReadonlyArray1<'py, f64>>,
-    wheel_radius_m: f64,
-    policy: &str,
-    road_load: Option<(f64, f64, f64)>,
 ) -> Res<Bound<'py, PyDict>> {
-    let policy: Policy = policy.parse()?;
-    let c = convert::cycle(&cycle)?;
+    let drive = convert::drive(drive)?;
     let columns = convert::mechanism_columns(&mechanisms, "mechanisms", |name, a| Ok(slice(name, a)?.to_vec()))?;
     let batch = MechanismBatch::from_columns(&columns);
     let out = detached(py, |cancel| {
         let mut out = Outcomes::zeros(batch.len());
-        kernel::simulate_valid(&kernel_cycle(&c, road_load)?, &batch.validated()?, wheel_radius_m, policy, out.as_mut(), cancel)?;
+        let cycle = drive.kernel_cycle()?;
+        kernel::simulate_valid(&cycle, &batch.validated()?, drive.wheel_radius_m, drive.policy, out.as_mut(), cancel)?;
         Ok(out)
     })?;
     let d = PyDict::new(py);
@@ -77,23 +73,15 @@ pub fn simulate<'py>(
     Ok(d)
 }
 
-/// One mechanism's step-by-step history over a cycle: its figures (`kernel::MECHANISM_FIELDS`) as
-/// a dict of numbers in, a dict of theta_rad, mode, spring_energy_j out.
+/// One mechanism's step-by-step history under a drive (`convert::drive`): its figures
+/// (`kernel::MECHANISM_FIELDS`) as a dict of numbers in, a dict of theta_rad, mode,
+/// spring_energy_j out.
 #[pyfunction]
-#[pyo3(signature = (cycle, mechanism, *, wheel_radius_m, policy="lockup", road_load=None))]
-pub fn trace<'py>(
-    py: Python<'py>,
-    cycle: CycleArrays<'py>,
-    mechanism: HashMap<String, f64>,
-    wheel_radius_m: f64,
-    policy: &str,
-    road_load: Option<(f64, f64, f64)>,
-) -> Res<Bound<'py, PyDict>> {
-    let policy: Policy = policy.parse()?;
-    let c = convert::cycle(&cycle)?;
+pub fn trace<'py>(py: Python<'py>, drive: &Bound<'py, PyDict>, mechanism: HashMap<String, f64>) -> Res<Bound<'py, PyDict>> {
+    let drive = convert::drive(drive)?;
     let columns = convert::mechanism_columns(&mechanism, "mechanism", |_, &x| Ok(vec![x]))?;
     let mech = MechanismBatch::from_columns(&columns).get(0);
-    let tr = detached(py, |_| kernel::trace(&kernel_cycle(&c, road_load)?, &mech, wheel_radius_m, policy))?;
+    let tr = detached(py, |_| kernel::trace(&drive.kernel_cycle()?, &mech, drive.wheel_radius_m, drive.policy))?;
     trace_dict(py, tr)
 }
 

@@ -92,7 +92,8 @@ pub fn evaluated<S: Space>(
         Some(names) => Wanted::only(&ctx.0, names),
     };
     let wanted = if feasible_only { wanted.feasible_only() } else { wanted };
-    Ok(detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, margins, cancel))?)
+    let wanted = if margins { wanted.with_margins() } else { wanted };
+    Ok(detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, cancel))?)
 }
 
 /// The optimiser's evaluation of given designs (one (spring type, designs matrix) part per

@@ -29,16 +29,16 @@ struct Run<'a> {
 }
 
 /// The designs `ids` evaluated into a chunk's design columns (the `wanted` ones, each
-/// check's margin if `margins`); with them each design's mass, and whether every mechanism
+/// check's margin if wanted); with them each design's mass, and whether every mechanism
 /// is one the kernel takes (checked while each design is in cache).
 pub(super) fn evaluate_designs<S: Space>(
     space: &Typed<S>,
     ctx: &SweepContext,
     ids: Ids<'_>,
     wanted: &Wanted,
-    margins: bool,
     cancel: &Cancel,
 ) -> Result<(Chunk, Vec<f64>, bool)> {
+    let margins = wanted.margins;
     let n = ids.len();
     let zeros = |on: bool| if on { vec![0.0; n] } else { Vec::new() };
     let mut floats: Vec<Vec<f64>> = wanted.design.iter().map(|&on| zeros(on)).collect();

@@ -113,6 +113,8 @@ pub struct Wanted {
     /// the drive-cycle outcomes of the feasible designs only (NaN, and no engagements, for
     /// the others): what a run that keeps feasible rows or the front reads
     feasible_only: bool,
+    /// each check's signed margin as well (the optimiser's constraints)
+    margins: bool,
 }
 
 /// The design columns the kernel and the objectives read: the mechanism's (its mass is
@@ -130,6 +132,7 @@ impl Wanted {
             cycles: vec![vec![true; CYCLE_COLUMNS.len()]; ctx.cycles.len()],
             run: vec![true; runs],
             feasible_only: false,
+            margins: false,
         }
     }
 
@@ -149,6 +152,7 @@ impl Wanted {
                 .collect(),
             run: run_columns(&cycles).iter().map(|c| named(c.name)).collect(),
             feasible_only: false,
+            margins: false,
         }
     }
 
@@ -158,34 +162,36 @@ impl Wanted {
     pub fn feasible_only(self) -> Wanted {
         Wanted { feasible_only: true, ..self }
     }
+
+    /// The same columns with each check's margin.
+    pub fn with_margins(self) -> Wanted {
+        Wanted { margins: true, ..self }
+    }
 }
 
-/// Evaluates designs `start..end` of a design space, with each check's margin if `margins`;
-/// stops with [`Error::Cancelled`] between blocks once `cancel` is set.
+/// Evaluates designs `start..end` of a design space into every column; stops with
+/// [`Error::Cancelled`] between blocks once `cancel` is set.
 pub fn evaluate_range<S: Space>(
     space: &Typed<S>,
     ctx: &SweepContext,
     start: u64,
     end: u64,
-    margins: bool,
     cancel: &Cancel,
 ) -> Result<Chunk> {
-    evaluate(space, ctx, Ids::Range(start, end), &Wanted::all(ctx), margins, cancel)
+    evaluate(space, ctx, Ids::Range(start, end), &Wanted::all(ctx), cancel)
 }
 
 /// Evaluates the designs `ids` of a design space into the `wanted` columns (the others
-/// stay empty), with each check's margin if `margins`; stops with [`Error::Cancelled`]
-/// between blocks once `cancel` is set.
+/// stay empty); stops with [`Error::Cancelled`] between blocks once `cancel` is set.
 pub fn evaluate<S: Space>(
     space: &Typed<S>,
     ctx: &SweepContext,
     ids: Ids<'_>,
     wanted: &Wanted,
-    margins: bool,
     cancel: &Cancel,
 ) -> Result<Chunk> {
     ids.check(space.size())?;
-    let (mut chunk, mass_kg, all_valid) = designs::evaluate_designs(space, ctx, ids, wanted, margins, cancel)?;
+    let (mut chunk, mass_kg, all_valid) = designs::evaluate_designs(space, ctx, ids, wanted, cancel)?;
     let valid = designs::validated(space, ids, &chunk, &mass_kg, all_valid)?;
     let driven = cycles::drive(ctx, ids, wanted, &chunk, valid, S::ORDERED, cancel)?;
     (chunk.outcomes, chunk.run, chunk.engagements) = (driven.outcomes, driven.run, driven.engagements);
@@ -259,7 +265,7 @@ mod tests {
                 })
                 .collect();
             let space = Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap();
-            let chunk = evaluate_range(&space, &ctx, 0, space.size(), false, &Cancel::new()).unwrap();
+            let chunk = evaluate_range(&space, &ctx, 0, space.size(), &Cancel::new()).unwrap();
             let col = |name: &str| chunk.float(name).unwrap();
             for i in 0..space.size() as usize {
                 let (_, p) = space.point(i as u64);
@@ -309,8 +315,8 @@ mod tests {
         let ctx = udds_context("midsize-sedan", crate::Model::Physical);
         let space = torsion_grid();
         let ids = Ids::Range(0, space.size());
-        let every = evaluate(&space, &ctx, ids, &Wanted::all(&ctx), false, &Cancel::new()).unwrap();
-        let some = evaluate(&space, &ctx, ids, &Wanted::all(&ctx).feasible_only(), false, &Cancel::new()).unwrap();
+        let every = evaluate(&space, &ctx, ids, &Wanted::all(&ctx), &Cancel::new()).unwrap();
+        let some = evaluate(&space, &ctx, ids, &Wanted::all(&ctx).feasible_only(), &Cancel::new()).unwrap();
         let ok: Vec<bool> = every.violations.iter().map(|&v| v == 0).collect();
         assert!(ok.iter().any(|&f| f) && ok.iter().any(|&f| !f), "a mix of feasible and infeasible designs");
         let bits = |c: &Chunk| c.floats.iter().map(|col| col.iter().map(|x| x.to_bits()).collect::<Vec<_>>()).collect::<Vec<_>>();
@@ -346,8 +352,8 @@ mod tests {
             .collect();
         let list = Typed::new(vec![(t, Points::new(t, &rows).unwrap())]).unwrap();
         for wanted in [Wanted::all(&ctx), Wanted::all(&ctx).feasible_only()] {
-            let a = evaluate(&grid, &ctx, Ids::Range(0, grid.size()), &wanted, false, &Cancel::new()).unwrap();
-            let b = evaluate(&list, &ctx, Ids::Range(0, list.size()), &wanted, false, &Cancel::new()).unwrap();
+            let a = evaluate(&grid, &ctx, Ids::Range(0, grid.size()), &wanted, &Cancel::new()).unwrap();
+            let b = evaluate(&list, &ctx, Ids::Range(0, list.size()), &wanted, &Cancel::new()).unwrap();
             let columns = |c: &Chunk| c.outcomes[0].iter().chain(&c.run).cloned().collect::<Vec<_>>();
             let (ca, cb) = (columns(&a), columns(&b));
             assert!(ca.iter().any(|col| !col.is_empty()));
@@ -370,9 +376,9 @@ mod tests {
         let levels = t.parameters().iter().map(|_| vec![1.0]).collect();
         let space = Typed::new(vec![(t, Grid::new(t, levels).unwrap())]).unwrap();
         let cancel = Cancel::new();
-        assert!(evaluate_range(&space, &ctx, 0, 1, true, &cancel).is_ok());
+        assert!(evaluate_range(&space, &ctx, 0, 1, &cancel).is_ok());
         cancel.set();
-        assert_eq!(evaluate_range(&space, &ctx, 0, 1, true, &cancel), Err(Error::Cancelled));
+        assert_eq!(evaluate_range(&space, &ctx, 0, 1, &cancel), Err(Error::Cancelled));
         assert!(run_columns(&ctx.cycle_names()).is_empty());
     }
 }

@@ -27,6 +27,16 @@ from command import cli, refused
     (lambda: rs.grid(1e3, params={"ratio_rb": rs.Dimension(values=())}), "ratio_rb"),
     (lambda: rs.grid(1e3, params={"spring_type": rs.Dimension(values=("x",))}), "spring_type"),
     (lambda: rs.grid(300, params={"cord_d_m": rs.Dimension(0.01, 0.02, count=50_000)}), "params"),
+    (lambda: rs.sample(100, method="halton"), "method"),
+    (lambda: rs.sample(100, seed=-1), "seed"),
+    (lambda: rs.sample(2**33, method="sobol"), r"2\^32"),
+    (lambda: rs.optimize(50), "evals"),
+    (lambda: rs.optimize("x"), "evals"),
+    (lambda: rs.optimize(1000, seed=-1), "seed"),
+    (lambda: rs.optimize(1000, objectives=[("nope", "max"), ("rbla_mass_kg", "min")]), "objectives"),
+    (lambda: rs.optimize(1000, model="x"), "model"),
+    (lambda: rs.optimize(1000, algorithm="x"), "algorithm"),
+    (lambda: rs.optimize(1000, algorithm="pymoo-nsga3", objectives=[("mpg_gain_pct", "max")]), "objectives"),
 ])
 def test_api_mistakes_are_argument_errors(call, field):
     with pytest.raises(rs.ArgumentError, match=field):
@@ -177,22 +187,30 @@ def test_python_api_numbers_are_checked(call, field):
         call()
 
 
-@pytest.mark.parametrize("text, why", [
-    ("time_s,time_s,speed_mps\n0,0,0\n1,1,1\n", "given twice"),
-    ("time_s,speed_kmh,speed_mps\n0,0,0\n1,1,1\n", "two speed columns"),
-    ("time_s,speed_mps,grade_deg\n0,0,1\n1,1,1\n", "unknown column"),
-    ("time_s,speed_mps\n0,0\n1,1e20\n", "faster than a road vehicle"),
-    ("time_s,speed_mps\n0,0\n1,299792458\n", "faster than a road vehicle"),
-    ("time_s,speed_mps\n0,0\n1e300,1\n", "beyond"),
-    ("time_s,speed_mps\n0,0\n1e-300,1\n", "a step of"),
-    ("time_s,speed_mps\n0,5\n1,5\n2,0\n", "never speeds up"),
+@pytest.mark.parametrize("flag, text, why", [
+    # a cycle no road vehicle drives
+    ("--cycle", "time_s,time_s,speed_mps\n0,0,0\n1,1,1\n", "given twice"),
+    ("--cycle", "time_s,speed_kmh,speed_mps\n0,0,0\n1,1,1\n", "two speed columns"),
+    ("--cycle", "time_s,speed_mps,grade_deg\n0,0,1\n1,1,1\n", "unknown column"),
+    ("--cycle", "time_s,speed_mps\n0,0\n1,1e20\n", "faster than a road vehicle"),
+    ("--cycle", "time_s,speed_mps\n0,0\n1,299792458\n", "faster than a road vehicle"),
+    ("--cycle", "time_s,speed_mps\n0,0\n1e300,1\n", "beyond"),
+    ("--cycle", "time_s,speed_mps\n0,0\n1e-300,1\n", "a step of"),
+    ("--cycle", "time_s,speed_mps\n0,5\n1,5\n2,0\n", "never speeds up"),
+    # a sweep's settings file
+    ("--spec", 'n = 100\ncolour = "red"\n', "unknown key"),
+    ("--spec", 'n = \n', "not valid TOML"),
+    ("--spec", '[params]\nbogus = "1:2"\n', "unknown parameter"),
+    ("--spec", '[params]\nratio_rb = "3:1"\n', "reversed"),
+    ("--spec", 'method = "sobol"\n', "is a sample"),
 ])
 @pytest.mark.slow
-def test_a_cycle_no_road_vehicle_drives_is_refused(tmp_path, text, why):
-    bad = tmp_path / "c.csv"
+def test_a_bad_input_file_is_refused_before_anything_is_written(tmp_path, flag, text, why):
+    bad = tmp_path / ("c.csv" if flag == "--cycle" else "bad.toml")
     bad.write_text(text)
-    r = cli("grid", "--n", "300", "--cycle", str(bad), "--out", str(tmp_path / "o"))
+    r = cli("grid", "--n", "300", flag, str(bad), "--out", str(tmp_path / "o"))
     refused(r, why)
+    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
 
 
 @pytest.mark.slow

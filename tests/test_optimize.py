@@ -188,16 +188,6 @@ def test_a_failed_search_leaves_a_finished_run_in_out_as_it_was(sweep_front, tmp
         assert sorted(p.name for p in done.iterdir()) == before and (done / "complete.json").exists()
 
 
-@pytest.mark.parametrize("kw, field", [({"evals": 50}, "evals"), ({"evals": "x"}, "evals"), ({"seed": -1}, "seed"),
-                                       ({"objectives": [("nope", "max"), ("rbla_mass_kg", "min")]}, "objectives"),
-                                       ({"model": "x"}, "model"), ({"algorithm": "x"}, "algorithm"),
-                                       ({"algorithm": "pymoo-nsga3", "objectives": [("mpg_gain_pct", "max")]}, "objectives")])
-def test_bad_arguments_are_named(kw, field):
-    evals = kw.pop("evals", 1000)
-    with pytest.raises(rs.ArgumentError, match=field):
-        rs.optimize(evals, **kw)
-
-
 @pytest.mark.slow
 def test_the_command_line_writes_both_files_or_none(tmp_path):
     cli = [sys.executable, "-m", "rbla_sweep.cli", "optimize"]

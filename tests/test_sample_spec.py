@@ -11,7 +11,7 @@ import pytest
 import rbla_sweep as rs
 from rbla_sweep.space import DEFAULT_SPACE
 
-from command import cli, refused
+from command import cli
 
 @pytest.mark.parametrize("method", rs.sweep.METHODS)
 @pytest.mark.slow
@@ -77,17 +77,6 @@ def test_fixed_dimensions_in_a_sample():
     assert "elastomer" not in d["spring_type"].unique().to_list()
 
 
-@pytest.mark.parametrize(("kwargs", "fragment"), [
-    (dict(method="halton"), "method"), (dict(seed=-1), "seed"), (dict(method="sobol", n=2**33), r"2\^32"),
-])
-def test_bad_samples(kwargs, fragment):
-    n = kwargs.pop("n", 100)
-    with pytest.raises(rs.ArgumentError, match=fragment):
-        rs.sample(n, **kwargs)
-
-
-
-
 @pytest.mark.slow
 def test_spec_file_drives_a_run_and_flags_override(tmp_path):
     spec = tmp_path / "sweep.toml"
@@ -115,22 +104,6 @@ def test_grid_from_spec(tmp_path):
     assert r.returncode == 0, r.stderr
     meta = rs.read_metadata(tmp_path / "o" / "pareto.parquet")
     assert all(len(lv["ratio_rb"]) == 4 for lv in meta["grid"]["levels"].values())
-
-
-@pytest.mark.parametrize(("text", "fragment"), [
-    ('n = 100\ncolour = "red"\n', "unknown key"),
-    ('n = \n', "not valid TOML"),
-    ('[params]\nbogus = "1:2"\n', "unknown parameter"),
-    ('[params]\nratio_rb = "3:1"\n', "reversed"),
-    ('method = "sobol"\n', "is a sample"),
-])
-@pytest.mark.slow
-def test_bad_spec_files_exit_2(tmp_path, text, fragment):
-    spec = tmp_path / "bad.toml"
-    spec.write_text(text)
-    r = cli("grid", "--spec", str(spec), "--out", str(tmp_path / "o"))
-    refused(r, fragment)
-    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
 
 
 @pytest.mark.slow

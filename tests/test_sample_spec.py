@@ -13,6 +13,7 @@ from rbla_sweep.space import DEFAULT_SPACE
 
 from command import cli
 
+
 @pytest.mark.parametrize("method", rs.sweep.METHODS)
 @pytest.mark.slow
 def test_sample_is_reproducible_and_seeded(method):

@@ -16,8 +16,8 @@ __all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABL
 
 DESIGN_COLUMNS = tuple(_core.DESIGN_COLUMNS)  # the Rust chunk's design columns, in order
 OUTCOME_COLUMNS = (*_core.CYCLE_COLUMNS, "n_rb_engagements", "n_la_engagements")  # per cycle
-COMBINED_WEIGHTS = dict(_core.COMBINED_WEIGHTS)  # EPA combined: the core computes it (columns.rs)
-# every column the core defines: name, unit, meaning, kind, physical_only (columns.rs)
+COMBINED_WEIGHTS = dict(_core.COMBINED_WEIGHTS)  # EPA combined: the core computes it (rust/core/src/columns/)
+# every column the core defines: name, unit, meaning, kind, physical_only (rust/core/src/columns/)
 COLUMN_TABLE = tuple(_core.column_table())
 
 _BY_NAME = {c["name"]: c for c in COLUMN_TABLE}
@@ -67,7 +67,7 @@ def markdown() -> str:
     """The column dictionary as Markdown (docs/COLUMNS.md is this text)."""
     lines = ["# Output columns", "",
              "Every column `rbla-sweep grid`, `sample` and `rs.evaluate_design` write, generated from the core's",
-             "column table (`rust/core/src/columns.rs`) by `rbla-sweep columns --markdown`. Each Parquet",
+             "column table (`rust/core/src/columns/`) by `rbla-sweep columns --markdown`. Each Parquet",
              "file carries the same unit and meaning as field metadata. Columns marked *physical* are null",
              "under `--model thesis`, and a spring type's parameters in the rows of the types without them;",
              "a sweep's files declare every other column of its table required (never null).", ""]

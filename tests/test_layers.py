@@ -1,9 +1,11 @@
 """The package's modules import each other one way only: no import cycle, counting the
-imports inside functions too (a function-local import must not be a way round a cycle)."""
+imports inside functions too (a function-local import must not be a way round a cycle);
+and the Rust crates' modules name each other one way only."""
 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import rbla_sweep
@@ -86,3 +88,31 @@ def test_lower_layers_do_not_reach_up():
 
     for m in low:
         assert not reach(m, set()) & high, m
+
+
+RUST = Path(__file__).resolve().parent.parent / "rust"
+
+
+def rust_graph(crate: Path) -> dict[str, set[str]]:
+    """Each top-level module of a Rust crate → the crate's modules its code names
+    (``crate::x``, in ``use crate::{x, ...}`` too), comments and test modules left out: a
+    module's own files (``x/``) count as the module."""
+    graph: dict[str, set[str]] = {}
+    for path in crate.rglob("*.rs"):
+        top = path.relative_to(crate).parts[0].removesuffix(".rs")
+        if top in ("lib", "main"):
+            continue
+        code = path.read_text(encoding="utf-8").split("#[cfg(test)]")[0]
+        code = "\n".join(line.split("//")[0] for line in code.splitlines())
+        names = set(re.findall(r"crate::(\w+)", code))
+        for group in re.findall(r"use crate::\{([^}]*)\}", code):
+            names |= {g.strip().split("::")[0] for g in group.split(",") if g.strip()}
+        graph.setdefault(top, set()).update(n for n in names if n != top)
+    return graph
+
+
+def test_rust_modules_name_each_other_one_way_only():
+    for crate in (RUST / "core" / "src", RUST / "python" / "src"):
+        graph = rust_graph(crate)
+        assert len(graph) > 5 and graph["sweep"], crate  # the walk read the crate
+        assert cycles(graph) == [], crate

@@ -7,10 +7,10 @@
 //! - `vehicles`: presets and the base vehicle's fuel
 //! - `design`: one design's figures, checks and fatigue in detail, materials, spring parameters
 //! - `space`: a run's design space (a grid, a sample, given designs) and its chunks
-//! - `sweep`: the run's context, the optimiser's batches, the columns
+//! - `sweep`: the run's context, the evaluation of a space's designs, the columns
 //! - `table`: a chunk as the run's table, handed over as Arrow
 //! - `fatigue`: fatigue of chosen designs
-//! - `search`: the optimiser's per-generation bookkeeping (crowding distance)
+//! - `search`: the optimiser's per-generation work (its batches, ranking, breeding)
 
 mod convert;
 mod design;
@@ -82,7 +82,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(design::material_table, m)?)?;
     m.add_function(wrap_pyfunction!(design::spring_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(design::thesis_mpg, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep::search_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(search::search_batch, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::empty_table, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::required_columns, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::run_columns, m)?)?;

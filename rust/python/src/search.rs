@@ -1,13 +1,66 @@
-//! The optimiser's work per generation (rbla_core::pareto, rbla_core::nsga2): arrays in,
-//! arrays out, each argument checked and named.
+//! The optimiser's work per generation: its batches of designs evaluated, and the ranking
+//! and breeding (rbla_core::pareto, rbla_core::nsga2), arrays in, arrays out, each argument
+//! checked and named.
 
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use std::collections::HashMap;
+use std::mem::take;
+
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
+use rbla_core::columns::{table as layout, Source};
 use rbla_core::nsga2::{self, Variation};
 use rbla_core::pareto;
+use rbla_core::sweep::Ids;
+use rbla_core::Check;
 
 use crate::errors::{argument, Res};
+use crate::space::points;
+use crate::sweep::{evaluated, Context};
+
+/// The optimiser's evaluation of given designs (one (spring type, designs matrix) part per
+/// type, each row a design's parameters in its type's order, material as an index into
+/// the material table): a dict of "values" (designs, objectives) of the table's columns
+/// named `objectives`, "violations" (the failing checks' bits) and "margins" (designs,
+/// checks): each check's signed margin (≤ 0 passes, −inf where it does not apply), in
+/// CHECKS order.
+#[pyfunction]
+pub fn search_batch<'py>(
+    py: Python<'py>,
+    parts: Vec<(String, PyReadonlyArray2<'py, f64>)>,
+    context: &Context,
+    objectives: Vec<String>,
+) -> Res<Bound<'py, PyDict>> {
+    let space = points(parts)?;
+    let mut chunk = evaluated(py, &space, context, Ids::Range(0, space.size()), Some(&objectives), true, false)?;
+    let n = chunk.design_id.len();
+    let sources: HashMap<String, Source> =
+        layout(&context.0.cycle_names(), context.0.model).into_iter().map(|c| (c.name, c.source)).collect();
+    let mut values = vec![0.0; n * objectives.len()];
+    for (j, name) in objectives.iter().enumerate() {
+        // read, not moved: two names may be one column (the first cycle's, plain and NAME_CYCLE)
+        let column: Option<&[f64]> = match sources.get(name) {
+            Some(Source::Design(i)) => Some(&chunk.floats[*i]),
+            Some(Source::Cycle(k, i)) => Some(&chunk.outcomes[*k][*i]),
+            Some(Source::Run(i)) => Some(&chunk.run[*i]),
+            _ => None,
+        };
+        let column = column
+            .filter(|c| c.len() == n)
+            .ok_or_else(|| argument(format!("objectives: {name:?} is not a computed number column of the table")))?;
+        for (i, &x) in column.iter().enumerate() {
+            values[i * objectives.len() + j] = x;
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("values", numpy::PyArray1::from_vec(py, values).reshape([n, objectives.len()])?)?;
+    d.set_item("violations", take(&mut chunk.violations).into_pyarray(py))?;
+    // a (designs, checks) matrix, checks in CHECKS order
+    let flat: Vec<f64> = (0..n).flat_map(|i| chunk.margins.iter().map(move |c| c[i])).collect();
+    d.set_item("margins", numpy::PyArray1::from_vec(py, flat).reshape([n, Check::ALL.len()])?)?;
+    Ok(d)
+}
 
 /// A matrix's rows (row-major) and width, every value a number.
 fn rows(name: &str, a: &PyReadonlyArray2<'_, f64>) -> Res<(Vec<f64>, usize)> {

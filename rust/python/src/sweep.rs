@@ -1,27 +1,23 @@
 //! Sweeps: the context built once per run (a Python object the chunks reuse), the
-//! evaluation of a space's designs (whose chunks space.rs hands out as the run's table),
-//! the optimiser's batches, and the column table.
+//! evaluation of a space's designs (whose chunks space.rs hands out as the run's table and
+//! search.rs reads as the optimiser's batches), and the column table.
 
-use std::collections::HashMap;
-use std::mem::take;
-
-use numpy::{IntoPyArray, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use rbla_core::context::SweepContext;
 use rbla_core::columns::{
-    run_columns as core_run_columns, table as layout, table_columns as core_table_columns, Source, CODE_COLUMNS,
+    run_columns as core_run_columns, table as layout, table_columns as core_table_columns, CODE_COLUMNS,
     CYCLE_COLUMNS, DESIGN_COLUMNS, FATIGUE_COLUMNS, RUN_COLUMNS,
 };
 use rbla_core::options::Model;
 use rbla_core::space::{Space, Typed};
 use rbla_core::sweep::{evaluate, Chunk, Ids, Wanted};
 use rbla_core::error::check_finite;
-use rbla_core::{Check, Cycle};
+use rbla_core::Cycle;
 
 use crate::convert::{self, dict, CycleArrays};
-use crate::errors::{argument, detached, Res};
+use crate::errors::{detached, Res};
 use crate::table::{table, Table};
 
 /// What every chunk of a run shares, prepared once: the vehicle, the model's options, each
@@ -94,49 +90,6 @@ pub fn evaluated<S: Space>(
     let wanted = if feasible_only { wanted.feasible_only() } else { wanted };
     let wanted = if margins { wanted.with_margins() } else { wanted };
     Ok(detached(py, |cancel| evaluate(space, &ctx.0, ids, &wanted, cancel))?)
-}
-
-/// The optimiser's evaluation of given designs (one (spring type, designs matrix) part per
-/// type, each row a design's parameters in its type's order, material as an index into
-/// the material table): a dict of "values" (designs, objectives) of the table's columns
-/// named `objectives`, "violations" (the failing checks' bits) and "margins" (designs,
-/// checks): each check's signed margin (≤ 0 passes, −inf where it does not apply), in
-/// CHECKS order.
-#[pyfunction]
-pub fn search_batch<'py>(
-    py: Python<'py>,
-    parts: Vec<(String, PyReadonlyArray2<'py, f64>)>,
-    context: &Context,
-    objectives: Vec<String>,
-) -> Res<Bound<'py, PyDict>> {
-    let space = crate::space::points(parts)?;
-    let mut chunk = evaluated(py, &space, context, Ids::Range(0, space.size()), Some(&objectives), true, false)?;
-    let n = chunk.design_id.len();
-    let sources: HashMap<String, Source> =
-        layout(&context.0.cycle_names(), context.0.model).into_iter().map(|c| (c.name, c.source)).collect();
-    let mut values = vec![0.0; n * objectives.len()];
-    for (j, name) in objectives.iter().enumerate() {
-        // read, not moved: two names may be one column (the first cycle's, plain and NAME_CYCLE)
-        let column: Option<&[f64]> = match sources.get(name) {
-            Some(Source::Design(i)) => Some(&chunk.floats[*i]),
-            Some(Source::Cycle(k, i)) => Some(&chunk.outcomes[*k][*i]),
-            Some(Source::Run(i)) => Some(&chunk.run[*i]),
-            _ => None,
-        };
-        let column = column
-            .filter(|c| c.len() == n)
-            .ok_or_else(|| argument(format!("objectives: {name:?} is not a computed number column of the table")))?;
-        for (i, &x) in column.iter().enumerate() {
-            values[i * objectives.len() + j] = x;
-        }
-    }
-    let d = PyDict::new(py);
-    d.set_item("values", numpy::PyArray1::from_vec(py, values).reshape([n, objectives.len()])?)?;
-    d.set_item("violations", take(&mut chunk.violations).into_pyarray(py))?;
-    // a (designs, checks) matrix, checks in CHECKS order
-    let flat: Vec<f64> = (0..n).flat_map(|i| chunk.margins.iter().map(move |c| c[i])).collect();
-    d.set_item("margins", numpy::PyArray1::from_vec(py, flat).reshape([n, Check::ALL.len()])?)?;
-    Ok(d)
 }
 
 /// A table of no rows with every column of a run of `model` over the cycles named.

@@ -94,6 +94,24 @@ def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
                       {}, ["kappa"])
 
 
+@pytest.mark.parametrize("kind", ["grid", "sample"])
+def test_an_evaluator_pickles_as_its_description_and_builds_its_space_again(kind):
+    """A Dask task carries the Evaluator: the core's space it built stays behind, and the
+    copy builds the same one (the same rows)."""
+    import pickle
+
+    from rbla_sweep.sweep import Evaluator, core_ranges
+
+    spaces = resolve_spaces(None)
+    parts = rs.space.core_levels(rs.sweep.plan(2000)) if kind == "grid" else core_ranges(spaces, 2000)
+    ev = Evaluator(kind, parts, *(("sobol", 3) if kind == "sample" else ()))
+    ctx = rs.problem(model="thesis", vehicle="thesis-sedan", space="thesis").context
+    here = pl.DataFrame(ev(0, 500, ctx))
+    copy = pickle.loads(pickle.dumps(ev))
+    assert ev._space is not None and copy._space is None
+    assert pl.DataFrame(copy(0, 500, ctx)).equals(here) and sum(copy.space.sizes) == sum(ev.space.sizes)
+
+
 @pytest.mark.parametrize("model", ["thesis", "physical"])
 def test_the_core_hands_over_its_table_as_arrow(model):
     """A chunk comes from the core as an Arrow table (the PyCapsule interface): the run's

@@ -55,8 +55,8 @@ def fatigue_columns(front: pl.DataFrame, problem: Problem, *, annual_km: float =
         else:
             cols.append(front[name].cast(pl.Float64).fill_null(np.nan).to_numpy())
     cycle = problem.cycles[0]
-    context = problem.on([cycle]).context if len(problem.cycles) > 1 else problem.context
-    out = _core.fatigue_batch(codes, np.ascontiguousarray(np.column_stack(cols)), context)
+    # the core's fatigue runs over its context's first cycle: the run's own context serves
+    out = _core.fatigue_batch(codes, np.ascontiguousarray(np.column_stack(cols)), problem.context)
     damage = out["damage_per_run"]
     with np.errstate(divide="ignore"):
         km = np.where(damage > 0, 1.0 / damage, np.inf) * cycle.distance_m / 1e3

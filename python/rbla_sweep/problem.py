@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from . import _core, defaults
@@ -68,10 +68,6 @@ class Problem:
         """Each spring type's ranges in the problem's space (sized to its vehicle and
         cycles unless the thesis')."""
         return type_spaces(self.space, self.vehicle, self.cycles)
-
-    def on(self, cycles: Sequence[Cycle]) -> Problem:
-        """The same problem on other cycles (a fatigue pass over the first)."""
-        return replace(self, cycles=tuple(cycles))
 
     def metadata(self) -> dict[str, Any]:
         """What a run's metadata says of its problem: each cycle exactly (to read the run

@@ -131,6 +131,11 @@ pub struct ForCycle {
 }
 
 impl ForCycle {
+    /// m_RB, the mass the RB clutch feels locked: the total mass and J_RB / r_w².
+    pub fn m_rb(&self, wheel_radius_m: f64) -> f64 {
+        self.mass_kg + self.inertia_rb / (wheel_radius_m * wheel_radius_m)
+    }
+
     pub fn of(e: &Evaluated) -> ForCycle {
         let m = &e.mechanism;
         ForCycle {
@@ -167,13 +172,12 @@ pub struct CycleRow {
 }
 
 /// The figures of a design on a cycle from the kernel's outcome (the engagement counts are
-/// whole-number columns beside these).
-pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome) -> CycleRow {
+/// whole-number columns beside these) and the braking work the cycle `offered` the vehicle
+/// carrying this RBLA at its wheels ([`crate::KernelCycle::braking_work_j`] at
+/// [`ForCycle::m_rb`]).
+pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome, offered: f64) -> CycleRow {
     // the thesis metric: E_LA / E_r (eq. 5.3) and mpg (eqs. 5.5-5.6)
     let mpg = v.thesis_mpg(o.e_la_j, cyc.e_r_j, d.rbla_mass_kg);
-    // the braking work the cycle offers the vehicle carrying this RBLA, at its wheels
-    let m_rb = d.mass_kg + d.inertia_rb / (v.wheel_radius_m * v.wheel_radius_m);
-    let offered = cyc.kernel.braking_work_j(d.mass_kg, m_rb);
     let mut row = CycleRow {
         e_rb_j: o.e_rb_j,
         e_la_j: o.e_la_j,

@@ -6,6 +6,9 @@ use crate::cycle::Steps;
 use crate::error::Result;
 use crate::units::G_MPS2;
 
+/// Mechanisms side by side in [`KernelCycle::braking_work_into`]: one AVX-512 register of f64.
+pub const WORK_LANES: usize = 8;
+
 /// A cycle prepared for the kernel: per step the acceleration a_i, travel Δx_i, the road
 /// force per kg of vehicle mass g (C_rr cos ψ + sin ψ) and the aerodynamic force
 /// ½ ρ C_d A v̄² (both zero in the thesis model).
@@ -148,6 +151,45 @@ impl KernelCycle {
         (sums[0] + sums[1]) + (sums[2] + sums[3])
     }
 
+    /// [`KernelCycle::braking_work_j`] of many mechanisms: `out[i]` that of (`mass_kg[i]`,
+    /// `m_rb[i]`), each bit for bit the one mechanism's (the same terms summed in the same
+    /// order), [`WORK_LANES`] mechanisms side by side so that each term is one vector
+    /// operation on the lanes [`super::simd`] chose.
+    pub fn braking_work_into(&self, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
+        assert!(mass_kg.len() == out.len() && m_rb.len() == out.len(), "one mass and one m_RB a mechanism");
+        let whole = out.len() / WORK_LANES * WORK_LANES;
+        super::simd::braking_work_dispatch(self, &mass_kg[..whole], &m_rb[..whole], &mut out[..whole]);
+        for i in whole..out.len() {
+            out[i] = self.braking_work_j(mass_kg[i], m_rb[i]);
+        }
+    }
+
+    /// [`KernelCycle::braking_work_into`] on whole groups of [`WORK_LANES`]: the lanes are
+    /// plain arrays, written as [`KernelCycle::braking_work_j`] is, which the compiler
+    /// makes vector operations (inlined where the lanes' target feature is on).
+    #[inline(always)]
+    pub(super) fn braking_work_lanes(&self, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
+        const W: usize = WORK_LANES;
+        for ((m, r), o) in mass_kg.chunks_exact(W).zip(m_rb.chunks_exact(W)).zip(out.chunks_exact_mut(W)) {
+            let (m, r): (&[f64; W], &[f64; W]) = (m.try_into().unwrap(), r.try_into().unwrap());
+            let [a, road, fixed] = self.braking_sure;
+            let mut sums = [[0.0; W]; 4];
+            for l in 0..W {
+                sums[0][l] = -(r[l] * a + m[l] * road + fixed);
+            }
+            for chunk in self.braking_maybe.chunks(4) {
+                for (sum, &[a, road, fixed]) in sums.iter_mut().zip(chunk) {
+                    for l in 0..W {
+                        sum[l] += (-(r[l] * a + m[l] * road + fixed)).max(0.0);
+                    }
+                }
+            }
+            for l in 0..W {
+                o[l] = (sums[0][l] + sums[1][l]) + (sums[2][l] + sums[3][l]);
+            }
+        }
+    }
+
     /// [`KernelCycle::idle_until`] from the steps' sides.
     fn idle_until(&self) -> Vec<usize> {
         // the side of an active step: Some(true) RB alone, Some(false) LA alone, None
@@ -219,5 +261,27 @@ mod tests {
         assert_eq!(c.la_only, [true, true, true, true, false, false, true, true]);
         assert_eq!(c.rb_only, [false, false, false, false, false, true, false, false]);
         assert_eq!(c.idle_until, [4, 4, 4, 4, 5, 7, 8, 8]);
+    }
+
+    #[test]
+    fn the_braking_work_of_many_is_each_ones_bit_for_bit() {
+        // a cycle that speeds up, brakes and climbs and falls (a negative road force: steps
+        // whose sign depends on the mass), then masses from the smallest the cycle takes up;
+        // every count of mechanisms, whole groups of lanes and a remainder
+        let v: Vec<f64> = (0..200).map(|i| 14.0 + 10.0 * (i as f64 * 0.37).sin() + 3.0 * (i as f64 * 1.9).cos()).collect();
+        let s = steps(&v);
+        let per_kg: Vec<f64> = (0..s.len()).map(|i| 0.09 + 0.8 * (i as f64 * 0.23).sin()).collect();
+        let aero: Vec<f64> = (0..s.len()).map(|i| 40.0 + 30.0 * (i as f64 * 0.11).cos()).collect();
+        let c = KernelCycle::with_road_forces(&s, per_kg, aero, 900.0);
+        assert!(c.braking_maybe.len() > 8, "the test wants steps whose sign depends on the mass");
+        for n in [0, 1, 7, 8, 9, 16, 37] {
+            let mass: Vec<f64> = (0..n).map(|i| 900.0 + 13.7 * i as f64).collect();
+            let m_rb: Vec<f64> = mass.iter().enumerate().map(|(i, m)| m + 0.5 + 3.1 * i as f64).collect();
+            let mut out = vec![f64::NAN; n];
+            c.braking_work_into(&mass, &m_rb, &mut out);
+            for i in 0..n {
+                assert_eq!(out[i].to_bits(), c.braking_work_j(mass[i], m_rb[i]).to_bits(), "{n} mechanisms, the {i}th");
+            }
+        }
     }
 }

@@ -88,6 +88,32 @@ pub(super) fn run_block_dispatch(cyc: &KernelCycle, policy: Policy, c: &[Coeffs]
     }
 }
 
+/// [`KernelCycle::braking_work_into`] on whole groups of lanes, on the lanes [`simd`] chose.
+pub(super) fn braking_work_dispatch(cyc: &KernelCycle, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
+    match simd() {
+        // SAFETY: simd() picks these only where the CPU has the feature.
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx512 => unsafe { braking_work_avx512(cyc, mass_kg, m_rb, out) },
+        #[cfg(target_arch = "x86_64")]
+        Simd::Avx2 => unsafe { braking_work_avx2(cyc, mass_kg, m_rb, out) },
+        _ => cyc.braking_work_lanes(mass_kg, m_rb, out),
+    }
+}
+
+/// The braking work on AVX lanes (no FMA: the scalar values bit for bit).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn braking_work_avx2(cyc: &KernelCycle, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
+    cyc.braking_work_lanes(mass_kg, m_rb, out)
+}
+
+/// The braking work on AVX-512 lanes (no FMA: the scalar values bit for bit).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn braking_work_avx512(cyc: &KernelCycle, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
+    cyc.braking_work_lanes(mass_kg, m_rb, out)
+}
+
 #[inline(always)]
 fn run_block_policy<L: Lane, const K: usize>(cyc: &KernelCycle, policy: Policy, c: &[Coeffs], out: &mut [Outcome]) {
     match (policy, cyc.road_load) {

@@ -13,6 +13,9 @@ use crate::kernel::{simulate_valid, MechanismBatch, Outcomes, Valid};
 /// Designs of the objectives' parallel blocks in [`drive`].
 const EVAL_BLOCK: usize = 8192;
 
+/// Designs a task of the braking work takes (a multiple of the kernel's work lanes).
+const OFFERED_TASK: usize = 1024;
+
 /// What the drive cycles give a chunk: per cycle the [`CYCLE_COLUMNS`] and the engagements,
 /// and the run's columns, in the chunk's rows (NaN where a design was not simulated).
 pub(super) struct Driven {
@@ -71,6 +74,24 @@ pub(super) fn drive(
         rb_efficiency: batch.rb_efficiency[i],
         release_efficiency: batch.release_efficiency[i],
     };
+    // the braking work each cycle offers each design, many designs at once
+    let (mass, m_rb): (Vec<f64>, Vec<f64>) = (0..m)
+        .map(|i| {
+            let d = for_cycle(i);
+            (d.mass_kg, d.m_rb(ctx.vehicle.wheel_radius_m))
+        })
+        .unzip();
+    let offered: Vec<Vec<f64>> = ctx
+        .cycles
+        .iter()
+        .map(|cyc| {
+            let mut out = vec![0.0; m];
+            out.par_chunks_mut(OFFERED_TASK)
+                .zip(mass.par_chunks(OFFERED_TASK).zip(m_rb.par_chunks(OFFERED_TASK)))
+                .for_each(|(o, (mass, m_rb))| cyc.kernel.braking_work_into(mass, m_rb, o));
+            out
+        })
+        .collect();
     let mut outs = Vec::with_capacity(ctx.cycles.len());
     for cyc in &ctx.cycles {
         let mut out = Outcomes::zeros(m);
@@ -92,7 +113,7 @@ pub(super) fn drive(
         let e = (b + EVAL_BLOCK).min(m);
         for (k, cyc) in ctx.cycles.iter().enumerate() {
             let out = &outs[k];
-            (b..e).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i))).collect_into_vec(&mut rows[k]);
+            (b..e).into_par_iter().map(|i| cycle_row(&ctx.vehicle, cyc, &for_cycle(i), &out.get(i), offered[k][i])).collect_into_vec(&mut rows[k]);
             let block = &rows[k];
             let on = &wanted.cycles[k];
             outcomes[k]

@@ -4,9 +4,25 @@
 use super::batch::Outcome;
 use super::coeffs::{CoeffLanes, Coeffs};
 use super::cycle::KernelCycle;
-use super::simd::MAX_LANES;
 use super::step::{la_update, rb_update, sides, step, Demand, Road, Thesis, ENGAGE_TOL_RAD};
 use crate::kernel::lane::Lane;
+
+/// Vector registers per quantity of a block's state (the K of [`run_block`]). θ's update
+/// is a chain (add, min, max) from step to step; independent chains hide its latency, and
+/// more than four spill the state's registers. Chosen with the criterion throughput bench
+/// (same-session comparisons): on AVX2 lanes 2 gave 1.54 M designs/s, 4 gave
+/// 1.72–2.08 M, 8 gave 1.55–1.62 M (spills); on AVX-512 2 and 4 were within noise on
+/// the machine of 2026-12-14, and on an Intel Xeon (Skylake-SP, a 512-bit add 2.33 ns;
+/// 2026-12-19) 4 against 2 gave 1.51–1.69 against 1.29–1.41 M designs/s (thesis,
+/// lockup), 0.75–0.83 against 0.61–0.66 M (road load, lockup), the builds alternated.
+pub(super) const REGISTERS: usize = 4;
+
+/// Designs a block holds on scalar lanes.
+pub(super) const SCALAR_LANES: usize = 16;
+
+/// The most designs a block holds ([`super::Simd::lanes`] on the widest lanes).
+pub(super) const MAX_LANES: usize = REGISTERS * 8;
+const _: () = assert!(SCALAR_LANES <= MAX_LANES);
 
 /// The running state of a block: K lanes of each quantity.
 struct BlockState<L: Lane, const K: usize> {

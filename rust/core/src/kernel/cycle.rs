@@ -6,8 +6,8 @@ use crate::cycle::Steps;
 use crate::error::Result;
 use crate::units::G_MPS2;
 
-/// Mechanisms side by side in [`KernelCycle::braking_work_into`]: one AVX-512 register of f64.
-pub const WORK_LANES: usize = 8;
+/// Mechanisms side by side in [`super::braking_work_into`]: one AVX-512 register of f64.
+pub(super) const WORK_LANES: usize = 8;
 
 /// A cycle prepared for the kernel: per step the acceleration a_i, travel Δx_i, the road
 /// force per kg of vehicle mass g (C_rr cos ψ + sin ψ) and the aerodynamic force
@@ -151,20 +151,7 @@ impl KernelCycle {
         (sums[0] + sums[1]) + (sums[2] + sums[3])
     }
 
-    /// [`KernelCycle::braking_work_j`] of many mechanisms: `out[i]` that of (`mass_kg[i]`,
-    /// `m_rb[i]`), each bit for bit the one mechanism's (the same terms summed in the same
-    /// order), [`WORK_LANES`] mechanisms side by side so that each term is one vector
-    /// operation on the lanes [`super::simd`] chose.
-    pub fn braking_work_into(&self, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
-        assert!(mass_kg.len() == out.len() && m_rb.len() == out.len(), "one mass and one m_RB a mechanism");
-        let whole = out.len() / WORK_LANES * WORK_LANES;
-        super::simd::braking_work_dispatch(self, &mass_kg[..whole], &m_rb[..whole], &mut out[..whole]);
-        for i in whole..out.len() {
-            out[i] = self.braking_work_j(mass_kg[i], m_rb[i]);
-        }
-    }
-
-    /// [`KernelCycle::braking_work_into`] on whole groups of [`WORK_LANES`]: the lanes are
+    /// [`super::braking_work_into`] on whole groups of [`WORK_LANES`]: the lanes are
     /// plain arrays, written as [`KernelCycle::braking_work_j`] is, which the compiler
     /// makes vector operations (inlined where the lanes' target feature is on).
     #[inline(always)]
@@ -278,7 +265,7 @@ mod tests {
             let mass: Vec<f64> = (0..n).map(|i| 900.0 + 13.7 * i as f64).collect();
             let m_rb: Vec<f64> = mass.iter().enumerate().map(|(i, m)| m + 0.5 + 3.1 * i as f64).collect();
             let mut out = vec![f64::NAN; n];
-            c.braking_work_into(&mass, &m_rb, &mut out);
+            crate::kernel::braking_work_into(&c, &mass, &m_rb, &mut out);
             for i in 0..n {
                 assert_eq!(out[i].to_bits(), c.braking_work_j(mass[i], m_rb[i]).to_bits(), "{n} mechanisms, the {i}th");
             }

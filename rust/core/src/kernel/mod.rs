@@ -26,13 +26,14 @@ use rayon::prelude::*;
 
 pub use batch::{Mechanism, MechanismBatch, Outcome, Outcomes, OutcomesMut, Valid, MECHANISM_FIELDS};
 pub use cycle::KernelCycle;
-pub use simd::{simd, Simd};
+pub use simd::{braking_work_into, simd, Simd};
 pub use step::{ENGAGE_TOL_RAD, MODE_IDLE, MODE_LA, MODE_RB};
 pub use trace::{trace, Trace};
 
 use crate::error::{check_finite, Cancel, Error, Result};
 use coeffs::Coeffs;
-use simd::{run_block_dispatch, MAX_LANES};
+use block::MAX_LANES;
+use simd::run_block_dispatch;
 
 /// How the clutches act (docs/model.md section 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

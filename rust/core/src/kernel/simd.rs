@@ -1,9 +1,9 @@
 //! The lanes the kernel runs on (AVX-512, AVX2 or scalar) and the dispatch of a block to
 //! them.
 
-use super::block::run_block;
+use super::block::{run_block, REGISTERS, SCALAR_LANES};
 use super::coeffs::Coeffs;
-use super::cycle::KernelCycle;
+use super::cycle::{KernelCycle, WORK_LANES};
 use super::{Outcome, Policy};
 use crate::kernel::lane::Lane;
 #[cfg(target_arch = "x86_64")]
@@ -16,23 +16,6 @@ pub enum Simd {
     Avx2,
     Scalar,
 }
-
-/// Vector registers per quantity of a block's state (the K of [`run_block`]). θ's update
-/// is a chain (add, min, max) from step to step; independent chains hide its latency, and
-/// more than four spill the state's registers. Chosen with the criterion throughput bench
-/// (same-session comparisons): on AVX2 lanes 2 gave 1.54 M designs/s, 4 gave
-/// 1.72–2.08 M, 8 gave 1.55–1.62 M (spills); on AVX-512 2 and 4 were within noise on
-/// the machine of 2026-12-14, and on an Intel Xeon (Skylake-SP, a 512-bit add 2.33 ns;
-/// 2026-12-19) 4 against 2 gave 1.51–1.69 against 1.29–1.41 M designs/s (thesis,
-/// lockup), 0.75–0.83 against 0.61–0.66 M (road load, lockup), the builds alternated.
-const REGISTERS: usize = 4;
-
-/// Designs a block holds on scalar lanes.
-const SCALAR_LANES: usize = 16;
-
-/// The most designs a block holds ([`Simd::lanes`] on the widest lanes).
-pub(super) const MAX_LANES: usize = REGISTERS * 8;
-const _: () = assert!(SCALAR_LANES <= MAX_LANES);
 
 impl Simd {
     /// Designs a block holds on these lanes: [`REGISTERS`] of the lane width (32 on
@@ -88,8 +71,21 @@ pub(super) fn run_block_dispatch(cyc: &KernelCycle, policy: Policy, c: &[Coeffs]
     }
 }
 
-/// [`KernelCycle::braking_work_into`] on whole groups of lanes, on the lanes [`simd`] chose.
-pub(super) fn braking_work_dispatch(cyc: &KernelCycle, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
+/// [`KernelCycle::braking_work_j`] of many mechanisms: `out[i]` that of (`mass_kg[i]`,
+/// `m_rb[i]`), each bit for bit the one mechanism's (the same terms summed in the same
+/// order), eight mechanisms side by side so that each term is one vector
+/// operation on the lanes [`simd`] chose.
+pub fn braking_work_into(cyc: &KernelCycle, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
+    assert!(mass_kg.len() == out.len() && m_rb.len() == out.len(), "one mass and one m_RB a mechanism");
+    let whole = out.len() / WORK_LANES * WORK_LANES;
+    braking_work_dispatch(cyc, &mass_kg[..whole], &m_rb[..whole], &mut out[..whole]);
+    for i in whole..out.len() {
+        out[i] = cyc.braking_work_j(mass_kg[i], m_rb[i]);
+    }
+}
+
+/// [`braking_work_into`] on whole groups of lanes.
+fn braking_work_dispatch(cyc: &KernelCycle, mass_kg: &[f64], m_rb: &[f64], out: &mut [f64]) {
     match simd() {
         // SAFETY: simd() picks these only where the CPU has the feature.
         #[cfg(target_arch = "x86_64")]

@@ -8,7 +8,7 @@ use super::{Chunk, Ids, Wanted};
 use crate::columns::{cycle_row, run_columns, run_row, CycleRow, ForCycle, RunCycle, RunRow, CYCLE_COLUMNS};
 use crate::context::SweepContext;
 use crate::error::{Cancel, Error, Result};
-use crate::kernel::{simulate_valid, MechanismBatch, Outcomes, Valid};
+use crate::kernel::{braking_work_into, simulate_valid, MechanismBatch, Outcomes, Valid};
 
 /// Designs of the objectives' parallel blocks in [`drive`].
 const EVAL_BLOCK: usize = 8192;
@@ -88,7 +88,7 @@ pub(super) fn drive(
             let mut out = vec![0.0; m];
             out.par_chunks_mut(OFFERED_TASK)
                 .zip(mass.par_chunks(OFFERED_TASK).zip(m_rb.par_chunks(OFFERED_TASK)))
-                .for_each(|(o, (mass, m_rb))| cyc.kernel.braking_work_into(mass, m_rb, o));
+                .for_each(|(o, (mass, m_rb))| braking_work_into(&cyc.kernel, mass, m_rb, o));
             out
         })
         .collect();

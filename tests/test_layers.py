@@ -102,12 +102,32 @@ def rust_graph(crate: Path) -> dict[str, set[str]]:
         top = path.relative_to(crate).parts[0].removesuffix(".rs")
         if top in ("lib", "main"):
             continue
-        code = path.read_text(encoding="utf-8").split("#[cfg(test)]")[0]
-        code = "\n".join(line.split("//")[0] for line in code.splitlines())
+        code = _code(path)
         names = set(re.findall(r"crate::(\w+)", code))
         for group in re.findall(r"use crate::\{([^}]*)\}", code):
             names |= {g.strip().split("::")[0] for g in group.split(",") if g.strip()}
         graph.setdefault(top, set()).update(n for n in names if n != top)
+    return graph
+
+
+def _code(path: Path) -> str:
+    """A Rust file's code: its test module and comments left out."""
+    code = path.read_text(encoding="utf-8").split("#[cfg(test)]")[0]
+    return "\n".join(line.split("//")[0] for line in code.splitlines())
+
+
+def rust_sibling_graph(folder: Path, crate: Path) -> dict[str, set[str]]:
+    """The files of one module's folder (its ``mod.rs`` aside, which declares them) → the
+    sibling files their code names (``super::x`` or ``crate::path::x``)."""
+    stems = {p.stem for p in folder.glob("*.rs") if p.name != "mod.rs"}
+    path = "::".join(folder.relative_to(crate).parts)
+    graph: dict[str, set[str]] = {}
+    for stem in stems:
+        code = _code(folder / f"{stem}.rs")
+        names = set(re.findall(r"super::(\w+)", code)) | set(re.findall(rf"crate::{path}::(\w+)", code))
+        for group in re.findall(r"use super::\{([^}]*)\}", code):
+            names |= {g.strip().split("::")[0] for g in group.split(",") if g.strip()}
+        graph[stem] = {n for n in names if n in stems and n != stem}
     return graph
 
 
@@ -116,3 +136,9 @@ def test_rust_modules_name_each_other_one_way_only():
         graph = rust_graph(crate)
         assert len(graph) > 5 and graph["sweep"], crate  # the walk read the crate
         assert cycles(graph) == [], crate
+    # and the files of each module's folder among themselves
+    core = RUST / "core" / "src"
+    kernel = rust_sibling_graph(core / "kernel", core)
+    assert "block" in kernel["simd"], kernel  # the walk reads the kernel's files
+    for folder in [p for p in core.rglob("*") if p.is_dir()]:
+        assert cycles(rust_sibling_graph(folder, core)) == [], folder

@@ -171,7 +171,9 @@ def bounds_report(front: pl.DataFrame, objectives: Sequence[tuple[str, str]], ed
             report[f"{col} ({sense})"] = None
             continue
         t = row["spring_type"]
-        on, coarse, own = [], [], []
+        on: list[dict[str, Any]] = []
+        coarse: list[dict[str, Any]] = []
+        own: list[dict[str, Any]] = []
         for name, edge in edges.get(t, {}).items():
             x = row.get(name)
             if x is None:

@@ -11,7 +11,7 @@ import shutil
 from collections.abc import Collection, Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, Final
 
 import polars as pl
 import pyarrow as pa
@@ -40,7 +40,7 @@ _TEMPORARY = re.compile(r"^\..+\.tmp-(\d+)(\.[^.]*)?$")
 def remove_stale(folder: Path) -> list[Path]:
     """Removes the temporaries in ``folder`` that processes no longer alive left behind (a
     run killed with kill -9 cannot clean up after itself); returns what it removed."""
-    removed = []
+    removed: list[Path] = []
     try:
         names = list(folder.iterdir())
     except OSError:
@@ -281,7 +281,7 @@ def read_metadata(path: str | Path, entry: str | None = None) -> dict[str, Any]:
 # Parquet's compression: snappy (pyarrow's default, which wrote these files before); polars'
 # default, zstd, makes a 1e6-row grid's rows a third smaller for three times the CPU (0.93
 # against 0.31 CPU-s, measured 2026-12-21).
-COMPRESSION = "snappy"
+COMPRESSION: Final = "snappy"
 
 
 def file_metadata(metadata: Mapping[str, Any], summary: Mapping[str, Any] | None = None) -> dict[str, str]:

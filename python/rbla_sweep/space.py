@@ -173,9 +173,9 @@ def parse_param(text: str, space: dict[str, Dimension]) -> tuple[str, Dimension]
         if base.integer and math.floor(hi) < math.ceil(lo):
             raise ArgumentError(f"--param {name}: range {spec!r} holds no whole number")
         return name, Dimension(lo, hi, log=base.log, integer=base.integer, count=count, weight=base.weight)
-    bad = [v for v in values if not (math.isfinite(v) and v > 0) or (base.integer and v != int(v))]
-    if bad:
-        raise ArgumentError(f"--param {name}: value {bad[0]} outside the dimension's domain")
+    outside = [v for v in values if not (math.isfinite(v) and v > 0) or (base.integer and v != int(v))]
+    if outside:
+        raise ArgumentError(f"--param {name}: value {outside[0]} outside the dimension's domain")
     if len(set(values)) < len(values):
         raise ArgumentError(f"--param {name}: a value given twice in {spec!r}")
     if len(values) > MAX_LEVELS:

@@ -6,7 +6,11 @@ from __future__ import annotations
 
 import ast
 import re
+import subprocess
+import sys
 from pathlib import Path
+
+import pytest
 
 import rbla_sweep
 
@@ -142,3 +146,14 @@ def test_rust_modules_name_each_other_one_way_only():
     assert "block" in kernel["simd"], kernel  # the walk reads the kernel's files
     for folder in [p for p in core.rglob("*") if p.is_dir()]:
         assert cycles(rust_sibling_graph(folder, core)) == [], folder
+
+
+@pytest.mark.slow
+def test_a_run_writes_its_files_without_pyarrow(tmp_path):
+    """pyarrow is 30 ms of an import: the writer's schema comes from the core, the run
+    metadata is read back by polars."""
+    code = ("import sys, rbla_sweep as rs; rs.grid(3000, space='thesis', out=sys.argv[1]); "
+            "rs.read_metadata(sys.argv[1] + '/pareto.parquet'); print('pyarrow' in sys.modules)")
+    r = subprocess.run([sys.executable, "-c", code, str(tmp_path / "o")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "False"

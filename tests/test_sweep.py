@@ -75,6 +75,7 @@ def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
     rs.grid(3000, model="thesis", vehicle="thesis-sedan", keep=keep, out=tmp_path)
     for name in (next((tmp_path / "designs").glob("part-*.parquet")).relative_to(tmp_path), "pareto.parquet"):
         schema = pq.read_schema(tmp_path / name)
+        assert str(schema.field("spring_type").type) == "large_string"  # as pyarrow wrote it before
         required = {f.name for f in schema if not f.nullable}
         assert {"design_id", "spring_type", "violations", "kappa", "mpg_gain_pct", "e_la_j", "n_la_engagements"} <= required
         # a parameter some types lack, the physical model's columns under the thesis model

@@ -15,7 +15,6 @@ from pathlib import Path
 from typing import Any
 
 import polars as pl
-import pyarrow.parquet as pq
 
 from . import _core
 from ._core import ArgumentError
@@ -99,7 +98,7 @@ def _resumed(job: Job, paths: list[Path], index: int, start: int, end: int) -> A
     """The tally of this shard from its parts ``paths``, when this run wrote them all, or
     None (missing, cut short, from another run or layout, or unreadable)."""
     try:
-        done = json.loads((pq.read_metadata(paths[-1]).metadata or {})[PART_KEY.encode()])
+        done = json.loads(pl.read_parquet_metadata(paths[-1])[PART_KEY])
         if (done["fingerprint"], done["index"], done["start"], done["end"], done["parts"]) != (
                 job.fingerprint(), index, start, end, [p.name for p in paths]):
             return None

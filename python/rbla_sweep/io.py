@@ -1,6 +1,6 @@
 """Files a run writes and reads: one atomic-write helper (a temporary name beside the
-target, renamed into place only when complete), the run metadata stored in Parquet, and
-the columns written dictionary-encoded."""
+target, renamed into place only when complete), the one Parquet writer, and the run
+metadata stored in Parquet."""
 
 from __future__ import annotations
 
@@ -14,13 +14,11 @@ from pathlib import Path
 from typing import Any, Final
 
 import polars as pl
-import pyarrow as pa
-import pyarrow.parquet as pq
 
 from . import _core, faults
 from .columns import describe
 
-__all__ = ["temporary", "atomic", "read_metadata", "documented", "front_file", "remove_stale", "RunLock", "mark_complete",
+__all__ = ["temporary", "atomic", "read_metadata", "front_file", "remove_stale", "RunLock", "mark_complete",
            "publish", "RESULT_FILES", "take_folder", "clear_parts",
            "check_complete", "LOCK", "COMPLETE", "file_metadata", "write_parquet", "rows_files"]
 
@@ -269,9 +267,9 @@ def read_metadata(path: str | Path, entry: str | None = None) -> dict[str, Any]:
         path = next(iter(sorted(Path(path).glob("part-*.parquet"))), path)
     key = "rbla_sweep" + (f"_{entry}" if entry else "")
     try:
-        found = (pq.read_metadata(path).metadata or {}).get(key.encode())
+        found = pl.read_parquet_metadata(path).get(key)
         meta = json.loads(found) if found is not None or entry is None else {}
-    except (OSError, TypeError, ValueError, pa.ArrowException):
+    except (OSError, TypeError, ValueError, pl.exceptions.PolarsError):
         raise _core.ArgumentError(f"{str(path)!r}: not a run's file (no readable run metadata)") from None
     if not isinstance(meta, dict):
         raise _core.ArgumentError(f"{str(path)!r}: not a run's file (its run metadata is not a table)")
@@ -296,13 +294,15 @@ def file_metadata(metadata: Mapping[str, Any], summary: Mapping[str, Any] | None
 def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], required: Collection[str] = ()) -> None:
     """The one writer of the package's Parquet files: ``df`` to ``path`` by polars' encoder
     (the columns encoded in parallel: a 1e6-row grid's rows in 0.19 s against pyarrow's
-    0.44 s, one thread, measured 2026-12-21), under its :func:`documented` schema (each
-    column's unit and meaning, the ``required`` columns not nullable: a null there is refused,
-    not written) with the file ``metadata`` (:func:`file_metadata`) as its key-value
+    0.44 s, one thread, measured 2026-12-21), under its documented schema (each column's
+    unit and meaning as field metadata, read back by ``pq.read_schema(path).field(name).metadata``;
+    the ``required`` columns not nullable: a null there is refused, not written) with the file ``metadata`` (:func:`file_metadata`) as its key-value
     metadata (:func:`read_metadata`; the Arrow schema carries it too, but polars drops it
     from a table with struct columns). The caller gives ``path`` a temporary name
     (:func:`atomic`); an OSError names ``path``."""
-    schema = documented(df.head(0).to_arrow().schema.with_metadata(dict(metadata)), required)
+    # the schema as polars gives it, documented by the core (no pyarrow on a run's path)
+    known = {c: (d["unit"], d["meaning"]) for c in df.columns if (d := describe(c))}
+    schema = _core.documented_schema(df.head(0), known, list(required), dict(metadata))
     try:
         df.write_parquet(path, compression=COMPRESSION, metadata=dict(metadata), arrow_schema=schema)
     except (OSError, pl.exceptions.ComputeError) as e:
@@ -312,15 +312,3 @@ def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], req
             raise
         errno_ = int(code.group(1)) if code else e.errno  # type: ignore[union-attr]
         raise OSError(errno_, os.strerror(errno_) if errno_ else str(e), str(path)) from None
-
-
-def documented(schema: pa.Schema, required: Collection[str] = ()) -> pa.Schema:
-    """``schema`` with each known column's unit and meaning as its field metadata (the
-    column dictionary travels with the file: ``pq.read_schema(path).field(name).metadata``),
-    and the fields named in ``required`` not nullable (writing a null there then fails)."""
-    fields = []
-    for f in schema:
-        d = describe(f.name)
-        f = f.with_nullable(False) if f.name in required else f
-        fields.append(f.with_metadata({"unit": d["unit"], "meaning": d["meaning"]}) if d else f)
-    return pa.schema(fields, metadata=schema.metadata)

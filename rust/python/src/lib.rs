@@ -9,6 +9,7 @@
 //! - `space`: a run's design space (a grid, a sample, given designs) and its chunks
 //! - `sweep`: the run's context, the evaluation of a space's designs, the columns
 //! - `table`: a chunk as the run's table, handed over as Arrow
+//! - `schema`: a file's Arrow schema with its columns' units and meanings, for the writer
 //! - `fatigue`: fatigue of chosen designs
 //! - `search`: the optimiser's per-generation work (its batches, ranking, breeding)
 
@@ -17,6 +18,7 @@ mod design;
 mod errors;
 mod fatigue;
 mod kernel;
+mod schema;
 mod search;
 mod space;
 mod sweep;
@@ -42,6 +44,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<table::Table>()?;
     m.add_class::<space::DesignSpace>()?;
     m.add_class::<design::OneDesign>()?;
+    m.add_class::<schema::DocumentedSchema>()?;
+    m.add_function(wrap_pyfunction!(schema::documented_schema, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("CHECKS", check_names())?;
     m.add("PARAMETERS", PARAMETERS.to_vec())?;

@@ -106,10 +106,7 @@ def rust_graph(crate: Path) -> dict[str, set[str]]:
         top = path.relative_to(crate).parts[0].removesuffix(".rs")
         if top in ("lib", "main"):
             continue
-        code = _code(path)
-        names = set(re.findall(r"crate::(\w+)", code))
-        for group in re.findall(r"use crate::\{([^}]*)\}", code):
-            names |= {g.strip().split("::")[0] for g in group.split(",") if g.strip()}
+        names = _named(_code(path), "crate")
         graph.setdefault(top, set()).update(n for n in names if n != top)
     return graph
 
@@ -120,6 +117,14 @@ def _code(path: Path) -> str:
     return "\n".join(line.split("//")[0] for line in code.splitlines())
 
 
+def _named(code: str, prefix: str) -> set[str]:
+    """The names that follow ``prefix::`` in ``code``, those of ``use prefix::{a, b::c}`` too."""
+    names = set(re.findall(rf"{prefix}::(\w+)", code))
+    for group in re.findall(rf"use {prefix}::\{{([^}}]*)\}}", code):
+        names |= {g.strip().split("::")[0] for g in group.split(",") if g.strip()}
+    return names
+
+
 def rust_sibling_graph(folder: Path, crate: Path) -> dict[str, set[str]]:
     """The files of one module's folder (its ``mod.rs`` aside, which declares them) → the
     sibling files their code names (``super::x`` or ``crate::path::x``)."""
@@ -128,9 +133,7 @@ def rust_sibling_graph(folder: Path, crate: Path) -> dict[str, set[str]]:
     graph: dict[str, set[str]] = {}
     for stem in stems:
         code = _code(folder / f"{stem}.rs")
-        names = set(re.findall(r"super::(\w+)", code)) | set(re.findall(rf"crate::{path}::(\w+)", code))
-        for group in re.findall(r"use super::\{([^}]*)\}", code):
-            names |= {g.strip().split("::")[0] for g in group.split(",") if g.strip()}
+        names = _named(code, "super") | _named(code, f"crate::{path}")
         graph[stem] = {n for n in names if n in stems and n != stem}
     return graph
 

@@ -61,10 +61,6 @@ class DesignSpace:
 @final
 class Schema:
     """A file's Arrow schema, documented (the PyCapsule interface): ``write_parquet(arrow_schema=...)``."""
-    @property
-    def fields(self) -> list[tuple[str, bool, dict[str, str]]]: ...
-    @property
-    def metadata(self) -> dict[str, str]: ...
     def __arrow_c_schema__(self) -> object: ...
 
 @final

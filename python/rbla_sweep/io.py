@@ -295,9 +295,10 @@ def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], req
     """The one writer of the package's Parquet files: ``df`` to ``path`` by polars' encoder
     (the columns encoded in parallel: a 1e6-row grid's rows in 0.19 s against pyarrow's
     0.44 s, one thread, measured 2026-12-21), under its documented schema (each column's
-    unit and meaning as field metadata, read back by ``pq.read_schema(path).field(name).metadata``;
-    the ``required`` columns not nullable: a null there is refused, not written) with the file ``metadata`` (:func:`file_metadata`) as its key-value
-    metadata (:func:`read_metadata`; the Arrow schema carries it too, but polars drops it
+    unit and meaning as field metadata, read back by
+    ``pq.read_schema(path).field(name).metadata``; the ``required`` columns not nullable: a
+    null there is refused, not written) with the file ``metadata`` (:func:`file_metadata`)
+    as its key-value metadata (:func:`read_metadata`; the Arrow schema carries it too, but polars drops it
     from a table with struct columns). The caller gives ``path`` a temporary name
     (:func:`atomic`); an OSError names ``path``."""
     # the schema as polars gives it, documented by the core (no pyarrow on a run's path)

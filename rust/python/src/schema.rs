@@ -26,18 +26,6 @@ impl DocumentedSchema {
         let schema = FFI_ArrowSchema::try_from(&self.0).map_err(|e| argument(format!("schema: {e}")))?;
         Ok(PyCapsule::new_with_value(py, schema, c"arrow_schema")?)
     }
-
-    /// Each column's name, whether it may be null, and its metadata, in order.
-    #[getter]
-    fn fields(&self) -> Vec<(String, bool, HashMap<String, String>)> {
-        self.0.fields().iter().map(|f| (f.name().clone(), f.is_nullable(), f.metadata().clone().into())).collect()
-    }
-
-    /// The file's key-value metadata.
-    #[getter]
-    fn metadata(&self) -> HashMap<String, String> {
-        self.0.metadata().clone().into()
-    }
 }
 
 /// The schema of `table` (an object with `__arrow_c_stream__`; its rows are not read) with

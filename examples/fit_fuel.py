@@ -12,12 +12,12 @@ friction on FTP-75's cold first bag:
     python examples/fit_fuel.py            # fit, print the values, the error table and the
                                            # change against the shipped calibration
     python examples/fit_fuel.py --evaluate # only the shipped calibration's error table
-    python examples/fit_fuel.py --polish N # N Nelder-Mead evaluations per polish (default 400)
+    python examples/fit_fuel.py --polish N # N Nelder-Mead evaluations per polish (default 1500)
     python examples/fit_fuel.py --folds K  # K-fold cross-validation: each fold's cars predicted
                                            # by a fit on the other folds (about ten minutes for 2)
 
 The shipped values (rust/core/src/engine.rs, GASOLINE) are this script's output, rounded.
-The idle speed (750 rpm) is set, not fitted. About ten minutes on two cores.
+The idle speed (750 rpm) is set, not fitted. About eight minutes on two cores.
 
 The model is judged on cars it was not fitted on (the rest of the selection the file comes
 from), so `--folds` estimates that error within the file: the cars are split into K folds
@@ -53,7 +53,7 @@ SCANS = [
 LOSS = "linear"
 
 
-MAX_POLISH = 400
+MAX_POLISH = 1500
 WARM_UP_S = 150.0  # the cold start's time constant, set (see main)
 
 

@@ -25,16 +25,12 @@ import rbla_sweep as rs
 from rbla_sweep import defaults
 from rbla_sweep.vehicles import DUTY_CYCLES, resolve_vehicle
 
+from heavy_baselines import RANGES as HEAVY_RANGES
+
 ROOT = Path(__file__).resolve().parent.parent
 
 # published in-service fuel economy of the class, mpg (docs/heavy-vehicles.md)
-RANGES = {
-    "city-bus": "2-4 (40-ft diesel transit buses)",
-    "refuse-truck": "2-3 (refuse trucks in collection)",
-    "box-truck": "9-10 (Class 4 step vans)",
-    "midsize-sedan": "-",
-    "default-car": "-",
-}
+RANGES = {**HEAVY_RANGES, "midsize-sedan": "-", "default-car": "-"}
 # (label, vehicle, cycle): each heavy preset on its duty cycles, then two cars on UDDS
 RUNS = ([(v, v, c) for v, cycles in DUTY_CYCLES.items() for c in cycles]
         + [("midsize-sedan", "midsize-sedan", "udds"), ("default-car", defaults.VEHICLE, "udds")])

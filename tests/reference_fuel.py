@@ -11,9 +11,28 @@ G = 9.80665
 SPREAD = {0: 6.5, 1: 6.5, 2: 4.0, 3: 4.0, 4: 4.0, 5: 4.6, 6: 6.0, 7: 6.8, 8: 7.4, 9: 9.0}
 
 
+def reference_motion(time_s, speed_mps):
+    """The speeds the model runs on (docs/model.md section 3): a trace whose median step is
+    under 1 s averaged, sample by sample, over +-h = (1 s - median step) / 2 of the trace
+    (linear between samples), the window clipped to the trace; a coarser trace as it is."""
+    t, s = np.asarray(time_s, float), np.asarray(speed_mps, float)
+    h = 0.5 * (1.0 - np.median(np.diff(t)))
+    if h <= 0:
+        return s
+    area = np.concatenate([[0.0], np.cumsum(0.5 * (s[1:] + s[:-1]) * np.diff(t))])
+
+    def integral(x):
+        k = np.clip(np.searchsorted(t, x, side="right"), 1, len(t) - 1) - 1
+        d = x - t[k]
+        return area[k] + d * (s[k] + 0.5 * (s[k + 1] - s[k]) / (t[k + 1] - t[k]) * d)
+
+    a, b = np.maximum(t - h, t[0]), np.minimum(t + h, t[-1])
+    return np.maximum((integral(b) - integral(a)) / (b - a), 0.0)
+
+
 def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None, cold_start=False):
     """Per-step fuel, J, and marginal fuel per wheel joule of vehicle dict ``v``."""
-    t, s = np.asarray(time_s, float), np.asarray(speed_mps, float)
+    t, s = np.asarray(time_s, float), reference_motion(time_s, speed_mps)
     psi = np.zeros_like(s) if grade_rad is None else np.asarray(grade_rad, float)
     m = v["mass_kg"] if mass_kg is None else mass_kg
     dt = np.diff(t)
@@ -46,6 +65,7 @@ def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None, col
         ok = rpm >= need[:, None]
         highest = np.where(ok.any(axis=1), gears - 1 - np.argmax(ok[:, ::-1], axis=1), 0)
         gear_rpm = rpm[np.arange(len(vb)), highest]
+    gear = np.zeros(len(vb), int) if gears == 0 else highest + 1  # 0: a CVT, no shifts
     rpm = np.maximum(gear_rpm, v["launch_rpm"])
     sr = np.maximum(gear_rpm / rpm, 1e-6)
     if v["converter"]:
@@ -70,15 +90,34 @@ def reference_fuel(v: dict, time_s, speed_mps, grade_rad=None, mass_kg=None, col
         return (p * (1 + q * bmep) + cold * friction(n)) / v["marginal_efficiency"], \
             (1 + 2 * q * bmep) / v["marginal_efficiency"]
 
-    w = rpm * np.pi / 30
-    w_prev = np.concatenate([[v["idle_rpm"] * np.pi / 30], w[:-1]])
-    spin_up = np.maximum(0.5 * v["engine_inertia_kgm2"] * (w**2 - w_prev**2), 0.0)
-    drive = np.where(work > 0, work, 0.0) / (v["drivetrain_efficiency"] * eta_launch)
-    p_e = (drive + spin_up) / dt + v["accessory_w"]
-    f_traction, slope = fuel_power(p_e, rpm)
-    f_idle = fuel_power(np.float64(v["accessory_w"]), np.float64(v["idle_rpm"]))[0]
     traction = (vb > 0) & (work > 0)
     cut = ~traction & (vb > v["fuel_cut_speed_mps"])
+    idle = ~traction & ~cut
+    # the engine's speed: in gear under traction and fuel cut, at idle out of gear (-1)
+    w = np.where(idle, v["idle_rpm"], rpm) * np.pi / 30
+    gear = np.where(idle, -1, gear)
+    w_prev = np.concatenate([[v["idle_rpm"] * np.pi / 30], w[:-1]])
+    gear_prev = np.concatenate([[-1], gear[:-1]])
+    j = v["engine_inertia_kgm2"]
+    spin_up = np.maximum(0.5 * j * (w**2 - w_prev**2), 0.0)
+    # a fall gives its energy back: all of it in one gear, J w2 (w1 - w2) at a shift (the
+    # clutch's friction work is the rest); used in the step and the next traction steps,
+    # lost when traction ends
+    shifted = (gear != gear_prev) & (gear > 0) & (gear_prev >= 0)
+    freed = np.where(w < w_prev, np.where(shifted, j * w * (w_prev - w), 0.5 * j * (w_prev**2 - w**2)), 0.0)
+    drive = np.where(work > 0, work, 0.0) / (v["drivetrain_efficiency"] * eta_launch)
+    returned = np.zeros_like(drive)
+    held = 0.0
+    for i in range(len(drive)):
+        held += freed[i]
+        if traction[i]:
+            returned[i] = min(held, drive[i] + spin_up[i])
+            held -= returned[i]
+        else:
+            held = 0.0
+    p_e = (drive + spin_up - returned) / dt + v["accessory_w"]
+    f_traction, slope = fuel_power(p_e, rpm)
+    f_idle = fuel_power(np.float64(v["accessory_w"]), np.float64(v["idle_rpm"]))[0]
     fuel = np.where(traction, f_traction * dt, np.where(cut, 0.0, f_idle * dt))
     marginal = np.where(traction, slope / (v["drivetrain_efficiency"] * eta_launch), 0.0)
     return fuel, np.where(traction, work, 0.0), marginal

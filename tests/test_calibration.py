@@ -48,7 +48,7 @@ def test_the_camry_is_within_the_issue_bounds_on_its_own_traces():
     by = {m["name"]: m for m in c.measurements}
     assert set(by) == {"hot_udds", "hwfet_x2"}
     for m in by.values():
-        assert m["start_error_pct"] > 10  # the fleet's calibration: the car too thirsty
+        assert m["start_error_pct"] > 5  # the fleet's calibration: the car too thirsty
         assert abs(m["error_pct"]) < 3  # fitted on both
         assert abs(m["left_out_error_pct"]) < 5  # predicted by a fit on the other alone
     assert c.vehicle["friction_mep_pa"] < c.start["friction_mep_pa"]

@@ -39,7 +39,7 @@ def test_camry_example_draws_both_traces(tmp_path):
     assert [x[0] for x in lines] == ["hot_udds", "hwfet_x2"]
     for x in lines:  # fleet's, own on both, own on the other alone: the calibration issue's bounds
         fleet, both, other = (float(c.rstrip("%")) for c in x if c.endswith("%"))
-        assert abs(fleet) > 10 and abs(both) < 3 and abs(other) < 5
+        assert abs(fleet) > 5 and abs(both) < 3 and abs(other) < 5
 
 
 @pytest.mark.slow
@@ -85,6 +85,19 @@ def test_heavy_duty_study_prints_every_vehicle_and_draws_the_fronts(tmp_path):
         ("refuse-truck", "orange_county_refuse"), ("box-truck", "cshvr"), ("box-truck", "nyc_composite"),
         ("midsize-sedan", "udds"), ("default-car", "udds")]
     assert out.stat().st_size > 10_000
+
+
+def test_heavy_baselines_print_every_heavy_cycle_and_the_10_hz_traces_at_both_rates():
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "heavy_baselines.py")],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    matrix = [x.split() for x in lines[1:12]]
+    assert len(matrix) == 11 and all(len(x) == 4 and all(float(m.rstrip("*")) > 0 for m in x[1:]) for x in matrix)
+    ten = [x.split() for x in lines[-3:]]
+    assert [x[0] for x in ten] == ["orange_county_refuse", "william_h_martin_refuse", "hhddt_cruise"]
+    for x in ten:  # the bounds: baselines within 10 %, the mass's cost within 1.5x
+        assert abs(float(x[4].rstrip("%"))) < 10 and 1 / 1.5 < float(x[7]) < 1.5
 
 
 @pytest.mark.slow

@@ -30,7 +30,7 @@ def test_fuel_bookkeeping_closes(vehicle, cycle):
     v, b = rs.vehicle(vehicle), rs.baseline(vehicle, cycle)
     want = (b["engine_work_j"] + b["enrichment_j"] + b["friction_j"]) / v["marginal_efficiency"]
     assert b["fuel_j"] == pytest.approx(want, rel=1e-9)
-    drove = b["wheel_work_j"] / v["drivetrain_efficiency"] + b["launch_loss_j"] + b["inertia_j"] + b["accessory_j"]
+    drove = b["wheel_work_j"] / v["drivetrain_efficiency"] + b["launch_loss_j"] + b["inertia_j"] - b["inertia_returned_j"] + b["accessory_j"]
     assert b["engine_work_j"] == pytest.approx(drove, rel=1e-9)
     assert min(b["launch_loss_j"], b["inertia_j"], b["enrichment_j"], b["friction_j"]) >= 0
     c = rs.Cycle.builtin(cycle)
@@ -41,7 +41,7 @@ def test_fuel_bookkeeping_closes(vehicle, cycle):
 # an automatic, a CVT, a diesel, an automated manual, the Camry and a manual
 @pytest.mark.parametrize("vehicle", ["midsize-sedan", "compact-car", "city-bus", "testcar:0", "testcar:TOYOTA CAMRY XLE/XSE",
                                      "thesis-sedan"])
-@pytest.mark.parametrize("cycle", ["udds", "us06", "nycc", "ftp75"])
+@pytest.mark.parametrize("cycle", ["udds", "us06", "nycc", "ftp75", "william_h_martin_refuse"])
 def test_fuel_model_matches_the_numpy_reference_step_by_step(vehicle, cycle):
     v, c = resolve_vehicle(vehicle), rs.Cycle.builtin(cycle)
     b = rs.baseline(v, c, per_step=True)

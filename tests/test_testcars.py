@@ -128,7 +128,7 @@ def test_every_buildable_car_keeps_its_books_and_burns_more_cold(car):
         assert b["fuel_j"] * v["marginal_efficiency"] == pytest.approx(
             b["engine_work_j"] + b["enrichment_j"] + b["friction_j"], rel=1e-9)
         assert b["engine_work_j"] == pytest.approx(b["wheel_work_j"] / v["drivetrain_efficiency"] + b["launch_loss_j"]
-                                                   + b["inertia_j"] + b["accessory_j"], rel=1e-9)
+                                                   + b["inertia_j"] - b["inertia_returned_j"] + b["accessory_j"], rel=1e-9)
         # the engine gives more than the wheels took: no energy is created
         assert b["engine_work_j"] > b["wheel_work_j"] and min(b["launch_loss_j"], b["inertia_j"]) >= 0
     assert c["fuel_j"] > w["fuel_j"] and c["wheel_work_j"] == w["wheel_work_j"]

@@ -25,12 +25,13 @@ vehicle's own values) minimises the sum of squares of:
 - a prior holding each parameter to its starting value (the fleet's calibration for a
   test car): w × (x − x₀) / (its range). A trace has a curve of a hundred windows and pins
   the engine down; a handful of figures do not, so w (``prior``) is :data:`PRIOR` by kind,
-  0.05 for traces and 1.5 for figures, but for the parameters a car's figures do tell
+  0.05 for traces and 2.0 for figures, but for the parameters a car's figures do tell
   apart (:data:`FREE`: the cold start's friction, which only bag 1 sees, and the accessory
   load, a car's own in watts on every cycle), held at 0.05 (chosen on the shipped data,
   docs/calibration.md: with every parameter at 0.05, a fit on a car's bags
-  and HWFET predicted its US06 worse than the fleet's calibration by over 2 points in 16 %
-  of the cars).
+  and HWFET predicted its US06 worse than the fleet's calibration by over 2 points in a
+  sixth of the cars; the figures' 2.0 since the fleet's calibration was refitted, where
+  1.5 left 6 % of the cars so).
 
 The result is a vehicle TOML every command takes (``--vehicle car.toml``), with the data's
 hashes, the fitted values and their ranges, and each measurement's error in its
@@ -75,7 +76,7 @@ RANGES: list[tuple[str, float, float]] = [
 ]
 COLD_MAX = 5.0  # a cold engine's friction at most six times the warm one's
 # the prior's weight by kind of measurement (module text)
-PRIOR = {"trace": 0.05, "figure": 1.5}
+PRIOR = {"trace": 0.05, "figure": 2.0}
 FREE: dict[str, float] = {"accessory_w": 0.05, "cold_friction_factor": 0.05}
 # the fit's evaluations at most, per parameter
 MAX_EVALUATIONS_PER_PARAMETER = 100
@@ -220,7 +221,7 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     >>> import rbla_sweep as rs
     >>> c = rs.calibrate("testcar:520", figures=["bag2", "hwfet"])  # a Camry: mpg predicted / measured - 1, %
     >>> [(round(m["start_error_pct"], 1), round(m["error_pct"], 1)) for m in c.measurements]
-    [(-12.7, -4.4), (-11.8, -6.4)]
+    [(-11.6, -3.6), (-10.8, -6.2)]
     """
     spec = defaults.VEHICLE if vehicle is None else vehicle
     if figures and traces:

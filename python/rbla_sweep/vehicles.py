@@ -63,8 +63,8 @@ def baseline(vehicle: str | dict[str, Any] = defaults.VEHICLE, cycle: Cycle | st
              mass_kg: float | None = None, per_step: bool = False) -> dict[str, Any]:
     """The base vehicle's own figures under the physical model (no RBLA): mpg,
     l_per_100km, fuel_j, distance_m and the fuel bookkeeping (wheel_work_j, engine_work_j,
-    launch_loss_j, inertia_j, accessory_j, friction_j, enrichment_j, idle_s, traction_s,
-    cut_s); at ``mass_kg`` if given. ``per_step`` adds arrays over the cycle's steps (step
+    launch_loss_j, inertia_j, inertia_returned_j, accessory_j, friction_j, enrichment_j,
+    idle_s, traction_s, cut_s); at ``mass_kg`` if given. ``per_step`` adds arrays over the cycle's steps (step
     i from sample i to i + 1): step_fuel_j, step_wheel_work_j and step_marginal (fuel per
     joule of wheel work at the margin).
 
@@ -72,7 +72,7 @@ def baseline(vehicle: str | dict[str, Any] = defaults.VEHICLE, cycle: Cycle | st
     --------
     >>> import rbla_sweep as rs
     >>> round(rs.baseline("midsize-sedan", "hwfet")["mpg"], 1)
-    45.1
+    45.4
     """
     veh = resolve_vehicle(vehicle)
     cyc = resolve(cycle)

@@ -51,6 +51,9 @@ pub const MIN_STEP_S: f64 = 1e-3;
 pub const MAX_STEP_S: f64 = 3600.0;
 pub const MAX_DURATION_S: f64 = 7.0 * 86400.0;
 pub const MAX_TIME_S: f64 = 1e7;
+/// The time scale of the vehicle's motion: a trace sampled finer is averaged to it
+/// ([`Cycle::motion_speed_mps`]), s.
+pub const MOTION_WINDOW_S: f64 = 1.0;
 
 /// The columns a cycle CSV may have.
 const KNOWN_COLUMNS: [&str; 5] = ["time_s", "speed_mps", "speed_kmh", "speed_mph", "grade_rad"];
@@ -258,8 +261,50 @@ impl Cycle {
         self.steps().dx_m.iter().sum()
     }
 
-    /// The per-step quantities of docs/model.md section 3.
+    /// The speeds the model runs on (docs/model.md section 3, the vehicle's motion): the
+    /// trace's own where its median step is [`MOTION_WINDOW_S`] or longer; where it is
+    /// finer, each sample the mean of the trace (linear between samples) over
+    /// [t_i − h, t_i + h] clipped to the trace, h = ½ (1 s − median step), so that a sample
+    /// and its window span about a second. A driver on the dynamometer follows the trace
+    /// within ±2 mph and ±1 s (40 CFR 86.115-78(c)), and a logger's sub-second steps hold
+    /// its speed quantum (0.1 mph in the ADVISOR refuse traces: 0.45 m/s² in 0.1 s), not
+    /// motion a vehicle makes; unsmoothed, each quantum reads as a burst of traction and one
+    /// of braking. The mean keeps the distance (up to the clipped ends).
+    pub fn motion_speed_mps(&self) -> std::borrow::Cow<'_, [f64]> {
+        let (t, v) = (&self.time_s, &self.speed_mps);
+        let mut dt: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+        dt.sort_by(f64::total_cmp);
+        let m = dt.len() / 2;
+        let median = if dt.len() % 2 == 1 { dt[m] } else { 0.5 * (dt[m - 1] + dt[m]) };
+        let h = 0.5 * (MOTION_WINDOW_S - median);
+        if h <= 0.0 {
+            return std::borrow::Cow::Borrowed(v);
+        }
+        // ∫ v dt from t_0 to each sample, exact for the piecewise-linear trace
+        let mut area = vec![0.0; t.len()];
+        for k in 1..t.len() {
+            area[k] = area[k - 1] + 0.5 * (v[k] + v[k - 1]) * (t[k] - t[k - 1]);
+        }
+        let integral = |x: f64| {
+            let k = t.partition_point(|&tk| tk <= x).clamp(1, t.len() - 1) - 1;
+            let (d, slope) = (x - t[k], (v[k + 1] - v[k]) / (t[k + 1] - t[k]));
+            area[k] + d * (v[k] + 0.5 * slope * d)
+        };
+        let (first, last) = (t[0], t[t.len() - 1]);
+        let mean = t
+            .iter()
+            .map(|&ti| {
+                let (a, b) = ((ti - h).max(first), (ti + h).min(last));
+                ((integral(b) - integral(a)) / (b - a)).max(0.0)
+            })
+            .collect();
+        std::borrow::Cow::Owned(mean)
+    }
+
+    /// The per-step quantities of docs/model.md section 3, over the vehicle's motion
+    /// ([`Cycle::motion_speed_mps`]).
     pub fn steps(&self) -> Steps {
+        let speed = self.motion_speed_mps();
         let n = self.time_s.len() - 1;
         let mut s = Steps {
             dt_s: Vec::with_capacity(n),
@@ -271,7 +316,7 @@ impl Cycle {
         };
         for i in 1..=n {
             let dt = self.time_s[i] - self.time_s[i - 1];
-            let (v0, v1) = (self.speed_mps[i - 1], self.speed_mps[i]);
+            let (v0, v1) = (speed[i - 1], speed[i]);
             let dx = 0.5 * (v0 + v1) * dt;
             s.dt_s.push(dt);
             s.accel_mps2.push((v1 - v0) / dt);
@@ -283,18 +328,18 @@ impl Cycle {
     }
 
     /// Kinetic energy per kg the engine must add, Σ ½ max(0, v_i² − v_{i−1}²)
-    /// (thesis eq. 5.3 divided by the mass), J/kg.
+    /// (thesis eq. 5.3 divided by the mass, over the motion), J/kg.
     pub fn positive_ke_per_kg(&self) -> f64 {
-        self.speed_mps
+        self.motion_speed_mps()
             .windows(2)
             .map(|w| 0.5 * (w[1] * w[1] - w[0] * w[0]).max(0.0))
             .sum()
     }
 
     /// Kinetic energy per kg thrown away in braking, Σ ½ max(0, v_{i−1}² − v_i²)
-    /// (thesis eq. 5.4 divided by the mass), J/kg.
+    /// (thesis eq. 5.4 divided by the mass, over the motion), J/kg.
     pub fn braking_ke_per_kg(&self) -> f64 {
-        self.speed_mps
+        self.motion_speed_mps()
             .windows(2)
             .map(|w| 0.5 * (w[0] * w[0] - w[1] * w[1]).max(0.0))
             .sum()
@@ -304,6 +349,23 @@ impl Cycle {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_motion_of_a_fine_trace_is_its_mean_over_about_a_second() {
+        // a 1 Hz trace is its own motion, untouched
+        let coarse = Cycle::new("c", vec![0.0, 1.0, 2.0], vec![0.0, 3.0, 0.0], None).unwrap();
+        assert!(matches!(coarse.motion_speed_mps(), std::borrow::Cow::Borrowed(_)));
+        // 10 Hz, v = t: h = ½ (1 − 0.1) = 0.45 s; inside, the mean of a line is its middle
+        // value; at t = 0 the window is [0, 0.45], mean 0.225
+        let t: Vec<f64> = (0..=20).map(|i| i as f64 / 10.0).collect();
+        let fine = Cycle::new("f", t.clone(), t.clone(), None).unwrap();
+        let m = fine.motion_speed_mps();
+        assert!((m[0] - 0.225).abs() < 1e-12 && (m[10] - 1.0).abs() < 1e-12 && (m[20] - 1.775).abs() < 1e-12);
+        // a stop in the trace: the mean of 0 over its window, and never below 0
+        let stop = Cycle::new("s", t.clone(), t.iter().map(|&x| (1.0 - x).max(0.0)).collect(), None).unwrap();
+        assert!(stop.motion_speed_mps().iter().all(|&v| v >= 0.0));
+        assert_eq!(stop.motion_speed_mps()[20], 0.0);
+    }
 
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig { cases: 2000, ..Default::default() })]

@@ -180,29 +180,31 @@ calibration!(
 
 /// Gasoline engines: fitted by `examples/fit_fuel.py` on the shipped EPA Test Car List file
 /// (hot UDDS, HWFET and US06 of every row it can build), within the physical bounds it
-/// states, rounded; the idle speed (750 rpm) is set, not fitted. The Willans slope and η_dt
-/// end at their upper bounds (0.45, 0.98), the accessory load near its (800 W). The cold
-/// start's c is fitted last, on FTP-75's cold first bags with the warm values held, at a
-/// warm-up time constant set to 150 s (a bag's total fixes only the integral of c e^(−t/τ)).
+/// states, rounded to four figures; the idle speed (750 rpm) is set, not fitted. The engine
+/// inertia ends near its upper bound (0.12 kg·m²/L), the open converter's efficiency and
+/// η_dt inside theirs. Refitted when the engine's rotation became a store (its falls given
+/// back, fuel.rs): the fit before it charged every rise and no fall. The cold start's c is
+/// fitted last, on FTP-75's cold first bags with the warm values held, at a warm-up time
+/// constant set to 150 s (a bag's total fixes only the integral of c e^(−t/τ)).
 pub const GASOLINE: Calibration = Calibration {
-    marginal_efficiency: 0.45,
-    friction_mep_pa: 132.0e3,
-    friction_power_exponent: 0.5167,
-    enrichment_per_mpa: 0.1412,
-    engine_inertia_kgm2_per_l: 0.1195,
+    marginal_efficiency: 0.4486,
+    friction_mep_pa: 124.5e3,
+    friction_power_exponent: 0.4533,
+    enrichment_per_mpa: 0.167,
+    engine_inertia_kgm2_per_l: 0.1196,
     idle_rpm: 750.0,
-    shift_rpm: 1114.0,
-    manual_shift_rpm: 1429.0,
-    shift_rpm_per_power: 1031.0,
-    shift_rpm_per_mps2: 1059.0,
-    launch_rpm: 1332.0,
+    shift_rpm: 1146.0,
+    manual_shift_rpm: 1388.0,
+    shift_rpm_per_power: 907.3,
+    shift_rpm_per_mps2: 1108.0,
+    launch_rpm: 1302.0,
     converter_lockup_mps: 10.0,
-    open_converter_efficiency: 0.8013,
-    fuel_cut_speed_mps: 6.0,
-    cold_friction_factor: 1.659,
+    open_converter_efficiency: 0.8141,
+    fuel_cut_speed_mps: 10.0,
+    cold_friction_factor: 1.881,
     warm_up_s: 150.0,
-    accessory_w: 795.0,
-    drivetrain_efficiency: 0.98,
+    accessory_w: 769.0,
+    drivetrain_efficiency: 0.9772,
 };
 
 /// Diesel engines (the bus and the refuse truck), assumed, not fitted: no throttle, so
@@ -296,6 +298,9 @@ pub struct OperatingPoint {
     pub rpm: f64,
     /// efficiency of the launch device (1 when the converter is coupled)
     pub launch_efficiency: f64,
+    /// the gear engaged, 1 (first) to `gears` (top); 0 for a CVT, whose ratio moves without
+    /// a shift
+    pub gear: u32,
 }
 
 /// Engine speed and launch efficiency at vehicle speed `v_mps`, acceleration `a_mps2`,
@@ -307,8 +312,8 @@ pub fn operating_point(engine: &Engine, tr: &Transmission, v_mps: f64, a_mps2: f
         .max(engine.rated_rpm * p / (POWER_RESERVE * engine.rated_power_w));
     let top = v_mps * tr.top_gear_rpm_per_mps;
     let spread = tr.spread();
-    let gear_rpm = if tr.gears < 1.0 {
-        need.clamp(top, top * spread)
+    let (gear_rpm, gear) = if tr.gears < 1.0 {
+        (need.clamp(top, top * spread), 0)
     } else {
         // the highest gear whose engine speed reaches `need`; first gear if none does
         let n = tr.gears.round() as i32;
@@ -319,7 +324,7 @@ pub fn operating_point(engine: &Engine, tr: &Transmission, v_mps: f64, a_mps2: f
             rpm *= step;
             g -= 1;
         }
-        rpm
+        (rpm, g as u32)
     };
     let rpm = gear_rpm.max(tr.launch_rpm);
     let s = (gear_rpm / rpm).max(1e-6);
@@ -329,7 +334,7 @@ pub fn operating_point(engine: &Engine, tr: &Transmission, v_mps: f64, a_mps2: f
         let open = if v_mps < tr.converter_lockup_mps { tr.open_converter_efficiency } else { 1.0 };
         (s * (2.0 - s)).min(open)
     };
-    OperatingPoint { rpm, launch_efficiency }
+    OperatingPoint { rpm, launch_efficiency, gear }
 }
 
 /// Friction and pumping power of the engine turning at `rpm`, W.

@@ -7,10 +7,15 @@
 //! Per step i with wheel work W_i = F_i Δx_i, F_i = (m + n_w J_w / r_w²) a_i + F_road,i and
 //! the engine at speed N_i (the transmission's choice for the power W_i / dt_i):
 //! - stopped (v_{i−1} = v_i = 0): the engine idles at `idle_rpm` with the accessories on
-//! - W_i > 0: brake power P_e = W_i / (η_dt η_launch dt_i) + P_inertia + P_acc, with
-//!   P_inertia = max(0, ½ J_e (ω_i² − ω_{i−1}²)) / dt_i the engine's own inertia spun up
-//!   (lost again when it slows under fuel cut or a shift); fuel = fuel power (P_e, N_i) dt_i
+//! - W_i > 0: brake power P_e = (W_i / (η_dt η_launch) + S_i − R_i) / dt_i + P_acc, with
+//!   S_i = max(0, ½ J_e (ω_i² − ω_{i−1}²)) the engine's own inertia spun up and R_i what
+//!   its rotation gives back ([`Rotation`]); fuel = fuel power (P_e, N_i) dt_i
 //! - else, above `fuel_cut_speed_mps`: fuel cut, fuel = 0; below it: idle fuel
+//!
+//! The engine's rotation is a store, ½ J_e ω², so the fuel over a trace does not depend on
+//! how finely it is sampled: a fine trace sees the engine run up to each shift and fall
+//! back, a coarse one steps over both, and a rise charged with no fall credited made a
+//! 10 Hz trace burn up to 1.8 times its own 1 Hz decimation.
 
 use rayon::prelude::*;
 
@@ -21,7 +26,7 @@ use crate::vehicle::Vehicle;
 
 /// Fuel and its bookkeeping over one run of a cycle: fuel_j · e = engine_work_j +
 /// enrichment_j + friction_j, and engine_work_j = wheel_work_j / η_dt + launch_loss_j +
-/// inertia_j + accessory_j.
+/// inertia_j − inertia_returned_j + accessory_j.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FuelUse {
     pub fuel_j: f64,
@@ -32,8 +37,11 @@ pub struct FuelUse {
     pub engine_work_j: f64,
     /// work lost in the torque converter or the clutch while it slips at launch
     pub launch_loss_j: f64,
-    /// work spinning up the engine's own inertia
+    /// work spinning up the engine's own inertia under traction
     pub inertia_j: f64,
+    /// of the kinetic energy the engine gives up as it slows, what reaches the driveline
+    /// under traction and replaces engine work ([`Rotation`])
+    pub inertia_returned_j: f64,
     pub accessory_j: f64,
     /// friction and pumping work of the engine while it runs
     pub friction_j: f64,
@@ -79,7 +87,8 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
     let idle_friction_w = friction_w(&v.engine, v.engine.idle_rpm);
     let idle_enrichment_w = enrichment_w(&v.engine, v.engine.accessory_w, v.engine.idle_rpm);
     let mut u = FuelUse::default();
-    let mut w_prev = v.engine.idle_rpm * rad;
+    let idle_w = v.engine.idle_rpm * rad;
+    let mut rotation = Rotation::new(v.engine.engine_inertia_kgm2, idle_w);
     let mut t_s = 0.0; // since the engine started, at the step's start
     for i in 0..steps.len() {
         let (dt, vbar, a) = (steps.dt_s[i], steps.vbar_mps[i], steps.accel_mps2[i]);
@@ -88,13 +97,12 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
         u.distance_m += steps.dx_m[i];
         let work = (m_eff * a + mass_kg * per_kg[i] + fixed[i]) * steps.dx_m[i];
         let op = operating_point(&v.engine, &v.transmission, vbar, a, work / dt);
-        let w = op.rpm * rad;
-        let spin_up = (0.5 * v.engine.engine_inertia_kgm2 * (w * w - w_prev * w_prev)).max(0.0);
-        w_prev = w;
         let mut step = StepFuel { fuel_j: 0.0, wheel_work_j: 0.0, marginal: 0.0 };
         if vbar > 0.0 && work > 0.0 {
+            let spin_up = rotation.turn(op.rpm * rad, op.gear);
             let drive = work / (v.transmission.drivetrain_efficiency * op.launch_efficiency);
-            let p_e = (drive + spin_up) / dt + v.engine.accessory_w;
+            let returned = rotation.give(drive + spin_up);
+            let p_e = (drive + spin_up - returned) / dt + v.engine.accessory_w;
             let (fuel_w, slope) = fuel_power_w(&v.engine, p_e, op.rpm, cold);
             let friction = cold * friction_w(&v.engine, op.rpm) * dt;
             step = StepFuel { fuel_j: fuel_w * dt, wheel_work_j: work, marginal: slope / (v.transmission.drivetrain_efficiency * op.launch_efficiency) };
@@ -103,12 +111,17 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
             u.engine_work_j += p_e * dt;
             u.launch_loss_j += drive - work / v.transmission.drivetrain_efficiency;
             u.inertia_j += spin_up;
+            u.inertia_returned_j += returned;
             u.accessory_j += v.engine.accessory_w * dt;
             u.friction_j += friction;
             u.enrichment_j += enrichment_w(&v.engine, p_e, op.rpm) * dt;
         } else if vbar > v.engine.fuel_cut_speed_mps {
+            // the wheels turn the engine in gear
+            rotation.turn(op.rpm * rad, op.gear);
+            rotation.spill();
             u.cut_s += dt;
         } else {
+            rotation.idle(idle_w);
             // stopped, or rolling too slowly to cut fuel: idling with the accessories on
             step.fuel_j = idle_fuel_w(&v.engine, cold) * dt;
             u.idle_s += dt;
@@ -123,6 +136,69 @@ pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: 
         }
     }
     u
+}
+
+/// The engine's rotation as a store of kinetic energy, ½ J_e ω². A rise of its speed is
+/// work the engine gives (charged under traction; with the wheels driving it, as in a
+/// downshift while braking, the vehicle's own energy pays). A fall gives the energy back:
+/// - in one gear, or on a CVT (its ratio moves without a shift), all of it reaches the
+///   driveline, as the engine slows with the wheels;
+/// - at a shift from ω₁ to ω₂ the on-coming clutch slips until the engine is synchronised
+///   with the new gear, the driveline held at ω₂: the clutch delivers J_e ω₂ (ω₁ − ω₂) and
+///   dissipates ½ J_e (ω₁ − ω₂)², the friction work of synchronising an inertia through a
+///   slipping clutch (Naunheimer et al., *Automotive Transmissions*, 2nd ed., 2011, on a
+///   clutch's friction work; the same holds through a locked torque converter, and while
+///   the converter slips what passes it is counted by its efficiency with the rest).
+/// What reaches the driveline replaces engine work in that step and, where it is more than
+/// the step needs, in the next steps of the same run of traction (a shift's inertia phase
+/// lasts longer than a 0.1 s step); what is left when traction ends goes with the
+/// vehicle's own energy into the brakes, or into the engine's friction under fuel cut.
+/// Idling, the engine turns at its idle speed out of gear and launches from there.
+#[derive(Debug, Clone, Copy)]
+struct Rotation {
+    inertia_kgm2: f64,
+    w_rad_s: f64,
+    gear: Option<u32>,
+    /// given up by the engine and not yet taken by the driveline, J
+    held_j: f64,
+}
+
+impl Rotation {
+    fn new(inertia_kgm2: f64, w_rad_s: f64) -> Self {
+        Rotation { inertia_kgm2, w_rad_s, gear: None, held_j: 0.0 }
+    }
+
+    /// Turns to `w` in `gear` (0: a CVT): the spin-up work asked of the engine, J (0 on a
+    /// fall, whose energy for the driveline is held).
+    fn turn(&mut self, w: f64, gear: u32) -> f64 {
+        let (j, w0) = (self.inertia_kgm2, self.w_rad_s);
+        let shifted = gear != 0 && self.gear.is_some_and(|g| g != gear);
+        self.w_rad_s = w;
+        self.gear = Some(gear);
+        if w >= w0 {
+            return 0.5 * j * (w * w - w0 * w0);
+        }
+        self.held_j += if shifted { j * w * (w0 - w) } else { 0.5 * j * (w0 * w0 - w * w) };
+        0.0
+    }
+
+    /// Of the held energy, what replaces `demand_j` of engine work (J, at most the demand).
+    fn give(&mut self, demand_j: f64) -> f64 {
+        let given = self.held_j.min(demand_j);
+        self.held_j -= given;
+        given
+    }
+
+    /// Traction ends: what is held is lost.
+    fn spill(&mut self) {
+        self.held_j = 0.0;
+    }
+
+    /// The engine idles at `w`, out of gear (the converter or the clutch open): what it
+    /// held or gives up falling to idle is lost, and it launches from there.
+    fn idle(&mut self, w: f64) {
+        *self = Rotation::new(self.inertia_kgm2, w);
+    }
 }
 
 /// The vehicle at total mass `mass_kg` over the cycle's steps.
@@ -278,12 +354,60 @@ mod tests {
             let e = v.engine.marginal_efficiency;
             let want = (u.engine_work_j + u.enrichment_j + u.friction_j) / e;
             assert!((u.fuel_j - want).abs() <= 1e-9 * u.fuel_j, "{name}");
-            let drove = u.wheel_work_j / v.transmission.drivetrain_efficiency + u.launch_loss_j + u.inertia_j + u.accessory_j;
+            let drove = u.wheel_work_j / v.transmission.drivetrain_efficiency + u.launch_loss_j + u.inertia_j
+                - u.inertia_returned_j
+                + u.accessory_j;
             assert!((u.engine_work_j - drove).abs() <= 1e-9 * u.engine_work_j, "{name}");
             assert!(u.launch_loss_j > 0.0 && u.inertia_j > 0.0 && u.enrichment_j > 0.0 && u.cut_s > 0.0);
             let time: f64 = builtin(name).dt_s.iter().sum();
             assert!((u.idle_s + u.traction_s + u.cut_s - time).abs() < 1e-9);
         }
+    }
+
+    proptest::proptest! {
+        /// Energy never created: the engine's rotation gives the driveline at most what it
+        /// was given and had, less what it still has, and at most what a step asks.
+        #[test]
+        fn the_rotation_gives_back_no_more_than_it_took(
+            steps in proptest::collection::vec((0.0f64..700.0, 0u32..4, proptest::bool::ANY, 0.0f64..5e4), 1..200),
+            j in 0.0f64..3.0,
+        ) {
+            let mut r = Rotation::new(j, 80.0);
+            let (mut taken, mut given) = (0.5 * j * 80.0 * 80.0, 0.0);
+            for &(w, gear, traction, demand) in &steps {
+                taken += r.turn(w, gear);
+                if traction {
+                    let g = r.give(demand);
+                    proptest::prop_assert!((0.0..=demand).contains(&g));
+                    given += g;
+                } else {
+                    r.spill();
+                }
+            }
+            let left = 0.5 * j * r.w_rad_s * r.w_rad_s + r.held_j;
+            proptest::prop_assert!(given + left <= taken * (1.0 + 1e-12) + 1e-9, "{given} + {left} > {taken}");
+        }
+    }
+
+    #[test]
+    fn a_shift_loses_the_clutchs_friction_work_and_a_fall_in_gear_none() {
+        // J 2 kg·m², 200 → 150 rad/s: ½ J (ω₁² − ω₂²) = 17.5 kJ in gear; at a shift the
+        // clutch delivers J ω₂ Δω = 15 kJ and dissipates ½ J Δω² = 2.5 kJ
+        let (mut in_gear, mut shift) = (Rotation::new(2.0, 200.0), Rotation::new(2.0, 200.0));
+        in_gear.turn(200.0, 3);
+        shift.turn(200.0, 3);
+        assert_eq!(in_gear.turn(150.0, 3), 0.0);
+        assert_eq!(shift.turn(150.0, 4), 0.0);
+        assert!((in_gear.give(1e9) - 17.5e3).abs() < 1e-9);
+        assert!((shift.give(1e9) - 15e3).abs() < 1e-9);
+        // a CVT (gear 0) moves its ratio without a shift; a rise is charged in full
+        let mut cvt = Rotation::new(2.0, 200.0);
+        cvt.turn(200.0, 0);
+        cvt.turn(150.0, 0);
+        assert!((cvt.give(1e4) - 1e4).abs() < 1e-9, "at most the step's demand");
+        cvt.spill();
+        assert_eq!(cvt.give(1e9), 0.0, "what traction did not take is lost when it ends");
+        assert!((cvt.turn(200.0, 0) - 17.5e3).abs() < 1e-9);
     }
 
     #[test]

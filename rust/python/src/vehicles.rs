@@ -66,6 +66,7 @@ pub fn baseline<'py>(
         ("engine_work_j", u.engine_work_j),
         ("launch_loss_j", u.launch_loss_j),
         ("inertia_j", u.inertia_j),
+        ("inertia_returned_j", u.inertia_returned_j),
         ("accessory_j", u.accessory_j),
         ("friction_j", u.friction_j),
         ("enrichment_j", u.enrichment_j),

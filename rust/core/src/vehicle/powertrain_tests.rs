@@ -39,7 +39,7 @@ fn a_slipping_clutch_passes_its_torque_and_a_driver_shifts_later() {
     let manual = automatic.clone().test_car(&GASOLINE, powertrain(true));
     let automated = automatic.test_car(&GASOLINE, powertrain(false));
     assert_eq!((manual.transmission.shift_rpm, automated.transmission.shift_rpm), (GASOLINE.manual_shift_rpm, GASOLINE.shift_rpm));
-    assert!(operating_point(&manual.engine, &manual.transmission, 12.0, 0.0, 5e3).rpm > operating_point(&automated.engine, &automated.transmission, 12.0, 0.0, 5e3).rpm);
+    assert!(operating_point(&manual.engine, &manual.transmission, 14.0, 0.0, 5e3).rpm > operating_point(&automated.engine, &automated.transmission, 14.0, 0.0, 5e3).rpm);
 }
 
 #[test]

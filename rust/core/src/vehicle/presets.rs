@@ -93,7 +93,7 @@ impl Vehicle {
                 (0.326, 0.82, 4.0),
                 (0.875, 700.0),
                 (&GASOLINE, engine(2.5, 130.5e3, 6000.0, 6.0, 74.0), gas),
-                31.5,
+                31.8,
             ),
             Vehicle::road(
                 "compact-car",
@@ -102,7 +102,7 @@ impl Vehicle {
                 (0.31, 0.7, 4.0),
                 (0.88, 500.0),
                 (&GASOLINE, engine(1.8, 103e3, 6400.0, 0.0, 51.0), gas),
-                43.5,
+                43.6,
             ),
             Vehicle::road(
                 "suv",
@@ -111,7 +111,7 @@ impl Vehicle {
                 (0.37, 1.2, 4.0),
                 (0.85, 900.0),
                 (&GASOLINE, engine(3.5, 210e3, 6300.0, 8.0, 56.0), gas),
-                22.5,
+                22.8,
             ),
             Vehicle::road(
                 "delivery-van",
@@ -120,7 +120,7 @@ impl Vehicle {
                 (0.36, 1.5, 4.0),
                 (0.85, 1200.0),
                 (&GASOLINE, engine(3.5, 205e3, 6000.0, 10.0, 63.0), gas),
-                15.9,
+                16.0,
             ),
             // The heavy vehicles from the public parameters of cycles/heavy_duty/PROVENANCE.md
             // (the sources named there), diesel engines under the assumed [`DIESEL`]
@@ -137,7 +137,7 @@ impl Vehicle {
                 (0.5, 10.0, 6.0),
                 (0.85, 5_000.0),
                 (&DIESEL, engine(8.9, 250e3, 2200.0, 6.0, 60.6), diesel),
-                5.9,
+                6.05,
             ),
             // A refuse collection truck (Schmid et al., IEEE Trans. Transp. Electrification,
             // 2020): 15,250 kg empty, 26,000 kg full, run half full over a route (20,625 kg);
@@ -152,7 +152,7 @@ impl Vehicle {
                 (0.52, 15.0, 10.0),
                 (0.85, 12_000.0),
                 (&DIESEL, engine(11.9, 235e3, 2100.0, 6.0, 84.6), diesel),
-                4.2,
+                4.3,
             ),
             // A Class 4 box truck, the Isuzu NPR HD of NREL FASTSim's vehicle database
             // (Class_4_Box_Truck.csv): 6,590 kg, C_d 0.608, 8.686 m², C_rr 0.0127, 212 kW;
@@ -165,7 +165,7 @@ impl Vehicle {
                 (0.39, 5.0, 6.0),
                 (0.85, 2_000.0),
                 (&DIESEL, engine(6.7, 212e3, 2600.0, 6.0, 80.4), diesel),
-                10.0,
+                10.2,
             ),
         ]
     }

@@ -94,6 +94,25 @@ def test_a_strap_too_strong_for_its_drum_fails_the_rope_check_only_in_the_sized_
     assert (value, limit) == (0.0254, pytest.approx(9 * rope, rel=1e-9)) and margin > 0
 
 
+def test_a_mesh_that_carries_its_bending_but_not_its_contact_is_refused():
+    """AGMA's two ratings of the same mesh (rust/core/src/load_path.rs): on equal gears the
+    flanks need 1.44 times the face width the teeth need in bending, whatever the torque."""
+    design = {"spring_type": "elastomer", "n_springs": 200, "cord_d_m": 0.01, "cord_length_m": 1.5,
+              "drum_radius_m": 0.08, "axle_gear_rb_m": 0.1, "axle_gear_la_m": 0.1, "ratio_rb": 1.0, "ratio_la": 1.0}
+    sized = rs.evaluate_design(design, space="sized", model="physical", vehicle="midsize-sedan")
+    failing = sized["violations"].split(",")
+    assert "gear_contact" in failing and "gear_teeth" not in failing
+    (bending, most, _), (contact, most_c, _) = sized["checks"]["gear_teeth"], sized["checks"]["gear_contact"]
+    assert bending <= most == most_c < contact
+    # contact / bending = (Z_E / S_c)^2 Y S_t / (18 Z_I), carburised steel, Z_I at m_G = 1
+    psi = 6894.757
+    z_e = 1 / np.sqrt(np.pi * 2 * (1 - 0.3**2) / 207e9)
+    z_i = 0.5 * np.cos(np.radians(20)) * np.sin(np.radians(20)) * 0.5
+    assert contact / bending == pytest.approx((z_e / (225e3 * psi)) ** 2 * 0.309 * 65e3 * psi / (18 * z_i), rel=1e-9)
+    thesis = rs.evaluate_design(design, space="thesis", model="physical", vehicle="midsize-sedan")
+    assert "gear_contact" not in thesis["violations"].split(",")
+
+
 def test_a_vehicles_own_limits_come_from_its_toml(tmp_path):
     p = tmp_path / "van.toml"
     p.write_text('preset = "midsize-sedan"\npackage_length_m = 2.0\nmax_rbla_mass_kg = 50.0\n')

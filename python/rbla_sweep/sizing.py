@@ -66,8 +66,9 @@ MASS_SHARE = 0.1
 # the thesis' smallest gear (docs/model.md section 9: 2 in)
 THESIS_GEAR_MIN_M = 0.0508
 # the smallest countershaft pinion a sized space offers, ½ in: the gear teeth check stops a
-# store's pinion well above it (Lewis on an 18-tooth pinion carries T ≤ 2.4e6 d³ N·m, a
-# sixteenth of what the solid shaft beneath it carries in torsion at yield)
+# store's pinion well above it (bending on an 18-tooth pinion carries T ≤ 2.2e6 d³ N·m,
+# about an eighteenth of what the solid shaft beneath it carries in torsion at yield;
+# rust/core/src/load_path.rs)
 SMALLEST_PINION_M = 0.0127
 # A store of rubber cords depends on their count and diameter only through n d² (force,
 # mass and inertia all go as the cords' total section), a stack of spiral springs on theirs

@@ -3,7 +3,6 @@
 
 use crate::fatigue::{rainflow, Counted};
 use crate::feasibility::{Check, Feasibility, Violations, BOUND_TOLERANCE};
-use crate::options::LoadPath;
 use crate::kernel::Mechanism;
 use crate::material::{Material, MATERIALS};
 use crate::mechanism::Drivetrain;
@@ -143,11 +142,8 @@ impl Design {
             (t.axle_gear_rb_m, t.countershaft_gear_rb_m()),
             (t.axle_gear_la_m, t.countershaft_gear_la_m()),
         ];
-        let faces = opts.load_path.map(|load| {
-            let allowed = load.tooth_bending_pa / opts.safety_factor;
-            trains.map(|(da, dc)| LoadPath::face_width_m(peak_torque, da, dc, allowed))
-        });
-        let face = |i: usize| faces.map_or(hw.gear_face_width_m, |f| f[i].0);
+        let faces = opts.load_path.map(|load| trains.map(|(da, dc)| load.face_width(peak_torque, da, dc, opts.safety_factor)));
+        let face = |i: usize| faces.map_or(hw.gear_face_width_m, |f| f[i].width_m());
         let mp = t.mass_properties(hw, (face(0), face(1)), vehicle.wheel_inertia_kgm2, n * lim.inertia_kgm2, width);
         let rbla_mass = mp.hardware_mass_kg + spring_mass;
         let mass = vehicle.mass_kg + rbla_mass;
@@ -186,8 +182,9 @@ impl Design {
         if max_mass.is_finite() {
             checks.at_most(Check::RblaMass, rbla_mass, max_mass, max_mass);
         }
-        for (needed, most) in faces.into_iter().flatten() {
-            checks.at_most(Check::GearTeeth, needed, most, most);
+        for f in faces.into_iter().flatten() {
+            checks.at_most(Check::GearTeeth, f.bending_m.max(f.least_m), f.most_m, f.most_m);
+            checks.at_most(Check::GearContact, f.contact_m.max(f.least_m), f.most_m, f.most_m);
         }
         if let Some(load) = &opts.load_path {
             if spring_type.on_drum() {

@@ -41,15 +41,18 @@ pub enum Check {
     Material,
     /// the RBLA's mass within the largest the vehicle may carry
     RblaMass,
-    /// each train's gears wide enough for their teeth to carry the load within 5 circular
-    /// pitches (Lewis)
+    /// each train's gears wide enough for their teeth to carry the load in bending within
+    /// 5 circular pitches (Lewis with AGMA's factors)
     GearTeeth,
     /// the drum at least the D/d ratio of the rope that carries the spring's pull
     DrumRope,
+    /// each train's gears wide enough for their flanks to carry the load in contact
+    /// (pitting, AGMA) within 5 circular pitches
+    GearContact,
 }
 
 /// How many checks there are.
-pub const N_CHECKS: usize = 16;
+pub const N_CHECKS: usize = 17;
 
 impl Check {
     pub const ALL: [Check; N_CHECKS] = [
@@ -69,6 +72,7 @@ impl Check {
         Check::RblaMass,
         Check::GearTeeth,
         Check::DrumRope,
+        Check::GearContact,
     ];
 
     pub fn name(self) -> &'static str {
@@ -89,6 +93,7 @@ impl Check {
             Check::RblaMass => "rbla_mass",
             Check::GearTeeth => "gear_teeth",
             Check::DrumRope => "drum_rope",
+            Check::GearContact => "gear_contact",
         }
     }
 

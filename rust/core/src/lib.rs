@@ -18,6 +18,7 @@ pub mod feasibility;
 pub mod fuel;
 pub mod kernel;
 pub mod launch;
+pub mod load_path;
 pub mod material;
 pub mod mechanism;
 pub mod nsga2;

@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::feasibility::Bounds;
+use crate::load_path::LoadPath;
 use crate::material::StressModel;
 use crate::mechanism::Hardware;
 use crate::units::G_MPS2;
@@ -86,61 +87,6 @@ pub struct DesignOptions {
     pub load_path: Option<LoadPath>,
 }
 
-/// What carries the spring's load to the wheels, checked in a space sized to the vehicle:
-/// each train's gears and the rope that ties a drum spring to its drum.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LoadPath {
-    /// allowable bending stress of the gear teeth, Pa
-    pub tooth_bending_pa: f64,
-    /// a rope's minimum breaking force over d², Pa
-    pub rope_breaking_pa: f64,
-    /// minimum breaking force over the largest pull
-    pub rope_design_factor: f64,
-    /// the smallest drum diameter over rope diameter
-    pub drum_to_rope: f64,
-}
-
-impl Default for LoadPath {
-    /// Through-hardened steel gears, AGMA grade 2 at 300 HB: S_t = 102 H_B + 16 400 psi =
-    /// 47 000 psi (Shigley, 10th ed., Fig. 14-2). Steel wire rope 6×36 IWRC, extra improved
-    /// plow steel: 1 in breaks at 51.7 short tons, 460 kN, i.e. 7.13e8 Pa × d² (Wire Rope
-    /// Users Manual); a design factor of 5 and the 18:1 smallest D/d for lifting (ASME B30.7
-    /// for drum hoists).
-    fn default() -> Self {
-        LoadPath {
-            tooth_bending_pa: 47_000.0 * crate::units::PA_PER_PSI,
-            rope_breaking_pa: 460e3 / (0.0254 * 0.0254),
-            rope_design_factor: 5.0,
-            drum_to_rope: 18.0,
-        }
-    }
-}
-
-/// The fewest teeth of a 20° full-depth pinion that runs with a rack without interference,
-/// 2/sin²20° = 17.1 → 18 (Shigley eq. 13-11), and its Lewis form factor (Table 14-2).
-pub const PINION_TEETH: f64 = 18.0;
-pub const LEWIS_FORM_FACTOR: f64 = 0.309;
-
-impl LoadPath {
-    /// The face width a train's gears need to carry `torque_cs_nm` on the countershaft gear
-    /// `dc` (pitch diameters `da`, `dc`) at the bending stress `allowed_pa`, from Lewis'
-    /// σ = W_t / (b m Y) (Shigley eq. 14-2) with W_t = 2 T / d_c and the module the smaller
-    /// gear's d / 18: at least 3 circular pitches, and the most the pitch allows, 5
-    /// (Shigley: 3p ≤ b ≤ 5p), as (needed, most).
-    pub fn face_width_m(torque_cs_nm: f64, da: f64, dc: f64, allowed_pa: f64) -> (f64, f64) {
-        let tangential = 2.0 * torque_cs_nm / dc;
-        let module = da.min(dc) / PINION_TEETH;
-        let pitch = std::f64::consts::PI * module;
-        let needed = tangential / (module * LEWIS_FORM_FACTOR * allowed_pa);
-        (needed.max(3.0 * pitch), 5.0 * pitch)
-    }
-
-    /// The smallest drum radius for a rope that carries `pull_n`: d = √(n F / K), r = (D/d) d / 2.
-    pub fn min_drum_radius_m(&self, pull_n: f64) -> f64 {
-        0.5 * self.drum_to_rope * (self.rope_design_factor * pull_n / self.rope_breaking_pa).sqrt()
-    }
-}
-
 impl Default for DesignOptions {
     fn default() -> Self {
         DesignOptions {
@@ -221,28 +167,6 @@ impl DesignOptions {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn face_width_by_hand() {
-        // 1 kN·m on a 0.2 m countershaft gear meshing a 0.09 m axle gear: W_t = 10 kN,
-        // m = 0.09 / 18 = 5 mm, b = 10e3 / (5e-3 · 0.309 · 324e6) = 19.98 mm, under 3p =
-        // 47.1 mm, so 3p; the most 5p = 78.5 mm
-        let (needed, most) = LoadPath::face_width_m(1000.0, 0.09, 0.2, 324e6);
-        let p = std::f64::consts::PI * 0.005;
-        assert!((needed - 3.0 * p).abs() < 1e-12 && (most - 5.0 * p).abs() < 1e-12);
-        // ten times the torque needs 199.8 mm: more than 5p
-        let (needed, most) = LoadPath::face_width_m(10_000.0, 0.09, 0.2, 324e6);
-        assert!((needed - 1e5 / (0.005 * 0.309 * 324e6)).abs() < 1e-9 && needed > most);
-    }
-
-    #[test]
-    fn drum_radius_by_hand() {
-        // 10 kN, factor 5: d = √(5e4 / 7.13e8) = 8.37 mm; r = 18 d / 2 = 75.4 mm
-        let load = LoadPath::default();
-        let d = (5.0 * 10e3 / load.rope_breaking_pa).sqrt();
-        assert!((load.min_drum_radius_m(10e3) - 9.0 * d).abs() < 1e-15);
-        assert!((load.min_drum_radius_m(10e3) - 0.07537).abs() < 1e-4);
-    }
 
     #[test]
     fn limits_set_by_name_and_refused_by_name() {

@@ -82,20 +82,22 @@ def test_an_optimize_reports_its_bounds():
 
 
 def test_a_best_design_stopped_by_the_vehicles_own_limit_is_named_and_not_warned(tmp_path, capsys):
-    # an elastomer grid of the sized space: its best axle gears are the smallest the car's axle takes
-    r = rs.grid(1e5, space="sized", params=ELASTOMER, fatigue=False)
+    # an elastomer grid of the sized space with its rope straight: its best axle gears are
+    # the smallest the car's axle takes
+    straight = {**ELASTOMER, "rope_parts": D(values=(1,))}
+    r = rs.grid(1e5, space="sized", params=straight, fatigue=False)
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     floor = sizing.min_axle_gear_m(rs.problem().vehicle)
     own = {e["parameter"]: e for e in best["at_vehicle_limits"]}
     assert own["axle_gear_rb_m"]["limit"] == "min_axle_gear_m" and own["axle_gear_rb_m"]["value"] == floor
     assert best["at_bounds"] == [] and best["message"] is None
-    assert main(["grid", "--n", "1e5", "--space", "sized", "--param", "spring_type=elastomer", "--keep", "pareto",
-                 "--out", str(tmp_path / "g")]) == 0
+    assert main(["grid", "--n", "1e5", "--space", "sized", "--param", "spring_type=elastomer", "--param", "rope_parts=1",
+                 "--keep", "pareto", "--out", str(tmp_path / "g")]) == 0
     said = " ".join(capsys.readouterr().err.split())
     assert "stopped by the vehicle's own limits: min_axle_gear_m (axle_gear_rb_m" in said and "warning" not in said
     # the same range given by the user is the user's bound, not the vehicle's
     gear = D(floor, 0.326, log=True)
-    r = rs.grid(1e5, space="sized", params={**ELASTOMER, "axle_gear_rb_m": gear, "axle_gear_la_m": gear}, fatigue=False)
+    r = rs.grid(1e5, space="sized", params={**straight, "axle_gear_rb_m": gear, "axle_gear_la_m": gear}, fatigue=False)
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     assert "lower bound of axle_gear_rb_m" in best["message"] and best["at_vehicle_limits"] == []
 

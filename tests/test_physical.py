@@ -127,16 +127,21 @@ def test_combined_and_worst(physical):
 
 def test_losses_are_applied(physical):
     d = physical.designs
-    assert (d["rb_efficiency"] == 0.98).all()
-    steel = d.filter(pl.col("spring_type") != "elastomer")
-    assert np.allclose(steel["release_efficiency"].to_numpy(), 0.98**2)
-    rubber = d.filter(pl.col("spring_type") == "elastomer")
-    assert np.allclose(rubber["release_efficiency"].to_numpy(), 0.85 * 0.98**2)
+    # a mesh each way, and a reeved rope's sheaves: 0.98 each, the drum hauling the tackle
+    # while braking, (1 - 0.98^n) / (n 0.02), the spring hauling it while launching,
+    # n 0.02 0.98^(n-1) / (1 - 0.98^n)
+    n = d["rope_parts"].fill_null(1).to_numpy()
+    assert (n > 1).any()
+    hoist = np.where(n > 1, (1 - 0.98**n) / (n * 0.02), 1.0)
+    lower = np.where(n > 1, n * 0.02 * 0.98 ** (n - 1) / (1 - 0.98**n), 1.0)
+    np.testing.assert_allclose(d["rb_efficiency"], 0.98 * hoist, rtol=1e-12)
+    rubber = (d["spring_type"] == "elastomer").to_numpy()
+    np.testing.assert_allclose(d["release_efficiency"], np.where(rubber, 0.85, 1.0) * 0.98**2 * lower, rtol=1e-12)
     engaged = d.filter(pl.col("n_la_engagements_udds") > 0)
     assert (engaged["clutch_loss_j_udds"] > 0).all()
     # energies at both ends of each train; what the spring took in and did not give out is
     # still in it (≥ 0)
-    np.testing.assert_allclose(d["e_rb_wheel_j"], d["e_rb_j"] / 0.98, rtol=1e-12)
+    np.testing.assert_allclose(d["e_rb_wheel_j"], d["e_rb_j"] / d["rb_efficiency"], rtol=1e-12)
     np.testing.assert_allclose(d["e_la_spring_j"], d["e_la_j"] / d["release_efficiency"], rtol=1e-12)
     assert (d["e_rb_j"] - d["e_la_spring_j"] >= -1e-6 * d["e_rb_j"]).all()
 

@@ -113,6 +113,30 @@ def test_a_mesh_that_carries_its_bending_but_not_its_contact_is_refused():
     assert "gear_contact" not in thesis["violations"].split(",")
 
 
+def test_a_two_part_reeving_carries_the_same_energy_at_half_the_tension_and_twice_the_rope():
+    """rust/core/src/load_path.rs: over n parts of line the spring moves 1/n of the rope the
+    drum winds and pulls n times its tension; one sheave, 0.98 each way."""
+    cords = {"spring_type": "elastomer", "n_springs": 100, "cord_d_m": 0.01, "cord_length_m": 1.5,
+             "drum_radius_m": 0.08, "axle_gear_rb_m": 0.1, "axle_gear_la_m": 0.1, "ratio_rb": 1.0, "ratio_la": 1.0}
+    one, two = (rs.evaluate_design({**cords, "rope_parts": n}, space="sized", model="physical", vehicle="midsize-sedan")
+                for n in (1, 2))
+    assert two["capacity_j"] == pytest.approx(one["capacity_j"], rel=1e-12) and two["travel_m"] == one["travel_m"]
+    assert two["rope_tension_n"] == pytest.approx(one["rope_tension_n"] / 2, rel=1e-12)
+    assert two["rope_d_m"] == pytest.approx(one["rope_d_m"] / np.sqrt(2), rel=1e-12)
+    assert two["theta_max"] == pytest.approx(2 * one["theta_max"]) and two["kappa"] == pytest.approx(one["kappa"] / 4)
+    # twice the rope spools: wraps = n x / (2 pi r) + 2 dead wraps, at 1.1 d, and two flanges of d
+    wraps = [(e["drum_width_m"] - 2 * e["rope_d_m"]) / (1.1 * e["rope_d_m"]) - 2 for e in (one, two)]
+    assert wraps[0] == pytest.approx(1.5 / (2 * np.pi * 0.08)) and wraps[1] == pytest.approx(2 * wraps[0])
+    assert (one["sheave_count"], two["sheave_count"]) == (0, 1) and two["rbla_mass_kg"] > one["rbla_mass_kg"]
+    assert two["rb_efficiency"] == pytest.approx(0.98 * (1 + 0.98) / 2)
+    assert two["release_efficiency"] == pytest.approx(one["release_efficiency"] * 2 / (1 + 1 / 0.98))
+    # the thesis space has no tackle: its rope runs straight, and a reeved one is off its bounds
+    thesis = rs.evaluate_design({**cords, "rope_parts": 2}, space="thesis", model="physical", vehicle="midsize-sedan")
+    assert "bounds" in thesis["violations"].split(",")
+    with pytest.raises(rs.ArgumentError, match="rope_parts"):
+        rs.evaluate_design({**cords, "rope_parts": 1.5}, space="sized", model="physical", vehicle="midsize-sedan")
+
+
 def test_a_vehicles_own_limits_come_from_its_toml(tmp_path):
     p = tmp_path / "van.toml"
     p.write_text('preset = "midsize-sedan"\npackage_length_m = 2.0\nmax_rbla_mass_kg = 50.0\n')

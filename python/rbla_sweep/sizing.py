@@ -154,6 +154,11 @@ def _largest_size_m(spring_type: str) -> float:
     return max(sizes[m] for m in materials_for(spring_type, sized=True))
 
 
+# a drum's rope over 1 to 8 parts of line (a block and tackle of up to 7 sheaves: the
+# tension and the drum the rope needs fall as 1/n and 1/√n, the sheaves' losses grow)
+ROPE_PARTS = Dimension(1, 8, integer=True)
+
+
 def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, Dimension]]:
     """Each spring type's ranges for this vehicle on cycles of demand ``d`` (the rules in
     the module's text)."""
@@ -179,6 +184,7 @@ def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, D
         dims["material"] = Dimension(values=materials_for(st, sized=True))
         if "drum_radius_m" in dims:
             dims["drum_radius_m"] = drum
+            dims["rope_parts"] = ROPE_PARTS
         if "wire_d_m" in dims:
             dims["wire_d_m"] = Dimension(base["wire_d_m"].lo, _largest_size_m(st), log=True)
         if st == "elastomer":

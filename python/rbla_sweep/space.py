@@ -85,8 +85,14 @@ _TRAINS = {
 _DRUM = Dimension(0.0254, 0.1524, log=True)
 
 
+# the thesis' rope runs straight from drum to spring; a space sized to the vehicle reeves it
+# (rust/core/src/load_path.rs)
+_STRAIGHT_ROPE = Dimension(values=(1,))
+
+
 def _space(spring_type: str, **own: Dimension) -> dict[str, Dimension]:
-    dims = {"material": Dimension(values=materials_for(spring_type)), **own, **_TRAINS}
+    rope = {"rope_parts": _STRAIGHT_ROPE} if "drum_radius_m" in own else {}
+    dims = {"material": Dimension(values=materials_for(spring_type)), **own, **_TRAINS, **rope}
     assert list(dims) == list(_core.spring_parameters(spring_type)), spring_type
     return dims
 
@@ -315,8 +321,10 @@ def core_levels(levels: dict[str, dict[str, list[Any]]]) -> list[tuple[str, list
 
 
 def core_design(spring_type: str, params: dict[str, Any]) -> list[float]:
-    """One design for the Rust core: its type's parameters in order, the material as a code."""
-    return [_code(name, params[name]) for name in _core.spring_parameters(spring_type)]
+    """One design for the Rust core: its type's parameters in order, the material as a code
+    (a drum's rope not given runs straight, as every design did before reeving)."""
+    return [_code(name, params.get(name, 1) if name == "rope_parts" else params[name])
+            for name in _core.spring_parameters(spring_type)]
 
 
 def core_ranges(spaces: dict[str, dict[str, Dimension]], n: int) -> list[tuple[str, int, list[tuple[Any, ...]]]]:

@@ -4,8 +4,9 @@
 use crate::fatigue::{rainflow, Counted};
 use crate::feasibility::{Check, Feasibility, Violations, BOUND_TOLERANCE};
 use crate::kernel::Mechanism;
+use crate::load_path::Rope;
 use crate::material::{Material, MATERIALS};
-use crate::mechanism::Drivetrain;
+use crate::mechanism::{Drivetrain, Hardware};
 use crate::options::DesignOptions;
 use crate::params::Params;
 use crate::spring::{Elastomer, Helical, Limits, Spiral, Spring, SpringType, ThetaLimit};
@@ -52,6 +53,8 @@ pub struct Evaluated {
     /// a_s at θmax in each mode, R (τ0 + κ θmax) / (r_w m_M), m/s²
     pub peak_accel_rb_mps2: f64,
     pub peak_accel_la_mps2: f64,
+    /// a drum spring's rope and its reeving where the load path is checked (a sized space)
+    pub rope: Option<Rope>,
     /// every check's value, limit and margin
     pub checks: Feasibility,
 }
@@ -99,6 +102,8 @@ impl Design {
                 axle_gear_rb_m: p.axle_gear_rb_m,
                 axle_gear_la_m: p.axle_gear_la_m,
                 drum_radius_m: if t.on_drum() { p.drum_radius_m } else { 0.0 },
+                // a design from before reeving was a parameter (NaN) has its rope straight
+                rope_parts: if t.on_drum() && p.rope_parts.is_finite() { p.rope_parts } else { 1.0 },
             },
         }
     }
@@ -111,7 +116,7 @@ impl Design {
     /// The spring at its limits, on this design's drum: what [`Design::evaluate`] starts
     /// from, the same for designs that differ in their gear trains only.
     pub fn limits(&self, opts: &DesignOptions) -> Limits {
-        self.spring.limits(self.drivetrain.drum_radius_m, opts)
+        self.spring.limits(self.drivetrain.drum_radius_m, opts).reeved(self.drivetrain.rope_parts)
     }
 
     /// [`Design::evaluate`] from the spring's [`Design::limits`] (`lim` must be this
@@ -128,6 +133,21 @@ impl Design {
         let preload = n * lim.preload_nm;
         let theta_max = lim.theta_max;
         let spring_mass = n * lim.mass_kg;
+        let peak_torque = preload + kappa * theta_max;
+        // a drum spring's rope where the load path is checked: its size, its reeving's
+        // sheaves, and the drum as wide as the rope it spools
+        let rope = opts
+            .load_path
+            .filter(|_| spring_type.on_drum())
+            .map(|load| load.rope(peak_torque, t.drum_radius_m, t.rope_parts, lim.travel_m));
+        let hw_drum;
+        let hw = match &rope {
+            Some(r) => {
+                hw_drum = Hardware { drum_width_m: r.drum_width_m, ..*hw };
+                &hw_drum
+            }
+            None => hw,
+        };
         // axial room on the countershaft: the drum, or the stack of springs
         let (width, spring_length) = if spring_type.on_drum() {
             (hw.drum_width_m, lim.length_m)
@@ -135,7 +155,6 @@ impl Design {
             let stack = n * lim.length_m;
             (stack, stack.max(2.0 * lim.outer_radius_m))
         };
-        let peak_torque = preload + kappa * theta_max;
         // each train's gear face width: the hardware's, or in a sized space the width its
         // teeth need to carry the spring's peak torque (and the most their pitch allows)
         let trains = [
@@ -144,8 +163,9 @@ impl Design {
         ];
         let faces = opts.load_path.map(|load| trains.map(|(da, dc)| load.face_width(peak_torque, da, dc, opts.safety_factor)));
         let face = |i: usize| faces.map_or(hw.gear_face_width_m, |f| f[i].width_m());
-        let mp = t.mass_properties(hw, (face(0), face(1)), vehicle.wheel_inertia_kgm2, n * lim.inertia_kgm2, width);
-        let rbla_mass = mp.hardware_mass_kg + spring_mass;
+        let (rope_mass, rope_inertia) = rope.map_or((0.0, 0.0), |r| (r.mass_kg, r.inertia_kgm2));
+        let mp = t.mass_properties(hw, (face(0), face(1)), vehicle.wheel_inertia_kgm2, n * lim.inertia_kgm2 + rope_inertia, width);
+        let rbla_mass = mp.hardware_mass_kg + spring_mass + rope_mass;
         let mass = vehicle.mass_kg + rbla_mass;
         let rw = vehicle.wheel_radius_m;
         let rw2 = rw * rw;
@@ -186,12 +206,14 @@ impl Design {
             checks.at_most(Check::GearTeeth, f.bending_m.max(f.least_m), f.most_m, f.most_m);
             checks.at_most(Check::GearContact, f.contact_m.max(f.least_m), f.most_m, f.most_m);
         }
-        if let Some(load) = &opts.load_path {
-            if spring_type.on_drum() {
-                let r_min = load.min_drum_radius_m(peak_torque / t.drum_radius_m);
-                checks.at_least(Check::DrumRope, t.drum_radius_m, r_min, r_min);
-            }
+        if let Some(r) = &rope {
+            // the drum, and each sheave (sized to it), at least D/d rope diameters
+            checks.at_least(Check::DrumRope, t.drum_radius_m, r.min_drum_radius_m, r.min_drum_radius_m);
+        } else if t.rope_parts != 1.0 {
+            // without a load path (the thesis space) the rope runs straight: no tackle
+            checks.within(Check::Bounds, t.rope_parts, (1.0, 1.0));
         }
+        let (hoist, lower) = rope.map_or((1.0, 1.0), |r| (r.hoist_efficiency, r.lower_efficiency));
         let capacity = preload * theta_max + 0.5 * kappa * theta_max * theta_max;
         Evaluated {
             mechanism: Mechanism {
@@ -203,8 +225,8 @@ impl Design {
                 inertia_rb: mp.inertia_rb,
                 inertia_la: mp.inertia_la,
                 preload_nm: preload,
-                release_efficiency: lim.release_efficiency * opts.mesh_efficiency * opts.mesh_efficiency,
-                rb_efficiency: opts.mesh_efficiency,
+                release_efficiency: lim.release_efficiency * opts.mesh_efficiency * opts.mesh_efficiency * lower,
+                rb_efficiency: opts.mesh_efficiency * hoist,
             },
             spring_type,
             spring_rate: lim.rate,
@@ -225,6 +247,7 @@ impl Design {
             clearance_la_m: clear_la,
             peak_accel_rb_mps2: peak_accel_rb,
             peak_accel_la_mps2: peak_accel_la,
+            rope,
             checks,
         }
     }
@@ -259,7 +282,7 @@ impl Design {
     pub fn fatigue(&self, opts: &DesignOptions, theta_rad: &[f64]) -> Fatigue {
         let lines = self
             .spring
-            .stress_lines(self.drivetrain.drum_radius_m, opts);
+            .stress_lines(self.drivetrain.drum_radius_m / self.drivetrain.rope_parts, opts);
         let mut out = Fatigue {
             damage: Vec::new(),
             cycles: Vec::new(),

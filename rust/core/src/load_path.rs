@@ -11,7 +11,14 @@
 //! - W_t = 2 T / d_c the tangential load of the countershaft gear's torque T, the pinion
 //!   (the smaller gear, d_p) with 18 teeth, the face width the larger of the two needs and
 //!   at least 3 circular pitches, at most 5 (3p ≤ b ≤ 5p).
+//!
+//! The rope ([`Rope`]): steel wire rope from the drum to the spring, straight or reeved over
+//! n parts of line through n − 1 sheaves (a block and tackle with its dead end on the
+//! spring's block): tension T = τ / r_d at the drum, the spring pulling n T (less the
+//! sheaves' friction) over 1/n of the rope's travel; its diameter d = √(f T / K) at the
+//! design factor f, the drum and every sheave at least D/d = 18 rope diameters across.
 
+use crate::mechanism::disc;
 use crate::units::PA_PER_PSI;
 
 /// A gear steel with its allowable stresses (AGMA grade 2, at 10⁷ load cycles and 99 %
@@ -132,6 +139,80 @@ impl LoadPath {
     }
 }
 
+/// Efficiency of one sheave on rolling bearings, in either direction (0.98; plain bearings
+/// about 0.96: e.g. FEM 1.001 and crane practice).
+pub const SHEAVE_EFFICIENCY: f64 = 0.98;
+/// Mass per length of 6×36 IWRC rope over d²: 1.85 lb/ft at 1 in (Wire Rope Users Manual),
+/// kg/m per m².
+pub const ROPE_MASS_PER_D2: f64 = 1.85 * 0.453_592_37 / 0.3048 / (0.0254 * 0.0254);
+/// A grooved drum's helix pitch over the rope diameter (grooves slightly wider than the
+/// rope: pitch about 1.1 d, e.g. ISO 4308 and ASME B30.7 practice).
+pub const GROOVE_PITCH: f64 = 1.1;
+/// Full wraps left on the drum at the rope's longest payout (ASME B30.7: at least two).
+pub const DEAD_WRAPS: f64 = 2.0;
+/// A sheave's width over the rope diameter (groove and flanges; a solid steel disc, an upper
+/// bound on a webbed sheave's mass).
+pub const SHEAVE_WIDTH: f64 = 1.5;
+
+/// One drum's rope and what its reeving adds (a sized space's load path).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rope {
+    /// the tension at the drum at the spring's peak torque, N
+    pub tension_n: f64,
+    /// the rope's diameter for that tension, m
+    pub d_m: f64,
+    /// parts of line and the sheaves they run over (n − 1)
+    pub parts: f64,
+    pub sheaves: f64,
+    /// the smallest drum radius the rope bends over, m
+    pub min_drum_radius_m: f64,
+    /// the drum's width: the rope it spools, n × travel plus the dead wraps, at the groove
+    /// pitch, and a flange of one rope diameter each side, m
+    pub drum_width_m: f64,
+    /// the sheaves' and the rope's mass, kg
+    pub mass_kg: f64,
+    /// the sheaves' inertia seen from the countershaft, at most ½ m_s r_d² each (a sheave
+    /// turns no faster than the rope leaving the drum would turn it), kg·m²
+    pub inertia_kgm2: f64,
+    /// the share of the drum's work the spring receives while braking (the drum hauls the
+    /// tackle: (1 − η^n) / (n (1 − η))) and of the spring's the drum receives while
+    /// launching (the spring hauls it: n (1 − η) η^(n−1) / (1 − η^n)), η per sheave
+    pub hoist_efficiency: f64,
+    pub lower_efficiency: f64,
+}
+
+impl LoadPath {
+    /// The rope of a drum of `drum_radius_m` carrying `torque_nm` at the spring's peak over
+    /// `parts` parts of line to a spring that travels `travel_m`.
+    pub fn rope(&self, torque_nm: f64, drum_radius_m: f64, parts: f64, travel_m: f64) -> Rope {
+        let tension = torque_nm / drum_radius_m;
+        let d = (self.rope_design_factor * tension / self.rope_breaking_pa).sqrt();
+        let sheaves = parts - 1.0;
+        let (_, sheave_mass) = disc(self.drum_to_rope * d, SHEAVE_WIDTH * d);
+        let wraps = parts * travel_m / (std::f64::consts::TAU * drum_radius_m) + DEAD_WRAPS;
+        let rope_length = parts * travel_m + DEAD_WRAPS * std::f64::consts::TAU * drum_radius_m;
+        let eta = SHEAVE_EFFICIENCY;
+        let (hoist, lower) = if parts > 1.0 {
+            let sum = (1.0 - eta.powf(parts)) / (1.0 - eta);
+            (sum / parts, parts * eta.powf(parts - 1.0) / sum)
+        } else {
+            (1.0, 1.0)
+        };
+        Rope {
+            tension_n: tension,
+            d_m: d,
+            parts,
+            sheaves,
+            min_drum_radius_m: 0.5 * self.drum_to_rope * d,
+            drum_width_m: GROOVE_PITCH * d * wraps + 2.0 * d,
+            mass_kg: sheaves * sheave_mass + ROPE_MASS_PER_D2 * d * d * rope_length,
+            inertia_kgm2: sheaves * 0.5 * sheave_mass * drum_radius_m * drum_radius_m,
+            hoist_efficiency: hoist,
+            lower_efficiency: lower,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -172,6 +253,49 @@ mod tests {
         // a small pinion on a large gear: the contact's need grows as 1/d_p, bending's as 1/m
         let f = LoadPath { gear_steel: THROUGH_HARDENED_300HB, ..LoadPath::default() }.face_width(900.0, 0.05, 0.25, 1.0);
         assert!(f.bending_m <= f.most_m && f.contact_m > f.most_m, "{f:?}");
+    }
+
+    #[test]
+    fn a_rope_by_hand() {
+        // 1 kN·m on a 0.1 m drum: 10 kN; d = √(5 · 10e3 / 7.13e8) = 8.37 mm, r ≥ 75.4 mm;
+        // 1 m of travel straight: 1 / (2π 0.1) + 2 = 3.59 wraps at 9.21 mm = 33.1 mm, plus
+        // two flanges of 8.37 mm = 49.8 mm; rope 1 m + 2 wraps (1.257 m) at 4.27e3 d² kg/m
+        let load = LoadPath::default();
+        let r = load.rope(1000.0, 0.1, 1.0, 1.0);
+        let d = (5.0 * 10e3 / load.rope_breaking_pa).sqrt();
+        assert!((r.tension_n - 10e3).abs() < 1e-9 && (r.d_m - d).abs() < 1e-15 && (d - 0.008374).abs() < 1e-6);
+        assert!((r.min_drum_radius_m - load.min_drum_radius_m(10e3)).abs() < 1e-15);
+        let wraps = 1.0 / (std::f64::consts::TAU * 0.1) + 2.0;
+        assert!((r.drum_width_m - (1.1 * d * wraps + 2.0 * d)).abs() < 1e-15 && (r.drum_width_m - 0.0498).abs() < 2e-4);
+        assert!((ROPE_MASS_PER_D2 * 0.0254 * 0.0254 - 2.753).abs() < 1e-3);
+        assert!((r.mass_kg - ROPE_MASS_PER_D2 * d * d * (1.0 + 0.4 * std::f64::consts::PI)).abs() < 1e-12);
+        assert_eq!((r.sheaves, r.inertia_kgm2, r.hoist_efficiency, r.lower_efficiency), (0.0, 0.0, 1.0, 1.0));
+    }
+
+    #[test]
+    fn a_two_part_reeving_carries_the_same_energy_at_half_the_tension_and_twice_the_rope() {
+        // the same spring (a pull F over its travel x) reeved over 2 parts on the same drum:
+        // the drum's torque halves (τ = F r / 2), so the tension does; twice the rope spools
+        let load = LoadPath::default();
+        let (f, x, rd) = (20e3, 0.8, 0.1);
+        let (one, two) = (load.rope(f * rd, rd, 1.0, x), load.rope(f * rd / 2.0, rd, 2.0, x));
+        assert!((two.tension_n - one.tension_n / 2.0).abs() < 1e-9);
+        assert!((two.d_m - one.d_m / 2f64.sqrt()).abs() < 1e-15);
+        let spooled = |r: &Rope| (r.drum_width_m - 2.0 * r.d_m) / (GROOVE_PITCH * r.d_m) - DEAD_WRAPS;
+        assert!((spooled(&two) / spooled(&one) - 2.0).abs() < 1e-12);
+        // the energy the drum winds, τ θ = (F r / n)(n x / r) = F x, less one sheave's friction
+        assert_eq!(two.sheaves, 1.0);
+        assert!((two.hoist_efficiency - (1.0 + 0.98) / 2.0).abs() < 1e-12);
+        assert!((two.lower_efficiency - 2.0 / (1.0 + 1.0 / 0.98)).abs() < 1e-12);
+        let (_, m) = disc(18.0 * two.d_m, 1.5 * two.d_m);
+        assert!((two.inertia_kgm2 - 0.5 * m * rd * rd).abs() < 1e-15);
+        // efficiencies fall with the parts and stay in (0, 1]
+        let mut last = 1.0;
+        for n in 2..=16 {
+            let r = load.rope(1e3, rd, n as f64, x);
+            assert!(r.hoist_efficiency < last && r.lower_efficiency < r.hoist_efficiency && r.lower_efficiency > 0.8);
+            last = r.hoist_efficiency;
+        }
     }
 
     #[test]

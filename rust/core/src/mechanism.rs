@@ -52,6 +52,9 @@ pub struct Drivetrain {
     pub axle_gear_la_m: f64,
     /// r_d, 0 for springs that sit directly on the countershaft
     pub drum_radius_m: f64,
+    /// the drum's rope over this many parts of line between drum and spring (a block and
+    /// tackle; 1: straight to the spring, and without a drum)
+    pub rope_parts: f64,
 }
 
 /// Inertias and masses of one design's mechanism.
@@ -150,6 +153,7 @@ mod tests {
             axle_gear_rb_m: 0.1,
             axle_gear_la_m: 0.1,
             drum_radius_m: 0.05,
+            rope_parts: 1.0,
         };
         let hw = Hardware::default();
         let p = t.mass_properties(&hw, (hw.gear_face_width_m, hw.gear_face_width_m), 0.8, 0.001, 0.0508);

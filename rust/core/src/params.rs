@@ -50,6 +50,8 @@ parameters!(
     axle_gear_la_m,
     ratio_rb,
     ratio_la,
+    /// parts of line of a drum's rope (a block and tackle), a whole number ≥ 1
+    rope_parts,
 );
 
 /// The position of a parameter in [`PARAMETERS`].
@@ -70,7 +72,7 @@ mod tests {
 
     #[test]
     fn names_and_fields_agree() {
-        let values: [f64; 15] = std::array::from_fn(|i| i as f64);
+        let values: [f64; 16] = std::array::from_fn(|i| i as f64);
         let p = Params::from_values(&values);
         assert_eq!(p.values(), values);
         assert_eq!(p.get("wire_d_m"), Some(2.0));

@@ -171,9 +171,9 @@ impl Space for Sample {
     }
 }
 
-/// (s, a, m_1..m_s) of dimensions 2..10 (Joe and Kuo, new-joe-kuo-6.21201): degree and
+/// (s, a, m_1..m_s) of dimensions 2..11 (Joe and Kuo, new-joe-kuo-6.21201): degree and
 /// coefficients of a primitive polynomial and the initial direction numbers.
-const JOE_KUO: [(u32, u32, [u32; 5]); 9] = [
+const JOE_KUO: [(u32, u32, [u32; 5]); MAX_DIMS - 1] = [
     (1, 0, [1, 0, 0, 0, 0]),
     (2, 1, [1, 3, 0, 0, 0]),
     (3, 1, [1, 3, 1, 0, 0]),
@@ -183,13 +183,14 @@ const JOE_KUO: [(u32, u32, [u32; 5]); 9] = [
     (5, 2, [1, 1, 5, 5, 17]),
     (5, 4, [1, 1, 5, 5, 5]),
     (5, 7, [1, 1, 7, 11, 19]),
+    (5, 11, [1, 1, 5, 1, 1]),
 ];
 
 /// Direction numbers V_1..V_32 of every dimension (scaled by 2^32), computed once.
-fn directions() -> &'static [[u32; 32]; 10] {
-    static V: std::sync::OnceLock<[[u32; 32]; 10]> = std::sync::OnceLock::new();
+fn directions() -> &'static [[u32; 32]; MAX_DIMS] {
+    static V: std::sync::OnceLock<[[u32; 32]; MAX_DIMS]> = std::sync::OnceLock::new();
     V.get_or_init(|| {
-        let mut v = [[0u32; 32]; 10];
+        let mut v = [[0u32; 32]; MAX_DIMS];
         for (i, vi) in v[0].iter_mut().enumerate() {
             *vi = 1 << (31 - i); // dimension 1: van der Corput
         }
@@ -299,7 +300,7 @@ mod tests {
     use super::*;
 
     fn unit_ranges() -> Vec<Range> {
-        (0..10)
+        (0..MAX_DIMS)
             .map(|d| match d {
                 0 => Range::Choice(vec![0.0, 1.0, 2.0]),
                 1 => Range::Integer { lo: 1.0, hi: 8.0 },
@@ -337,7 +338,7 @@ mod tests {
         )
         .unwrap();
         // every dimension: the first 2^k points put one point in each interval of 1/2^k
-        for dim in 0..10u32 {
+        for dim in 0..MAX_DIMS as u32 {
             for k in [4u32, 8, 10] {
                 let n = 1usize << k;
                 let mut hit = vec![0u32; n];
@@ -389,7 +390,7 @@ mod tests {
     fn lhs_puts_one_design_in_each_stratum() {
         let n = 500u64;
         let s = Sample::new(SpringType::Extension, unit_ranges(), n, Method::Lhs, 3).unwrap();
-        for dim in 2..10u32 {
+        for dim in 2..MAX_DIMS as u32 {
             let mut hit = vec![0u32; n as usize];
             for i in 0..n {
                 let u = s.unit(i, dim);

@@ -116,9 +116,14 @@ pub fn design_params(t: SpringType, params: &Bound<'_, PyDict>) -> Res<Params> {
     }
     let mut p = Params::UNSET.values();
     for name in &names {
-        let item = params
-            .get_item(name)?
-            .ok_or_else(|| argument(format!("{name}: missing (a {} spring needs it)", t.name())))?;
+        let Some(item) = params.get_item(name)? else {
+            // a drum's rope not given runs straight, as every design did before reeving
+            if *name == "rope_parts" {
+                p[parameter_index(name).expect("a parameter")] = 1.0;
+                continue;
+            }
+            return Err(argument(format!("{name}: missing (a {} spring needs it)", t.name())));
+        };
         let x = if *name == "material" {
             let m: String = item.extract().map_err(|_| argument("material: must be a name"))?;
             Material::index(&m)? as f64

@@ -76,7 +76,7 @@ fn rate(e: &Evaluated, on_drum: bool) -> f64 {
 
 /// The design's float columns in output order: the parameters (NaN where a type has
 /// none), the mechanism the kernel runs, the design's figures.
-pub static DESIGN_COLUMNS: [Column<DesignValue>; 36] = columns![DesignValue;
+pub static DESIGN_COLUMNS: [Column<DesignValue>; 41] = columns![DesignValue;
     "wire_d_m", "m", "wire diameter d", |p, _| p.wire_d_m, optional;
     "coil_d_m", "m", "mean coil diameter D = C d", |p, _| p.wire_d_m * p.spring_index, optional;
     "spring_index", "1", "spring index C = D / d", |p, _| p.spring_index, optional;
@@ -87,6 +87,7 @@ pub static DESIGN_COLUMNS: [Column<DesignValue>; 36] = columns![DesignValue;
     "cord_d_m", "m", "elastomer cord diameter", |p, _| p.cord_d_m, optional;
     "cord_length_m", "m", "elastomer cord free length", |p, _| p.cord_length_m, optional;
     "drum_radius_m", "m", "drum radius r_d (springs on the drum)", |p, _| p.drum_radius_m, optional;
+    "rope_parts", "1", "parts of line the drum's rope is reeved over (springs on the drum)", |p, e| if !e.spring_type.on_drum() { f64::NAN } else if p.rope_parts.is_finite() { p.rope_parts } else { 1.0 }, optional;
     "axle_gear_rb_m", "m", "RB train's axle gear pitch diameter", |p, _| p.axle_gear_rb_m;
     "axle_gear_la_m", "m", "LA train's axle gear pitch diameter", |p, _| p.axle_gear_la_m;
     "ratio_rb", "1", "R_RB, countershaft/axle speed ratio while braking", |_, e| e.mechanism.ratio_rb;
@@ -102,6 +103,10 @@ pub static DESIGN_COLUMNS: [Column<DesignValue>; 36] = columns![DesignValue;
     "spring_rate_n_per_m", "N/m", "rate of one spring on the drum", |_, e| rate(e, true), optional;
     "spring_rate_nm_per_rad", "N·m/rad", "rate of one spring on the countershaft", |_, e| rate(e, false), optional;
     "travel_m", "m", "strap travel at θmax (springs on the drum)", |_, e| e.travel_m, optional;
+    "rope_tension_n", "N", "the drum rope's tension at θmax (load path checked)", |_, e| e.rope.map_or(f64::NAN, |r| r.tension_n), optional;
+    "rope_d_m", "m", "the drum rope's diameter for that tension (load path checked)", |_, e| e.rope.map_or(f64::NAN, |r| r.d_m), optional;
+    "sheave_count", "1", "sheaves the reeved rope runs over, parts − 1 (load path checked)", |_, e| e.rope.map_or(f64::NAN, |r| r.sheaves), optional;
+    "drum_width_m", "m", "the drum's width for the rope it spools (load path checked)", |_, e| e.rope.map_or(f64::NAN, |r| r.drum_width_m), optional;
     "spring_mass_kg", "kg", "mass of all the springs", |_, e| e.spring_mass_kg;
     "rbla_mass_kg", "kg", "mass the RBLA adds to the vehicle (springs and hardware)", |_, e| e.rbla_mass_kg;
     "peak_stress_pa", "Pa", "the body's stress at θmax (nominal E ε for an elastomer)", |_, e| e.peak_stress_pa;

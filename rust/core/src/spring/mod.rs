@@ -95,7 +95,9 @@ impl SpringType {
                 "drum_radius_m",
             ],
         };
-        own.iter().chain(TRAINS.iter()).copied().collect()
+        // the rope's reeving last, so the other dimensions keep their places
+        let rope: &[&str] = if self.on_drum() { &["rope_parts"] } else { &[] };
+        own.iter().chain(TRAINS.iter()).chain(rope).copied().collect()
     }
 }
 
@@ -272,6 +274,22 @@ pub(crate) struct Elastic {
     /// the type's own checks (geometry, rate, material); [`Elastic::limits`] adds those of
     /// stress and travel
     pub checks: Feasibility,
+}
+
+impl Limits {
+    /// These limits of a drum spring with its rope reeved over `parts` parts of line
+    /// (docs/heavy-vehicles.md, the load path): the spring moves 1/n of the rope the drum
+    /// winds and pulls n times its tension, so it works on the countershaft as on a drum of
+    /// r_d / n: κ / n², τ0 / n, θmax n, its rotating inertia ⅓ m_s (r_d / n)² / … = J / n².
+    /// The drum itself (its radius in the checks, the envelope) is unchanged. 1 part: the
+    /// same limits, bit for bit.
+    pub fn reeved(mut self, parts: f64) -> Limits {
+        self.kappa /= parts * parts;
+        self.preload_nm /= parts;
+        self.theta_max *= parts;
+        self.inertia_kgm2 /= parts * parts;
+        self
+    }
 }
 
 impl Elastic {

@@ -97,7 +97,7 @@ pub(super) fn evaluate_designs<S: Space>(
                 // a task takes its designs in order: a grid's next one by counting up
                 let (t, p) = space.point_from(&mut cursor, ids.get(at + j));
                 let d = Design::from_parameters(t, &p);
-                let e = d.evaluate_with(last.of(&d, &ctx.options), &ctx.vehicle, &ctx.options);
+                let e = d.evaluate_with(&last.of(&d, &ctx.options), &ctx.vehicle, &ctx.options);
                 let values = design_values(&p, &e);
                 for (col, &c) in floats.iter_mut().zip(&on) {
                     col[j] = values[c];
@@ -174,20 +174,21 @@ pub(super) fn validated<'a, S: Space>(
     }
 }
 
-/// The spring limits of the design evaluated last on a rayon task. A grid's gear-train
-/// dimensions vary fastest, so runs of hundreds of designs share a spring and drum: their
-/// limits (the spring's stress, travel and geometry, a third of a design's evaluation) are
-/// worked out once per run, the same values as afresh.
+/// The spring limits of the design evaluated last on a rayon task. A grid's gear-train and
+/// reeving dimensions vary fastest, so runs of hundreds of designs share a spring and drum:
+/// their limits on the drum (the spring's stress, travel and geometry, a third of a design's
+/// evaluation) are worked out once per run and reeved for each design, the same values as
+/// [`Design::limits`] afresh.
 #[derive(Default)]
 struct SpringLimits(Option<(Spring, f64, Limits)>);
 
 impl SpringLimits {
-    fn of(&mut self, d: &Design, opts: &DesignOptions) -> &Limits {
+    fn of(&mut self, d: &Design, opts: &DesignOptions) -> Limits {
         let key = (d.spring, d.drivetrain.drum_radius_m);
         if !matches!(&self.0, Some((spring, drum, _)) if (*spring, *drum) == key) {
-            self.0 = Some((key.0, key.1, d.limits(opts)));
+            self.0 = Some((key.0, key.1, d.spring.limits(key.1, opts)));
         }
-        &self.0.as_ref().expect("set above").2
+        self.0.as_ref().expect("set above").2.reeved(d.drivetrain.rope_parts)
     }
 }
 

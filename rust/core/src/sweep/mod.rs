@@ -261,6 +261,7 @@ mod tests {
                 .map(|(i, p)| match *p {
                     "material" => vec![if t == SpringType::Elastomer { 6.0 } else { 1.0 }],
                     "n_springs" => vec![2.0, 3.0],
+                    "rope_parts" => vec![1.0, 3.0],
                     _ => vec![0.01 * (i + 1) as f64, 0.011 * (i + 1) as f64],
                 })
                 .collect();

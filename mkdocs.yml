@@ -49,6 +49,7 @@ nav:
       - Drive cycles: cycles.md
   - Vehicles:
       - Heavy vehicles: heavy-vehicles.md
+      - The load path: load-path.md
       - Measured cars: measured-cars.md
       - Calibrating to a vehicle: calibration.md
   - Validation and performance:

@@ -87,7 +87,7 @@ _DRUM = Dimension(0.0254, 0.1524, log=True)
 
 # the thesis' rope runs straight from drum to spring; a space sized to the vehicle reeves it
 # (rust/core/src/load_path.rs)
-_STRAIGHT_ROPE = Dimension(values=(1,))
+_STRAIGHT_ROPE = Dimension(1, 1, integer=True, weight=0)
 
 
 def _space(spring_type: str, **own: Dimension) -> dict[str, Dimension]:

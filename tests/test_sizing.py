@@ -92,6 +92,12 @@ def test_a_strap_too_strong_for_its_drum_fails_the_rope_check_only_in_the_sized_
     rope = np.sqrt(5 * pull / (460e3 / 0.0254**2))
     value, limit, margin = sized["checks"]["drum_rope"]
     assert (value, limit) == (0.0254, pytest.approx(9 * rope, rel=1e-9)) and margin > 0
+    # reeved over 8 parts on a 0.1 m drum the same cords pull a rope the drum carries
+    reeved = rs.evaluate_design({**design, "drum_radius_m": 0.1, "rope_parts": 8}, space="sized", model="physical",
+                                vehicle="midsize-sedan")
+    value, limit, margin = reeved["checks"]["drum_rope"]
+    assert "drum_rope" not in reeved["violations"].split(",") and value == 0.1 and limit < value and margin <= 0
+    assert reeved["rope_tension_n"] == pytest.approx(reeved["capacity_j"] * 2 / reeved["travel_m"] / 8, rel=1e-9)
 
 
 def test_a_mesh_that_carries_its_bending_but_not_its_contact_is_refused():

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from command import cli, refused
@@ -98,3 +100,20 @@ def test_the_column_document_is_generated_from_the_table():
 
     doc = Path(__file__).parents[1] / "docs" / "COLUMNS.md"
     assert doc.read_text() == markdown(), "regenerate: rbla-sweep columns --markdown > docs/COLUMNS.md"
+
+
+def test_the_progress_bar_shows_whole_designs_per_second_and_never_none():
+    """Issue 44: the bar printed `None designs/s`, then `134875.67268667064 designs/s`."""
+    import io
+
+    from rich.console import Console
+
+    from rbla_sweep.console import progress, rate_text
+
+    assert rate_text(None) == "– designs/s" and rate_text(134875.67268667064) == "134,876 designs/s"
+    out = io.StringIO()
+    with progress(Console(file=out, force_terminal=True, width=100), quiet=False) as update:
+        for done in range(0, 1001, 100):
+            update(done, 1000)
+    text = out.getvalue()
+    assert "designs/s" in text and "None" not in text and not re.search(r"\d\.\d{4,} designs/s", text)

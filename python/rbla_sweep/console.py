@@ -11,6 +11,11 @@ if TYPE_CHECKING:
 __all__ = ["progress", "print_summary", "print_optimize_summary"]
 
 
+def rate_text(speed: float | None) -> str:
+    """A progress bar's rate: whole designs per second, or a dash before there is one."""
+    return "– designs/s" if speed is None else f"{speed:,.0f} designs/s"
+
+
 class progress:
     """A rich progress bar (designs/s, ETA) on stderr, or nothing when quiet."""
 
@@ -20,11 +25,15 @@ class progress:
     def __enter__(self) -> Callable[[int, int], None] | None:
         if self.quiet:
             return None
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TextColumn, TimeRemainingColumn
+        from rich.text import Text
+
+        class Rate(ProgressColumn):
+            def render(self, task: Any) -> Text:
+                return Text(rate_text(task.speed))
 
         self.bar = Progress(
-            TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(),
-            TextColumn("{task.speed} designs/s"), TimeRemainingColumn(),
+            TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(), Rate(), TimeRemainingColumn(),
             console=self.console, transient=True,
         )
         self.bar.__enter__()

@@ -280,7 +280,7 @@ impl Limits {
     /// These limits of a drum spring with its rope reeved over `parts` parts of line
     /// (docs/heavy-vehicles.md, the load path): the spring moves 1/n of the rope the drum
     /// winds and pulls n times its tension, so it works on the countershaft as on a drum of
-    /// r_d / n: κ / n², τ0 / n, θmax n, its rotating inertia ⅓ m_s (r_d / n)² / … = J / n².
+    /// r_d / n: κ / n², τ0 / n, θmax n, and its rotating inertia ⅓ m_s (r_d / n)², J / n².
     /// The drum itself (its radius in the checks, the envelope) is unchanged. 1 part: the
     /// same limits, bit for bit.
     pub fn reeved(mut self, parts: f64) -> Limits {

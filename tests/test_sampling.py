@@ -17,8 +17,7 @@ from reference_fuel import reference_motion
 
 # a 1 Hz step takes the acceleration as constant over the second and the engine's speed
 # as one value, where a finer trace follows both through the second: over accelerations
-# that build over 10 s or more the fuel differs by 3.5 % at most (measured on every preset,
-# 2026-12-25); the rule before the rotation was a store gave up to 78 % on the same traces
+# that build over 10 s or more the fuel differs by 3.5 % at most on every preset
 TOLERANCE = 0.05
 
 
@@ -64,15 +63,16 @@ def test_a_smooth_trace_decimated_to_1_hz_burns_the_same_fuel(vehicle, bumps):
         assert b["engine_work_j"] > b["wheel_work_j"]
 
 
-# the three shipped traces sampled at 10 Hz, each on its preset (issue 41's table)
+# the three shipped traces sampled at 10 Hz, each on the preset that drives it
 TEN_HZ = [("refuse-truck", "orange_county_refuse"), ("refuse-truck", "william_h_martin_refuse"),
           ("box-truck", "hhddt_cruise")]
 
 
 @pytest.mark.parametrize(("vehicle", "cycle"), TEN_HZ)
 def test_a_10_hz_trace_and_its_1_hz_decimation_agree(vehicle, cycle):
-    """Baselines within 10 % and the fuel cost of 105 kg within a factor 1.5 (before the
-    rotation was a store and the motion averaged: 7-78 % and 8x on orange_county_refuse)."""
+    """Baselines within 10 % and the fuel cost of 105 kg within a factor 1.5: a 10 Hz logger's
+    speed quantum and the engine's run-ups to each shift are what a 1 Hz step steps over
+    (charging every rise without either mend gives 7-78 % and up to 11x)."""
     c = rs.Cycle.builtin(cycle)
     d = rs.Cycle.from_arrays(f"{cycle}-1hz", c.time_s[::10], c.speed_mps[::10])
     m = rs.vehicle(vehicle)["mass_kg"]

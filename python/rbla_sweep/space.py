@@ -322,7 +322,7 @@ def core_levels(levels: dict[str, dict[str, list[Any]]]) -> list[tuple[str, list
 
 def core_design(spring_type: str, params: dict[str, Any]) -> list[float]:
     """One design for the Rust core: its type's parameters in order, the material as a code
-    (a drum's rope not given runs straight, as every design did before reeving)."""
+    (a drum design given without ``rope_parts`` runs its rope straight, one part)."""
     return [_code(name, params.get(name, 1) if name == "rope_parts" else params[name])
             for name in _core.spring_parameters(spring_type)]
 

@@ -256,7 +256,8 @@ impl Cycle {
         self.time_s[self.time_s.len() - 1] - self.time_s[0]
     }
 
-    /// Trapezoidal distance Σ ½ (v_i + v_{i−1}) dt_i (docs/model.md section 3).
+    /// Trapezoidal distance Σ ½ (v_i + v_{i−1}) dt_i over the vehicle's motion (docs/model.md
+    /// section 3).
     pub fn distance_m(&self) -> f64 {
         self.steps().dx_m.iter().sum()
     }

@@ -102,8 +102,7 @@ impl Design {
                 axle_gear_rb_m: p.axle_gear_rb_m,
                 axle_gear_la_m: p.axle_gear_la_m,
                 drum_radius_m: if t.on_drum() { p.drum_radius_m } else { 0.0 },
-                // a design from before reeving was a parameter (NaN) has its rope straight
-                rope_parts: if t.on_drum() && p.rope_parts.is_finite() { p.rope_parts } else { 1.0 },
+                rope_parts: if t.on_drum() { p.rope_parts } else { 1.0 },
             },
         }
     }
@@ -140,14 +139,7 @@ impl Design {
             .load_path
             .filter(|_| spring_type.on_drum())
             .map(|load| load.rope(peak_torque, t.drum_radius_m, t.rope_parts, lim.travel_m));
-        let hw_drum;
-        let hw = match &rope {
-            Some(r) => {
-                hw_drum = Hardware { drum_width_m: r.drum_width_m, ..*hw };
-                &hw_drum
-            }
-            None => hw,
-        };
+        let hw = &Hardware { drum_width_m: rope.map_or(hw.drum_width_m, |r| r.drum_width_m), ..*hw };
         // axial room on the countershaft: the drum, or the stack of springs
         let (width, spring_length) = if spring_type.on_drum() {
             (hw.drum_width_m, lim.length_m)

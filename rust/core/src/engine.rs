@@ -182,8 +182,7 @@ calibration!(
 /// (hot UDDS, HWFET and US06 of every row it can build), within the physical bounds it
 /// states, rounded to four figures; the idle speed (750 rpm) is set, not fitted. The engine
 /// inertia ends near its upper bound (0.12 kg·m²/L), the open converter's efficiency and
-/// η_dt inside theirs. Refitted when the engine's rotation became a store (its falls given
-/// back, fuel.rs): the fit before it charged every rise and no fall. The cold start's c is
+/// η_dt inside theirs; the engine's rotation is the store of fuel.rs. The cold start's c is
 /// fitted last, on FTP-75's cold first bags with the warm values held, at a warm-up time
 /// constant set to 150 s (a bag's total fixes only the integral of c e^(−t/τ)).
 pub const GASOLINE: Calibration = Calibration {

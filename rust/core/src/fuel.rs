@@ -14,8 +14,8 @@
 //!
 //! The engine's rotation is a store, ½ J_e ω², so the fuel over a trace does not depend on
 //! how finely it is sampled: a fine trace sees the engine run up to each shift and fall
-//! back, a coarse one steps over both, and a rise charged with no fall credited made a
-//! 10 Hz trace burn up to 1.8 times its own 1 Hz decimation.
+//! back, a coarse one steps over both; charging the rises and crediting no fall makes a
+//! 10 Hz refuse trace burn up to 1.8 times its own 1 Hz decimation.
 
 use rayon::prelude::*;
 

@@ -161,8 +161,7 @@ pub struct Rope {
     pub tension_n: f64,
     /// the rope's diameter for that tension, m
     pub d_m: f64,
-    /// parts of line and the sheaves they run over (n − 1)
-    pub parts: f64,
+    /// the sheaves the parts of line run over (n − 1)
     pub sheaves: f64,
     /// the smallest drum radius the rope bends over, m
     pub min_drum_radius_m: f64,
@@ -201,9 +200,8 @@ impl LoadPath {
         Rope {
             tension_n: tension,
             d_m: d,
-            parts,
             sheaves,
-            min_drum_radius_m: 0.5 * self.drum_to_rope * d,
+            min_drum_radius_m: self.min_drum_radius_m(tension),
             drum_width_m: GROOVE_PITCH * d * wraps + 2.0 * d,
             mass_kg: sheaves * sheave_mass + ROPE_MASS_PER_D2 * d * d * rope_length,
             inertia_kgm2: sheaves * 0.5 * sheave_mass * drum_radius_m * drum_radius_m,

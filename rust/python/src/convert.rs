@@ -117,7 +117,8 @@ pub fn design_params(t: SpringType, params: &Bound<'_, PyDict>) -> Res<Params> {
     let mut p = Params::UNSET.values();
     for name in &names {
         let Some(item) = params.get_item(name)? else {
-            // a drum's rope not given runs straight, as every design did before reeving
+            // a drum design given without its reeving runs its rope straight to the spring
+            // (one part, the thesis' layout), so a dict or a row that leaves it out is whole
             if *name == "rope_parts" {
                 p[parameter_index(name).expect("a parameter")] = 1.0;
                 continue;

@@ -87,7 +87,7 @@ pub static DESIGN_COLUMNS: [Column<DesignValue>; 41] = columns![DesignValue;
     "cord_d_m", "m", "elastomer cord diameter", |p, _| p.cord_d_m, optional;
     "cord_length_m", "m", "elastomer cord free length", |p, _| p.cord_length_m, optional;
     "drum_radius_m", "m", "drum radius r_d (springs on the drum)", |p, _| p.drum_radius_m, optional;
-    "rope_parts", "1", "parts of line the drum's rope is reeved over (springs on the drum)", |p, e| if !e.spring_type.on_drum() { f64::NAN } else if p.rope_parts.is_finite() { p.rope_parts } else { 1.0 }, optional;
+    "rope_parts", "1", "parts of line the drum's rope is reeved over (springs on the drum)", |p, e| if e.spring_type.on_drum() { p.rope_parts } else { f64::NAN }, optional;
     "axle_gear_rb_m", "m", "RB train's axle gear pitch diameter", |p, _| p.axle_gear_rb_m;
     "axle_gear_la_m", "m", "LA train's axle gear pitch diameter", |p, _| p.axle_gear_la_m;
     "ratio_rb", "1", "R_RB, countershaft/axle speed ratio while braking", |_, e| e.mechanism.ratio_rb;

@@ -53,6 +53,8 @@ class Edge:
         """"lower" or "upper" when ``x`` is on that edge, else None."""
         if not (self.hi > self.lo) or not math.isfinite(x):
             return None
+        if self.integer and x <= 1:  # a count's own floor (one spring, one part), not the space's
+            return "upper" if x >= self.hi else None
         if self.levels is not None:  # a grid's level is exactly one of its levels
             return "lower" if x <= self.lo else "upper" if x >= self.hi else None
         if self.log and self.lo > 0 and x > 0:
@@ -63,7 +65,9 @@ class Edge:
 
     def widened(self, side: str) -> tuple[float, float]:
         """A range twice as wide on ``side`` (in log where log-spaced): what to try next."""
-        if self.log or self.integer:
+        if self.integer:  # whole numbers, and at least one
+            return (self.lo, math.ceil(self.hi * 2)) if side == "upper" else (max(1, math.floor(self.lo / 2)), self.hi)
+        if self.log:
             return (self.lo, self.hi * 2) if side == "upper" else (self.lo / 2, self.hi)
         span = self.hi - self.lo
         return (self.lo, self.hi + span) if side == "upper" else (max(self.lo - span, self.lo / 2), self.hi)

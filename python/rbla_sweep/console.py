@@ -163,9 +163,11 @@ def print_fleet_summary(console: Console, s: dict[str, Any], out: str | None) ->
     console.print(f"{s['vehicles']:,} vehicles, {s['evaluations_per_vehicle']:,} evaluations each (seed {s['seed']}); "
                   f"{s['skipped']:,} rows skipped")
     if s["best"]:
-        first = next(k for k in s["best"][0] if k not in ("vehicle", "rbla_mass_kg"))
-        t = Table(title="the vehicles that gain most")
-        for col in ("vehicle", f"best {first}", "its rbla_mass_kg"):
+        first = s["saving"]
+        objective, sense = s["objective"]
+        whose = "" if objective == first else f" (by their best {objective} ({sense}) design)"
+        t = Table(title=f"the vehicles that gain most{whose}")
+        for col in ("vehicle", first, "rbla_mass_kg"):
             t.add_column(col)
         for b in s["best"]:
             t.add_row(printable(b["vehicle"]), f"{b[first]:.4g}", f"{b['rbla_mass_kg']:.1f}")

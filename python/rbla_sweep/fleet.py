@@ -27,10 +27,10 @@ import polars as pl
 
 from . import _core
 from ._core import ArgumentError
-from .car_list import MEASURED, test_car_vehicle, test_cars
+from .car_list import MEASURED, test_car_row, test_car_vehicle, test_cars
 from .columns import empty
 from .io import atomic, clear_parts, file_metadata, publish, read_metadata, take_folder, write_parquet
-from .optimize import _evals, optimize
+from .optimize import _evals, optimize, plan
 from .problem import Problem, problem
 from .space import Dimension
 from .sweep import resolve_objectives
@@ -38,7 +38,7 @@ from .inputs import out_folder, progress_callback, user_file
 from .inputs import seed as check_seed
 from .vehicles import DUTY_CYCLES, baseline, resolve_vehicle, vehicles
 
-__all__ = ["fleet", "FleetResult", "Member", "members", "search_front", "FLEETS"]
+__all__ = ["fleet", "FleetResult", "Member", "members", "ranked_by", "saving_of", "search_front", "FLEETS"]
 
 # the fleets named by a word: every preset, every buildable car of the shipped Test Car List
 FLEETS = ("presets", "testcars")
@@ -99,8 +99,7 @@ def members(vehicles_: str | Sequence[str | Mapping[str, Any]]) -> tuple[list[Me
     or names (a comma-separated string or a list: presets, ``testcar:...``, vehicle TOMLs,
     or vehicle dicts), each of which must build."""
     if isinstance(vehicles_, str) and vehicles_ == "presets":
-        return [Member(i, resolve_vehicle(n), vehicle_class="heavy-duty" if n in DUTY_CYCLES else "light-duty")
-                for i, n in enumerate(vehicles())], []
+        return [_named(i, n) for i, n in enumerate(vehicles())], []
     if isinstance(vehicles_, str) and vehicles_ == "testcars":
         return _from_list(test_cars(), "the shipped Test Car List")
     if isinstance(vehicles_, str) and vehicles_.lower().endswith(".csv"):
@@ -116,12 +115,20 @@ def members(vehicles_: str | Sequence[str | Mapping[str, Any]]) -> tuple[list[Me
     names = [n.strip() for n in vehicles_.split(",")] if isinstance(vehicles_, str) else list(vehicles_)
     if not names or any(isinstance(n, str) and not n for n in names):
         raise ArgumentError(f"vehicles: {', '.join(FLEETS)}, a FILE.csv or vehicle names (got {vehicles_!r:.60})")
-    out = []
-    for i, n in enumerate(names):
-        v = resolve_vehicle(n)
-        heavy = isinstance(n, str) and n in DUTY_CYCLES
-        out.append(Member(i, v, vehicle_class="heavy-duty" if heavy else None))
-    return out, []
+    return [_named(i, n) for i, n in enumerate(names)], []
+
+
+def _named(i: int, name: str | Mapping[str, Any]) -> Member:
+    """Member ``i`` of a fleet given by name, who it is as the list's own members say it: a
+    preset's class, a measured car's make, model, class and measured mpg (a TOML or a dict:
+    its vehicle alone)."""
+    v = resolve_vehicle(name)
+    if isinstance(name, str) and name in vehicles():
+        return Member(i, v, vehicle_class="heavy-duty" if name in DUTY_CYCLES else "light-duty")
+    if isinstance(name, str) and name.startswith("testcar:"):
+        row = test_car_row(name)
+        return Member(i, v, row.get("make"), row.get("model"), row.get("vehicle_type"), _number(row.get(MEASURED["udds"])))
+    return Member(i, v)
 
 
 def _key(settings: Mapping[str, Any], vehicle: Mapping[str, Any]) -> str:
@@ -130,43 +137,84 @@ def _key(settings: Mapping[str, Any], vehicle: Mapping[str, Any]) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _pick(row: Mapping[str, Any], first: str) -> dict[str, Any]:
-    """What a fleet row says of one design: its type, material and parameters, its saving
-    in the first objective, RBLA mass and recovered share."""
+# the columns that measure what a design gains (each cycle's, or combined over UDDS and HWFET)
+_SAVINGS = ("fuel_saved_pct", "mpg_gain_pct")
+# the kinds of the columns a row may leave null: who the vehicle is (a preset has no make),
+# what its best design is (no design saves)
+_KINDS = {"make": pl.String, "model": pl.String, "vehicle_class": pl.String, "measured_udds_mpg": pl.Float64,
+          "spring_type": pl.String, "material": pl.String, "rbla_mass_kg": pl.Float64, "recovered_share": pl.Float64,
+          "knee_saved_per_kg": pl.Float64}
+
+
+def saving_of(objectives: Sequence[tuple[str, str]], p: Problem) -> str:
+    """The column a fleet ranks its vehicles by, what a design gains: the first objective
+    that maximises a saving, else the model's own figure of merit (a fleet whose first
+    objective is the mass still says which vehicles gain, and by how much)."""
+    for col, sense in objectives:
+        if sense == "max" and col.startswith(_SAVINGS):
+            return col
+    return resolve_objectives(None, empty(p.names, p.model), p.model)[0][0]
+
+
+def ranked_by(table: pl.DataFrame) -> str:
+    """The column of ``fleet.parquet`` its vehicles are ranked by (a fleet written before
+    rows named their ``saving``: its first objective)."""
+    if not table.height:
+        return "fuel_saved_pct"
+    return table["saving"][0] if "saving" in table.columns else table["objective"][0]
+
+
+def _pick(row: Mapping[str, Any], cols: Sequence[str]) -> dict[str, Any]:
+    """What a fleet row says of one design: its type, material and parameters, and the
+    columns ``cols`` (the first objective, the saving, RBLA mass and recovered share)."""
     t = row["spring_type"]
-    return {"spring_type": t, **{k: row[k] for k in _core.spring_parameters(t)},
-            first: row[first], "rbla_mass_kg": row["rbla_mass_kg"], "recovered_share": row.get("recovered_share")}
+    return {"spring_type": t, "material": row.get("material"), **{k: row[k] for k in _core.spring_parameters(t)},
+            **{c: row.get(c) for c in cols}}
 
 
 def _row(m: Member, p: Problem, front: pl.DataFrame, objectives: list[tuple[str, str]]) -> dict[str, Any]:
-    """One vehicle's row of ``fleet.parquet``."""
+    """One vehicle's row of ``fleet.parquet``: the best design of the first objective (in
+    its sense) among those that save, each objective's best, and the knee."""
     base = [baseline(p.vehicle, c) for c in p.cycles]
     fuel_j, metres = sum(b["fuel_j"] for b in base), sum(b["distance_m"] for b in base)
     # the braking kinetic energy its cycles offer per kg, per km (as rbla-sweep cycles lists it)
     per_kg = sum(c.braking_ke_per_kg for c in p.cycles) / (metres / 1e3)
     mpg = metres / sum(b["distance_m"] / b["mpg"] for b in base)  # its cycles' distance over their fuel
-    first = objectives[0][0]
+    first, sense = objectives[0]
+    saving = saving_of(objectives, p)
+    cols = list(dict.fromkeys([first, saving, "rbla_mass_kg", "recovered_share"]))
     row: dict[str, Any] = {
         "vehicle_index": m.index, "vehicle": p.vehicle["name"], "make": m.make, "model": m.model,
         "vehicle_class": m.vehicle_class, "test_weight_kg": float(p.vehicle["mass_kg"]),
         "measured_udds_mpg": m.measured_udds_mpg, "cycles": ",".join(p.names), "space": p.space,
         "baseline_mpg": mpg, "baseline_fuel_j_per_km": fuel_j / metres * 1e3,
         "braking_j_per_km": per_kg * float(p.vehicle["mass_kg"]),
-        "front": front.height, "objective": first,
+        "front": front.height, "objective": first, "sense": sense, "saving": saving,
+        **dict.fromkeys(["spring_type", "material", *cols]),
     }
-    saving = front.filter(pl.col(first).is_not_nan() & (pl.col(first) > 0)) if front.height else front
-    best = saving.sort(first, descending=True).row(0, named=True) if saving.height else None
-    for key, value in (_pick(best, first) if best else {}).items():
-        row[key if key in ("spring_type", "material", first, "rbla_mass_kg", "recovered_share") else f"best_{key}"] = value
-    for col, sense in objectives:
+    gains = front.filter(pl.col(saving).is_not_nan() & (pl.col(saving) > 0) & pl.col(first).is_not_nan()) \
+        if front.height else front
+    best = gains.sort(first, descending=sense == "max").row(0, named=True) if gains.height else None
+    for key, value in (_pick(best, cols) if best else {}).items():
+        row[key if key in row else f"best_{key}"] = value
+    for col, s in objectives:
         rows = front.filter(pl.col(col).is_not_nan()) if front.height else front
-        pick = rows.sort(col, descending=sense == "max").row(0, named=True) if rows.height else None
-        row[f"best_by_{col}"] = _pick(pick, first) if pick else None
-    knee = (saving.with_columns(per_kg=pl.col(first) / pl.col("rbla_mass_kg")).sort("per_kg", descending=True)
-            .row(0, named=True) if saving.height else None)
-    row["knee"] = _pick(knee, first) if knee else None
-    row["knee_saved_per_kg"] = knee[first] / knee["rbla_mass_kg"] if knee else None
+        pick = rows.sort(col, descending=s == "max").row(0, named=True) if rows.height else None
+        row[f"best_by_{col}"] = _pick(pick, cols) if pick else None
+    knee = (gains.with_columns(per_kg=pl.col(saving) / pl.col("rbla_mass_kg")).sort("per_kg", descending=True)
+            .row(0, named=True) if gains.height else None)
+    row["knee"] = _pick(knee, cols) if knee else None
+    row["knee_saved_per_kg"] = knee[saving] / knee["rbla_mass_kg"] if knee else None
     return row
+
+
+def _table(rows: list[dict[str, Any]]) -> pl.DataFrame:
+    """The fleet's rows as one table, the columns every row has typed even where every
+    value is null (no vehicle saves)."""
+    table = pl.DataFrame(rows, infer_schema_length=None)
+    numbers = {c for r in rows for c in (r["objective"], r["saving"])}
+    kinds = {**_KINDS, **dict.fromkeys(numbers, pl.Float64)}
+    return table.with_columns(pl.col(c).cast(k) for c, k in kinds.items() if c in table.columns and table[c].dtype == pl.Null)
 
 
 def fleet(
@@ -217,6 +265,8 @@ def fleet(
     kw = {k: v for k, v in kw.items() if v is not None}
     problems = [problem(vehicle=m.vehicle, **kw) for m in ms]  # every vehicle checked before any runs
     objs = [resolve_objectives(objectives, empty(p.names, p.model), p.model) for p in problems]
+    for p in problems:  # and every search's space, before the folder is taken
+        plan(p, params)
     settings = {"evals": total, "seed": seed, "objectives": objectives, "params": repr(params), **kw,
                 "version": _core.__version__}
     lock = take_folder(out, "fleet", FRONTS, overwrite=overwrite) if out is not None else None
@@ -247,9 +297,9 @@ def fleet(
                 progress(done, len(ms))
         fronts = [found[m.index] for m in ms]
         rows = [_row(m, p, f, o) for m, p, f, o in zip(ms, problems, fronts, objs)]
-        table = pl.DataFrame(rows, infer_schema_length=None)
+        table = _table(rows)
         summary = {"vehicles": len(ms), "skipped": len(skipped), "evaluations_per_vehicle": total, "seed": seed,
-                   "best": _best_vehicles(table)}
+                   **_best_vehicles(table)}
         if out is not None:
             meta = {"tool": "rbla-sweep", "version": _core.__version__, "kind": "fleet", "settings": settings,
                     "skipped": skipped}
@@ -315,13 +365,16 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
         raise
 
 
-def _best_vehicles(table: pl.DataFrame) -> list[dict[str, Any]]:
-    """The five vehicles that gain most in the first objective."""
-    first = table["objective"][0] if table.height else None
-    if first is None or first not in table.columns:
-        return []
-    top = table.filter(pl.col(first).is_not_null()).sort(first, descending=True).head(5)
-    return [{"vehicle": r["vehicle"], first: r[first], "rbla_mass_kg": r["rbla_mass_kg"]} for r in top.iter_rows(named=True)]
+def _best_vehicles(table: pl.DataFrame) -> dict[str, Any]:
+    """The five vehicles whose best design (in the first objective, ``objective``) gains
+    most (``best``: each one's saving, in the column ``saving`` names, and the mass)."""
+    if not table.height:
+        return {"objective": None, "saving": None, "best": []}
+    first, saving = [table["objective"][0], table["sense"][0]], table["saving"][0]
+    top = table.filter(pl.col(saving).is_not_null()).sort(saving, descending=True).head(5)
+    return {"objective": first, "saving": saving,
+            "best": [{"vehicle": r["vehicle"], saving: r[saving], "rbla_mass_kg": r["rbla_mass_kg"]}
+                     for r in top.iter_rows(named=True)]}
 
 
 def _resumed(path: Path, key: str) -> pl.DataFrame | None:

@@ -39,7 +39,7 @@ from .io import RunLock, file_metadata, publish, take_folder, temporary, write_p
 from .headline import ISLANDS, Elites, convergence, finalists, headline, population
 from .polish import polish
 from .problem import Problem, problem_of
-from .space import Dimension, materials_for, resolve_spaces
+from .space import Dimension, check_levels, materials_for, resolve_spaces
 from .start import kept_feasible, start_front
 from .subspace import Evaluate, Subspace, minimise
 from .sweep import resolve_objectives, sample
@@ -118,7 +118,7 @@ def optimize(
     objs = resolve_objectives(objectives, empty(p.names, p.model), p.model)
     if algorithm == "pymoo-nsga3" and len(objs) < 2:
         raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")
-    spaces = resolve_spaces(params, p.type_spaces())
+    spaces, subs = plan(p, params)
     t0 = time.perf_counter()
     # a sweep's front to start from, read and evaluated again before the folder is taken: a
     # start that cannot be used leaves a finished run in --out as it was
@@ -135,7 +135,7 @@ def optimize(
             used = max(1, total // 10)
             front0 = sample(used, seed=seed, params=params, keep="pareto", fatigue=False, problem=p,
                             objectives=objs).pareto
-        run = _search(p, spaces, objs, front0, kept0, algorithm, seed, used, total, progress, threads)
+        run = _search(p, subs, objs, front0, kept0, algorithm, seed, used, total, progress, threads)
         # the refined front: the start front and the searched designs on the running front, as rows
         t_front = time.perf_counter()
         pareto = _refined(front0, run.found, run.subs, p.context, p.names, p.model, objs, run.generations)
@@ -187,17 +187,27 @@ class _Run:
     polishing: float
 
 
-def _search(p: Problem, spaces: dict[str, Any], objs: list[tuple[str, str]], front0: pl.DataFrame,
-            kept0: pl.DataFrame | None, algorithm: str, seed: int, used: int, total: int,
-            progress: Callable[[int, int], None] | None, threads: int) -> _Run:
-    """The search from the start front ``front0`` (``used`` evaluations spent on it), one
-    ``algorithm`` instance per sub-space (``threads`` of them breeding at once), then the
-    polish of one objective's best designs."""
+def plan(p: Problem, params: dict[str, Dimension] | None) -> tuple[dict[str, Any], list[Subspace]]:
+    """The spaces of a search of problem ``p`` with the overrides ``params``, checked inside
+    what the core computes, and the sub-spaces it breeds in (one per spring type and
+    material, those with a dimension left to search): all a search refuses, before it
+    takes a folder."""
+    spaces = resolve_spaces(params, p.type_spaces())
+    check_levels(spaces, p.context)
     subs = [Subspace(t, [m for m in sp["material"].levels() if m in materials_for(t, sized=True)], sp)
             for t, sp in spaces.items()]
     subs = [s for s in subs if s.free]
     if not subs:
         raise ArgumentError("params: every dimension is fixed; there is nothing to search")
+    return spaces, subs
+
+
+def _search(p: Problem, subs: list[Subspace], objs: list[tuple[str, str]], front0: pl.DataFrame,
+            kept0: pl.DataFrame | None, algorithm: str, seed: int, used: int, total: int,
+            progress: Callable[[int, int], None] | None, threads: int) -> _Run:
+    """The search from the start front ``front0`` (``used`` evaluations spent on it), one
+    ``algorithm`` instance per sub-space (``threads`` of them breeding at once), then the
+    polish of one objective's best designs."""
     pops, generations, head, reserve = _plan(subs, front0, total, used)
     evaluate = Evaluate(p.context, objs)
     elites = Elites(len(subs), ISLANDS * population(head, len(subs)))

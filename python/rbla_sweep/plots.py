@@ -19,7 +19,7 @@ import polars as pl  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from ._core import ArgumentError  # noqa: E402
-from .fleet import FleetResult  # noqa: E402
+from .fleet import FleetResult, ranked_by  # noqa: E402
 from .io import check_complete, front_file, read_metadata, rows_files  # noqa: E402
 from .space import SPRING_TYPES  # noqa: E402
 from .sweep import SweepResult  # noqa: E402
@@ -181,7 +181,7 @@ def fleet_figure(source: Any, *, color: str = "vehicle_class") -> Figure:
         table = pl.read_parquet(folder / "fleet.parquet")
     if color not in table.columns:
         raise ArgumentError(f"plot fleet: no column {color!r} in fleet.parquet; columns: {', '.join(table.columns)}")
-    y = table["objective"][0] if table.height else "fuel_saved_pct"
+    y = ranked_by(table)
     fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.5), layout="constrained", sharey=True)
     shown = table.filter(pl.col(y).is_not_null()) if y in table.columns else table.clear()
     for key, group in sorted(shown.group_by(color), key=lambda kv: str(kv[0][0])):

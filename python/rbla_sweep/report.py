@@ -22,6 +22,7 @@ from typing import Any
 import polars as pl
 
 from ._core import ArgumentError
+from .fleet import ranked_by
 from .inspection import inspect
 from .io import atomic, check_complete, front_file, read_metadata
 from .plots import inspect_figure
@@ -126,9 +127,10 @@ def fleet_report_html(folder: str | Path) -> str:
     check_complete(folder)
     path = folder / "fleet.parquet"
     table, meta, summary = pl.read_parquet(path), read_metadata(path), read_metadata(path, "summary")
-    first = table["objective"][0] if table.height else "fuel_saved_pct"
+    first = ranked_by(table)
     cols = [c for c in _FLEET_COLUMNS if c in table.columns]
-    cols.insert(cols.index("rbla_mass_kg") if "rbla_mass_kg" in cols else len(cols), first)
+    if first not in cols:
+        cols.insert(cols.index("rbla_mass_kg") if "rbla_mass_kg" in cols else len(cols), first)
     rows = [{"key": i, **_finite(r)} for i, r in enumerate(table.select(cols).to_dicts())]
     traces = []
     for cls in sorted({str(r["vehicle_class"]) for r in rows}):

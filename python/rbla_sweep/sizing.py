@@ -194,7 +194,8 @@ def sized_spaces(vehicle: Mapping[str, Any], d: Demand) -> dict[str, dict[str, D
         if st == "elastomer":
             dims["n_springs"] = Dimension(1, math.ceil(256 * e), integer=True, log=True)
             dims["cord_d_m"] = Dimension(base["cord_d_m"].lo, _largest_size_m(st), log=True, weight=0)
-            dims["cord_length_m"] = Dimension(base["cord_length_m"].lo, package, log=True)
+            # cords as long as the package holds: shorter than the thesis' shortest where it is
+            dims["cord_length_m"] = Dimension(min(base["cord_length_m"].lo, package), package, log=True)
         else:
             dims["n_springs"] = steel_n
         if st == "spiral":
@@ -210,7 +211,10 @@ def limits(vehicle: Mapping[str, Any]) -> list[tuple[str, list[float]]]:
     vehicle alone."""
     package = package_length_m(vehicle)
     gear_hi = max(0.1524, float(vehicle["wheel_radius_m"]))
-    gear_lo = min(min_axle_gear_m(vehicle), gear_hi)
+    gear_lo = min_axle_gear_m(vehicle)
+    if gear_lo > gear_hi:  # the vehicle's own axle needs a gear the road leaves no room for
+        raise ArgumentError(f"vehicle.min_axle_gear_m: {gear_lo:g} m is larger than any axle gear the vehicle has room "
+                            f"for ({gear_hi:g} m: a gear of the wheel's radius leaves half of it under the axle)")
     wire = max(_largest_size_m(st) for st in ("extension", "compression", "torsion"))
     return [
         ("axle_gear_m", [gear_lo, gear_hi]),

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -15,7 +16,7 @@ import polars as pl
 from . import _core
 from ._core import ArgumentError
 
-__all__ = ["Dimension", "DEFAULT_SPACE", "TYPE_SPACES", "SPRING_TYPES", "parse_param", "resolve_spaces", "build_grid"]
+__all__ = ["Dimension", "DEFAULT_SPACE", "TYPE_SPACES", "SPRING_TYPES", "parse_param", "resolve_spaces", "check_levels", "build_grid"]
 
 SPRING_TYPES: tuple[str, ...] = tuple(_core.SPRING_TYPES)
 
@@ -283,6 +284,44 @@ def resolve_spaces(params: dict[str, Dimension] | None,
     if not spaces:
         raise ArgumentError("params: no spring type is left to sweep")
     return spaces
+
+
+def _ends(dim: Dimension) -> list[Any]:
+    """The levels of ``dim`` a run reaches furthest: its range's two ends, a list's smallest
+    and largest number, or every name."""
+    if dim.values is None:
+        return dim.levels(2)
+    if all(isinstance(v, (int, float)) for v in dim.values):
+        return [min(dim.values), max(dim.values)]
+    return list(dim.values)
+
+
+def check_levels(spaces: dict[str, dict[str, Dimension]], context: Any) -> None:
+    """Every dimension's ends inside what the core computes, before a run takes its folder:
+    each type's middle design, then the same with one dimension at each of its ends (a
+    range the model cannot evaluate is refused naming the parameter, not the first design
+    of a chunk that reaches it)."""
+    for t, space in spaces.items():
+        names = list(space)
+        middle = [code(k, d.levels(1)[0]) for k, d in space.items()]
+        probes = [(None, None, middle)]
+        for i, (k, d) in enumerate(space.items()):
+            for x in _ends(d):
+                probes.append((k, x, [*middle[:i], code(k, x), *middle[i + 1:]]))
+        try:
+            _core.search_batch([(t, np.array([r for _, _, r in probes], dtype=np.float64))], context, [])
+            continue
+        except ArgumentError:
+            pass
+        for k, x, row in probes:  # which one: each again on its own
+            try:
+                _core.search_batch([(t, np.array([row], dtype=np.float64))], context, [])
+            except ArgumentError as e:
+                why = re.search(r"cannot be evaluated \((.*?)\):", str(e))
+                reason = why.group(1) if why else str(e)
+                where = f"{k} = {x:g}" if isinstance(x, float) else f"{k} = {x}" if k else "its middle design"
+                raise ArgumentError(f"--param {k or ', '.join(names)}: the {t} spring's {where} lies outside what the "
+                                    f"model computes ({reason})") from None
 
 
 def allocate(space: dict[str, Dimension], n: int) -> dict[str, int]:

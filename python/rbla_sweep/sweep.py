@@ -19,7 +19,7 @@ from .cluster import Job, run_shards
 from .columns import describe, empty, is_saving, required_columns
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .problem import MODELS, Problem, problem_of
-from .space import Dimension, build_grid, core_levels, core_ranges, resolve_spaces
+from .space import Dimension, build_grid, check_levels, core_levels, core_ranges, resolve_spaces
 from .chunks import kept_chunks
 from .tally import Tally
 from .inputs import count_text, out_folder, progress_callback
@@ -111,6 +111,7 @@ def grid(
     n_target = _count(n)
     p = problem_of(options)
     spaces = resolve_spaces(params, p.type_spaces())
+    check_levels(spaces, p.context)
     levels = build_grid(n_target, spaces)
     parts = core_levels(levels)
     evaluate = Evaluator("grid", parts)
@@ -158,6 +159,7 @@ def sample(
         raise ArgumentError(f"n: {method} takes at most 2^32 designs (got {n_target})")
     p = problem_of(options)
     spaces = resolve_spaces(params, p.type_spaces())
+    check_levels(spaces, p.context)
     parts = core_ranges(spaces, n_target)
 
     evaluate = Evaluator("sample", parts, method, seed)

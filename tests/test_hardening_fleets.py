@@ -1,0 +1,142 @@
+"""Hardening of fleets, calibration and the sized space (issue 45): arguments checked
+before a folder is taken, the objective's sense wherever a best is taken, a vehicle's own
+limits held the same by every command. Earlier rounds: test_hardening.py,
+test_hardening_runs.py, test_fuzz.py."""
+
+from __future__ import annotations
+
+import json
+
+import polars as pl
+import pytest
+
+import rbla_sweep as rs
+
+from command import cli, refused
+
+MASS_FIRST = [("rbla_mass_kg", "min"), ("fuel_saved_pct", "max")]
+
+
+def _finished(folder) -> dict[str, float]:
+    """Each file of a finished run folder with when it was written: what a refused run
+    must leave as it was."""
+    return {str(p.relative_to(folder)): p.stat().st_mtime_ns for p in sorted(folder.rglob("*"))}
+
+
+@pytest.fixture(scope="module")
+def mass_first(tmp_path_factory):
+    out = tmp_path_factory.mktemp("fleet") / "f"
+    r = rs.fleet("midsize-sedan,city-bus", evals=3000, objectives=MASS_FIRST, out=out)
+    return out, r
+
+
+def test_a_fleet_whose_first_objective_is_a_min_one_spreads_its_lightest_saving_design(mass_first):
+    """F01: the row's design is the first objective's best in its sense among the designs
+    that save; the knee and the summary rank by the saving, not by the mass."""
+    out, r = mass_first
+    for row, front in zip(r.table.iter_rows(named=True), r.fronts.partition_by("vehicle_index", maintain_order=True)):
+        saving = front.filter(pl.col("fuel_saved_pct") > 0)
+        assert saving.height > 0
+        assert row["objective"] == "rbla_mass_kg" and row["sense"] == "min" and row["saving"] == "fuel_saved_pct"
+        assert row["rbla_mass_kg"] == pytest.approx(saving["rbla_mass_kg"].min())
+        knee = (saving["fuel_saved_pct"] / saving["rbla_mass_kg"]).max()
+        assert row["knee_saved_per_kg"] == pytest.approx(knee) and row["knee_saved_per_kg"] != 1.0
+    best = r.summary["best"]
+    assert r.summary["saving"] == "fuel_saved_pct" and [b["fuel_saved_pct"] for b in best] == sorted(
+        (b["fuel_saved_pct"] for b in best), reverse=True)
+
+
+def test_a_mass_first_fleet_prints_reports_and_plots(mass_first, tmp_path):
+    """F14, F15: its summary prints and its report is written."""
+    out, _ = mass_first
+    r = cli("report", str(out), "-o", str(tmp_path / "r.html"))
+    assert r.returncode == 0, r.stderr
+    assert rs.fleet_figure(out).axes[0].get_ylabel()
+
+
+def test_a_fleet_where_no_vehicle_saves_has_its_columns_null(tmp_path):
+    """F13, F24: the design's columns are there, null, and report and plot fleet (by
+    spring type) still run."""
+    out = tmp_path / "f"
+    r = cli("fleet", "--vehicles", "midsize-sedan,thesis-sedan", "--evals", "300", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    table = pl.read_parquet(out / "fleet.parquet")
+    assert table["fuel_saved_pct"].null_count() == table.height  # the case: nothing saves
+    for col, kind in [("spring_type", pl.String), ("material", pl.String), ("rbla_mass_kg", pl.Float64),
+                      ("recovered_share", pl.Float64), ("fuel_saved_pct", pl.Float64), ("make", pl.String)]:
+        assert table.schema[col] == kind, col
+    assert cli("report", str(out), "-o", str(tmp_path / "r.html")).returncode == 0
+    assert cli("plot", "fleet", str(out), "--color", "spring_type", "-o", str(tmp_path / "p.png")).returncode == 0
+
+
+def test_vehicles_named_in_a_fleet_say_who_they_are():
+    """F23: a preset named keeps its class; a measured car its make, model, class and mpg."""
+    from rbla_sweep.fleet import members
+
+    ms, _ = members("midsize-sedan,city-bus,testcar:520")
+    assert [m.vehicle_class for m in ms[:2]] == ["light-duty", "heavy-duty"]
+    car = ms[2]
+    assert car.make == "TOYOTA" and car.model and car.vehicle_class and car.measured_udds_mpg > 0
+
+
+@pytest.mark.parametrize("args", [
+    ["--param", "ratio_la=1e-300:1e300"],  # F12: outside what the model computes
+    ["--vehicle", "AX"],  # F07: the vehicle's own axle larger than the wheel allows
+])
+@pytest.mark.parametrize("command", [["grid", "--n", "2000"], ["sample", "--n", "2000"], ["optimize", "--evals", "2000"]])
+def test_a_refused_run_leaves_a_finished_folder_as_it_was(tmp_path, command, args):
+    """F12, F07: refused before the folder is taken, naming what the user gave."""
+    axle = tmp_path / "ax.toml"
+    axle.write_text('preset = "midsize-sedan"\nname = "ax"\nmin_axle_gear_m = 10\n')
+    args = [str(axle) if a == "AX" else a for a in args]
+    out = tmp_path / "fin"
+    assert cli("grid", "--n", "2000", "--out", str(out), "--quiet").returncode == 0
+    before = _finished(out)
+    r = cli(*command, *args, "--out", str(out), "--overwrite", "--quiet")
+    refused(r, "--param ratio_la" if "--param" in args else "vehicle.min_axle_gear_m")
+    assert _finished(out) == before
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--param", "ratio_la=1e-300:1e300"], "--param ratio_la"),
+    (["--param", "spring_type=torsion", "--param", "material=music_wire_a228", "--param", "n_springs=2",
+      "--param", "wire_d_m=0.005", "--param", "spring_index=8", "--param", "active_coils=20",
+      "--param", "axle_gear_rb_m=0.1", "--param", "axle_gear_la_m=0.1", "--param", "ratio_rb=2",
+      "--param", "ratio_la=2"], "every dimension is fixed"),
+])
+@pytest.mark.parametrize("command", [["optimize", "--evals", "2000"], ["fleet", "--vehicles", "midsize-sedan", "--evals", "300"]])
+def test_a_refused_search_leaves_a_finished_folder_as_it_was(tmp_path, command, args, fragment):
+    """F10: a search's arguments are checked before the folder is taken (a fleet's for
+    every vehicle)."""
+    out = tmp_path / "fin"
+    assert cli(*command, "--out", str(out), "--quiet").returncode == 0
+    before = _finished(out)
+    refused(cli(*command, *args, "--out", str(out), "--quiet"), fragment)
+    assert _finished(out) == before
+
+
+def test_a_package_shorter_than_the_shortest_cord_sizes_the_cords_to_it(tmp_path):
+    """F11: grid and optimize agree on a short package: cords as long as it holds."""
+    p = rs.problem(vehicle={"preset": "midsize-sedan", "package_length_m": 0.05})
+    cords = p.type_spaces()["elastomer"]["cord_length_m"]
+    assert cords.lo <= cords.hi == 0.05
+    r = rs.optimize(2000, problem=p, fatigue=False)
+    assert r.summary["evaluations"] <= 2000
+
+
+def test_the_bounds_advice_never_asks_for_less_than_one_of_a_count():
+    """F26: a count at one is at its own floor, not the space's; widened, a count stays
+    whole and at least one."""
+    from rbla_sweep.bounds import Edge
+
+    one = Edge(1, 3966, log=True, integer=True)
+    assert one.side(1) is None and one.side(3966) == "upper"
+    assert Edge(3, 40, integer=True).widened("lower") == (1, 40)
+    assert Edge(1, 8, integer=True).widened("upper") == (1, 16)
+
+
+def test_fleet_summary_json_names_the_saving(mass_first):
+    out, _ = mass_first
+    summary = rs.read_metadata(out / "fleet.parquet", "summary")
+    assert summary["objective"] == ["rbla_mass_kg", "min"] and summary["saving"] == "fuel_saved_pct"
+    json.dumps(summary)

@@ -140,3 +140,31 @@ def test_fleet_summary_json_names_the_saving(mass_first):
     summary = rs.read_metadata(out / "fleet.parquet", "summary")
     assert summary["objective"] == ["rbla_mass_kg", "min"] and summary["saving"] == "fuel_saved_pct"
     json.dumps(summary)
+
+
+def _trace(path, scale):
+    udds = rs.Cycle.builtin("udds")
+    path.write_text("time_s,speed_mps\n" + "".join(f"{t:g},{float(v) * scale!r}\n" for t, v in zip(udds.time_s, udds.speed_mps)))
+
+
+def test_a_fleet_resume_keys_on_the_trace_not_its_path(tmp_path):
+    """F02: a cycle file changed between runs is searched again, not resumed."""
+    trace, out = tmp_path / "mine.csv", tmp_path / "f"
+    _trace(trace, 1.0)
+    first = rs.fleet("midsize-sedan", evals=300, cycle=str(trace), out=out)
+    _trace(trace, 0.5)
+    again = rs.fleet("midsize-sedan", evals=300, cycle=str(trace), out=out, resume=True)
+    afresh = rs.fleet("midsize-sedan", evals=300, cycle=str(trace))
+    assert again.table["baseline_mpg"][0] != first.table["baseline_mpg"][0]
+    assert again.fronts.drop("vehicle_index", "vehicle").equals(afresh.fronts.drop("vehicle_index", "vehicle"))
+
+
+def test_a_fleet_resume_searches_again_a_front_that_lost_a_column(tmp_path):
+    """F18: a front whose key is right but whose columns are not is searched again."""
+    out = tmp_path / "f"
+    first = rs.fleet("midsize-sedan", evals=300, out=out)
+    front = out / "fronts" / "vehicle-000000.parquet"
+    meta = rs.io.read_metadata(front)
+    rs.io.write_parquet(front, pl.read_parquet(front).drop("rbla_mass_kg"), rs.io.file_metadata(meta))
+    again = rs.fleet("midsize-sedan", evals=300, out=out, resume=True)
+    assert again.table.drop("vehicle_index").equals(first.table.drop("vehicle_index"))

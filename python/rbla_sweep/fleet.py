@@ -131,9 +131,12 @@ def _named(i: int, name: str | Mapping[str, Any]) -> Member:
     return Member(i, v)
 
 
-def _key(settings: Mapping[str, Any], vehicle: Mapping[str, Any]) -> str:
-    """What a vehicle's front depends on: the run's settings and the vehicle itself."""
-    text = json.dumps({"settings": settings, "vehicle": vehicle}, sort_keys=True, default=str)
+def _key(settings: Mapping[str, Any], p: Problem) -> str:
+    """What a vehicle's front depends on: the run's settings, the traces its cycles hold
+    (their arrays, not the names or paths they were given by) and the vehicle as resolved."""
+    content = {"settings": {k: v for k, v in settings.items() if k != "cycle"},
+               "cycles": [c.fingerprint for c in p.cycles], "vehicle": p.vehicle}
+    text = json.dumps(content, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -277,8 +280,8 @@ def fleet(
             clear_parts(out, f"{FRONTS}/")
         pending = []
         for m, p in zip(ms, problems):
-            key = _key(settings, p.vehicle)
-            prior = _resumed(_front_path(out, m), key) if resume and out is not None else None
+            key = _key(settings, p)
+            prior = _resumed(_front_path(out, m), key, p) if resume and out is not None else None
             if prior is not None:
                 found[m.index] = prior
             else:
@@ -377,16 +380,21 @@ def _best_vehicles(table: pl.DataFrame) -> dict[str, Any]:
                      for r in top.iter_rows(named=True)]}
 
 
-def _resumed(path: Path, key: str) -> pl.DataFrame | None:
-    """A vehicle's front written for the same settings, else None (it is searched again)."""
+def _resumed(path: Path, key: str, p: Problem) -> pl.DataFrame | None:
+    """A vehicle's front written for the same settings and holding every column of problem
+    ``p``'s rows, else None (it is searched again)."""
     if not path.exists():
         return None
     try:
         if read_metadata(path).get("fleet_key") != key:
             return None
-        return pl.read_parquet(path)
+        front = pl.read_parquet(path)
     except (ArgumentError, OSError, pl.exceptions.PolarsError):
         return None
+    schema = {**empty(p.names, p.model).schema, "vehicle_index": pl.Int32, "vehicle": pl.String}
+    if any(c not in front.columns or front.schema[c] != kind for c, kind in schema.items()):
+        return None  # altered since it was written
+    return front
 
 
 def _write(path: Path, table: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any] | None = None) -> None:

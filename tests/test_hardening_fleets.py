@@ -6,6 +6,7 @@ test_hardening_runs.py, test_fuzz.py."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import polars as pl
 import pytest
@@ -84,6 +85,7 @@ def test_vehicles_named_in_a_fleet_say_who_they_are():
     ["--vehicle", "AX"],  # F07: the vehicle's own axle larger than the wheel allows
 ])
 @pytest.mark.parametrize("command", [["grid", "--n", "2000"], ["sample", "--n", "2000"], ["optimize", "--evals", "2000"]])
+@pytest.mark.slow
 def test_a_refused_run_leaves_a_finished_folder_as_it_was(tmp_path, command, args):
     """F12, F07: refused before the folder is taken, naming what the user gave."""
     axle = tmp_path / "ax.toml"
@@ -105,6 +107,7 @@ def test_a_refused_run_leaves_a_finished_folder_as_it_was(tmp_path, command, arg
       "--param", "ratio_la=2"], "every dimension is fixed"),
 ])
 @pytest.mark.parametrize("command", [["optimize", "--evals", "2000"], ["fleet", "--vehicles", "midsize-sedan", "--evals", "300"]])
+@pytest.mark.slow
 def test_a_refused_search_leaves_a_finished_folder_as_it_was(tmp_path, command, args, fragment):
     """F10: a search's arguments are checked before the folder is taken (a fleet's for
     every vehicle)."""
@@ -168,3 +171,102 @@ def test_a_fleet_resume_searches_again_a_front_that_lost_a_column(tmp_path):
     rs.io.write_parquet(front, pl.read_parquet(front).drop("rbla_mass_kg"), rs.io.file_metadata(meta))
     again = rs.fleet("midsize-sedan", evals=300, out=out, resume=True)
     assert again.table.drop("vehicle_index").equals(first.table.drop("vehicle_index"))
+
+
+# calibration: inputs held to physics
+
+CAMRY = "testcar:520"
+D3 = Path(rs.__file__).parent / "data" / "measured" / "61811012_hot_udds.csv"
+
+
+def _camry_csv(tmp_path, name, speed, fuel, extra=None):
+    """The Camry's shipped hot UDDS under other column names, its speed in m/s (and with
+    ``extra``, a second fuel column of a quarter the first's flow)."""
+    d = pl.read_csv(D3)
+    q = d["Eng_FuelFlow_Direct_DI[ccps]"]
+    out = pl.DataFrame({"t": d["Time[s]"], speed: d["Dyno_Spd[mph]"] * 0.44704, fuel: q,
+                        **({extra: 0.25 * q} if extra else {})})
+    out.write_csv(tmp_path / name)
+    return tmp_path / name
+
+
+@pytest.mark.parametrize("unit", ["speed_kmh", "speed_mph"])
+def test_a_trace_whose_speed_is_mapped_in_the_wrong_unit_is_refused(tmp_path, unit):
+    """F04: m/s read as km/h or mph: refused, naming the unit it fits in."""
+    path = _camry_csv(tmp_path, "ms.csv", "v", "f")
+    with pytest.raises(rs.ArgumentError, match="read as speed_mps.*--columns NAME=speed_mps") as e:
+        rs.calibrate(CAMRY, traces=[path], columns={"t": "time_s", "v": unit, "f": "fuel_ccps"})
+    assert str(path) in str(e.value)  # F28: the path as given
+    c = rs.calibrate(CAMRY, traces=[path], columns={"t": "time_s", "v": "speed_mps", "f": "fuel_ccps"}, left_out=False)
+    assert abs(c.measurements[0]["error_pct"]) < 5
+
+
+def test_columns_named_as_their_roles_are_taken_and_every_fuel_column_summed(tmp_path):
+    """F05: two fuel flows (a dual-injection engine's direct and port) are summed."""
+    one = rs.measurements.read_trace(_camry_csv(tmp_path, "one.csv", "speed_mps", "fuel_ccps"),
+                                     {"t": "time_s"})
+    two = rs.measurements.read_trace(_camry_csv(tmp_path, "two.csv", "speed_mps", "Eng_FuelFlow_Direct_DI[ccps]",
+                                                extra="Eng_FuelFlow_Port[ccps]"), {"t": "time_s"})
+    assert two.step_fuel_cm3.sum() == pytest.approx(1.25 * one.step_fuel_cm3.sum())
+
+
+def test_a_column_given_two_roles_is_refused():
+    """F25."""
+    with pytest.raises(rs.ArgumentError, match="'spd' is given two roles"):
+        rs.measurements.parse_columns("t=time_s,spd=speed_mps,spd=speed_kmh")
+
+
+def test_figures_in_other_units_or_implausible_are_refused(tmp_path):
+    """F03: a car's figures in L/100 km (or 1e-300) are refused, not fitted."""
+    from rbla_sweep.car_list import test_cars
+
+    cols = ["ftp_bag1_mpg", "ftp_bag2_mpg", "ftp_bag3_mpg", "hwfet_mpg", "us06_mpg"]
+    row = test_cars()[520]
+    row.with_columns((235.215 / pl.col(c)).alias(c) for c in cols).write_csv(tmp_path / "l.csv")
+    row.with_columns(pl.lit(1e-300).alias(c) for c in cols).write_csv(tmp_path / "t.csv")
+    with pytest.raises(rs.ArgumentError, match="read as L/100 km"):
+        rs.calibrate(f"testcar:{tmp_path / 'l.csv'}:0", figures=True)
+    with pytest.raises(rs.ArgumentError, match="check that it is the car's mpg"):
+        rs.calibrate(f"testcar:{tmp_path / 't.csv'}:0", figures=True)
+
+
+def test_a_trace_that_never_moves_and_a_huge_prior_are_refused(tmp_path):
+    """F16, F17."""
+    still = tmp_path / "still.csv"
+    still.write_text("time_s,speed_mps,fuel_gps\n0,0,0\n1,0,0.004\n2,0,0.004\n")
+    with pytest.raises(rs.ArgumentError, match="never moves"):
+        rs.calibrate(CAMRY, traces=[still])
+    with pytest.raises(rs.ArgumentError, match="prior: must be a number from 0 to 1000"):
+        rs.calibrate(CAMRY, figures=True, prior=1e200)
+
+
+def test_a_vehicle_name_cannot_add_keys_to_its_toml(tmp_path):
+    """F06: the name is a TOML string, whatever it holds; the file reads back whole."""
+    import dataclasses
+
+    c = rs.calibrate(CAMRY, figures=["bag2", "hwfet"], left_out=False)
+    evil = dataclasses.replace(c, vehicle={**c.vehicle, "name": 'x\nduty_cycles = ["manhattan"]\nmax_rbla_mass_kg = 0.001'})
+    p = evil.write(tmp_path / "evil.toml")
+    v = rs.problem(vehicle=str(p))
+    assert v.names == ["udds"] and v.vehicle["max_rbla_mass_kg"] is None and "\n" in v.vehicle["name"]
+
+
+@pytest.mark.parametrize("call, field", [
+    (lambda: rs.fleet(5, evals=300), "vehicles"),
+    (lambda: rs.calibrate(CAMRY, traces=[5]), "trace"),
+    (lambda: rs.calibrate(CAMRY, traces="/x/udds.csv"), "traces: a list"),
+    (lambda: rs.calibrate(CAMRY, figures="bag1"), "figures: a list"),
+    (lambda: rs.problem(safety_factor="2"), "safety_factor"),
+])
+def test_api_kinds_are_checked(call, field):
+    """F19, F29: a wrong kind is the package's error; a string is never a list."""
+    with pytest.raises(rs.ArgumentError, match=field):
+        call()
+
+
+def test_a_problems_vehicle_cannot_change_under_it():
+    """F09: the vehicle a problem's context and metadata are built from is read-only."""
+    p = rs.problem()
+    with pytest.raises(rs.ArgumentError, match="read-only"):
+        p.vehicle["mass_kg"] = 5000
+    assert rs.problem(vehicle={**p.vehicle, "mass_kg": 1700.0}).vehicle["mass_kg"] == 1700.0

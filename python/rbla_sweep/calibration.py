@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -52,7 +52,9 @@ import polars as pl
 from . import _core, defaults
 from ._core import ArgumentError
 from .car_list import resolve_test_car, test_car_row
-from .measurements import CURVE_WEIGHT, WINDOW_S, Measurement, figure_measurements, read_trace
+from .cycles import Cycle
+from .inputs import paths
+from .measurements import CURVE_WEIGHT, MPG_OF, SPEED_MPS, WINDOW_S, Measurement, figure_measurements, read_trace
 from .vehicles import grouped, resolve_vehicle
 
 __all__ = ["calibrate", "Calibration", "compare", "parameters", "RANGES", "PRIOR", "FREE", "COLD_MAX"]
@@ -77,11 +79,16 @@ RANGES: list[tuple[str, float, float]] = [
 COLD_MAX = 5.0  # a cold engine's friction at most six times the warm one's
 # the prior's weight by kind of measurement (module text)
 PRIOR = {"trace": 0.05, "figure": 2.0}
+# the heaviest prior a user may give: at 1000 the values barely move (a parameter one range
+# off weighs as a measurement 1000 times off in log), and heavier ones overflow the fit
+MAX_PRIOR = 1e3
 FREE: dict[str, float] = {"accessory_w": 0.05, "cold_friction_factor": 0.05}
 # the fit's evaluations at most, per parameter
 MAX_EVALUATIONS_PER_PARAMETER = 100
-# a measured total more than this factor from the model's start is taken for wrong units
+# a measured total more than this factor from the model's start is taken for wrong units;
+# one more than UNITS_OFF from it, when another unit fits far better (_check_units)
 UNITS_FACTOR = 2.0
+UNITS_OFF = 1.25
 # a trace that asks more than this share of the engine's rated power at the wheels (through
 # the driveline) cannot be driven by the vehicle
 POWER_MARGIN = 1.05
@@ -119,30 +126,37 @@ class Calibration:
     evaluations: int
     record: dict[str, Any] = field(default_factory=dict)
 
-    def toml(self) -> str:
-        """The fitted vehicle as a TOML file every command takes, its ``[calibration]``
-        table the record of the fit."""
-        import tomli_w
-
+    def document(self) -> dict[str, Any]:
+        """The fitted vehicle's TOML as a mapping: its fields in their components' tables,
+        and the ``[calibration]`` table, the record of the fit."""
         v = {k: x for k, x in self.vehicle.items() if x is not None and k not in ("calibration",)}
         if not v.get("duty_cycles"):
             v.pop("duty_cycles", None)
-        body = tomli_w.dumps({**grouped(v), "calibration": self.record})
-        return (f"# {self.vehicle['name']}: its fuel model fitted to its own measurements by rbla-sweep calibrate\n"
-                f"# (rbla_sweep.calibration); use it wherever a vehicle goes: --vehicle FILE.toml\n" + body)
+        return {**grouped(v), "calibration": self.record}
+
+    def toml(self) -> str:
+        """The fitted vehicle as a TOML file every command takes (written by a TOML writer:
+        whatever its name holds, it is a string of the file, not lines of it)."""
+        import tomli_w
+
+        return ("# a vehicle's fuel model fitted to its own measurements by rbla-sweep calibrate\n"
+                "# (rbla_sweep.calibration); use it wherever a vehicle goes: --vehicle FILE.toml\n"
+                + tomli_w.dumps(self.document()))
 
     def write(self, path: str | Path) -> Path:
-        """Writes :meth:`toml` to ``path`` (whole or not at all), checked to read back as the
-        same vehicle."""
+        """Writes :meth:`toml` to ``path`` (whole or not at all), checked to read back whole:
+        the same document, and the same vehicle."""
         from .io import atomic
+        from .spec import read_toml
         from .vehicles import load_vehicle
 
         out = Path(path)
         with atomic(out) as tmp:
             tmp.write_text(self.toml(), encoding="utf-8")
-            back = load_vehicle(tmp)
-            same = {k: back.get(k) for k in self.vehicle if k not in ("name", "calibration")}
-            if same != {k: x for k, x in self.vehicle.items() if k not in ("name", "calibration")}:
+            def fields(v: Mapping[str, Any]) -> dict[str, Any]:  # what a vehicle sets (no duty cycles: none)
+                return {k: x for k, x in v.items() if k not in ("name", "calibration") and x not in (None, [], ())}
+
+            if read_toml(tmp) != self.document() or fields(load_vehicle(tmp)) != fields(self.vehicle):
                 raise ArgumentError(f"calibrate: {out} would not read back as the fitted vehicle")  # pragma: no cover
         return out
 
@@ -157,27 +171,72 @@ def _check_measurements(vehicle: Mapping[str, Any], data: Sequence[Measurement])
     for m in data:
         key = m.source.get("sha256") or f"{m.source.get('test_car')}:{m.source.get('column')}"
         if key in seen:
-            raise ArgumentError(f"trace {m.source.get('file', m.name)!r}: given twice (the same data as {seen[key]!r})")
-        seen[key] = m.source.get("file", m.name)
-        if m.kind != "trace":
-            continue
-        b = _core.baseline(dict(vehicle), m.cycle.arrays(), None, True)
-        power = b["step_wheel_work_j"] / np.diff(m.cycle.time_s)
-        limit = POWER_MARGIN * vehicle["rated_power_w"] * vehicle["drivetrain_efficiency"]
-        if power.max() > limit:
-            i = int(np.argmax(power))
-            raise ArgumentError(
-                f"trace {m.source['file']!r}: {vehicle['name']} cannot drive it: at t = {m.cycle.time_s[i]:g} s it needs "
-                f"{power[i] / 1e3:.0f} kW at the wheels, its engine gives {limit / 1e3:.0f} (the speed's units, or "
-                f"another vehicle?)")
-        measured = float(m.step_fuel_j(vehicle).sum())
-        ratio = measured / b["fuel_j"]
-        if not 1 / UNITS_FACTOR <= ratio <= UNITS_FACTOR:
-            km = m.cycle.distance_m / 1e3
-            raise ArgumentError(
-                f"trace {m.source['file']!r}: its measured fuel ({measured / 1e6 / km:.3g} MJ/km) is "
-                f"{ratio:.3g} times what {vehicle['name']} burns on it in the model ({b['fuel_j'] / 1e6 / km:.3g} "
-                f"MJ/km): check the units of its fuel flow and speed (--columns)")
+            raise ArgumentError(f"trace {m.label!r}: given twice (the same data as {seen[key]!r})")
+        seen[key] = m.label
+        if m.kind == "trace":
+            b = _core.baseline(dict(vehicle), m.cycle.arrays(), None, True)
+            power = b["step_wheel_work_j"] / np.diff(m.cycle.time_s)
+            limit = POWER_MARGIN * vehicle["rated_power_w"] * vehicle["drivetrain_efficiency"]
+            if power.max() > limit:
+                i = int(np.argmax(power))
+                raise ArgumentError(
+                    f"trace {m.label!r}: {vehicle['name']} cannot drive it: at t = {m.cycle.time_s[i]:g} s it needs "
+                    f"{power[i] / 1e3:.0f} kW at the wheels, its engine gives {limit / 1e3:.0f} (the speed's units, or "
+                    f"another vehicle?)")
+            _check_units(vehicle, [m])
+    figures = [m for m in data if m.kind == "figure"]
+    if figures:
+        _check_units(vehicle, figures)
+
+
+def _off(vehicle: Mapping[str, Any], group: Sequence[Measurement]) -> float:
+    """The root mean square of log(predicted / measured) over ``group`` at the vehicle's start."""
+    logs = []
+    for m in group:
+        e = m.error_pct(vehicle)
+        logs.append(math.log1p(e / 100) if -100 < e < math.inf else math.inf)
+    return math.sqrt(sum(x * x for x in logs) / len(logs))
+
+
+def _factor(z: float) -> str:
+    """A log distance as the factor it is."""
+    return f"{math.exp(min(z, 700.0)):.3g}"
+
+
+def _check_units(vehicle: Mapping[str, Any], group: Sequence[Measurement]) -> None:
+    """Refuses measurements the model would take for wrong units: a trace, or a test car's
+    figures together (they are in one unit), more than :data:`UNITS_FACTOR` from the
+    model's start, or :data:`UNITS_OFF` off when another unit they could be in (a trace's
+    speed in km/h, mph or m/s; figures in L/100 km or km/L) brings them within half that
+    (in log), a trace's curve then following the model's more closely. Read in the wrong
+    units, the fit would move the engine to make up for them."""
+    first = group[0]
+    if first.kind == "trace":
+        given = next(r for r in first.source["columns"].values() if r in SPEED_MPS)
+        c = first.cycle
+        others = {r: [replace(first, cycle=Cycle(c.name, c.time_s, c.speed_mps * SPEED_MPS[r] / SPEED_MPS[given],
+                                                   c.grade_rad))] for r in SPEED_MPS if r != given}
+        who, what, hint = f"trace {first.label!r}", f"its speed read as {given}", "check the speed's units (--columns NAME={})"
+    else:
+        others = {u: [replace(m, mpg=f(m.mpg)) for m in group] for u, f in MPG_OF.items()}
+        who = f"test figures {', '.join(m.name for m in group)}"
+        what, hint = "read as mpg", "the test figures are unadjusted mpg (these read as {})"
+    worst = max(group, key=lambda m: _off(vehicle, [m]))
+    x, far = _off(vehicle, group), _off(vehicle, [worst])
+    if x <= math.log(UNITS_OFF) and far <= math.log(UNITS_FACTOR):
+        return
+    alt, y = min(((u, _off(vehicle, a)) for u, a in others.items()), key=lambda uy: uy[1])
+    # another unit fits when it brings the whole far closer and, for a trace, its curve's
+    # shape too (a car far from the model in the right units keeps its shape best in them)
+    fits = y < x / 2 and (first.kind != "trace" or others[alt][0].shape(vehicle) > first.shape(vehicle))
+    them = "them" if len(group) > 1 else "it"
+    if fits:
+        raise ArgumentError(f"{who}: the model of {vehicle['name']} differs from {them} by a factor {_factor(x)} ({what}); "
+                            f"read as {alt}, {_factor(y)}: {hint.format(alt)}")
+    if far > math.log(UNITS_FACTOR):
+        check = "the units of its fuel flow and speed (--columns)" if worst.kind == "trace" else "that it is the car's mpg"
+        raise ArgumentError(f"{worst.kind} {worst.label!r}: the model of {vehicle['name']} differs from it by a factor "
+                            f"{_factor(far)} ({what}): check {check}")
 
 
 def _fit(vehicle: Mapping[str, Any], data: Sequence[Measurement],
@@ -224,6 +283,9 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     [(-11.6, -3.6), (-10.8, -6.2)]
     """
     spec = defaults.VEHICLE if vehicle is None else vehicle
+    traces = paths("traces", traces)
+    if figures is not None and not isinstance(figures, bool):
+        figures = paths("figures", figures)
     if figures and traces:
         raise ArgumentError("calibrate: give traces or test figures, not both")
     if figures:
@@ -242,8 +304,8 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     kind = data[0].kind
     if prior is None:
         prior = PRIOR[kind]
-    if isinstance(prior, bool) or not isinstance(prior, (int, float)) or not (math.isfinite(prior) and prior >= 0):
-        raise ArgumentError(f"prior: must be a number >= 0 (got {prior!r:.40})")
+    if isinstance(prior, bool) or not isinstance(prior, (int, float)) or not (0 <= prior <= MAX_PRIOR):
+        raise ArgumentError(f"prior: must be a number from 0 to {MAX_PRIOR:g} (got {prior!r:.40})")
     start = {k: x for k, x in start.items() if k != "calibration"}
     _check_measurements(start, data)
     fitted, evaluations, found = _fit(start, data, float(prior))

@@ -6,6 +6,7 @@ import argparse
 import sys
 from . import __version__, _core, defaults
 from ._core import ArgumentError, RblaError
+from .calibration import MAX_PRIOR, PRIOR
 from .commands import cmd_calibrate, cmd_fleet, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
 from .console import printable
 from .design import THESIS_DESIGN, evaluate_design
@@ -253,7 +254,8 @@ def build_parser() -> argparse.ArgumentParser:
     ca.add_argument("--figures", default=None, metavar="LIST",
                     help="with --from-test-car: some of bag1,bag2,bag3,hwfet,us06 (default every one its row has)")
     ca.add_argument("--prior", default=None,
-                    help="weight of the pull towards the starting values (default 0.05 for traces, 1.5 for figures)")
+                    help=f"weight of the pull towards the starting values, 0 to {MAX_PRIOR:g} (default {PRIOR['trace']:g} for traces, "
+                         f"{PRIOR['figure']:g} for figures)")
     ca.add_argument("--out", default="calibrated.toml", help="the vehicle TOML to write (default ./calibrated.toml)")
     ca.add_argument("--compare", action="store_true",
                     help="also the default grid's best design under the fleet's calibration and under its own")

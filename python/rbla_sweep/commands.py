@@ -14,6 +14,7 @@ from typing import Any
 from . import _core, defaults
 from ._core import ArgumentError
 from .console import print_optimize_summary, print_summary, progress
+from .inputs import out_file
 
 __all__ = ["cmd_sweep", "cmd_optimize", "cmd_fleet", "cmd_inspect", "cmd_plot", "cmd_report", "cmd_calibrate"]
 
@@ -266,12 +267,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def _png(path: str) -> Path:
-    p = Path(path)
-    if p.suffix.lower() not in (".png", ".svg", ".pdf"):
-        raise ArgumentError(f"-o: {path!r} must end in .png, .svg or .pdf")
-    if not p.parent.is_dir():
-        raise ArgumentError(f"-o: folder {str(p.parent)!r} does not exist")
-    return p
+    return out_file(path, "-o", (".png", ".svg", ".pdf"))
 
 
 def _save(fig: Any, out: Path) -> None:
@@ -304,9 +300,7 @@ def cmd_calibrate(args: argparse.Namespace) -> int:
             raise ArgumentError(f"--figures: empty; give some of {', '.join(FIGURES)}")
     prior = None if args.prior is None else _number("prior", args.prior)
     n = _count_arg("n", args.n)
-    out = Path(args.out)
-    if out.suffix != ".toml":
-        raise ArgumentError(f"--out: a vehicle file ends in .toml (got {str(out)!r:.80})")
+    out = out_file(args.out, "--out", (".toml",))
     cal = calibrate(args.vehicle, traces=args.trace, columns=args.columns, figures=figures, prior=prior)
     compared = compare(cal, n) if args.compare else None
     cal.write(out)

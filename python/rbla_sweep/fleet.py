@@ -112,8 +112,11 @@ def members(vehicles_: str | Sequence[str | Mapping[str, Any]]) -> tuple[list[Me
         if missing:
             raise ArgumentError(f"vehicles: {vehicles_!r} has no column {missing[0]!r} (not a Test Car List)")
         return _from_list(cars, repr(vehicles_))
+    if not isinstance(vehicles_, (str, Sequence)):
+        raise ArgumentError(f"vehicles: {', '.join(FLEETS)}, a FILE.csv or vehicle names (got {vehicles_!r:.60})")
     names = [n.strip() for n in vehicles_.split(",")] if isinstance(vehicles_, str) else list(vehicles_)
-    if not names or any(isinstance(n, str) and not n for n in names):
+    if not names or any(isinstance(n, str) and not n for n in names) or \
+            not all(isinstance(n, (str, Mapping)) for n in names):
         raise ArgumentError(f"vehicles: {', '.join(FLEETS)}, a FILE.csv or vehicle names (got {vehicles_!r:.60})")
     return [_named(i, n) for i, n in enumerate(names)], []
 

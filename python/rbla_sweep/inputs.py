@@ -11,8 +11,8 @@ from typing import Any
 
 from ._core import ArgumentError, RblaError
 
-__all__ = ["real", "whole", "safety_factor", "out_folder", "progress_callback", "user_file", "read_user_text",
-           "count_text", "MAX_FILE_BYTES"]
+__all__ = ["real", "whole", "paths", "safety_factor", "out_folder", "progress_callback", "user_file", "read_user_text",
+           "count_text", "out_file", "MAX_FILE_BYTES"]
 
 # the largest file a user gives (a cycle, a vehicle or spec TOML, a test-car list): far
 # beyond any real one, so a wrong path (/dev/zero, a disk image) is refused, not read
@@ -32,6 +32,17 @@ def out_folder(out: Any) -> Path | None:
     return None if out is None else Path(out)
 
 
+def out_file(path: str | Path, flag: str, suffixes: tuple[str, ...]) -> Path:
+    """A file a command writes: ending in one of ``suffixes``, in a folder that exists
+    (checked before the work, not after it)."""
+    p = Path(path)
+    if p.suffix.lower() not in suffixes:
+        raise ArgumentError(f"{flag}: {str(p)!r:.80} must end in {' or '.join(suffixes)}")
+    if not p.parent.is_dir():
+        raise ArgumentError(f"{flag}: folder {str(p.parent)!r} does not exist")
+    return p
+
+
 def seed(x: Any) -> int:
     """A run's seed: a whole number in 0..2^32 (True, a bool, is refused)."""
     if isinstance(x, bool) or not (isinstance(x, int) and 0 <= x < 2**32):
@@ -49,6 +60,8 @@ def progress_callback(progress: Any) -> Any:
 def user_file(path: str | Path, what: str, error: type[RblaError] = ArgumentError) -> Path:
     """``path`` when it is a regular file of at most :data:`MAX_FILE_BYTES`, else an
     ``error`` naming it (issue 31, case 19)."""
+    if not isinstance(path, (str, Path)):
+        raise error(f"{what}: a file's path (got {path!r:.60})")
     p = Path(path)
     try:
         st = p.stat()
@@ -71,13 +84,23 @@ def read_user_text(path: str | Path, what: str, error: type[RblaError] = Argumen
 
 
 def real(name: str, x: Any) -> float:
-    """``x`` as a float; NaN and infinities pass (the core says which it refuses)."""
-    if isinstance(x, bool):
-        raise ArgumentError(f"{name}: must be a number, not {x!r}")
+    """``x`` as a float; NaN and infinities pass (the core says which it refuses). A string
+    is refused: the command line turns its text to numbers, and in the API "2" is a
+    mistake, not 2."""
+    if isinstance(x, (bool, str, bytes)):
+        raise ArgumentError(f"{name}: must be a number, not {x!r:.40}")
     try:
         return float(x)
     except (TypeError, ValueError, OverflowError):
         raise ArgumentError(f"{name}: must be a number (got {str(x)[:40]!r})") from None
+
+
+def paths(name: str, x: Any) -> list[Any]:
+    """A list a user gives (traces, figures): a list or tuple, never a string or a path,
+    which would be taken a character at a time."""
+    if isinstance(x, (str, bytes, Path)) or not isinstance(x, (list, tuple)):
+        raise ArgumentError(f"{name}: a list (got {x!r:.60}; one item is [{x!r:.40}])")
+    return list(x)
 
 
 def whole(name: str, x: Any, lo: int, hi: int) -> int:

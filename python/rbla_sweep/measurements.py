@@ -43,6 +43,12 @@ TRACES = {"hot_udds": "61811012_hot_udds.csv", "hwfet_x2": "61811013_hwfet_x2.cs
 TRACE_CAR = "testcar:520"
 # the roles of a trace's columns, and ANL D3's own names for them
 ROLES = ("time_s", "speed_mps", "speed_kmh", "speed_mph", "fuel_ccps", "fuel_gps")
+# each speed role's unit in m/s (units.rs)
+SPEED_MPS = {"speed_mps": 1.0, "speed_kmh": 1 / 3.6, "speed_mph": _core.UNITS["MPS_PER_MPH"]}
+# the other units a fuel economy figure is given in, as mpg of a figure x in them: L/100 km
+# (100 km over the gallon's litres per mile), km/L
+MPG_OF = {"L/100 km": lambda x: 100 * _core.UNITS["L_PER_GAL"] / (x * _core.UNITS["MPS_PER_MPH"] * 3.6),
+          "km/L": lambda x: x * _core.UNITS["L_PER_GAL"] / (_core.UNITS["MPS_PER_MPH"] * 3.6)}
 _D3 = [(re.compile(r"^Time\[s\]$"), "time_s"), (re.compile(r"^Dyno_Spd\[mph\]$"), "speed_mph"),
        (re.compile(r"^Eng_FuelFlow\w*\[ccps\]$"), "fuel_ccps"), (re.compile(r"^Eng_FuelFlow\w*\[gps\]$"), "fuel_gps")]
 
@@ -63,6 +69,12 @@ class Measurement:
     source: dict[str, Any]
     step_fuel_cm3: np.ndarray | None = None
     mpg: float | None = None
+    where: str | None = None  # a trace's path as the user gave it, for what refuses it
+
+    @property
+    def label(self) -> str:
+        """How a refusal names the measurement: a trace by its path, a figure by its name."""
+        return self.where or self.source.get("file") or self.name
 
     def step_fuel_j(self, vehicle: Mapping[str, Any]) -> np.ndarray:
         """A trace's fuel per step in J of the vehicle's fuel (its ``fuel_kwh_per_gal``)."""
@@ -86,6 +98,15 @@ class Measurement:
         """A trace's curve error: the root mean square of each window's (predicted −
         measured) fuel over the mean window's, %."""
         return 100 * float(np.sqrt(np.mean(self._trace_residuals(vehicle)[1] ** 2)))
+
+    def shape(self, vehicle: Mapping[str, Any]) -> float:
+        """How well a trace's curve follows the model's, whatever their totals: the
+        correlation of predicted and measured fuel over the windows (a speed read in the
+        wrong unit bends the curve, as drag and inertia go with speed unlike rolling)."""
+        predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, True)["step_fuel_j"]
+        windows = _windows(self.cycle.time_s)
+        p, m = np.add.reduceat(predicted, windows), np.add.reduceat(self.step_fuel_j(vehicle), windows)
+        return float(np.corrcoef(p, m)[0, 1]) if p.size > 1 and p.std() > 0 and m.std() > 0 else 0.0
 
     def _trace_residuals(self, vehicle: Mapping[str, Any]) -> tuple[float, np.ndarray]:
         """log(predicted / measured total), and each window's error over the mean window."""
@@ -123,6 +144,8 @@ def parse_columns(text: str | Mapping[str, str] | None) -> dict[str, str] | None
             raise ArgumentError(f"columns: each item is FILE_COLUMN=ROLE (got {name!r:.40}={role!r:.40})")
         if role.strip() not in ROLES:
             raise ArgumentError(f"columns: role {role.strip()!r:.40} of {name.strip()!r:.40} is not one of {', '.join(ROLES)}")
+        if name.strip() in out and out[name.strip()] != role.strip():
+            raise ArgumentError(f"columns: {name.strip()!r:.40} is given two roles ({out[name.strip()]} and {role.strip()})")
         out[name.strip()] = role.strip()
     return out
 
@@ -131,18 +154,21 @@ def read_trace(path: str | Path, columns: str | Mapping[str, str] | None = None)
     """A measured trace from a CSV: time, speed and fuel flow per sample. ``columns`` maps
     the file's column names to :data:`ROLES` (``time_s``, one of ``speed_mps|speed_kmh|
     speed_mph``, one of ``fuel_ccps`` (cm³/s) or ``fuel_gps`` (g/s)); ANL D3's names are
-    recognised without it. The fuel per step is the flow's trapezoid."""
+    recognised without it, and so is a column named as its role. Several fuel columns (a
+    dual-injection engine's direct and port flows) are summed. The fuel per step is the
+    flow's trapezoid."""
+    text = read_user_text(path, "trace", ArgumentError)
     p = Path(path)
-    text = read_user_text(p, "trace", ArgumentError)
     try:
         names = pl.read_csv(io.StringIO(text), n_rows=0, infer_schema_length=0).columns
     except pl.exceptions.PolarsError as e:
         raise ArgumentError(f"trace {str(p)!r}: not a CSV with a header ({str(e)[:120]})") from None
     given = parse_columns(columns) or {}
     roles = dict(given)
-    for name in names:  # D3's names where the user gave none for that role
-        for pattern, role in _D3:
-            if pattern.match(name) and role not in roles.values() and name not in roles:
+    for name in names:  # D3's names, or a role's own, where the user gave none for that role
+        for pattern, role in [*_D3, *((re.compile(f"^{r}$"), r) for r in ROLES)]:
+            fuel = role.startswith("fuel_")  # every fuel flow counts
+            if pattern.match(name) and name not in roles and (fuel or role not in roles.values()):
                 roles[name] = role
     for name in roles:
         if name not in names:
@@ -150,28 +176,36 @@ def read_trace(path: str | Path, columns: str | Mapping[str, str] | None = None)
     for need, options in (("time", ("time_s",)), ("speed", ("speed_mps", "speed_kmh", "speed_mph")),
                           ("fuel flow", ("fuel_ccps", "fuel_gps"))):
         found = [n for n, r in roles.items() if r in options]
-        if len(found) != 1:
+        if len(found) != 1 and not (need == "fuel flow" and found):
             what = "no" if not found else "more than one"
             raise ArgumentError(f"trace {str(p)!r}: {what} {need} column ({' or '.join(options)}); map the file's "
                                 f"with --columns NAME={options[0]},... (its columns: {', '.join(names)[:200]})")
-    fuel_col, fuel_role = next((n, r) for n, r in roles.items() if r.startswith("fuel_"))
     cycle = Cycle.from_csv(p, columns={n: r for n, r in roles.items() if not r.startswith("fuel_")})
+    if not cycle.distance_m > 0:
+        raise ArgumentError(f"trace {str(p)!r}: the vehicle never moves (its speed is 0 on every row): nothing to fit")
+    fuel = {n: r for n, r in roles.items() if r.startswith("fuel_")}
+    cm3 = sum(_flow_cm3(p, text, n, r, cycle.time_s.size) for n, r in fuel.items())
+    step = 0.5 * (cm3[1:] + cm3[:-1]) * np.diff(cycle.time_s)
+    if step.sum() <= 0:
+        raise ArgumentError(f"trace {str(p)!r}: fuel column{'s' if len(fuel) > 1 else ''} {', '.join(map(repr, fuel))} "
+                            f"{'sum' if len(fuel) > 1 else 'sums'} to no fuel")
+    source = {"file": p.name, "sha256": hashlib.sha256(text.encode()).hexdigest(), "columns": dict(sorted(roles.items()))}
+    return Measurement(cycle.name, "trace", cycle, source, step_fuel_cm3=step, where=str(p))
+
+
+def _flow_cm3(p: Path, text: str, col: str, role: str, rows: int) -> np.ndarray:
+    """Fuel column ``col`` of trace ``p`` (read from its ``text``) in cm³/s."""
     try:
-        flow = pl.read_csv(io.StringIO(text), columns=[fuel_col], schema_overrides={fuel_col: pl.Float64})[fuel_col]
+        flow = pl.read_csv(io.StringIO(text), columns=[col], schema_overrides={col: pl.Float64})[col]
     except pl.exceptions.PolarsError as e:
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} is not numbers ({str(e)[:120]})") from None
-    if flow.len() != cycle.time_s.size or flow.null_count() or not np.all(np.isfinite(flow.to_numpy())):
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} must hold a finite number on every row")
+        raise ArgumentError(f"trace {str(p)!r}: fuel column {col!r} is not numbers ({str(e)[:120]})") from None
+    if flow.len() != rows or flow.null_count() or not np.all(np.isfinite(flow.to_numpy())):
+        raise ArgumentError(f"trace {str(p)!r}: fuel column {col!r} must hold a finite number on every row")
     q = flow.to_numpy()
     if np.any(q < 0):
         i = int(np.argmax(q < 0))
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} is negative ({q[i]:g}) at row {i + 2}")
-    cm3 = q if fuel_role == "fuel_ccps" else q / GASOLINE_G_PER_CM3
-    step = 0.5 * (cm3[1:] + cm3[:-1]) * np.diff(cycle.time_s)
-    if step.sum() <= 0:
-        raise ArgumentError(f"trace {str(p)!r}: fuel column {fuel_col!r} sums to no fuel")
-    source = {"file": p.name, "sha256": hashlib.sha256(text.encode()).hexdigest(), "columns": dict(sorted(roles.items()))}
-    return Measurement(cycle.name, "trace", cycle, source, step_fuel_cm3=step)
+        raise ArgumentError(f"trace {str(p)!r}: fuel column {col!r} is negative ({q[i]:g}) at row {i + 2}")
+    return q if role == "fuel_ccps" else q / GASOLINE_G_PER_CM3
 
 
 def shipped_trace(name: str) -> Measurement:
@@ -180,7 +214,8 @@ def shipped_trace(name: str) -> Measurement:
         raise ArgumentError(f"trace {name!r}: unknown; known: {', '.join(TRACES)}")
     with resources.as_file(resources.files("rbla_sweep").joinpath(f"data/measured/{TRACES[name]}")) as path:
         trace = read_trace(path)
-    return replace(trace, name=name, cycle=Cycle(name, trace.cycle.time_s, trace.cycle.speed_mps, trace.cycle.grade_rad))
+    return replace(trace, name=name, cycle=Cycle(name, trace.cycle.time_s, trace.cycle.speed_mps, trace.cycle.grade_rad),
+                   where=None)
 
 
 def figure_cycle(name: str) -> Cycle:

@@ -32,6 +32,44 @@ STRESS_MODELS = ("material", "static", "thesis")
 PROBLEM_KEYS = ("vehicle", "cycle", "model", "policy", "stress_model", "safety_factor", "space")
 
 
+class ReadOnly(dict):  # type: ignore[type-arg]
+    """A problem's vehicle: a dict that refuses to change (a run's context and metadata are
+    built from it once; a changed copy is another problem). Copied or pickled, a plain
+    dict."""
+
+    def _refuse(self, *_: Any, **__: Any) -> None:
+        raise ArgumentError("problem.vehicle: read-only (build another problem: "
+                            "rs.problem(vehicle={**p.vehicle, 'mass_kg': ...}))")
+
+    __setitem__ = __delitem__ = __ior__ = update = pop = popitem = clear = setdefault = _refuse  # type: ignore[assignment]
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return dict, (_thawed(self),)
+
+    def __copy__(self) -> dict[str, Any]:
+        return dict(self)
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> dict[str, Any]:
+        return _thawed(self)
+
+
+def _frozen(x: Any) -> Any:
+    """``x`` with every dict in it read-only and every list a tuple."""
+    if isinstance(x, Mapping):
+        return ReadOnly({k: _frozen(v) for k, v in x.items()})
+    if isinstance(x, (list, tuple)):
+        return tuple(_frozen(v) for v in x)
+    return x
+
+
+def _thawed(x: Any) -> Any:
+    if isinstance(x, Mapping):
+        return {k: _thawed(v) for k, v in x.items()}
+    if isinstance(x, tuple):
+        return [_thawed(v) for v in x]
+    return x
+
+
 @dataclass(frozen=True, eq=False)
 class Problem:
     """What a run asks: the resolved vehicle, its cycles (and where they came from: "given",
@@ -121,7 +159,7 @@ def problem(
     >>> p.names, p.cycles_from, p.model
     (['manhattan', 'orange_county_bus'], "the vehicle's duty cycles", 'physical')
     """
-    veh = resolve_vehicle(vehicle)
+    veh = _frozen(resolve_vehicle(vehicle))  # a run's problem cannot change under it
     given, cycles_from = run_cycles(veh, cycle)
     cycles = tuple(resolve_cycles(given))
     check_cycle_names([c.name for c in cycles])

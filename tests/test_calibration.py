@@ -143,7 +143,7 @@ def test_a_bad_trace_is_refused_by_name(tmp_path, text, columns, match):
 def test_data_that_does_not_fit_the_vehicle_is_refused(tmp_path):
     car = resolve_vehicle(TRACE_CAR)
     fast = _synthetic(tmp_path, car, "fast.csv", speed_scale=3.0)  # km/h read as mph, and worse
-    with pytest.raises(rs.ArgumentError, match="cannot drive it"):
+    with pytest.raises(rs.ArgumentError, match="cannot follow it for .* of its time"):
         rs.calibrate(TRACE_CAR, traces=[fast])
     litres = _synthetic(tmp_path, car, "units.csv", scale=1000.0)  # a flow in mm³/s given as cm³/s
     with pytest.raises(rs.ArgumentError, match="check the units"):

@@ -270,3 +270,34 @@ def test_a_problems_vehicle_cannot_change_under_it():
     with pytest.raises(rs.ArgumentError, match="read-only"):
         p.vehicle["mass_kg"] = 5000
     assert rs.problem(vehicle={**p.vehicle, "mass_kg": 1700.0}).vehicle["mass_kg"] == 1700.0
+
+
+# one physics of what a vehicle can do
+
+def test_a_cycle_the_vehicle_cannot_follow_is_reported_the_same_by_every_command(tmp_path):
+    """F08: the refuse truck on orange_county_refuse asks more than its engine gives for a
+    share of the time: grid, optimize and fleet say so alike; calibrate fits the model's
+    own trace of it (a brief excess), and refuses a trace beyond it much of the time."""
+    p = rs.problem(vehicle="refuse-truck", cycle="orange_county_refuse")
+    short = p.cannot_follow["orange_county_refuse"]
+    assert 0 < short["share"] < 0.05 and short["asked_w"] > short["gives_w"]
+    g = rs.grid(3000, problem=p, fatigue=False)
+    o = rs.optimize(1000, problem=p, fatigue=False)
+    assert g.summary["cannot_follow"] == o.summary["cannot_follow"] == p.cannot_follow
+    f = rs.fleet(["refuse-truck"], evals=300, cycle="orange_county_refuse")
+    assert f.table["cannot_follow_share"][0] == pytest.approx(short["share"])
+    r = cli("grid", "--n", "3000", "--vehicle", "refuse-truck", "--cycle", "orange_county_refuse", "--out", str(tmp_path / "g"))
+    assert r.returncode == 0 and "cannot follow orange_county_refuse" in " ".join((r.stdout + r.stderr).split())
+    assert not rs.problem(vehicle="midsize-sedan").cannot_follow
+
+
+def test_fleet_refuses_vehicle_singular_and_no_option_is_a_prefix():
+    """F27: --vehicle is refused by fleet, not taken for --vehicles; --veh is not --vehicle."""
+    refused(cli("fleet", "--vehicles", "presets", "--vehicle", "city-bus", "--evals", "300"), "--vehicles")
+    refused(cli("grid", "--n", "2000", "--veh", "city-bus"), "unrecognized arguments: --veh")
+
+
+def test_report_on_a_stopped_run_says_it_did_not_finish(tmp_path):
+    """F31."""
+    (tmp_path / "f" / "fronts").mkdir(parents=True)
+    refused(cli("report", str(tmp_path / "f"), "-o", str(tmp_path / "r.html")), "not a finished run")

@@ -55,7 +55,7 @@ from .car_list import resolve_test_car, test_car_row
 from .cycles import Cycle
 from .inputs import paths
 from .measurements import CURVE_WEIGHT, MPG_OF, SPEED_MPS, WINDOW_S, Measurement, figure_measurements, read_trace
-from .vehicles import grouped, resolve_vehicle
+from .vehicles import grouped, resolve_vehicle, shortfall, shortfall_text
 
 __all__ = ["calibrate", "Calibration", "compare", "parameters", "RANGES", "PRIOR", "FREE", "COLD_MAX"]
 
@@ -89,9 +89,10 @@ MAX_EVALUATIONS_PER_PARAMETER = 100
 # one more than UNITS_OFF from it, when another unit fits far better (_check_units)
 UNITS_FACTOR = 2.0
 UNITS_OFF = 1.25
-# a trace that asks more than this share of the engine's rated power at the wheels (through
-# the driveline) cannot be driven by the vehicle
-POWER_MARGIN = 1.05
+# a measured trace the vehicle cannot follow (vehicles.shortfall) for more than this share
+# of its time is not the vehicle's, or not in the units given; a brief excess (a logger's
+# noise, a hard launch) is fitted, as every command runs it
+FOLLOW_SHARE = 0.05
 
 
 def parameters(vehicle: Mapping[str, Any], cold: bool) -> list[tuple[str, float, float]]:
@@ -174,15 +175,10 @@ def _check_measurements(vehicle: Mapping[str, Any], data: Sequence[Measurement])
             raise ArgumentError(f"trace {m.label!r}: given twice (the same data as {seen[key]!r})")
         seen[key] = m.label
         if m.kind == "trace":
-            b = _core.baseline(dict(vehicle), m.cycle.arrays(), None, True)
-            power = b["step_wheel_work_j"] / np.diff(m.cycle.time_s)
-            limit = POWER_MARGIN * vehicle["rated_power_w"] * vehicle["drivetrain_efficiency"]
-            if power.max() > limit:
-                i = int(np.argmax(power))
-                raise ArgumentError(
-                    f"trace {m.label!r}: {vehicle['name']} cannot drive it: at t = {m.cycle.time_s[i]:g} s it needs "
-                    f"{power[i] / 1e3:.0f} kW at the wheels, its engine gives {limit / 1e3:.0f} (the speed's units, or "
-                    f"another vehicle?)")
+            short = shortfall(vehicle, m.cycle)
+            if short is not None and short["share"] > FOLLOW_SHARE:
+                raise ArgumentError(f"trace {m.label!r}: {shortfall_text(vehicle['name'], 'it', short)}: more than "
+                                    f"{100 * FOLLOW_SHARE:g} % of it (the speed's units, or another vehicle?)")
             _check_units(vehicle, [m])
     figures = [m for m in data if m.kind == "figure"]
     if figures:

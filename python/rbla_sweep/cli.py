@@ -15,6 +15,11 @@ from .space import SPRING_TYPES
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        # no prefixes of options: "--vehicle" must not be taken for fleet's "--vehicles"
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(2, f"rbla-sweep: error: {message}\n")
 
@@ -211,6 +216,7 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--workers", default=None, help="run on a local Dask cluster of N worker processes, a vehicle a task")
     f.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="run on an existing Dask cluster (--out must be storage the driver can write)")
+    f.add_argument("--vehicle", dest="one_vehicle", default=None, help=argparse.SUPPRESS)  # refused: cmd_fleet
     _run_options(f, vehicle=False, out="rbla-fleet")
     f.set_defaults(func=cmd_fleet, n=None, method=None, keep=None, spec=None, vehicle=None)
     i = sub.add_parser("inspect", help="one design of a sweep in detail, with its fatigue life")

@@ -85,6 +85,8 @@ def cmd_fleet(args: argparse.Namespace) -> int:
     from .console import print_fleet_summary
     from .fleet import fleet
 
+    if args.one_vehicle is not None:
+        raise ArgumentError(f"--vehicle: a fleet's vehicles are --vehicles (got --vehicle {args.one_vehicle!r:.60})")
     _, settings, params = _settings(args)
     problem = {k: v for k, v in _problem(settings, params).items() if k != "vehicle"}
     console = Console(stderr=True)

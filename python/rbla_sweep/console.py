@@ -78,13 +78,23 @@ def json_line(obj: Any) -> str:
     return json.dumps(clean(obj), default=str, allow_nan=False)
 
 
-def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
-    from rich.table import Table
+def _print_problem(console: Console, s: dict[str, Any]) -> None:
+    """What a run's summary says of its problem: the cycles it ran, the space, and each
+    cycle the vehicle cannot follow throughout."""
+    from .vehicles import shortfall_text
 
     if s.get("cycles_from") == "the vehicle's duty cycles":
         console.print(f"cycles: {', '.join(s['cycles'])} (the vehicle's duty cycles)")
     if s.get("space") == "sized":
         console.print("space: sized to the vehicle (its package and mass limits, the gears' and rope's strength)")
+    for cycle, short in s.get("cannot_follow", {}).items():
+        console.print(f"[yellow]warning:[/] {printable(shortfall_text(s.get('vehicle', 'the vehicle'), cycle, short))}")
+
+
+def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
+    from rich.table import Table
+
+    _print_problem(console, s)
     console.print(
         f"[bold]{s['designs']:,}[/] designs, [bold]{s['feasible']:,}[/] feasible, "
         f"front [bold]{s['front']:,}[/]; {s['wall_s']:.2f} s, {s['designs_per_s']:,.0f} designs/s"
@@ -119,10 +129,7 @@ def print_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
 
 
 def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None) -> None:
-    if s.get("cycles_from") == "the vehicle's duty cycles":
-        console.print(f"cycles: {', '.join(s['cycles'])} (the vehicle's duty cycles)")
-    if s.get("space") == "sized":
-        console.print("space: sized to the vehicle (its package and mass limits, the gears' and rope's strength)")
+    _print_problem(console, s)
     console.print(f"[bold]{s['evaluations']:,}[/] evaluations in {s['wall_s']:.1f} s "
                   f"({s['evaluations_per_s']:,.0f}/s), {s['generations']} generations of {s['population']:,}")
     ph = s["phases_s"]

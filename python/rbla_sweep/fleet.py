@@ -195,6 +195,8 @@ def _row(m: Member, p: Problem, front: pl.DataFrame, objectives: list[tuple[str,
         "measured_udds_mpg": m.measured_udds_mpg, "cycles": ",".join(p.names), "space": p.space,
         "baseline_mpg": mpg, "baseline_fuel_j_per_km": fuel_j / metres * 1e3,
         "braking_j_per_km": per_kg * float(p.vehicle["mass_kg"]),
+        # the most of any of its cycles' time it cannot follow (vehicles.shortfall)
+        "cannot_follow_share": max((x["share"] for x in p.cannot_follow.values()), default=0.0),
         "front": front.height, "objective": first, "sense": sense, "saving": saving,
         **dict.fromkeys(["spring_type", "material", *cols]),
     }

@@ -273,7 +273,7 @@ def front_file(folder: str | Path) -> Path:
     run's optimized.parquet; an ArgumentError names the folder when it has neither or its
     run did not finish."""
     folder = Path(folder)
-    if (folder / "pareto.parquet").exists() or (folder / "optimized.parquet").exists():
+    if any((folder / name.rstrip("/")).exists() for name in (*RESULT_FILES, LOCK)):  # a run's folder, finished or not
         check_complete(folder)
     for name in ("pareto.parquet", "optimized.parquet"):
         if (folder / name).exists():

@@ -22,7 +22,7 @@ from .simulate import POLICIES
 from .sizing import check_space, space_limits, type_spaces
 from .space import Dimension
 from .inputs import safety_factor as check_safety
-from .vehicles import baseline, resolve_vehicle, run_cycles
+from .vehicles import baseline, resolve_vehicle, run_cycles, shortfall
 
 __all__ = ["Problem", "problem", "problem_of", "MODELS", "STRESS_MODELS", "PROBLEM_KEYS"]
 
@@ -123,6 +123,16 @@ class Problem:
                       "safety_factor": self.safety_factor},
             "space": self.space,
         }
+
+    @functools.cached_property
+    def cannot_follow(self) -> dict[str, dict[str, float]]:
+        """Each cycle the vehicle cannot follow throughout, with where
+        (:func:`rbla_sweep.vehicles.shortfall`); none under the thesis model, which has no
+        engine."""
+        if self.model != "physical":
+            return {}
+        found = {c.name: shortfall(self.vehicle, c) for c in self.cycles}
+        return {n: s for n, s in found.items() if s is not None}
 
     def run_metadata(self, **run: Any) -> dict[str, Any]:
         """The metadata every run writes, built here once: the tool and its version, the

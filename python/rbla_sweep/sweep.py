@@ -278,6 +278,8 @@ def _sweep(
             "cycles": names,
             "cycles_from": p.cycles_from,
             "space": p.space,
+            "cannot_follow": p.cannot_follow,
+            "vehicle": p.vehicle["name"],
             "designs": total,
             "requested": spec.get("requested", total),
             "feasible": tally.feasible,

@@ -7,6 +7,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from . import _core, defaults
 from ._core import ArgumentError
 from .cycles import Cycle, resolve
@@ -77,6 +79,37 @@ def baseline(vehicle: str | dict[str, Any] = defaults.VEHICLE, cycle: Cycle | st
     veh = resolve_vehicle(vehicle)
     cyc = resolve(cycle)
     return {**_core.baseline(veh, cyc.arrays(), mass_kg, per_step), "vehicle": veh["name"], "cycle": cyc.name}
+
+
+# a trace that asks more than this share of the engine's rated power at the wheels (through
+# the driveline) asks what the vehicle cannot give there
+POWER_MARGIN = 1.05
+
+
+def shortfall(vehicle: Mapping[str, Any], cycle: Cycle) -> dict[str, float] | None:
+    """Where ``vehicle`` cannot follow ``cycle`` (None where it can): the share of the
+    cycle's time whose wheel power is beyond :data:`POWER_MARGIN` times what its engine
+    gives through the driveline, and the worst step (its time, the power asked and the
+    power the engine gives). The model burns there what its Willans line gives beyond rated
+    power, for the base vehicle and every design alike; every command reports it the same."""
+    b = _core.baseline(dict(vehicle), cycle.arrays(), None, True)
+    dt = np.diff(cycle.time_s)
+    power = b["step_wheel_work_j"] / dt
+    limit = POWER_MARGIN * float(vehicle["rated_power_w"]) * float(vehicle["drivetrain_efficiency"])
+    over = power > limit
+    if not over.any():
+        return None
+    i = int(np.argmax(power))
+    return {"share": float(dt[over].sum() / dt.sum()), "t_s": float(cycle.time_s[i]), "asked_w": float(power[i]),
+            "gives_w": limit}
+
+
+def shortfall_text(vehicle_name: str, cycle_name: str, s: Mapping[str, float]) -> str:
+    """What :func:`shortfall` found, in one line."""
+    share = 100 * s["share"]
+    return (f"{vehicle_name} cannot follow {cycle_name} for {share:.2g} % of its time: at t = {s['t_s']:g} s it asks "
+            f"{s['asked_w'] / 1e3:.0f} kW at the wheels, its engine gives {s['gives_w'] / 1e3:.0f} (the fuel there "
+            "is the engine's line beyond rated power)")
 
 
 # no vehicle figure comes near this; larger ones only make NaN and infinite results

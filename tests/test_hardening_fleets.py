@@ -301,3 +301,64 @@ def test_report_on_a_stopped_run_says_it_did_not_finish(tmp_path):
     """F31."""
     (tmp_path / "f" / "fronts").mkdir(parents=True)
     refused(cli("report", str(tmp_path / "f"), "-o", str(tmp_path / "r.html")), "not a finished run")
+
+
+def test_a_stopped_fleet_stops_the_searches_on_its_threads(monkeypatch):
+    """F21: only the main thread sees Ctrl-C; a fleet stopped there stops the searches its
+    pool runs at their next call into the core, so leaving the pool does not wait for them."""
+    import importlib
+    import threading
+
+    import numpy as np
+
+    from rbla_sweep import _core
+    from rbla_sweep.space import code, resolve_spaces
+
+    p = rs.problem()
+    space = resolve_spaces(None, p.type_spaces())["extension"]
+    row = np.array([[code(k, d.levels(1)[0]) for k, d in space.items()]])
+    started, ended = threading.Event(), {}
+
+    def search(problem, _search):
+        if problem is first:  # stopped as Ctrl-C stops the main thread, once the other runs
+            started.wait()
+            raise KeyboardInterrupt
+        started.set()
+        for calls in range(200_000):  # a long search, calling the core over and over
+            try:
+                _core.search_batch([("extension", row)], p.context, [])
+            except KeyboardInterrupt:
+                ended["calls"] = calls
+                return pl.DataFrame()
+        return pl.DataFrame()
+
+    first, second = rs.problem(), rs.problem()
+    fleet_module = importlib.import_module("rbla_sweep.fleet")  # rs.fleet is the function
+    monkeypatch.setattr(fleet_module, "_front", search)
+    members = [(fleet_module.Member(i, q.vehicle), q, "key") for i, q in enumerate((first, second))]
+    with pytest.raises(KeyboardInterrupt):
+        list(fleet_module._searched(members, (), None))
+    assert "calls" in ended  # stopped by the core, not run to its end
+    _core.search_batch([("extension", row)], p.context, [])  # and the core runs again after
+
+
+def test_a_write_cut_short_by_a_file_size_limit_is_named(tmp_path):
+    """R1: a limit on file size (ulimit -f) is a failed write of the file it cut, exit 2,
+    nothing left behind."""
+    import resource
+    import subprocess
+    import sys
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (20 * 1024, 20 * 1024))
+
+    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "optimize", "--evals", "2000", "--out", "o", "--quiet"],
+                       cwd=tmp_path, capture_output=True, text=True, preexec_fn=limit, timeout=600)
+    refused(r, "cannot write o/optimized.parquet: File too large")
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == []
+
+
+def test_a_material_only_the_sized_space_offers_is_refused_in_the_thesis_space():
+    """F30."""
+    with pytest.raises(rs.ArgumentError, match="--space sized"):
+        rs.grid(2000, space="thesis", params={"material": rs.Dimension(values=("hot_coiled_51crv4",))})

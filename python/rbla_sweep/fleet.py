@@ -351,15 +351,19 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
         # several searches at once: one's Python (breeding, its front) runs while another's
         # designs are in the core, which releases the GIL; each search is its own (its own
         # context and random streams), so the fronts do not depend on it
-        with ThreadPoolExecutor(max_workers=SEARCHES_AT_ONCE, thread_name_prefix="rbla-fleet") as pool:
-            futures = [pool.submit(_front, p, search) for _, p, _ in pending]
-            try:
-                for (m, p, key), fut in zip(pending, futures):
-                    yield m, p, key, fut.result()
-            except BaseException:  # stopped: what has not started does not start
-                for fut in futures:
-                    fut.cancel()
-                raise
+        try:
+            with ThreadPoolExecutor(max_workers=SEARCHES_AT_ONCE, thread_name_prefix="rbla-fleet") as pool:
+                futures = [pool.submit(_front, p, search) for _, p, _ in pending]
+                try:
+                    for (m, p, key), fut in zip(pending, futures):
+                        yield m, p, key, fut.result()
+                except BaseException:  # stopped: what has not started does not start, and
+                    for fut in futures:  # what runs stops at its next call into the core (only
+                        fut.cancel()     # this thread sees the signal)
+                    _core.stop_all(True)
+                    raise
+        finally:
+            _core.stop_all(False)
         return
     from distributed import as_completed
 

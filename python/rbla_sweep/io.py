@@ -4,6 +4,7 @@ metadata stored in Parquet."""
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import re
@@ -332,9 +333,23 @@ def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], req
     try:
         df.write_parquet(path, compression=COMPRESSION, metadata=dict(metadata), arrow_schema=schema)
     except (OSError, pl.exceptions.ComputeError) as e:
-        # polars gives no errno: its message ends "... (os error N)[: path]"
+        # polars gives no errno: its message ends "... (os error N)[: path]", or, when the
+        # file stops taking bytes mid-write (a full disk, a file size limit), tells only of
+        # a broken transport: one byte more to the same file gives the system's reason
         code = re.search(r"\(os error (\d+)\)", str(e))
-        if code is None and not isinstance(e, OSError):
-            raise
-        errno_ = int(code.group(1)) if code else e.errno  # type: ignore[union-attr]
+        errno_ = int(code.group(1)) if code else e.errno if isinstance(e, OSError) else _why_unwritable(path)
+        if errno_ is None:
+            raise  # the file takes bytes: not a failed write
         raise OSError(errno_, os.strerror(errno_) if errno_ else str(e), str(path)) from None
+
+
+def _why_unwritable(path: Path) -> int | None:
+    """The errno a write to ``path`` fails with now (None when it does not fail)."""
+    try:
+        with open(path, "ab") as f:
+            f.write(b"\0")
+            f.flush()
+            os.fsync(f.fileno())
+    except OSError as e:
+        return e.errno or errno.EIO
+    return None

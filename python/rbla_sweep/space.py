@@ -263,15 +263,23 @@ def resolve_spaces(params: dict[str, Dimension] | None,
         raise ArgumentError(f"params: unknown parameter(s) {', '.join(sorted(unknown))}; known: {', '.join(DEFAULT_SPACE)}")
     chosen_types = params.pop("spring_type", None)
     types = list(chosen_types.values or ()) if chosen_types is not None else list(SPRING_TYPES)
+    base = base or TYPE_SPACES
+    if "material" in params:  # each material one this space offers (bar: the sized space only)
+        offered = {m for sp in base.values() for m in sp["material"].values or ()}
+        for m in params["material"].values or ():
+            if m not in offered:
+                where = " (the space sized to the vehicle offers it: --space sized)" if m in SIZED_ONLY else ""
+                raise ArgumentError(f"--param material: {m} is not a material of this space{where}")
     spaces: dict[str, dict[str, Dimension]] = {}
     for t in types:
-        space = dict((base or TYPE_SPACES)[t])
+        space = dict(base[t])
         if "material" in params:
-            fits = tuple(m for m in params["material"].values or () if m in materials_for(t, sized=True))
+            takes = space["material"].values or ()
+            fits = tuple(m for m in params["material"].values or () if m in takes)
             if not fits:
                 if chosen_types is not None:
                     chosen = ", ".join(params["material"].values or ())
-                    raise ArgumentError(f"--param material: {chosen} does not suit {t} springs; they take {', '.join(materials_for(t, sized=True))}")
+                    raise ArgumentError(f"--param material: {chosen} does not suit {t} springs; they take {', '.join(takes)}")
                 continue
             space["material"] = Dimension(values=fits)
         for name, dim in params.items():

@@ -1,6 +1,7 @@
 //! The exceptions, the conversion of the core's errors, and the one way long work runs:
 //! with the GIL released, watching for Ctrl-C.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
 
@@ -50,11 +51,26 @@ pub fn argument(msg: impl Into<String>) -> Failure {
 /// How often long work looks for a pending Ctrl-C.
 const POLL: Duration = Duration::from_millis(50);
 
+/// Set while a run stops work on threads other than the main one: only the main thread
+/// sees a signal, so work started from a pool's threads (a fleet's searches) stops at
+/// this flag instead.
+static STOPPING: AtomicBool = AtomicBool::new(false);
+
+/// Stops (``True``) or allows again (``False``) the core's work on every thread: each
+/// piece of work running or started while it is set ends with a KeyboardInterrupt.
+#[pyfunction]
+pub fn stop_all(stop: bool) {
+    STOPPING.store(stop, Ordering::SeqCst);
+}
+
 /// Runs core work with the GIL released on a worker thread while this thread looks for
 /// signals (as polars' `enter_polars` does): a pending Ctrl-C sets the work's cancel flag,
 /// the work stops at its next check and the KeyboardInterrupt is raised. The one place long
 /// work crosses the boundary.
 pub fn detached<T: Send>(py: Python<'_>, f: impl Send + FnOnce(&Cancel) -> rbla_core::Result<T>) -> Res<T> {
+    if STOPPING.load(Ordering::SeqCst) {
+        return Err(Failure(PyKeyboardInterrupt::new_err("stopped")));
+    }
     let cancel = Cancel::new();
     let outcome: Result<rbla_core::Result<T>, PyErr> = py.detach(|| {
         std::thread::scope(|s| {
@@ -67,7 +83,8 @@ pub fn detached<T: Send>(py: Python<'_>, f: impl Send + FnOnce(&Cancel) -> rbla_
                 match rx.recv_timeout(POLL) {
                     Ok(r) => return Ok(r),
                     Err(mpsc::RecvTimeoutError::Timeout) => {
-                        if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        let stopped = || STOPPING.load(Ordering::SeqCst).then(|| PyKeyboardInterrupt::new_err("stopped"));
+                        if let Some(e) = stopped().or_else(|| Python::attach(|py| py.check_signals()).err()) {
                             cancel.set();
                             let _ = rx.recv(); // the work stops at its next check
                             return Err(e);

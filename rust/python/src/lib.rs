@@ -46,6 +46,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<design::OneDesign>()?;
     m.add_class::<schema::DocumentedSchema>()?;
     m.add_function(wrap_pyfunction!(schema::documented_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(errors::stop_all, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("CHECKS", check_names())?;
     m.add("PARAMETERS", PARAMETERS.to_vec())?;

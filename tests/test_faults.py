@@ -32,11 +32,11 @@ def runs():
             p.communicate(timeout=60)
 
 
-def stopped_at(runs: list, point: str, tmp_path: Path, *args: str) -> subprocess.Popen[str]:
-    """A CLI run waiting at the fixed point ``point`` (NAME:K)."""
+def stopped_at(runs: list, point: str, tmp_path: Path, *args: str, module: str = "rbla_sweep.cli") -> subprocess.Popen[str]:
+    """A CLI run waiting at the fixed point ``point`` (NAME:K), started as ``python -m module``."""
     mark = tmp_path / f"stopped-{point.replace(':', '-')}"
     env = {**os.environ, "RBLA_TEST_STOP": point, "RBLA_TEST_STOP_FILE": str(mark)}
-    p = subprocess.Popen([sys.executable, "-m", "rbla_sweep.cli", *args], env=env, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, "-m", module, *args], env=env, stderr=subprocess.PIPE, text=True)
     runs.append(p)
     deadline = time.monotonic() + 300
     while not mark.exists():  # the event, not a duration: the run tells us it is there
@@ -57,6 +57,18 @@ def readers_refuse(out: Path, tmp_path: Path) -> None:
 
 
 RUN = ("grid", "--n", "1e6", "--keep", "all", "--quiet")
+
+
+@pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
+def test_a_signal_while_the_command_line_imports_ends_it_in_one_line(tmp_path, runs, sig, code, word):
+    """Issue 45, F20: Ctrl-C or SIGTERM at a command's first instant (its modules importing,
+    as the ``rbla-sweep`` script starts it) ends it as it ends a run, and writes nothing."""
+    out = tmp_path / "o"
+    p = stopped_at(runs, "import", tmp_path, "grid", "--n", "2000", "--out", str(out), module="rbla_sweep")
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == code and err.strip() == f"rbla-sweep: {word}", err
+    assert not out.exists()
 
 
 @pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])

@@ -8,22 +8,36 @@ Examples
 1369.0
 """
 
+import importlib
+import importlib.util
+import sys
+import types
+
 from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
-from .calibration import Calibration, calibrate
-from .cycles import Cycle, cycle_table, cycles
-from .fleet import FleetResult, fleet
-from .design import DEFAULT_DESIGN, DEFAULT_DESIGNS, THESIS_DESIGN, ExtensionDesign, evaluate_design
-from .inspection import Inspection, inspect
-from .io import read_metadata
-from .launch import integrate_launch, pure_launch
-from .optimize import OptimizeResult, optimize
-from .problem import Problem, problem
-from .simulate import POLICIES, simulate_mechanism, trace_mechanism
-from .space import DEFAULT_SPACE, SPRING_TYPES, TYPE_SPACES, Dimension
-from .spec import load_spec
-from .sweep import SweepResult, grid, sample
-from .car_list import test_car_vehicle, test_cars
-from .vehicles import baseline, load_vehicle, vehicle, vehicles
+
+# Each public name and the module that holds it, imported when first asked for: importing
+# the package costs only the extension (a few ms, not half a second of polars, numpy and
+# scipy), so the command line installs its signal handlers before the heavy imports
+# (rbla_sweep/__main__.py) and a script that needs one function loads its modules alone.
+_HOME: dict[str, str] = {
+    **dict.fromkeys(("Calibration", "calibrate"), "calibration"),
+    **dict.fromkeys(("Cycle", "cycle_table", "cycles"), "cycles"),
+    **dict.fromkeys(("FleetResult", "fleet"), "fleet"),
+    **dict.fromkeys(("DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIGN", "ExtensionDesign", "evaluate_design"), "design"),
+    **dict.fromkeys(("Inspection", "inspect"), "inspection"),
+    **dict.fromkeys(("read_metadata",), "io"),
+    **dict.fromkeys(("integrate_launch", "pure_launch"), "launch"),
+    **dict.fromkeys(("OptimizeResult", "optimize"), "optimize"),
+    **dict.fromkeys(("Problem", "problem"), "problem"),
+    **dict.fromkeys(("POLICIES", "simulate_mechanism", "trace_mechanism"), "simulate"),
+    **dict.fromkeys(("DEFAULT_SPACE", "SPRING_TYPES", "TYPE_SPACES", "Dimension"), "space"),
+    **dict.fromkeys(("load_spec",), "spec"),
+    **dict.fromkeys(("SweepResult", "grid", "sample"), "sweep"),
+    **dict.fromkeys(("test_car_vehicle", "test_cars"), "car_list"),
+    **dict.fromkeys(("baseline", "load_vehicle", "vehicle", "vehicles"), "vehicles"),
+    **dict.fromkeys(("pareto_figure", "inspect_figure", "fleet_figure"), "plots"),
+}
+
 
 __all__ = [
     "calibrate",
@@ -75,10 +89,29 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:
-    # the plots import matplotlib: only when a picture is asked for (keeps the CLI quick)
-    if name in ("pareto_figure", "inspect_figure", "fleet_figure"):
-        from . import plots
+class _Package(types.ModuleType):
+    """The package's module: importing a submodule sets it as the package's attribute, and
+    where a public function has its module's name (fleet, optimize, problem, cycles,
+    vehicles), the name stays the function's."""
 
-        return getattr(plots, name)
+    def __setattr__(self, name: str, value: object) -> None:
+        if isinstance(value, types.ModuleType) and _HOME.get(name) == name:
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
+
+
+def __getattr__(name: str) -> object:
+    if name in _HOME:
+        value = getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    if not name.startswith("__") and importlib.util.find_spec(f"{__name__}.{name}") is not None:
+        return importlib.import_module(f".{name}", __name__)  # a submodule: rs.io, rs.measurements
     raise AttributeError(f"module 'rbla_sweep' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import argparse
 import sys
-from . import __version__, _core, defaults
-from ._core import ArgumentError, RblaError
-from .calibration import MAX_PRIOR, PRIOR
-from .commands import cmd_calibrate, cmd_fleet, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep
-from .console import printable
-from .design import THESIS_DESIGN, evaluate_design
-from .problem import MODELS, STRESS_MODELS
-from .space import SPRING_TYPES
+
+from .faults import point
+
+point("import")  # before the heavy imports: where a signal at a command's first instant lands
+from . import __version__, _core, defaults  # noqa: E402
+from ._core import ArgumentError, RblaError  # noqa: E402
+from .calibration import MAX_PRIOR, PRIOR  # noqa: E402
+from .commands import cmd_calibrate, cmd_fleet, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep  # noqa: E402
+from .console import printable  # noqa: E402
+from .signals import Terminated, catch_sigterm  # noqa: E402
+from .design import THESIS_DESIGN, evaluate_design  # noqa: E402
+from .problem import MODELS, STRESS_MODELS  # noqa: E402
+from .space import SPRING_TYPES  # noqa: E402
 
 
 class _Parser(argparse.ArgumentParser):
@@ -287,19 +292,9 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-class Terminated(BaseException):
-    """SIGTERM, raised where the run is (as Ctrl-C is) so that it cleans up the same way."""
-
-
-def _terminate(signum: int, frame: object) -> None:
-    raise Terminated
-
-
 def main(argv: list[str] | None = None) -> int:
-    import signal
-
+    catch_sigterm()  # (again: ``python -m rbla_sweep.cli`` starts here)
     args = build_parser().parse_args(argv)
-    signal.signal(signal.SIGTERM, _terminate)
     for flag in ("out", "spec"):
         if getattr(args, flag, None) == "":
             print(f"rbla-sweep: error: --{flag}: empty", file=sys.stderr)

@@ -5,7 +5,8 @@ SIGTERM) at exactly that point rather than after a sleep. Points: ``lock`` (an o
 folder's lock file created, its owner's pid not yet in it), ``chunk`` (a chunk's rows
 handed to the writer), ``publish`` (the designs file in place, the front not yet),
 ``generation`` (a search's generation evaluated and bred, its running front updating on
-the worker thread). Without the variable a point costs one environment lookup."""
+the worker thread), ``import`` (the command line's modules about to import, its signal
+handlers installed). Without the variable a point costs one environment lookup."""
 
 from __future__ import annotations
 

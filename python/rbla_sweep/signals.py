@@ -1,0 +1,21 @@
+"""SIGTERM as an exception: raised where a command is (as Ctrl-C raises KeyboardInterrupt)
+so that it cleans up the same way. Light: imported at a command's first instant."""
+
+from __future__ import annotations
+
+import signal
+
+__all__ = ["Terminated", "catch_sigterm"]
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised where the run is (as Ctrl-C is) so that it cleans up the same way."""
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise Terminated
+
+
+def catch_sigterm() -> None:
+    """From here on, SIGTERM raises :class:`Terminated`."""
+    signal.signal(signal.SIGTERM, _terminate)

@@ -250,3 +250,65 @@ def test_lock_files(tmp_path_factory, content):
         assert not (out / "pareto.parquet").exists()
     else:
         assert (out / "complete.json").exists() and not (out / LOCK).exists()
+
+
+# issue 45: the fleet's and calibration's surfaces; a refused run leaves a finished folder
+# of another kind as it was
+
+FLEET_FLAGS = ["--vehicles", "--evals", "--seed", "--param", "--objectives", "--cycle", "--space", "--vehicle",
+               "--safety-factor"]
+FLEET_WORDS = st.one_of(WORDS, st.sampled_from([
+    "midsize-sedan", "city-bus,midsize-sedan", "testcar:520", "testcar:NOPE", "presets,", "x.csv", "100", "300",
+    "rbla_mass_kg:min,fuel_saved_pct:max", "ratio_la=1e-300:1e300", "material=hot_coiled_51crv4", "thesis"]))
+
+
+def _files(folder: Path) -> dict[str, int]:
+    return {str(p.relative_to(folder)): p.stat().st_mtime_ns for p in sorted(folder.rglob("*"))}
+
+
+@SOME
+@given(pairs=st.lists(st.tuples(st.sampled_from(FLEET_FLAGS), FLEET_WORDS), max_size=3))
+@pytest.mark.slow
+def test_fleet_arguments(finished, pairs):
+    """Every fleet argument accepted or refused in one line; refused, the finished sweep in
+    --out is as it was."""
+    argv = ["fleet", "--vehicles", "midsize-sedan", "--evals", "100", "--out", str(finished), "--quiet"]
+    for flag, value in pairs:
+        argv += [flag, value]
+    before = _files(finished)
+    try:
+        code, err = _run_cli(argv)
+    except SystemExit as e:
+        assert e.code == 2
+        return
+    _ended_cleanly(code, err)
+    assert _files(finished) == before  # a sweep's folder is refused to a fleet unless --overwrite
+
+
+CAL_FLAGS = ["--vehicle", "--trace", "--columns", "--figures", "--prior", "--from-test-car", "--out"]
+CAL_WORDS = st.one_of(WORDS, st.sampled_from([
+    "testcar:520", "TRACE", "t=time_s,v=speed_kmh,f=fuel_ccps", "t=time_s,v=speed_mps,f=fuel_ccps", "t=time_s,t=speed_mps",
+    "bag1,hwfet", "bag9", "1e200", "0", "OUT", "missing/car.toml", "car.json"]))
+
+
+@SOME
+@given(pairs=st.lists(st.tuples(st.sampled_from(CAL_FLAGS), CAL_WORDS), max_size=3))
+@pytest.mark.slow
+def test_calibrate_arguments(tmp_path_factory, pairs):
+    """Every calibrate argument accepted or refused in one line; refused, no file written."""
+    folder = tmp_path_factory.mktemp("c")
+    trace = folder / "trace.csv"
+    trace.write_text("t,v,f\n" + "".join(f"{t},{min(t, 60 - t) * 0.5 if t < 60 else 0},{0.3 + 0.01 * t}\n"
+                                           for t in range(0, 80)))
+    out = folder / "car.toml"
+    argv = ["calibrate", "--vehicle", "testcar:520", "--from-test-car", "--out", str(out), "--quiet"]
+    for flag, value in pairs:
+        value = {"TRACE": str(trace), "OUT": str(out)}.get(value, value)
+        argv += [flag] if flag == "--from-test-car" else [flag, value]
+    try:
+        code, err = _run_cli(argv)
+    except SystemExit as e:
+        assert e.code == 2
+        return
+    if _ended_cleanly(code, err):
+        assert not out.exists() and not any(p.name.startswith(".") for p in folder.iterdir())

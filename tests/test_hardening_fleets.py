@@ -80,22 +80,39 @@ def test_vehicles_named_in_a_fleet_say_who_they_are():
     assert car.make == "TOYOTA" and car.model and car.vehicle_class and car.measured_udds_mpg > 0
 
 
-@pytest.mark.parametrize("args", [
-    ["--param", "ratio_la=1e-300:1e300"],  # F12: outside what the model computes
-    ["--vehicle", "AX"],  # F07: the vehicle's own axle larger than the wheel allows
-])
-@pytest.mark.parametrize("command", [["grid", "--n", "2000"], ["sample", "--n", "2000"], ["optimize", "--evals", "2000"]])
+@pytest.fixture(scope="module")
+def finished_kinds(tmp_path_factory):
+    """A finished folder of each kind: a sweep's, a search's, a fleet's."""
+    root = tmp_path_factory.mktemp("kinds")
+    for kind, args in [("sweep", ["grid", "--n", "2000"]), ("optimize", ["optimize", "--evals", "1000"]),
+                       ("fleet", ["fleet", "--vehicles", "midsize-sedan", "--evals", "300"])]:
+        assert cli(*args, "--out", str(root / kind), "--quiet").returncode == 0
+    return root
+
+
+RATIO = ["--param", "ratio_la=1e-300:1e300"]  # F12: outside what the model computes
+# F07: the vehicle's own axle larger than its wheel allows (AX: a vehicle TOML saying so)
+REFUSALS = [(run + extra, fragment) for run in (["grid", "--n", "2000"], ["sample", "--n", "2000"], ["optimize", "--evals", "2000"])
+            for extra, fragment in ((RATIO, "--param ratio_la"), (["--vehicle", "AX"], "vehicle.min_axle_gear_m"))] + [
+    (["fleet", "--vehicles", "midsize-sedan", "--evals", "300", *RATIO], "--param ratio_la"),
+    (["fleet", "--vehicles", "AX", "--evals", "300"], "vehicle.min_axle_gear_m")]
+
+
+@pytest.mark.parametrize("kind", ["sweep", "optimize", "fleet"])
+@pytest.mark.parametrize("args, fragment", REFUSALS)
 @pytest.mark.slow
-def test_a_refused_run_leaves_a_finished_folder_as_it_was(tmp_path, command, args):
-    """F12, F07: refused before the folder is taken, naming what the user gave."""
+def test_a_refused_run_leaves_a_finished_folder_as_it_was(tmp_path, finished_kinds, kind, args, fragment):
+    """F12, F07, F10: refused before the folder is taken, naming what the user gave, over
+    a finished folder of each kind (asked to overwrite it)."""
+    import shutil
+
     axle = tmp_path / "ax.toml"
     axle.write_text('preset = "midsize-sedan"\nname = "ax"\nmin_axle_gear_m = 10\n')
-    args = [str(axle) if a == "AX" else a for a in args]
     out = tmp_path / "fin"
-    assert cli("grid", "--n", "2000", "--out", str(out), "--quiet").returncode == 0
+    shutil.copytree(finished_kinds / kind, out)
     before = _finished(out)
-    r = cli(*command, *args, "--out", str(out), "--overwrite", "--quiet")
-    refused(r, "--param ratio_la" if "--param" in args else "vehicle.min_axle_gear_m")
+    r = cli(*[str(axle) if a == "AX" else a for a in args], "--out", str(out), "--overwrite", "--quiet")
+    refused(r, fragment)
     assert _finished(out) == before
 
 

@@ -229,7 +229,7 @@ def test_writes_that_fail_and_columns_only_the_front_has(tmp_path):
 @pytest.mark.slow
 def test_a_design_outside_the_model_is_named_by_its_parameters(tmp_path):
     r = cli("grid", "--n", "300", "--space", "thesis", "--param", "wire_d_m=1e-300:1e-299", "--out", str(tmp_path / "o"), "--quiet")
-    assert r.returncode == 2 and re.search(r"wire_d_m=[0-9.]+e-300", r.stderr) and "kappa[" not in r.stderr, r.stderr
+    assert r.returncode == 2 and re.search(r"--param wire_d_m: [0-9.]+e-300", r.stderr) and "kappa[" not in r.stderr, r.stderr
 
 
 @pytest.mark.parametrize("call, field", [

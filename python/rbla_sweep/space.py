@@ -86,7 +86,8 @@ def codes(name: str, column: Any) -> np.ndarray:
     """A table's column of a parameter as the core's values (names as codes, null as NaN)."""
     if name in NAMED:
         index = {n: float(i) for i, n in enumerate(NAMED[name])}
-        return np.array([index.get(x, np.nan) if x is not None else np.nan for x in column], dtype=np.float64)
+        named = pl.Series(column).cast(pl.String).replace_strict(index, default=None, return_dtype=pl.Float64)
+        return np.asarray(named.fill_null(np.nan).to_numpy(), dtype=np.float64)
     return np.asarray(column.cast(pl.Float64).fill_null(np.nan).to_numpy(), dtype=np.float64)
 
 
@@ -306,30 +307,40 @@ def _ends(dim: Dimension) -> list[Any]:
 
 def check_levels(spaces: dict[str, dict[str, Dimension]], context: Any) -> None:
     """Every dimension's ends inside what the core computes, before a run takes its folder:
-    each type's middle design, then the same with one dimension at each of its ends (a
-    range the model cannot evaluate is refused naming the parameter, not the first design
-    of a chunk that reaches it)."""
+    each type's middle design, and the same with one dimension at each of its ends. Where
+    one fails, each level is tried alone in the type's default design, so that the
+    refusal names the parameter and its value, not the first design of a chunk that
+    reaches it."""
     for t, space in spaces.items():
-        names = list(space)
         middle = [code(k, d.levels(1)[0]) for k, d in space.items()]
-        probes = [(None, None, middle)]
-        for i, (k, d) in enumerate(space.items()):
-            for x in _ends(d):
-                probes.append((k, x, [*middle[:i], code(k, x), *middle[i + 1:]]))
-        try:
-            _core.search_batch([(t, np.array([r for _, _, r in probes], dtype=np.float64))], context, [])
+        tried = [(k, x) for k, d in space.items() for x in [d.levels(1)[0], *_ends(d)]]
+        rows = [[*middle[:i], code(k, x), *middle[i + 1:]] for i, (k, d) in enumerate(space.items()) for x in _ends(d)]
+        if _computes(t, [middle, *rows], context) is None:
             continue
-        except ArgumentError:
-            pass
-        for k, x, row in probes:  # which one: each again on its own
-            try:
-                _core.search_batch([(t, np.array([row], dtype=np.float64))], context, [])
-            except ArgumentError as e:
-                why = re.search(r"cannot be evaluated \((.*?)\):", str(e))
-                reason = why.group(1) if why else str(e)
-                where = f"{k} = {x:g}" if isinstance(x, float) else f"{k} = {x}" if k else "its middle design"
-                raise ArgumentError(f"--param {k or ', '.join(names)}: the {t} spring's {where} lies outside what the "
-                                    f"model computes ({reason})") from None
+        default = [code(k, d.levels(1)[0]) for k, d in TYPE_SPACES[t].items()]
+        names = list(space)
+        for k, x in tried:
+            i = names.index(k)
+            why = _computes(t, [[*default[:i], code(k, x), *default[i + 1:]]], context)
+            if why is not None:
+                value = f"{x:g}" if isinstance(x, float) else str(x)
+                raise ArgumentError(f"--param {k}: {value} puts the {t} spring outside what the model computes ({why})")
+        # no level alone: their combination (the failing design named by the core)
+        for row in [middle, *rows]:
+            why = _computes(t, [row], context, whole=True)
+            if why is not None:
+                raise ArgumentError(why)
+
+
+def _computes(t: str, rows: list[list[float]], context: Any, whole: bool = False) -> str | None:
+    """None when the core computes every design of ``rows`` (of spring type ``t``), else why
+    not (the core's reason, or ``whole``: its whole message)."""
+    try:
+        _core.search_batch([(t, np.array(rows, dtype=np.float64))], context, [])
+    except ArgumentError as e:
+        why = re.search(r"cannot be evaluated \((.*?)\):", str(e))
+        return str(e) if whole or why is None else why.group(1)
+    return None
 
 
 def allocate(space: dict[str, Dimension], n: int) -> dict[str, int]:

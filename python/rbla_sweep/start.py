@@ -17,9 +17,9 @@ import polars as pl
 
 from . import _core
 from ._core import ArgumentError
-from .columns import frame
+from .evaluation import evaluated
 from .io import check_complete, rows_files
-from .space import NAMED, STRAIGHT_ROPE, Dimension, codes
+from .space import NAMED, STRAIGHT_ROPE, Dimension
 
 __all__ = ["start_front", "kept_feasible", "in_space"]
 
@@ -91,18 +91,8 @@ def start_front(path: Path, spaces: dict[str, dict[str, Dimension]], context: _c
     if mine.height == 0:
         raise ArgumentError(f"start: no design on the front of {str(path)!r} lies in the space searched "
                             f"(spring types {', '.join(spaces)} and their ranges)")
-    parts, ids = [], []
-    for t in spaces:
-        rows = mine.filter(pl.col("spring_type") == t)
-        if rows.height == 0:
-            continue
-        cols = [codes(name, rows[name]) if name in NAMED else _numeric(rows, name, where).to_numpy()
-                for name in _core.spring_parameters(t)]
-        parts.append((t, np.ascontiguousarray(np.column_stack(cols))))
-        ids.append(rows["design_id"].cast(pl.Int64) if "design_id" in rows.columns
-                   else pl.Series("design_id", [None] * rows.height, pl.Int64))
-    again = frame(_core.DesignSpace.designs(parts).chunk(context)).with_columns(
-        pl.concat(ids).alias("design_id"))
+    ids = mine["design_id"].cast(pl.Int64) if "design_id" in mine.columns else pl.Series([None] * mine.height, dtype=pl.Int64)
+    again = evaluated(mine, context, f"start: {where}").with_columns(ids.alias("design_id"))
     feasible = again.filter(pl.col("feasible"))
     counts = {"on_its_front": front.height, "in_space": mine.height, "feasible": feasible.height}
     if feasible.height == 0:

@@ -39,7 +39,7 @@ def test_fuel_bookkeeping_closes(vehicle, cycle):
 
 
 # an automatic, a CVT, a diesel, an automated manual, the Camry and a manual
-@pytest.mark.parametrize("vehicle", ["midsize-sedan", "compact-car", "city-bus", "testcar:0", "testcar:TOYOTA CAMRY XLE/XSE",
+@pytest.mark.parametrize("vehicle", ["midsize-sedan", "compact-car", "city-bus", "testcar:0", "testcar:520",
                                      "thesis-sedan"])
 @pytest.mark.parametrize("cycle", ["udds", "us06", "nycc", "ftp75", "william_h_martin_refuse"])
 def test_fuel_model_matches_the_numpy_reference_step_by_step(vehicle, cycle):

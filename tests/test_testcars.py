@@ -90,6 +90,13 @@ def test_a_misspelt_test_car_is_answered_with_the_nearest_names():
     assert resolve_vehicle(rs.defaults.VEHICLE)["name"] == "NISSAN ALTIMA SR/PLATINUM (FRB174)"
 
 
+def test_a_name_that_is_several_rows_is_refused_with_the_rows():
+    """Issue 44, item 7: two configurations of one car are not taken by the first."""
+    with pytest.raises(rs.ArgumentError, match=r"2 rows of the list are 'TOYOTA CAMRY XLE/XSE' \(row 519: 3,750 lb.*row 520"):
+        resolve_vehicle("testcar:TOYOTA CAMRY XLE/XSE")
+    assert resolve_vehicle("testcar:520")["mass_kg"] != resolve_vehicle("testcar:519")["mass_kg"]
+
+
 @pytest.mark.slow
 def test_the_listing_shows_every_car_and_the_skipped_ones():
     r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "vehicles", "--test-cars"], capture_output=True,

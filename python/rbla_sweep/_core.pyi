@@ -5,7 +5,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'Design', 'DesignSpace', 'DESIGN_COLUMNS', 'GASOLINE_CALIBRATION', 'LIMIT_NAMES', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'Schema', 'SweepContext', 'THETA_LIMITS', 'Table', 'UNITS', 'VEHICLE_COMPONENTS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'crowding', 'documented_schema', 'empty_table', 'fatigue_batch', 'fronts', 'launch', 'material_table', 'materials', 'nsga2_offspring', 'nsga2_survive', 'parse_cycle_csv', 'rainflow', 'required_columns', 'rope_materials', 'run_columns', 'search_batch', 'simd', 'simulate', 'spring_parameters', 'table_columns', 'test_car', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
+__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'Design', 'DesignSpace', 'DESIGN_COLUMNS', 'GASOLINE_CALIBRATION', 'LIMIT_NAMES', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'Schema', 'SweepContext', 'THETA_LIMITS', 'Table', 'UNITS', 'VEHICLE_COMPONENTS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'crowding', 'documented_schema', 'empty_table', 'fatigue_batch', 'fronts', 'launch', 'material_table', 'materials', 'nsga2_offspring', 'nsga2_survive', 'parse_cycle_csv', 'rainflow', 'required_columns', 'rope_materials', 'run_columns', 'search_batch', 'simd', 'simulate', 'spring_parameters', 'stop_all', 'table_columns', 'test_car', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_preset', 'vehicle_presets']
 
 __version__: str
 CHECKS: list[str]

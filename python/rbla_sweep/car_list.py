@@ -232,7 +232,20 @@ def test_car_row(spec: str) -> dict[str, Any]:
             near = difflib.get_close_matches(key.upper(), names, n=5)
         hint = f"; did you mean {', '.join(repr(n) for n in near)}?" if near else ""
         raise ArgumentError(f"vehicle {spec!r}: no car {key!r} in the list{hint} (rbla-sweep vehicles --test-cars lists them)")
+    if match.height > 1:  # configurations of one car (transmission, weight, axle): the user picks
+        rows = cars.with_row_index("_row").filter((pl.col("make") + " " + pl.col("model")).str.to_lowercase() == key.lower())
+        listed = "; ".join(_configuration(r) for r in rows.head(6).iter_rows(named=True))
+        raise ArgumentError(f"vehicle {spec!r}: {match.height} rows of the list are {key!r} ({listed}); "
+                            f"give one by its row: testcar:{rows['_row'][0]}")
     return match.row(0, named=True)
+
+
+def _configuration(row: Mapping[str, Any]) -> str:
+    """How a row differs from its car's other configurations, for a refusal's list."""
+    said = [f"{row.get('test_weight_lb'):,.0f} lb" if isinstance(row.get("test_weight_lb"), (int, float)) else None,
+            f"{row.get('transmission')} {row.get('gears'):g}" if row.get("transmission") and row.get("gears") is not None else None,
+            f"axle {row.get('axle_ratio')}" if row.get("axle_ratio") is not None else None]
+    return f"row {row['_row']}: " + ", ".join(x for x in said if x)
 
 
 # named for what they return, not tests: pytest must not collect them where they are imported

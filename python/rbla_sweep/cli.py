@@ -13,6 +13,7 @@ from ._core import ArgumentError, RblaError  # noqa: E402
 from .calibration import MAX_PRIOR, PRIOR  # noqa: E402
 from .commands import cmd_calibrate, cmd_fleet, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep  # noqa: E402
 from .console import printable  # noqa: E402
+from .io import set_command  # noqa: E402
 from .signals import Terminated, catch_sigterm  # noqa: E402
 from .design import THESIS_DESIGN, evaluate_design  # noqa: E402
 from .problem import MODELS, STRESS_MODELS  # noqa: E402
@@ -295,6 +296,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     catch_sigterm()  # (again: ``python -m rbla_sweep.cli`` starts here)
     args = build_parser().parse_args(argv)
+    set_command(sys.argv[1:] if argv is None else argv)  # what a run's metadata records
     for flag in ("out", "spec"):
         if getattr(args, flag, None) == "":
             print(f"rbla-sweep: error: --{flag}: empty", file=sys.stderr)

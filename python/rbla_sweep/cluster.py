@@ -20,7 +20,7 @@ from . import _core
 from ._core import ArgumentError
 from .chunks import kept_chunks
 from .columns import empty, required_columns
-from .io import PARTS, clear_parts, file_metadata
+from .io import PARTS, PROVENANCE, clear_parts, file_metadata
 from .tally import Tally
 from .writer import Parts, part_name, part_start
 
@@ -45,7 +45,7 @@ class Job:
     def fingerprint(self) -> str:
         """What identifies the run's rows: the space, the model, the vehicle, the cycles,
         keep and the shard layout (not the wall clock)."""
-        text = json.dumps({k: v for k, v in self.metadata.items() if k != "version"}, sort_keys=True, default=str)
+        text = json.dumps({k: v for k, v in self.metadata.items() if k not in PROVENANCE}, sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -29,7 +29,7 @@ from . import _core
 from ._core import ArgumentError
 from .car_list import MEASURED, test_car_row, test_car_vehicle, test_cars
 from .columns import empty
-from .io import atomic, clear_parts, file_metadata, publish, read_metadata, take_folder, write_parquet
+from .io import atomic, clear_parts, file_metadata, provenance, publish, read_metadata, take_folder, write_parquet
 from .optimize import _evals, optimize, plan
 from .problem import Problem, problem
 from .space import Dimension
@@ -309,7 +309,7 @@ def fleet(
         summary = {"vehicles": len(ms), "skipped": len(skipped), "evaluations_per_vehicle": total, "seed": seed,
                    **_best_vehicles(table)}
         if out is not None:
-            meta = {"tool": "rbla-sweep", "version": _core.__version__, "kind": "fleet", "settings": settings,
+            meta = {"tool": "rbla-sweep", **provenance(), "kind": "fleet", "settings": settings,
                     "skipped": skipped}
             written = {_front_path(out, m).name for m in ms}
             for other in (out / FRONTS).glob("vehicle-*.parquet"):  # an earlier fleet's, beyond this one

@@ -9,7 +9,7 @@ import json
 import os
 import re
 import shutil
-from collections.abc import Collection, Iterator, Mapping
+from collections.abc import Collection, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Final
@@ -20,7 +20,7 @@ from . import _core, faults
 from .columns import describe
 
 __all__ = ["temporary", "atomic", "read_metadata", "front_file", "remove_stale", "RunLock", "mark_complete",
-           "publish", "RESULT_FILES", "take_folder", "clear_parts",
+           "publish", "RESULT_FILES", "take_folder", "clear_parts", "provenance", "set_command", "PROVENANCE",
            "check_complete", "LOCK", "COMPLETE", "file_metadata", "write_parquet", "rows_files"]
 
 LOCK = ".rbla-lock"  # holds the pid of the run that owns the folder
@@ -284,13 +284,17 @@ def front_file(folder: str | Path) -> Path:
 
 
 def read_metadata(path: str | Path, entry: str | None = None) -> dict[str, Any]:
-    """The run metadata stored in a run's Parquet file (or a folder of its parts, such as
-    DIR/designs/: every part has it), from its key-value metadata (:func:`file_metadata`);
+    """The run metadata stored in a run's Parquet file, a run's folder (its front, or a
+    fleet's table) or a folder of its parts (DIR/designs/: every part has it), from its
+    key-value metadata (:func:`file_metadata`);
     ``entry``: another of its entries ("summary": a finished run's summary, {} when the file
     has none). An ArgumentError names a file that is not a run's (unreadable, without the
     metadata, or with other than a table of it)."""
-    if Path(path).is_dir():
-        path = next(iter(sorted(Path(path).glob("part-*.parquet"))), path)
+    folder = Path(path)
+    if folder.is_dir():  # a run's folder: its front (or fleet table), else its parts
+        files = [folder / n for n in ("pareto.parquet", "optimized.parquet", "fleet.parquet")]
+        parts = sorted(folder.glob("part-*.parquet")) or sorted((folder / "designs").glob("part-*.parquet"))
+        path = next((f for f in [*files, *parts] if f.is_file()), path)
     key = "rbla_sweep" + (f"_{entry}" if entry else "")
     try:
         found = pl.read_parquet_metadata(path).get(key)
@@ -306,6 +310,30 @@ def read_metadata(path: str | Path, entry: str | None = None) -> dict[str, Any]:
 # default, zstd, makes a 1e6-row grid's rows a third smaller for three times the CPU (0.93
 # against 0.31 CPU-s, measured 2026-12-21).
 COMPRESSION: Final = "snappy"
+
+
+# what a run's metadata says of who made it and when, not of what it computed: a resume's
+# key leaves them out
+PROVENANCE: Final = ("version", "created_utc", "command")
+_COMMAND: list[str] = []
+
+
+def set_command(argv: Sequence[str]) -> None:
+    """The command line a run's metadata records (the CLI's; else where Python ran it)."""
+    _COMMAND[:] = ["rbla-sweep", *argv]
+
+
+def provenance() -> dict[str, Any]:
+    """Who made a run and when: the package version, the time (UTC, to the second) and the
+    command line (``rbla-sweep ...``, or the Python script or interpreter that called)."""
+    import shlex
+    import sys
+    from datetime import datetime, timezone
+
+    script = shlex.quote(sys.argv[0]) if sys.argv and sys.argv[0] else "(interactive)"
+    command = shlex.join(_COMMAND) if _COMMAND else f"python {script}"
+    return {"version": _core.__version__, "created_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            "command": command}
 
 
 def file_metadata(metadata: Mapping[str, Any], summary: Mapping[str, Any] | None = None) -> dict[str, str]:

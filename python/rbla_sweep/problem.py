@@ -22,6 +22,7 @@ from .simulate import POLICIES
 from .sizing import check_space, space_limits, type_spaces
 from .space import Dimension
 from .inputs import safety_factor as check_safety
+from .io import provenance
 from .vehicles import baseline, resolve_vehicle, run_cycles, shortfall
 
 __all__ = ["Problem", "problem", "problem_of", "MODELS", "STRESS_MODELS", "PROBLEM_KEYS"]
@@ -139,7 +140,7 @@ class Problem:
         problem (:meth:`metadata`) and, under the physical model, the base vehicle's own
         figures on each cycle (``baseline``), then what the run adds (``run``)."""
         base = dict(zip(self.names, (baseline(self.vehicle, c) for c in self.cycles))) if self.model == "physical" else None
-        return {"tool": "rbla-sweep", "version": _core.__version__, **self.metadata(), "baseline": base, **run}
+        return {"tool": "rbla-sweep", **provenance(), **self.metadata(), "baseline": base, **run}
 
 
 def _choice(name: str, x: Any, allowed: tuple[str, ...]) -> str:

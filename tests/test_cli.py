@@ -117,3 +117,18 @@ def test_the_progress_bar_shows_whole_designs_per_second_and_never_none():
             update(done, 1000)
     text = out.getvalue()
     assert "designs/s" in text and "None" not in text and not re.search(r"\d\.\d{4,} designs/s", text)
+
+
+def test_every_column_of_a_search_and_a_fleet_is_documented(tmp_path):
+    """Issue 44, item 7: each column of optimized.parquet, history.parquet and fleet.parquet
+    carries a meaning in its field metadata, from the column dictionary."""
+    import pyarrow.parquet as pq
+
+    import rbla_sweep as rs
+
+    rs.optimize(1000, out=tmp_path / "o")
+    rs.fleet("midsize-sedan", evals=300, out=tmp_path / "f", objectives=[("rbla_mass_kg", "min"), ("fuel_saved_pct", "max")])
+    for path in (tmp_path / "o" / "optimized.parquet", tmp_path / "o" / "history.parquet", tmp_path / "f" / "fleet.parquet"):
+        schema = pq.read_schema(path)
+        bare = [n for n in schema.names if not (schema.field(n).metadata or {}).get(b"meaning")]
+        assert not bare, (path.name, bare)

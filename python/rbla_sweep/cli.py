@@ -101,7 +101,7 @@ def _cmd_materials(args: argparse.Namespace) -> int:
 
 
 def _cmd_columns(args: argparse.Namespace) -> int:
-    from .columns import KINDS, dictionary, markdown
+    from .columns import FILE_COLUMNS, KINDS, dictionary, markdown
 
     if args.markdown:
         print(markdown(), end="")
@@ -112,6 +112,10 @@ def _cmd_columns(args: argparse.Namespace) -> int:
             if c["kind"] == kind:
                 note = "  [physical model]" if c["physical_only"] else ""
                 print(f"  {c['name']:28s} {c['unit'] or '-':9s} {c['meaning']}{note}")
+    for file, cols in FILE_COLUMNS.items():  # a search's and a fleet's own
+        print(f"{file}:")
+        for name, unit, meaning in cols:
+            print(f"  {name:28s} {unit:9s} {meaning}")
     return 0
 
 

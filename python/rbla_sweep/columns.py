@@ -12,7 +12,8 @@ from . import _core
 from ._core import CycleError
 
 __all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABLE", "frame", "empty", "outcome_names",
-           "describe", "dictionary", "is_saving", "markdown", "KINDS", "required_columns"]
+           "describe", "dictionary", "is_saving", "markdown", "KINDS", "required_columns", "FILE_COLUMNS",
+           "file_columns"]
 
 DESIGN_COLUMNS = tuple(_core.DESIGN_COLUMNS)  # the Rust chunk's design columns, in order
 OUTCOME_COLUMNS = (*_core.CYCLE_COLUMNS, "n_rb_engagements", "n_la_engagements")  # per cycle
@@ -66,7 +67,7 @@ KINDS = {
 def markdown() -> str:
     """The column dictionary as Markdown (docs/COLUMNS.md is this text)."""
     lines = ["# Output columns", "",
-             "Every column `rbla-sweep grid`, `sample` and `rs.evaluate_design` write, generated from the core's",
+             "Every column `rbla-sweep grid`, `sample`, `rs.evaluate` and `rs.evaluate_design` write, generated from the core's",
              "column table (`rust/core/src/columns/`) by `rbla-sweep columns --markdown`. Each Parquet",
              "file carries the same unit and meaning as field metadata. Columns marked *physical* are null",
              "under `--model thesis`, and a spring type's parameters in the rows of the types without them;",
@@ -79,7 +80,84 @@ def markdown() -> str:
                 note = " *(physical)*" if c["physical_only"] else ""
                 lines.append(f"| `{c['name']}` | {c['unit'] or '-'} | {c['meaning']}{note} |")
         lines.append("")
+    lines += ["## The files of a search and a fleet", "",
+              "Beyond the table above: a search's front (`optimized.parquet`) has its rows and where each",
+              "was found; its history and a fleet's table are their own. In a name, OBJECTIVE stands for",
+              "each objective's column and NAME for each spring parameter (the unit then is that column's).", ""]
+    for file, cols in FILE_COLUMNS.items():
+        lines += [f"### `{file}`", "", "| column | unit | meaning |", "|---|---|---|"]
+        lines += [f"| `{n}` | {u} | {m} |" for n, u, m in cols]
+        lines.append("")
     return "\n".join(lines)
+
+
+# The columns of the files a search and a fleet write beyond a sweep's table (made in
+# Python: rbla_sweep.optimize, rbla_sweep.fleet), by file, as (name, unit, meaning); in a
+# name, OBJECTIVE stands for each objective's column and NAME for each spring parameter
+FILE_COLUMNS: dict[str, tuple[tuple[str, str, str], ...]] = {
+    "optimized.parquet": (
+        ("origin", "-", "where the search found the design: sweep (its start front), search (a generation) or polish"),
+        ("generation", "-", "the generation that found it (0: the start; the polish's, the one after the last)"),
+    ),
+    "history.parquet": (
+        ("generation", "-", "the search's generation (the first objective's own rounds follow the front's)"),
+        ("evaluations", "-", "designs evaluated so far, the start's included"),
+        ("feasible_share", "-", "share of the generation's designs that pass every check"),
+        ("hypervolume", "-", "hypervolume of the running front, each objective scaled to the start front's range"),
+        ("best_OBJECTIVE", "OBJECTIVE's", "the running front's best value of each objective"),
+    ),
+    "fleet.parquet": (
+        ("vehicle_index", "-", "the vehicle's index in the fleet (its front: fronts/vehicle-NNNNNN.parquet)"),
+        ("vehicle", "-", "the vehicle's name"),
+        ("make", "-", "a measured car's make (the Test Car List's)"),
+        ("model", "-", "a measured car's model"),
+        ("vehicle_class", "-", "the list's vehicle type; light-duty or heavy-duty for a preset"),
+        ("test_weight_kg", "kg", "the vehicle's mass as tested"),
+        ("measured_udds_mpg", "mpg", "the list's measured hot UDDS, where it has one"),
+        ("cycles", "-", "the cycles its search ran, comma-separated"),
+        ("space", "-", "the design space: sized (to the vehicle) or thesis"),
+        ("baseline_mpg", "mpg", "the base vehicle's predicted fuel economy over its cycles"),
+        ("baseline_fuel_j_per_km", "J/km", "the base vehicle's predicted fuel energy per km over its cycles"),
+        ("braking_j_per_km", "J/km", "the braking kinetic energy its cycles offer per km"),
+        ("cannot_follow_share", "-", "the most of any of its cycles' time it asks more at the wheels than its engine gives"),
+        ("front", "-", "designs on its front"),
+        ("objective", "-", "the first objective"),
+        ("sense", "-", "the first objective's sense: min or max"),
+        ("saving", "-", "the column that says what a design gains (fuel_saved_pct or mpg_gain_pct, or a cycle's)"),
+        ("spring_type", "-", "the best design's spring type: of the designs that save, the first objective's best"),
+        ("material", "-", "the best design's material"),
+        ("OBJECTIVE", "OBJECTIVE's", "the best design's value of the first objective, and of the saving"),
+        ("rbla_mass_kg", "kg", "the best design's RBLA mass"),
+        ("recovered_share", "-", "the best design's recovered share of the braking energy"),
+        ("best_NAME", "NAME's", "the best design's spring parameters"),
+        ("best_by_OBJECTIVE", "-", "each objective's best design: its type, material, parameters and figures (a struct)"),
+        ("knee", "-", "the saving design with the most saved per kg of RBLA (a struct)"),
+        ("knee_saved_per_kg", "%/kg", "the knee's saving per kg of RBLA"),
+    ),
+}
+
+
+def file_columns(file: str, df: pl.DataFrame) -> dict[str, tuple[str, str]]:
+    """Each column of ``df``, the table written as ``file``, with its (unit, meaning): a
+    sweep's column from the core's dictionary, the file's own from :data:`FILE_COLUMNS`
+    (OBJECTIVE and NAME read as any column of that kind). What the Parquet writer puts in
+    the file's field metadata."""
+    own = FILE_COLUMNS.get(file, ())
+    out: dict[str, tuple[str, str]] = {}
+    for c in df.columns:
+        exact = next(((u, m) for n, u, m in own if n == c), None)
+        if exact is None:
+            for n, u, m in own:
+                head = n.split("OBJECTIVE")[0].split("NAME")[0]
+                rest = c[len(head):]
+                if ("OBJECTIVE" in n or "NAME" in n) and c.startswith(head) and rest and (d := describe(rest)):
+                    exact = (d["unit"] if u.endswith("'s") else u, f"{m}: {rest}")
+                    break
+        if exact is None and (d := describe(c)):
+            exact = (d["unit"], d["meaning"])
+        if exact is not None:
+            out[c] = exact
+    return out
 
 
 def outcome_names(cycles: list[str]) -> list[str]:

@@ -409,4 +409,4 @@ def _resumed(path: Path, key: str, p: Problem) -> pl.DataFrame | None:
 def _write(path: Path, table: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any] | None = None) -> None:
     """``table`` to ``path`` through a temporary name, with the run ``metadata``."""
     with atomic(path) as tmp:
-        write_parquet(tmp, table, file_metadata(metadata, summary))
+        write_parquet(tmp, table, file_metadata(metadata, summary), file=path.name if path.name == "fleet.parquet" else "")

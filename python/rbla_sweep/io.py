@@ -17,7 +17,7 @@ from typing import Any, Final
 import polars as pl
 
 from . import _core, faults
-from .columns import describe
+from .columns import file_columns
 
 __all__ = ["temporary", "atomic", "read_metadata", "front_file", "remove_stale", "RunLock", "mark_complete",
            "publish", "RESULT_FILES", "take_folder", "clear_parts", "provenance", "set_command", "PROVENANCE",
@@ -345,7 +345,8 @@ def file_metadata(metadata: Mapping[str, Any], summary: Mapping[str, Any] | None
     return out
 
 
-def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], required: Collection[str] = ()) -> None:
+def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], required: Collection[str] = (),
+                  file: str = "") -> None:
     """The one writer of the package's Parquet files: ``df`` to ``path`` by polars' encoder
     (the columns encoded in parallel: a 1e6-row grid's rows in 0.19 s against pyarrow's
     0.44 s, one thread, measured 2026-12-21), under its documented schema (each column's
@@ -354,9 +355,10 @@ def write_parquet(path: Path, df: pl.DataFrame, metadata: Mapping[str, str], req
     null there is refused, not written) with the file ``metadata`` (:func:`file_metadata`)
     as its key-value metadata (:func:`read_metadata`; the Arrow schema carries it too, but polars drops it
     from a table with struct columns). The caller gives ``path`` a temporary name
-    (:func:`atomic`); an OSError names ``path``."""
+    (:func:`atomic`), and ``file`` the name whose own columns it has
+    (``columns.FILE_COLUMNS``: optimized, history, fleet); an OSError names ``path``."""
     # the schema as polars gives it, documented by the core (no pyarrow on a run's path)
-    known = {c: (d["unit"], d["meaning"]) for c in df.columns if (d := describe(c))}
+    known = file_columns(file, df)
     schema = _core.documented_schema(df.head(0), known, list(required), dict(metadata))
     try:
         df.write_parquet(path, compression=COMPRESSION, metadata=dict(metadata), arrow_schema=schema)

@@ -470,7 +470,7 @@ def _write(out: Path, pareto: pl.DataFrame, history: pl.DataFrame, metadata: dic
             if (out / name).is_dir():
                 raise IsADirectoryError(errno.EISDIR, "a directory is in the way", str(out / name))
             try:
-                write_parquet(tmps[name], table, meta)
+                write_parquet(tmps[name], table, meta, file=name)
             except OSError as e:
                 raise OSError(e.errno, e.strerror, str(out / name)) from None
         for name in tables:

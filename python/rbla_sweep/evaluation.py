@@ -93,12 +93,12 @@ def evaluated(df: pl.DataFrame, context: _core.SweepContext, what: str = "design
     space = _core.DesignSpace.designs(parts)
     total = sum(space.sizes)
     wanted = None if columns is None else list(columns)
-    # in batches of a sweep's chunk, so memory stays bounded by the rows kept
-    table = pl.concat([frame(space.chunk(context, s, min(s + BATCH, total), columns=wanted))
+    # each row's design in the space (its type's rows one after another): the core evaluates
+    # them in the order given, in batches of a sweep's chunk
+    where = np.empty(total, dtype=np.int64)
+    where[np.concatenate(order)] = np.arange(total)
+    table = pl.concat([frame(space.chunk(context, columns=wanted, ids=where[s:s + BATCH].tolist()))
                        for s in range(0, total, BATCH)], how="vertical_relaxed")
-    at = np.concatenate(order)
-    if np.any(np.diff(at) < 0):  # back in the order given (a table grouped by type already is)
-        table = table[np.argsort(at)]
     if "design_id" in table.columns:
         table = table.with_columns(pl.int_range(table.height, dtype=pl.Int64).alias("design_id"))
     return table

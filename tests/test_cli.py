@@ -132,3 +132,17 @@ def test_every_column_of_a_search_and_a_fleet_is_documented(tmp_path):
         schema = pq.read_schema(path)
         bare = [n for n in schema.names if not (schema.field(n).metadata or {}).get(b"meaning")]
         assert not bare, (path.name, bare)
+
+
+def test_the_command_line_document_is_the_parsers():
+    """Issue 44, item 8: docs/cli.md's reference is generated from the parser: every
+    command and option, with its help."""
+    from pathlib import Path
+
+    from rbla_sweep.cli import reference
+
+    doc = (Path(__file__).parents[1] / "docs" / "cli.md").read_text()
+    assert doc.endswith(reference()), "regenerate docs/cli.md's last section from rbla_sweep.cli.reference()"
+    for command in ("plot fleet", "calibrate", "fleet", "inspect"):
+        assert f"### `rbla-sweep {command}`" in doc
+    assert "`--test-cars`" in doc and "`--vehicle-index`" in doc

@@ -93,3 +93,21 @@ def test_the_optuna_objective_returns_the_designs_own_figure():
     again = rs.evaluate(design)
     assert again["fuel_saved_pct"][0] == pytest.approx(best.value, rel=1e-9)
     assert set(best.constraints) == set(rs.CHECKS) and again["feasible"][0] == all(c <= 0 for c in best.constraints.values())
+
+
+def test_a_row_read_back_from_a_runs_files_is_inspected_as_it_ran(tmp_path):
+    """Issue 44, item 3: rs.inspect takes a row of optimized.parquet (its figures left out,
+    its parameters taken) and a fleet's front by its vehicle_index."""
+    r = rs.optimize(4000, out=tmp_path / "o")
+    assert r.pareto.height
+    row = pl.read_parquet(tmp_path / "o" / "optimized.parquet").row(0, named=True)
+    assert rs.inspect(row).design["fuel_saved_pct"] == pytest.approx(row["fuel_saved_pct"], rel=1e-12)
+    rs.fleet("midsize-sedan,city-bus", evals=1000, out=tmp_path / "f")
+    front = pl.read_parquet(tmp_path / "f" / "fronts" / "vehicle-000001.parquet")
+    i = int(front["design_id"][0])
+    x = rs.inspect(tmp_path / "f", design_id=i, vehicle_index=1)
+    assert x.design["fuel_saved_pct"] == pytest.approx(front["fuel_saved_pct"][0], rel=1e-12)  # on the bus's first cycle
+    with pytest.raises(rs.ArgumentError, match="vehicle_index: needed"):
+        rs.inspect(tmp_path / "f", design_id=i)
+    with pytest.raises(rs.ArgumentError, match="not on vehicle 1's front"):
+        rs.inspect(tmp_path / "f", design_id=10**9, vehicle_index=1)

@@ -151,7 +151,8 @@ def _run_options(g: argparse.ArgumentParser, vehicle: bool = True, out: str = "r
                        help=f"preset name, PATH.toml or testcar:MAKE MODEL|ROW (default {defaults.VEHICLE!r})")
     g.add_argument("--model", default=None, choices=list(MODELS),
                    help="physical (road load, losses, fuel model; default) or thesis (no road load, lossless, thesis mpg)")
-    g.add_argument("--policy", default=None, choices=["lockup", "ideal"], help="default lockup")
+    g.add_argument("--policy", default=None, choices=["lockup", "ideal"],
+                   help="the clutches: lockup (the thesis', locked or open; default) or ideal (lossless modulation, an upper bound)")
     g.add_argument("--stress-model", default=None, choices=list(STRESS_MODELS),
                    help="allowable stress: thesis (500 MPa), static, material (static and fatigue; default)")
     g.add_argument("--safety-factor", default=None, help="design factor on every stress limit (default 1)")
@@ -192,8 +193,9 @@ def build_parser() -> argparse.ArgumentParser:
         g = sub.add_parser(name, help=help_text)
         g.add_argument("--n", default=None, help="how many designs (default 1e6; a grid comes within 10%%)")
         if name == "sample":
-            g.add_argument("--method", default=None, choices=["sobol", "lhs", "random"], help="default sobol")
-            g.add_argument("--seed", default=None, help="default 0")
+            g.add_argument("--method", default=None, choices=["sobol", "lhs", "random"],
+                           help="Owen-scrambled Sobol (default), Latin hypercube or uniform random")
+            g.add_argument("--seed", default=None, help="the sample's seed: the same seed, the same designs (default 0)")
         else:
             g.set_defaults(method=None, seed=None)
         _run_options(g)
@@ -211,7 +213,7 @@ def build_parser() -> argparse.ArgumentParser:
     o = sub.add_parser("optimize", help="search beyond a sweep's grid: a constrained multi-objective search")
     o.add_argument("--from", dest="start", default=None, metavar="DIR", help="start from a sweep's front (default: a Sobol sample)")
     o.add_argument("--evals", default=None, help="evaluations in all, the start sample included (default 1e5)")
-    o.add_argument("--seed", default=None, help="default 0")
+    o.add_argument("--seed", default=None, help="the search's seed: the same seed, the same answer (default 0)")
     o.add_argument("--algorithm", default="nsga2", choices=["nsga2", "pymoo-nsga2", "pymoo-nsga3"],
                    help="nsga2 (on arrays; default), or pymoo's NSGA2 or NSGA3 through ask/tell")
     _run_options(o, out="rbla-optimize")
@@ -229,9 +231,11 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--vehicle", dest="one_vehicle", default=None, help=argparse.SUPPRESS)  # refused: cmd_fleet
     _run_options(f, vehicle=False, out="rbla-fleet")
     f.set_defaults(func=cmd_fleet, n=None, method=None, keep=None, spec=None, vehicle=None)
-    i = sub.add_parser("inspect", help="one design of a sweep in detail, with its fatigue life")
-    i.add_argument("dir", help="a sweep's output folder")
+    i = sub.add_parser("inspect", help="one design of a sweep, a search or a fleet in detail, with its fatigue life")
+    i.add_argument("dir", help="a sweep's, a search's or a fleet's output folder")
     i.add_argument("--design-id", type=int, required=True, help="the design_id of the row")
+    i.add_argument("--vehicle-index", type=int, default=None,
+                   help="in a fleet's folder: the vehicle whose front holds the design (fleet.parquet's vehicle_index)")
     i.add_argument("--cycle", default=None, help="built-in name or PATH.csv (default: the run's cycle)")
     i.add_argument("--annual-km", default="20000", help="annual mileage for the life in years (default 20000)")
     i.add_argument("--json", action="store_true", help="print the figures and fatigue as one JSON line")
@@ -295,6 +299,37 @@ def build_parser() -> argparse.ArgumentParser:
                    help="allowable stress: thesis (the thesis' checks exactly), static, material (default)")
     s.set_defaults(func=_cmd_simulate)
     return p
+
+
+def reference() -> str:
+    """Every command and option as the parser has them, as Markdown: docs/cli.md's
+    reference section is this text (a test holds them equal)."""
+    def options(parser: argparse.ArgumentParser) -> list[str]:
+        rows = ["| option | what |", "|---|---|"]
+        for a in parser._actions:
+            if a.help == argparse.SUPPRESS or isinstance(a, (argparse._HelpAction, argparse._SubParsersAction)):
+                continue
+            name = ", ".join(a.option_strings) or a.dest.upper()
+            text = (a.help or "").replace("%%", "%")
+            if a.choices:
+                text += f" (one of: {', '.join(map(str, a.choices))})"
+            rows.append(f"| `{name}` | {text.replace('|', chr(92) + '|')} |")
+        return rows if len(rows) > 2 else []
+
+    def commands(parser: argparse.ArgumentParser, prefix: str) -> list[str]:
+        out: list[str] = []
+        for a in parser._actions:
+            if isinstance(a, argparse._SubParsersAction):
+                helps = {c.dest: c.help for c in a._choices_actions}
+                for name, sub in a.choices.items():
+                    table = options(sub)
+                    out += [f"### `{prefix} {name}`", "", helps.get(name) or "", "", *table, *([""] if table else [])]
+                    out += commands(sub, f"{prefix} {name}")
+        return out
+
+    return "\n".join(["## Every command and option", "",
+                      "Generated from the parser (`rbla_sweep.cli.reference()`); `rbla-sweep COMMAND --help` says the same.",
+                      "", *commands(build_parser(), "rbla-sweep")]).rstrip() + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -202,14 +202,15 @@ def _seed(x: object) -> int:
 
 
 def cmd_inspect(args: argparse.Namespace) -> int:
-    """`inspect DIR --design-id N`: one design of a sweep in detail, with its fatigue life."""
+    """`inspect DIR --design-id N [--vehicle-index K]`: one design of a run in detail, with its fatigue life."""
     from rich.console import Console
     from rich.table import Table
 
     from .console import json_line
     from .inspection import inspect
 
-    x = inspect(args.dir, design_id=args.design_id, cycle=args.cycle, annual_km=_number("annual-km", args.annual_km))
+    x = inspect(args.dir, design_id=args.design_id, vehicle_index=args.vehicle_index, cycle=args.cycle,
+                annual_km=_number("annual-km", args.annual_km))
     d, f = x.design, x.fatigue
     if args.plot is not None:
         from .plots import inspect_figure

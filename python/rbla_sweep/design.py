@@ -117,6 +117,9 @@ def design_parameters(design: ExtensionDesign | Mapping[str, Any]) -> dict[str, 
     t = design.get("spring_type", "extension")
     if not isinstance(t, str) or t not in DEFAULT_DESIGNS:
         raise ArgumentError(f"spring_type: unknown {t!r}; known: {', '.join(DEFAULT_DESIGNS)}")
+    if "design_id" in design and "feasible" in design:  # a run's row, read back from its files:
+        own = set(_core.spring_parameters(t)) | {"spring_type"}  # its parameters, not its figures
+        design = {k: v for k, v in design.items() if k in own}
     flags = [k for k, v in design.items() if isinstance(v, bool)]
     if flags:  # True is 1 to Python, never a size
         raise ArgumentError(f"{flags[0]}: must be a number, not {design[flags[0]]!r}")

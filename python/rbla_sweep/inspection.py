@@ -19,6 +19,7 @@ from ._core import ArgumentError
 from .cycles import Cycle, resolve
 from .design import ExtensionDesign, design_parameters, evaluate_design, row_design
 from .fatigue import ANNUAL_KM, check_annual_km, life
+from .inputs import whole
 from .io import check_complete, read_metadata, rows_files
 from .problem import problem_of
 
@@ -50,6 +51,7 @@ def inspect(
     design: ExtensionDesign | Mapping[str, Any] | str | Path,
     *,
     design_id: int | None = None,
+    vehicle_index: int | None = None,
     cycle: Cycle | str | None = None,
     vehicle: str | dict[str, Any] | None = None,
     model: str | None = None,
@@ -60,9 +62,11 @@ def inspect(
     space: str | None = None,
 ) -> Inspection:
     """Evaluates one design in detail on one cycle. ``design`` is a design (an
-    ExtensionDesign or a dict of parameters with ``spring_type``) or a sweep's output folder
-    with ``design_id``; from a folder the cycle (its first), vehicle, model options and
-    space default to the run's own, else as :func:`rbla_sweep.problem`'s (the cycle: UDDS).
+    ExtensionDesign or a dict of parameters with ``spring_type``, or a run's row read back
+    from its files) or a run's output folder with ``design_id`` (a fleet's: and the
+    ``vehicle_index`` whose front holds it); from a folder the cycle (its first), vehicle,
+    model options and space default to the run's own, else as
+    :func:`rbla_sweep.problem`'s (the cycle: UDDS).
 
     Examples
     --------
@@ -75,9 +79,9 @@ def inspect(
     if isinstance(design, (str, Path)):
         if design_id is None:
             raise ArgumentError("design_id: needed to pick a design from a sweep folder")
-        design, run = _from_folder(Path(design), design_id)
-    elif design_id is not None:
-        raise ArgumentError("design_id: only with a sweep folder")
+        design, run = _from_folder(Path(design), design_id, vehicle_index)
+    elif design_id is not None or vehicle_index is not None:
+        raise ArgumentError(f"{'design_id' if design_id is not None else 'vehicle_index'}: only with a run's folder")
     params = design_parameters(design)
     given = {"cycle": cycle, "vehicle": vehicle, "policy": policy, "model": model, "stress_model": stress_model,
              "safety_factor": safety_factor, "space": space}
@@ -111,13 +115,24 @@ def inspect(
                       fatigue=fatigue, trace=trace, cycles=cycles)
 
 
-def _from_folder(folder: Path, design_id: int) -> tuple[dict[str, Any], dict[str, Any]]:
-    """A design of a finished sweep or search and the run's problem: its rows in designs/,
-    else its front (a search's refined front); the cycle as the run recorded it."""
-    files = [*rows_files(folder), folder / "pareto.parquet", folder / "optimized.parquet"]
+def _from_folder(folder: Path, design_id: int, vehicle_index: int | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """A design of a finished sweep, search or fleet and the run's problem: its rows in
+    designs/, else its front (a search's refined front; a fleet's vehicle's front, by
+    ``vehicle_index``); the cycle as the run recorded it."""
+    fleet = (folder / "fleet.parquet").exists()
+    if fleet != (vehicle_index is not None):
+        raise ArgumentError(f"vehicle_index: {'needed to pick a vehicle of the fleet' if fleet else 'only with a fleet'}"
+                            f" in {str(folder)!r}")
+    if fleet:
+        check_complete(folder)
+        files = [folder / "fronts" / f"vehicle-{whole('vehicle_index', vehicle_index, 0, 10**9):06d}.parquet"]
+        if not files[0].exists():
+            raise ArgumentError(f"vehicle_index: {vehicle_index} is not a vehicle of the fleet in {str(folder)!r}")
+    else:
+        files = [*rows_files(folder), folder / "pareto.parquet", folder / "optimized.parquet"]
     if not any(p.exists() for p in files):
-        raise ArgumentError(f"{str(folder)!r}: no designs/, pareto.parquet or optimized.parquet "
-                            "(not a sweep's or a search's output folder)")
+        raise ArgumentError(f"{str(folder)!r}: no designs/, pareto.parquet, optimized.parquet or fleet.parquet "
+                            "(not a sweep's, a search's or a fleet's output folder)")
     check_complete(folder)
     for p in files:
         if not p.exists():
@@ -134,5 +149,9 @@ def _from_folder(folder: Path, design_id: int) -> tuple[dict[str, Any], dict[str
                    "stress_model": model.get("stress_model"), "safety_factor": model.get("safety_factor"),
                    "space": meta.get("space"), "design_id": design_id}
             return params, {k: v for k, v in run.items() if v is not None}
+    if fleet:
+        ids = pl.read_parquet(files[0], columns=["design_id"])["design_id"].head(5).to_list()
+        raise ArgumentError(f"design_id: {design_id} is not on vehicle {vehicle_index}'s front in {str(folder)!r} "
+                            f"(its design_ids: {', '.join(map(str, ids))}, ...)")
     raise ArgumentError(f"design_id: {design_id} is not in {str(folder)!r} (a run kept with --keep pareto or feasible "
                         "holds only those designs)")

@@ -52,6 +52,7 @@ nav:
       - The load path: load-path.md
       - Measured cars: measured-cars.md
       - Calibrating to a vehicle: calibration.md
+      - From FASTSim: fastsim.md
   - Validation and performance:
       - Reproducing the thesis: thesis.md
       - Benchmarks: benchmarks.md

@@ -55,7 +55,7 @@ from .car_list import resolve_test_car, test_car_row
 from .cycles import Cycle
 from .inputs import paths
 from .measurements import CURVE_WEIGHT, MPG_OF, SPEED_MPS, WINDOW_S, Measurement, figure_measurements, read_trace
-from .vehicles import grouped, resolve_vehicle, shortfall, shortfall_text
+from .vehicles import resolve_vehicle, shortfall, shortfall_text
 
 __all__ = ["calibrate", "Calibration", "compare", "parameters", "RANGES", "PRIOR", "FREE", "COLD_MAX"]
 
@@ -127,39 +127,15 @@ class Calibration:
     evaluations: int
     record: dict[str, Any] = field(default_factory=dict)
 
-    def document(self) -> dict[str, Any]:
-        """The fitted vehicle's TOML as a mapping: its fields in their components' tables,
-        and the ``[calibration]`` table, the record of the fit."""
-        v = {k: x for k, x in self.vehicle.items() if x is not None and k not in ("calibration",)}
-        if not v.get("duty_cycles"):
-            v.pop("duty_cycles", None)
-        return {**grouped(v), "calibration": self.record}
-
-    def toml(self) -> str:
-        """The fitted vehicle as a TOML file every command takes (written by a TOML writer:
-        whatever its name holds, it is a string of the file, not lines of it)."""
-        import tomli_w
-
-        return ("# a vehicle's fuel model fitted to its own measurements by rbla-sweep calibrate\n"
-                "# (rbla_sweep.calibration); use it wherever a vehicle goes: --vehicle FILE.toml\n"
-                + tomli_w.dumps(self.document()))
-
     def write(self, path: str | Path) -> Path:
-        """Writes :meth:`toml` to ``path`` (whole or not at all), checked to read back whole:
-        the same document, and the same vehicle."""
-        from .io import atomic
-        from .spec import read_toml
-        from .vehicles import load_vehicle
+        """Writes the fitted vehicle as a TOML file every command takes, its
+        ``[calibration]`` table the record of the fit (whole or not at all, read back whole:
+        :func:`rbla_sweep.vehicles.save_vehicle`)."""
+        from .vehicles import save_vehicle
 
-        out = Path(path)
-        with atomic(out) as tmp:
-            tmp.write_text(self.toml(), encoding="utf-8")
-            def fields(v: Mapping[str, Any]) -> dict[str, Any]:  # what a vehicle sets (no duty cycles: none)
-                return {k: x for k, x in v.items() if k not in ("name", "calibration") and x not in (None, [], ())}
-
-            if read_toml(tmp) != self.document() or fields(load_vehicle(tmp)) != fields(self.vehicle):
-                raise ArgumentError(f"calibrate: {out} would not read back as the fitted vehicle")  # pragma: no cover
-        return out
+        return save_vehicle({**self.vehicle, "calibration": self.record}, path,
+                            "a vehicle's fuel model fitted to its own measurements by rbla-sweep calibrate\n"
+                            "(rbla_sweep.calibration); use it wherever a vehicle goes: --vehicle FILE.toml")
 
     def summary(self) -> dict[str, Any]:
         return {"vehicle": self.vehicle["name"], "prior": self.prior, "evaluations": self.evaluations,

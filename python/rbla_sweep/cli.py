@@ -11,7 +11,8 @@ point("import")  # before the heavy imports: where a signal at a command's first
 from . import __version__, _core, defaults  # noqa: E402
 from ._core import ArgumentError, RblaError  # noqa: E402
 from .calibration import MAX_PRIOR, PRIOR  # noqa: E402
-from .commands import cmd_calibrate, cmd_fleet, cmd_inspect, cmd_optimize, cmd_plot, cmd_report, cmd_sweep  # noqa: E402
+from .commands import (cmd_calibrate, cmd_fleet, cmd_import_vehicle, cmd_inspect, cmd_optimize, cmd_plot,  # noqa: E402
+                       cmd_report, cmd_sweep)
 from .console import printable  # noqa: E402
 from .io import set_command  # noqa: E402
 from .signals import Terminated, catch_sigterm  # noqa: E402
@@ -283,6 +284,11 @@ def build_parser() -> argparse.ArgumentParser:
     ca.add_argument("--quiet", action="store_true", help="print nothing but errors")
     ca.add_argument("--json", action="store_true", help="print the fit as one JSON line")
     ca.set_defaults(func=cmd_calibrate)
+    iv = sub.add_parser("import-vehicle", help="a FASTSim 3 vehicle file as a vehicle TOML every command takes")
+    iv.add_argument("file", help="a FASTSim 3 vehicle file (YAML); --vehicle fastsim:FILE takes it directly")
+    iv.add_argument("-o", "--out", required=True, help="the vehicle TOML to write")
+    iv.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    iv.set_defaults(func=cmd_import_vehicle)
     s = sub.add_parser("simulate", help="simulate a type's default design, or the thesis' printed one, over a cycle")
     s.add_argument("--cycle", default=defaults.CYCLE, help=f"built-in name or PATH.csv (default {defaults.CYCLE})")
     s.add_argument("--vehicle", default=defaults.VEHICLE, help=f"as for grid (default {defaults.VEHICLE!r})")

@@ -343,3 +343,19 @@ def _print_calibration(cal: Any, out: Path, compared: dict[str, Any] | None) -> 
             print(f"    picked under {what}: {d['spring_type']} ({', '.join(f'{k} {v:.4g}' if isinstance(v, float) else f'{k} {v}' for k, v in d.items() if k != 'spring_type')})")
             print(f"      fuel saved {r['fuel_saved_pct_fleet']:.2f} % under the fleet's, {r['fuel_saved_pct_own']:.2f} % under its own")
     print(f"wrote {printable(str(out))} (use it as --vehicle {printable(str(out))})")
+
+
+def cmd_import_vehicle(args: argparse.Namespace) -> int:
+    """``rbla-sweep import-vehicle FILE -o car.toml``: a FASTSim 3 vehicle as a vehicle TOML."""
+    from .fastsim import read_fastsim
+    from .vehicles import save_vehicle
+
+    out = out_file(args.out, "--out", (".toml",))
+    v, assumed = read_fastsim(args.file)
+    save_vehicle(v, out, "a FASTSim 3 vehicle mapped onto this model by rbla-sweep import-vehicle (rbla_sweep.fastsim);\n"
+                         "what the file does not give is its preset's: [source] says what was assumed")
+    if not args.quiet:
+        print(f"wrote {out}; assumed:")
+        for line in assumed:
+            print(f"  {line}")
+    return 0

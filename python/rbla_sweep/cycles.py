@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import io
 from dataclasses import dataclass, field
 from importlib import resources
 from collections.abc import Mapping, Sequence
@@ -28,6 +29,9 @@ KINDS = {"light-duty": _DATA, "heavy-duty": f"{_DATA}/heavy_duty"}
 # "cold transient" by definition (the car soaked 12 to 36 hours at 20-30 C, 40 CFR 86.132).
 # The others start warm, as the Test Car List's hot UDDS and HWFET do.
 COLD_START = frozenset({"ftp75"})
+# FASTSim's cycle files, read without a column map: (time s, speed m/s, grade rise/run) in
+# FASTSim 2's names and FASTSim 3's
+FASTSIM_CYCLES = (("cycSecs", "cycMps", "cycGrade"), ("time_seconds", "speed_meters_per_second", "grade"))
 
 
 @functools.cache
@@ -146,10 +150,26 @@ class Cycle:
         rows raise :class:`CycleError` naming the line and the value."""
         p = Path(path)
         text = read_user_text(p, "cycle file", CycleError)
+        header = [c.strip() for c in text.split("\n", 1)[0].split(",")]
+        if columns is None and (names := next((f for f in FASTSIM_CYCLES if f[0] in header and f[1] in header), None)):
+            return cls._fastsim(p, text, names, cold_start)
         if columns is not None and not (isinstance(columns, Mapping)
                                         and all(isinstance(k, str) and isinstance(x, str) for k, x in columns.items())):
             raise CycleError(f"cycle file {str(p)!r}: columns must map file column names to names (got {columns!r:.60})")
         return cls._parse(p.stem, text, None if columns is None else list(columns.items()), cold_start)
+
+    @classmethod
+    def _fastsim(cls, p: Path, text: str, names: tuple[str, str, str], cold_start: bool) -> Cycle:
+        """A FASTSim cycle file: time in s, speed in m/s and grade as rise over run (a
+        radian's tangent: atan of it)."""
+        time, speed, grade = names
+        try:
+            df = pl.read_csv(io.StringIO(text), infer_schema_length=None)
+            g = np.arctan(df[grade].cast(pl.Float64).to_numpy()) if grade in df.columns else None
+            return cls.from_arrays(p.stem, df[time].cast(pl.Float64).to_numpy(), df[speed].cast(pl.Float64).to_numpy(), g,
+                                   cold_start)
+        except (pl.exceptions.PolarsError, ValueError) as e:
+            raise CycleError(f"cycle file {str(p)!r}: a FASTSim cycle ({time}, {speed}) that cannot be read ({str(e)[:120]})") from None
 
     @classmethod
     def _parse(cls, name: str, text: str, columns: list[tuple[str, str]] | None = None, cold_start: bool = False) -> Cycle:

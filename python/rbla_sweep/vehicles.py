@@ -160,6 +160,37 @@ def grouped(v: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+# the tables a vehicle file keeps and the model does not use: the record of a fit
+# (rbla-sweep calibrate) and of an import (rbla-sweep import-vehicle)
+RECORDS = ("calibration", "source")
+
+
+def _fields(v: Mapping[str, Any]) -> dict[str, Any]:
+    """What a vehicle sets (its name and records aside; no duty cycles: none)."""
+    return {k: x for k, x in v.items() if k != "name" and k not in RECORDS and x not in (None, [], ())}
+
+
+def save_vehicle(v: Mapping[str, Any], out: str | Path, header: str) -> Path:
+    """The vehicle ``v`` (flat, a preset's overrides or whole, with any :data:`RECORDS`) as a
+    TOML file every command takes (``--vehicle FILE.toml``): ``header`` as its comment
+    lines, written by a TOML writer (whatever a name holds, it is a string of the file, not
+    lines of it), whole or not at all, and checked to read back whole: the same document,
+    and the same vehicle."""
+    import tomli_w
+
+    from .io import atomic
+
+    flat = {k: x for k, x in v.items() if k not in RECORDS and x not in (None, [], ())}
+    document = {**grouped(flat), **{k: v[k] for k in RECORDS if k in v}}
+    text = "".join(f"# {line}\n" for line in header.splitlines()) + tomli_w.dumps(document)
+    target = Path(out)
+    with atomic(target) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+        if read_toml(tmp) != document or _fields(load_vehicle(tmp)) != _fields(resolve_vehicle(v)):
+            raise ArgumentError(f"{target}: would not read back as the vehicle")  # pragma: no cover
+    return target
+
+
 def _check_field(key: str, x: Any) -> None:
     """A vehicle value as given: a real number (not a bool, not NaN), within bounds; a
     coast-down coefficient or the gear spread may be None (not given); n_wheels a whole
@@ -187,6 +218,10 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     default preset."""
     if isinstance(v, str) and v.startswith("testcar:"):
         return resolve_test_car(v)
+    if isinstance(v, str) and v.startswith("fastsim:"):
+        from .fastsim import read_fastsim
+
+        return resolve_vehicle(read_fastsim(v.removeprefix("fastsim:"))[0])
     if isinstance(v, Path) or (isinstance(v, str) and v.endswith(".toml")):
         return load_vehicle(v)
     if isinstance(v, str):
@@ -197,16 +232,16 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
         if not isinstance(preset, str):
             raise ArgumentError(f"vehicle.preset: must be a preset name (got {preset!r:.40})")
         base = vehicle(preset)
-        unknown = set(v) - set(base) - {"preset", "name", "calibration"}
+        unknown = set(v) - set(base) - {"preset", "name", *RECORDS}
         if unknown:
             raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(base)}")
         if "name" in v and not isinstance(v["name"], str):
             raise ArgumentError(f"vehicle.name: must be a string (got {v['name']!r:.40})")
-        if "calibration" in v and not isinstance(v["calibration"], Mapping):
-            raise ArgumentError(f"vehicle.calibration: must be a table, the record rbla-sweep calibrate writes "
-                                f"(got {v['calibration']!r:.40})")
+        for record, who in (("calibration", "rbla-sweep calibrate"), ("source", "rbla-sweep import-vehicle")):
+            if record in v and not isinstance(v[record], Mapping):
+                raise ArgumentError(f"vehicle.{record}: must be a table, the record {who} writes (got {v[record]!r:.40})")
         for k, x in v.items():
-            if k not in ("preset", "name", "calibration"):
+            if k not in ("preset", "name", *RECORDS):
                 _check_field(k, x)
         return {**base, "name": "custom", **{k: x for k, x in v.items() if k != "preset"}}
     raise ArgumentError(f"vehicle: expected a preset name, a .toml path or a dict (got {v!r})")

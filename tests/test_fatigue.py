@@ -119,4 +119,4 @@ def test_inspect_cli(tmp_path):
         bad = cli("inspect", str(tmp_path), *args)
         assert bad.returncode == 2 and fragment in bad.stderr and "Traceback" not in bad.stderr
     missing = cli("inspect", str(tmp_path / "nope"), "--design-id", "1")
-    assert missing.returncode == 2 and "not a sweep's or a search's output folder" in missing.stderr
+    assert missing.returncode == 2 and "not a sweep's, a search's or a fleet's output folder" in missing.stderr

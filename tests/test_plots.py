@@ -94,3 +94,68 @@ def test_inspect_checks_agree_with_the_violations(run):
         failing = {c for c, m in zip(x.checks["check"], x.checks["margin"]) if not m <= 0}
         named = set(filter(None, row["violations"].split(",")))
         assert failing == named, (row["design_id"], failing, named)
+
+
+# issue 44, item 6: the pictures a designer asks for
+
+@pytest.fixture(scope="module")
+def search(tmp_path_factory):
+    out = tmp_path_factory.mktemp("search") / "o"
+    r = rs.optimize(6000, out=out)
+    assert r.pareto.height
+    return r, out
+
+
+def test_a_designs_trace_is_its_fuel_with_and_without_it(search):
+    """The curves' sums are the base's fuel and the design's (within the mass table's
+    interpolation), and the picture draws them."""
+    r, out = search
+    best = int(r.pareto.sort("fuel_saved_pct", descending=True)["design_id"][0])
+    x = rs.inspect(out, design_id=best)
+    dt = np.diff(rs.Cycle.builtin("udds").time_s)
+    assert (x.fuel["rbla_fuel_w"].to_numpy() * dt).sum() == pytest.approx(x.design["fuel_j"], rel=1e-3)
+    base = rs.baseline(rs.read_metadata(out)["vehicle"], "udds")["fuel_j"]
+    assert (x.fuel["base_fuel_w"].to_numpy() * dt).sum() == pytest.approx(base, rel=1e-12)
+    fig = rs.trace_figure(x)
+    labels = [ln.get_label() for ax in fig.axes for ln in ax.get_lines()]
+    assert {"without the RBLA", "with it", "fuel saved so far"} <= set(labels)
+    with pytest.raises(rs.ArgumentError, match="thesis model burns no fuel"):
+        rs.trace_figure(rs.inspect({"spring_type": "torsion"}, model="thesis", vehicle="thesis-sedan"))
+
+
+def test_the_sensitivity_varies_one_parameter_at_a_time_through_the_core(search):
+    from rbla_sweep.inspection import design_and_problem, sensitivity
+
+    r, out = search
+    best = int(r.pareto.sort("fuel_saved_pct", descending=True)["design_id"][0])
+    params, p, _ = design_and_problem(out, best, None, {})
+    t = sensitivity(params, p, points=7)
+    at_design = t.filter(pl.col("value") == pl.col("design_value"))
+    row = r.pareto.filter(pl.col("design_id") == best)
+    assert np.allclose(at_design["fuel_saved_pct"].to_numpy(), row["fuel_saved_pct"][0])  # every panel meets at the design
+    assert len(rs.sensitivity_figure(t).axes) >= t["parameter"].n_unique()
+
+
+def test_convergence_calibration_and_a_three_objective_front(search, tmp_path):
+    r, out = search
+    fig = rs.convergence_figure(out)
+    assert [ax.get_ylabel() for ax in fig.axes][-1] == "hypervolume"
+    car = rs.calibrate("testcar:520", figures=["bag2", "hwfet"]).write(tmp_path / "car.toml")
+    bars = [p for p in rs.calibration_figure(car).axes[0].patches]
+    assert len(bars) == 2 * 3  # two measurements: the fleet's, its own, fitted on the other
+    front = rs.pareto_figure(out)
+    assert any(ax.get_ylabel() == "spring package length (m)" for ax in front.axes)  # the third objective's bar
+    for what, args in (("trace", ["--design-id", str(int(r.pareto["design_id"][0]))]),
+                       ("sensitivity", ["--design-id", str(int(r.pareto["design_id"][0])), "--points", "3"]),
+                       ("convergence", []), ("calibration", [])):
+        target = str(car) if what == "calibration" else str(out)
+        done = cli("plot", what, target, *args, "-o", str(tmp_path / f"{what}.png"))
+        assert done.returncode == 0 and (tmp_path / f"{what}.png").stat().st_size > 0, done.stderr
+
+
+def test_an_optimize_report_shows_its_convergence_and_traces(search, tmp_path):
+    r, out = search
+    done = cli("report", str(out), "-o", str(tmp_path / "r.html"))
+    assert done.returncode == 0, done.stderr
+    text = (tmp_path / "r.html").read_text()
+    assert "the search&#x27;s convergence" in text and text.count("<figure>") >= 2 * len(r.summary["best"]) + 1

@@ -36,7 +36,8 @@ _HOME: dict[str, str] = {
     **dict.fromkeys(("SweepResult", "grid", "sample"), "sweep"),
     **dict.fromkeys(("test_car_vehicle", "test_cars"), "car_list"),
     **dict.fromkeys(("baseline", "load_vehicle", "vehicle", "vehicles"), "vehicles"),
-    **dict.fromkeys(("pareto_figure", "inspect_figure", "fleet_figure"), "plots"),
+    **dict.fromkeys(("pareto_figure", "inspect_figure", "fleet_figure", "trace_figure", "sensitivity_figure",
+                     "convergence_figure", "calibration_figure"), "plots"),
 }
 
 
@@ -81,6 +82,10 @@ __all__ = [
     "load_vehicle",
     "pareto_figure",
     "fleet_figure",
+    "trace_figure",
+    "sensitivity_figure",
+    "convergence_figure",
+    "calibration_figure",
     "pure_launch",
     "read_metadata",
     "sample",

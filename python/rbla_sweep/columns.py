@@ -4,6 +4,7 @@ rust/python/src/table.rs) as a polars DataFrame, and the column dictionary."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 import polars as pl
@@ -12,7 +13,7 @@ from . import _core
 from ._core import CycleError
 
 __all__ = ["DESIGN_COLUMNS", "OUTCOME_COLUMNS", "COMBINED_WEIGHTS", "COLUMN_TABLE", "frame", "empty", "outcome_names",
-           "describe", "dictionary", "is_saving", "markdown", "KINDS", "required_columns", "FILE_COLUMNS",
+           "describe", "dictionary", "figure_of_merit", "is_saving", "markdown", "KINDS", "required_columns", "FILE_COLUMNS",
            "file_columns"]
 
 DESIGN_COLUMNS = tuple(_core.DESIGN_COLUMNS)  # the Rust chunk's design columns, in order
@@ -41,6 +42,14 @@ def describe(name: str) -> dict[str, Any] | None:
             cycle = name[len(base) + 1:]
             return {**_BY_NAME[base], "name": name, "meaning": f"{_BY_NAME[base]['meaning']}, on {cycle}"}
     return None
+
+
+def figure_of_merit(columns: Sequence[str], model: str) -> str:
+    """The model's own figure of merit in a run's table of ``columns``: the thesis metric's
+    gain, else the fuel saved (EPA combined over UDDS and HWFET when both run)."""
+    if model == "thesis":
+        return "mpg_gain_pct"
+    return "fuel_saved_pct_combined" if "fuel_saved_pct_combined" in columns else "fuel_saved_pct"
 
 
 def is_saving(name: str) -> bool:

@@ -247,15 +247,28 @@ def cmd_inspect(args: argparse.Namespace) -> int:
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
-    """`plot pareto DIR -o front.png`: the front of a sweep as a PNG; `plot fleet DIR -o
-    fleet.png`: a fleet's savings."""
-    from .plots import fleet_figure, pareto_figure
+    """`plot pareto|trace|sensitivity|convergence|fleet|calibration ... -o FILE`: a run's
+    pictures (plots.py)."""
+    from . import plots
 
     out = _png(args.output)
-    if args.what == "fleet":
-        fig = fleet_figure(args.dir, color=args.color)
+    if args.what in ("trace", "sensitivity"):
+        from .inspection import design_and_problem, inspect, sensitivity
+
+        if args.what == "trace":
+            fig = plots.trace_figure(inspect(args.dir, design_id=args.design_id, vehicle_index=args.vehicle_index,
+                                             cycle=args.cycle))
+        else:
+            params, p, _ = design_and_problem(args.dir, args.design_id, args.vehicle_index, {"cycle": args.cycle})
+            fig = plots.sensitivity_figure(sensitivity(params, p, points=_count_arg("points", args.points)))
+    elif args.what == "convergence":
+        fig = plots.convergence_figure(args.dir)
+    elif args.what == "calibration":
+        fig = plots.calibration_figure(args.dir)
+    elif args.what == "fleet":
+        fig = plots.fleet_figure(args.dir, color=args.color)
     else:
-        fig = pareto_figure(args.dir, x=args.x, y=args.y, color=args.color)
+        fig = plots.pareto_figure(args.dir, x=args.x, y=args.y, color=args.color)
     _save(fig, out)
     print(f"wrote {out}")
     return 0

@@ -28,7 +28,7 @@ import polars as pl
 from . import _core
 from ._core import ArgumentError
 from .car_list import MEASURED, test_car_row, test_car_vehicle, test_cars
-from .columns import empty
+from .columns import empty, figure_of_merit
 from .io import atomic, clear_parts, file_metadata, provenance, publish, read_metadata, take_folder, write_parquet
 from .optimize import _evals, optimize, plan
 from .problem import Problem, problem
@@ -159,7 +159,7 @@ def saving_of(objectives: Sequence[tuple[str, str]], p: Problem) -> str:
     for col, sense in objectives:
         if sense == "max" and col.startswith(_SAVINGS):
             return col
-    return resolve_objectives(None, empty(p.names, p.model), p.model)[0][0]
+    return figure_of_merit(empty(p.names, p.model).columns, p.model)
 
 
 def ranked_by(table: pl.DataFrame) -> str:

@@ -21,9 +21,11 @@ from .design import ExtensionDesign, design_parameters, evaluate_design, row_des
 from .fatigue import ANNUAL_KM, check_annual_km, life
 from .inputs import whole
 from .io import check_complete, read_metadata, rows_files
-from .problem import problem_of
+from .columns import empty, figure_of_merit
+from .problem import PROBLEM_KEYS, Problem, problem_of
+from .vehicles import baseline
 
-__all__ = ["Inspection", "inspect"]
+__all__ = ["Inspection", "inspect", "fuel_steps", "sensitivity", "design_and_problem"]
 
 
 @dataclass
@@ -36,6 +38,9 @@ class Inspection:
     fatigue: dict[str, Any]
     trace: pl.DataFrame = field(repr=False)
     cycles: pl.DataFrame = field(repr=False)
+    # under the physical model, each step's fuel power without and with the RBLA
+    # (:func:`fuel_steps`); None under the thesis model, which burns no fuel
+    fuel: pl.DataFrame | None = field(repr=False, default=None)
 
     @property
     def checks(self) -> pl.DataFrame:
@@ -75,19 +80,9 @@ def inspect(
     >>> x.fatigue["damage_per_run"] >= 0, x.trace.height
     (True, 1369)
     """
-    run: dict[str, Any] = {}
-    if isinstance(design, (str, Path)):
-        if design_id is None:
-            raise ArgumentError("design_id: needed to pick a design from a sweep folder")
-        design, run = _from_folder(Path(design), design_id, vehicle_index)
-    elif design_id is not None or vehicle_index is not None:
-        raise ArgumentError(f"{'design_id' if design_id is not None else 'vehicle_index'}: only with a run's folder")
-    params = design_parameters(design)
     given = {"cycle": cycle, "vehicle": vehicle, "policy": policy, "model": model, "stress_model": stress_model,
              "safety_factor": safety_factor, "space": space}
-    opts = {k: v if v is not None else run.get(k) for k, v in given.items()}
-    opts["cycle"] = resolve(opts["cycle"] if opts["cycle"] is not None else defaults.CYCLE)  # one cycle
-    p = problem_of(opts)
+    params, p, run = design_and_problem(design, design_id, vehicle_index, given)
     annual = check_annual_km(annual_km)
     cyc = p.cycles[0]
     figures = evaluate_design(params, problem=p)
@@ -112,7 +107,90 @@ def inspect(
     })
     cycles = pl.DataFrame({"range_pa": f["cycles"]["range"], "mean_pa": f["cycles"]["mean"], "count": f["cycles"]["count"]})
     return Inspection(design={**figures, "spring_type": t, "design_id": run.get("design_id")},
-                      fatigue=fatigue, trace=trace, cycles=cycles)
+                      fatigue=fatigue, trace=trace, cycles=cycles, fuel=fuel_steps(p, figures))
+
+
+def design_and_problem(design: Any, design_id: int | None, vehicle_index: int | None,
+                       given: Mapping[str, Any]) -> tuple[dict[str, Any], Problem, dict[str, Any]]:
+    """A design (or a run folder's ``design_id``, a fleet's of ``vehicle_index``) with its
+    full parameters, the problem it is looked at in on one cycle (the ``given`` keywords,
+    else the run's own, else :func:`rbla_sweep.problem`'s; the cycle: the first), and what
+    the run recorded."""
+    run: dict[str, Any] = {}
+    if isinstance(design, (str, Path)):
+        if design_id is None:
+            raise ArgumentError("design_id: needed to pick a design from a run's folder")
+        design, run = _from_folder(Path(design), design_id, vehicle_index)
+    elif design_id is not None or vehicle_index is not None:
+        raise ArgumentError(f"{'design_id' if design_id is not None else 'vehicle_index'}: only with a run's folder")
+    params = design_parameters(design)
+    opts = {k: given.get(k) if given.get(k) is not None else run.get(k) for k in PROBLEM_KEYS}
+    opts["cycle"] = resolve(opts["cycle"] if opts["cycle"] is not None else defaults.CYCLE)  # one cycle
+    return params, problem_of(opts), run
+
+
+def sensitivity(params: Mapping[str, Any], p: Problem, objective: str | None = None, points: int = 15) -> pl.DataFrame:
+    """How ``objective`` (default the model's figure of merit) responds to each of the
+    design's numeric parameters, one at a time over its range in the problem's space (log
+    where the space is; counts whole), the others held: a row per design evaluated through
+    the core (:func:`rbla_sweep.evaluate`), with the parameter, its value and the
+    design's, whether its axis is log, the objective and feasibility."""
+    from .evaluation import evaluate
+    from .space import NAMED, STRAIGHT_ROPE
+
+    points = whole("points", points, 2, 1000)
+    t = params["spring_type"]
+    space = p.type_spaces()[t]
+    params = {**{k: x for k, x in STRAIGHT_ROPE.items() if k in space}, **params}  # a drum's rope, if not given
+    objective = objective or figure_of_merit(empty(p.names, p.model).columns, p.model)
+    rows, tags = [], []
+    for name, d in space.items():
+        if name in NAMED or d.values is not None:
+            continue
+        lo, hi = min(d.lo, float(params[name])), max(d.hi, float(params[name]))
+        values = np.geomspace(lo, hi, points) if d.log and lo > 0 else np.linspace(lo, hi, points)
+        values = np.unique(np.round(values)) if d.integer else np.unique(np.append(values, float(params[name])))
+        for v in values:
+            rows.append({**{k: params[k] for k in space}, name: int(v) if d.integer else float(v)})
+            tags.append((name, float(v), bool(d.log)))
+    if not rows:
+        raise ArgumentError("sensitivity: the design has no numeric parameter to vary")
+    table = evaluate(pl.DataFrame([{"spring_type": t, **r} for r in rows], infer_schema_length=None), problem=p,
+                     columns=[objective, "feasible"])
+    return pl.DataFrame({"spring_type": t, "parameter": [n for n, _, _ in tags], "value": [v for _, v, _ in tags],
+                         "design_value": [float(params[n]) for n, _, _ in tags], "log": [g for _, _, g in tags],
+                         objective: table[objective], "feasible": table["feasible"]})
+
+
+def fuel_steps(p: Problem, figures: Mapping[str, Any]) -> pl.DataFrame | None:
+    """Each step of the problem's first cycle: the base vehicle's fuel power and the
+    vehicle's with the RBLA, W, as the model totals them (docs/model.md section 7): the
+    heavier vehicle's fuel, less the launch-assist work at the wheel times each step's
+    marginal fuel, spread over the first joules of each run of traction as
+    ``fuel::LaunchMargin`` spreads them (each engagement's share of the net LA work).
+    Their sums are the base's and the design's fuel, the second within the mass table's
+    interpolation (rust/core/src/fuel.rs). None under the thesis model."""
+    if p.model != "physical":
+        return None
+    cyc = p.cycles[0]
+    base = baseline(p.vehicle, cyc, per_step=True)
+    heavy = baseline(p.vehicle, cyc, mass_kg=float(p.vehicle["mass_kg"]) + figures["rbla_mass_kg"], per_step=True)
+    work, marginal = base["step_wheel_work_j"], base["step_marginal"]
+    net = max(0.0, float(figures["e_la_net_j"]))
+    per_engagement = net / max(1, int(figures["n_la_engagements"]))
+    first = np.zeros_like(work)  # each step's joules among its run's first per_engagement
+    left = 0.0
+    for i, w in enumerate(work):
+        if w > 0 and (i == 0 or work[i - 1] <= 0):
+            left = per_engagement  # a run of traction starts
+        if w > 0:
+            first[i] = min(w, left)
+            left -= first[i]
+    weight = marginal * first
+    saved = net * weight / first.sum() if first.sum() > 0 else np.zeros_like(work)
+    dt = np.diff(cyc.time_s)
+    return pl.DataFrame({"time_s": cyc.time_s[1:], "base_fuel_w": base["step_fuel_j"] / dt,
+                         "rbla_fuel_w": (heavy["step_fuel_j"] - saved) / dt})
 
 
 def _from_folder(folder: Path, design_id: int, vehicle_index: int | None = None) -> tuple[dict[str, Any], dict[str, Any]]:

@@ -25,7 +25,7 @@ from ._core import ArgumentError
 from .fleet import ranked_by
 from .inspection import inspect
 from .io import atomic, check_complete, front_file, read_metadata
-from .plots import inspect_figure
+from .plots import convergence_figure, inspect_figure, trace_figure
 from .space import SPRING_TYPES
 
 __all__ = ["report_html", "fleet_report_html", "write_report"]
@@ -90,8 +90,14 @@ def report_html(folder: str | Path) -> str:
     for objective, row in best.items():
         if not isinstance(row, dict) or row.get("design_id") is None:  # none
             continue
-        fig = inspect_figure(inspect(folder, design_id=int(row["design_id"])))
-        pictures.append((objective, int(row["design_id"]), _png(fig)))
+        x = inspect(folder, design_id=int(row["design_id"]))
+        # its behaviour, and where the physical model burns fuel, its fuel with and without it
+        for fig in (inspect_figure(x), *((trace_figure(x),) if x.fuel is not None else ())):
+            pictures.append((f"best in {objective}: design {row['design_id']}", _png(fig)))
+            plt.close(fig)
+    if (folder / "history.parquet").exists():  # a search: how it converged
+        fig = convergence_figure(folder)
+        pictures.append(("the search's convergence", _png(fig)))
         plt.close(fig)
     replacements = {
         "@TITLE@": html.escape(f"rbla-sweep report: {folder.name}"),
@@ -100,8 +106,8 @@ def report_html(folder: str | Path) -> str:
         "@SUMMARY@": _summary_table(summary, meta),
         "@DATA@": _json({"traces": traces, "layout": layout, "rows": rows, "columns": cols, "id": "design_id"}),
         "@PICTURES@": "<h2>The best design per objective</h2>" + "\n".join(
-            f'<figure><img alt="design {i}" src="data:image/png;base64,{png}"><figcaption>best in '
-            f"{html.escape(o)}: design {i}</figcaption></figure>" for o, i, png in pictures),
+            f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{png}"><figcaption>'
+            f"{html.escape(caption)}</figcaption></figure>" for caption, png in pictures),
         "@H_PLOT@": "Pareto front", "@H_DETAIL@": "Selected design", "@H_TABLE@": "The front, sortable",
     }
     return _fill(replacements)

@@ -16,7 +16,7 @@ from . import _core, faults
 from ._core import ArgumentError
 from .bounds import Edge, bounds_report, edges_of_levels, edges_of_spaces
 from .cluster import Job, run_shards
-from .columns import describe, empty, is_saving, required_columns
+from .columns import describe, empty, figure_of_merit, is_saving, required_columns
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .problem import MODELS, Problem, problem_of
 from .space import Dimension, build_grid, check_levels, core_levels, core_ranges, resolve_spaces
@@ -60,9 +60,7 @@ def resolve_objectives(objectives: Sequence[tuple[str, str]] | None, empty: pl.D
             raise ArgumentError(f"objectives: a list of (column, 'min' | 'max') pairs (got {objectives!r:.60})")
         objs = [(c, s) for c, s in objectives]
     else:  # the model's own figure of merit, combined over UDDS and HWFET when both run
-        first = "mpg_gain_pct" if model == "thesis" else (
-            "fuel_saved_pct_combined" if "fuel_saved_pct_combined" in empty.columns else "fuel_saved_pct")
-        objs = [(first, "max"), *DEFAULT_OBJECTIVES[1:]]
+        objs = [(figure_of_merit(empty.columns, model), "max"), *DEFAULT_OBJECTIVES[1:]]
     known = {c for c, t in empty.schema.items() if t.is_numeric() and c not in ("design_id", "violation_bits")}
     for col, sense in objs:
         if col not in known:

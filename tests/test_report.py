@@ -94,6 +94,39 @@ def test_report_in_a_real_browser(report, tmp_path):
         driver.quit()
 
 
+@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
+@pytest.mark.slow
+def test_an_optimize_report_in_a_real_browser(tmp_path):
+    """Issue 44: a search's report draws its refined front, a click selects a searched
+    design, and its pictures (each best design's behaviour and trace, the convergence) are
+    in the page, which fetches nothing."""
+    from selenium import webdriver
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    out = tmp_path / "o"
+    result = rs.optimize(6000, out=out)
+    page = tmp_path / "report.html"
+    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    driver = _driver()
+    try:
+        driver.get(page.as_uri())
+        WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
+        points = driver.find_elements(By.CSS_SELECTOR, "#front .scatterlayer .point")
+        assert len(points) == result.pareto.height
+        webdriver.ActionChains(driver).move_to_element(points[0]).click().perform()
+        WebDriverWait(driver, 10).until(lambda d: d.find_element(By.ID, "detail").get_attribute("data-design-id"))
+        chosen = int(driver.find_element(By.ID, "detail").get_attribute("data-design-id"))
+        assert chosen in set(result.pareto["design_id"].to_list())
+        captions = [c.text for c in driver.find_elements(By.CSS_SELECTOR, "figcaption")]
+        assert "the search's convergence" in captions and len(captions) >= 2 * len(result.summary["best"]) + 1
+        _no_error_and_nothing_fetched(driver)
+    finally:
+        driver.quit()
+
+
 @pytest.mark.slow
 def test_report_errors(tmp_path):
     r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(tmp_path), "-o", str(tmp_path / "r.html")],

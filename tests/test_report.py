@@ -60,28 +60,35 @@ def _no_error_and_nothing_fetched(driver):
     assert all(u.startswith(("file:", "data:")) for u in urls), urls
 
 
-@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
-@pytest.mark.slow
-def test_report_in_a_real_browser(report, tmp_path):
+def _a_point_chosen(driver, page, front) -> int:
+    """The report ``page`` opened, its front drawn (a marker per design of ``front``), and a
+    click on a point: the design it selects into the detail view."""
     from selenium import webdriver
     from selenium.webdriver.common.by import By
     from selenium.webdriver.support.ui import WebDriverWait
 
+    driver.get(page.as_uri())
+    WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
+    points = driver.find_elements(By.CSS_SELECTOR, "#front .scatterlayer .point")
+    assert len(points) == front.height
+    webdriver.ActionChains(driver).move_to_element(points[0]).click().perform()
+    WebDriverWait(driver, 10).until(lambda d: d.find_element(By.ID, "detail").get_attribute("data-design-id"))
+    chosen = int(driver.find_element(By.ID, "detail").get_attribute("data-design-id"))
+    assert chosen in set(front["design_id"].to_list())
+    return chosen
+
+
+@pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
+@pytest.mark.slow
+def test_report_in_a_real_browser(report, tmp_path):
+    from selenium.webdriver.common.by import By
+
     result, page = report
     driver = _driver()
     try:
-        driver.get(page.as_uri())
-        WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
-        # the front is drawn: one marker per front design
-        points = driver.find_elements(By.CSS_SELECTOR, "#front .scatterlayer .point")
-        assert len(points) == result.pareto.height
+        chosen = _a_point_chosen(driver, page, result.pareto)
         rows = driver.find_elements(By.CSS_SELECTOR, "#front-table tbody tr")
         assert len(rows) == result.pareto.height
-        # a click on a point selects its design into the detail view
-        webdriver.ActionChains(driver).move_to_element(points[0]).click().perform()
-        WebDriverWait(driver, 10).until(lambda d: d.find_element(By.ID, "detail").get_attribute("data-design-id"))
-        chosen = int(driver.find_element(By.ID, "detail").get_attribute("data-design-id"))
-        assert chosen in set(result.pareto["design_id"].to_list())
         assert f"<td>{chosen}</td>" in driver.find_element(By.ID, "detail").get_attribute("innerHTML")
         # sorting: a click on a header orders the table by that column
         driver.find_element(By.CSS_SELECTOR, "#front-table th[data-col='rbla_mass_kg']").click()
@@ -100,9 +107,7 @@ def test_an_optimize_report_in_a_real_browser(tmp_path):
     """Issue 44: a search's report draws its refined front, a click selects a searched
     design, and its pictures (each best design's behaviour and trace, the convergence) are
     in the page, which fetches nothing."""
-    from selenium import webdriver
     from selenium.webdriver.common.by import By
-    from selenium.webdriver.support.ui import WebDriverWait
 
     out = tmp_path / "o"
     result = rs.optimize(6000, out=out)
@@ -112,14 +117,7 @@ def test_an_optimize_report_in_a_real_browser(tmp_path):
     assert done.returncode == 0, done.stderr
     driver = _driver()
     try:
-        driver.get(page.as_uri())
-        WebDriverWait(driver, 30).until(lambda d: d.execute_script("return document.body.dataset.ready === '1'"))
-        points = driver.find_elements(By.CSS_SELECTOR, "#front .scatterlayer .point")
-        assert len(points) == result.pareto.height
-        webdriver.ActionChains(driver).move_to_element(points[0]).click().perform()
-        WebDriverWait(driver, 10).until(lambda d: d.find_element(By.ID, "detail").get_attribute("data-design-id"))
-        chosen = int(driver.find_element(By.ID, "detail").get_attribute("data-design-id"))
-        assert chosen in set(result.pareto["design_id"].to_list())
+        _a_point_chosen(driver, page, result.pareto)
         captions = [c.text for c in driver.find_elements(By.CSS_SELECTOR, "figcaption")]
         assert "the search's convergence" in captions and len(captions) >= 2 * len(result.summary["best"]) + 1
         _no_error_and_nothing_fetched(driver)

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import sys
 
-from .signals import Terminated, catch_sigterm
+from .signals import Terminated, catch_sigterm, stopped
 
 __all__ = ["main"]
 
@@ -17,12 +17,8 @@ def main(argv: list[str] | None = None) -> int:
     catch_sigterm()
     try:
         from .cli import main as run
-    except KeyboardInterrupt:
-        print("rbla-sweep: interrupted", file=sys.stderr)
-        return 130
-    except Terminated:
-        print("rbla-sweep: terminated", file=sys.stderr)
-        return 143
+    except (KeyboardInterrupt, Terminated) as e:
+        return stopped(e)
     return run(argv)
 
 

@@ -15,7 +15,7 @@ from .commands import (cmd_calibrate, cmd_fleet, cmd_import_vehicle, cmd_inspect
                        cmd_report, cmd_sweep)
 from .console import printable  # noqa: E402
 from .io import set_command  # noqa: E402
-from .signals import Terminated, catch_sigterm  # noqa: E402
+from .signals import Terminated, catch_sigterm, stopped  # noqa: E402
 from .design import THESIS_DESIGN, evaluate_design  # noqa: E402
 from .problem import MODELS, STRESS_MODELS  # noqa: E402
 from .space import SPRING_TYPES  # noqa: E402
@@ -370,12 +370,8 @@ def main(argv: list[str] | None = None) -> int:
     except RblaError as e:
         print(f"rbla-sweep: error: {printable(str(e))}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("rbla-sweep: interrupted", file=sys.stderr)
-        return 130
-    except Terminated:
-        print("rbla-sweep: terminated", file=sys.stderr)
-        return 143
+    except (KeyboardInterrupt, Terminated) as e:
+        return stopped(e)
     except BrokenPipeError:  # the reader went away (`| head`): stop quietly, as cat does
         import os
 

@@ -4,8 +4,9 @@ so that it cleans up the same way. Light: imported at a command's first instant.
 from __future__ import annotations
 
 import signal
+import sys
 
-__all__ = ["Terminated", "catch_sigterm"]
+__all__ = ["Terminated", "catch_sigterm", "stopped"]
 
 
 class Terminated(BaseException):
@@ -19,3 +20,10 @@ def _terminate(signum: int, frame: object) -> None:
 def catch_sigterm() -> None:
     """From here on, SIGTERM raises :class:`Terminated`."""
     signal.signal(signal.SIGTERM, _terminate)
+
+
+def stopped(e: BaseException) -> int:
+    """A command stopped by Ctrl-C or SIGTERM: its one line, and its exit status (130 or 143)."""
+    word, code = ("terminated", 143) if isinstance(e, Terminated) else ("interrupted", 130)
+    print(f"rbla-sweep: {word}", file=sys.stderr)
+    return code

@@ -97,3 +97,15 @@ def test_the_code_cites_only_documents_the_repository_holds():
     assert not {c for c in cited if c not in DOCS}, cited - set(DOCS)
     sections = set(re.findall(r"^## (\d+)\. ", DOCS["model.md"], flags=re.M))
     assert sections == {str(i) for i in range(1, 11)}
+
+
+def test_the_api_page_covers_every_public_name():
+    """Issue 43: docs/api.md names every name of rs.__all__ (a docstring section, or the
+    table of the core's errors and constants), and nothing that is not exported."""
+    import rbla_sweep as rs
+
+    page = DOCS["api.md"]
+    documented = set(re.findall(r"^::: rbla_sweep\.\w+\.(\w+)$", page, flags=re.M))
+    for name in rs.__all__:
+        assert name in documented or f"`rs.{name}`" in page, name
+    assert documented <= set(rs.__all__) | {"pymoo_problem", "optuna_objective"}, documented - set(rs.__all__)

@@ -21,6 +21,7 @@ from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
 # (rbla_sweep/__main__.py) and a script that needs one function loads its modules alone.
 _HOME: dict[str, str] = {
     **dict.fromkeys(("Calibration", "calibrate"), "calibration"),
+    **dict.fromkeys(("read_trace",), "measurements"),
     **dict.fromkeys(("Cycle", "cycle_table", "cycles"), "cycles"),
     **dict.fromkeys(("FleetResult", "fleet"), "fleet"),
     **dict.fromkeys(("DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIGN", "ExtensionDesign", "evaluate_design"), "design"),
@@ -44,6 +45,7 @@ _HOME: dict[str, str] = {
 __all__ = [
     "calibrate",
     "Calibration",
+    "read_trace",
     "fleet",
     "FleetResult",
     "test_car_vehicle",

@@ -111,3 +111,12 @@ def test_a_row_read_back_from_a_runs_files_is_inspected_as_it_ran(tmp_path):
         rs.inspect(tmp_path / "f", design_id=i)
     with pytest.raises(rs.ArgumentError, match="not on vehicle 1's front"):
         rs.inspect(tmp_path / "f", design_id=10**9, vehicle_index=1)
+
+
+def test_evaluate_design_runs_the_vehicles_duty_cycles_as_every_run_does():
+    """Issue 43: rs.evaluate_design(design, vehicle="city-bus") is on the bus's duty cycles,
+    as optimize's rows are, not on UDDS."""
+    r = rs.optimize(2000, vehicle="city-bus", fatigue=False)
+    row = r.pareto.row(0, named=True)
+    again = rs.evaluate_design({k: row[k] for k in ["spring_type", *rs.TYPE_SPACES[row["spring_type"]]]}, vehicle="city-bus")
+    assert again["cycle"] == "manhattan" and again["fuel_saved_pct"] == pytest.approx(row["fuel_saved_pct"], rel=1e-12)

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core, defaults
+from . import _core
 from ._core import ArgumentError
 from .columns import frame
 from .cycles import Cycle
@@ -130,7 +130,7 @@ def evaluate_design(
     design: ExtensionDesign | Mapping[str, Any] = DEFAULT_DESIGN,
     *,
     vehicle: str | dict[str, Any] | None = None,
-    cycle: Cycle | str | Sequence[Cycle | str] | None = defaults.CYCLE,
+    cycle: Cycle | str | Sequence[Cycle | str] | None = None,
     model: str | None = None,
     policy: str | None = None,
     stress_model: str | None = None,
@@ -145,8 +145,8 @@ def evaluate_design(
     "torsion", "wire_d_m": 0.01}`` (parameters not given come from :data:`DEFAULT_DESIGNS`);
     a drum spring's dict may give ``travel_m``, the travel it is built with (as
     :data:`THESIS_DESIGN` does), instead of the largest its limits allow. The problem's
-    keywords default as :func:`rbla_sweep.problem`'s (the cycle: UDDS), or give a
-    ``problem``.
+    keywords default as :func:`rbla_sweep.problem`'s, as every run's do (no cycle: the
+    vehicle's duty cycles, else UDDS), or give a ``problem``.
 
     Examples
     --------
@@ -159,9 +159,8 @@ def evaluate_design(
     (True, True)
     """
     params = design_parameters(design)
-    # the default cycle stands only when no problem is given
-    p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle if problem is None else None, model=model,
-                        policy=policy, stress_model=stress_model, safety_factor=safety_factor, space=space))
+    p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle, model=model, policy=policy,
+                        stress_model=stress_model, safety_factor=safety_factor, space=space))
     veh, cycles, model = p.vehicle, p.cycles, p.model
     t = params.pop("spring_type")
     travel = params.pop("travel_m", None)

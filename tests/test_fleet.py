@@ -138,3 +138,16 @@ def test_two_dask_workers_give_the_same_table(tmp_path, two):
     r = cli("fleet", "--vehicles", TWO, "--evals", str(EVALS), "--workers", "2", "--quiet", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr
     assert pl.read_parquet(tmp_path / "fleet.parquet").equals(two.table)
+
+
+def test_a_fleet_row_says_how_converged_its_answer_is(tmp_path):
+    """Issue 42, item 4: each row carries its search's headline convergence (the spread of
+    its independent searches, within the tolerance or not), the summary counts them, and a
+    resumed front keeps it."""
+    f = rs.fleet("midsize-sedan", evals=3000, out=tmp_path / "f")
+    alone = rs.optimize(3000, vehicle="midsize-sedan", fatigue=False, breeding_threads=1).summary["headline"]
+    row = f.table.row(0, named=True)
+    assert row["spread_pct"] == pytest.approx(alone["spread_pct"]) and row["converged"] == alone["converged"]
+    assert f.summary["judged"] == 1 and f.summary["converged"] == int(alone["converged"])
+    again = rs.fleet("midsize-sedan", evals=3000, out=tmp_path / "f", resume=True)
+    assert again.table.select("converged", "spread_pct").equals(f.table.select("converged", "spread_pct"))

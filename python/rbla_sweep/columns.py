@@ -142,6 +142,8 @@ FILE_COLUMNS: dict[str, tuple[tuple[str, str, str], ...]] = {
         ("best_by_OBJECTIVE", "-", "each objective's best design: its type, material, parameters and figures (a struct)"),
         ("knee", "-", "the saving design with the most saved per kg of RBLA (a struct)"),
         ("knee_saved_per_kg", "%/kg", "the knee's saving per kg of RBLA"),
+        ("converged", "-", "whether its search's headline answer converged: its independent searches end within 1 %"),
+        ("spread_pct", "%", "how far apart its search's independent searches of the first objective end"),
     ),
 }
 

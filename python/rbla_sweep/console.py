@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from .inputs import count_text
+
 if TYPE_CHECKING:
     from rich.console import Console
 
@@ -179,6 +181,11 @@ def print_fleet_summary(console: Console, s: dict[str, Any], out: str | None) ->
         for b in s["best"]:
             t.add_row(printable(b["vehicle"]), f"{b[first]:.4g}", f"{b['rbla_mass_kg']:.1f}")
         console.print(t)
+    if s.get("judged"):  # each vehicle's headline answer: within the tolerance across its independent searches
+        left = s["judged"] - s["converged"]
+        more = f"; the other {left:,}: --evals {count_text(2 * s['evaluations_per_vehicle'])}" if left else ""
+        console.print(f"{s['converged']:,} of {s['judged']:,} vehicles' answers converged (fleet.parquet: converged, "
+                      f"spread_pct){more}")
     for row in s.get("skipped_rows", [])[:5]:
         console.print(f"skipped row {row['row']} ({printable(row['name'])}): {printable(row['reason'])}")
     if s["skipped"] > 5:

@@ -149,7 +149,7 @@ _SAVINGS = ("fuel_saved_pct", "mpg_gain_pct")
 # what its best design is (no design saves)
 _KINDS = {"make": pl.String, "model": pl.String, "vehicle_class": pl.String, "measured_udds_mpg": pl.Float64,
           "spring_type": pl.String, "material": pl.String, "rbla_mass_kg": pl.Float64, "recovered_share": pl.Float64,
-          "knee_saved_per_kg": pl.Float64}
+          "knee_saved_per_kg": pl.Float64, "converged": pl.Boolean, "spread_pct": pl.Float64}
 
 
 def saving_of(objectives: Sequence[tuple[str, str]], p: Problem) -> str:
@@ -280,6 +280,7 @@ def fleet(
     lock = take_folder(out, "fleet", FRONTS, overwrite=overwrite) if out is not None else None
     search = (total, seed, params, objectives, kw)
     found: dict[int, pl.DataFrame] = {}
+    converged: dict[int, dict[str, Any]] = {}
     try:
         if out is not None and not resume:  # an earlier run's fronts must not mix with this one's
             clear_parts(out, f"{FRONTS}/")
@@ -288,26 +289,28 @@ def fleet(
             key = _key(settings, p)
             prior = _resumed(_front_path(out, m), key, p) if resume and out is not None else None
             if prior is not None:
-                found[m.index] = prior
+                found[m.index], converged[m.index] = prior
             else:
                 pending.append((m, p, key))
         done = len(found)
         if progress is not None and done:
             progress(done, len(ms))
-        for m, p, key, front in _searched(pending, search, client):
+        for m, p, key, (front, conv) in _searched(pending, search, client):
             front = front.with_columns(pl.lit(m.index).alias("vehicle_index"), pl.lit(p.vehicle["name"]).alias("vehicle"))
             if out is not None:
-                _write(_front_path(out, m), front, {"fleet_key": key, "vehicle_index": m.index,
-                                                    "vehicle": p.vehicle["name"], **p.run_metadata(kind="fleet-front")})
+                _write(_front_path(out, m), front, {"fleet_key": key, "vehicle_index": m.index, "vehicle": p.vehicle["name"],
+                                                    "convergence": conv, **p.run_metadata(kind="fleet-front")})
             found[m.index] = front
+            converged[m.index] = conv
             done += 1
             if progress is not None:
                 progress(done, len(ms))
         fronts = [found[m.index] for m in ms]
-        rows = [_row(m, p, f, o) for m, p, f, o in zip(ms, problems, fronts, objs)]
+        rows = [{**_row(m, p, f, o), **converged[m.index]} for m, p, f, o in zip(ms, problems, fronts, objs)]
         table = _table(rows)
+        judged = [c["converged"] for c in converged.values() if c["converged"] is not None]
         summary = {"vehicles": len(ms), "skipped": len(skipped), "evaluations_per_vehicle": total, "seed": seed,
-                   **_best_vehicles(table)}
+                   "converged": sum(judged), "judged": len(judged), **_best_vehicles(table)}
         if out is not None:
             meta = {"tool": "rbla-sweep", **provenance(), "kind": "fleet", "settings": settings,
                     "skipped": skipped}
@@ -327,19 +330,27 @@ def _front_path(out: Path, m: Member) -> Path:
     return out / FRONTS / f"vehicle-{m.index:06d}.parquet"
 
 
-def search_front(vehicle: dict[str, Any], search: tuple[Any, ...]) -> pl.DataFrame:
+def search_front(vehicle: dict[str, Any], search: tuple[Any, ...]) -> tuple[pl.DataFrame, dict[str, Any]]:
     """One vehicle's front where a Dask task runs: its problem built again and searched."""
     return _front(problem(vehicle=vehicle, **search[-1]), search)
 
 
-def _front(p: Problem, search: tuple[Any, ...]) -> pl.DataFrame:
+def _front(p: Problem, search: tuple[Any, ...]) -> tuple[pl.DataFrame, dict[str, Any]]:
     """The front of the search ``search`` (evaluations, seed, params, objectives, the
-    problem's keywords) of problem ``p``."""
+    problem's keywords) of problem ``p``, and how converged its headline answer is (the
+    summary's ``headline``)."""
     total, seed, params, objectives, _ = search
     # one breeding thread: searches run side by side (SEARCHES_AT_ONCE here, a Dask
     # worker's tasks), and more only contend for the GIL (docs/fleet.md, throughput)
-    return optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False,
-                    breeding_threads=1).pareto
+    r = optimize(total, problem=p, seed=seed, params=params, objectives=objectives, fatigue=False, breeding_threads=1)
+    return r.pareto, _convergence(r.summary.get("headline"))
+
+
+def _convergence(headline: Mapping[str, Any] | None) -> dict[str, Any]:
+    """What a fleet row says of its search's convergence: the headline islands' spread and
+    whether it is within the tolerance (None where the search had no headline phase)."""
+    h = headline or {}
+    return {"converged": h.get("converged"), "spread_pct": h.get("spread_pct")}
 
 
 def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...],
@@ -389,13 +400,14 @@ def _best_vehicles(table: pl.DataFrame) -> dict[str, Any]:
                      for r in top.iter_rows(named=True)]}
 
 
-def _resumed(path: Path, key: str, p: Problem) -> pl.DataFrame | None:
+def _resumed(path: Path, key: str, p: Problem) -> tuple[pl.DataFrame, dict[str, Any]] | None:
     """A vehicle's front written for the same settings and holding every column of problem
-    ``p``'s rows, else None (it is searched again)."""
+    ``p``'s rows, with its search's convergence, else None (it is searched again)."""
     if not path.exists():
         return None
     try:
-        if read_metadata(path).get("fleet_key") != key:
+        meta = read_metadata(path)
+        if meta.get("fleet_key") != key:
             return None
         front = pl.read_parquet(path)
     except (ArgumentError, OSError, pl.exceptions.PolarsError):
@@ -403,7 +415,7 @@ def _resumed(path: Path, key: str, p: Problem) -> pl.DataFrame | None:
     schema = {**empty(p.names, p.model).schema, "vehicle_index": pl.Int32, "vehicle": pl.String}
     if any(c not in front.columns or front.schema[c] != kind for c, kind in schema.items()):
         return None  # altered since it was written
-    return front
+    return front, _convergence(meta.get("convergence"))
 
 
 def _write(path: Path, table: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any] | None = None) -> None:

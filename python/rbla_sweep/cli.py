@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import Any
 
 from .faults import point
 
@@ -175,6 +176,15 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="rbla-sweep", description="Design sweeps of spring regenerative brake / launch assist mechanisms.")
     p.add_argument("--version", action="version", version=f"rbla-sweep {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    _listings(sub)
+    _runs(sub)
+    _readers(sub)
+    _vehicle_tools(sub)
+    return p
+
+
+def _listings(sub: Any) -> None:
+    """The commands that list what the package ships: cycles, vehicles, materials, columns."""
     c = sub.add_parser("cycles", help="list the built-in drive cycles")
     c.set_defaults(func=_cmd_cycles)
     v = sub.add_parser("vehicles", help="list the vehicle presets")
@@ -187,6 +197,10 @@ def build_parser() -> argparse.ArgumentParser:
     co = sub.add_parser("columns", help="every output column with its unit and meaning")
     co.add_argument("--markdown", action="store_true", help="as Markdown (the text of docs/COLUMNS.md)")
     co.set_defaults(func=_cmd_columns)
+
+
+def _runs(sub: Any) -> None:
+    """The commands that run: grid, sample, optimize, fleet."""
     for name, help_text in (
         ("grid", "evaluate a full-factorial grid of about N designs"),
         ("sample", "evaluate a space-filling sample of N designs (sobol, lhs or random)"),
@@ -232,6 +246,10 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--vehicle", dest="one_vehicle", default=None, help=argparse.SUPPRESS)  # refused: cmd_fleet
     _run_options(f, vehicle=False, out="rbla-fleet")
     f.set_defaults(func=cmd_fleet, n=None, method=None, keep=None, spec=None, vehicle=None)
+
+
+def _readers(sub: Any) -> None:
+    """The commands that read a finished run: inspect, plot, report."""
     i = sub.add_parser("inspect", help="one design of a sweep, a search or a fleet in detail, with its fatigue life")
     i.add_argument("dir", help="a sweep's, a search's or a fleet's output folder")
     i.add_argument("--design-id", type=int, required=True, help="the design_id of the row")
@@ -280,6 +298,10 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("dir", help="a sweep's output folder")
     rp.add_argument("-o", "--output", default="report.html", help="HTML file (default report.html)")
     rp.set_defaults(func=cmd_report)
+
+
+def _vehicle_tools(sub: Any) -> None:
+    """The commands of one vehicle: calibrate, import-vehicle, simulate."""
     ca = sub.add_parser("calibrate", help="fit a vehicle's fuel model to its own measured traces or test figures")
     ca.add_argument("--vehicle", default=None,
                     help=f"preset name, PATH.toml or testcar:MAKE MODEL|ROW|FILE.csv:ROW (default {defaults.VEHICLE!r})")
@@ -323,7 +345,6 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--stress-model", default=defaults.STRESS_MODEL, choices=list(STRESS_MODELS),
                    help="allowable stress: thesis (the thesis' checks exactly), static, material (default)")
     s.set_defaults(func=_cmd_simulate)
-    return p
 
 
 def reference() -> str:

@@ -8,7 +8,8 @@ however they were written (``designs.parquet`` before 2026-12-21, the parts of `
 since): compared row for row, whatever the parts. Floats are
 compared by their bit patterns (so NaN equals NaN and -0.0 differs from 0.0), nulls by
 position. The run metadata is compared too, except what a run cannot repeat (wall time,
-designs/s, the tool version). Columns AFTER adds are listed, not failed. Exits 0 when the
+designs/s, the tool version, when and by what command). Columns and metadata entries
+AFTER adds are listed, not failed. Exits 0 when the
 folders agree, 1 with the first differences otherwise.
 
 Used to prove a refactor changes no result: run the same command on two builds, then
@@ -28,7 +29,7 @@ import pyarrow.parquet as pq
 
 # metadata a repeated run cannot reproduce
 VOLATILE = {"wall_s", "designs_per_s", "evaluations_per_s", "search_evaluations_per_s", "phases_s", "version", "elapsed_s",
-            "started", "finished"}
+            "started", "finished", "created_utc", "command"}
 
 
 ROWS = Path("designs")  # the rows' table, in either layout
@@ -100,6 +101,10 @@ def compare(before: Path, after: Path) -> list[str]:
             if c in b.columns and not _same_column(a[c], b[c]):
                 problems.append(f"{rel}: column {c} differs ({a[c].dtype} vs {b[c].dtype})")
         ma, mb = _metadata(a_paths[0]), _metadata(b_paths[0])
+        new = sorted(f"{m}.{k}" for m in mb for k in mb[m] if k not in ma.get(m, {}))
+        if new:
+            print(f"{rel}: metadata entries added (not compared): {', '.join(new)}")
+        mb = {m: {k: v for k, v in entry.items() if k in ma.get(m, {})} for m, entry in mb.items()}
         if ma != mb:
             keys = sorted({k for m in (ma, mb) for v in m.values() if isinstance(v, dict) for k in v})
             diff = [k for k in keys if any(ma.get(m, {}).get(k) != mb.get(m, {}).get(k) for m in ma)]

@@ -252,8 +252,8 @@ def test_lock_files(tmp_path_factory, content):
         assert (out / "complete.json").exists() and not (out / LOCK).exists()
 
 
-# issue 45: the fleet's and calibration's surfaces; a refused run leaves a finished folder
-# of another kind as it was
+# the fleet's and calibration's surfaces: each argument accepted or refused in one line, and
+# a refused run leaves a finished folder of another kind as it was
 
 FLEET_FLAGS = ["--vehicles", "--evals", "--seed", "--param", "--objectives", "--cycle", "--space", "--vehicle",
                "--safety-factor"]

@@ -96,7 +96,7 @@ def test_inspect_checks_agree_with_the_violations(run):
         assert failing == named, (row["design_id"], failing, named)
 
 
-# issue 44, item 6: the pictures a designer asks for
+# one design's fuel and sensitivity, a search's convergence, a fit, a front of three objectives
 
 @pytest.fixture(scope="module")
 def search(tmp_path_factory):

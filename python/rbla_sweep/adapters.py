@@ -131,19 +131,17 @@ def optuna_objective(spring_type: str = "elastomer", *, objective: str | tuple[s
     names = [sub.names[i] for i, _ in sub.free]
 
     def suggest(trial: Any) -> np.ndarray:
-        """The trial's design as a unit-cube point of ``sub``."""
-        u = np.zeros(len(sub.free))
+        """The trial's design as a unit-cube point of ``sub`` (its values encoded as a
+        search's start is)."""
+        values: dict[str, list[Any]] = {}
         for j, ((i, d), levels) in enumerate(zip(sub.free, sub.levels)):
-            if levels is not None:  # names and listed levels: a category, in its level's cell
-                choices = _choices(sub, i, levels)
-                u[j] = (choices.index(trial.suggest_categorical(names[j], choices)) + 0.5) / len(levels)
+            if levels is not None:  # names and listed levels: a category
+                values[names[j]] = [trial.suggest_categorical(names[j], _choices(sub, i, levels))]
             elif d.integer:
-                v = trial.suggest_int(names[j], int(d.lo), int(d.hi), log=d.log)
-                u[j] = np.log(v / d.lo) / np.log(d.hi / d.lo) if d.log else (v - d.lo) / max(d.hi - d.lo, 1e-300)
+                values[names[j]] = [trial.suggest_int(names[j], int(d.lo), int(d.hi), log=d.log)]
             else:
-                v = trial.suggest_float(names[j], d.lo, d.hi, log=d.log)
-                u[j] = np.log(v / d.lo) / np.log(d.hi / d.lo) if d.log else (v - d.lo) / (d.hi - d.lo)
-        return np.clip(u, 0.0, 1.0)
+                values[names[j]] = [trial.suggest_float(names[j], d.lo, d.hi, log=d.log)]
+        return sub.encode(pl.DataFrame(values))[0]
 
     sense = objs[0][1]
 

@@ -161,13 +161,17 @@ def _check_measurements(vehicle: Mapping[str, Any], data: Sequence[Measurement])
         _check_units(vehicle, figures)
 
 
-def _off(vehicle: Mapping[str, Any], group: Sequence[Measurement]) -> float:
-    """The root mean square of log(predicted / measured) over ``group`` at the vehicle's start."""
+def _offs(vehicle: Mapping[str, Any], group: Sequence[Measurement]) -> list[float]:
+    """|log(predicted / measured)| of each measurement of ``group`` at the vehicle's start."""
     logs = []
     for m in group:
         e = m.error_pct(vehicle)
-        logs.append(math.log1p(e / 100) if -100 < e < math.inf else math.inf)
-    return math.sqrt(sum(x * x for x in logs) / len(logs))
+        logs.append(abs(math.log1p(e / 100)) if -100 < e < math.inf else math.inf)
+    return logs
+
+
+def _rms(xs: Sequence[float]) -> float:
+    return math.sqrt(sum(x * x for x in xs) / len(xs))
 
 
 def _factor(z: float) -> str:
@@ -193,11 +197,11 @@ def _check_units(vehicle: Mapping[str, Any], group: Sequence[Measurement]) -> No
         others = {u: [replace(m, mpg=f(m.mpg)) for m in group] for u, f in MPG_OF.items()}
         who = f"test figures {', '.join(m.name for m in group)}"
         what, hint = "read as mpg", "the test figures are unadjusted mpg (these read as {})"
-    worst = max(group, key=lambda m: _off(vehicle, [m]))
-    x, far = _off(vehicle, group), _off(vehicle, [worst])
+    offs = _offs(vehicle, group)
+    worst, x, far = group[offs.index(max(offs))], _rms(offs), max(offs)
     if x <= math.log(UNITS_OFF) and far <= math.log(UNITS_FACTOR):
         return
-    alt, y = min(((u, _off(vehicle, a)) for u, a in others.items()), key=lambda uy: uy[1])
+    alt, y = min(((u, _rms(_offs(vehicle, a))) for u, a in others.items()), key=lambda uy: uy[1])
     # another unit fits when it brings the whole far closer and, for a trace, its curve's
     # shape too (a car far from the model in the right units keeps its shape best in them)
     fits = y < x / 2 and (first.kind != "trace" or others[alt][0].shape(vehicle) > first.shape(vehicle))

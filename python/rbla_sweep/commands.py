@@ -368,7 +368,9 @@ def cmd_import_vehicle(args: argparse.Namespace) -> int:
     save_vehicle(v, out, "a FASTSim 3 vehicle mapped onto this model by rbla-sweep import-vehicle (rbla_sweep.fastsim);\n"
                          "what the file does not give is its preset's: [source] says what was assumed")
     if not args.quiet:
-        print(f"wrote {out}; assumed:")
+        from .console import printable
+
+        print(f"wrote {printable(str(out))}; assumed:")
         for line in assumed:
             print(f"  {line}")
     return 0

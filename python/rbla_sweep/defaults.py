@@ -17,7 +17,7 @@ the vehicle's own limits rather than by the box (rbla_sweep.sizing)."""
 
 from __future__ import annotations
 
-__all__ = ["VEHICLE", "MODEL", "CYCLE", "POLICY", "STRESS_MODEL", "SPACE_OF_MODEL"]
+__all__ = ["VEHICLE", "MODEL", "CYCLE", "POLICY", "STRESS_MODEL", "SPACE_OF_MODEL", "CHUNK"]
 
 VEHICLE = "testcar:NISSAN ALTIMA SR/PLATINUM"
 MODEL = "physical"
@@ -25,3 +25,4 @@ CYCLE = "udds"
 POLICY = "lockup"
 STRESS_MODEL = "material"
 SPACE_OF_MODEL = {"thesis": "thesis", "physical": "sized"}
+CHUNK = 1 << 17  # designs a call into the core evaluates: a sweep's chunk, rs.evaluate's batch

@@ -13,16 +13,13 @@ import numpy as np
 import polars as pl
 
 from . import _core
+from .defaults import CHUNK
 from ._core import ArgumentError
 from .columns import frame
 from .problem import Problem, problem_of
 from .space import NAMED, SPRING_TYPES, STRAIGHT_ROPE, codes
 
 __all__ = ["evaluate", "as_table", "evaluated"]
-
-# designs evaluated per call into the core: a sweep's chunk
-BATCH = 1 << 17
-
 
 def as_table(designs: Any, what: str = "designs") -> pl.DataFrame:
     """``designs`` as a polars DataFrame: a polars, pandas or Arrow table, or a mapping of
@@ -44,14 +41,13 @@ def as_table(designs: Any, what: str = "designs") -> pl.DataFrame:
     raise ArgumentError(f"{what}: a polars, pandas or Arrow table, or a mapping of columns (got {type(designs).__name__})")
 
 
-def _column(df: pl.DataFrame, name: str, t: str, what: str) -> np.ndarray:
-    """Parameter ``name`` of the type-``t`` rows of ``df`` as the core's values (a name as
-    its code), every value given."""
+def _column(df: pl.DataFrame, name: str, t: str, what: str, rows: np.ndarray) -> np.ndarray:
+    """Parameter ``name`` of the type-``t`` rows of ``df`` (the table's ``rows``) as the core's
+    values (a name as its code), every value given."""
     s = df[name]
     if name in NAMED:
         known = NAMED[name]
-        bad = s.cast(pl.String, strict=False)
-        wrong = [x for x in bad.unique().to_list() if x not in known]
+        wrong = [x for x in s.cast(pl.String, strict=False).unique().to_list() if x not in known]
         if wrong:
             raise ArgumentError(f"{what}: {name} {wrong[0]!r:.40} of the {t} spring is not one of {', '.join(known)}")
         return codes(name, s)
@@ -59,8 +55,9 @@ def _column(df: pl.DataFrame, name: str, t: str, what: str) -> np.ndarray:
         raise ArgumentError(f"{what}: column {name!r} is {s.dtype}, not a number")
     x = s.cast(pl.Float64).fill_null(math.nan).to_numpy()
     if not np.all(np.isfinite(x)):
+        i = int(np.argmax(~np.isfinite(x)))
         raise ArgumentError(f"{what}: {name} of the {t} spring must be a finite number on every row "
-                            f"(row {int(np.argmax(~np.isfinite(x)))} is {x[~np.isfinite(x)][0]!r})")
+                            f"(row {rows[i]} is {x[i]!r})")
     return x
 
 
@@ -85,7 +82,7 @@ def evaluated(df: pl.DataFrame, context: _core.SweepContext, what: str = "design
         missing = [n for n in _core.spring_parameters(t) if n not in rows.columns]
         if missing:
             raise ArgumentError(f"{what}: no column {missing[0]!r} (a parameter of the {t} spring)")
-        parts.append((t, np.ascontiguousarray(np.column_stack([_column(rows, n, t, what)
+        parts.append((t, np.ascontiguousarray(np.column_stack([_column(rows, n, t, what, at)
                                                                 for n in _core.spring_parameters(t)]))))
         order.append(at)
     if not parts:
@@ -97,8 +94,8 @@ def evaluated(df: pl.DataFrame, context: _core.SweepContext, what: str = "design
     # them in the order given, in batches of a sweep's chunk
     where = np.empty(total, dtype=np.int64)
     where[np.concatenate(order)] = np.arange(total)
-    table = pl.concat([frame(space.chunk(context, columns=wanted, ids=where[s:s + BATCH].tolist()))
-                       for s in range(0, total, BATCH)], how="vertical_relaxed")
+    table = pl.concat([frame(space.chunk(context, columns=wanted, ids=where[s:s + CHUNK].tolist()))
+                       for s in range(0, total, CHUNK)], how="vertical_relaxed")
     if "design_id" in table.columns:
         table = table.with_columns(pl.int_range(table.height, dtype=pl.Int64).alias("design_id"))
     return table

@@ -421,4 +421,4 @@ def _resumed(path: Path, key: str, p: Problem) -> tuple[pl.DataFrame, dict[str, 
 def _write(path: Path, table: pl.DataFrame, metadata: dict[str, Any], summary: dict[str, Any] | None = None) -> None:
     """``table`` to ``path`` through a temporary name, with the run ``metadata``."""
     with atomic(path) as tmp:
-        write_parquet(tmp, table, file_metadata(metadata, summary), file=path.name if path.name == "fleet.parquet" else "")
+        write_parquet(tmp, table, file_metadata(metadata, summary), file=path.name)

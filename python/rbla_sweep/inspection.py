@@ -149,7 +149,8 @@ def sensitivity(params: Mapping[str, Any], p: Problem, objective: str | None = N
             continue
         lo, hi = min(d.lo, float(params[name])), max(d.hi, float(params[name]))
         values = np.geomspace(lo, hi, points) if d.log and lo > 0 else np.linspace(lo, hi, points)
-        values = np.unique(np.round(values)) if d.integer else np.unique(np.append(values, float(params[name])))
+        values = np.append(values, float(params[name]))  # the design's own, on every panel
+        values = np.unique(np.round(values) if d.integer else values)
         for v in values:
             rows.append({**{k: params[k] for k in space}, name: int(v) if d.integer else float(v)})
             tags.append((name, float(v), bool(d.log)))
@@ -163,8 +164,8 @@ def sensitivity(params: Mapping[str, Any], p: Problem, objective: str | None = N
 
 
 def fuel_steps(p: Problem, figures: Mapping[str, Any]) -> pl.DataFrame | None:
-    """Each step of the problem's first cycle: the base vehicle's fuel power and the
-    vehicle's with the RBLA, W, as the model totals them (docs/model.md section 7): the
+    """Each step of the problem's first cycle (its end's time and its length): the base
+    vehicle's fuel power and the vehicle's with the RBLA, W, as the model totals them (docs/model.md section 7): the
     heavier vehicle's fuel, less the launch-assist work at the wheel times each step's
     marginal fuel, spread over the first joules of each run of traction as
     ``fuel::LaunchMargin`` spreads them (each engagement's share of the net LA work).
@@ -189,7 +190,7 @@ def fuel_steps(p: Problem, figures: Mapping[str, Any]) -> pl.DataFrame | None:
     weight = marginal * first
     saved = net * weight / first.sum() if first.sum() > 0 else np.zeros_like(work)
     dt = np.diff(cyc.time_s)
-    return pl.DataFrame({"time_s": cyc.time_s[1:], "base_fuel_w": base["step_fuel_j"] / dt,
+    return pl.DataFrame({"time_s": cyc.time_s[1:], "step_s": dt, "base_fuel_w": base["step_fuel_j"] / dt,
                          "rbla_fuel_w": (heavy["step_fuel_j"] - saved) / dt})
 
 

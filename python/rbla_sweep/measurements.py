@@ -103,18 +103,19 @@ class Measurement:
         """How well a trace's curve follows the model's, whatever their totals: the
         correlation of predicted and measured fuel over the windows (a speed read in the
         wrong unit bends the curve, as drag and inertia go with speed unlike rolling)."""
-        predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, True)["step_fuel_j"]
-        windows = _windows(self.cycle.time_s)
-        p, m = np.add.reduceat(predicted, windows), np.add.reduceat(self.step_fuel_j(vehicle), windows)
+        p, m = self._windowed(vehicle)
         return float(np.corrcoef(p, m)[0, 1]) if p.size > 1 and p.std() > 0 and m.std() > 0 else 0.0
 
     def _trace_residuals(self, vehicle: Mapping[str, Any]) -> tuple[float, np.ndarray]:
         """log(predicted / measured total), and each window's error over the mean window."""
+        p, m = self._windowed(vehicle)
+        return math.log(p.sum() / m.sum()), (p - m) / m.mean()
+
+    def _windowed(self, vehicle: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+        """A trace's predicted and measured fuel in each :data:`WINDOW_S` window, J."""
         predicted = _core.baseline(dict(vehicle), self.cycle.arrays(), None, True)["step_fuel_j"]
-        measured = self.step_fuel_j(vehicle)
         windows = _windows(self.cycle.time_s)
-        p, m = np.add.reduceat(predicted, windows), np.add.reduceat(measured, windows)
-        return math.log(predicted.sum() / measured.sum()), (p - m) / m.mean()
+        return np.add.reduceat(predicted, windows), np.add.reduceat(self.step_fuel_j(vehicle), windows)
 
 
 def _windows(time_s: np.ndarray) -> np.ndarray:

@@ -241,8 +241,7 @@ def trace_figure(x: Any) -> Figure:
     ax_f.plot(t, f["rbla_fuel_w"] / 1e3, color="#d62728", lw=0.8, label="with it")
     ax_f.set_ylabel("fuel power (kW)")
     ax_s = ax_f.twinx()
-    dt = np.diff(np.concatenate([[t[0] - (t[1] - t[0]) if len(t) > 1 else 0.0], t]))
-    saved = np.cumsum((f["base_fuel_w"] - f["rbla_fuel_w"]).to_numpy() * dt) / 1e6
+    saved = np.cumsum(((f["base_fuel_w"] - f["rbla_fuel_w"]) * f["step_s"]).to_numpy()) / 1e6
     ax_s.plot(t, saved, color="#1f77b4", lw=1.0, label="fuel saved so far")
     ax_s.set_ylabel("fuel saved so far (MJ)")
     lines = ax_f.get_legend_handles_labels()[0] + ax_s.get_legend_handles_labels()[0]

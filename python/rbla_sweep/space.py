@@ -311,13 +311,16 @@ def check_levels(spaces: dict[str, dict[str, Dimension]], context: Any) -> None:
     one fails, each level is tried alone in the type's default design, so that the
     refusal names the parameter and its value, not the first design of a chunk that
     reaches it."""
+    def centre(space: dict[str, Dimension]) -> list[float]:  # a type's middle design, as the core takes it
+        return [code(k, d.levels(1)[0]) for k, d in space.items()]
+
     for t, space in spaces.items():
-        middle = [code(k, d.levels(1)[0]) for k, d in space.items()]
+        middle = centre(space)
         tried = [(k, x) for k, d in space.items() for x in [d.levels(1)[0], *_ends(d)]]
         rows = [[*middle[:i], code(k, x), *middle[i + 1:]] for i, (k, d) in enumerate(space.items()) for x in _ends(d)]
         if _computes(t, [middle, *rows], context) is None:
             continue
-        default = [code(k, d.levels(1)[0]) for k, d in TYPE_SPACES[t].items()]
+        default = centre(TYPE_SPACES[t])
         names = list(space)
         for k, x in tried:
             i = names.index(k)

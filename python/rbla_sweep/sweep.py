@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from . import _core, faults
+from . import _core, defaults, faults
 from ._core import ArgumentError
 from .bounds import Edge, bounds_report, edges_of_levels, edges_of_spaces
 from .cluster import Job, run_shards
@@ -34,7 +34,7 @@ DEFAULT_OBJECTIVES: tuple[tuple[str, str], ...] = (
     ("spring_length_m", "min"),
 )
 KEEP = ("all", "feasible", "pareto")
-CHUNK = 1 << 17
+CHUNK = defaults.CHUNK
 SHARD = 1 << 20  # designs per Dask task: its overhead is then well under 1% (benches/dask_shards.py)
 
 

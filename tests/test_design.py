@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 
 import pytest
@@ -26,7 +27,7 @@ def disc(d, w):
 def test_default_design_by_hand():
     d = BY_HAND
     r = rs.evaluate_design(d, stress_model="thesis", **THESIS)
-    veh = rs.vehicle()
+    veh = rs.vehicle("thesis-sedan")
     # spring: k = G d⁴ / (8 D³ N_a); κ = n k r_d²
     k = 79.3e9 * d.wire_d_m**4 / (8 * d.coil_d_m**3 * d.active_coils)
     assert r["spring_rate_n_per_m"] == pytest.approx(k, rel=1e-12)
@@ -143,6 +144,16 @@ def test_vehicle_presets():
     assert v["mass_kg"] == 1000.0 and v["wheel_radius_m"] == 0.3048
     with pytest.raises(rs.ArgumentError, match="unknown"):
         rs.vehicle("tank")
+
+
+def test_vehicle_takes_every_name_a_run_takes_and_defaults_to_the_runs_vehicle():
+    """rs.vehicle() is the vehicle a run uses when given none; any --vehicle name resolves,
+    with the same keys as a preset (a measured car names no limits of its own)."""
+    assert rs.vehicle() == copy.deepcopy(rs.problem().vehicle)  # a plain copy of the read-only one
+    car = rs.vehicle("testcar:TOYOTA COROLLA", package_length_m=2.0)
+    assert car["package_length_m"] == 2.0 and set(car) == set(rs.vehicle("thesis-sedan"))
+    with pytest.raises(rs.ArgumentError, match="vehicle.mass_kg: must be a number"):
+        rs.vehicle("thesis-sedan", mass_kg="heavy")
 
 
 def test_the_thesis_design_is_evaluated_as_printed():

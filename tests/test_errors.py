@@ -56,7 +56,7 @@ def _fatigue_args(material_code: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _context(**kw):
-    return rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()], **kw)
+    return rs._core.SweepContext(rs.vehicle("thesis-sedan"), [rs.Cycle.builtin("udds").arrays()], **kw)
 
 
 def test_private_batch_functions_refuse_bad_codes_without_a_panic():
@@ -91,7 +91,7 @@ def test_a_bad_context_argument_is_named(kw, field):
     with pytest.raises(rs.ArgumentError, match=field):
         _context(**kw)
     with pytest.raises(rs.ArgumentError, match="cycle"):
-        rs._core.SweepContext(rs.vehicle(), [])
+        rs._core.SweepContext(rs.vehicle("thesis-sedan"), [])
 
 
 @pytest.mark.parametrize("spec", [("range", 0.01), ("range", "a", 0.02, False), (), ("choice",), (1, 2)])

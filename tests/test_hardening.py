@@ -46,7 +46,7 @@ def test_api_mistakes_are_argument_errors(call, field):
 @pytest.mark.parametrize("end", [10**11, 5 * 10**17])
 def test_a_huge_chunk_is_refused_before_it_is_allocated(end):
     parts = rs.space.core_levels(rs.sweep.plan(1000))
-    ctx = rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()])
+    ctx = rs._core.SweepContext(rs.vehicle("thesis-sedan"), [rs.Cycle.builtin("udds").arrays()])
     big = [(t, [lv[:1] * 25 for lv in levels]) for t, levels in parts[:1]]  # 25 levels in 13 dimensions: 1.5e18 designs
     space = rs._core.DesignSpace.grid(big)
     assert sum(space.sizes) > end
@@ -73,7 +73,7 @@ def test_cli_mistakes_exit_2_with_one_line(tmp_path, args, field):
 
 
 def test_the_private_batch_functions_take_no_nonsense():
-    ctx = rs._core.SweepContext(rs.vehicle(), [rs.Cycle.builtin("udds").arrays()])
+    ctx = rs._core.SweepContext(rs.vehicle("thesis-sedan"), [rs.Cycle.builtin("udds").arrays()])
     with pytest.raises(rs.ArgumentError):
         rs._core.fatigue_batch(np.array([0], dtype=np.uint8), np.zeros((1, 3)), ctx)
 

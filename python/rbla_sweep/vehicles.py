@@ -38,6 +38,8 @@ DUTY_CYCLES: dict[str, tuple[str, ...]] = {
 # tracks less the tyres, hubs and brakes: a bus's and a refuse truck's front axle (about
 # 2.1 m) 1.5 m, a Class 4 box truck's (about 1.7 m) 1.2 m.
 OWN_LIMITS = ("package_length_m", "max_rbla_mass_kg", "min_axle_gear_m", "axle_room_m")
+# a vehicle that names no limits of its own (a measured car): the space's defaults
+UNLIMITED: dict[str, Any] = {"duty_cycles": [], **dict.fromkeys(OWN_LIMITS)}
 PACKAGE_LENGTH_M: dict[str, float] = {"city-bus": 6.0, "refuse-truck": 4.5, "box-truck": 3.5}
 AXLE_ROOM_M: dict[str, float] = {"city-bus": 1.5, "refuse-truck": 1.5, "box-truck": 1.2}
 
@@ -47,22 +49,35 @@ def vehicles() -> list[str]:
     return list(_core.vehicle_presets())
 
 
-def vehicle(name: str = "thesis-sedan", **overrides: float) -> dict[str, Any]:
-    """A vehicle preset as a dict (the keys of ``rbla_sweep._core.VEHICLE_FIELDS`` and its
-    name; coast-down coefficients None unless given), with any key overridden.
+def _preset(name: str) -> dict[str, Any]:
+    """A vehicle preset as a dict (the keys of ``rbla_sweep._core.VEHICLE_FIELDS``, its
+    name, duty cycles and own limits; coast-down coefficients None unless given)."""
+    return {**_core.vehicle_preset(name), "duty_cycles": list(DUTY_CYCLES.get(name, ())),
+            "package_length_m": PACKAGE_LENGTH_M.get(name), "max_rbla_mass_kg": None, "min_axle_gear_m": None,
+            "axle_room_m": AXLE_ROOM_M.get(name)}
+
+
+def vehicle(name: str | Path = defaults.VEHICLE, **overrides: Any) -> dict[str, Any]:
+    """A vehicle as a dict, by any name a run takes (a preset, ``testcar:...``,
+    ``fastsim:...``, a vehicle TOML; :func:`resolve_vehicle`), with any key overridden;
+    without a name, the vehicle every run uses when it is given none (``defaults.VEHICLE``,
+    the measured Altima).
 
     Examples
     --------
     >>> import rbla_sweep as rs
-    >>> rs.vehicle()["mass_kg"]
+    >>> rs.vehicle("thesis-sedan")["mass_kg"]
     907.2
+    >>> rs.vehicle()["name"]
+    'NISSAN ALTIMA SR/PLATINUM (FRB174)'
     """
-    v = {**_core.vehicle_preset(name), "duty_cycles": list(DUTY_CYCLES.get(name, ())),
-         "package_length_m": PACKAGE_LENGTH_M.get(name), "max_rbla_mass_kg": None, "min_axle_gear_m": None,
-         "axle_room_m": AXLE_ROOM_M.get(name)}
+    v = resolve_vehicle(name)
     unknown = set(overrides) - set(v)
     if unknown:
         raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}")
+    for k, x in overrides.items():
+        if k != "name" and k not in RECORDS:
+            _check_field(k, x)
     v.update(overrides)
     return v
 
@@ -223,7 +238,7 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     ``testcar:FILE.csv:ROW``, see :mod:`rbla_sweep.car_list`), or a dict of overrides of the
     default preset."""
     if isinstance(v, str) and v.startswith("testcar:"):
-        return resolve_test_car(v)
+        return {**UNLIMITED, **resolve_test_car(v)}
     if isinstance(v, str) and v.startswith("fastsim:"):
         from .fastsim import read_fastsim
 
@@ -231,13 +246,13 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     if isinstance(v, Path) or (isinstance(v, str) and v.endswith(".toml")):
         return load_vehicle(v)
     if isinstance(v, str):
-        return vehicle(v)
+        return _preset(v)
     if isinstance(v, Mapping):
         v = flat(v)
         preset = v.get("preset", "thesis-sedan")
         if not isinstance(preset, str):
             raise ArgumentError(f"vehicle.preset: must be a preset name (got {preset!r:.40})")
-        base = vehicle(preset)
+        base = _preset(preset)
         unknown = set(v) - set(base) - {"preset", "name", *RECORDS}
         if unknown:
             raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(base)}")

@@ -76,7 +76,7 @@ def thesis(algorithms: list[str], budget: dict[str, int], n_sobol: int) -> None:
             print(f"   {alg:14s} {e}")
             continue
         to = time.perf_counter() - t
-        best = o.summary["best"]["mpg_gain_pct"]
+        best = o.summary["best"]["mpg_gain_pct (max)"]["mpg_gain_pct"]
         print(f"   {alg:14s} {budget[alg]:.0e} evals {best:8.4f} %   {to:7.1f} s   {o.summary['evaluations'] / to:12,.0f} evals/s"
               f"   ({'beats' if best > sobol_best else 'does not beat'} Sobol by {best - sobol_best:+.4f} points;"
               f" evals/s {o.summary['evaluations'] / to / (n_sobol / ts):.2f}x the sample's designs/s)")

@@ -293,4 +293,4 @@ def test_a_start_over_the_built_in_udds_is_evaluated_again_on_a_user_trace_of_th
                                    vehicle="thesis-sedan")
         if again["feasible"]:
             best = max(best, again["mpg_gain_pct"])
-    assert r.summary["best_start"]["mpg_gain_pct"] == best
+    assert r.summary["best_start"]["mpg_gain_pct (max)"]["mpg_gain_pct"] == best

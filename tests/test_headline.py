@@ -50,7 +50,7 @@ def test_the_convergence_figures_are_the_islands_own(run):
     assert h["converged"] == (h["spread_pct"] <= headline.CONVERGED_PCT)
     assert (h["message"] is None) == h["converged"]
     # the run's answer is at least the best island's, polished
-    assert run.summary["best"]["fuel_saved_pct"] >= max(ends) - 1e-12
+    assert run.summary["best"]["fuel_saved_pct (max)"]["fuel_saved_pct"] >= max(ends) - 1e-12
     assert run.summary["evaluations"] <= 40_000
 
 
@@ -61,7 +61,7 @@ def test_a_type_forced_to_win_is_the_one_the_search_over_every_type_finds(run):
     assert run.summary["headline"]["subspace"] == "elastomer"
     best = run.pareto.sort("fuel_saved_pct", descending=True).row(0, named=True)
     assert best["spring_type"] == "elastomer"
-    assert run.summary["best"]["fuel_saved_pct"] >= 0.9 * alone.summary["best"]["fuel_saved_pct"]
+    assert run.summary["best"]["fuel_saved_pct (max)"]["fuel_saved_pct"] >= 0.9 * alone.summary["best"]["fuel_saved_pct (max)"]["fuel_saved_pct"]
 
 
 def test_the_command_says_how_converged_the_answer_is(run):

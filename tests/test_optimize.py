@@ -58,6 +58,19 @@ def test_nsga3_runs_as_the_alternative():
     assert r.pareto["feasible"].all() and r.summary["hypervolume"] >= r.summary["hypervolume_start"]
 
 
+def test_a_search_and_a_sweep_summarise_their_best_designs_alike():
+    """summary["best"] is one layout for every run kind: per "objective (sense)", the
+    front's best row in it."""
+    runs = (rs.sample(300, seed=0, **SMALL), rs.optimize(1000, seed=0, fatigue=False, **SMALL))
+    for r in runs:
+        for s in (r.summary["best"], r.summary.get("best_start", r.summary["best"])):
+            assert list(s) == list(runs[0].summary["best"]) == ["mpg_gain_pct (max)", "rbla_mass_kg (min)", "spring_length_m (min)"]
+        best = r.summary["best"]["mpg_gain_pct (max)"]
+        row = r.pareto.filter(pl.col("design_id") == best["design_id"]).row(0, named=True)
+        assert best == {k: row[k] for k in best} and best["mpg_gain_pct"] == r.pareto["mpg_gain_pct"].max()
+        assert set(best) >= {"design_id", "spring_type", "rbla_mass_kg", "spring_length_m"}
+
+
 @pytest.mark.slow
 def test_the_refined_front_is_feasible_and_no_worse_than_its_start():
     r = rs.optimize(4000, seed=0, fatigue=False, **SMALL)
@@ -65,7 +78,7 @@ def test_the_refined_front_is_feasible_and_no_worse_than_its_start():
     assert s["evaluations"] <= 4000 and s["front"] == r.pareto.height > 0
     assert r.pareto["feasible"].all() and set(r.pareto["origin"]) <= {"sweep", "search", "polish"}
     assert s["hypervolume"] >= s["hypervolume_start"]
-    assert s["best"]["mpg_gain_pct"] >= s["best_start"]["mpg_gain_pct"]
+    assert s["best"]["mpg_gain_pct (max)"]["mpg_gain_pct"] >= s["best_start"]["mpg_gain_pct (max)"]["mpg_gain_pct"]
     assert set(r.pareto["spring_type"]) <= {"extension", "torsion"}
     # the history counts up to the evaluations and its hypervolume never falls
     hv = r.history["hypervolume"].to_list()
@@ -139,8 +152,9 @@ def test_a_start_under_other_settings_is_evaluated_again_under_the_searchs(sweep
     s = r.summary["start"]
     assert s["on_its_front"] >= s["in_space"] >= s["feasible"] > 0
     own = {k: v for k, v in problem.items() if k != "params"}
-    col = next(iter(r.summary["best_start"]))  # the first objective, maximised
-    assert r.summary["best_start"][col] == _best_start_under(out, col, **own)
+    key = next(iter(r.summary["best_start"]))  # the first objective, maximised
+    col = key.removesuffix(" (max)")
+    assert r.summary["best_start"][key][col] == _best_start_under(out, col, **own)
     # and its start rows on the refined front, if any, are the search's own figures
     for row in r.pareto.filter(pl.col("origin") == "sweep").head(3).iter_rows(named=True):
         design = {k: row[k] for k in rs._core.spring_parameters(row["spring_type"])}
@@ -230,7 +244,7 @@ def test_one_objective_is_polished_and_says_what_binds():
         assert set(p["active_checks"]) <= set(rs.CHECKS)
     assert r.pareto.height >= 1 and r.pareto["feasible"].all()
     best = max(p["end"] for p in s["polish"] if p["end"] is not None)
-    assert s["best"]["mpg_gain_pct"] >= best - 1e-9
+    assert s["best"]["mpg_gain_pct (max)"]["mpg_gain_pct"] >= best - 1e-9
 
 
 @pytest.mark.slow

@@ -22,7 +22,7 @@ import polars as pl
 from . import _core
 from .space import NAMED, Dimension
 
-__all__ = ["Edge", "edges_of_levels", "edges_of_spaces", "bounds_report", "NEAR"]
+__all__ = ["Edge", "edges_of_levels", "edges_of_spaces", "bounds_report", "best_designs", "NEAR"]
 
 # within this share of a range (or of a check's limit) a value is on it
 NEAR = 0.01
@@ -128,10 +128,23 @@ def edges_of_spaces(spaces: Mapping[str, Mapping[str, Dimension]]) -> dict[str, 
 
 
 def _best_row(front: pl.DataFrame, col: str, sense: str) -> dict[str, Any] | None:
-    rows = front.filter(pl.col(col).is_not_null() & pl.col(col).is_not_nan())
+    rows = front.filter(pl.col(col).is_not_null() & pl.col(col).is_not_nan()) if col in front.columns else front.clear()
     if rows.height == 0:
         return None
     return rows.sort(col, descending=sense == "max").row(0, named=True)
+
+
+def best_designs(front: pl.DataFrame, objectives: Sequence[tuple[str, str]]) -> dict[str, dict[str, Any] | None]:
+    """A run summary's ``best``, the same for every run kind: for each objective (keyed
+    ``"name (sense)"``, as :func:`bounds_report`), the front's best design in it, with its
+    design_id, spring type, the headline columns and its value in every objective; None
+    on an empty front."""
+    keys = ("design_id", "spring_type", "mpg_gain_pct", "rbla_mass_kg", "spring_length_m", *(c for c, _ in objectives))
+    out: dict[str, dict[str, Any] | None] = {}
+    for col, sense in objectives:
+        row = _best_row(front, col, sense)
+        out[f"{col} ({sense})"] = None if row is None else {k: row[k] for k in dict.fromkeys(keys) if k in row}
+    return out
 
 
 def _binding_checks(row: dict[str, Any], context: _core.SweepContext | None) -> list[dict[str, Any]]:
@@ -169,7 +182,7 @@ def bounds_report(front: pl.DataFrame, objectives: Sequence[tuple[str, str]], ed
     """
     report: dict[str, Any] = {}
     for col, sense in objectives:
-        row = _best_row(front, col, sense) if col in front.columns else None
+        row = _best_row(front, col, sense)
         if row is None:
             report[f"{col} ({sense})"] = None
             continue

@@ -143,7 +143,9 @@ def print_optimize_summary(console: Console, s: dict[str, Any], out: str | None)
         return "–" if x is None else f"{x:.6g}"
 
     for c in s["best"]:
-        console.print(f"best {c}: {value(s['best_start'][c])} -> {value(s['best'][c])}")
+        name = c.rsplit(" (", 1)[0]
+        start, end = (None if s[k][c] is None else s[k][c][name] for k in ("best_start", "best"))
+        console.print(f"best {c}: {value(start)} -> {value(end)}")
     for p in s.get("polish", []):
         end = f"{p['end']:.6g}" if p["end"] is not None else "no feasible iterate"
         steps = "".join(f"; stepped to {k} = {v}" for step in p.get("steps", []) for k, v in step.items())

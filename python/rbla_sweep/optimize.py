@@ -34,7 +34,7 @@ from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
 from .running_front import RunningFront, hypervolume
-from .bounds import bounds_report, edges_of_spaces
+from .bounds import best_designs, bounds_report, edges_of_spaces
 from .io import RunLock, file_metadata, publish, take_folder, temporary, write_parquet
 from .headline import ISLANDS, Elites, convergence, finalists, headline, population
 from .polish import polish
@@ -265,8 +265,8 @@ def _summary(p: Problem, objs: list[tuple[str, str]], spaces: dict[str, Any], ru
         "front_start": front0.height, "front": pareto.height, "searched": run.done - used,
         # a sweep's front: its designs in the space, evaluated again under this run's problem
         **({"start": start_counts} if start_counts is not None else {}),
-        "best_start": {c: _best_of(front0, c, s) for c, s in objs},
-        "best": {c: _best_of(pareto, c, s) for c, s in objs},
+        "best_start": best_designs(front0, objs),
+        "best": best_designs(pareto, objs),
         "subspaces": {s.label: int(n) for s, n in zip(run.subs, run.pops)},
         "polish": run.polished,
         "headline": run.headline,
@@ -409,13 +409,6 @@ def _start_folder(start: Any, out: Any) -> Path:
     if out is not None and Path(out).resolve() == path.resolve():
         raise ArgumentError(f"start: {str(path)!r} is also --out: a search writes to another folder than it starts from")
     return path
-
-
-def _best_of(df: pl.DataFrame, col: str, sense: str) -> float | None:
-    if df.height == 0:
-        return None
-    s = df[col].drop_nulls()
-    return None if s.len() == 0 else float(s.max() if sense == "max" else s.min())
 
 
 def _starts(sub: Subspace, front: pl.DataFrame, kept: pl.DataFrame | None, pop: int) -> np.ndarray:

@@ -82,13 +82,8 @@ def report_html(folder: str | Path) -> str:
               "hovermode": "closest",
               "margin": {"t": 30}, "height": 480}
     pictures = []
-    best = summary.get("best", {})
-    if front.height and not any(isinstance(row, dict) for row in best.values()):
-        # an optimize run's summary holds each objective's best value: its row is the front's
-        best = {f"{c} ({s})": front.sort(c, descending=s == "max").row(0, named=True)
-                for c, s in meta.get("objectives", []) if c in front.columns}
-    for objective, row in best.items():
-        if not isinstance(row, dict) or row.get("design_id") is None:  # none
+    for objective, row in summary.get("best", {}).items():
+        if not isinstance(row, dict) or row.get("design_id") is None:  # none on an empty front
             continue
         x = inspect(folder, design_id=int(row["design_id"]))
         # its behaviour, and where the physical model burns fuel, its fuel with and without it

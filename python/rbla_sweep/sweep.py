@@ -14,7 +14,7 @@ import polars as pl
 
 from . import _core, defaults, faults
 from ._core import ArgumentError
-from .bounds import Edge, bounds_report, edges_of_levels, edges_of_spaces
+from .bounds import Edge, best_designs, bounds_report, edges_of_levels, edges_of_spaces
 from .cluster import Job, run_shards
 from .columns import describe, empty, figure_of_merit, is_saving, required_columns
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
@@ -285,7 +285,7 @@ def _sweep(
             "failing_checks": {name: int(c) for name, c in zip(_core.CHECKS, tally.fail_counts)},
             "wall_s": wall,
             "designs_per_s": total / wall if wall > 0 else float("inf"),
-            "best": {f"{c} ({s})": _best(front, c, s, [o for o, _ in objs]) for c, s in objs},
+            "best": best_designs(front, objs),
             "by_type": _by_type(tally.by_type, tally.best_by_type, front, objs),
             "bounds": bounds_report(front, objs, edges, context),
         }
@@ -344,16 +344,6 @@ def plan(n: int | float, params: dict[str, Dimension] | None = None, **options: 
     """The levels of each dimension, per spring type, that a grid of about ``n`` designs
     will use (``options``: the run's vehicle, cycle, model and space, which size it)."""
     return build_grid(_count(n), resolve_spaces(params, problem_of(dict(options)).type_spaces()))
-
-
-def _best(front: pl.DataFrame, col: str, sense: str, objectives: list[str]) -> dict[str, Any] | None:
-    """The front's best design in ``col``, with its value in every objective."""
-    if front.height == 0:
-        return None
-    row = front.sort(col, descending=sense == "max").row(0, named=True)
-    return {k: row[k] for k in ("design_id", "mpg_gain_pct", "rbla_mass_kg", "spring_length_m", *objectives)}
-
-
 
 
 # The largest run planned: 1e12 designs are about a week at 1.5 M designs/s here.

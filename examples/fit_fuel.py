@@ -5,8 +5,8 @@ own test weight, coast-down road load, engine and transmission, run over hot UDD
 and US06, and the residuals log(predicted / measured) of all rows and cycles are
 fitted in three stages within physical bounds: the speed thresholds scanned on a grid,
 then the sum of squared residuals minimised (scipy's least_squares), then a Nelder-Mead
-polish on what the model is judged by, each cycle's median and 90th percentile |error|
-against their targets (5% and 12%); then, the warm values held, the cold start's extra
+polish on what the model is judged by, the worst of each cycle's median and 90th
+percentile |error| against its target (TARGETS); then, the warm values held, the cold start's extra
 friction on FTP-75's cold first bag:
 
     python examples/fit_fuel.py            # fit, print the values, the error table and the
@@ -53,6 +53,11 @@ SCANS = [
 LOSS = "linear"
 
 
+# each warm cycle's median and 90th percentile |error|, %, that the fit must not exceed: the
+# model's own errors when the engine's spin-up was charged as work and none of its fall
+# credited (a 1 Hz light-duty cycle hid that loss; closing the rotation's bookkeeping must
+# not cost the fleet accuracy)
+TARGETS = {"udds": (4.3, 11.1), "hwfet": (3.6, 9.0), "us06": (3.5, 8.3)}
 MAX_POLISH = 1500
 WARM_UP_S = 150.0  # the cold start's time constant, set (see main)
 
@@ -153,12 +158,15 @@ def fit(cars: pl.DataFrame, shipped: dict[str, float], max_polish: int) -> dict[
     print(f"\nleast squares ({lsq.nfev} evaluations, status {lsq.status}):")
     print(error_text(car_errors(cars, {**held, **dict(zip(names, lsq.x))}, WARM)))
 
-    # then on what the model is judged by: each cycle's median and 90th percentile |error|
-    # against the targets (5% and 12%), Nelder-Mead from the scanned start and from the
-    # least-squares values; the best of the four points by that measure is the result
+    # then on what the model is judged by: the worst of each cycle's median and 90th
+    # percentile |error| against its target (a smooth maximum, the 8-norm, so Nelder-Mead
+    # sees every ratio move), from the scanned start and from the least-squares values; the
+    # best of the four points by that measure is the result
     def judged(x):
         t = error_table(car_errors(cars, {**held, **dict(zip(names, np.clip(x, lo, hi)))}, WARM))
-        return float(((t["median_abs_error_pct"] / 5) ** 2 + (t["p90_abs_error_pct"] / 12) ** 2).sum())
+        ratios = [r[k] / TARGETS[r["cycle"]][i] for r in t.iter_rows(named=True)
+                  for i, k in enumerate(("median_abs_error_pct", "p90_abs_error_pct"))]
+        return float(np.sum(np.array(ratios) ** 8) ** (1 / 8))
 
     points = [x0, lsq.x]
     for start in (x0, lsq.x):
@@ -169,7 +177,7 @@ def fit(cars: pl.DataFrame, shipped: dict[str, float], max_polish: int) -> dict[
     best = points[int(np.argmin(scores))]
     found = {**held, **dict(zip(names, best))}
     which = ["the scanned start", "least squares", "polished from the start", "polished from least squares"]
-    print(f"\nfitted: {which[int(np.argmin(scores))]} (target score {min(scores):.3f}; "
+    print(f"\nfitted: {which[int(np.argmin(scores))]} (the 8-norm of the ratios to their targets {min(scores):.3f}; "
           f"the four: {', '.join(f'{x:.3f}' for x in scores)})")
     for n, value in found.items():
         bound = next(((lo_, hi_) for m, lo_, hi_ in BOUNDS if m == n), None)

@@ -256,7 +256,7 @@ def calibrate(vehicle: Any = None, traces: Sequence[str | Path | Measurement] = 
     >>> import rbla_sweep as rs
     >>> c = rs.calibrate("testcar:520", figures=["bag2", "hwfet"])  # a Camry: mpg predicted / measured - 1, %
     >>> [(round(m["start_error_pct"], 1), round(m["error_pct"], 1)) for m in c.measurements]
-    [(-11.6, -3.6), (-10.8, -6.2)]
+    [(-12.2, -4.1), (-11.1, -6.2)]
     """
     spec = defaults.VEHICLE if vehicle is None else vehicle
     traces = paths("traces", traces)

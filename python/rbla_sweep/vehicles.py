@@ -95,7 +95,7 @@ def baseline(vehicle: str | dict[str, Any] = defaults.VEHICLE, cycle: Cycle | st
     --------
     >>> import rbla_sweep as rs
     >>> round(rs.baseline("midsize-sedan", "hwfet")["mpg"], 1)
-    45.4
+    45.3
     """
     veh = resolve_vehicle(vehicle)
     cyc = resolve(cycle)

@@ -181,29 +181,29 @@ calibration!(
 /// Gasoline engines: fitted by `examples/fit_fuel.py` on the shipped EPA Test Car List file
 /// (hot UDDS, HWFET and US06 of every row it can build), within the physical bounds it
 /// states, rounded to four figures; the idle speed (750 rpm) is set, not fitted. The engine
-/// inertia ends near its upper bound (0.12 kg·m²/L), the open converter's efficiency and
-/// η_dt inside theirs; the engine's rotation is the store of fuel.rs. The cold start's c is
-/// fitted last, on FTP-75's cold first bags with the warm values held, at a warm-up time
-/// constant set to 150 s (a bag's total fixes only the integral of c e^(−t/τ)).
+/// inertia and η_dt end at their upper bounds (0.12 kg·m²/L, 0.98), the open converter's
+/// efficiency inside its range; the engine's rotation is the store of fuel.rs. The cold
+/// start's c is fitted last, on FTP-75's cold first bags with the warm values held, at a
+/// warm-up time constant set to 150 s (a bag's total fixes only the integral of c e^(−t/τ)).
 pub const GASOLINE: Calibration = Calibration {
-    marginal_efficiency: 0.4486,
-    friction_mep_pa: 124.5e3,
-    friction_power_exponent: 0.4533,
-    enrichment_per_mpa: 0.167,
-    engine_inertia_kgm2_per_l: 0.1196,
+    marginal_efficiency: 0.4489,
+    friction_mep_pa: 125.1e3,
+    friction_power_exponent: 0.4655,
+    enrichment_per_mpa: 0.1698,
+    engine_inertia_kgm2_per_l: 0.12,
     idle_rpm: 750.0,
-    shift_rpm: 1146.0,
-    manual_shift_rpm: 1388.0,
-    shift_rpm_per_power: 907.3,
-    shift_rpm_per_mps2: 1108.0,
-    launch_rpm: 1302.0,
+    shift_rpm: 1166.0,
+    manual_shift_rpm: 1431.0,
+    shift_rpm_per_power: 962.6,
+    shift_rpm_per_mps2: 1080.0,
+    launch_rpm: 1310.0,
     converter_lockup_mps: 10.0,
-    open_converter_efficiency: 0.8141,
+    open_converter_efficiency: 0.8096,
     fuel_cut_speed_mps: 10.0,
-    cold_friction_factor: 1.881,
+    cold_friction_factor: 1.81,
     warm_up_s: 150.0,
-    accessory_w: 769.0,
-    drivetrain_efficiency: 0.9772,
+    accessory_w: 770.6,
+    drivetrain_efficiency: 0.98,
 };
 
 /// Diesel engines (the bus and the refuse truck), assumed, not fitted: no throttle, so

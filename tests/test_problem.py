@@ -1,8 +1,9 @@
-"""One problem for every entry point (issue 30): the defaults applied in one place, the same
-for each public function, and a Problem taken where keywords are."""
+"""One problem for every entry point: the defaults applied in one place, the same for each
+public function, a Problem taken where keywords are, and an unknown keyword refused by name."""
 
 from __future__ import annotations
 
+import polars as pl
 import pytest
 
 import rbla_sweep as rs
@@ -66,3 +67,42 @@ def test_sweeps_and_searches_write_the_same_run_metadata(tmp_path):
     for k in shared - {"objectives"}:
         assert g[k] == o[k], k  # one problem, one function building what they say of it
     assert g["baseline"]["udds"]["mpg"] > 0
+
+
+def test_a_vehicle_given_alone_runs_its_duty_cycles_at_every_entry_point():
+    """Given only a heavy vehicle, every entry point runs its duty cycles (inspect its
+    first), and a search's best design evaluated again on the run's problem is its row."""
+    p = rs.problem(vehicle="city-bus")
+    assert p.names == ["manhattan", "orange_county_bus"] and p.cycles_from == "the vehicle's duty cycles"
+    o = rs.optimize(2000, vehicle="city-bus", fatigue=False)
+    g = rs.grid(500, vehicle="city-bus", fatigue=False, keep="pareto")
+    assert o.summary["cycles"] == g.summary["cycles"] == p.names
+    best = o.pareto.sort("fuel_saved_pct", descending=True).row(0, named=True)
+    design = {k: best[k] for k in ("spring_type", *rs._core.spring_parameters(best["spring_type"]))}
+    again = rs.evaluate_design(design, vehicle="city-bus")
+    assert again["cycle"] == "manhattan"
+    for k in ("fuel_saved_pct", "rbla_mass_kg", "fuel_saved_pct_manhattan", "fuel_saved_pct_orange_county_bus"):
+        assert again[k] == best[k], k  # bit for bit
+    assert rs.evaluate_design(design, problem=p) == again
+    x = rs.inspect(design, vehicle="city-bus")
+    assert x.trace.height == rs.Cycle.builtin("manhattan").time_s.size - 1
+    assert x.design["fuel_saved_pct"] == rs.inspect(design, problem=p).design["fuel_saved_pct"]
+
+
+@pytest.mark.parametrize("call", [
+    lambda: rs.grid(300, vehicel="city-bus"),
+    lambda: rs.sample(300, vehicel="city-bus"),
+    lambda: rs.optimize(300, vehicel="city-bus"),
+    lambda: rs.evaluate_design(vehicel="city-bus"),
+    lambda: rs.inspect({"spring_type": "torsion"}, vehicel="city-bus"),
+    lambda: rs.evaluate(pl.DataFrame({"spring_type": ["torsion"]}), vehicel="city-bus"),
+    lambda: rs.fleet("city-bus", evals=300, vehicel="city-bus"),
+])
+def test_an_unknown_keyword_is_refused_by_name(call):
+    with pytest.raises(rs.ArgumentError, match="vehicel: not a keyword"):
+        call()
+
+
+def test_a_fleet_takes_every_problem_keyword_but_the_vehicle():
+    with pytest.raises(rs.ArgumentError, match="vehicle: not a keyword of a fleet"):
+        rs.fleet("city-bus", evals=300, vehicle="refuse-truck")

@@ -10,7 +10,7 @@ pymoo is a dependency (the package's own search uses it); Optuna is optional:
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import polars as pl
@@ -20,10 +20,13 @@ from ._core import ArgumentError
 from .columns import empty
 from .evaluation import evaluate
 from .optimize import plan
-from .problem import Problem, problem_of
+from .problem import Problem, ProblemKeywords, problem_of
 from .space import SPRING_TYPES, Dimension
 from .subspace import Evaluate, Subspace
 from .sweep import resolve_objectives
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 __all__ = ["pymoo_problem", "optuna_objective"]
 
@@ -38,7 +41,7 @@ def _one_type(spring_type: str, params: dict[str, Dimension] | None, p: Problem)
 
 
 def pymoo_problem(spring_type: str = "elastomer", *, objectives: Sequence[tuple[str, str]] | None = None,
-                  params: dict[str, Dimension] | None = None, problem: Problem | None = None, **keywords: Any) -> Any:
+                  params: dict[str, Dimension] | None = None, problem: Problem | None = None, **keywords: Unpack[ProblemKeywords]) -> Any:
     """A pymoo ``Problem`` over ``spring_type``'s space as the unit cube (``xl`` 0, ``xu``
     1; materials and counts snap to their levels): ``F`` the objectives to minimise (a
     ``max`` objective negated), ``G`` every check's margin (≤ 0 passes). Its ``table(X)``
@@ -56,7 +59,7 @@ def pymoo_problem(spring_type: str = "elastomer", *, objectives: Sequence[tuple[
     """
     from pymoo.core.problem import Problem as PymooProblem
 
-    p = problem_of(dict(problem=problem, **keywords))
+    p = problem_of(problem, keywords)
     objs = resolve_objectives(objectives, empty(p.names, p.model), p.model)
     sub = _one_type(spring_type, params, p)
     batch = Evaluate(p.context, objs)
@@ -100,7 +103,7 @@ def _choices(sub: Subspace, i: int, levels: np.ndarray) -> list[Any]:
 
 def optuna_objective(spring_type: str = "elastomer", *, objective: str | tuple[str, str] | None = None,
                      params: dict[str, Dimension] | None = None, problem: Problem | None = None,
-                     **keywords: Any) -> Callable[[Any], float]:
+                     **keywords: Unpack[ProblemKeywords]) -> Callable[[Any], float]:
     """An Optuna objective over ``spring_type``'s space: each trial suggests every free
     parameter (floats on their ranges, log where the space is, counts as integers, names
     as categories) and returns the design's ``objective`` (a column to maximise, or a
@@ -123,7 +126,7 @@ def optuna_objective(spring_type: str = "elastomer", *, objective: str | tuple[s
         import optuna  # noqa: F401
     except ImportError:
         raise ArgumentError("optuna_objective: needs Optuna: pip install 'rbla-sweep[optuna]'") from None
-    p = problem_of(dict(problem=problem, **keywords))
+    p = problem_of(problem, keywords)
     given = [(objective, "max")] if isinstance(objective, str) else [tuple(objective)] if objective is not None else None
     objs = resolve_objectives(given, empty(p.names, p.model), p.model)[:1]
     sub = _one_type(spring_type, params, p)

@@ -15,6 +15,7 @@ from . import _core, defaults
 from ._core import ArgumentError
 from .console import print_optimize_summary, print_summary, progress
 from .inputs import out_file
+from .problem import Problem, problem_of
 
 __all__ = ["cmd_sweep", "cmd_optimize", "cmd_fleet", "cmd_inspect", "cmd_plot", "cmd_report", "cmd_calibrate"]
 
@@ -51,12 +52,16 @@ def _settings(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any],
     return spec, settings, params
 
 
-def _problem(settings: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
-    """What a sweep and a search alike are asked: the space, the model, the objectives."""
-    return dict(params=params, cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"],
+def _keywords(settings: dict[str, Any]) -> dict[str, Any]:
+    """The problem's keywords (rbla_sweep.problem.ProblemKeywords) from a run's settings."""
+    return dict(cycle=settings["cycle"], vehicle=settings["vehicle"], model=settings["model"],
                 policy=settings["policy"], stress_model=settings["stress_model"],
-                safety_factor=_number("safety-factor", settings["safety_factor"]), objectives=settings["objectives"],
-                space=settings["space"])
+                safety_factor=_number("safety-factor", settings["safety_factor"]), space=settings["space"])
+
+
+def _problem(settings: dict[str, Any]) -> Problem:
+    """The run's one problem: its vehicle and cycles resolved and checked once."""
+    return problem_of(None, _keywords(settings))
 
 
 def cmd_optimize(args: argparse.Namespace) -> int:
@@ -74,7 +79,7 @@ def cmd_optimize(args: argparse.Namespace) -> int:
     with progress(console, quiet=quiet) as bar:
         r = optimize(args.evals if args.evals is not None else 1e5, start=args.start, seed=_seed(settings["seed"]),
                      out=args.out, algorithm=args.algorithm, progress=bar, overwrite=args.overwrite,
-                     **_problem(settings, params))
+                     params=params, objectives=settings["objectives"], problem=_problem(settings))
     return _said(args, console, r.summary, print_optimize_summary)
 
 
@@ -88,11 +93,12 @@ def cmd_fleet(args: argparse.Namespace) -> int:
     if args.one_vehicle is not None:
         raise ArgumentError(f"--vehicle: a fleet's vehicles are --vehicles (got --vehicle {args.one_vehicle!r:.60})")
     _, settings, params = _settings(args)
-    problem = {k: v for k, v in _problem(settings, params).items() if k != "vehicle"}
+    keywords = {k: v for k, v in _keywords(settings).items() if k != "vehicle"}
     console = Console(stderr=True)
     with _client(args) as client, progress(console, quiet=args.quiet or args.json) as bar:
         r = fleet(args.vehicles, evals=args.evals if args.evals is not None else 1e5, seed=_seed(settings["seed"]),
-                  out=args.out, resume=args.resume, client=client, progress=bar, overwrite=args.overwrite, **problem)
+                  out=args.out, resume=args.resume, client=client, progress=bar, overwrite=args.overwrite,
+                  params=params, objectives=settings["objectives"], **keywords)
     return _said(args, console, {**r.summary, "skipped_rows": r.skipped}, print_fleet_summary)
 
 
@@ -110,20 +116,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise ArgumentError(f"method: must be one of {', '.join(METHODS)} (got {method!r})")
     console = Console(stderr=True)
     quiet = args.quiet or args.json
+    p = _problem(settings)
 
     def announce(done: int, total: int) -> None:
         if done == 0 and not quiet:  # called once validation passed, before the first chunk
-            from .vehicles import resolve_vehicle, run_cycles
-
-            cycles, whence = run_cycles(resolve_vehicle(settings["vehicle"]), settings["cycle"])
-            cycles = ",".join(cycles) if isinstance(cycles, list) else cycles
-            if whence == "the vehicle's duty cycles":
-                cycles += " (its duty cycles)"
-            console.print(f"{settings['model']} model, vehicle {settings['vehicle']}, cycle {cycles}, "
-                          f"{settings['policy']} policy, {settings['stress_model']} stress model")
+            cycles = ",".join(p.names) + (" (its duty cycles)" if p.cycles_from == "the vehicle's duty cycles" else "")
+            console.print(f"{p.model} model, vehicle {settings['vehicle']}, cycle {cycles}, "
+                          f"{p.policy} policy, {p.stress_model} stress model")
             if method == "grid":
                 console.print(f"grid: {total:,} designs (asked {float(settings['n']):,.0f})")
-                for t, levels in plan(settings["n"], params).items():
+                for t, levels in plan(settings["n"], params, problem=p).items():
                     lv = " × ".join(f"{k} {len(v)}" for k, v in levels.items() if len(v) > 1)
                     console.print(f"  {t}: {lv}")
             else:
@@ -131,8 +133,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         if bar is not None:
             bar(done, total)
 
-    options = dict(**_problem(settings, params), out=args.out, keep=settings["keep"], progress=announce,
-                   resume=args.resume, overwrite=args.overwrite)
+    options = dict(params=params, objectives=settings["objectives"], problem=p, out=args.out, keep=settings["keep"],
+                   progress=announce, resume=args.resume, overwrite=args.overwrite)
     if args.shard_size is not None:
         options["shard_size"] = _count_arg("shard-size", args.shard_size)
     if (args.workers is None and args.scheduler is None) and (args.resume or args.shard_size is not None):

@@ -3,20 +3,22 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, replace
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from . import _core
 from ._core import ArgumentError
 from .columns import frame
-from .cycles import Cycle
-from .problem import Problem, problem_of
+from .problem import Problem, ProblemKeywords, problem_of
 from .space import core_design, default_rope, materials_for
 from .inputs import real
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 __all__ = ["ExtensionDesign", "DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIGN", "design_parameters", "evaluate_design"]
 
@@ -132,14 +134,8 @@ def design_parameters(design: ExtensionDesign | Mapping[str, Any]) -> dict[str, 
 def evaluate_design(
     design: ExtensionDesign | Mapping[str, Any] = DEFAULT_DESIGN,
     *,
-    vehicle: str | dict[str, Any] | None = None,
-    cycle: Cycle | str | Sequence[Cycle | str] | None = None,
-    model: str | None = None,
-    policy: str | None = None,
-    stress_model: str | None = None,
-    safety_factor: float | None = None,
-    space: str | None = None,
     problem: Problem | None = None,
+    **keywords: Unpack[ProblemKeywords],
 ) -> dict[str, Any]:
     """Evaluates one design: geometry, masses, inertias, stress, feasibility (``feasible``,
     ``violations``), energies and the metrics of ``model`` ("thesis": the thesis metric;
@@ -162,8 +158,7 @@ def evaluate_design(
     (True, True)
     """
     params = design_parameters(design)
-    p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle, model=model, policy=policy,
-                        stress_model=stress_model, safety_factor=safety_factor, space=space))
+    p = problem_of(problem, keywords)
     veh, cycles, model = p.vehicle, p.cycles, p.model
     t = params.pop("spring_type")
     if "rope_material" in _core.spring_parameters(t):  # a drum's rope, if not given: the space's

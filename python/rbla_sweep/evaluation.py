@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import polars as pl
@@ -16,8 +16,11 @@ from . import _core
 from .defaults import CHUNK
 from ._core import ArgumentError
 from .columns import frame
-from .problem import Problem, problem_of
+from .problem import Problem, ProblemKeywords, problem_of
 from .space import NAMED, SPRING_TYPES, STRAIGHT_ROPE, codes
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 __all__ = ["evaluate", "as_table", "evaluated"]
 
@@ -102,7 +105,7 @@ def evaluated(df: pl.DataFrame, context: _core.SweepContext, what: str = "design
 
 
 def evaluate(designs: Any, *, problem: Problem | None = None, columns: Sequence[str] | None = None,
-             **keywords: Any) -> pl.DataFrame:
+             **keywords: Unpack[ProblemKeywords]) -> pl.DataFrame:
     """Each design of the table ``designs`` (a polars, pandas or Arrow table, or a mapping
     of columns: ``spring_type`` and each type's parameters, as a sweep's rows have them)
     evaluated as a sweep evaluates it: one row per design in the order given, the sweep's
@@ -120,5 +123,5 @@ def evaluate(designs: Any, *, problem: Problem | None = None, columns: Sequence[
     """
     if columns is not None and (isinstance(columns, str) or not all(isinstance(c, str) for c in columns)):
         raise ArgumentError(f"columns: a list of column names (got {columns!r:.60})")
-    p = problem_of(dict(problem=problem, **keywords))
+    p = problem_of(problem, keywords)
     return evaluated(as_table(designs), p.context, columns=columns)

@@ -21,7 +21,7 @@ from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import polars as pl
 
@@ -31,12 +31,18 @@ from .car_list import MEASURED, test_car_row, test_car_vehicle, test_cars
 from .columns import empty, figure_of_merit
 from .io import atomic, clear_parts, file_metadata, provenance, publish, read_metadata, take_folder, write_parquet
 from .optimize import _evals, optimize, plan
-from .problem import Problem, problem
+from .problem import ModelKeywords, Problem, problem
 from .space import Dimension
 from .sweep import resolve_objectives
 from .inputs import out_folder, progress_callback, user_file
 from .inputs import seed as check_seed
 from .vehicles import DUTY_CYCLES, baseline, resolve_vehicle, vehicles
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+# the problem's keywords a fleet takes: all but the vehicle
+MODEL_KEYS: tuple[str, ...] = tuple(ModelKeywords.__annotations__)
 
 __all__ = ["fleet", "FleetResult", "Member", "members", "ranked_by", "saving_of", "search_front", "FLEETS"]
 
@@ -230,24 +236,19 @@ def fleet(
     *,
     evals: int | float = 1e5,
     seed: int = 0,
-    cycle: Any = None,
     objectives: Sequence[tuple[str, str]] | None = None,
     params: dict[str, Dimension] | None = None,
-    model: str | None = None,
-    policy: str | None = None,
-    stress_model: str | None = None,
-    safety_factor: float | None = None,
-    space: str | None = None,
     out: str | Path | None = None,
     resume: bool = False,
     client: Any = None,
     progress: Callable[[int, int], None] | None = None,
     overwrite: bool = False,
+    **keywords: Unpack[ModelKeywords],
 ) -> FleetResult:
     """Which vehicles gain most from an RBLA: for each vehicle of ``vehicles`` (see
     :func:`members`) an optimize of ``evals`` evaluations (the same ``seed`` for every one;
-    the problem's keywords as :func:`rbla_sweep.problem`'s, ``cycle`` None: each vehicle's
-    duty cycles, else UDDS). With ``out``: ``out/fleet.parquet``, ``out/fronts/`` and
+    the problem's other keywords, :class:`rbla_sweep.problem.ModelKeywords`, as
+    :func:`rbla_sweep.problem`'s: no cycle, each vehicle's duty cycles, else UDDS). With ``out``: ``out/fleet.parquet``, ``out/fronts/`` and
     ``out/complete.json`` (a folder holding another kind of run refused unless ``overwrite``,
     as :func:`rbla_sweep.grid`); ``resume`` reads the fronts already written for the same
     settings instead of searching again. ``client``: a Dask client, one task per vehicle
@@ -267,10 +268,12 @@ def fleet(
     out, progress = out_folder(out), progress_callback(progress)
     if resume and out is None:
         raise ArgumentError("resume: needs out (the folder whose fronts are resumed)")
+    unknown = [k for k in keywords if k not in MODEL_KEYS]
+    if unknown:
+        raise ArgumentError(f"{unknown[0]}: not a keyword of a fleet (its vehicles are its first argument; the "
+                            f"problem's other keywords: {', '.join(MODEL_KEYS)})")
     ms, skipped = members(vehicles)
-    kw = dict(cycle=cycle, model=model, policy=policy, stress_model=stress_model, safety_factor=safety_factor,
-              space=space)
-    kw = {k: v for k, v in kw.items() if v is not None}
+    kw = {k: keywords[k] for k in MODEL_KEYS if keywords.get(k) is not None}  # type: ignore[literal-required]
     problems = [problem(vehicle=m.vehicle, **kw) for m in ms]  # every vehicle checked before any runs
     objs = [resolve_objectives(objectives, empty(p.names, p.model), p.model) for p in problems]
     for p in problems:  # and every search's space, before the folder is taken

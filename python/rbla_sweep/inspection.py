@@ -7,23 +7,26 @@ shadowed by the ``rbla_sweep.inspect`` function.)"""
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import polars as pl
 
-from . import _core, defaults
+from . import _core
 from ._core import ArgumentError
-from .cycles import Cycle, resolve
+from .cycles import Cycle
 from .design import ExtensionDesign, design_parameters, evaluate_design, row_design
 from .fatigue import ANNUAL_KM, check_annual_km, life
 from .inputs import whole
 from .io import check_complete, read_metadata, rows_files
 from .columns import empty, figure_of_merit
-from .problem import PROBLEM_KEYS, Problem, problem_of
+from .problem import PROBLEM_KEYS, Problem, ProblemKeywords, problem_of
 from .vehicles import baseline
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
 __all__ = ["Inspection", "inspect", "fuel_steps", "sensitivity", "design_and_problem"]
 
@@ -57,21 +60,16 @@ def inspect(
     *,
     design_id: int | None = None,
     vehicle_index: int | None = None,
-    cycle: Cycle | str | None = None,
-    vehicle: str | dict[str, Any] | None = None,
-    model: str | None = None,
-    policy: str | None = None,
-    stress_model: str | None = None,
-    safety_factor: float | None = None,
     annual_km: float = ANNUAL_KM,
-    space: str | None = None,
+    problem: Problem | None = None,
+    **keywords: Unpack[ProblemKeywords],
 ) -> Inspection:
-    """Evaluates one design in detail on one cycle. ``design`` is a design (an
-    ExtensionDesign or a dict of parameters with ``spring_type``, or a run's row read back
-    from its files) or a run's output folder with ``design_id`` (a fleet's: and the
-    ``vehicle_index`` whose front holds it); from a folder the cycle (its first), vehicle,
-    model options and space default to the run's own, else as
-    :func:`rbla_sweep.problem`'s (the cycle: UDDS).
+    """Evaluates one design in detail on one cycle, its problem's first. ``design`` is a
+    design (an ExtensionDesign or a dict of parameters with ``spring_type``, or a run's row
+    read back from its files) or a run's output folder with ``design_id`` (a fleet's: and
+    the ``vehicle_index`` whose front holds it). The problem: a ``problem``, or its
+    keywords, each not given the run's own (from a folder), else as
+    :func:`rbla_sweep.problem`'s (no cycle: the vehicle's first duty cycle, else UDDS).
 
     Examples
     --------
@@ -80,9 +78,7 @@ def inspect(
     >>> x.fatigue["damage_per_run"] >= 0, x.trace.height
     (True, 1369)
     """
-    given = {"cycle": cycle, "vehicle": vehicle, "policy": policy, "model": model, "stress_model": stress_model,
-             "safety_factor": safety_factor, "space": space}
-    params, p, run = design_and_problem(design, design_id, vehicle_index, given)
+    params, p, run = design_and_problem(design, design_id, vehicle_index, keywords, problem)
     annual = check_annual_km(annual_km)
     cyc = p.cycles[0]
     figures = evaluate_design(params, problem=p)
@@ -110,12 +106,12 @@ def inspect(
                       fatigue=fatigue, trace=trace, cycles=cycles, fuel=fuel_steps(p, figures))
 
 
-def design_and_problem(design: Any, design_id: int | None, vehicle_index: int | None,
-                       given: Mapping[str, Any]) -> tuple[dict[str, Any], Problem, dict[str, Any]]:
+def design_and_problem(design: Any, design_id: int | None, vehicle_index: int | None, given: Mapping[str, Any],
+                       problem: Problem | None = None) -> tuple[dict[str, Any], Problem, dict[str, Any]]:
     """A design (or a run folder's ``design_id``, a fleet's of ``vehicle_index``) with its
-    full parameters, the problem it is looked at in on one cycle (the ``given`` keywords,
-    else the run's own, else :func:`rbla_sweep.problem`'s; the cycle: the first), and what
-    the run recorded."""
+    full parameters, the problem it is looked at in on one cycle, its first (``problem``,
+    or the ``given`` keywords, else the run's own, else :func:`rbla_sweep.problem`'s), and
+    what the run recorded."""
     run: dict[str, Any] = {}
     if isinstance(design, (str, Path)):
         if design_id is None:
@@ -124,9 +120,11 @@ def design_and_problem(design: Any, design_id: int | None, vehicle_index: int | 
     elif design_id is not None or vehicle_index is not None:
         raise ArgumentError(f"{'design_id' if design_id is not None else 'vehicle_index'}: only with a run's folder")
     params = design_parameters(design)
-    opts = {k: given.get(k) if given.get(k) is not None else run.get(k) for k in PROBLEM_KEYS}
-    opts["cycle"] = resolve(opts["cycle"] if opts["cycle"] is not None else defaults.CYCLE)  # one cycle
-    return params, problem_of(opts), run
+    if problem is not None:
+        p = problem_of(problem, given)
+    else:
+        p = problem_of(None, {**{k: run.get(k) for k in PROBLEM_KEYS}, **{k: v for k, v in given.items() if v is not None}})
+    return params, replace(p, cycles=p.cycles[:1]), run
 
 
 def sensitivity(params: Mapping[str, Any], p: Problem, objective: str | None = None, points: int = 15) -> pl.DataFrame:

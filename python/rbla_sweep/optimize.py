@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import polars as pl
@@ -29,7 +29,6 @@ import polars as pl
 from . import _core, faults
 from ._core import ArgumentError
 from .columns import empty, frame
-from .cycles import Cycle
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
 from .algorithms import ALGORITHMS
 from .algorithms import algorithm as algorithm_for
@@ -38,13 +37,16 @@ from .bounds import best_designs, bounds_report, edges_of_spaces
 from .io import RunLock, file_metadata, publish, take_folder, temporary, write_parquet
 from .headline import ISLANDS, Elites, convergence, finalists, headline, population
 from .polish import polish
-from .problem import Problem, problem_of
+from .problem import Problem, ProblemKeywords, problem_of
 from .space import Dimension, check_levels, materials_for, resolve_spaces
 from .start import kept_feasible, start_front
 from .subspace import Evaluate, Subspace, minimise
 from .sweep import resolve_objectives, sample
 from .tally import pareto_mask
 from .inputs import out_folder, progress_callback, whole
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 from .inputs import seed as check_seed
 
 __all__ = ["optimize", "OptimizeResult", "ALGORITHMS"]
@@ -72,13 +74,6 @@ def optimize(
     seed: int = 0,
     params: dict[str, Dimension] | None = None,
     objectives: Sequence[tuple[str, str]] | None = None,
-    cycle: Cycle | str | Sequence[Cycle | str] | None = None,
-    vehicle: str | dict[str, Any] | None = None,
-    model: str | None = None,
-    policy: str | None = None,
-    stress_model: str | None = None,
-    safety_factor: float | None = None,
-    space: str | None = None,
     problem: Problem | None = None,
     out: str | Path | None = None,
     fatigue: bool = True,
@@ -87,6 +82,7 @@ def optimize(
     progress: Callable[[int, int], None] | None = None,
     breeding_threads: int | None = None,
     overwrite: bool = False,
+    **keywords: Unpack[ProblemKeywords],
 ) -> OptimizeResult:
     """Searches the design space for a better front than a sweep's, with at most ``evals``
     evaluations in all (a start sample included). ``start``: a sweep's output folder whose
@@ -113,8 +109,7 @@ def optimize(
     annual = check_annual_km(annual_km)
     threads = (os.cpu_count() or 1) if breeding_threads is None else whole("breeding_threads", breeding_threads, 1, 1024)
     out, progress = out_folder(out), progress_callback(progress)
-    p = problem_of(dict(problem=problem, vehicle=vehicle, cycle=cycle, model=model, policy=policy,
-                        stress_model=stress_model, safety_factor=safety_factor, space=space))
+    p = problem_of(problem, keywords)
     objs = resolve_objectives(objectives, empty(p.names, p.model), p.model)
     if algorithm == "pymoo-nsga3" and len(objs) < 2:
         raise ArgumentError("objectives: pymoo-nsga3 needs at least two (its reference directions span them)")

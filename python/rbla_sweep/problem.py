@@ -10,9 +10,10 @@ keywords with :func:`problem`, or takes one (``problem=``)."""
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, TypedDict
 
 from . import _core, defaults
 from ._core import ArgumentError
@@ -25,12 +26,40 @@ from .inputs import safety_factor as check_safety
 from .io import provenance
 from .vehicles import baseline, resolve_vehicle, run_cycles, shortfall
 
-__all__ = ["Problem", "problem", "problem_of", "MODELS", "STRESS_MODELS", "PROBLEM_KEYS"]
+__all__ = ["Problem", "problem", "problem_of", "ModelKeywords", "ProblemKeywords", "MODELS", "STRESS_MODELS",
+           "PROBLEM_KEYS"]
 
 MODELS = ("thesis", "physical")
 STRESS_MODELS = ("material", "static", "thesis")
-# the keywords of problem(): what an entry point passes on to it
-PROBLEM_KEYS = ("vehicle", "cycle", "model", "policy", "stress_model", "safety_factor", "space")
+
+
+class ModelKeywords(TypedDict, total=False):
+    """The keywords of a run's problem besides its vehicle (a fleet's vehicles are its own),
+    as :func:`problem` takes them; one left out or None takes its default there.
+
+    cycle: a name, a path, a comma-separated list or a sequence (every design runs each);
+    model: "thesis" or "physical"; policy: the clutch policy; stress_model: "material",
+    "static" or "thesis"; safety_factor: the design factor on every stress limit; space:
+    "thesis" or "sized"."""
+
+    cycle: Cycle | str | Path | Sequence[Cycle | str | Path] | None
+    model: str | None
+    policy: str | None
+    stress_model: str | None
+    safety_factor: float | None
+    space: str | None
+
+
+class ProblemKeywords(ModelKeywords, total=False):
+    """Every keyword of a run's problem (:func:`problem`): :class:`ModelKeywords` and the
+    vehicle (a preset, ``testcar:...``, ``fastsim:...``, a TOML path or a dict)."""
+
+    vehicle: str | Path | Mapping[str, Any] | None
+
+
+# the keywords of problem(), written once: an entry point takes them as
+# ``**keywords: Unpack[ProblemKeywords]`` and passes them on
+PROBLEM_KEYS: tuple[str, ...] = tuple(ProblemKeywords.__annotations__)
 
 
 class ReadOnly(dict):  # type: ignore[type-arg]
@@ -180,12 +209,17 @@ def problem(
                    check_space(space, model))
 
 
-def problem_of(options: dict[str, Any]) -> Problem:
-    """The problem an entry point's keyword ``options`` ask for, popping its keys (a key
-    given as None is not given): the ``problem`` given (and then no other problem keyword),
-    else one built from them."""
-    given = options.pop("problem", None)
-    own = {k: v for k in PROBLEM_KEYS if k in options and (v := options.pop(k)) is not None}
+def problem_of(given: Problem | None, keywords: Mapping[str, Any], others: Iterable[str] = ()) -> Problem:
+    """The problem an entry point's keywords ask for: ``given`` (and then no problem keyword
+    with it), else one built from the problem keywords in ``keywords`` (one given as None
+    is not given). A key that is neither a problem keyword nor one of the entry point's
+    ``others`` is refused by name."""
+    allowed = set(PROBLEM_KEYS) | set(others)
+    unknown = [k for k in keywords if k not in allowed]
+    if unknown:
+        raise ArgumentError(f"{unknown[0]}: not a keyword here; the problem's are {', '.join(PROBLEM_KEYS)}"
+                            + (f", the run's {', '.join(sorted(others))}" if others else ""))
+    own = {k: v for k, v in keywords.items() if k in PROBLEM_KEYS and v is not None}
     if given is None:
         return problem(**own)
     if not isinstance(given, Problem):

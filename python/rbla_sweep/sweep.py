@@ -7,7 +7,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import polars as pl
@@ -18,7 +18,7 @@ from .bounds import Edge, best_designs, bounds_report, edges_of_levels, edges_of
 from .cluster import Job, run_shards
 from .columns import describe, empty, figure_of_merit, is_saving, required_columns
 from .fatigue import ANNUAL_KM, check_annual_km, fatigue_columns
-from .problem import MODELS, Problem, problem_of
+from .problem import MODELS, Problem, ProblemKeywords, problem_of
 from .space import Dimension, build_grid, check_levels, core_levels, core_ranges, resolve_spaces
 from .chunks import kept_chunks
 from .tally import Tally
@@ -26,7 +26,11 @@ from .inputs import count_text, out_folder, progress_callback
 from .inputs import seed as check_seed
 from .writer import RunWriter
 
-__all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "DEFAULT_OBJECTIVES", "KEEP", "resolve_objectives"]
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+__all__ = ["grid", "sample", "plan", "METHODS", "MODELS", "SweepResult", "SweepKeywords", "DEFAULT_OBJECTIVES", "KEEP",
+           "resolve_objectives"]
 
 DEFAULT_OBJECTIVES: tuple[tuple[str, str], ...] = (
     ("mpg_gain_pct", "max"),
@@ -36,6 +40,42 @@ DEFAULT_OBJECTIVES: tuple[tuple[str, str], ...] = (
 KEEP = ("all", "feasible", "pareto")
 CHUNK = defaults.CHUNK
 SHARD = 1 << 20  # designs per Dask task: its overhead is then well under 1% (benches/dask_shards.py)
+
+
+class SweepKeywords(ProblemKeywords, total=False):
+    """The keywords of a grid or a sample besides its size and parameters: the problem's
+    (:class:`rbla_sweep.problem.ProblemKeywords`), then the run's.
+
+    objectives: (column, "min" | "max") pairs (default the model's figure of merit, the
+    RBLA mass and the spring length); keep: "all", "feasible" or "pareto"; chunk_size:
+    designs a call into the core evaluates; progress: a callable (done, total); fatigue:
+    the second pass on the front (default True); annual_km: the distance a year its life
+    is counted in; out: the output folder (the kept rows stream to ``out/designs/``, the
+    front to ``out/pareto.parquet``, each renamed into place on success); overwrite: take
+    a folder that holds another kind of run's results; client, shard_size, resume: a run
+    on a Dask cluster, in shards, resumable."""
+
+    objectives: Sequence[tuple[str, str]] | None
+    keep: str
+    chunk_size: int
+    progress: Callable[[int, int], None] | None
+    fatigue: bool
+    annual_km: float
+    out: str | Path | None
+    overwrite: bool
+    client: Any
+    shard_size: int
+    resume: bool
+
+
+# the run's own keywords of a grid or a sample (the rest are the problem's)
+RUN_KEYS = tuple(k for k in SweepKeywords.__annotations__ if k not in ProblemKeywords.__annotations__)
+
+
+def _problem_and_run(given: Problem | None, options: Mapping[str, Any]) -> tuple[Problem, dict[str, Any]]:
+    """A grid's or a sample's problem and its run's own keywords, an unknown one refused."""
+    p = problem_of(given, options, RUN_KEYS)
+    return p, {k: v for k, v in options.items() if k in RUN_KEYS}
 
 
 @dataclass
@@ -79,21 +119,20 @@ def grid(
     n: int | float = 1e6,
     *,
     params: dict[str, Dimension] | None = None,
-    **options: Any,
+    problem: Problem | None = None,
+    **options: Unpack[SweepKeywords],
 ) -> SweepResult:
     """A full-factorial sweep of about ``n`` designs over the design space (within 10%:
     the engine chooses the levels of each dimension; see :func:`plan`).
 
     ``params`` overrides dimensions of the spring types' spaces
-    (:data:`rbla_sweep.TYPE_SPACES`; ``spring_type`` selects types). Options (keyword):
-    cycle (a name, a path, a comma-separated list or a sequence: every design runs each;
-    default the vehicle's duty cycles, else UDDS),
-    vehicle (a preset, a TOML path or a dict), model ("thesis" or "physical"), policy,
-    stress_model ("material", "static" or "thesis"), safety_factor, space ("thesis" or
-    "sized"), or instead of these a ``problem`` (:func:`rbla_sweep.problem`); objectives, keep ("all",
-    "feasible" or "pareto"), chunk_size, progress (a callable (done, total)), fatigue (the
-    second pass on the front; default True), annual_km, and out: with it the kept rows stream
-    to ``out/designs/`` (a Parquet part per chunk: read it whole with
+    (:data:`rbla_sweep.TYPE_SPACES`; ``spring_type`` selects types). ``options``
+    (:class:`SweepKeywords`): the problem's keywords (vehicle, cycle, model, policy,
+    stress_model, safety_factor, space; default as :func:`rbla_sweep.problem`'s: no cycle,
+    the vehicle's duty cycles, else UDDS), or instead of them a ``problem``; then the run's
+    (objectives, keep, chunk_size, progress, fatigue, annual_km, out, overwrite and on a
+    Dask cluster client, shard_size, resume). With ``out`` the kept rows stream to
+    ``out/designs/`` (a Parquet part per chunk: read it whole with
     ``pl.read_parquet("out/designs/")``) and the front to ``out/pareto.parquet`` (each written
     under a temporary name and renamed on success); without it, the kept designs come back in
     memory. A folder that holds another kind of run's finished results (an optimize's, a
@@ -107,7 +146,7 @@ def grid(
     (True, True)
     """
     n_target = _count(n)
-    p = problem_of(options)
+    p, run = _problem_and_run(problem, options)
     spaces = resolve_spaces(params, p.type_spaces())
     check_levels(spaces, p.context)
     levels = build_grid(n_target, spaces)
@@ -123,7 +162,7 @@ def grid(
 
     spec = {"kind": "grid", "requested": n_target, "designs": total, "designs_by_type": sizes,
             "parameters": {t: list(lv) for t, lv in levels.items()}, "levels": levels}
-    result = _sweep(evaluate, total, spec, edges_of_levels(levels, spaces), p, **options)
+    result = _sweep(evaluate, total, spec, edges_of_levels(levels, spaces), p, **run)
     result.summary["levels"] = {t: {k: len(v) for k, v in lv.items()} for t, lv in levels.items()}
     return result
 
@@ -134,7 +173,8 @@ def sample(
     method: str = "sobol",
     seed: int = 0,
     params: dict[str, Dimension] | None = None,
-    **options: Any,
+    problem: Problem | None = None,
+    **options: Unpack[SweepKeywords],
 ) -> SweepResult:
     """A space-filling sample of exactly ``n`` designs: ``method`` "sobol" (Owen-scrambled
     Sobol), "lhs" (Latin hypercube) or "random", reproducible from ``seed``. Design i is
@@ -155,7 +195,7 @@ def sample(
     check_seed(seed)
     if method != "random" and n_target > 2**32:
         raise ArgumentError(f"n: {method} takes at most 2^32 designs (got {n_target})")
-    p = problem_of(options)
+    p, run = _problem_and_run(problem, options)
     spaces = resolve_spaces(params, p.type_spaces())
     check_levels(spaces, p.context)
     parts = core_ranges(spaces, n_target)
@@ -166,7 +206,7 @@ def sample(
             "designs_by_type": {t: k for t, k, _ in parts},
             "parameters": {t: list(_core.spring_parameters(t)) for t, _, _ in parts},
             "ranges": {t: r for t, _, r in parts}}
-    return _sweep(evaluate, n_target, spec, edges_of_spaces(spaces), p, **options)
+    return _sweep(evaluate, n_target, spec, edges_of_spaces(spaces), p, **run)
 
 
 METHODS = ("sobol", "lhs", "random")
@@ -340,10 +380,12 @@ def empty_front(tally: Tally, objs: Sequence[tuple[str, str]], designs: int) -> 
             "try": tries, "message": f"the front is empty: {why}{said}; try {tries[0]} or {tries[1]}"}
 
 
-def plan(n: int | float, params: dict[str, Dimension] | None = None, **options: Any) -> dict[str, dict[str, list[Any]]]:
+def plan(n: int | float, params: dict[str, Dimension] | None = None, *, problem: Problem | None = None,
+         **keywords: Unpack[ProblemKeywords]) -> dict[str, dict[str, list[Any]]]:
     """The levels of each dimension, per spring type, that a grid of about ``n`` designs
-    will use (``options``: the run's vehicle, cycle, model and space, which size it)."""
-    return build_grid(_count(n), resolve_spaces(params, problem_of(dict(options)).type_spaces()))
+    will use (the problem's keywords, or a ``problem``: its vehicle, cycles, model and
+    space size it)."""
+    return build_grid(_count(n), resolve_spaces(params, problem_of(problem, keywords).type_spaces()))
 
 
 # The largest run planned: 1e12 designs are about a week at 1.5 M designs/s here.

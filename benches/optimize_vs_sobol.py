@@ -1,4 +1,4 @@
-"""The optimiser against space-filling samples, the targets of issue 12, in one process:
+"""The optimiser against space-filling samples, in one process:
 
 1. the thesis problem (thesis sedan, UDDS, thesis model, one extension spring, lockup,
    --stress-model thesis, maximise mpg_gain_pct): the best of `optimize` at 1e6 evaluations

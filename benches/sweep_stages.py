@@ -1,4 +1,4 @@
-"""Where a sweep's time goes (issue 15: profile first): `grid --n N` rebuilt stage by stage
+"""Where a sweep's time goes (profile first): `grid --n N` rebuilt stage by stage
 with the sweep's own pieces, each stage timed, printed as shares of the wall time, for the
 thesis model and the physical model (midsize-sedan, udds,hwfet).
 

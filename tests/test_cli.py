@@ -103,7 +103,7 @@ def test_the_column_document_is_generated_from_the_table():
 
 
 def test_the_progress_bar_shows_whole_designs_per_second_and_never_none():
-    """Issue 44: the bar printed `None designs/s`, then `134875.67268667064 designs/s`."""
+    """The bar printed `None designs/s`, then `134875.67268667064 designs/s`."""
     import io
 
     from rich.console import Console
@@ -120,7 +120,7 @@ def test_the_progress_bar_shows_whole_designs_per_second_and_never_none():
 
 
 def test_every_column_of_a_search_and_a_fleet_is_documented(tmp_path):
-    """Issue 44, item 7: each column of optimized.parquet, history.parquet and fleet.parquet
+    """Each column of optimized.parquet, history.parquet and fleet.parquet
     carries a meaning in its field metadata, from the column dictionary."""
     import pyarrow.parquet as pq
 
@@ -135,7 +135,7 @@ def test_every_column_of_a_search_and_a_fleet_is_documented(tmp_path):
 
 
 def test_the_command_line_document_is_the_parsers():
-    """Issue 44, item 8: docs/cli.md's reference is generated from the parser: every
+    """Docs/cli.md's reference is generated from the parser: every
     command and option, with its help."""
     from pathlib import Path
 

@@ -157,7 +157,7 @@ def test_a_local_cluster_opens_no_dashboard_port():
 
 @pytest.mark.slow
 def test_a_design_of_a_dask_run_can_be_inspected(client, tmp_path):
-    """Issue 31, case 5: inspect reads a Dask run's parts."""
+    """Inspect reads a Dask run's parts."""
     out = tmp_path / "dask"
     rs.grid(6_000, out=out, client=client, shard_size=2_000)
     row = parts(out).filter(pl.col("feasible")).row(0, named=True)

@@ -1,5 +1,5 @@
 """Designs a user gives, evaluated as a sweep evaluates them (rs.evaluate), and the pymoo
-and Optuna adapters over it (issue 44, item 4)."""
+and Optuna adapters over it."""
 
 from __future__ import annotations
 
@@ -96,7 +96,7 @@ def test_the_optuna_objective_returns_the_designs_own_figure():
 
 
 def test_a_row_read_back_from_a_runs_files_is_inspected_as_it_ran(tmp_path):
-    """Issue 44, item 3: rs.inspect takes a row of optimized.parquet (its figures left out,
+    """Rs.inspect takes a row of optimized.parquet (its figures left out,
     its parameters taken) and a fleet's front by its vehicle_index."""
     r = rs.optimize(4000, out=tmp_path / "o")
     assert r.pareto.height
@@ -114,7 +114,7 @@ def test_a_row_read_back_from_a_runs_files_is_inspected_as_it_ran(tmp_path):
 
 
 def test_evaluate_design_runs_the_vehicles_duty_cycles_as_every_run_does():
-    """Issue 43: rs.evaluate_design(design, vehicle="city-bus") is on the bus's duty cycles,
+    """Rs.evaluate_design(design, vehicle="city-bus") is on the bus's duty cycles,
     as optimize's rows are, not on UDDS."""
     r = rs.optimize(2000, vehicle="city-bus", fatigue=False)
     row = r.pareto.row(0, named=True)

@@ -1,4 +1,4 @@
-"""Ways in from FASTSim (issue 44, item 5): a FASTSim 3 vehicle file of the FASTSim
+"""Ways in from FASTSim: a FASTSim 3 vehicle file of the FASTSim
 repository's own (shipped in data/vehicles/fastsim/, with its provenance and notice) mapped
 onto the model, and FASTSim cycle files read without a column map."""
 

@@ -1,4 +1,4 @@
-"""Faults during a run (issue 14): SIGTERM and kill -9 at fixed points of the run (the
+"""Faults during a run: SIGTERM and kill -9 at fixed points of the run (the
 ``rbla_sweep.faults`` hook: the run waits at the point until the test signals it, no
 sleep), a full disk, and the folder each leaves: one complete run, or nothing a reader
 takes for one."""
@@ -61,7 +61,7 @@ RUN = ("grid", "--n", "1e6", "--keep", "all", "--quiet")
 
 @pytest.mark.parametrize("sig, code, word", [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
 def test_a_signal_while_the_command_line_imports_ends_it_in_one_line(tmp_path, runs, sig, code, word):
-    """Issue 45, F20: Ctrl-C or SIGTERM at a command's first instant (its modules importing,
+    """Ctrl-C or SIGTERM at a command's first instant (its modules importing,
     as the ``rbla-sweep`` script starts it) ends it as it ends a run, and writes nothing."""
     out = tmp_path / "o"
     p = stopped_at(runs, "import", tmp_path, "grid", "--n", "2000", "--out", str(out), module="rbla_sweep")
@@ -100,7 +100,7 @@ def test_a_signal_as_the_folder_is_taken_leaves_no_lock(tmp_path, runs, sig, cod
 
 @pytest.mark.slow
 def test_a_second_run_is_refused_while_the_first_takes_the_folder(tmp_path, runs):
-    """Issue 31, case 8: the lock of a run taking the folder is never empty, so a second run
+    """The lock of a run taking the folder is never empty, so a second run
     never takes it over as stale."""
     out = tmp_path / "o"
     p = stopped_at(runs, "lock", tmp_path, *RUN, "--out", str(out))

@@ -141,7 +141,7 @@ def test_two_dask_workers_give_the_same_table(tmp_path, two):
 
 
 def test_a_fleet_row_says_how_converged_its_answer_is(tmp_path):
-    """Issue 42, item 4: each row carries its search's headline convergence (the spread of
+    """Each row carries its search's headline convergence (the spread of
     its independent searches, within the tolerance or not), the summary counts them, and a
     resumed front keeps it."""
     f = rs.fleet("midsize-sedan", evals=3000, out=tmp_path / "f")

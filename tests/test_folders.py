@@ -1,4 +1,4 @@
-"""Nothing lost between commands (issue 44): a run never removes another kind of run's
+"""Nothing lost between commands: a run never removes another kind of run's
 finished results unless asked (--overwrite), and each command has its own default folder."""
 
 from __future__ import annotations
@@ -67,7 +67,7 @@ def test_the_command_line_keeps_the_grid_when_a_search_follows(tmp_path):
 
 
 def test_an_empty_front_is_explained_in_the_summary_the_command_the_plot_and_the_report(tmp_path):
-    """Issue 44, item 2: a small grid of the default car has feasible designs but none that
+    """A small grid of the default car has feasible designs but none that
     saves fuel; every place that shows the front says why and what to try."""
     import json
 

@@ -89,7 +89,7 @@ def test_the_budget_named_is_one_the_command_line_takes(n, text):
 
 
 def test_every_row_of_a_search_has_its_own_id_and_inspect_reads_it(tmp_path):
-    """Issue 44, item 3: searched and polished designs get ids counting on from the start's,
+    """Searched and polished designs get ids counting on from the start's,
     unique within the run, and `inspect` reads an optimize folder as it reads a sweep's."""
     import polars as pl
 

@@ -162,7 +162,7 @@ def test_a_start_under_other_settings_is_evaluated_again_under_the_searchs(sweep
 
 
 def test_a_start_is_filtered_by_the_searched_space(sweep_front):
-    """Issue 31, case 2: start designs of other materials or outside a range are not kept."""
+    """Start designs of other materials or outside a range are not kept."""
     params = {**SMALL["params"], "material": rs.Dimension(values=("music_wire_a228",)),
               "ratio_la": rs.Dimension(0.4, 2.0, log=True)}
     problem = {k: v for k, v in SMALL.items() if k != "params"}
@@ -179,7 +179,7 @@ def test_a_start_is_filtered_by_the_searched_space(sweep_front):
     (lambda f: f.with_columns(pl.lit("unobtainium").alias("material")), "unknown material 'unobtainium'"),
 ])
 def test_a_start_front_with_altered_columns_is_refused_by_name(sweep_front, tmp_path, how, message):
-    """Issue 31, case 11: a front with a text parameter column, a missing column or an
+    """A front with a text parameter column, a missing column or an
     unknown material is refused naming it, not a traceback."""
     out = _copy(sweep_front, tmp_path / "sweep")
     front = pl.read_parquet(out / "pareto.parquet")
@@ -195,7 +195,7 @@ def test_a_start_front_with_altered_columns_is_refused_by_name(sweep_front, tmp_
 
 
 def test_a_failed_search_leaves_a_finished_run_in_out_as_it_was(sweep_front, tmp_path):
-    """Issue 31, case 9: arguments, and the start, are checked before the folder is taken."""
+    """Arguments, and the start, are checked before the folder is taken."""
     done = _copy(sweep_front, tmp_path / "done")
     before = sorted(p.name for p in done.iterdir())
     for kw in ({"start": tmp_path / "nonexistent"}, {"start": done}, {"evals": 1e15}):

@@ -100,7 +100,7 @@ def test_the_code_cites_only_documents_the_repository_holds():
 
 
 def test_the_api_page_covers_every_public_name():
-    """Issue 43: docs/api.md names every name of rs.__all__ (a docstring section, or the
+    """Docs/api.md names every name of rs.__all__ (a docstring section, or the
     table of the core's errors and constants), and nothing that is not exported."""
     import rbla_sweep as rs
 

@@ -104,7 +104,7 @@ def test_report_in_a_real_browser(report, tmp_path):
 @pytest.mark.skipif(not (CHROMIUM and DRIVER), reason="needs the system chromium and chromium-driver (.ci/run installs them)")
 @pytest.mark.slow
 def test_an_optimize_report_in_a_real_browser(tmp_path):
-    """Issue 44: a search's report draws its refined front, a click selects a searched
+    """A search's report draws its refined front, a click selects a searched
     design, and its pictures (each best design's behaviour and trace, the convergence) are
     in the page, which fetches nothing."""
     from selenium.webdriver.common.by import By

@@ -1,4 +1,4 @@
-"""Measured cars (issue 13, its yardstick): a vehicle from a Test Car List row, usable
+"""Measured cars, the fuel model's yardstick: a vehicle from a Test Car List row, usable
 wherever a vehicle is; bad rows named; the error table the fuel model is judged by."""
 
 from __future__ import annotations
@@ -91,7 +91,7 @@ def test_a_misspelt_test_car_is_answered_with_the_nearest_names():
 
 
 def test_a_name_that_is_several_rows_is_refused_with_the_rows():
-    """Issue 44, item 7: two configurations of one car are not taken by the first."""
+    """Two configurations of one car are not taken by the first."""
     with pytest.raises(rs.ArgumentError, match=r"2 rows of the list are 'TOYOTA CAMRY XLE/XSE' \(row 519: 3,750 lb.*row 520"):
         resolve_vehicle("testcar:TOYOTA CAMRY XLE/XSE")
     assert resolve_vehicle("testcar:520")["mass_kg"] != resolve_vehicle("testcar:519")["mass_kg"]

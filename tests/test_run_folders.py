@@ -1,7 +1,6 @@
-"""Hardening of the newer surfaces (issue 31): run folders holding one run, readers that
-refuse what is not a finished run, user traces read again on the trace a run recorded,
-search starts and writes, files a user gives, JSON lines. The first cases are in
-test_hardening.py."""
+"""Run folders holding one run, readers that refuse what is not a finished run, user traces
+read again on the trace a run recorded, search starts and writes, files a user gives, JSON
+lines."""
 
 from __future__ import annotations
 
@@ -17,8 +16,8 @@ THESIS = dict(model="thesis", vehicle="thesis-sedan", fatigue=False)
 
 
 def test_a_run_into_a_folder_of_another_kind_leaves_only_its_own_files(tmp_path):
-    """Issue 31, case 3: optimize into a finished sweep's folder (and back), asked to
-    (``overwrite``: issue 44 refuses it otherwise), leaves no file of the earlier run for
+    """Optimize into a finished sweep's folder (and back), asked to
+    (``overwrite``: refused otherwise), leaves no file of the earlier run for
     report, plot, inspect or --from to present as this one."""
     out = tmp_path / "o"
     rs.grid(2000, out=out, keep="pareto", **THESIS)
@@ -30,7 +29,7 @@ def test_a_run_into_a_folder_of_another_kind_leaves_only_its_own_files(tmp_path)
 
 
 def test_a_run_over_a_user_trace_is_read_again_on_that_trace(tmp_path):
-    """Issue 31, case 4: a run over a user's file named like a built-in cycle (udds.csv) is
+    """A run over a user's file named like a built-in cycle (udds.csv) is
     inspected on the trace it ran, not the built-in, and still after the file is gone."""
     udds = rs.Cycle.builtin("udds")
     path = tmp_path / "udds.csv"
@@ -56,7 +55,7 @@ def test_a_run_over_a_user_trace_is_read_again_on_that_trace(tmp_path):
 
 @pytest.mark.slow
 def test_a_cycle_name_that_makes_a_column_twice_is_refused(tmp_path):
-    """Issue 31, case 15: udds and a file gain_pct.csv would both make mpg_gain_pct."""
+    """Udds and a file gain_pct.csv would both make mpg_gain_pct."""
     path = tmp_path / "gain_pct.csv"
     path.write_text("time_s,speed_mps\n0,0\n1,5\n2,10\n3,5\n4,0\n")
     r = cli("grid", "--n", "300", "--cycle", f"udds,{path}", "--out", str(tmp_path / "o"))
@@ -66,7 +65,7 @@ def test_a_cycle_name_that_makes_a_column_twice_is_refused(tmp_path):
 
 
 def test_a_search_with_only_discrete_parameters_free_or_a_zero_width_range_runs(tmp_path):
-    """Issue 31, cases 13 and 14: one objective and nothing continuous to polish; a range of
+    """One objective and nothing continuous to polish; a range of
     zero width fixes its parameter, as grid and sample take it."""
     fixed = {"spring_type": rs.Dimension(values=("torsion",)), **{
         k: rs.Dimension(values=(v,)) for k, v in [("wire_d_m", 0.005), ("spring_index", 8.0), ("active_coils", 20.0),
@@ -80,7 +79,7 @@ def test_a_search_with_only_discrete_parameters_free_or_a_zero_width_range_runs(
 
 @pytest.mark.slow
 def test_a_failed_search_write_leaves_no_file_and_names_the_one_it_could_not_write(tmp_path):
-    """Issue 31, case 10: a directory where optimized.parquet goes."""
+    """A directory where optimized.parquet goes."""
     out = tmp_path / "o"
     (out / "optimized.parquet").mkdir(parents=True)
     r = cli("optimize", "--evals", "300", "--model", "thesis", "--vehicle", "thesis-sedan", "--out", str(out))
@@ -91,7 +90,7 @@ def test_a_failed_search_write_leaves_no_file_and_names_the_one_it_could_not_wri
 @pytest.mark.parametrize("make", ["deep", "dev_zero", "bom"])
 @pytest.mark.slow
 def test_files_a_user_gives_are_read_safely(tmp_path, make):
-    """Issue 31, cases 16, 19 and 20: a deeply nested TOML, a link to /dev/zero, and a spec
+    """A deeply nested TOML, a link to /dev/zero, and a spec
     with a UTF-8 byte-order mark (which cycles already accept)."""
     spec = tmp_path / "s.toml"
     if make == "deep":
@@ -115,7 +114,7 @@ def test_files_a_user_gives_are_read_safely(tmp_path, make):
 
 @pytest.mark.parametrize("key", ["²", "٣"])
 def test_a_test_car_row_number_is_ascii_digits(key):
-    """Issue 31, case 17: Unicode digits are names, not row numbers ('²' raised, '٣' was
+    """Unicode digits are names, not row numbers ('²' raised, '٣' was
     silently row 3)."""
     from rbla_sweep.vehicles import resolve_vehicle
 
@@ -125,7 +124,7 @@ def test_a_test_car_row_number_is_ascii_digits(key):
 
 @pytest.mark.parametrize("csv, message", [("a,b\n1,2\n", "no column 'make'"), ("make,model\n1,2\n", "no car")])
 def test_a_test_car_file_without_names_is_refused(tmp_path, csv, message):
-    """Issue 31, case 17: a file without make and model, or with numbers for names."""
+    """A file without make and model, or with numbers for names."""
     from rbla_sweep.vehicles import resolve_vehicle
 
     path = tmp_path / "cars.csv"
@@ -135,7 +134,7 @@ def test_a_test_car_file_without_names_is_refused(tmp_path, csv, message):
 
 
 def test_a_misspelt_car_in_a_huge_list_skips_the_similarity_search(tmp_path, monkeypatch):
-    """Issue 31, case 19: difflib over a million names took 51 s; beyond 20,000 names only
+    """Difflib over a million names took 51 s; beyond 20,000 names only
     the substring hint is tried (the similarity search must not run)."""
     import difflib
 
@@ -170,13 +169,13 @@ def test_a_misspelt_car_in_a_huge_list_skips_the_similarity_search(tmp_path, mon
     (lambda: rs.grid(300, cycle=rs.Cycle("x", np.array([0.0, 2.0, 1.0]), np.zeros(3), np.zeros(3))), "time"),
 ])
 def test_api_mistakes_of_the_newer_surfaces_are_the_packages_errors(call, field):
-    """Issue 31, case 18: TypeError, ValueError and OverflowError no more."""
+    """TypeError, ValueError and OverflowError no more."""
     with pytest.raises(rs.RblaError, match=field):
         call()
 
 
 def test_a_zero_width_range_with_a_count_is_one_level():
-    """Issue 31, case 20: ``ratio_la=0.5:0.5:3`` made the same level three times."""
+    """``ratio_la=0.5:0.5:3`` made the same level three times."""
     _, d = rs.space.parse_param("ratio_la=0.5:0.5:3", rs.DEFAULT_SPACE)
     assert d.levels() == [0.5]
 
@@ -184,7 +183,7 @@ def test_a_zero_width_range_with_a_count_is_one_level():
 @pytest.mark.parametrize("alter", ["truncate", "rewrite", "remove_designs"])
 @pytest.mark.slow
 def test_readers_refuse_a_folder_whose_files_are_not_its_runs(tmp_path, alter):
-    """Issue 31, case 12: a partial copy (a file cut short), a file rewritten with other
+    """A partial copy (a file cut short), a file rewritten with other
     columns or metadata, a file gone: report, plot and inspect refuse it in one line."""
     import polars as pl
 
@@ -221,7 +220,7 @@ def test_a_file_without_run_metadata_is_named():
 
 @pytest.mark.slow
 def test_json_lines_are_valid_json_and_plots_warn_of_nothing(tmp_path):
-    """Issue 31, case 20: NaN and Infinity are not JSON; an empty front's picture and a
+    """NaN and Infinity are not JSON; an empty front's picture and a
     name the font lacks say nothing on stderr of a run that succeeded."""
     import json
 
@@ -268,7 +267,7 @@ def _user_udds(tmp_path, name="udds.csv", scale=1.2):
 
 @pytest.mark.slow
 def test_a_run_over_a_user_trace_can_be_reported(tmp_path):
-    """Issue 31, case 4: a run over mytrace.csv was refused by report ("unknown built-in
+    """A run over mytrace.csv was refused by report ("unknown built-in
     cycle")."""
     out = tmp_path / "run"
     rs.grid(20_000, cycle=str(_user_udds(tmp_path, "mytrace.csv")), out=out, keep="pareto", **THESIS)
@@ -279,7 +278,7 @@ def test_a_run_over_a_user_trace_can_be_reported(tmp_path):
 
 @pytest.mark.slow
 def test_a_start_over_the_built_in_udds_is_evaluated_again_on_a_user_trace_of_that_name(tmp_path):
-    """Issue 31, case 1: a user trace saved as udds.csv was taken for the built-in udds."""
+    """A user trace saved as udds.csv was taken for the built-in udds."""
     import polars as pl
 
     start = tmp_path / "start"

@@ -1,7 +1,6 @@
-"""Hardening of fleets, calibration and the sized space (issue 45): arguments checked
-before a folder is taken, the objective's sense wherever a best is taken, a vehicle's own
-limits held the same by every command. Earlier rounds: test_hardening.py,
-test_hardening_runs.py, test_fuzz.py."""
+"""Fleets, calibration and the sized space given careless input: arguments checked before a
+folder is taken, the objective's sense wherever a best is taken, a vehicle's own limits
+held the same by every command."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Generated input against the contract of issue 14: an input is accepted, or refused with
+"""Generated input against the bad-input contract (test_bad_input.py): an input is accepted, or refused with
 an ``rs.RblaError`` (one printable line and exit 2 on the command line) — never a
 traceback, a panic or a crash, and no file left behind by a refused run.
 
@@ -149,7 +149,7 @@ def test_sweep_api_numbers(n, chunk, seed):
     assert r.summary["designs"] >= 1
 
 
-# --- issue 31: the newer surfaces (optimize, test-car files, altered folders, the lock) ---
+# --- optimize, test-car files, altered folders, the lock ---
 
 SOME = settings(FUZZ, max_examples=max(20, EXAMPLES // 5))  # each example a small search
 OPT_FLAGS = ["--evals", "--from", "--algorithm", "--space", "--seed", "--param", "--objectives", "--safety-factor",

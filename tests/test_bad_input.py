@@ -1,5 +1,7 @@
-"""Hostile and careless input (issue 14): every one a clean ArgumentError in Python and exit 2
-with one line on the command line, checked before anything large is allocated."""
+"""Hostile and careless input: every one a clean ArgumentError in Python and exit 2 with one
+line on the command line, checked before anything large is allocated. Run folders and
+readers: test_run_folders.py; fleets, calibration and a vehicle's limits:
+test_fleet_input.py; generated input: test_generated_input.py."""
 
 from __future__ import annotations
 
@@ -247,7 +249,7 @@ def test_overflow_and_wrong_types_are_argument_errors(call, field):
         call()
 
 
-# Issue 31, cases 6 and 7: one set of vehicle checks however the vehicle arrives
+# one set of vehicle checks however the vehicle arrives
 @pytest.mark.parametrize("column, value, field", [
     ("target_a_lbf", 1e300, "coastdown_a_n"),
     ("test_weight_lb", 1e300, "mass_kg"),

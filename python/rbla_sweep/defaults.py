@@ -7,7 +7,7 @@ the physical model on a measured car. The car is the EPA Test Car List's 2022 Ni
 Altima SR/Platinum (row 421 of the shipped file; docs/measured-cars.md): a mid-size
 sedan, the class the thesis sized its design for, among the class's best sellers, at the
 class's middle test weight (3,750 lb), and one whose own measured figures the fuel model
-predicts within its fleet median error on both hot UDDS (+2.3 %) and HWFET (+2.7 %).
+predicts within its fleet median error on both hot UDDS (+1.9 %) and HWFET (+2.5 %).
 ``--model thesis --vehicle thesis-sedan`` reproduces the thesis.
 
 The design space follows the model: the thesis model searches the thesis' ranges and bounds

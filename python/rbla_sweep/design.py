@@ -147,6 +147,22 @@ def evaluate_design(
     keywords default as :func:`rbla_sweep.problem`'s, as every run's do (no cycle: the
     vehicle's duty cycles, else UDDS), or give a ``problem``.
 
+    Parameters
+    ----------
+    design
+        The design: an :class:`ExtensionDesign`, a dict with ``spring_type`` and any of
+        its parameters, or a run's row.
+    problem
+        The problem (:func:`rbla_sweep.problem`), instead of its keywords.
+    **keywords
+        :class:`rbla_sweep.problem.ProblemKeywords`: the problem's keywords.
+
+    Returns
+    -------
+    dict
+        The design's row, as a sweep writes it, with the vehicle's and the first cycle's
+        names.
+
     Examples
     --------
     >>> import rbla_sweep as rs

@@ -254,6 +254,28 @@ def fleet(
     settings instead of searching again. ``client``: a Dask client, one task per vehicle
     (the same table). ``progress(done, total)`` counts vehicles.
 
+    Parameters
+    ----------
+    vehicles
+        "presets", "testcars", a Test Car List CSV path, a comma-separated list or a
+        sequence of vehicles (names or dicts).
+    evals, seed, objectives, params
+        Each vehicle's search, as :func:`rbla_sweep.optimize`'s.
+    out, resume, overwrite
+        The output folder; resume its fronts; take a folder holding another kind of run.
+    client
+        A Dask client: one task per vehicle.
+    progress
+        A callable (done, total) of vehicles.
+    **keywords
+        :class:`rbla_sweep.problem.ModelKeywords`: the problem's keywords but the vehicle.
+
+    Returns
+    -------
+    FleetResult
+        A row per vehicle (its best design, its saving, how converged), the rows skipped
+        and why, the summary.
+
     Examples
     --------
     >>> import rbla_sweep as rs

@@ -71,6 +71,25 @@ def inspect(
     keywords, each not given the run's own (from a folder), else as
     :func:`rbla_sweep.problem`'s (no cycle: the vehicle's first duty cycle, else UDDS).
 
+    Parameters
+    ----------
+    design
+        A design, a run's row, or a run's output folder.
+    design_id, vehicle_index
+        From a folder: the design, and a fleet's vehicle whose front holds it.
+    annual_km
+        The distance a year the spring's life is counted in.
+    problem
+        The problem (:func:`rbla_sweep.problem`), instead of its keywords.
+    **keywords
+        :class:`rbla_sweep.problem.ProblemKeywords`: the problem's keywords.
+
+    Returns
+    -------
+    Inspection
+        The design's figures, its fatigue, its trace step by step, its stress cycles and
+        (physical model) its fuel with and without it.
+
     Examples
     --------
     >>> import rbla_sweep as rs

@@ -95,6 +95,40 @@ def optimize(
     generation at once (default one a core); 1 where several searches share the machine
     (:func:`rbla_sweep.fleet` runs several at once: more breeding threads only contend).
 
+    Parameters
+    ----------
+    evals
+        The evaluations in all, at least 1,000.
+    start
+        A grid's or a sample's output folder whose front seeds the search.
+    seed
+        The search's seed.
+    params
+        Dimensions that replace the space's, by parameter name.
+    objectives
+        (column, "min" | "max") pairs; the first is the headline's (default the model's
+        figure of merit, the RBLA mass, the spring length).
+    problem
+        The run's problem (:func:`rbla_sweep.problem`), instead of its keywords.
+    out, overwrite
+        The output folder, and whether it may hold another kind of run's results.
+    fatigue, annual_km
+        The fatigue pass on the refined front, and the distance a year its life counts.
+    algorithm
+        One of :data:`ALGORITHMS`.
+    progress
+        A callable (done, total) of evaluations.
+    breeding_threads
+        Sub-spaces bred at once.
+    **keywords
+        :class:`rbla_sweep.problem.ProblemKeywords`: the problem's keywords.
+
+    Returns
+    -------
+    OptimizeResult
+        The refined front, the history per generation, the summary (its ``headline``: how
+        converged the answer is) and the metadata.
+
     Examples
     --------
     >>> import rbla_sweep as rs

@@ -192,6 +192,34 @@ def problem(
     measured Altima, the physical model; with no cycle the vehicle's duty cycles, else UDDS)
     and every argument checked.
 
+    Parameters
+    ----------
+    vehicle
+        A preset name (``rs.vehicles()``), ``testcar:ROW`` or ``testcar:MAKE MODEL`` (a car
+        of the shipped EPA Test Car List), ``fastsim:FILE.yaml``, a vehicle TOML path, or a
+        dict of a preset's keys.
+    cycle
+        A built-in cycle's name (``rs.cycles()``), a CSV path, a comma-separated list or a
+        sequence of them (every design runs each); None: the vehicle's duty cycles, else
+        UDDS.
+    model
+        "physical" (road load, the drivetrain's losses, an engine by speed and load: fuel)
+        or "thesis" (the thesis' own metric).
+    policy
+        When the clutches engage (``rs.POLICIES``).
+    stress_model
+        "material" (each spring material's own limits), "static" or "thesis".
+    safety_factor
+        The design factor on every stress limit, at least 1.
+    space
+        "sized" (sized to the vehicle and its cycles; the physical model's default) or
+        "thesis" (the thesis' ranges; the thesis model's).
+
+    Returns
+    -------
+    Problem
+        Read-only; its core context is built on first use.
+
     Examples
     --------
     >>> import rbla_sweep as rs

@@ -138,6 +138,23 @@ def grid(
     memory. A folder that holds another kind of run's finished results (an optimize's, a
     fleet's) is refused unless ``overwrite=True``: a run never removes them unasked.
 
+    Parameters
+    ----------
+    n
+        About how many designs (the grid is within 10 % of it).
+    params
+        Dimensions that replace the space's, by parameter name.
+    problem
+        The run's problem (:func:`rbla_sweep.problem`), instead of its keywords.
+    **options
+        :class:`SweepKeywords`: the problem's keywords, then the run's.
+
+    Returns
+    -------
+    SweepResult
+        The front, the kept designs (in memory when no ``out``), the summary and the
+        metadata.
+
     Examples
     --------
     >>> import rbla_sweep as rs
@@ -180,7 +197,22 @@ def sample(
     Sobol), "lhs" (Latin hypercube) or "random", reproducible from ``seed``. Design i is
     computed in Rust from (i, seed) alone, so ``design_id`` is stable for a given spec.
     Ranges come from the space's dimensions; a dimension with explicit values or a level
-    count is sampled among those levels. Options as for :func:`grid`.
+    count is sampled among those levels.
+
+    Parameters
+    ----------
+    n
+        How many designs.
+    method
+        "sobol", "lhs" or "random".
+    seed
+        The sample's seed (a whole number).
+    params, problem, **options
+        As for :func:`grid`.
+
+    Returns
+    -------
+    SweepResult
 
     Examples
     --------

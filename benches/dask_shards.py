@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 import rbla_sweep as rs
-from rbla_sweep.cluster import local_cluster
+from rbla_sweep.sweep.cluster import local_cluster
 
 
 def best_of(f, k: int = 2) -> float:
@@ -43,7 +43,7 @@ def main() -> None:
                     times[shard] = best_of(lambda: rs.grid(n, out=tmp / f"w{workers}", client=client,
                                                            shard_size=shard, fatigue=False))
                 big = max(times)
-                designs = rs.sweep.plan(n)
+                designs = rs.sweep.run.plan(n)
                 total = sum(__import__("math").prod(len(v) for v in lv.values()) for lv in designs.values())
                 per_design = times[big] / total
                 for shard, t in times.items():

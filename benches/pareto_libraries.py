@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 import rbla_sweep as rs
-from rbla_sweep.sweep import DEFAULT_OBJECTIVES
+from rbla_sweep.sweep.run import DEFAULT_OBJECTIVES
 
 
 def timed(f, *a, **kw):

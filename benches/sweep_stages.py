@@ -23,15 +23,15 @@ from pathlib import Path
 
 import rbla_sweep as rs
 from rbla_sweep import _core
-from rbla_sweep.chunks import _whole_front, tally_columns
-from rbla_sweep.columns import empty, frame, required_columns
-from rbla_sweep.cycles import resolve_cycles
-from rbla_sweep.io import write_parquet
-from rbla_sweep.space import core_levels
-from rbla_sweep.sweep import CHUNK, Evaluator, plan, resolve_objectives
-from rbla_sweep.tally import Tally
-from rbla_sweep.vehicles import resolve_vehicle
-from rbla_sweep.writer import part_name
+from rbla_sweep.sweep.chunks import _whole_front, tally_columns
+from rbla_sweep.io.columns import empty, frame, required_columns
+from rbla_sweep.problem.cycles import resolve_cycles
+from rbla_sweep.io.files import write_parquet
+from rbla_sweep.space.dimensions import core_levels
+from rbla_sweep.sweep.run import CHUNK, Evaluator, plan, resolve_objectives
+from rbla_sweep.sweep.tally import Tally
+from rbla_sweep.problem.vehicles import resolve_vehicle
+from rbla_sweep.sweep.writer import part_name
 
 
 def stages(n: int, model: str, vehicle: str, cycle: str, folder: Path, keep: str) -> None:

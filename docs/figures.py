@@ -16,7 +16,7 @@ from pathlib import Path
 import polars as pl
 
 import rbla_sweep as rs
-from rbla_sweep.inspection import design_and_problem, sensitivity
+from rbla_sweep.design.inspection import design_and_problem, sensitivity
 
 HERE = Path(__file__).parent
 

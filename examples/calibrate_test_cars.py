@@ -16,8 +16,8 @@ import numpy as np
 import polars as pl
 
 import rbla_sweep as rs
-from rbla_sweep.measurements import FIGURES, figure_measurements
-from rbla_sweep.car_list import test_car_vehicle
+from rbla_sweep.calibration.measurements import FIGURES, figure_measurements
+from rbla_sweep.problem.car_list import test_car_vehicle
 
 FIT = ["bag1", "bag2", "bag3", "hwfet"]
 PREDICT = "us06"

@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 
 import rbla_sweep as rs
-from rbla_sweep.measurements import TRACE_CAR, TRACES, shipped_trace
-from rbla_sweep.vehicles import resolve_vehicle
+from rbla_sweep.calibration.measurements import TRACE_CAR, TRACES, shipped_trace
+from rbla_sweep.problem.vehicles import resolve_vehicle
 
 ROOT = Path(__file__).resolve().parent.parent
 MJ = 1e6

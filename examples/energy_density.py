@@ -37,7 +37,7 @@ def table(n: int) -> list[str]:
     rows = ["| spring type | " + " | ".join(f"{m} model: best J/kg (bound)" for m in MODELS) + " |",
             "|---|" + "---|" * len(MODELS)]
     for t in rs.SPRING_TYPES:
-        only = dict([rs.space.parse_param(f"spring_type={t}", rs.DEFAULT_SPACE)])
+        only = dict([rs.space.dimensions.parse_param(f"spring_type={t}", rs.DEFAULT_SPACE)])
         cells = []
         for model in MODELS:
             r = rs.sample(n, method="sobol", seed=0, params=only, stress_model=model, keep="feasible", fatigue=False,

@@ -35,9 +35,9 @@ import polars as pl
 from scipy.optimize import least_squares, minimize
 
 from rbla_sweep import _core
-from rbla_sweep.calibration import COLD_MAX, RANGES
-from rbla_sweep.car_list import WARM, error_table, error_text, test_cars
-from rbla_sweep.car_list import test_car_errors as car_errors
+from rbla_sweep.calibration.calibrate import COLD_MAX, RANGES
+from rbla_sweep.problem.car_list import WARM, error_table, error_text, test_cars
+from rbla_sweep.problem.car_list import test_car_errors as car_errors
 
 # (name, lower bound, upper bound): physical ranges, not fitting conveniences; a vehicle's own
 # calibration (rbla-sweep calibrate) holds its values to the same

@@ -11,8 +11,8 @@ The tables of docs/heavy-vehicles.md ("Baselines") and docs/cycles.md ("Traces s
 from __future__ import annotations
 
 import rbla_sweep as rs
-from rbla_sweep.cycles import kind
-from rbla_sweep.vehicles import DUTY_CYCLES
+from rbla_sweep.problem.cycles import kind
+from rbla_sweep.problem.vehicles import DUTY_CYCLES
 
 # published in-service fuel economy of the class, mpg (docs/heavy-vehicles.md)
 RANGES = {

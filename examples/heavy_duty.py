@@ -23,7 +23,7 @@ import polars as pl
 
 import rbla_sweep as rs
 from rbla_sweep import defaults
-from rbla_sweep.vehicles import DUTY_CYCLES, resolve_vehicle
+from rbla_sweep.problem.vehicles import DUTY_CYCLES, resolve_vehicle
 
 from heavy_baselines import RANGES as HEAVY_RANGES
 

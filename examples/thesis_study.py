@@ -53,7 +53,7 @@ def printed() -> None:
 
 
 def best(n: int, label: str, params: dict, stress_model: str = "thesis", **kw: object) -> dict:
-    extension = dict([rs.space.parse_param("spring_type=extension", rs.DEFAULT_SPACE)])
+    extension = dict([rs.space.dimensions.parse_param("spring_type=extension", rs.DEFAULT_SPACE)])
     r = rs.sample(n, method="sobol", seed=0, keep="pareto", stress_model=stress_model, fatigue=False,
                   params={**extension, **params}, **{**CAR, **kw})
     top = r.pareto.sort("mpg_gain_pct", descending=True).row(0, named=True)
@@ -66,7 +66,7 @@ def best(n: int, label: str, params: dict, stress_model: str = "thesis", **kw: o
 
 
 def optimised(n: int, params: dict) -> None:
-    extension = dict([rs.space.parse_param("spring_type=extension", rs.DEFAULT_SPACE)])
+    extension = dict([rs.space.dimensions.parse_param("spring_type=extension", rs.DEFAULT_SPACE)])
     r = rs.optimize(n, seed=0, stress_model="thesis", fatigue=False, objectives=[("mpg_gain_pct", "max")],
                     params={**extension, **params}, **CAR)
     top = r.pareto.sort("mpg_gain_pct", descending=True).row(0, named=True)
@@ -83,7 +83,7 @@ def optimised(n: int, params: dict) -> None:
 
 def main() -> None:
     n = int(float(sys.argv[1])) if len(sys.argv) > 1 else 1_000_000
-    p = rs.space.parse_param
+    p = rs.space.dimensions.parse_param
     one_spring = dict([p("n_springs=1", rs.DEFAULT_SPACE)])
     # the thesis' own bound on the wire (Table 5.1, up to its optimum's 20.3 mm); the
     # default space stops at the material table's 12.7 mm, which the thesis did not have

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import sys
 
-from rbla_sweep.car_list import error_text
-from rbla_sweep.car_list import test_car_errors as car_errors
+from rbla_sweep.problem.car_list import error_text
+from rbla_sweep.problem.car_list import test_car_errors as car_errors
 
 
 def main() -> None:

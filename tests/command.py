@@ -11,7 +11,7 @@ __all__ = ["cli", "refused"]
 
 def cli(*args: str, timeout: float = 600) -> subprocess.CompletedProcess[str]:
     """``rbla-sweep ARGS``; a run that hangs fails the test after ``timeout`` seconds."""
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", *args], capture_output=True, text=True,
                           timeout=timeout)
 
 

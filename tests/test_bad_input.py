@@ -47,7 +47,7 @@ def test_api_mistakes_are_argument_errors(call, field):
 
 @pytest.mark.parametrize("end", [10**11, 5 * 10**17])
 def test_a_huge_chunk_is_refused_before_it_is_allocated(end):
-    parts = rs.space.core_levels(rs.sweep.plan(1000))
+    parts = rs.space.dimensions.core_levels(rs.sweep.run.plan(1000))
     ctx = rs._core.SweepContext(rs.vehicle("thesis-sedan"), [rs.Cycle.builtin("udds").arrays()])
     big = [(t, [lv[:1] * 25 for lv in levels]) for t, levels in parts[:1]]  # 25 levels in 13 dimensions: 1.5e18 designs
     space = rs._core.DesignSpace.grid(big)
@@ -102,7 +102,7 @@ def test_a_run_removes_what_dead_runs_left(tmp_path):
 
 @pytest.mark.slow
 def test_a_folder_in_use_is_refused_and_a_dead_runs_lock_taken_over(tmp_path):
-    from rbla_sweep.io import LOCK
+    from rbla_sweep.io.files import LOCK
 
     out = tmp_path / "o"
     out.mkdir()
@@ -256,7 +256,7 @@ def test_overflow_and_wrong_types_are_argument_errors(call, field):
     ("hot_udds_mpg", 1e-300, "base_mpg"),
 ])
 def test_a_test_car_row_is_held_to_the_vehicle_checks(column, value, field):
-    from rbla_sweep.car_list import test_cars
+    from rbla_sweep.problem.car_list import test_cars
 
     row = test_cars().row(0, named=True)
     with pytest.raises(rs.ArgumentError, match=rf"vehicle\.{field}: must lie in .*from the row's {column}"):
@@ -267,7 +267,7 @@ def test_a_test_car_row_is_held_to_the_vehicle_checks(column, value, field):
 def test_a_test_car_file_row_out_of_range_exits_2(tmp_path):
     import polars as pl
 
-    from rbla_sweep.car_list import test_cars
+    from rbla_sweep.problem.car_list import test_cars
 
     path = tmp_path / "cars.csv"
     test_cars().head(1).with_columns(pl.lit(1e300).alias("target_a_lbf")).write_csv(path)

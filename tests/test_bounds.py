@@ -10,10 +10,10 @@ import polars as pl
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep import sizing
-from rbla_sweep.bounds import Edge, bounds_report, warnings
-from rbla_sweep.cli import main
-from rbla_sweep.io import read_metadata
+from rbla_sweep.problem import sizing
+from rbla_sweep.space.bounds import Edge, bounds_report, warnings
+from rbla_sweep.cli.parser import main
+from rbla_sweep.io.files import read_metadata
 
 D = rs.Dimension
 ELASTOMER = {"spring_type": D(values=("elastomer",))}

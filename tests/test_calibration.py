@@ -1,4 +1,4 @@
-"""Calibration to a vehicle's own measurements (rbla_sweep.calibration, `rbla-sweep
+"""Calibration to a vehicle's own measurements (rbla_sweep.calibration.calibrate, `rbla-sweep
 calibrate`): the Camry's traces within the issue's bounds, a synthetic trace's known
 parameters found again, the same inputs giving the same file, and clear refusals."""
 
@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep import calibration
-from rbla_sweep import measurements
-from rbla_sweep.measurements import TRACE_CAR, read_trace, shipped_trace
-from rbla_sweep.vehicles import load_vehicle, resolve_vehicle
+from rbla_sweep.calibration import calibrate as calibration
+from rbla_sweep.calibration import measurements
+from rbla_sweep.calibration.measurements import TRACE_CAR, read_trace, shipped_trace
+from rbla_sweep.problem.vehicles import load_vehicle, resolve_vehicle
 
 ROOT = Path(__file__).resolve().parent.parent
 D3 = ROOT / "python" / "rbla_sweep" / "data" / "measured"
@@ -24,7 +24,7 @@ TRACE_FILES = [D3 / "61811012_hot_udds.csv", D3 / "61811013_hwfet_x2.csv"]
 
 
 def _cli(*args: str, cwd: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli", *args], capture_output=True, text=True, cwd=cwd,
+    return subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", *args], capture_output=True, text=True, cwd=cwd,
                           timeout=300)
 
 

@@ -76,7 +76,7 @@ def test_materials_lists_each_with_its_types():
 def test_every_column_a_run_writes_is_in_the_dictionary(tmp_path):
     import pyarrow.parquet as pq
 
-    from rbla_sweep.columns import describe
+    from rbla_sweep.io.columns import describe
 
     out = tmp_path / "o"
     r = cli("grid", "--n", "300", "--model", "physical", "--vehicle", "midsize-sedan", "--cycle", "udds,hwfet",
@@ -96,7 +96,7 @@ def test_every_column_a_run_writes_is_in_the_dictionary(tmp_path):
 def test_the_column_document_is_generated_from_the_table():
     from pathlib import Path
 
-    from rbla_sweep.columns import markdown
+    from rbla_sweep.io.columns import markdown
 
     doc = Path(__file__).parents[1] / "docs" / "COLUMNS.md"
     assert doc.read_text() == markdown(), "regenerate: rbla-sweep columns --markdown > docs/COLUMNS.md"
@@ -108,7 +108,7 @@ def test_the_progress_bar_shows_whole_designs_per_second_and_never_none():
 
     from rich.console import Console
 
-    from rbla_sweep.console import progress, rate_text
+    from rbla_sweep.cli.console import progress, rate_text
 
     assert rate_text(None) == "– designs/s" and rate_text(134875.67268667064) == "134,876 designs/s"
     out = io.StringIO()
@@ -139,10 +139,10 @@ def test_the_command_line_document_is_the_parsers():
     command and option, with its help."""
     from pathlib import Path
 
-    from rbla_sweep.cli import reference
+    from rbla_sweep.cli.parser import reference
 
     doc = (Path(__file__).parents[1] / "docs" / "cli.md").read_text()
-    assert doc.endswith(reference()), "regenerate docs/cli.md's last section from rbla_sweep.cli.reference()"
+    assert doc.endswith(reference()), "regenerate docs/cli.md's last section from rbla_sweep.cli.parser.reference()"
     for command in ("plot fleet", "calibrate", "fleet", "inspect"):
         assert f"### `rbla-sweep {command}`" in doc
     assert "`--test-cars`" in doc and "`--vehicle-index`" in doc

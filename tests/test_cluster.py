@@ -13,7 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.cluster import local_cluster
+from rbla_sweep.sweep.cluster import local_cluster
 
 from command import cli
 
@@ -142,7 +142,7 @@ def test_cli_workers_and_its_errors(tmp_path):
 def test_a_local_cluster_opens_no_dashboard_port():
     import socket
 
-    from rbla_sweep.cluster import local_cluster
+    from rbla_sweep.sweep.cluster import local_cluster
 
     client = local_cluster(1)
     try:
@@ -171,9 +171,9 @@ def test_a_shard_writes_the_rows_an_in_process_run_does(tmp_path):
     records the shard for --resume."""
     import json
 
-    from rbla_sweep.cluster import PART_KEY, Job, run_shard
-    from rbla_sweep.space import core_levels
-    from rbla_sweep.sweep import Evaluator, plan
+    from rbla_sweep.sweep.cluster import PART_KEY, Job, run_shard
+    from rbla_sweep.space.dimensions import core_levels
+    from rbla_sweep.sweep.run import Evaluator, plan
 
     p = rs.problem(vehicle="thesis-sedan", model="thesis")
     here = rs.grid(300, problem=p, keep="all", fatigue=False)

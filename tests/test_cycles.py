@@ -59,7 +59,7 @@ def test_heavy_duty_cycles_against_their_provenance():
 
 
 def test_cycles_command_lists_kind_and_braking(capsys):
-    from rbla_sweep.cli import main
+    from rbla_sweep.cli.parser import main
 
     assert main(["cycles"]) == 0
     lines = {ln.split()[0]: ln for ln in capsys.readouterr().out.splitlines()[1:]}
@@ -141,7 +141,7 @@ def test_from_arrays_validates():
 
 
 def test_a_measured_trace_is_read_with_a_column_mapping(tmp_path):
-    from rbla_sweep.measurements import shipped_trace
+    from rbla_sweep.calibration.measurements import shipped_trace
 
     trace = shipped_trace("hot_udds")
     cycle, fuel_j = trace.cycle, trace.step_fuel_j(rs.vehicle("midsize-sedan"))  # 33.7 kWh per gallon

@@ -190,6 +190,6 @@ def test_a_given_travel_only_for_drum_springs():
 
 def test_the_thesis_stress_model_has_no_hook_or_initial_tension_in_a_sweep():
     r = rs.sample(500, method="sobol", seed=1, stress_model="thesis", keep="all", fatigue=False,
-                  params=dict([rs.space.parse_param("spring_type=extension", rs.DEFAULT_SPACE)]))
+                  params=dict([rs.space.dimensions.parse_param("spring_type=extension", rs.DEFAULT_SPACE)]))
     assert (r.designs["preload_nm"] == 0).all()
     assert not r.designs["violations"].str.contains("hook_stress").any()

@@ -74,7 +74,7 @@ def test_private_batch_functions_refuse_bad_codes_without_a_panic():
 def test_given_designs_are_checked_and_named():
     ctx = _context()
     t = "torsion"
-    good = rs.space.core_design(t, {k: v for k, v in rs.DEFAULT_DESIGNS[t].items() if k != "spring_type"})
+    good = rs.space.dimensions.core_design(t, {k: v for k, v in rs.DEFAULT_DESIGNS[t].items() if k != "spring_type"})
     assert pl.DataFrame(rs._core.DesignSpace.designs([(t, np.array([good, good]))]).chunk(ctx))["design_id"].to_list() == [0, 1]
     with pytest.raises(rs.ArgumentError, match=r"designs\[0\]: .*parameters"):
         rs._core.DesignSpace.designs([(t, np.array([good[:-1]]))])
@@ -96,7 +96,7 @@ def test_a_bad_context_argument_is_named(kw, field):
 
 @pytest.mark.parametrize("spec", [("range", 0.01), ("range", "a", 0.02, False), (), ("choice",), (1, 2)])
 def test_a_malformed_sample_range_is_an_argument_error(spec):
-    parts = rs.sweep.core_ranges(rs.space.resolve_spaces(None), 10)
+    parts = rs.sweep.run.core_ranges(rs.space.dimensions.resolve_spaces(None), 10)
     t, n, ranges = parts[0]
     ranges = [spec, *ranges[1:]]
     with pytest.raises(rs.ArgumentError, match="material"):

@@ -55,7 +55,7 @@ def test_evaluate_refuses_a_bad_table_naming_the_column(grid, change, field):
 
 
 def test_the_pymoo_problem_is_the_cores_evaluation():
-    from rbla_sweep.adapters import pymoo_problem
+    from rbla_sweep.search.adapters import pymoo_problem
 
     prob = pymoo_problem("elastomer", objectives=[("fuel_saved_pct", "max"), ("rbla_mass_kg", "min")])
     x = np.random.default_rng(1).random((64, prob.n_var))
@@ -68,7 +68,7 @@ def test_the_pymoo_problem_is_the_cores_evaluation():
 
 
 def test_the_adapters_refuse_what_a_search_refuses():
-    from rbla_sweep.adapters import optuna_objective, pymoo_problem
+    from rbla_sweep.search.adapters import optuna_objective, pymoo_problem
 
     with pytest.raises(rs.ArgumentError, match="spring_type"):
         pymoo_problem("coil")
@@ -81,7 +81,7 @@ def test_the_adapters_refuse_what_a_search_refuses():
 def test_the_optuna_objective_returns_the_designs_own_figure():
     import optuna
 
-    from rbla_sweep.adapters import optuna_objective
+    from rbla_sweep.search.adapters import optuna_objective
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     objective = optuna_objective("elastomer")

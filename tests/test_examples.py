@@ -60,7 +60,7 @@ def test_fit_script_folds_keep_each_vehicle_in_one_fold():
     spec = importlib.util.spec_from_file_location("fit_fuel", ROOT / "examples" / "fit_fuel.py")
     fit_fuel = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(fit_fuel)
-    from rbla_sweep.car_list import test_cars
+    from rbla_sweep.problem.car_list import test_cars
 
     cars = test_cars()
     parts = fit_fuel.folds(cars, 3)

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.fastsim import read_fastsim
-from rbla_sweep.vehicles import resolve_vehicle
+from rbla_sweep.problem.fastsim import read_fastsim
+from rbla_sweep.problem.vehicles import resolve_vehicle
 
 from command import cli, refused
 

@@ -88,9 +88,9 @@ def test_material_model_designs_of_steel_never_tire():
     assert r.designs is not None
     steel = r.designs.filter(pl.col("spring_type") != "elastomer")
     on = dict(vehicle="thesis-sedan", model="thesis", cycle="udds", policy="lockup")
-    out = rs.fatigue.fatigue_columns(steel, rs.problem(**on, stress_model="material"))
+    out = rs.design.fatigue.fatigue_columns(steel, rs.problem(**on, stress_model="material"))
     assert steel.height > 100 and (out["fatigue_damage_per_run"] == 0).all()
-    static = rs.fatigue.fatigue_columns(steel, rs.problem(**on, stress_model="static"))
+    static = rs.design.fatigue.fatigue_columns(steel, rs.problem(**on, stress_model="static"))
     assert (static["fatigue_damage_per_run"] > 0).any()
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from rbla_sweep.io import COMPLETE, LOCK
+from rbla_sweep.io.files import COMPLETE, LOCK
 
 from command import cli
 
@@ -32,7 +32,7 @@ def runs():
             p.communicate(timeout=60)
 
 
-def stopped_at(runs: list, point: str, tmp_path: Path, *args: str, module: str = "rbla_sweep.cli") -> subprocess.Popen[str]:
+def stopped_at(runs: list, point: str, tmp_path: Path, *args: str, module: str = "rbla_sweep.cli.parser") -> subprocess.Popen[str]:
     """A CLI run waiting at the fixed point ``point`` (NAME:K), started as ``python -m module``."""
     mark = tmp_path / f"stopped-{point.replace(':', '-')}"
     env = {**os.environ, "RBLA_TEST_STOP": point, "RBLA_TEST_STOP_FILE": str(mark)}

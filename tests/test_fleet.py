@@ -11,7 +11,7 @@ import polars as pl
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.fleet import members
+from rbla_sweep.search.fleet import members
 
 from command import cli
 

@@ -73,7 +73,7 @@ def test_a_fleet_where_no_vehicle_saves_has_its_columns_null(tmp_path):
 
 def test_vehicles_named_in_a_fleet_say_who_they_are():
     """F23: a preset named keeps its class; a measured car its make, model, class and mpg."""
-    from rbla_sweep.fleet import members
+    from rbla_sweep.search.fleet import members
 
     ms, _ = members("midsize-sedan,city-bus,testcar:520")
     assert [m.vehicle_class for m in ms[:2]] == ["light-duty", "heavy-duty"]
@@ -148,7 +148,7 @@ def test_a_package_shorter_than_the_shortest_cord_sizes_the_cords_to_it(tmp_path
 def test_the_bounds_advice_never_asks_for_less_than_one_of_a_count():
     """F26: a count at one is at its own floor, not the space's; widened, a count stays
     whole and at least one."""
-    from rbla_sweep.bounds import Edge
+    from rbla_sweep.space.bounds import Edge
 
     one = Edge(1, 3966, log=True, integer=True)
     assert one.side(1) is None and one.side(3966) == "upper"
@@ -185,8 +185,8 @@ def test_a_fleet_resume_searches_again_a_front_that_lost_a_column(tmp_path):
     out = tmp_path / "f"
     first = rs.fleet("midsize-sedan", evals=300, out=out)
     front = out / "fronts" / "vehicle-000000.parquet"
-    meta = rs.io.read_metadata(front)
-    rs.io.write_parquet(front, pl.read_parquet(front).drop("rbla_mass_kg"), rs.io.file_metadata(meta))
+    meta = rs.io.files.read_metadata(front)
+    rs.io.files.write_parquet(front, pl.read_parquet(front).drop("rbla_mass_kg"), rs.io.files.file_metadata(meta))
     again = rs.fleet("midsize-sedan", evals=300, out=out, resume=True)
     assert again.table.drop("vehicle_index").equals(first.table.drop("vehicle_index"))
 
@@ -221,9 +221,9 @@ def test_a_trace_whose_speed_is_mapped_in_the_wrong_unit_is_refused(tmp_path, un
 
 def test_columns_named_as_their_roles_are_taken_and_every_fuel_column_summed(tmp_path):
     """F05: two fuel flows (a dual-injection engine's direct and port) are summed."""
-    one = rs.measurements.read_trace(_camry_csv(tmp_path, "one.csv", "speed_mps", "fuel_ccps"),
+    one = rs.calibration.measurements.read_trace(_camry_csv(tmp_path, "one.csv", "speed_mps", "fuel_ccps"),
                                      {"t": "time_s"})
-    two = rs.measurements.read_trace(_camry_csv(tmp_path, "two.csv", "speed_mps", "Eng_FuelFlow_Direct_DI[ccps]",
+    two = rs.calibration.measurements.read_trace(_camry_csv(tmp_path, "two.csv", "speed_mps", "Eng_FuelFlow_Direct_DI[ccps]",
                                                 extra="Eng_FuelFlow_Port[ccps]"), {"t": "time_s"})
     assert two.step_fuel_cm3.sum() == pytest.approx(1.25 * one.step_fuel_cm3.sum())
 
@@ -231,12 +231,12 @@ def test_columns_named_as_their_roles_are_taken_and_every_fuel_column_summed(tmp
 def test_a_column_given_two_roles_is_refused():
     """F25."""
     with pytest.raises(rs.ArgumentError, match="'spd' is given two roles"):
-        rs.measurements.parse_columns("t=time_s,spd=speed_mps,spd=speed_kmh")
+        rs.calibration.measurements.parse_columns("t=time_s,spd=speed_mps,spd=speed_kmh")
 
 
 def test_figures_in_other_units_or_implausible_are_refused(tmp_path):
     """F03: a car's figures in L/100 km (or 1e-300) are refused, not fitted."""
-    from rbla_sweep.car_list import test_cars
+    from rbla_sweep.problem.car_list import test_cars
 
     cols = ["ftp_bag1_mpg", "ftp_bag2_mpg", "ftp_bag3_mpg", "hwfet_mpg", "us06_mpg"]
     row = test_cars()[520]
@@ -330,7 +330,7 @@ def test_a_stopped_fleet_stops_the_searches_on_its_threads(monkeypatch):
     import numpy as np
 
     from rbla_sweep import _core
-    from rbla_sweep.space import code, resolve_spaces
+    from rbla_sweep.space.dimensions import code, resolve_spaces
 
     p = rs.problem()
     space = resolve_spaces(None, p.type_spaces())["extension"]
@@ -351,7 +351,7 @@ def test_a_stopped_fleet_stops_the_searches_on_its_threads(monkeypatch):
         return pl.DataFrame()
 
     first, second = rs.problem(), rs.problem()
-    fleet_module = importlib.import_module("rbla_sweep.fleet")  # rs.fleet is the function
+    fleet_module = importlib.import_module("rbla_sweep.search.fleet")  # rs.fleet is the function
     monkeypatch.setattr(fleet_module, "_front", search)
     members = [(fleet_module.Member(i, q.vehicle), q, "key") for i, q in enumerate((first, second))]
     with pytest.raises(KeyboardInterrupt):
@@ -370,7 +370,7 @@ def test_a_write_cut_short_by_a_file_size_limit_is_named(tmp_path):
     def limit():
         resource.setrlimit(resource.RLIMIT_FSIZE, (20 * 1024, 20 * 1024))
 
-    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "optimize", "--evals", "2000", "--out", "o", "--quiet"],
+    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "optimize", "--evals", "2000", "--out", "o", "--quiet"],
                        cwd=tmp_path, capture_output=True, text=True, preexec_fn=limit, timeout=600)
     refused(r, "cannot write o/optimized.parquet: File too large")
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == []

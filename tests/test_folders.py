@@ -59,7 +59,7 @@ def test_the_command_line_keeps_the_grid_when_a_search_follows(tmp_path):
              "--out", str(tmp_path / "g"), "--overwrite", "--quiet")
     assert ok.returncode == 0, ok.stderr
     assert (tmp_path / "g" / "optimized.parquet").exists() and not (tmp_path / "g" / "pareto.parquet").exists()
-    from rbla_sweep.cli import build_parser
+    from rbla_sweep.cli.parser import build_parser
 
     parser = build_parser()
     assert parser.parse_args(["optimize"]).out == "rbla-optimize" and parser.parse_args(["grid"]).out == "rbla-out"
@@ -71,7 +71,7 @@ def test_an_empty_front_is_explained_in_the_summary_the_command_the_plot_and_the
     saves fuel; every place that shows the front says why and what to try."""
     import json
 
-    from rbla_sweep.report import write_report
+    from rbla_sweep.report.html import write_report
 
     out = tmp_path / "g"
     r = cli("grid", "--n", "1e4", "--out", str(out), "--json")
@@ -98,8 +98,8 @@ def test_an_empty_front_is_explained_in_the_summary_the_command_the_plot_and_the
 def test_a_front_from_before_the_ropes_parameters_starts_a_search_as_the_straight_steel_rope():
     """A sweep front written before rope_parts, ropes and rope_material were columns is read
     as the rope those runs modelled: one straight steel rope."""
-    from rbla_sweep.space import TYPE_SPACES
-    from rbla_sweep.start import in_space
+    from rbla_sweep.space.dimensions import TYPE_SPACES
+    from rbla_sweep.search.start import in_space
 
     front = rs.grid(3000, fatigue=False, keep="pareto", **{k: v for k, v in THESIS.items() if k != "fatigue"}).pareto
     old = front.drop("rope_parts", "ropes", "rope_material")

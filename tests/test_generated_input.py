@@ -18,9 +18,9 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import rbla_sweep as rs
-from rbla_sweep import cli
-from rbla_sweep.spec import load_spec
-from rbla_sweep.vehicles import resolve_vehicle
+from rbla_sweep.cli import parser as cli
+from rbla_sweep.problem.spec import SPEC_KEYS, load_spec
+from rbla_sweep.problem.vehicles import resolve_vehicle
 
 EXAMPLES = int(os.environ.get("RBLA_FUZZ_EXAMPLES", "150"))
 FUZZ = settings(max_examples=EXAMPLES, derandomize=True, deadline=None, database=None,
@@ -117,7 +117,7 @@ def test_vehicles(values):
     assert isinstance(r["feasible"], bool)
 
 
-SPEC_LINES = st.tuples(st.sampled_from(sorted(rs.spec.SPEC_KEYS - {"params"}) + ["bogus"]),
+SPEC_LINES = st.tuples(st.sampled_from(sorted(SPEC_KEYS - {"params"}) + ["bogus"]),
                        st.sampled_from(['5', 'true', '"udds"', '""', '[]', '["a"]', '1e400', 'nan', '"x:max"',
                                         '["mpg_gain_pct:max"]', '-1', '2.5']))
 
@@ -188,7 +188,7 @@ CAR_COLUMNS = ["make", "model", "test_vehicle_id", "test_weight_lb", "target_a_l
        drop=st.sets(st.sampled_from(CAR_COLUMNS), max_size=2), key=st.sampled_from(["0", "1", "ACURA ILX", "²", "x"]))
 @pytest.mark.slow
 def test_test_car_files(tmp_path_factory, cells, drop, key):
-    from rbla_sweep.car_list import test_cars
+    from rbla_sweep.problem.car_list import test_cars
 
     row = test_cars().row(0, named=True)
     values = {c: (cells[i] if i % 3 == 0 else str(row[c])) for i, c in enumerate(CAR_COLUMNS) if c not in drop}
@@ -240,7 +240,7 @@ def test_altered_folders(tmp_path_factory, finished, target, how, at, reader):
                          st.text(max_size=8)))
 @pytest.mark.slow
 def test_lock_files(tmp_path_factory, content):
-    from rbla_sweep.io import LOCK
+    from rbla_sweep.io.files import LOCK
 
     out = tmp_path_factory.mktemp("l")
     (out / LOCK).write_text(content)

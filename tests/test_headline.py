@@ -1,4 +1,4 @@
-"""The first objective's own search (rbla_sweep.headline): its islands, the budget that
+"""The first objective's own search (rbla_sweep.search.headline): its islands, the budget that
 follows progress, the convergence it reports."""
 
 from __future__ import annotations
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep import headline
-from rbla_sweep.console import print_optimize_summary
+from rbla_sweep.search import headline
+from rbla_sweep.cli.console import print_optimize_summary
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +104,7 @@ def test_every_row_of_a_search_has_its_own_id_and_inspect_reads_it(tmp_path):
     x = rs.inspect(out, design_id=best["design_id"])
     assert x.design["fuel_saved_pct"] == pytest.approx(best["fuel_saved_pct"], rel=1e-9)
     # the report draws each objective's best design of the search, as it does a sweep's
-    from rbla_sweep.report import write_report
+    from rbla_sweep.report.html import write_report
 
     page = write_report(out, tmp_path / "r.html").read_text()
     assert f"design {best['design_id']}" in page

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.vehicles import DUTY_CYCLES, run_cycles
+from rbla_sweep.problem.vehicles import DUTY_CYCLES, run_cycles
 from reference_fuel import reference_fuel
 
 # (vehicle, cycle): the published range of in-service fuel economy it is held to, mpg

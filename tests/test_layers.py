@@ -72,26 +72,40 @@ def test_the_walk_finds_a_cycle():
 
 def test_no_import_cycle_in_the_package():
     graph = import_graph()
-    assert "rbla_sweep.sweep" in graph and "rbla_sweep.tally" in graph["rbla_sweep.sweep"]
+    assert "rbla_sweep.sweep.run" in graph and "rbla_sweep.sweep.tally" in graph["rbla_sweep.sweep.run"]
     assert cycles(graph) == []
 
 
-def test_lower_layers_do_not_reach_up():
+# the package's folders by feature, each importing only those before it (the helpers at the
+# top: defaults, inputs, faults, and the core, are beneath them all)
+FOLDERS = ("io", "space", "problem", "design", "sweep", "search", "calibration", "report", "cli")
+TOP = {"rbla_sweep", "rbla_sweep.__main__", "rbla_sweep.defaults", "rbla_sweep.inputs", "rbla_sweep.faults"}
+
+
+def folder_graph(graph: dict[str, set[str]]) -> dict[str, set[str]]:
+    """Each folder of the package → the folders its modules import (a module at the top
+    stands for itself)."""
+    def folder(m: str) -> str:
+        parts = m.split(".")
+        return parts[1] if len(parts) > 2 or parts[-1] in FOLDERS else m
+
+    out: dict[str, set[str]] = {}
+    for m, deps in graph.items():
+        out.setdefault(folder(m), set()).update(folder(d) for d in deps if folder(d) != folder(m))
+    return out
+
+
+def test_the_package_is_laid_out_by_feature_and_its_folders_import_one_way():
     graph = import_graph()
-    low = ["rbla_sweep.cycles", "rbla_sweep.vehicles", "rbla_sweep.space", "rbla_sweep.columns",
-           "rbla_sweep.io", "rbla_sweep.tally", "rbla_sweep.design", "rbla_sweep.fatigue", "rbla_sweep.inspection"]
-    high = {"rbla_sweep.sweep", "rbla_sweep.optimize", "rbla_sweep.cluster", "rbla_sweep.cli", "rbla_sweep.commands", "rbla_sweep.plots",
-            "rbla_sweep.report"}
-
-    def reach(m: str, seen: set[str]) -> set[str]:
-        for n in graph.get(m, ()):
-            if n not in seen:
-                seen.add(n)
-                reach(n, seen)
-        return seen
-
-    for m in low:
-        assert not reach(m, set()) & high, m
+    folders = {p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").exists()}
+    assert folders == set(FOLDERS)
+    top = {m for m in graph if m.count(".") <= 1 and m.rpartition(".")[2] not in FOLDERS}
+    assert top == TOP, top - TOP  # no module at the top but the package's face and its helpers
+    fg = folder_graph(graph)
+    assert "sweep" in fg["search"] and cycles(fg) == []
+    for a in FOLDERS:
+        for b in fg.get(a, set()) & set(FOLDERS):
+            assert FOLDERS.index(b) < FOLDERS.index(a), f"{a} imports {b}, a folder above it"
 
 
 RUST = Path(__file__).resolve().parent.parent / "rust"

@@ -43,7 +43,7 @@ def test_the_thread_count_does_not_change_the_rows(tmp_path):
     fronts = []
     for threads in ("1", "2"):
         out = tmp_path / threads
-        subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "optimize", "--evals", "150000", "--param",
+        subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "optimize", "--evals", "150000", "--param",
                         "spring_type=extension,torsion", "--model", "thesis", "--vehicle", "thesis-sedan",
                         "--out", str(out), "--quiet"], check=True, env={**os.environ, "RAYON_NUM_THREADS": threads})
         fronts.append(pl.read_parquet(out / "optimized.parquet"))
@@ -189,7 +189,7 @@ def test_a_start_front_with_altered_columns_is_refused_by_name(sweep_front, tmp_
     import json
 
     files = json.loads((out / "complete.json").read_text())["files"]
-    rs.io.mark_complete(out, files)  # marked as it now is (as a folder of a version before sizes)
+    rs.io.files.mark_complete(out, files)  # marked as it now is (as a folder of a version before sizes)
     with pytest.raises(rs.ArgumentError, match=message):
         rs.optimize(500, start=out, fatigue=False, **SMALL)
 
@@ -207,7 +207,7 @@ def test_a_failed_search_leaves_a_finished_run_in_out_as_it_was(sweep_front, tmp
 
 @pytest.mark.slow
 def test_the_command_line_writes_both_files_or_none(tmp_path):
-    cli = [sys.executable, "-m", "rbla_sweep.cli", "optimize"]
+    cli = [sys.executable, "-m", "rbla_sweep.cli.parser", "optimize"]
     bad = subprocess.run([*cli, "--evals", "0", "--out", str(tmp_path / "bad")], capture_output=True, text=True)
     assert bad.returncode == 2 and "evals" in bad.stderr and "Traceback" not in bad.stderr
     assert not (tmp_path / "bad").exists()
@@ -251,7 +251,7 @@ def test_one_objective_is_polished_and_says_what_binds():
 def test_report_and_plot_read_an_optimize_output(tmp_path):
     out = tmp_path / "o"
     rs.optimize(1500, seed=0, out=out, fatigue=False, **SMALL)
-    cli = [sys.executable, "-m", "rbla_sweep.cli"]
+    cli = [sys.executable, "-m", "rbla_sweep.cli.parser"]
     for args in (["report", str(out), "-o", str(tmp_path / "r.html")], ["plot", "pareto", str(out), "-o", str(tmp_path / "f.png")]):
         r = subprocess.run([*cli, *args], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
@@ -261,10 +261,10 @@ def test_report_and_plot_read_an_optimize_output(tmp_path):
 
 @pytest.mark.slow
 def test_a_sweeps_kept_feasible_designs_join_the_start(tmp_path):
-    from rbla_sweep.optimize import _starts
-    from rbla_sweep.start import kept_feasible as _kept_feasible
-    from rbla_sweep.space import resolve_spaces
-    from rbla_sweep.subspace import Subspace
+    from rbla_sweep.search.optimize import _starts
+    from rbla_sweep.search.start import kept_feasible as _kept_feasible
+    from rbla_sweep.space.dimensions import resolve_spaces
+    from rbla_sweep.search.subspace import Subspace
 
     out = tmp_path / "sweep"
     rs.grid(3000, out=out, fatigue=False, keep="feasible", **SMALL)
@@ -316,7 +316,7 @@ def test_a_batch_reads_a_column_under_either_of_its_names():
     """With several cycles the first cycle's columns have two names (plain and
     NAME_CYCLE): objectives naming both read the same values, not one and then zeros."""
     from rbla_sweep import _core
-    from rbla_sweep.space import core_design
+    from rbla_sweep.space.dimensions import core_design
 
     p = rs.problem(model="physical", vehicle="midsize-sedan", cycle="udds,hwfet", space="thesis")
     t = "torsion"
@@ -332,7 +332,7 @@ def test_a_polish_steps_the_reeving_and_the_ropes_alone_and_together():
     """``Subspace.neighbours``: one step in each stepped dimension (rope_parts, ropes), then
     one in both at once (one rope fewer over one part more), then two steps, every other
     coordinate kept."""
-    from rbla_sweep.subspace import Subspace
+    from rbla_sweep.search.subspace import Subspace
 
     spaces = rs.problem().type_spaces()
     sub = Subspace("elastomer", ["natural_rubber"], spaces["elastomer"])

@@ -8,7 +8,7 @@ import polars as pl
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.vehicles import resolve_vehicle
+from rbla_sweep.problem.vehicles import resolve_vehicle
 
 from reference_fuel import reference_fuel, reference_launch_margin
 
@@ -161,7 +161,7 @@ def test_physical_model_saves_less_than_the_thesis_metric_claims():
 
 
 def test_a_vehicle_file_groups_its_keys_by_component_or_gives_them_flat(tmp_path):
-    from rbla_sweep.vehicles import COMPONENTS, flat, grouped, resolve_vehicle
+    from rbla_sweep.problem.vehicles import COMPONENTS, flat, grouped, resolve_vehicle
 
     assert set(COMPONENTS) == {"road_load", "engine", "transmission"}
     assert "idle_rpm" in COMPONENTS["engine"] and "gears" in COMPONENTS["transmission"]

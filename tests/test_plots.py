@@ -124,7 +124,7 @@ def test_a_designs_trace_is_its_fuel_with_and_without_it(search):
 
 
 def test_the_sensitivity_varies_one_parameter_at_a_time_through_the_core(search):
-    from rbla_sweep.inspection import design_and_problem, sensitivity
+    from rbla_sweep.design.inspection import design_and_problem, sensitivity
 
     r, out = search
     best = int(r.pareto.sort("fuel_saved_pct", descending=True)["design_id"][0])

@@ -74,7 +74,7 @@ def test_the_docs_build_strict(tmp_path):
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "site" / "calibration" / "index.html").exists()
     api = (tmp_path / "site" / "api" / "index.html").read_text()
-    assert "rbla_sweep.calibration.calibrate" in api and "Fits" in api  # the pages from the docstrings
+    assert "rbla_sweep.calibration.calibrate.calibrate" in api and "Fits" in api  # the pages from the docstrings
 
 
 @pytest.mark.slow
@@ -105,7 +105,7 @@ def test_the_api_page_covers_every_public_name():
     import rbla_sweep as rs
 
     page = DOCS["api.md"]
-    documented = set(re.findall(r"^::: rbla_sweep\.\w+\.(\w+)$", page, flags=re.M))
+    documented = set(re.findall(r"^::: rbla_sweep\.[\w.]+\.(\w+)$", page, flags=re.M))
     for name in rs.__all__:
         assert name in documented or f"`rs.{name}`" in page, name
     assert documented <= set(rs.__all__) | {"pymoo_problem", "optuna_objective"}, documented - set(rs.__all__)

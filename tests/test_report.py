@@ -22,7 +22,7 @@ def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("run")
     r = rs.grid(20_000, space="thesis", out=out)  # a front at 20,000 designs
     page = out / "report.html"
-    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
+    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "report", str(out), "-o", str(page)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     return r, page
@@ -112,7 +112,7 @@ def test_an_optimize_report_in_a_real_browser(tmp_path):
     out = tmp_path / "o"
     result = rs.optimize(6000, out=out)
     page = tmp_path / "report.html"
-    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
+    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "report", str(out), "-o", str(page)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     driver = _driver()
@@ -127,7 +127,7 @@ def test_an_optimize_report_in_a_real_browser(tmp_path):
 
 @pytest.mark.slow
 def test_report_errors(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(tmp_path), "-o", str(tmp_path / "r.html")],
+    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "report", str(tmp_path), "-o", str(tmp_path / "r.html")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "not a finished sweep or optimize output folder" in r.stderr
     assert not (tmp_path / "r.html").exists()
@@ -153,7 +153,7 @@ def test_hostile_names_stay_text(tmp_path):
     rs.grid(3_000, cycle=["udds", str(cycle)], objectives=[(f"gain_{HOSTILE}", "max"), ("rbla_mass_kg", "min")],
             out=out, fatigue=False)
     page = tmp_path / "report.html"
-    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
+    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "report", str(out), "-o", str(page)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     text = page.read_text()
@@ -177,7 +177,7 @@ def test_hostile_names_stay_text(tmp_path):
 
 def test_the_report_of_a_small_run_holds_its_front(tmp_path):
     """The fast tier's report: a small run's page names the run and carries every front row."""
-    from rbla_sweep.report import report_html
+    from rbla_sweep.report.html import report_html
 
     out = tmp_path / "run"
     r = rs.grid(2000, out=out, keep="pareto", vehicle="thesis-sedan", model="thesis", fatigue=False)
@@ -199,7 +199,7 @@ def test_a_fleets_report_in_a_real_browser(tmp_path):
     out = tmp_path / "fleet"
     f = rs.fleet([{**rs.vehicle("midsize-sedan"), "name": HOSTILE}, "city-bus"], evals=6_000, out=out)
     page = tmp_path / "fleet.html"
-    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "report", str(out), "-o", str(page)],
+    done = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "report", str(out), "-o", str(page)],
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert HOSTILE not in page.read_text().split('<script id="data"')[0]

@@ -23,7 +23,7 @@ def test_a_run_into_a_folder_of_another_kind_leaves_only_its_own_files(tmp_path)
     rs.grid(2000, out=out, keep="pareto", **THESIS)
     rs.optimize(500, out=out, overwrite=True, **THESIS)
     assert sorted(p.name for p in out.iterdir()) == ["complete.json", "history.parquet", "optimized.parquet"]
-    assert rs.io.front_file(out).name == "optimized.parquet"
+    assert rs.io.files.front_file(out).name == "optimized.parquet"
     rs.grid(2000, out=out, keep="pareto", overwrite=True, **THESIS)
     assert sorted(p.name for p in out.iterdir()) == ["complete.json", "designs", "pareto.parquet"]
 
@@ -116,7 +116,7 @@ def test_files_a_user_gives_are_read_safely(tmp_path, make):
 def test_a_test_car_row_number_is_ascii_digits(key):
     """Unicode digits are names, not row numbers ('²' raised, '٣' was
     silently row 3)."""
-    from rbla_sweep.vehicles import resolve_vehicle
+    from rbla_sweep.problem.vehicles import resolve_vehicle
 
     with pytest.raises(rs.ArgumentError, match="no car"):
         resolve_vehicle(f"testcar:{key}")
@@ -125,7 +125,7 @@ def test_a_test_car_row_number_is_ascii_digits(key):
 @pytest.mark.parametrize("csv, message", [("a,b\n1,2\n", "no column 'make'"), ("make,model\n1,2\n", "no car")])
 def test_a_test_car_file_without_names_is_refused(tmp_path, csv, message):
     """A file without make and model, or with numbers for names."""
-    from rbla_sweep.vehicles import resolve_vehicle
+    from rbla_sweep.problem.vehicles import resolve_vehicle
 
     path = tmp_path / "cars.csv"
     path.write_text(csv)
@@ -138,8 +138,8 @@ def test_a_misspelt_car_in_a_huge_list_skips_the_similarity_search(tmp_path, mon
     the substring hint is tried (the similarity search must not run)."""
     import difflib
 
-    from rbla_sweep import car_list
-    from rbla_sweep.vehicles import resolve_vehicle
+    from rbla_sweep.problem import car_list
+    from rbla_sweep.problem.vehicles import resolve_vehicle
 
     path = tmp_path / "cars.csv"
     path.write_text("make,model\n" + "".join(f"MAKE{i},M{i}\n" for i in range(car_list._CLOSE_MATCH_NAMES + 1)))
@@ -176,7 +176,7 @@ def test_api_mistakes_of_the_newer_surfaces_are_the_packages_errors(call, field)
 
 def test_a_zero_width_range_with_a_count_is_one_level():
     """``ratio_la=0.5:0.5:3`` made the same level three times."""
-    _, d = rs.space.parse_param("ratio_la=0.5:0.5:3", rs.DEFAULT_SPACE)
+    _, d = rs.space.dimensions.parse_param("ratio_la=0.5:0.5:3", rs.DEFAULT_SPACE)
     assert d.levels() == [0.5]
 
 

@@ -9,12 +9,12 @@ import polars as pl
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.space import DEFAULT_SPACE
+from rbla_sweep.space.dimensions import DEFAULT_SPACE
 
 from command import cli
 
 
-@pytest.mark.parametrize("method", rs.sweep.METHODS)
+@pytest.mark.parametrize("method", rs.sweep.run.METHODS)
 @pytest.mark.slow
 def test_sample_is_reproducible_and_seeded(method):
     a = rs.sample(3000, method=method, seed=7)
@@ -25,7 +25,7 @@ def test_sample_is_reproducible_and_seeded(method):
     assert not a.designs["ratio_rb"].equals(c.designs["ratio_rb"])
 
 
-@pytest.mark.parametrize("method", rs.sweep.METHODS)
+@pytest.mark.parametrize("method", rs.sweep.run.METHODS)
 def test_sample_values_lie_in_their_ranges(method):
     d = rs.sample(4000, method=method, seed=1).designs
     assert d is not None
@@ -70,7 +70,7 @@ def test_sample_rows_equal_single_design_evaluation():
 
 
 def test_fixed_dimensions_in_a_sample():
-    params = dict([rs.space.parse_param("ratio_la=0.5", DEFAULT_SPACE), rs.space.parse_param("material=chrome_silicon_a401", DEFAULT_SPACE)])
+    params = dict([rs.space.dimensions.parse_param("ratio_la=0.5", DEFAULT_SPACE), rs.space.dimensions.parse_param("material=chrome_silicon_a401", DEFAULT_SPACE)])
     d = rs.sample(500, method="random", params=params).designs
     assert d is not None
     assert d["ratio_la"].unique().to_list() == [0.5] and d["material"].unique().to_list() == ["chrome_silicon_a401"]

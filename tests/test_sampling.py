@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rbla_sweep as rs
-from rbla_sweep.vehicles import resolve_vehicle
+from rbla_sweep.problem.vehicles import resolve_vehicle
 
 from reference_fuel import reference_motion
 

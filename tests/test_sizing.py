@@ -1,4 +1,4 @@
-"""The design space sized to the vehicle (rbla_sweep.sizing): the thesis' space stays the
+"""The design space sized to the vehicle (rbla_sweep.problem.sizing): the thesis' space stays the
 default and unchanged, the sized one grows with the vehicle, keeps the vehicle's own limits
 and the load path's strength, and a run's designs are judged under its own space again."""
 
@@ -9,9 +9,9 @@ import polars as pl
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep import sizing
-from rbla_sweep.space import TYPE_SPACES, Dimension
-from rbla_sweep.sweep import plan
+from rbla_sweep.problem import sizing
+from rbla_sweep.space.dimensions import TYPE_SPACES, Dimension
+from rbla_sweep.sweep.run import plan
 
 BUS = dict(vehicle="city-bus", cycle="manhattan", model="physical")
 

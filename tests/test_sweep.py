@@ -14,17 +14,17 @@ import pyarrow.parquet as pq
 import pytest
 
 import rbla_sweep as rs
-from rbla_sweep.space import DEFAULT_SPACE, build_grid, parse_param, resolve_spaces
-from rbla_sweep.io import read_metadata
-from rbla_sweep.sweep import DEFAULT_OBJECTIVES
-from rbla_sweep.tally import pareto_mask
+from rbla_sweep.space.dimensions import DEFAULT_SPACE, build_grid, parse_param, resolve_spaces
+from rbla_sweep.io.files import read_metadata
+from rbla_sweep.sweep.run import DEFAULT_OBJECTIVES
+from rbla_sweep.sweep.tally import pareto_mask
 
 from command import cli, refused
 
 
 @pytest.mark.parametrize("n", [1_000, 10_000, 100_000, 1_000_000, 10_000_000])
 def test_grid_size_within_ten_percent(n):
-    levels = rs.sweep.plan(n)
+    levels = rs.sweep.run.plan(n)
     assert set(levels) == set(rs.SPRING_TYPES)
     total = sum(int(np.prod([len(v) for v in lv.values()])) for lv in levels.values())
     # 1,000 designs over five types of up to eleven dimensions: levels of 1 or 2 step the
@@ -44,12 +44,12 @@ def test_fixed_and_explicit_levels_are_respected():
 
 def test_spring_type_selection_and_its_errors():
     only = dict([parse_param("spring_type=torsion,spiral", DEFAULT_SPACE)])
-    assert set(rs.sweep.plan(10_000, only)) == {"torsion", "spiral"}
+    assert set(rs.sweep.run.plan(10_000, only)) == {"torsion", "spiral"}
     with pytest.raises(rs.ArgumentError, match="drum_radius_m: no selected spring type"):
-        rs.sweep.plan(1000, {**only, **dict([parse_param("drum_radius_m=0.05", DEFAULT_SPACE)])})
+        rs.sweep.run.plan(1000, {**only, **dict([parse_param("drum_radius_m=0.05", DEFAULT_SPACE)])})
     rubber = dict([parse_param("spring_type=elastomer", DEFAULT_SPACE), parse_param("material=music_wire_a228", DEFAULT_SPACE)])
     with pytest.raises(rs.ArgumentError, match="does not suit elastomer"):
-        rs.sweep.plan(1000, rubber)
+        rs.sweep.run.plan(1000, rubber)
     with pytest.raises(rs.ArgumentError, match="unknown spring type"):
         parse_param("spring_type=leaf", DEFAULT_SPACE)
 
@@ -89,7 +89,7 @@ def test_the_files_declare_required_the_columns_never_null(tmp_path, keep):
         assert all(df[c].null_count() == 0 for c in required)
         assert df["wire_d_m"].null_count() > 0 and df["fuel_saved_pct"].null_count() == df.height
     # a null where the file declares none is refused, not written
-    from rbla_sweep.io import write_parquet
+    from rbla_sweep.io.files import write_parquet
 
     rows = pl.read_parquet(tmp_path / "designs")
     write_parquet(tmp_path / "x.parquet", rows, {}, ["kappa"])
@@ -105,10 +105,10 @@ def test_an_evaluator_pickles_as_its_description_and_builds_its_space_again(kind
     copy builds the same one (the same rows)."""
     import pickle
 
-    from rbla_sweep.sweep import Evaluator, core_ranges
+    from rbla_sweep.sweep.run import Evaluator, core_ranges
 
     spaces = resolve_spaces(None)
-    parts = rs.space.core_levels(rs.sweep.plan(2000)) if kind == "grid" else core_ranges(spaces, 2000)
+    parts = rs.space.dimensions.core_levels(rs.sweep.run.plan(2000)) if kind == "grid" else core_ranges(spaces, 2000)
     ev = Evaluator(kind, parts, *(("sobol", 3) if kind == "sample" else ()))
     ctx = rs.problem(model="thesis", vehicle="thesis-sedan", space="thesis").context
     here = pl.DataFrame(ev(0, 500, ctx))
@@ -125,11 +125,11 @@ def test_the_core_hands_over_its_table_as_arrow(model):
     import pyarrow as pa
 
     from rbla_sweep import _core
-    from rbla_sweep.columns import frame
+    from rbla_sweep.io.columns import frame
 
     p = rs.problem(model=model, vehicle="thesis-sedan" if model == "thesis" else "midsize-sedan", cycle="udds,hwfet",
                    space="thesis")
-    parts = rs.space.core_levels(rs.sweep.plan(3000))
+    parts = rs.space.dimensions.core_levels(rs.sweep.run.plan(3000))
     space = _core.DesignSpace.grid(parts)
     n = sum(space.sizes)
     table = space.chunk(p.context)
@@ -172,7 +172,7 @@ def test_the_rows_read_as_one_table_in_polars_pyarrow_and_duckdb(tmp_path):
 
 
 def test_the_rows_files_of_a_folder_in_either_layout(tmp_path):
-    from rbla_sweep.io import rows_files
+    from rbla_sweep.io.files import rows_files
 
     assert rows_files(tmp_path) == []
     (tmp_path / "designs").mkdir()
@@ -197,7 +197,7 @@ def test_thread_count_does_not_change_results(tmp_path):
     for threads in ("1", "2"):
         env = {**os.environ, "RAYON_NUM_THREADS": threads}
         d = tmp_path / threads
-        subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "4000", "--out", str(d), "--quiet"],
+        subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "grid", "--n", "4000", "--out", str(d), "--quiet"],
                        check=True, env=env)
         outs.append((pl.read_parquet(d / "designs"), pl.read_parquet(d / "pareto.parquet")))
     assert outs[0][0].equals(outs[1][0]) and outs[0][1].equals(outs[1][1])
@@ -318,7 +318,7 @@ def test_cli_bad_cycle_file_and_unwritable_out(tmp_path):
 
 
 def test_a_design_worse_than_no_rbla_makes_no_front():
-    from rbla_sweep.tally import eligible
+    from rbla_sweep.sweep.tally import eligible
 
     r = rs.grid(20_000, fatigue=False)
     assert (r.pareto["mpg_gain_pct"] > 0).all()
@@ -338,7 +338,7 @@ def test_a_design_worse_than_no_rbla_makes_no_front():
 def test_a_front_only_run_tallies_narrow_tables_and_gives_the_same_front(monkeypatch, kw):
     """keep="pareto" builds each chunk's table with the tally's columns only and the front's
     rows whole: the front and the summary are those of the whole tables."""
-    from rbla_sweep import chunks
+    from rbla_sweep.sweep import chunks
 
     narrow = rs.sample(100_000, keep="pareto", chunk_size=16_384, **kw)
     monkeypatch.setattr(chunks, "tally_columns", lambda objs: None)
@@ -358,11 +358,11 @@ def test_feasible_only_chunks_run_the_cycles_for_the_feasible_designs_alone(mode
     simulates every design, the infeasible ones' outcomes NaN with no engagements, their
     design columns and checks unchanged."""
     from rbla_sweep import _core
-    from rbla_sweep.columns import outcome_names
-    from rbla_sweep.cycles import resolve_cycles
-    from rbla_sweep.space import core_levels
-    from rbla_sweep.sweep import plan
-    from rbla_sweep.vehicles import resolve_vehicle
+    from rbla_sweep.io.columns import outcome_names
+    from rbla_sweep.problem.cycles import resolve_cycles
+    from rbla_sweep.space.dimensions import core_levels
+    from rbla_sweep.sweep.run import plan
+    from rbla_sweep.problem.vehicles import resolve_vehicle
 
     cycles = resolve_cycles("udds,hwfet")
     veh = "thesis-sedan" if model == "thesis" else "midsize-sedan"
@@ -392,7 +392,7 @@ def test_the_next_chunk_is_evaluated_while_this_one_is_tallied():
     works on this one; a caller that stops early stops the pipeline."""
     import threading
 
-    from rbla_sweep.chunks import _ahead
+    from rbla_sweep.sweep.chunks import _ahead
 
     started = {s: threading.Event() for s in (0, 10, 20)}
 
@@ -418,7 +418,7 @@ def test_each_types_best_ignores_nan_and_breaks_ties_by_design_id():
     """Tally's best design per spring type in the first objective: a NaN never wins (nor
     hides the best of its chunk), a tie goes to the smaller design_id, within and across
     chunks, for either sense."""
-    from rbla_sweep.tally import Tally
+    from rbla_sweep.sweep.tally import Tally
 
     def chunk(ids, types, x):
         return pl.DataFrame({"design_id": ids, "spring_type": types, "feasible": [True] * len(ids),

@@ -12,9 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import rbla_sweep as rs
-from rbla_sweep.car_list import error_table
-from rbla_sweep.vehicles import resolve_vehicle
-from rbla_sweep.car_list import test_car_errors as car_errors
+from rbla_sweep.problem.car_list import error_table
+from rbla_sweep.problem.vehicles import resolve_vehicle
+from rbla_sweep.problem.car_list import test_car_errors as car_errors
 
 
 def test_a_row_is_a_vehicle_everywhere():
@@ -57,12 +57,12 @@ def test_the_error_table_is_computed_over_the_file():
 
 @pytest.mark.slow
 def test_the_command_line_takes_a_test_car(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "300", "--model", "physical",
+    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "grid", "--n", "300", "--model", "physical",
                         "--vehicle", "testcar:ACURA ILX", "--out", str(tmp_path / "o"), "--json"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert rs.read_metadata(tmp_path / "o" / "pareto.parquet")["vehicle"]["name"].startswith("ACURA ILX")
-    bad = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "grid", "--n", "300", "--vehicle", "testcar:99999",
+    bad = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "grid", "--n", "300", "--vehicle", "testcar:99999",
                           "--out", str(tmp_path / "b")], capture_output=True, text=True)
     assert bad.returncode == 2 and "beyond" in bad.stderr
 
@@ -99,7 +99,7 @@ def test_a_name_that_is_several_rows_is_refused_with_the_rows():
 
 @pytest.mark.slow
 def test_the_listing_shows_every_car_and_the_skipped_ones():
-    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli", "vehicles", "--test-cars"], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "rbla_sweep.cli.parser", "vehicles", "--test-cars"], capture_output=True,
                        text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert "Traceback" not in r.stderr

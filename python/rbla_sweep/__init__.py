@@ -12,6 +12,7 @@ import importlib
 import importlib.util
 import sys
 import types
+from collections.abc import Callable
 
 from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
 
@@ -20,25 +21,25 @@ from ._core import CHECKS, ArgumentError, CycleError, RblaError, __version__
 # scipy), so the command line installs its signal handlers before the heavy imports
 # (rbla_sweep/__main__.py) and a script that needs one function loads its modules alone.
 _HOME: dict[str, str] = {
-    **dict.fromkeys(("Calibration", "calibrate"), "calibration"),
-    **dict.fromkeys(("read_trace",), "measurements"),
-    **dict.fromkeys(("Cycle", "cycle_table", "cycles"), "cycles"),
-    **dict.fromkeys(("FleetResult", "fleet"), "fleet"),
-    **dict.fromkeys(("DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIGN", "ExtensionDesign", "evaluate_design"), "design"),
-    **dict.fromkeys(("Inspection", "inspect"), "inspection"),
-    **dict.fromkeys(("evaluate",), "evaluation"),
-    **dict.fromkeys(("read_metadata",), "io"),
-    **dict.fromkeys(("integrate_launch", "pure_launch"), "launch"),
-    **dict.fromkeys(("OptimizeResult", "optimize"), "optimize"),
-    **dict.fromkeys(("Problem", "problem", "ProblemKeywords", "ModelKeywords"), "problem"),
-    **dict.fromkeys(("POLICIES", "simulate_mechanism", "trace_mechanism"), "simulate"),
-    **dict.fromkeys(("DEFAULT_SPACE", "SPRING_TYPES", "TYPE_SPACES", "Dimension"), "space"),
-    **dict.fromkeys(("load_spec",), "spec"),
-    **dict.fromkeys(("SweepResult", "SweepKeywords", "grid", "sample"), "sweep"),
-    **dict.fromkeys(("test_car_vehicle", "test_cars"), "car_list"),
-    **dict.fromkeys(("baseline", "load_vehicle", "vehicle", "vehicles"), "vehicles"),
+    **dict.fromkeys(("Calibration", "calibrate"), "calibration.calibrate"),
+    **dict.fromkeys(("read_trace",), "calibration.measurements"),
+    **dict.fromkeys(("Cycle", "cycle_table", "cycles"), "problem.cycles"),
+    **dict.fromkeys(("FleetResult", "fleet"), "search.fleet"),
+    **dict.fromkeys(("DEFAULT_DESIGN", "DEFAULT_DESIGNS", "THESIS_DESIGN", "ExtensionDesign", "evaluate_design"), "design.designs"),
+    **dict.fromkeys(("Inspection", "inspect"), "design.inspection"),
+    **dict.fromkeys(("evaluate",), "design.evaluation"),
+    **dict.fromkeys(("read_metadata",), "io.files"),
+    **dict.fromkeys(("integrate_launch", "pure_launch"), "design.launch"),
+    **dict.fromkeys(("OptimizeResult", "optimize"), "search.optimize"),
+    **dict.fromkeys(("POLICIES", "Problem", "problem", "ProblemKeywords", "ModelKeywords"), "problem.problem"),
+    **dict.fromkeys(("simulate_mechanism", "trace_mechanism"), "design.simulate"),
+    **dict.fromkeys(("DEFAULT_SPACE", "SPRING_TYPES", "TYPE_SPACES", "Dimension"), "space.dimensions"),
+    **dict.fromkeys(("load_spec",), "problem.spec"),
+    **dict.fromkeys(("SweepResult", "SweepKeywords", "grid", "sample"), "sweep.run"),
+    **dict.fromkeys(("test_car_vehicle", "test_cars"), "problem.car_list"),
+    **dict.fromkeys(("baseline", "load_vehicle", "vehicle", "vehicles"), "problem.vehicles"),
     **dict.fromkeys(("pareto_figure", "inspect_figure", "fleet_figure", "trace_figure", "sensitivity_figure",
-                     "convergence_figure", "calibration_figure"), "plots"),
+                     "convergence_figure", "calibration_figure"), "report.plots"),
 }
 
 
@@ -103,16 +104,28 @@ __all__ = [
 
 class _Package(types.ModuleType):
     """The package's module: importing a submodule sets it as the package's attribute, and
-    where a public function has its module's name (fleet, optimize, problem, cycles,
-    vehicles), the name stays the function's."""
+    where a public name is also a folder's or a module's (problem, the folder of
+    rs.problem), the name stays the public one."""
 
     def __setattr__(self, name: str, value: object) -> None:
-        if isinstance(value, types.ModuleType) and _HOME.get(name) == name:
+        if isinstance(value, types.ModuleType) and name in _HOME:
             return
         super().__setattr__(name, value)
 
 
 sys.modules[__name__].__class__ = _Package
+
+
+def _submodules(package: str) -> Callable[[str], object]:
+    """A folder's ``__getattr__``: its modules imported when first asked for
+    (``rs.sweep.run``), as the package's names are."""
+
+    def __getattr__(name: str) -> object:
+        if importlib.util.find_spec(f"{package}.{name}") is None:
+            raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        return importlib.import_module(f"{package}.{name}")
+
+    return __getattr__
 
 
 def __getattr__(name: str) -> object:

@@ -7,16 +7,16 @@ from __future__ import annotations
 
 import sys
 
-from .signals import Terminated, catch_sigterm, stopped
+from .cli.signals import Terminated, catch_sigterm, stopped
 
 __all__ = ["main"]
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``rbla-sweep ARGS``: the handlers, then the command line (:func:`rbla_sweep.cli.main`)."""
+    """``rbla-sweep ARGS``: the handlers, then the command line (:func:`rbla_sweep.cli.parser.main`)."""
     catch_sigterm()
     try:
-        from .cli import main as run
+        from .cli.parser import main as run
     except (KeyboardInterrupt, Terminated) as e:
         return stopped(e)
     return run(argv)

@@ -13,7 +13,7 @@ predicts within its fleet median error on both hot UDDS (+1.9 %) and HWFET (+2.5
 The design space follows the model: the thesis model searches the thesis' ranges and bounds
 (docs/model.md section 9), the physical model a space sized to the vehicle and its cycles,
 where the load path (gear teeth, the drum's rope) is checked and a best design is stopped by
-the vehicle's own limits rather than by the box (rbla_sweep.sizing)."""
+the vehicle's own limits rather than by the box (rbla_sweep.problem.sizing)."""
 
 from __future__ import annotations
 

@@ -137,6 +137,12 @@ class Problem:
         cycles unless the thesis')."""
         return type_spaces(self.space, self.vehicle, self.cycles)
 
+    def summary(self) -> dict[str, Any]:
+        """What every run's summary opens with: its cycles and where they came from, the
+        space, the cycles the vehicle cannot follow, the vehicle's name."""
+        return {"cycles": self.names, "cycles_from": self.cycles_from, "space": self.space,
+                "cannot_follow": self.cannot_follow, "vehicle": self.vehicle["name"]}
+
     def metadata(self) -> dict[str, Any]:
         """What a run's metadata says of its problem: each cycle exactly (to read the run
         again on the trace it ran), the vehicle, the model's options, the space."""

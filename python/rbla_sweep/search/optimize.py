@@ -281,8 +281,7 @@ def _summary(p: Problem, objs: list[tuple[str, str]], spaces: dict[str, Any], ru
     hv0 = hypervolume(run.f0, run.lo, run.hi) if run.lo is not None and run.hi is not None else 0.0
     search_s = phases["search"]
     return {
-        "cycles": p.names, "cycles_from": p.cycles_from, "space": p.space, "cannot_follow": p.cannot_follow,
-        "vehicle": p.vehicle["name"], "evaluations": run.done, "start_evaluations": used, "generations": run.generations,
+        **p.summary(), "evaluations": run.done, "start_evaluations": used, "generations": run.generations,
         "population": int(run.pops.sum()),
         "wall_s": wall, "evaluations_per_s": run.done / wall if wall > 0 else float("inf"),
         # where the time goes: the start sample (or reading --from), the generations, the

@@ -343,26 +343,7 @@ def _sweep(
         front = (tally.front if tally.front is not None else table).sort("design_id")
         if fatigue:  # the second pass, for the designs on the front, over the first cycle
             front = fatigue_columns(front, p, annual_km=annual_km)
-        wall = time.perf_counter() - t0
-        summary = {
-            "cycles": names,
-            "cycles_from": p.cycles_from,
-            "space": p.space,
-            "cannot_follow": p.cannot_follow,
-            "vehicle": p.vehicle["name"],
-            "designs": total,
-            "requested": spec.get("requested", total),
-            "feasible": tally.feasible,
-            "front": front.height,
-            "failing_checks": {name: int(c) for name, c in zip(_core.CHECKS, tally.fail_counts)},
-            "wall_s": wall,
-            "designs_per_s": total / wall if wall > 0 else float("inf"),
-            "best": best_designs(front, objs),
-            "by_type": _by_type(tally.by_type, tally.best_by_type, front, objs),
-            "bounds": bounds_report(front, objs, edges, context),
-        }
-        if front.height == 0:
-            summary["empty"] = empty_front(tally, objs, int(spec.get("requested", total)))
+        summary = _summary(p, spec, total, tally, front, objs, edges, time.perf_counter() - t0)
         metadata["bounds"] = summary["bounds"]  # known once the front is: the pareto file's metadata has it
         designs = None
         if writer is not None:
@@ -376,6 +357,28 @@ def _sweep(
         if writer is not None:
             writer.abort()
         raise
+
+
+def _summary(p: Problem, spec: Mapping[str, Any], total: int, tally: Tally, front: pl.DataFrame,
+             objs: Sequence[tuple[str, str]], edges: dict[str, dict[str, Edge]], wall: float) -> dict[str, Any]:
+    """A sweep's summary: its problem, its counts, time, best designs, the types' share and
+    the best designs on the space's bounds (and why the front is empty, when it is)."""
+    summary = {
+        **p.summary(),
+        "designs": total,
+        "requested": spec.get("requested", total),
+        "feasible": tally.feasible,
+        "front": front.height,
+        "failing_checks": {name: int(c) for name, c in zip(_core.CHECKS, tally.fail_counts)},
+        "wall_s": wall,
+        "designs_per_s": total / wall if wall > 0 else float("inf"),
+        "best": best_designs(front, objs),
+        "by_type": _by_type(tally.by_type, tally.best_by_type, front, objs),
+        "bounds": bounds_report(front, objs, edges, p.context),
+    }
+    if front.height == 0:
+        summary["empty"] = empty_front(tally, objs, int(spec.get("requested", total)))
+    return summary
 
 
 def _by_type(counts: dict[str, dict[str, int]], best: dict[str, dict[str, Any]], front: pl.DataFrame,

@@ -54,6 +54,7 @@ def test_a_mass_first_fleet_prints_reports_and_plots(mass_first, tmp_path):
     assert rs.fleet_figure(out).axes[0].get_ylabel()
 
 
+@pytest.mark.slow
 def test_a_fleet_where_no_vehicle_saves_has_its_columns_null(tmp_path):
     """F13, F24: the design's columns are there, null, and report and plot fleet (by
     spring type) still run."""

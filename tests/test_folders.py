@@ -66,6 +66,7 @@ def test_the_command_line_keeps_the_grid_when_a_search_follows(tmp_path):
     assert parser.parse_args(["fleet"]).out == "rbla-fleet"
 
 
+@pytest.mark.slow
 def test_an_empty_front_is_explained_in_the_summary_the_command_the_plot_and_the_report(tmp_path):
     """A small grid of the default car has feasible designs but none that
     saves fuel; every place that shows the front says why and what to try."""

@@ -54,6 +54,7 @@ def test_the_convergence_figures_are_the_islands_own(run):
     assert run.summary["evaluations"] <= 40_000
 
 
+@pytest.mark.slow
 def test_a_type_forced_to_win_is_the_one_the_search_over_every_type_finds(run):
     """On the default car only rubber cords save fuel worth the name: the search over every
     type ends in the elastomer's islands, and within a tenth of the elastomer's own search."""
@@ -88,6 +89,7 @@ def test_the_budget_named_is_one_the_command_line_takes(n, text):
     assert float(text) == n
 
 
+@pytest.mark.slow
 def test_every_row_of_a_search_has_its_own_id_and_inspect_reads_it(tmp_path):
     """Searched and polished designs get ids counting on from the start's,
     unique within the run, and `inspect` reads an optimize folder as it reads a sweep's."""

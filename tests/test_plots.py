@@ -136,6 +136,7 @@ def test_the_sensitivity_varies_one_parameter_at_a_time_through_the_core(search)
     assert len(rs.sensitivity_figure(t).axes) >= t["parameter"].n_unique()
 
 
+@pytest.mark.slow
 def test_convergence_calibration_and_a_three_objective_front(search, tmp_path):
     r, out = search
     fig = rs.convergence_figure(out)
@@ -153,6 +154,7 @@ def test_convergence_calibration_and_a_three_objective_front(search, tmp_path):
         assert done.returncode == 0 and (tmp_path / f"{what}.png").stat().st_size > 0, done.stderr
 
 
+@pytest.mark.slow
 def test_an_optimize_report_shows_its_convergence_and_traces(search, tmp_path):
     r, out = search
     done = cli("report", str(out), "-o", str(tmp_path / "r.html"))

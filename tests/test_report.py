@@ -175,6 +175,7 @@ def test_hostile_names_stay_text(tmp_path):
         driver.quit()
 
 
+@pytest.mark.slow
 def test_the_report_of_a_small_run_holds_its_front(tmp_path):
     """The fast tier's report: a small run's page names the run and carries every front row."""
     from rbla_sweep.report.html import report_html

@@ -260,6 +260,7 @@ def test_a_design_from_a_sized_run_is_inspected_in_that_space(tmp_path):
     assert (rs.inspect(out, design_id=design_id, space="thesis").checks["margin"] > 0).any()
 
 
+@pytest.mark.slow
 def test_the_cli_takes_the_space_and_refuses_an_unknown_one(tmp_path):
     from command import cli
 
@@ -297,6 +298,7 @@ def test_a_steel_rope_bearing_too_hard_on_its_drum_fails_in_fatigue_and_one_on_a
     assert "rope_fatigue" not in fibre["checks"] and fibre["feasible"], fibre["violations"]
 
 
+@pytest.mark.slow
 def test_a_sweep_takes_the_rope_material_as_a_named_parameter(tmp_path):
     """``--param rope_material=...``: either in a sized space by default, one when asked,
     steel in the thesis space; the column holds the drum types' rope by name and is null

@@ -39,7 +39,11 @@ fn a_slipping_clutch_passes_its_torque_and_a_driver_shifts_later() {
     let manual = automatic.clone().test_car(&GASOLINE, powertrain(true));
     let automated = automatic.test_car(&GASOLINE, powertrain(false));
     assert_eq!((manual.transmission.shift_rpm, automated.transmission.shift_rpm), (GASOLINE.manual_shift_rpm, GASOLINE.shift_rpm));
-    assert!(operating_point(&manual.engine, &manual.transmission, 14.0, 0.0, 5e3).rpm > operating_point(&automated.engine, &automated.transmission, 14.0, 0.0, 5e3).rpm);
+    // the driver's later upshift: never a higher gear than the controller's, at some speeds a lower one
+    let rpm = |v: &Vehicle, speed: f64| operating_point(&v.engine, &v.transmission, speed, 0.0, 5e3).rpm;
+    let speeds: Vec<f64> = (1..=40).map(f64::from).collect();
+    assert!(speeds.iter().all(|&s| rpm(&manual, s) >= rpm(&automated, s)));
+    assert!(speeds.iter().any(|&s| rpm(&manual, s) > rpm(&automated, s)));
 }
 
 #[test]

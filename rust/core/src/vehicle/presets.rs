@@ -93,7 +93,7 @@ impl Vehicle {
                 (0.326, 0.82, 4.0),
                 (0.875, 700.0),
                 (&GASOLINE, engine(2.5, 130.5e3, 6000.0, 6.0, 74.0), gas),
-                31.8,
+                31.6,
             ),
             Vehicle::road(
                 "compact-car",
@@ -102,7 +102,7 @@ impl Vehicle {
                 (0.31, 0.7, 4.0),
                 (0.88, 500.0),
                 (&GASOLINE, engine(1.8, 103e3, 6400.0, 0.0, 51.0), gas),
-                43.6,
+                43.4,
             ),
             Vehicle::road(
                 "suv",
@@ -111,7 +111,7 @@ impl Vehicle {
                 (0.37, 1.2, 4.0),
                 (0.85, 900.0),
                 (&GASOLINE, engine(3.5, 210e3, 6300.0, 8.0, 56.0), gas),
-                22.8,
+                22.7,
             ),
             Vehicle::road(
                 "delivery-van",
@@ -120,7 +120,7 @@ impl Vehicle {
                 (0.36, 1.5, 4.0),
                 (0.85, 1200.0),
                 (&GASOLINE, engine(3.5, 205e3, 6000.0, 10.0, 63.0), gas),
-                16.0,
+                15.9,
             ),
             // The heavy vehicles from the public parameters of cycles/heavy_duty/PROVENANCE.md
             // (the sources named there), diesel engines under the assumed [`DIESEL`]

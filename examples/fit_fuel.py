@@ -16,7 +16,7 @@ friction on FTP-75's cold first bag:
     python examples/fit_fuel.py --folds K  # K-fold cross-validation: each fold's cars predicted
                                            # by a fit on the other folds (about ten minutes for 2)
 
-The shipped values (rust/core/src/engine.rs, GASOLINE) are this script's output, rounded.
+The shipped values (rust/core/src/vehicle/engine.rs, GASOLINE) are this script's output, rounded.
 The idle speed (750 rpm) is set, not fitted. About eight minutes on two cores.
 
 The model is judged on cars it was not fitted on (the rest of the selection the file comes

@@ -1,5 +1,5 @@
 """A plain-numpy reference of the fuel model (docs/model.md section 7; the engine by speed and
-load as rust/core/src/engine.rs documents it), vectorised over steps where the physics
+load as rust/core/src/vehicle/engine.rs documents it), vectorised over steps where the physics
 allows it: gear choice over a matrix of gears, the engine's inertia from the shifted speed
 array. The Rust fuel model is held to it step by step."""
 

@@ -187,7 +187,7 @@ def fuel_steps(p: Problem, figures: Mapping[str, Any]) -> pl.DataFrame | None:
     marginal fuel, spread over the first joules of each run of traction as
     ``fuel::LaunchMargin`` spreads them (each engagement's share of the net LA work).
     Their sums are the base's and the design's fuel, the second within the mass table's
-    interpolation (rust/core/src/fuel.rs). None under the thesis model."""
+    interpolation (rust/core/src/vehicle/fuel.rs). None under the thesis model."""
     if p.model != "physical":
         return None
     cyc = p.cycles[0]

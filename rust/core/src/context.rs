@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::cycle::Cycle;
 use crate::error::{Error, Result};
-use crate::fuel::FuelTable;
+use crate::vehicle::fuel::FuelTable;
 use crate::kernel::{KernelCycle, Policy};
 use crate::material::StressModel;
 use crate::options::{DesignOptions, Model};

@@ -11,7 +11,7 @@ pub struct Cycle {
     pub speed_mps: Vec<f64>,
     pub grade_rad: Vec<f64>,
     /// the engine starts the cycle cold, soaked like FTP-75's first bag (40 CFR 86.132:
-    /// 12 to 36 hours at 20–30 °C); the fuel model then adds its warm-up ([`crate::engine`])
+    /// 12 to 36 hours at 20–30 °C); the fuel model then adds its warm-up ([`crate::vehicle::engine`])
     pub cold_start: bool,
 }
 

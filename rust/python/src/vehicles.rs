@@ -5,8 +5,8 @@ use pyo3::types::PyDict;
 
 use rbla_core::error::check_finite;
 use numpy::IntoPyArray;
-use rbla_core::fuel::{cycle_fuel_steps, StepFuel};
-use rbla_core::engine::{CALIBRATION_FIELDS, GASOLINE};
+use rbla_core::vehicle::fuel::{cycle_fuel_steps, StepFuel};
+use rbla_core::vehicle::engine::{CALIBRATION_FIELDS, GASOLINE};
 use rbla_core::vehicle::{Powertrain, VEHICLE_FIELDS};
 use rbla_core::Vehicle;
 
@@ -86,7 +86,7 @@ pub fn baseline<'py>(
     Ok(d)
 }
 
-/// The gasoline calibration of the fuel model as a dict (rbla_core::engine::GASOLINE).
+/// The gasoline calibration of the fuel model as a dict (rbla_core::vehicle::engine::GASOLINE).
 pub fn gasoline_calibration() -> std::collections::HashMap<&'static str, f64> {
     CALIBRATION_FIELDS.into_iter().map(|k| (k, GASOLINE.field(k).expect("a calibration field"))).collect()
 }

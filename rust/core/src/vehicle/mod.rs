@@ -1,12 +1,14 @@
 //! Vehicles: what the thesis metric and the physical model need of a car (docs/model.md
 //! sections 4 and 7); the presets with their sources are in `presets.rs`.
 
+pub mod engine;
+pub mod fuel;
 mod presets;
 #[cfg(test)]
 mod powertrain_tests;
 
-pub use crate::engine::Powertrain;
-use crate::engine::{Calibration, Engine, Transmission};
+pub use engine::Powertrain;
+use engine::{Calibration, Engine, Transmission};
 use crate::units::{G_MPS2, KG_PER_LB};
 use crate::error::{check_finite, Error, Result};
 

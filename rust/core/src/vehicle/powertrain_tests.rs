@@ -1,7 +1,7 @@
-//! The engine model ([`crate::engine`]) on the presets' powertrains: gears, launch, cold
+//! The engine model ([`crate::vehicle::engine`]) on the presets' powertrains: gears, launch, cold
 //! start and fuel.
 
-use crate::engine::*;
+use crate::vehicle::engine::*;
 use crate::vehicle::Vehicle;
 
 #[test]

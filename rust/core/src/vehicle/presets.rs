@@ -2,7 +2,7 @@
 //! representative light vehicles of their classes, and heavy vehicles from public data.
 
 use super::{Powertrain, RoadLoad, Vehicle, DIESEL_KWH_PER_GAL, GASOLINE_KWH_PER_GAL};
-use crate::engine::{Calibration, Engine, Transmission, DIESEL, GASOLINE};
+use crate::vehicle::engine::{Calibration, Engine, Transmission, DIESEL, GASOLINE};
 use crate::error::{Error, Result};
 
 impl Vehicle {

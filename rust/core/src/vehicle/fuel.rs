@@ -1,7 +1,7 @@
 //! The base vehicle's fuel over a cycle (docs/model.md section 7, the fuel model): wheel work
 //! from the road load and the inertia of the vehicle and its wheels, through the
 //! drivetrain (η_dt, and the torque converter or clutch while it slips at launch) to an engine whose
-//! fuel depends on its speed and load ([`crate::engine`]), fuel cut while the wheels need
+//! fuel depends on its speed and load ([`crate::vehicle::engine`]), fuel cut while the wheels need
 //! no work, idle fuel at stops, an accessory load while the engine runs.
 //!
 //! Per step i with wheel work W_i = F_i Δx_i, F_i = (m + n_w J_w / r_w²) a_i + F_road,i and
@@ -20,7 +20,7 @@
 use rayon::prelude::*;
 
 use crate::cycle::Steps;
-use crate::engine::{cold_friction, enrichment_w, friction_w, fuel_power_w, idle_fuel_w, operating_point};
+use crate::vehicle::engine::{cold_friction, enrichment_w, friction_w, fuel_power_w, idle_fuel_w, operating_point};
 use crate::units::{J_PER_KWH, L_PER_GAL, M_PER_MILE};
 use crate::vehicle::Vehicle;
 

@@ -103,7 +103,7 @@ def test_the_cli(tmp_path):
     r = cli("fleet", "--vehicles", TWO, "--evals", str(EVALS), "--json", "--out", str(tmp_path / "f"))
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
-    assert s["vehicles"] == 2 and s["skipped"] == 0 and s["best"][0]["vehicle"] == "city-bus"
+    assert s["vehicles"] == 2 and s["skipped"] == 0 and s["gain_most"][0]["vehicle"] == "city-bus"
     assert pl.read_parquet(tmp_path / "f" / "fleet.parquet").height == 2
     for color in ("vehicle_class", "spring_type"):
         png = tmp_path / f"{color}.png"

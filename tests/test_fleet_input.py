@@ -41,7 +41,7 @@ def test_a_fleet_whose_first_objective_is_a_min_one_spreads_its_lightest_saving_
         assert row["rbla_mass_kg"] == pytest.approx(saving["rbla_mass_kg"].min())
         knee = (saving["fuel_saved_pct"] / saving["rbla_mass_kg"]).max()
         assert row["knee_saved_per_kg"] == pytest.approx(knee) and row["knee_saved_per_kg"] != 1.0
-    best = r.summary["best"]
+    best = r.summary["gain_most"]
     assert r.summary["saving"] == "fuel_saved_pct" and [b["fuel_saved_pct"] for b in best] == sorted(
         (b["fuel_saved_pct"] for b in best), reverse=True)
 

@@ -173,14 +173,14 @@ def print_fleet_summary(console: Console, s: dict[str, Any], out: str | None) ->
 
     console.print(f"{s['vehicles']:,} vehicles, {s['evaluations_per_vehicle']:,} evaluations each (seed {s['seed']}); "
                   f"{s['skipped']:,} rows skipped")
-    if s["best"]:
+    if s["gain_most"]:
         first = s["saving"]
         objective, sense = s["objective"]
         whose = "" if objective == first else f" (by their best {objective} ({sense}) design)"
         t = Table(title=f"the vehicles that gain most{whose}")
         for col in ("vehicle", first, "rbla_mass_kg"):
             t.add_column(col)
-        for b in s["best"]:
+        for b in s["gain_most"]:
             t.add_row(printable(b["vehicle"]), f"{b[first]:.4g}", f"{b['rbla_mass_kg']:.1f}")
         console.print(t)
     if s.get("judged"):  # each vehicle's headline answer: within the tolerance across its independent searches

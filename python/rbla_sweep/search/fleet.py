@@ -415,13 +415,14 @@ def _searched(pending: list[tuple[Member, Problem, str]], search: tuple[Any, ...
 
 def _best_vehicles(table: pl.DataFrame) -> dict[str, Any]:
     """The five vehicles whose best design (in the first objective, ``objective``) gains
-    most (``best``: each one's saving, in the column ``saving`` names, and the mass)."""
+    most (``gain_most``: each one's saving, in the column ``saving`` names, and the mass;
+    not a run's ``best``, which holds the best design of each objective)."""
     if not table.height:
-        return {"objective": None, "saving": None, "best": []}
+        return {"objective": None, "saving": None, "gain_most": []}
     first, saving = [table["objective"][0], table["sense"][0]], table["saving"][0]
     top = table.filter(pl.col(saving).is_not_null()).sort(saving, descending=True).head(5)
     return {"objective": first, "saving": saving,
-            "best": [{"vehicle": r["vehicle"], saving: r[saving], "rbla_mass_kg": r["rbla_mass_kg"]}
+            "gain_most": [{"vehicle": r["vehicle"], saving: r[saving], "rbla_mass_kg": r["rbla_mass_kg"]}
                      for r in top.iter_rows(named=True)]}
 
 

@@ -1,6 +1,6 @@
 """The commands of `rbla-sweep` that run a sweep or a search (grid, sample, optimize) and
-those that read a finished run's folder (inspect, plot, report); `cli` parses the command
-line and calls them."""
+those that read a finished run's folder (inspect, plot, report); the parser (parser.py)
+reads the command line and calls them."""
 
 from __future__ import annotations
 

@@ -143,7 +143,8 @@ def design_and_problem(design: Any, design_id: int | None, vehicle_index: int | 
         p = problem_of(problem, given)
     else:
         p = problem_of(None, {**{k: run.get(k) for k in PROBLEM_KEYS}, **{k: v for k, v in given.items() if v is not None}})
-    return params, replace(p, cycles=p.cycles[:1]), run
+    # its first cycle; a problem of one cycle is kept whole, its core context with it
+    return params, p if len(p.cycles) == 1 else replace(p, cycles=p.cycles[:1]), run
 
 
 def sensitivity(params: Mapping[str, Any], p: Problem, objective: str | None = None, points: int = 15) -> pl.DataFrame:

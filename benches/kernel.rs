@@ -6,9 +6,8 @@
 //! kernel and chunk assembly, the Rust half of `rbla-sweep grid`).
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use rbla_core::kernel::{
-    simulate, simulate_valid, trace, MechanismBatch, Outcomes, Policy, RoadLoad,
-};
+use rbla_core::kernel::{simulate, simulate_valid, trace, MechanismBatch, Outcomes, Policy};
+use rbla_core::RoadLoad;
 use rbla_core::spring::SpringType;
 use rbla_core::context::SweepContext;
 use rbla_core::space::{Grid, Typed};
@@ -77,11 +76,7 @@ fn one_design(cr: &mut Criterion) {
 fn throughput(cr: &mut Criterion) {
     const N: usize = 100_000;
     let steps = udds().steps();
-    let road = RoadLoad {
-        crr: 0.009,
-        cda_m2: 0.65,
-        air_density_kgm3: 1.2,
-    };
+    let road = RoadLoad::from_drag_area(0.009, 0.65, 1.2).unwrap();
     let cols = mechanisms(N);
     let b = MechanismBatch::from_columns(&cols);
     let mut out = Outcomes::zeros(N);
@@ -90,7 +85,7 @@ fn throughput(cr: &mut Criterion) {
     g.sample_size(10);
     // the physical model's cycle: road load, and the base mass (800 kg ≤ every mechanism)
     // as the bound that lets braking steps run the RB half alone
-    let plain = KernelCycle::new(&steps, Some(road)).unwrap();
+    let plain = KernelCycle::new(&steps, Some(&road)).unwrap();
     let physical = KernelCycle::with_road_forces(&steps, plain.road_n_per_kg.clone(), plain.aero_n.clone(), 800.0);
     for (model, kc) in [("thesis", KernelCycle::new(&steps, None).unwrap()), ("road", physical)] {
         for policy in [Policy::Lockup, Policy::Ideal] {

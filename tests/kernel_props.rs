@@ -3,15 +3,14 @@
 
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
-use rbla_core::kernel::{simd, simulate, trace, MechanismBatch, Outcomes, Policy, RoadLoad, MODE_LA, MODE_RB};
-use rbla_core::{Cycle, KernelCycle};
+use rbla_core::kernel::{simd, simulate, trace, MechanismBatch, Outcomes, Policy, MODE_LA, MODE_RB};
+use rbla_core::{Cycle, KernelCycle, RoadLoad};
 
 const RW: f64 = 0.3048;
-const ROAD: RoadLoad = RoadLoad {
-    crr: 0.009,
-    cda_m2: 0.65,
-    air_density_kgm3: 1.2,
-};
+/// A car's road load: C_rr 0.009, C_d A 0.65 m², ρ 1.2 kg/m³.
+fn road_load() -> RoadLoad {
+    RoadLoad::from_drag_area(0.009, 0.65, 1.2).unwrap()
+}
 
 fn builtin(name: &str) -> Cycle {
     let path = format!(
@@ -120,7 +119,7 @@ proptest! {
     #[test]
     fn invariants_hold(c in cycles(), m in mechs(40), ideal in any::<bool>(), road in any::<bool>()) {
         let policy = if ideal { Policy::Ideal } else { Policy::Lockup };
-        let kc = KernelCycle::new(&c.steps(), road.then_some(ROAD)).unwrap();
+        let kc = KernelCycle::new(&c.steps(), road.then(road_load).as_ref()).unwrap();
         let out = simulate(&kc, &m.batch(), RW, policy).unwrap();
         check_invariants(&c, &m, &out, road);
         // each design's trace runs every step through the general update: the same end, and
@@ -142,7 +141,7 @@ proptest! {
         // the RB half alone) and once without; every design's trace runs the general step
         let policy = if ideal { Policy::Ideal } else { Policy::Lockup };
         let steps = c.steps();
-        let plain = KernelCycle::new(&steps, Some(ROAD)).unwrap();
+        let plain = KernelCycle::new(&steps, Some(&road_load())).unwrap();
         let min_mass = m.cols[0].iter().cloned().fold(f64::INFINITY, f64::min);
         let bound = KernelCycle::with_road_forces(&steps, plain.road_n_per_kg.clone(), plain.aero_n.clone(), min_mass);
         let a = simulate(&plain, &m.batch(), RW, policy).unwrap();
@@ -163,7 +162,7 @@ proptest! {
     fn zero_travel_recovers_nothing(c in cycles(), m in mechs(20)) {
         let mut m = m;
         m.cols[2].iter_mut().for_each(|t| *t = 0.0);
-        let kc = KernelCycle::new(&c.steps(), Some(ROAD)).unwrap();
+        let kc = KernelCycle::new(&c.steps(), Some(&road_load())).unwrap();
         let out = simulate(&kc, &m.batch(), RW, Policy::Ideal).unwrap();
         prop_assert!(out.e_rb_j.iter().chain(&out.e_la_j).all(|&e| e == 0.0));
     }
@@ -175,7 +174,7 @@ proptest! {
     /// of its own copies (skipped whenever it is idle) gives the bits it gives among others.
     #[test]
     fn idle_blocks_skipped_give_the_same_bits(c in cycles(), m in mechs(12), road in any::<bool>(), ideal in any::<bool>()) {
-        let kc = KernelCycle::new(&c.steps(), road.then_some(ROAD)).unwrap();
+        let kc = KernelCycle::new(&c.steps(), road.then(road_load).as_ref()).unwrap();
         let policy = if ideal { Policy::Ideal } else { Policy::Lockup };
         let mixed = simulate(&kc, &m.batch(), RW, policy).unwrap();
         let lanes = simd().lanes(); // designs a block holds on the lanes in use
@@ -195,7 +194,7 @@ proptest! {
 #[test]
 fn identical_for_any_thread_count_and_batch_split() {
     let c = builtin("udds");
-    let kc = KernelCycle::new(&c.steps(), Some(ROAD)).unwrap();
+    let kc = KernelCycle::new(&c.steps(), Some(&road_load())).unwrap();
     let mut runner = proptest::test_runner::TestRunner::deterministic();
     let m = mechs(5000).new_tree(&mut runner).unwrap().current();
     let run = |threads: usize| {
@@ -259,7 +258,7 @@ fn bad_batches_are_errors_not_panics() {
 fn udds_runs_most_road_steps_on_one_half() {
     let c = builtin("udds");
     let steps = c.steps();
-    let plain = KernelCycle::new(&steps, Some(ROAD)).unwrap();
+    let plain = KernelCycle::new(&steps, Some(&road_load())).unwrap();
     let bound = KernelCycle::with_road_forces(&steps, plain.road_n_per_kg.clone(), plain.aero_n.clone(), 800.0);
     let (la, rb) = (bound.la_only.iter().filter(|&&x| x).count(), bound.rb_only.iter().filter(|&&x| x).count());
     // 1369 steps: 894 accelerate or hold speed (LA half), most of the 475 braking ones can only brake

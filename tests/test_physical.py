@@ -161,13 +161,18 @@ def test_physical_model_saves_less_than_the_thesis_metric_claims():
 
 
 def test_a_vehicle_file_groups_its_keys_by_component_or_gives_them_flat(tmp_path):
-    from rbla_sweep.problem.vehicles import COMPONENTS, flat, grouped, resolve_vehicle
+    from rbla_sweep.problem.vehicles import COMPONENTS, resolve_vehicle, save_vehicle
 
-    assert set(COMPONENTS) == {"road_load", "engine", "transmission"}
+    assert list(COMPONENTS) == ["chassis", "thesis", "road_load", "engine", "transmission", "package"]
     assert "idle_rpm" in COMPONENTS["engine"] and "gears" in COMPONENTS["transmission"]
-    v = rs.vehicle("suv")
-    assert flat(grouped(v)) == v and "idle_rpm" not in grouped(v) and grouped(v)["engine"]["idle_rpm"] == v["idle_rpm"]
-    tables = tmp_path / "tables.toml"
+    assert "mass_kg" in COMPONENTS["chassis"] and "package_length_m" in COMPONENTS["package"]
+    # a vehicle written is every component's fields in its table, and reads back the same
+    v = rs.vehicle("city-bus")
+    written = save_vehicle(v, tmp_path / "bus.toml", "the bus")
+    text = written.read_text()
+    assert text.startswith("# the bus\n") and "[chassis]\nmass_kg = 13993.0" in text and "\nidle_rpm" not in text.split("[engine]")[0]
+    assert rs.load_vehicle(written) == {**v, "name": "city-bus"}
+    tables = tmp_path / "tables.toml"  # the form of the first component files: the chassis at the top
     tables.write_text('preset = "suv"\nmass_kg = 2200.0\n[road_load]\ndrag_coefficient = 0.35\n'
                       "[engine]\nidle_rpm = 700.0\n[transmission]\ngears = 6\nconverter = 0\n")
     flat_file = tmp_path / "flat.toml"  # the form written before the components: still read
@@ -177,12 +182,23 @@ def test_a_vehicle_file_groups_its_keys_by_component_or_gives_them_flat(tmp_path
     assert {k: x for k, x in a.items() if k != "name"} == {k: x for k, x in b.items() if k != "name"}
     assert (a["mass_kg"], a["drag_coefficient"], a["idle_rpm"], a["gears"], a["converter"]) == (2200.0, 0.35, 700.0, 6, 0)
     assert rs.baseline(a, "udds")["fuel_j"] == rs.baseline(b, "udds")["fuel_j"] != rs.baseline("suv", "udds")["fuel_j"]
+    chassis = tmp_path / "chassis.toml"  # the form written now
+    chassis.write_text('preset = "suv"\n[chassis]\nmass_kg = 2200.0\n[road_load]\ndrag_coefficient = 0.35\n'
+                       "[engine]\nidle_rpm = 700.0\n[transmission]\ngears = 6\nconverter = 0\n")
+    assert rs.load_vehicle(chassis) == {**a, "name": "chassis"}
     # a dict may group them too
     assert resolve_vehicle({"preset": "suv", "engine": {"idle_rpm": 700.0}})["idle_rpm"] == 700.0
+    # None leaves a field that may be left not given so (the bus's own package length: the
+    # space's default), and is refused for another
+    assert rs.vehicle("city-bus")["package_length_m"] == 6.0 and rs.vehicle("city-bus", package_length_m=None)["package_length_m"] is None
+    with pytest.raises(rs.ArgumentError, match="vehicle.mass_kg: must be a number"):
+        rs.vehicle("city-bus", mass_kg=None)
     for text, words in (("[engine]\ngears = 6\n", ["vehicle.engine.gears", "belongs in transmission"]),
                         ("idle_rpm = 700.0\n[engine]\nidle_rpm = 600.0\n", ["vehicle.idle_rpm", "given twice"]),
                         ("engine = 3\n", ["vehicle.engine", "must be a table"]),
-                        ("[transmission]\nconverter = 0.5\n", ["vehicle.converter", "1 (yes) or 0 (no)"])):
+                        ("[transmission]\nconverter = 0.5\n", ["vehicle.converter", "1 (yes) or 0 (no)"]),
+                        ("[chassis]\nidle_rpm = 600.0\n", ["vehicle.chassis.idle_rpm", "belongs in engine"]),
+                        ("mass_kg = \n", ["bad.toml", "not valid TOML", "line 2"])):
         bad = tmp_path / "bad.toml"
         bad.write_text('preset = "suv"\n' + text)
         with pytest.raises(rs.ArgumentError) as e:

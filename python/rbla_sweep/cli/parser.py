@@ -73,14 +73,14 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
             print(f"{r['cycle']:6s} {r['cars']:4d} cars: median error {r['median_error_pct']:+5.1f}%, median |error| "
                   f"{r['median_abs_error_pct']:4.1f}%, 90th percentile |error| {r['p90_abs_error_pct']:4.1f}%")
     if args.keys:
-        from ..problem.vehicles import COMPONENT_KEYS, COMPONENTS, OWN_LIMITS
+        from ..problem.vehicles import COMPONENTS, RECORDS
 
-        print("keys of a vehicle (a TOML file may set any, with preset = NAME to start from; a component's")
-        print("keys flat or in its table, [road_load], [engine], [transmission]):")
-        print("  the vehicle: name, preset, duty_cycles, " +
-              ", ".join([*(k for k in _core.VEHICLE_FIELDS if k not in COMPONENT_KEYS), *OWN_LIMITS]))
+        print("keys of a vehicle file (preset = NAME to start from, then any; a component's keys in its")
+        print("table or flat):")
+        print("  the vehicle: name, preset, duty_cycles")
         for component, keys in COMPONENTS.items():
             print(f"  [{component}]: " + ", ".join(keys))
+        print("  records kept, not used: " + ", ".join(f"[{r}]" for r in RECORDS))
     return 0
 
 

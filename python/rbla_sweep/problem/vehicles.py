@@ -13,48 +13,21 @@ from .. import _core, defaults
 from .._core import ArgumentError
 from .cycles import Cycle, resolve
 from .car_list import resolve_test_car
-from .spec import read_toml
+from ..inputs import read_user_text
 
 __all__ = ["baseline", "load_vehicle", "resolve_vehicle", "vehicle", "vehicles", "DUTY_CYCLES", "run_cycles"]
 
-# The built-in cycles each heavy preset works on (cycles/heavy_duty/PROVENANCE.md): a run
-# with no cycle given uses them. A vehicle TOML or dict may name its own (`duty_cycles`).
+# The built-in cycles each heavy preset works on (cycles/heavy_duty/PROVENANCE.md; the
+# presets' own, rust/core/src/vehicle/presets.rs): a run with no cycle given uses them. A
+# vehicle file or dict may name its own (`duty_cycles`).
 DUTY_CYCLES: dict[str, tuple[str, ...]] = {
-    "city-bus": ("manhattan", "orange_county_bus"),
-    "refuse-truck": ("ny_garbage_truck", "orange_county_refuse"),
-    "box-truck": ("cshvr", "nyc_composite"),
+    name: tuple(cycles) for name in _core.vehicle_presets() if (cycles := _core.vehicle_preset(name)["duty_cycles"])
 }
-
-
-# A vehicle's own limits on an RBLA, which a space sized to it keeps (rbla_sweep.problem.sizing):
-# `package_length_m`, the longest spring it has room for (None: the thesis' 170 in, 4.318
-# m), and `max_rbla_mass_kg`, the largest RBLA mass it may carry (None: a tenth of its own
-# mass). The heavy presets' packages are assumed, about their wheelbases less the room the
-# axles' own hardware takes: a 40-ft bus's 7.3 m, a refuse truck's 5.3 m, a Class 4 box
-# truck's 4.3 m. `min_axle_gear_m`, the smallest axle gear its axle takes (None: the
-# thesis' 2 in on the thesis sedan, scaled with the wheel torque: rbla_sweep.problem.sizing).
-# `axle_room_m`, the length of countershaft the room along its axle holds (None: a car's
-# 1.0 m, rbla_sweep.problem.sizing). The heavy presets' are assumed from their non-driven axles'
-# tracks less the tyres, hubs and brakes: a bus's and a refuse truck's front axle (about
-# 2.1 m) 1.5 m, a Class 4 box truck's (about 1.7 m) 1.2 m.
-OWN_LIMITS = ("package_length_m", "max_rbla_mass_kg", "min_axle_gear_m", "axle_room_m")
-# a vehicle that names no limits of its own (a measured car): the space's defaults
-UNLIMITED: dict[str, Any] = {"duty_cycles": [], **dict.fromkeys(OWN_LIMITS)}
-PACKAGE_LENGTH_M: dict[str, float] = {"city-bus": 6.0, "refuse-truck": 4.5, "box-truck": 3.5}
-AXLE_ROOM_M: dict[str, float] = {"city-bus": 1.5, "refuse-truck": 1.5, "box-truck": 1.2}
 
 
 def vehicles() -> list[str]:
     """Names of the vehicle presets."""
     return list(_core.vehicle_presets())
-
-
-def _preset(name: str) -> dict[str, Any]:
-    """A vehicle preset as a dict (the keys of ``rbla_sweep._core.VEHICLE_FIELDS``, its
-    name, duty cycles and own limits; coast-down coefficients None unless given)."""
-    return {**_core.vehicle_preset(name), "duty_cycles": list(DUTY_CYCLES.get(name, ())),
-            "package_length_m": PACKAGE_LENGTH_M.get(name), "max_rbla_mass_kg": None, "min_axle_gear_m": None,
-            "axle_room_m": AXLE_ROOM_M.get(name)}
 
 
 def vehicle(name: str | Path = defaults.VEHICLE, **overrides: Any) -> dict[str, Any]:
@@ -72,14 +45,7 @@ def vehicle(name: str | Path = defaults.VEHICLE, **overrides: Any) -> dict[str, 
     'NISSAN ALTIMA SR/PLATINUM (FRB174)'
     """
     v = resolve_vehicle(name)
-    unknown = set(overrides) - set(v)
-    if unknown:
-        raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}")
-    for k, x in overrides.items():
-        if k != "name" and k not in RECORDS:
-            _check_field(k, x)
-    v.update(overrides)
-    return v
+    return resolve_vehicle({**v, **overrides}) if overrides else v
 
 
 def baseline(vehicle: str | dict[str, Any] = defaults.VEHICLE, cycle: Cycle | str = defaults.CYCLE,
@@ -133,54 +99,9 @@ def shortfall_text(vehicle_name: str, cycle_name: str, s: Mapping[str, float]) -
             "is the engine's line beyond rated power)")
 
 
-# no vehicle figure comes near this; larger ones only make NaN and infinite results
-_LARGEST = 1e9
-
-
-# The vehicle's components and the keys each holds (the core's Vehicle: its road load,
-# engine and transmission): a vehicle file or dict may group its keys in tables named after
-# them, or give them flat; a vehicle dict is flat.
-COMPONENTS: dict[str, tuple[str, ...]] = {
-    c: tuple(k for k, kc in _core.VEHICLE_COMPONENTS if kc == c)
-    for c in dict.fromkeys(c for _, c in _core.VEHICLE_COMPONENTS if c)
-}
-COMPONENT_KEYS = frozenset(k for keys in COMPONENTS.values() for k in keys)  # the keys a component holds
-
-
-def flat(v: Mapping[str, Any]) -> dict[str, Any]:
-    """``v`` with the keys of its component tables (``road_load``, ``engine``,
-    ``transmission``) brought to the top; an ArgumentError names a key in the wrong table
-    and a key given twice."""
-    out = {k: x for k, x in v.items() if k not in COMPONENTS}
-    for component, keys in COMPONENTS.items():
-        table = v.get(component)
-        if table is None:
-            continue
-        if not isinstance(table, Mapping):
-            raise ArgumentError(f"vehicle.{component}: must be a table of {', '.join(keys)} (got {table!r:.40})")
-        for k, x in table.items():
-            if k not in keys:
-                home = next((c for c, ks in COMPONENTS.items() if k in ks), None)
-                where = f"; it belongs in {home}" if home else ""
-                raise ArgumentError(f"vehicle.{component}.{k}: not a key of the {component}{where}; "
-                                    f"its keys: {', '.join(keys)}")
-            if k in out:
-                raise ArgumentError(f"vehicle.{k}: given twice (flat and in {component})")
-            out[k] = x
-    return out
-
-
-def grouped(v: Mapping[str, Any]) -> dict[str, Any]:
-    """The flat vehicle ``v`` with its components' keys in their tables (the form a vehicle
-    file is written in: the vehicle's own keys first, then a table per component)."""
-    out: dict[str, Any] = {k: x for k, x in v.items() if k not in COMPONENT_KEYS}
-    for component, keys in COMPONENTS.items():
-        table = {k: v[k] for k in keys if k in v}
-        if table:
-            out[component] = table
-    return out
-
-
+# The vehicle's components and the keys each holds (the core's Vehicle, in the order of its
+# file): a vehicle file or dict gives its keys in tables named after them, or flat.
+COMPONENTS: dict[str, tuple[str, ...]] = {c: tuple(keys) for c, keys in _core.VEHICLE_COMPONENTS}
 # the tables a vehicle file keeps and the model does not use: the record of a fit
 # (rbla-sweep calibrate) and of an import (rbla-sweep import-vehicle)
 RECORDS = ("calibration", "source")
@@ -192,53 +113,31 @@ def _fields(v: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def save_vehicle(v: Mapping[str, Any], out: str | Path, header: str) -> Path:
-    """The vehicle ``v`` (flat, a preset's overrides or whole, with any :data:`RECORDS`) as a
-    TOML file every command takes (``--vehicle FILE.toml``): ``header`` as its comment
-    lines, written by a TOML writer (whatever a name holds, it is a string of the file, not
-    lines of it), whole or not at all, and checked to read back whole: the same document,
-    and the same vehicle."""
-    import tomli_w
-
+    """The vehicle ``v`` (a preset's overrides or whole, with any :data:`RECORDS`) as a
+    vehicle file every command takes (``--vehicle FILE.toml``), written by the core (every
+    component's fields in its table): ``header`` as its comment lines, whole or not at all,
+    and checked to read back as the same vehicle."""
     from ..io.files import atomic
 
-    flat = {k: x for k, x in v.items() if k not in RECORDS and x not in (None, [], ())}
-    document = {**grouped(flat), **{k: v[k] for k in RECORDS if k in v}}
-    text = "".join(f"# {line}\n" for line in header.splitlines()) + tomli_w.dumps(document)
+    resolved = resolve_vehicle(v)
+    text = "".join(f"# {line}\n" for line in header.splitlines()) + _core.vehicle_to_toml(resolved)
     target = Path(out)
     with atomic(target) as tmp:
         tmp.write_text(text, encoding="utf-8")
-        if read_toml(tmp) != document or _fields(load_vehicle(tmp)) != _fields(resolve_vehicle(v)):
+        if _fields(load_vehicle(tmp)) != _fields(resolved):
             raise ArgumentError(f"{target}: would not read back as the vehicle")  # pragma: no cover
     return target
 
 
-def _check_field(key: str, x: Any) -> None:
-    """A vehicle value as given: a real number (not a bool, not NaN), within bounds; a
-    coast-down coefficient or the gear spread may be None (not given); n_wheels a whole
-    number."""
-    if x is None and (key.startswith("coastdown_") or key == "gear_spread" or key in OWN_LIMITS):
-        return
-    if key == "duty_cycles":
-        if not (isinstance(x, (list, tuple)) and all(isinstance(c, str) and c for c in x)):
-            raise ArgumentError(f"vehicle.duty_cycles: must be a list of cycle names or paths (got {x!r:.60})")
-        return
-    if isinstance(x, bool) or not isinstance(x, (int, float)):
-        raise ArgumentError(f"vehicle.{key}: must be a number (got {x!r:.40})")
-    if not (abs(x) <= _LARGEST):  # NaN fails too
-        raise ArgumentError(f"vehicle.{key}: must be a finite number of at most {_LARGEST:g} in size (got {x!r})")
-    if key in OWN_LIMITS and not x > 0:
-        raise ArgumentError(f"vehicle.{key}: must be a number > 0 (got {x!r})")
-    if key == "n_wheels" and (x != int(x) or x < 1):
-        raise ArgumentError(f"vehicle.n_wheels: must be a whole number >= 1 (got {x!r})")
-
-
 def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
-    """A vehicle dict from a preset name, a TOML file (``preset = NAME`` to start from, then
-    any of its keys), a measured car (``testcar:ROW``, ``testcar:MAKE MODEL`` or
-    ``testcar:FILE.csv:ROW``, see :mod:`rbla_sweep.problem.car_list`), or a dict of overrides of the
-    default preset."""
+    """A vehicle dict from a preset name, a vehicle file (``preset = NAME`` to start from,
+    then any of its keys), a measured car (``testcar:ROW``, ``testcar:MAKE MODEL`` or
+    ``testcar:FILE.csv:ROW``, see :mod:`rbla_sweep.problem.car_list`), a FASTSim file
+    (``fastsim:FILE``), or a dict of a file's keys (the thesis sedan's unless it names its
+    ``preset``). The dict is flat: every field (None: not given), the name, the duty cycles
+    and any records."""
     if isinstance(v, str) and v.startswith("testcar:"):
-        return {**UNLIMITED, **resolve_test_car(v)}
+        return resolve_test_car(v)
     if isinstance(v, str) and v.startswith("fastsim:"):
         from .fastsim import read_fastsim
 
@@ -246,25 +145,9 @@ def resolve_vehicle(v: str | Path | Mapping[str, Any]) -> dict[str, Any]:
     if isinstance(v, Path) or (isinstance(v, str) and v.endswith(".toml")):
         return load_vehicle(v)
     if isinstance(v, str):
-        return _preset(v)
+        return _core.vehicle_preset(v)
     if isinstance(v, Mapping):
-        v = flat(v)
-        preset = v.get("preset", "thesis-sedan")
-        if not isinstance(preset, str):
-            raise ArgumentError(f"vehicle.preset: must be a preset name (got {preset!r:.40})")
-        base = _preset(preset)
-        unknown = set(v) - set(base) - {"preset", "name", *RECORDS}
-        if unknown:
-            raise ArgumentError(f"vehicle: unknown key(s) {', '.join(sorted(unknown))}; known: {', '.join(base)}")
-        if "name" in v and not isinstance(v["name"], str):
-            raise ArgumentError(f"vehicle.name: must be a string (got {v['name']!r:.40})")
-        for record, who in (("calibration", "rbla-sweep calibrate"), ("source", "rbla-sweep import-vehicle")):
-            if record in v and not isinstance(v[record], Mapping):
-                raise ArgumentError(f"vehicle.{record}: must be a table, the record {who} writes (got {v[record]!r:.40})")
-        for k, x in v.items():
-            if k not in ("preset", "name", *RECORDS):
-                _check_field(k, x)
-        return {**base, "name": "custom", **{k: x for k, x in v.items() if k != "preset"}}
+        return _core.vehicle_from_table(dict(v), "custom")
     raise ArgumentError(f"vehicle: expected a preset name, a .toml path or a dict (got {v!r})")
 
 
@@ -281,13 +164,17 @@ def run_cycles(vehicle: Mapping[str, Any], cycle: Any) -> tuple[Any, str]:
 
 
 def load_vehicle(path: str | Path) -> dict[str, Any]:
-    """A user vehicle from TOML: ``name``, optionally ``preset`` (the preset it modifies,
+    """A user vehicle from its file (read by the core: rbla_core::vehicle::file):
+    ``name`` (default the file's stem), optionally ``preset`` (the preset it modifies,
     default thesis-sedan), ``duty_cycles`` (the cycles a run uses when none is given), any
-    vehicle keys (see ``rbla-sweep vehicles --keys``), flat or in the tables of the
-    components that hold them (``[road_load]``, ``[engine]``, ``[transmission]``), and a
-    ``[calibration]`` table (the record of ``rbla-sweep calibrate``: kept, not used by the
-    model)."""
-    raw = read_toml(Path(path))
-    d = resolve_vehicle({**raw, "name": raw.get("name", Path(path).stem)})
-    _core.thesis_mpg(d, 0.0, 1.0, 0.0)  # validates every key in the core (names the field)
-    return d
+    vehicle keys (see ``rbla-sweep vehicles --keys``) in the tables of the components that
+    hold them (``[chassis]``, ``[thesis]``, ``[road_load]``, ``[engine]``,
+    ``[transmission]``, ``[package]``) or flat, and the records ``[calibration]`` (of
+    ``rbla-sweep calibrate``) and ``[source]`` (of ``rbla-sweep import-vehicle``), kept
+    and not used by the model. An error names the file and the key."""
+    p = Path(path)
+    text = read_user_text(p, "vehicle")
+    try:
+        return _core.vehicle_from_toml(text, p.stem)
+    except ArgumentError as e:
+        raise ArgumentError(f"vehicle file {str(p)!r}: {e}") from None

@@ -319,9 +319,9 @@ def calibration_figure(vehicle: str | Path) -> Figure:
     """A calibrated vehicle's fit (its TOML's ``[calibration]`` record): each measurement's
     error (predicted over measured − 1) with the fleet's calibration and with its own, and
     where two or more were fitted, each predicted by a fit on the others."""
-    from ..problem.spec import read_toml
+    from ..problem.vehicles import load_vehicle
 
-    record = read_toml(Path(vehicle)).get("calibration")
+    record = load_vehicle(Path(vehicle)).get("calibration")
     if not isinstance(record, dict) or not isinstance(record.get("data"), list) or not record["data"]:
         raise ArgumentError(f"plot calibration: {str(vehicle)!r} has no [calibration] record (not a file rbla-sweep "
                             "calibrate wrote)")

@@ -88,7 +88,7 @@ impl CycleContext {
         CycleContext {
             name: cycle.name.clone(),
             kernel: KernelCycle::new(&cycle.steps(), None).expect("no road load to check"),
-            e_r_j: vehicle.mass_kg * cycle.positive_ke_per_kg(),
+            e_r_j: vehicle.chassis.mass_kg * cycle.positive_ke_per_kg(),
             fuel: None,
         }
     }
@@ -97,11 +97,11 @@ impl CycleContext {
     /// tabulated up to 3 t of RBLA (beyond, linear).
     pub fn physical(vehicle: &Vehicle, cycle: &Cycle) -> CycleContext {
         let steps = cycle.steps();
-        let (per_kg, fixed) = vehicle.road_load_steps(&steps.grade_rad, &steps.vbar_mps);
+        let (per_kg, fixed) = vehicle.road_load.forces(vehicle.chassis.mass_kg, &steps.grade_rad, &steps.vbar_mps);
         CycleContext {
             name: cycle.name.clone(),
-            kernel: KernelCycle::with_road_forces(&steps, per_kg, fixed, vehicle.mass_kg),
-            e_r_j: vehicle.mass_kg * cycle.positive_ke_per_kg(),
+            kernel: KernelCycle::with_road_forces(&steps, per_kg, fixed, vehicle.chassis.mass_kg),
+            e_r_j: vehicle.chassis.mass_kg * cycle.positive_ke_per_kg(),
             fuel: Some(FuelTable::new(vehicle, &steps, 3000.0, 301)),
         }
     }

@@ -158,10 +158,10 @@ impl Design {
         let faces = opts.load_path.map(|load| trains.map(|(da, dc)| load.face_width(peak_torque, da, dc, opts.safety_factor)));
         let face = |i: usize| faces.map_or(hw.gear_face_width_m, |f| f[i].width_m());
         let (rope_mass, rope_inertia) = rope.map_or((0.0, 0.0), |r| (r.mass_kg, r.inertia_kgm2));
-        let mp = t.mass_properties(hw, (face(0), face(1)), vehicle.wheel_inertia_kgm2, n * lim.inertia_kgm2 + rope_inertia, width);
+        let mp = t.mass_properties(hw, (face(0), face(1)), vehicle.chassis.wheel_inertia_kgm2, n * lim.inertia_kgm2 + rope_inertia, width);
         let rbla_mass = mp.hardware_mass_kg + spring_mass + rope_mass;
-        let mass = vehicle.mass_kg + rbla_mass;
-        let rw = vehicle.wheel_radius_m;
+        let mass = vehicle.chassis.mass_kg + rbla_mass;
+        let rw = vehicle.chassis.wheel_radius_m;
         let rw2 = rw * rw;
         let accel = |ratio: f64, inertia: f64| ratio * peak_torque / (rw * (mass + inertia / rw2));
         let peak_accel_rb = accel(t.ratio_rb, mp.inertia_rb);

@@ -36,5 +36,5 @@ pub use feasibility::{Check, Feasibility, Violations};
 pub use options::{DesignOptions, Model};
 pub use error::{Cancel, Error, Result};
 pub use params::{Params, PARAMETERS};
-pub use kernel::{KernelCycle, Mechanism, MechanismBatch, Outcome, Outcomes, Policy, RoadLoad};
-pub use vehicle::Vehicle;
+pub use kernel::{KernelCycle, Mechanism, MechanismBatch, Outcome, Outcomes, Policy};
+pub use vehicle::{RoadLoad, Vehicle};

@@ -63,7 +63,7 @@ pub struct Drive {
 impl Drive {
     /// The cycle prepared for the kernel, with the road load.
     pub fn kernel_cycle(&self) -> rbla_core::Result<KernelCycle> {
-        KernelCycle::new(&self.cycle.steps(), self.road_load)
+        KernelCycle::new(&self.cycle.steps(), self.road_load.as_ref())
     }
 }
 
@@ -80,20 +80,23 @@ pub fn drive(d: &Bound<'_, PyDict>) -> Res<Drive> {
     let road: Option<(f64, f64, f64)> = item("road_load")?.extract().map_err(|_| bad("road_load", "three numbers or None"))?;
     Ok(Drive {
         cycle: cycle(&arrays)?,
-        road_load: road.map(|(crr, cda_m2, air_density_kgm3)| RoadLoad { crr, cda_m2, air_density_kgm3 }),
+        road_load: road.map(|(crr, cda_m2, air_density_kgm3)| RoadLoad::from_drag_area(crr, cda_m2, air_density_kgm3)).transpose()?,
         wheel_radius_m,
         policy: policy.parse()?,
     })
 }
 
-/// A vehicle from a dict with every key of VEHICLE_FIELDS (None for "not given", the
-/// coast-down coefficients) and a name.
+/// A vehicle from a resolved vehicle's dict: every key of VEHICLE_FIELDS (None for "not
+/// given": the coast-down line, the gear spread, the package), a name and any duty cycles.
 pub fn vehicle(d: &Bound<'_, PyDict>) -> Res<Vehicle> {
     let mut v = Vehicle::thesis_sedan();
     v.name = match d.get_item("name")? {
         Some(n) => n.extract().map_err(|_| argument("vehicle.name: must be a string"))?,
         None => "custom".into(),
     };
+    if let Some(cycles) = d.get_item("duty_cycles")? {
+        v.duty_cycles = cycles.extract().map_err(|_| argument("vehicle.duty_cycles: must be a list of cycle names or paths"))?;
+    }
     for k in VEHICLE_FIELDS {
         let item = d.get_item(k)?.ok_or_else(|| argument(format!("vehicle: missing key {k}")))?;
         let x = if item.is_none() {

@@ -30,7 +30,8 @@ use pyo3::prelude::*;
 use rbla_core::feasibility::check_names;
 use rbla_core::columns::{COMBINED_WEIGHTS, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use rbla_core::spring::{SpringType, ThetaLimit};
-use rbla_core::vehicle::{Vehicle, VEHICLE_FIELDS};
+use rbla_core::vehicle::file::{component_fields, COMPONENTS};
+use rbla_core::vehicle::VEHICLE_FIELDS;
 use rbla_core::units::{J_PER_KWH, KG_PER_LB, L_PER_GAL, MPS_PER_MPH, M_PER_MILE, N_PER_LBF, W_PER_HP};
 use rbla_core::PARAMETERS;
 
@@ -55,9 +56,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CYCLE_COLUMNS", CYCLE_COLUMNS.iter().map(|c| c.name).collect::<Vec<_>>())?;
     m.add("COMBINED_WEIGHTS", COMBINED_WEIGHTS.to_vec())?;
     m.add("VEHICLE_FIELDS", VEHICLE_FIELDS.to_vec())?;
-    // each field's component ("" for the vehicle's own): a TOML file's sections
-    let components: Vec<(&str, &str)> =
-        VEHICLE_FIELDS.iter().map(|&k| (k, Vehicle::component_of(k).expect("a vehicle field"))).collect();
+    // each component with its fields: the tables of a vehicle file
+    let components: Vec<(&str, Vec<&str>)> = COMPONENTS.iter().map(|&c| (c, component_fields(c))).collect();
     m.add("VEHICLE_COMPONENTS", components)?;
     let units = [
         ("KG_PER_LB", KG_PER_LB),
@@ -81,6 +81,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(kernel::simd, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::vehicle_preset, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::vehicle_presets, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicles::vehicle_from_table, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicles::vehicle_from_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicles::vehicle_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::baseline, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles::test_car, m)?)?;
     m.add_function(wrap_pyfunction!(design::materials, m)?)?;

@@ -1,26 +1,30 @@
 //! Vehicle presets and the base vehicle's fuel (the physical model without an RBLA).
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::IntoPyObjectExt;
+use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
+use toml::{Table, Value};
 
 use rbla_core::error::check_finite;
 use numpy::IntoPyArray;
 use rbla_core::vehicle::fuel::{cycle_fuel_steps, StepFuel};
 use rbla_core::vehicle::engine::{CALIBRATION_FIELDS, GASOLINE};
+use rbla_core::vehicle::file::{VehicleFile, COMPONENTS, RECORDS};
 use rbla_core::vehicle::{Powertrain, VEHICLE_FIELDS};
 use rbla_core::Vehicle;
 
 use crate::convert::{self, dict, CycleArrays};
 use crate::errors::{argument, Res};
 
-/// A vehicle preset as a dict (NaN fields, the coast-down ones not given, as None).
+/// A vehicle preset as a dict (see [`vehicle_dict`]).
 #[pyfunction]
 pub fn vehicle_preset<'py>(py: Python<'py>, name: &str) -> Res<Bound<'py, PyDict>> {
-    vehicle_dict(py, &Vehicle::preset(name)?)
+    vehicle_dict(py, &Vehicle::preset(name)?, &Table::new())
 }
 
-/// A vehicle as a dict: its name and every field (NaN as None).
-fn vehicle_dict<'py>(py: Python<'py>, v: &Vehicle) -> Res<Bound<'py, PyDict>> {
+/// A vehicle as a dict: its name, every field (NaN, not given, as None), its duty cycles and
+/// any records of its file.
+fn vehicle_dict<'py>(py: Python<'py>, v: &Vehicle, records: &Table) -> Res<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("name", &v.name)?;
     for k in VEHICLE_FIELDS {
@@ -31,7 +35,109 @@ fn vehicle_dict<'py>(py: Python<'py>, v: &Vehicle) -> Res<Bound<'py, PyDict>> {
             d.set_item(k, x)?;
         }
     }
+    d.set_item("duty_cycles", &v.duty_cycles)?;
+    for (k, x) in records {
+        d.set_item(k, py_value(py, x)?)?;
+    }
     Ok(d)
+}
+
+/// A vehicle given as a table of its file's keys (a dict: a preset to start from, any of its
+/// fields flat or in their component's tables, its duty cycles, records), as
+/// [`vehicle_dict`]; `name` when it names none. Errors name the key.
+#[pyfunction]
+pub fn vehicle_from_table<'py>(py: Python<'py>, table: &Bound<'py, PyDict>, name: &str) -> Res<Bound<'py, PyDict>> {
+    // a field given as None is not given: TOML has no None, the core takes those apart
+    let mut not_given = Vec::new();
+    let mut t = Table::new();
+    for (k, x) in table.iter() {
+        let k: String = k.extract().map_err(|_| argument(format!("vehicle: keys must be strings (got {k})")))?;
+        if x.is_none() {
+            not_given.push(k);
+        } else if let (true, Ok(fields)) = (COMPONENTS.contains(&k.as_str()), x.cast::<PyDict>()) {
+            let mut c = Table::new();
+            for (f, y) in fields.iter() {
+                let f: String = f.extract().map_err(|_| argument(format!("vehicle.{k}: keys must be strings (got {f})")))?;
+                if y.is_none() {
+                    not_given.push(f);
+                } else {
+                    c.insert(f, toml_value(&y)?);
+                }
+            }
+            t.insert(k, Value::Table(c));
+        } else {
+            t.insert(k, toml_value(&x)?);
+        }
+    }
+    let f = VehicleFile::from_table(t, &not_given, name)?;
+    vehicle_dict(py, &f.vehicle, &f.records)
+}
+
+/// A vehicle file's text, as [`vehicle_dict`]; `name` when the file names none.
+#[pyfunction]
+pub fn vehicle_from_toml<'py>(py: Python<'py>, text: &str, name: &str) -> Res<Bound<'py, PyDict>> {
+    let f = VehicleFile::from_toml(text, name)?;
+    vehicle_dict(py, &f.vehicle, &f.records)
+}
+
+/// A resolved vehicle's dict (with any records) as the text of its file: every component's
+/// fields in its table.
+#[pyfunction]
+pub fn vehicle_to_toml(vehicle: &Bound<'_, PyDict>) -> Res<String> {
+    let mut records = Table::new();
+    for (record, _) in RECORDS {
+        if let Some(x) = vehicle.get_item(record)? {
+            records.insert(record.to_string(), toml_value(&x)?);
+        }
+    }
+    Ok(VehicleFile { vehicle: convert::vehicle(vehicle)?, records }.to_toml())
+}
+
+/// A Python value as a TOML value: a dict a table (string keys), a list or tuple an array,
+/// a bool, an integer, a float, a string; None (inside a record) NaN; anything else its repr
+/// (a string, which a number field refuses by name).
+fn toml_value(x: &Bound<'_, PyAny>) -> Res<Value> {
+    Ok(if x.is_none() {
+        Value::Float(f64::NAN)
+    } else if let Ok(b) = x.cast::<PyBool>() {
+        Value::Boolean(b.is_true())
+    } else if let Ok(d) = x.cast::<PyDict>() {
+        let mut t = Table::new();
+        for (k, y) in d.iter() {
+            let k: String = k.extract().map_err(|_| argument(format!("vehicle: keys must be strings (got {k})")))?;
+            t.insert(k, toml_value(&y)?);
+        }
+        Value::Table(t)
+    } else if let Ok(s) = x.extract::<String>() {
+        Value::String(s)
+    } else if x.cast::<PyList>().is_ok() || x.cast::<PyTuple>().is_ok() {
+        Value::Array(x.try_iter()?.map(|y| toml_value(&y?)).collect::<Res<_>>()?)
+    } else if let Ok(i) = x.extract::<i64>() {
+        Value::Integer(i)
+    } else if let Ok(f) = x.extract::<f64>() {
+        Value::Float(f)
+    } else {
+        Value::String(x.repr()?.to_string())
+    })
+}
+
+/// A TOML value as Python's: a table a dict, an array a list, a date its text.
+fn py_value<'py>(py: Python<'py>, x: &Value) -> Res<Bound<'py, PyAny>> {
+    Ok(match x {
+        Value::String(s) => s.into_bound_py_any(py)?,
+        Value::Integer(i) => i.into_bound_py_any(py)?,
+        Value::Float(f) => f.into_bound_py_any(py)?,
+        Value::Boolean(b) => b.into_bound_py_any(py)?,
+        Value::Datetime(d) => d.to_string().into_bound_py_any(py)?,
+        Value::Array(a) => PyList::new(py, a.iter().map(|y| py_value(py, y)).collect::<Res<Vec<_>>>()?)?.into_any(),
+        Value::Table(t) => {
+            let d = PyDict::new(py);
+            for (k, y) in t {
+                d.set_item(k, py_value(py, y)?)?;
+            }
+            d.into_any()
+        }
+    })
 }
 
 #[pyfunction]
@@ -52,7 +158,7 @@ pub fn baseline<'py>(
 ) -> Res<Bound<'py, PyDict>> {
     let v = convert::vehicle(vehicle)?;
     let c = convert::cycle(&cycle)?;
-    let m = mass_kg.unwrap_or(v.mass_kg);
+    let m = mass_kg.unwrap_or(v.chassis.mass_kg);
     check_finite("mass_kg", m, true)?;
     let mut steps = Vec::new();
     let u = cycle_fuel_steps(&v, &c.steps(), m, per_step.then_some(&mut steps));
@@ -131,5 +237,5 @@ pub fn test_car<'py>(
     };
     let v = convert::vehicle(vehicle)?.test_car(&cal, powertrain);
     v.validate()?;
-    vehicle_dict(py, &v)
+    vehicle_dict(py, &v, &Table::new())
 }

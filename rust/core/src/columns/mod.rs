@@ -191,7 +191,7 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome, off
         e_la_spring_j: o.e_la_j / d.release_efficiency,
         gain: o.e_la_j / cyc.e_r_j,
         mpg,
-        mpg_gain_pct: 100.0 * (mpg / v.base_mpg - 1.0),
+        mpg_gain_pct: 100.0 * (mpg / v.thesis.base_mpg - 1.0),
         clutch_loss_j: f64::NAN,
         e_la_net_j: f64::NAN,
         fuel_j: f64::NAN,
@@ -205,7 +205,7 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome, off
         // lock-up loss ½ J_cs (R v̄ / r_w)² per engagement (docs/model.md section 4, losses): the
         // LA one comes out of what the spring delivers, the RB one out of the braking the
         // brakes would otherwise do
-        let rw2 = v.wheel_radius_m * v.wheel_radius_m;
+        let rw2 = v.chassis.wheel_radius_m * v.chassis.wheel_radius_m;
         let half = |r: f64, v2: f64| 0.5 * d.countershaft_inertia_kgm2 * r * r / rw2 * v2;
         let loss_la = half(d.ratio_la, o.engage_v2_la);
         let net = (o.e_la_j - loss_la).max(0.0);
@@ -213,7 +213,7 @@ pub fn cycle_row(v: &Vehicle, cyc: &CycleContext, d: &ForCycle, o: &Outcome, off
         // first joules of each run of traction (fuel::LaunchMargin); the RBLA's mass costs
         // what the heavier base vehicle burns
         let per_j = table.launch_margin(net / f64::from(o.n_la_engagements.max(1)));
-        let fuel = table.fuel_at(v.mass_kg + d.rbla_mass_kg) - net * per_j;
+        let fuel = table.fuel_at(v.chassis.mass_kg + d.rbla_mass_kg) - net * per_j;
         let base = table.base;
         let gallons = fuel / (v.engine.fuel_kwh_per_gal * J_PER_KWH);
         row.clutch_loss_j = loss_la + half(d.ratio_rb, o.engage_v2_rb);

@@ -1,10 +1,9 @@
 //! A drive cycle prepared for the kernel (docs/model.md sections 3 and 4): per-step forces and
 //! which steps each kind of update may take.
 
-use super::RoadLoad;
 use crate::cycle::Steps;
-use crate::error::Result;
-use crate::units::G_MPS2;
+use crate::error::{Error, Result};
+use crate::vehicle::RoadLoad;
 
 /// Mechanisms side by side in [`super::braking_work_into`]: one AVX-512 register of f64.
 pub(super) const WORK_LANES: usize = 8;
@@ -54,15 +53,16 @@ pub struct KernelCycle {
 }
 
 impl KernelCycle {
-    pub fn new(steps: &Steps, road_load: Option<RoadLoad>) -> Result<Self> {
+    /// With no road load (the thesis model), or a road load of C_rr and C_d A with no
+    /// bound on the mechanisms' mass (a coast-down line holds at a test mass: use
+    /// [`KernelCycle::with_road_forces`]).
+    pub fn new(steps: &Steps, road_load: Option<&RoadLoad>) -> Result<Self> {
         match road_load {
             None => Ok(Self::build(steps, None, None)),
-            Some(rl) => {
-                rl.validate()?;
-                let road = steps.grade_rad.iter().map(|&psi| G_MPS2 * (rl.crr * psi.cos() + psi.sin())).collect();
-                let aero = steps.vbar_mps.iter().map(|&v| 0.5 * rl.air_density_kgm3 * rl.cda_m2 * v * v).collect();
-                Ok(Self::build(steps, Some((road, aero)), None))
+            Some(rl) if rl.has_coastdown() => {
+                Err(Error::arg("road_load", "a coast-down line", "holds at a test mass: give the forces per step (with_road_forces)"))
             }
+            Some(rl) => Ok(Self::build(steps, Some(rl.forces(f64::NAN, &steps.grade_rad, &steps.vbar_mps)), None)),
         }
     }
 

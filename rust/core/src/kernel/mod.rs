@@ -55,24 +55,6 @@ impl std::str::FromStr for Policy {
     }
 }
 
-/// Road-load coefficients (docs/model.md section 4):
-/// F_road = C_rr m g cos ψ + ½ ρ_a C_d A v̄² + m g sin ψ.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RoadLoad {
-    pub crr: f64,
-    pub cda_m2: f64,
-    pub air_density_kgm3: f64,
-}
-
-impl RoadLoad {
-    pub fn validate(&self) -> Result<()> {
-        check_finite("road_load.crr", self.crr, false)?;
-        check_finite("road_load.cda_m2", self.cda_m2, false)?;
-        check_finite("road_load.air_density_kgm3", self.air_density_kgm3, false)
-    }
-}
-
-
 /// Designs per rayon task: large enough to amortise scheduling, small enough to balance;
 /// a multiple of every block's size.
 const TASK_DESIGNS: usize = 1024;

@@ -78,7 +78,7 @@ pub(super) fn drive(
     let (mass, m_rb): (Vec<f64>, Vec<f64>) = (0..m)
         .map(|i| {
             let d = for_cycle(i);
-            (d.mass_kg, d.m_rb(ctx.vehicle.wheel_radius_m))
+            (d.mass_kg, d.m_rb(ctx.vehicle.chassis.wheel_radius_m))
         })
         .unzip();
     let offered: Vec<Vec<f64>> = ctx
@@ -95,7 +95,7 @@ pub(super) fn drive(
     let mut outs = Vec::with_capacity(ctx.cycles.len());
     for cyc in &ctx.cycles {
         let mut out = Outcomes::zeros(m);
-        simulate_valid(&cyc.kernel, &valid, ctx.vehicle.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
+        simulate_valid(&cyc.kernel, &valid, ctx.vehicle.chassis.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
             Error::Cancelled => e,
             _ => Error::arg("design", ids.get(0), &e.to_string()),
         })?;

@@ -206,7 +206,7 @@ pub fn evaluate<S: Space>(
 /// One design's history over the context's first cycle (its model: road load or not).
 pub fn trace_of(ctx: &SweepContext, t: SpringType, p: &Params) -> Result<crate::kernel::Trace> {
     let e = Design::from_parameters(t, p).evaluate(&ctx.vehicle, &ctx.options);
-    crate::kernel::trace(&ctx.cycles[0].kernel, &e.mechanism, ctx.vehicle.wheel_radius_m, ctx.policy)
+    crate::kernel::trace(&ctx.cycles[0].kernel, &e.mechanism, ctx.vehicle.chassis.wheel_radius_m, ctx.policy)
 }
 
 /// The second pass of a sweep, for chosen designs (the Pareto front): each design's

@@ -80,8 +80,8 @@ pub struct StepFuel {
 /// The vehicle at total mass `mass_kg` over the cycle's steps: the totals, and each
 /// step's fuel and marginal cost if `per_step` is given.
 pub fn cycle_fuel_steps(v: &Vehicle, steps: &Steps, mass_kg: f64, mut per_step: Option<&mut Vec<StepFuel>>) -> FuelUse {
-    let (per_kg, fixed) = v.road_load_steps(&steps.grade_rad, &steps.vbar_mps);
-    let m_eff = mass_kg + v.n_wheels * v.wheel_inertia_kgm2 / (v.wheel_radius_m * v.wheel_radius_m);
+    let (per_kg, fixed) = v.road_load.forces(v.chassis.mass_kg, &steps.grade_rad, &steps.vbar_mps);
+    let m_eff = mass_kg + v.chassis.n_wheels * v.chassis.wheel_inertia_kgm2 / (v.chassis.wheel_radius_m * v.chassis.wheel_radius_m);
     let rad = std::f64::consts::PI / 30.0;
     // idling, the engine carries the accessories alone
     let idle_friction_w = friction_w(&v.engine, v.engine.idle_rpm);
@@ -220,9 +220,9 @@ pub struct FuelTable {
 impl FuelTable {
     /// Tabulates from the base mass to `extra_kg` above it in `points` steps.
     pub fn new(v: &Vehicle, steps: &Steps, extra_kg: f64, points: usize) -> FuelTable {
-        let masses_kg: Vec<f64> = (0..points).map(|i| v.mass_kg + extra_kg * i as f64 / (points - 1) as f64).collect();
+        let masses_kg: Vec<f64> = (0..points).map(|i| v.chassis.mass_kg + extra_kg * i as f64 / (points - 1) as f64).collect();
         let mut per_step = Vec::with_capacity(steps.len());
-        let base = cycle_fuel_steps(v, steps, v.mass_kg, Some(&mut per_step));
+        let base = cycle_fuel_steps(v, steps, v.chassis.mass_kg, Some(&mut per_step));
         // the first point is the base mass itself; the others, independent, side by side
         let rest: Vec<f64> = masses_kg[1..].par_iter().map(|&m| cycle_fuel(v, steps, m).fuel_j).collect();
         let fuel_j = std::iter::once(base.fuel_j).chain(rest).collect();
@@ -325,7 +325,7 @@ mod tests {
     fn print_baselines() {
         for v in Vehicle::presets() {
             for c in ["udds", "hwfet"] {
-                let u = cycle_fuel(&v, &builtin(c), v.mass_kg);
+                let u = cycle_fuel(&v, &builtin(c), v.chassis.mass_kg);
                 println!("{} {c} {:.2} mpg {:.2} L/100km", v.name, u.mpg(&v), u.l_per_100km(&v));
             }
         }
@@ -334,13 +334,13 @@ mod tests {
     #[test]
     fn presets_quote_their_own_udds_figure_and_the_fusion_is_within_ten_percent() {
         for v in Vehicle::presets().into_iter().skip(1) {
-            let mpg = cycle_fuel(&v, &builtin("udds"), v.mass_kg).mpg(&v);
-            assert!((mpg - v.base_mpg).abs() <= 0.05 + 1e-9, "{}: {mpg:.3} vs {}", v.name, v.base_mpg);
+            let mpg = cycle_fuel(&v, &builtin("udds"), v.chassis.mass_kg).mpg(&v);
+            assert!((mpg - v.thesis.base_mpg).abs() <= 0.05 + 1e-9, "{}: {mpg:.3} vs {}", v.name, v.thesis.base_mpg);
         }
         // FASTSim 3.1's 2012 Ford Fusion: 34.4 mpg UDDS, 47.0 mpg HWFET (unadjusted)
         let v = Vehicle::preset("midsize-sedan").unwrap();
         for (c, fastsim) in [("udds", 34.4), ("hwfet", 47.0)] {
-            let mpg = cycle_fuel(&v, &builtin(c), v.mass_kg).mpg(&v);
+            let mpg = cycle_fuel(&v, &builtin(c), v.chassis.mass_kg).mpg(&v);
             assert!((mpg / fastsim - 1.0).abs() < 0.10, "{c}: {mpg:.2} vs {fastsim}");
         }
     }
@@ -349,7 +349,7 @@ mod tests {
     fn bookkeeping_closes() {
         for name in ["udds", "hwfet", "us06"] {
             let v = Vehicle::preset("midsize-sedan").unwrap();
-            let u = cycle_fuel(&v, &builtin(name), v.mass_kg);
+            let u = cycle_fuel(&v, &builtin(name), v.chassis.mass_kg);
             // fuel · e = engine work + enrichment + friction; engine work = what it drove
             let e = v.engine.marginal_efficiency;
             let want = (u.engine_work_j + u.enrichment_j + u.friction_j) / e;
@@ -416,8 +416,8 @@ mod tests {
         let s = builtin("udds");
         let t = FuelTable::new(&v, &s, 2000.0, 201);
         for extra in [0.0, 13.7, 151.3, 999.9, 1777.7] {
-            let exact = cycle_fuel(&v, &s, v.mass_kg + extra).fuel_j;
-            assert!((t.fuel_at(v.mass_kg + extra) / exact - 1.0).abs() < 1e-3, "{extra}");
+            let exact = cycle_fuel(&v, &s, v.chassis.mass_kg + extra).fuel_j;
+            assert!((t.fuel_at(v.chassis.mass_kg + extra) / exact - 1.0).abs() < 1e-3, "{extra}");
         }
     }
 }

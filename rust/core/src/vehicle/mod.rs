@@ -1,7 +1,9 @@
 //! Vehicles: what the thesis metric and the physical model need of a car (docs/model.md
-//! sections 4 and 7); the presets with their sources are in `presets.rs`.
+//! sections 4 and 7), as components; the presets with their sources are in `presets.rs`,
+//! a vehicle's file in `file.rs`.
 
 pub mod engine;
+pub mod file;
 pub mod fuel;
 mod presets;
 #[cfg(test)]
@@ -18,26 +20,61 @@ pub const GASOLINE_KWH_PER_GAL: f64 = 33.7;
 /// Data Center fuel properties).
 pub const DIESEL_KWH_PER_GAL: f64 = 37.66;
 
-/// A vehicle: what the thesis metric needs of it (its mass, wheels and the thesis' fuel
-/// economy figures) and, for the physical model, its components: the road load, the
-/// engine and the transmission (those of the presets and test cars filled from a fuel's
-/// [`Calibration`]).
+/// A vehicle as its components, in the style of FASTSim's vehicle file: the chassis, the
+/// thesis metric's figures, the road load, the engine (with the accessory load it carries),
+/// the transmission and the package an RBLA must fit, and the duty cycles a run uses when
+/// it names none. The presets and test cars fill the engine and transmission from a fuel's
+/// [`Calibration`]. A vehicle file holds the same components as tables (`file.rs`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
     pub name: String,
+    pub chassis: Chassis,
+    pub thesis: ThesisMetric,
+    pub road_load: RoadLoad,
+    pub engine: Engine,
+    pub transmission: Transmission,
+    pub package: Package,
+    /// the built-in cycles (or cycle files) a run uses when it names none; empty: the
+    /// default cycle
+    pub duty_cycles: Vec<String>,
+}
+
+/// The chassis: the base vehicle's mass and its wheels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chassis {
     /// m₀, the base vehicle without the RBLA (test mass), kg
     pub mass_kg: f64,
     pub wheel_radius_m: f64,
     /// J_w, one wheel, kg·m²; the RBLA axle carries two of them
     pub wheel_inertia_kgm2: f64,
     pub n_wheels: f64,
-    /// η_f0, the base vehicle's fuel economy on UDDS for the thesis metric, mpg
+}
+
+/// The thesis metric's figures (thesis eqs. 5.5–5.6, docs/model.md section 7).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThesisMetric {
+    /// η_f0, the base vehicle's fuel economy on UDDS, mpg
     pub base_mpg: f64,
     /// f, the mass penalty of thesis eq. 5.6, mpg per lb of RBLA
     pub mpg_penalty_per_lb: f64,
-    pub road_load: RoadLoad,
-    pub engine: Engine,
-    pub transmission: Transmission,
+}
+
+/// The room a vehicle has for an RBLA and the mass it may carry (NaN: not given, the
+/// sized space's defaults, rbla_sweep.problem.sizing): the longest spring
+/// (`package_length_m`), the heaviest RBLA (`max_rbla_mass_kg`), the smallest axle gear its
+/// axle takes (`min_axle_gear_m`) and the length of countershaft along its axle
+/// (`axle_room_m`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Package {
+    pub package_length_m: f64,
+    pub max_rbla_mass_kg: f64,
+    pub min_axle_gear_m: f64,
+    pub axle_room_m: f64,
+}
+
+impl Package {
+    /// No limits of the vehicle's own.
+    pub const NONE: Package = Package { package_length_m: f64::NAN, max_rbla_mass_kg: f64::NAN, min_axle_gear_m: f64::NAN, axle_room_m: f64::NAN };
 }
 
 /// The road load F = C_rr m g cos ψ + ½ ρ C_d A v² + m g sin ψ (docs/model.md section 4),
@@ -55,21 +92,58 @@ pub struct RoadLoad {
 }
 
 impl RoadLoad {
+    /// The road load of C_rr and a drag area C_d A (the mechanism-level simulation's form,
+    /// docs/python.md): the area as the frontal area of a body of C_d 1, no coast-down
+    /// line. Each value finite and ≥ 0, named as given.
+    pub fn from_drag_area(crr: f64, cda_m2: f64, air_density_kgm3: f64) -> Result<RoadLoad> {
+        check_finite("road_load.crr", crr, false)?;
+        check_finite("road_load.cda_m2", cda_m2, false)?;
+        check_finite("road_load.air_density_kgm3", air_density_kgm3, false)?;
+        Ok(RoadLoad {
+            rolling_resistance: crr,
+            drag_coefficient: 1.0,
+            frontal_area_m2: cda_m2,
+            air_density_kgm3,
+            coastdown_a_n: f64::NAN,
+            coastdown_b_n_per_mps: f64::NAN,
+            coastdown_c_n_per_mps2: f64::NAN,
+        })
+    }
+
     /// Whether the coast-down coefficients replace C_rr and C_d A.
     pub fn has_coastdown(&self) -> bool {
         !self.coastdown_a_n.is_nan() || !self.coastdown_b_n_per_mps.is_nan() || !self.coastdown_c_n_per_mps2.is_nan()
     }
+
+    /// The road load per step at total mass m: F_road = m · per_kg + fixed (docs/model.md
+    /// section 4), from C_rr and C_d A or from the coast-down line, whose A holds at
+    /// `test_mass_kg` and scales with the mass (unused without a coast-down line).
+    pub fn forces(&self, test_mass_kg: f64, grade_rad: &[f64], vbar_mps: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        if self.has_coastdown() {
+            let a_per_kg = self.coastdown_a_n / test_mass_kg;
+            (
+                grade_rad.iter().map(|&psi| a_per_kg + G_MPS2 * psi.sin()).collect(),
+                vbar_mps.iter().map(|&v| self.coastdown_b_n_per_mps * v + self.coastdown_c_n_per_mps2 * v * v).collect(),
+            )
+        } else {
+            let cda = 0.5 * self.air_density_kgm3 * self.drag_coefficient * self.frontal_area_m2;
+            (
+                grade_rad.iter().map(|&psi| G_MPS2 * (self.rolling_resistance * psi.cos() + psi.sin())).collect(),
+                vbar_mps.iter().map(|&v| cda * v * v).collect(),
+            )
+        }
+    }
 }
 
-// The numeric fields of a vehicle, as its dicts and TOML files name them: flat, whichever
-// component holds them (a TOML file may also group them by component: rbla_sweep.vehicles).
+// The numeric fields of a vehicle, as its dicts and files name them: flat, whichever
+// component holds them (a file may also give them in their component's table: file.rs).
 named_fields!(Vehicle, VEHICLE_FIELDS, "vehicle", [
-    mass_kg => mass_kg,
-    wheel_radius_m => wheel_radius_m,
-    wheel_inertia_kgm2 => wheel_inertia_kgm2,
-    n_wheels => n_wheels,
-    base_mpg => base_mpg,
-    mpg_penalty_per_lb => mpg_penalty_per_lb,
+    mass_kg => chassis.mass_kg,
+    wheel_radius_m => chassis.wheel_radius_m,
+    wheel_inertia_kgm2 => chassis.wheel_inertia_kgm2,
+    n_wheels => chassis.n_wheels,
+    base_mpg => thesis.base_mpg,
+    mpg_penalty_per_lb => thesis.mpg_penalty_per_lb,
     rolling_resistance => road_load.rolling_resistance,
     drag_coefficient => road_load.drag_coefficient,
     frontal_area_m2 => road_load.frontal_area_m2,
@@ -102,13 +176,17 @@ named_fields!(Vehicle, VEHICLE_FIELDS, "vehicle", [
     fuel_cut_speed_mps => engine.fuel_cut_speed_mps,
     cold_friction_factor => engine.cold_friction_factor,
     warm_up_s => engine.warm_up_s,
+    package_length_m => package.package_length_m,
+    max_rbla_mass_kg => package.max_rbla_mass_kg,
+    min_axle_gear_m => package.min_axle_gear_m,
+    axle_room_m => package.axle_room_m,
 ]);
 
 
 /// The physical range of each vehicle field (checked by [`Vehicle::validate`] after the
 /// fields' own rules): (name, lowest, highest). The presets and the measured cars span
 /// 907–20,625 kg, r_w 0.30–0.52 m, 58 kW–1.1 MW, α 0–0.52, B −6.8–13.5 N/(m/s).
-pub const PHYSICAL_RANGES: [(&str, f64, f64); 32] = [
+pub const PHYSICAL_RANGES: [(&str, f64, f64); 36] = [
     ("mass_kg", 50.0, 1e6),
     ("wheel_radius_m", 0.1, 2.0),
     ("wheel_inertia_kgm2", 0.0, 1000.0),
@@ -141,6 +219,10 @@ pub const PHYSICAL_RANGES: [(&str, f64, f64); 32] = [
     ("fuel_cut_speed_mps", 0.0, 100.0),
     ("warm_up_s", 1.0, 1e6),
     ("cold_friction_factor", 0.0, 100.0),
+    ("package_length_m", 0.01, 100.0),
+    ("max_rbla_mass_kg", 0.1, 1e5),
+    ("min_axle_gear_m", 0.001, 2.0),
+    ("axle_room_m", 0.01, 10.0),
 ];
 
 impl Vehicle {
@@ -167,12 +249,22 @@ impl Vehicle {
     }
 
     pub fn validate(&self) -> Result<()> {
-        check_finite("vehicle.mass_kg", self.mass_kg, true)?;
-        check_finite("vehicle.wheel_radius_m", self.wheel_radius_m, true)?;
-        check_finite("vehicle.wheel_inertia_kgm2", self.wheel_inertia_kgm2, false)?;
-        check_finite("vehicle.n_wheels", self.n_wheels, true)?;
-        check_finite("vehicle.base_mpg", self.base_mpg, true)?;
-        check_finite("vehicle.mpg_penalty_per_lb", self.mpg_penalty_per_lb, false)?;
+        let (c, t) = (&self.chassis, &self.thesis);
+        check_finite("vehicle.mass_kg", c.mass_kg, true)?;
+        check_finite("vehicle.wheel_radius_m", c.wheel_radius_m, true)?;
+        check_finite("vehicle.wheel_inertia_kgm2", c.wheel_inertia_kgm2, false)?;
+        check_finite("vehicle.n_wheels", c.n_wheels, true)?;
+        if c.n_wheels.fract() != 0.0 {
+            return Err(Error::arg("vehicle.n_wheels", c.n_wheels, "must be a whole number >= 1"));
+        }
+        check_finite("vehicle.base_mpg", t.base_mpg, true)?;
+        check_finite("vehicle.mpg_penalty_per_lb", t.mpg_penalty_per_lb, false)?;
+        for name in ["package_length_m", "max_rbla_mass_kg", "min_axle_gear_m", "axle_room_m"] {
+            let x = self.field(name).expect("a package field");
+            if !(x.is_nan() || x > 0.0 && x.is_finite()) {
+                return Err(Error::arg(&format!("vehicle.{name}"), x, "must be a number > 0, or not given"));
+            }
+        }
         check_finite("vehicle.rolling_resistance", self.road_load.rolling_resistance, false)?;
         check_finite("vehicle.drag_coefficient", self.road_load.drag_coefficient, false)?;
         check_finite("vehicle.frontal_area_m2", self.road_load.frontal_area_m2, false)?;
@@ -255,25 +347,7 @@ impl Vehicle {
     /// The thesis fuel-economy metric (eqs. 5.5–5.6, docs/model.md section 7):
     /// η_f = η_f0 (1 + E_LA / E_r) − f W_RBLA, W_RBLA in lb. Returns mpg.
     pub fn thesis_mpg(&self, e_la_j: f64, e_r_j: f64, rbla_mass_kg: f64) -> f64 {
-        self.base_mpg * (1.0 + e_la_j / e_r_j) - self.mpg_penalty_per_lb * rbla_mass_kg / KG_PER_LB
-    }
-
-    /// Road load per step at total mass m: F_road = m · per_kg + fixed (docs/model.md section 4),
-    /// from C_rr and C_d A or from the coast-down line (A scaled by m / m₀, plus grade).
-    pub fn road_load_steps(&self, grade_rad: &[f64], vbar_mps: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        if self.road_load.has_coastdown() {
-            let a_per_kg = self.road_load.coastdown_a_n / self.mass_kg;
-            (
-                grade_rad.iter().map(|&psi| a_per_kg + G_MPS2 * psi.sin()).collect(),
-                vbar_mps.iter().map(|&v| self.road_load.coastdown_b_n_per_mps * v + self.road_load.coastdown_c_n_per_mps2 * v * v).collect(),
-            )
-        } else {
-            let cda = 0.5 * self.road_load.air_density_kgm3 * self.road_load.drag_coefficient * self.road_load.frontal_area_m2;
-            (
-                grade_rad.iter().map(|&psi| G_MPS2 * (self.road_load.rolling_resistance * psi.cos() + psi.sin())).collect(),
-                vbar_mps.iter().map(|&v| cda * v * v).collect(),
-            )
-        }
+        self.thesis.base_mpg * (1.0 + e_la_j / e_r_j) - self.thesis.mpg_penalty_per_lb * rbla_mass_kg / KG_PER_LB
     }
 }
 
@@ -316,7 +390,8 @@ mod tests {
         assert!(!v.set_field("colour", 1.0).unwrap() && v.field("colour").is_none());
         assert_eq!(Vehicle::component_of("idle_rpm"), Some("engine"));
         assert_eq!(Vehicle::component_of("coastdown_a_n"), Some("road_load"));
-        assert_eq!(Vehicle::component_of("mass_kg"), Some(""));
+        assert_eq!(Vehicle::component_of("mass_kg"), Some("chassis"));
+        assert_eq!(Vehicle::component_of("package_length_m"), Some("package"));
         assert_eq!(Vehicle::component_of("colour"), None);
         // a bool takes 1 or 0 only, and says so
         let e = v.set_field("converter", 0.5).unwrap_err().to_string();

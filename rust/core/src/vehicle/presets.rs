@@ -1,7 +1,7 @@
 //! The vehicle presets, each with its sources: the thesis' sedan, a measured mid-size sedan,
 //! representative light vehicles of their classes, and heavy vehicles from public data.
 
-use super::{Powertrain, RoadLoad, Vehicle, DIESEL_KWH_PER_GAL, GASOLINE_KWH_PER_GAL};
+use super::{Chassis, Package, Powertrain, RoadLoad, ThesisMetric, Vehicle, DIESEL_KWH_PER_GAL, GASOLINE_KWH_PER_GAL};
 use crate::vehicle::engine::{Calibration, Engine, Transmission, DIESEL, GASOLINE};
 use crate::error::{Error, Result};
 
@@ -16,12 +16,8 @@ impl Vehicle {
         let engine = Powertrain { displacement_l: 1.6, rated_power_w: 80e3, rated_rpm: 6000.0, gears: 5.0, top_gear_rpm_per_mps: 67.0, converter: false, manual: true };
         Vehicle {
             name: "thesis-sedan".into(),
-            mass_kg: 907.2,
-            wheel_radius_m: 0.3048,
-            wheel_inertia_kgm2: 0.8,
-            n_wheels: 4.0,
-            base_mpg: 27.4,
-            mpg_penalty_per_lb: 0.0029,
+            chassis: Chassis { mass_kg: 907.2, wheel_radius_m: 0.3048, wheel_inertia_kgm2: 0.8, n_wheels: 4.0 },
+            thesis: ThesisMetric { base_mpg: 27.4, mpg_penalty_per_lb: 0.0029 },
             road_load: RoadLoad {
                 rolling_resistance: 0.009,
                 drag_coefficient: 0.33,
@@ -33,6 +29,8 @@ impl Vehicle {
             },
             engine: Engine::calibrated(&GASOLINE, &engine, 500.0, GASOLINE_KWH_PER_GAL),
             transmission: Transmission::calibrated(&GASOLINE, &engine, 0.85),
+            package: Package::NONE,
+            duty_cycles: Vec::new(),
         }
     }
 
@@ -51,15 +49,28 @@ impl Vehicle {
         let base = Vehicle::thesis_sedan();
         Vehicle {
             name: name.into(),
-            mass_kg,
-            wheel_radius_m,
-            wheel_inertia_kgm2,
-            n_wheels,
-            base_mpg,
+            chassis: Chassis { mass_kg, wheel_radius_m, wheel_inertia_kgm2, n_wheels },
+            thesis: ThesisMetric { base_mpg, ..base.thesis },
             road_load: RoadLoad { rolling_resistance, drag_coefficient, frontal_area_m2, ..base.road_load },
             engine: Engine::calibrated(cal, &engine, accessory_w, fuel_kwh_per_gal),
             transmission: Transmission::calibrated(cal, &engine, drivetrain_efficiency),
             ..base
+        }
+    }
+
+    /// A heavy vehicle: the built-in cycles it works on (cycles/heavy_duty/PROVENANCE.md),
+    /// which a run with no cycle given uses, and its package (the longest spring and the
+    /// length of countershaft along its axle; the rest the sized space's defaults). The
+    /// packages are assumed: about the wheelbase less the room the axles' own hardware
+    /// takes (a 40-ft bus's 7.3 m, a refuse truck's 5.3 m, a Class 4 box truck's 4.3 m),
+    /// and the non-driven axle's track less the tyres, hubs and brakes (a bus's and a
+    /// refuse truck's front axle, about 2.1 m: 1.5 m; a Class 4 box truck's, about 1.7 m:
+    /// 1.2 m).
+    fn heavy(self, duty_cycles: &[&str], package_length_m: f64, axle_room_m: f64) -> Self {
+        Vehicle {
+            duty_cycles: duty_cycles.iter().map(|c| c.to_string()).collect(),
+            package: Package { package_length_m, axle_room_m, ..Package::NONE },
+            ..self
         }
     }
 
@@ -138,7 +149,8 @@ impl Vehicle {
                 (0.85, 5_000.0),
                 (&DIESEL, engine(8.9, 250e3, 2200.0, 6.0, 60.6), diesel),
                 6.05,
-            ),
+            )
+            .heavy(&["manhattan", "orange_county_bus"], 6.0, 1.5),
             // A refuse collection truck (Schmid et al., IEEE Trans. Transp. Electrification,
             // 2020): 15,250 kg empty, 26,000 kg full, run half full over a route (20,625 kg);
             // C_d 0.63, 8.58 m², C_rr 0.007; 235 kW diesel (11.9 L assumed); the body's
@@ -153,7 +165,8 @@ impl Vehicle {
                 (0.85, 12_000.0),
                 (&DIESEL, engine(11.9, 235e3, 2100.0, 6.0, 84.6), diesel),
                 4.3,
-            ),
+            )
+            .heavy(&["ny_garbage_truck", "orange_county_refuse"], 4.5, 1.5),
             // A Class 4 box truck, the Isuzu NPR HD of NREL FASTSim's vehicle database
             // (Class_4_Box_Truck.csv): 6,590 kg, C_d 0.608, 8.686 m², C_rr 0.0127, 212 kW;
             // a diesel of 6.7 L assumed, a six-speed automatic at 0.61 over a 5.38 axle on
@@ -166,7 +179,8 @@ impl Vehicle {
                 (0.85, 2_000.0),
                 (&DIESEL, engine(6.7, 212e3, 2600.0, 6.0, 80.4), diesel),
                 10.2,
-            ),
+            )
+            .heavy(&["cshvr", "nyc_composite"], 3.5, 1.2),
         ]
     }
 

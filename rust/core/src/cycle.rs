@@ -170,30 +170,7 @@ impl Cycle {
             .headers()
             .map_err(|e| bad(format!("cannot read the header: {e}")))?
             .clone();
-        let header = || file_headers.iter().collect::<Vec<_>>().join(",");
-        let headers: csv::StringRecord = match columns {
-            None => file_headers.clone(),
-            Some(map) => {
-                if let Some((from, _)) = map.iter().find(|(from, _)| !file_headers.iter().any(|h| h == from)) {
-                    return Err(bad(format!("no column {from:?} to map (header: {})", header())));
-                }
-                if let Some((_, to)) = map.iter().find(|(_, to)| !KNOWN_COLUMNS.contains(&to.as_str())) {
-                    return Err(bad(format!("cannot map a column to {to:?} (known: {})", KNOWN_COLUMNS.join(", "))));
-                }
-                // unmapped columns become "" and are read by no one
-                file_headers.iter().map(|h| map.iter().find(|(from, _)| from == h).map_or("", |(_, to)| to.as_str())).collect()
-            }
-        };
-        if let Some(h) = headers.iter().find(|h| !h.is_empty() && !KNOWN_COLUMNS.contains(h)) {
-            return Err(bad(format!("unknown column {h:?} (known: {}; header: {})", KNOWN_COLUMNS.join(", "), header())));
-        }
-        if let Some(h) = headers.iter().enumerate().find(|(i, h)| !h.is_empty() && headers.iter().take(*i).any(|x| x == *h)).map(|x| x.1) {
-            return Err(bad(format!("column {h} given twice (header: {})", header())));
-        }
-        let speeds: Vec<&str> = SPEED_COLUMNS.iter().map(|c| c.0).filter(|c| headers.iter().any(|h| h == *c)).collect();
-        if speeds.len() > 1 {
-            return Err(bad(format!("two speed columns ({}): give one", speeds.join(", "))));
-        }
+        let headers = named_columns(&file_headers, columns).map_err(bad)?;
         let col = |n: &str| headers.iter().position(|h| h == n);
         let t_col = col("time_s").ok_or_else(|| {
             bad(format!(
@@ -345,6 +322,38 @@ impl Cycle {
             .map(|w| 0.5 * (w[0] * w[0] - w[1] * w[1]).max(0.0))
             .sum()
     }
+}
+
+
+/// The columns of a cycle file by the names the model reads: the file's own, or mapped by
+/// `columns` (from the file's name to one of [`KNOWN_COLUMNS`]; an unmapped column named
+/// "", read by no one); each known at most once, one speed column at most. An error says
+/// which, with the file's header.
+fn named_columns(file_headers: &csv::StringRecord, columns: Option<&[(String, String)]>) -> std::result::Result<csv::StringRecord, String> {
+    let header = || file_headers.iter().collect::<Vec<_>>().join(",");
+    let headers: csv::StringRecord = match columns {
+        None => file_headers.clone(),
+        Some(map) => {
+            if let Some((from, _)) = map.iter().find(|(from, _)| !file_headers.iter().any(|h| h == from)) {
+                return Err(format!("no column {from:?} to map (header: {})", header()));
+            }
+            if let Some((_, to)) = map.iter().find(|(_, to)| !KNOWN_COLUMNS.contains(&to.as_str())) {
+                return Err(format!("cannot map a column to {to:?} (known: {})", KNOWN_COLUMNS.join(", ")));
+            }
+            file_headers.iter().map(|h| map.iter().find(|(from, _)| from == h).map_or("", |(_, to)| to.as_str())).collect()
+        }
+    };
+    if let Some(h) = headers.iter().find(|h| !h.is_empty() && !KNOWN_COLUMNS.contains(h)) {
+        return Err(format!("unknown column {h:?} (known: {}; header: {})", KNOWN_COLUMNS.join(", "), header()));
+    }
+    if let Some(h) = headers.iter().enumerate().find(|(i, h)| !h.is_empty() && headers.iter().take(*i).any(|x| x == *h)).map(|x| x.1) {
+        return Err(format!("column {h} given twice (header: {})", header()));
+    }
+    let speeds: Vec<&str> = SPEED_COLUMNS.iter().map(|c| c.0).filter(|c| headers.iter().any(|h| h == *c)).collect();
+    if speeds.len() > 1 {
+        return Err(format!("two speed columns ({}): give one", speeds.join(", ")));
+    }
+    Ok(headers)
 }
 
 #[cfg(test)]

@@ -2,9 +2,9 @@
 //! feasibility checks (docs/model.md sections 5, 6 and 9).
 
 use crate::fatigue::{rainflow, Counted};
-use crate::feasibility::{Check, Feasibility, Violations, BOUND_TOLERANCE};
+use crate::feasibility::{Bounds, Check, Feasibility, Violations, BOUND_TOLERANCE};
 use crate::kernel::Mechanism;
-use crate::load_path::{axle_shaft_m, gear_bore_m, Rope, MAX_FLEET_ANGLE_RAD, PINION_TEETH, ROPE_MATERIALS};
+use crate::load_path::{axle_shaft_m, gear_bore_m, FaceWidth, Rope, MAX_FLEET_ANGLE_RAD, PINION_TEETH, ROPE_MATERIALS};
 use crate::material::{Material, MATERIALS};
 use crate::mechanism::{countershaft_length_m, Drivetrain, Hardware};
 use crate::options::DesignOptions;
@@ -123,6 +123,8 @@ impl Design {
     /// [`Design::evaluate`] from the spring's [`Design::limits`] (`lim` must be this
     /// design's: a sweep keeps them from a design with the same spring and drum).
     /// Inlined: a sweep builds its row from the result where it is made, not from a copy.
+    /// Over 80 lines: its last forty build the [`Evaluated`] it returns, field by field
+    /// (the checks are in `bounds_checks`, `gear_checks` and `rope_checks`).
     #[inline(always)]
     pub fn evaluate_with(&self, lim: &Limits, vehicle: &Vehicle, opts: &DesignOptions) -> Evaluated {
         let hw = &opts.hardware;
@@ -177,21 +179,8 @@ impl Design {
         let comfort = opts.comfort_accel_mps2;
         checks.at_most(Check::AccelRb, peak_accel_rb, comfort, comfort);
         checks.at_most(Check::AccelLa, peak_accel_la, comfort, comfort);
-        let b = &opts.bounds;
-        for (x, range) in [
-            (t.ratio_rb, b.ratio),
-            (t.ratio_la, b.ratio),
-            (t.axle_gear_rb_m, b.axle_gear_m),
-            (t.axle_gear_la_m, b.axle_gear_m),
-        ] {
-            checks.within(Check::Bounds, x, range);
-        }
-        if b.countershaft_gear_m.1.is_finite() {
-            for dc in [t.countershaft_gear_rb_m(), t.countershaft_gear_la_m()] {
-                checks.within(Check::Bounds, dc, b.countershaft_gear_m);
-            }
-        }
-        // the vehicle's own limit of mass; the load path's strength in a sized space
+        bounds_checks(&mut checks, t, &opts.bounds);
+        // the vehicle's own limits of mass and room; the load path's strength in a sized space
         let max_mass = opts.max_rbla_mass_kg;
         if max_mass.is_finite() {
             checks.at_most(Check::RblaMass, rbla_mass, max_mass, max_mass);
@@ -200,42 +189,10 @@ impl Design {
         if room.is_finite() {
             checks.at_most(Check::CountershaftLength, countershaft_length_m(width, (face(0), face(1))), room, room);
         }
-        for f in faces.into_iter().flatten() {
-            checks.at_most(Check::GearTeeth, f.bending_m.max(f.least_m), f.most_m, f.most_m);
-            checks.at_most(Check::GearContact, f.contact_m.max(f.least_m), f.most_m, f.most_m);
+        if let Some(faces) = &faces {
+            gear_checks(&mut checks, faces, trains.into_iter().zip([t.ratio_rb, t.ratio_la]), peak_torque, opts.safety_factor);
         }
-        if opts.load_path.is_some() {
-            // each axle gear on the shaft its train's torque R τ needs (module: the mesh's,
-            // its pinion's over 18 teeth)
-            for ((da, dc), ratio) in trains.into_iter().zip([t.ratio_rb, t.ratio_la]) {
-                let bore = gear_bore_m(da, da.min(dc) / PINION_TEETH);
-                let shaft = axle_shaft_m(ratio * peak_torque, opts.safety_factor);
-                checks.at_least(Check::AxleShaft, bore, shaft, shaft);
-            }
-        }
-        if let Some(r) = &rope {
-            // the drum, and each sheave (sized to it), at least D/d rope diameters
-            checks.at_least(Check::DrumRope, t.drum_radius_m, r.min_drum_radius_m, r.min_drum_radius_m);
-            // and of the rope its bearing pressure needs (load_path: Shigley §17-6)
-            if r.fatigue_drum_radius_m > 0.0 {
-                checks.at_least(Check::RopeFatigue, t.drum_radius_m, r.fatigue_drum_radius_m, r.fatigue_drum_radius_m);
-            }
-            // each rope's lead sheave at most the package's length from the drum: the least
-            // fleet angle the vehicle's room allows
-            let fleet = r.fleet_angle_rad(opts.max_spring_length_m);
-            checks.at_most(Check::FleetAngle, fleet, MAX_FLEET_ANGLE_RAD, MAX_FLEET_ANGLE_RAD);
-        } else {
-            // without a load path (the thesis space) one rope runs straight, of steel: no
-            // tackle, no other rope modelled
-            for x in [t.rope_parts, t.ropes] {
-                if x != 1.0 {
-                    checks.within(Check::Bounds, x, (1.0, 1.0));
-                }
-            }
-            if t.rope_material != 0 {
-                checks.within(Check::Bounds, t.rope_material as f64, (0.0, 0.0));
-            }
-        }
+        rope_checks(&mut checks, t, rope.as_ref(), opts.max_spring_length_m);
         let (hoist, lower) = rope.map_or((1.0, 1.0), |r| (r.hoist_efficiency, r.lower_efficiency));
         let capacity = preload * theta_max + 0.5 * kappa * theta_max * theta_max;
         Evaluated {
@@ -324,5 +281,62 @@ impl Design {
             }
         }
         out
+    }
+}
+
+/// The trains' thesis bounds (docs/model.md section 9): each ratio and axle gear within its
+/// range, and each countershaft gear where the space bounds it.
+#[inline(always)]
+fn bounds_checks(checks: &mut Feasibility, t: &Drivetrain, b: &Bounds) {
+    for (x, range) in [(t.ratio_rb, b.ratio), (t.ratio_la, b.ratio), (t.axle_gear_rb_m, b.axle_gear_m), (t.axle_gear_la_m, b.axle_gear_m)] {
+        checks.within(Check::Bounds, x, range);
+    }
+    if b.countershaft_gear_m.1.is_finite() {
+        for dc in [t.countershaft_gear_rb_m(), t.countershaft_gear_la_m()] {
+            checks.within(Check::Bounds, dc, b.countershaft_gear_m);
+        }
+    }
+}
+
+/// The load path's gears in a sized space: each train's teeth wide enough for bending and
+/// contact within what their pitch allows (`faces`), and each axle gear on the shaft its
+/// train's torque R τ needs (module: the mesh's, its pinion's over 18 teeth); `trains`:
+/// each train's (axle gear, countershaft gear) and ratio.
+#[inline(always)]
+fn gear_checks(checks: &mut Feasibility, faces: &[FaceWidth; 2], trains: impl Iterator<Item = ((f64, f64), f64)>, peak_torque: f64, safety_factor: f64) {
+    for f in faces {
+        checks.at_most(Check::GearTeeth, f.bending_m.max(f.least_m), f.most_m, f.most_m);
+        checks.at_most(Check::GearContact, f.contact_m.max(f.least_m), f.most_m, f.most_m);
+    }
+    for ((da, dc), ratio) in trains {
+        let bore = gear_bore_m(da, da.min(dc) / PINION_TEETH);
+        let shaft = axle_shaft_m(ratio * peak_torque, safety_factor);
+        checks.at_least(Check::AxleShaft, bore, shaft, shaft);
+    }
+}
+
+/// The drum's rope: with a load path, the drum (and each sheave, sized to it) at least D/d
+/// rope diameters and of the radius the rope's bearing pressure needs (load_path: Shigley
+/// §17-6), and each rope's lead sheave at most the package's length from the drum (the least
+/// fleet angle the vehicle's room allows); without one (the thesis space) one rope runs
+/// straight, of steel: no tackle, no other rope modelled.
+#[inline(always)]
+fn rope_checks(checks: &mut Feasibility, t: &Drivetrain, rope: Option<&Rope>, package_length_m: f64) {
+    if let Some(r) = rope {
+        checks.at_least(Check::DrumRope, t.drum_radius_m, r.min_drum_radius_m, r.min_drum_radius_m);
+        if r.fatigue_drum_radius_m > 0.0 {
+            checks.at_least(Check::RopeFatigue, t.drum_radius_m, r.fatigue_drum_radius_m, r.fatigue_drum_radius_m);
+        }
+        let fleet = r.fleet_angle_rad(package_length_m);
+        checks.at_most(Check::FleetAngle, fleet, MAX_FLEET_ANGLE_RAD, MAX_FLEET_ANGLE_RAD);
+    } else {
+        for x in [t.rope_parts, t.ropes] {
+            if x != 1.0 {
+                checks.within(Check::Bounds, x, (1.0, 1.0));
+            }
+        }
+        if t.rope_material != 0 {
+            checks.within(Check::Bounds, t.rope_material as f64, (0.0, 0.0));
+        }
     }
 }

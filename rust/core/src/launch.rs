@@ -130,26 +130,9 @@ impl LaunchSetup {
             let k4 = f(&(y + k3 * dt));
             let next = y + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
             if next[0] >= x_release {
-                // Full release inside this step: locate it on the cubic Hermite
-                // interpolant of x(t) (endpoint slopes v), by bisection.
-                let (x0, x1, v0, v1) = (y[0], next[0], y[1], next[1]);
-                let hermite = |s: f64| {
-                    let (s2, s3) = (s * s, s * s * s);
-                    (2.0 * s3 - 3.0 * s2 + 1.0) * x0
-                        + (s3 - 2.0 * s2 + s) * dt * v0
-                        + (-2.0 * s3 + 3.0 * s2) * x1
-                        + (s3 - s2) * dt * v1
-                };
-                let (mut lo, mut hi) = (0.0, 1.0);
-                for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    if hermite(mid) < x_release {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                let s = 0.5 * (lo + hi);
+                // full release inside this step
+                let s = release_within(&y, &next, dt, x_release);
+                let (v0, v1) = (y[1], next[1]);
                 let v_release = v0 + s * (v1 - v0);
                 top = top.max(v_release);
                 t += s * dt;
@@ -175,6 +158,27 @@ impl LaunchSetup {
             duration_s: t,
         })
     }
+}
+
+/// Where in a step from state `y` to `next` (x, v; of `dt`) x reaches `x_release`, as a
+/// fraction of the step: on the cubic Hermite interpolant of x(t) (endpoint slopes v), by
+/// bisection.
+fn release_within(y: &Vector2<f64>, next: &Vector2<f64>, dt: f64, x_release: f64) -> f64 {
+    let (x0, x1, v0, v1) = (y[0], next[0], y[1], next[1]);
+    let hermite = |s: f64| {
+        let (s2, s3) = (s * s, s * s * s);
+        (2.0 * s3 - 3.0 * s2 + 1.0) * x0 + (s3 - 2.0 * s2 + s) * dt * v0 + (-2.0 * s3 + 3.0 * s2) * x1 + (s3 - s2) * dt * v1
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if hermite(mid) < x_release {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
 }
 
 #[cfg(test)]

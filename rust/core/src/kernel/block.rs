@@ -182,7 +182,121 @@ fn advance_side<L: Lane, const K: usize, const IDEAL: bool, const RB: bool>(
     false
 }
 
+impl<L: Lane, const K: usize> BlockState<L, K> {
+    /// Every spring empty (φ = θ0), nothing engaged or counted.
+    #[inline(always)]
+    fn start(cl: &[CoeffLanes<L>; K]) -> Self {
+        let zero = L::splat(0.0);
+        BlockState {
+            theta: std::array::from_fn(|k| cl[k].theta0),
+            theta2: std::array::from_fn(|k| cl[k].theta0_sq),
+            s_rb: [zero; K],
+            s_la: [zero; K],
+            prev_rb: [L::none(); K],
+            prev_la: [L::none(); K],
+            n_rb: [zero; K],
+            n_la: [zero; K],
+            v2_rb: [zero; K],
+            v2_la: [zero; K],
+        }
+    }
+
+    /// No run of engaged steps open on either side.
+    #[inline(always)]
+    fn end_runs(&mut self) {
+        self.prev_rb = [L::none(); K];
+        self.prev_la = [L::none(); K];
+    }
+
+    /// Each lane's outcome into `out` (coefficients `c`, lane by lane).
+    #[inline(always)]
+    fn store(&self, c: &[Coeffs], out: &mut [Outcome]) {
+        let mut buf = [[0.0f64; MAX_LANES]; 7];
+        for k in 0..K {
+            let at = k * L::WIDTH;
+            let lanes = [self.theta[k], self.s_rb[k], self.s_la[k], self.n_rb[k], self.n_la[k], self.v2_rb[k], self.v2_la[k]];
+            for (b, v) in buf.iter_mut().zip(lanes) {
+                v.store(&mut b[at..]);
+            }
+        }
+        let [theta, s_rb, s_la, n_rb, n_la, v2_rb, v2_la] = buf;
+        for (j, (o, c)) in out.iter_mut().zip(c).enumerate() {
+            // E = ½ κ Σ(φ'² − φ²); κ = 2 / two_over_kappa, κ_LA = 2 / two_over_kappa_la
+            *o = Outcome {
+                e_rb_j: s_rb[j] / c.two_over_kappa,
+                e_la_j: s_la[j] / c.two_over_kappa_la,
+                theta_end_rad: theta[j] - c.theta0,
+                n_rb_engagements: n_rb[j] as u32,
+                n_la_engagements: n_la[j] as u32,
+                engage_v2_rb: v2_rb[j],
+                engage_v2_la: v2_la[j],
+            };
+        }
+    }
+}
+
+/// Active step `j` of a cycle with road load: whether every spring of the block ends it at
+/// its side's end (see [`run_block`]).
+#[inline(always)]
+fn road_step<L: Lane, const K: usize, const IDEAL: bool>(cyc: &KernelCycle, j: usize, st: &mut BlockState<L, K>, cl: &[CoeffLanes<L>; K]) -> bool {
+    let i = cyc.active[j];
+    // standing still (a sixth of UDDS), under lockup: neither half moves θ whatever the
+    // forces (RB: max(θ, min(θ + 0, …)) = θ; LA: max(θ0, θ − 0) = θ, locked or not), so
+    // nothing changes and nothing engages
+    let still = !IDEAL && cyc.dx_m[i] == 0.0;
+    if cyc.reset[j] || still {
+        st.end_runs();
+    }
+    if still {
+        return false;
+    }
+    let (dx, vbar2) = (L::splat(cyc.dx_m[i]), L::splat(cyc.vbar2[i]));
+    let demand = Road {
+        accel: L::splat(cyc.accel_mps2[i]),
+        road_n_per_kg: L::splat(cyc.road_n_per_kg[i]),
+        aero_n: L::splat(cyc.aero_n[i]),
+    };
+    // a one-sided step ends any run of engaged steps of the other side
+    if cyc.la_only[j] {
+        st.prev_rb = [L::none(); K];
+        advance_side::<L, K, IDEAL, false>(st, cl, &demand, dx, Some(vbar2))
+    } else if cyc.rb_only[j] {
+        st.prev_la = [L::none(); K];
+        advance_side::<L, K, IDEAL, true>(st, cl, &demand, dx, Some(vbar2))
+    } else {
+        advance_road::<L, K, IDEAL>(st, cl, &demand, dx, vbar2);
+        false
+    }
+}
+
+/// Active step `j` of the thesis model (one side, by the sign of a_i; zero-acceleration
+/// steps are not active): whether every spring of the block ends it at that side's end.
+#[inline(always)]
+fn thesis_step<L: Lane, const K: usize, const IDEAL: bool>(cyc: &KernelCycle, j: usize, st: &mut BlockState<L, K>, cl: &[CoeffLanes<L>; K]) -> bool {
+    let i = cyc.active[j];
+    let accel = cyc.accel_mps2[i];
+    let demand = Thesis { accel: L::splat(accel), adx: L::splat(accel * cyc.dx_m[i]) };
+    let dx = L::splat(cyc.dx_m[i]);
+    if accel < 0.0 {
+        if cyc.reset[j] {
+            st.prev_rb = [L::none(); K];
+        }
+        advance_side::<L, K, IDEAL, true>(st, cl, &demand, dx, None)
+    } else {
+        if cyc.reset[j] {
+            st.prev_la = [L::none(); K];
+        }
+        advance_side::<L, K, IDEAL, false>(st, cl, &demand, dx, None)
+    }
+}
+
 /// Runs a block of `K · L::WIDTH` designs (the length of `c` and `out`) over the cycle.
+/// Every spring of the block at the end of a one-sided step's side stays there, and nothing
+/// engages, until the cycle's next step of the other side or a general one
+/// (`KernelCycle::idle_until`), which is where the loop goes on, with no run of engaged
+/// steps open (this side's ended at the idle step; the other side's is ended by a one-sided
+/// road step and, in the thesis model, at the next step, whose sign differs from the one
+/// before it: stated here all the same, which also compiles to 5 % fewer instructions).
 #[inline(always)]
 pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: bool>(
     cyc: &KernelCycle,
@@ -192,108 +306,16 @@ pub(super) fn run_block<L: Lane, const K: usize, const IDEAL: bool, const ROAD: 
     let lanes = K * L::WIDTH;
     assert!(c.len() == lanes && out.len() == lanes && lanes <= MAX_LANES);
     let cl: [CoeffLanes<L>; K] = std::array::from_fn(|k| CoeffLanes::load(&c[k * L::WIDTH..]));
-    let zero = L::splat(0.0);
-    let mut st = BlockState::<L, K> {
-        // the spring starts the cycle empty: φ = θ0
-        theta: std::array::from_fn(|k| cl[k].theta0),
-        theta2: std::array::from_fn(|k| cl[k].theta0_sq),
-        s_rb: [zero; K],
-        s_la: [zero; K],
-        prev_rb: [L::none(); K],
-        prev_la: [L::none(); K],
-        n_rb: [zero; K],
-        n_la: [zero; K],
-        v2_rb: [zero; K],
-        v2_la: [zero; K],
-    };
+    let mut st = BlockState::<L, K>::start(&cl);
     let mut j = 0;
     while j < cyc.active.len() {
-        let (i, reset) = (cyc.active[j], cyc.reset[j]);
-        let accel = cyc.accel_mps2[i];
-        let (a, dx) = (L::splat(accel), L::splat(cyc.dx_m[i]));
-        // Every spring of the block at the end of a one-sided step's side: it stays there,
-        // and nothing engages, until the cycle's next step of the other side or a general
-        // one (`KernelCycle::idle_until`), which is where the loop goes on, with no run of
-        // engaged steps open (this side's ended at the idle step; the other side's is ended
-        // by a one-sided road step and, in the thesis model, at the next step, whose sign
-        // differs from the one before it: stated below all the same, which also compiles to
-        // 5 % fewer instructions).
-        let at_end = if ROAD {
-            // standing still (a sixth of UDDS), under lockup: neither half moves θ whatever
-            // the forces (RB: max(θ, min(θ + 0, …)) = θ; LA: max(θ0, θ − 0) = θ, locked or
-            // not), so nothing changes and nothing engages
-            let still = !IDEAL && cyc.dx_m[i] == 0.0;
-            if reset || still {
-                st.prev_rb = [L::none(); K];
-                st.prev_la = [L::none(); K];
-            }
-            if still {
-                j += 1;
-                continue;
-            }
-            let demand = Road {
-                accel: a,
-                road_n_per_kg: L::splat(cyc.road_n_per_kg[i]),
-                aero_n: L::splat(cyc.aero_n[i]),
-            };
-            let vbar2 = L::splat(cyc.vbar2[i]);
-            // a one-sided step ends any run of engaged steps of the other side
-            if cyc.la_only[j] {
-                st.prev_rb = [L::none(); K];
-                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, Some(vbar2))
-            } else if cyc.rb_only[j] {
-                st.prev_la = [L::none(); K];
-                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, Some(vbar2))
-            } else {
-                advance_road::<L, K, IDEAL>(&mut st, &cl, &demand, dx, vbar2);
-                false
-            }
-        } else {
-            // zero-acceleration steps are not active in the thesis model
-            let demand = Thesis {
-                accel: a,
-                adx: L::splat(accel * cyc.dx_m[i]),
-            };
-            if accel < 0.0 {
-                if reset {
-                    st.prev_rb = [L::none(); K];
-                }
-                advance_side::<L, K, IDEAL, true>(&mut st, &cl, &demand, dx, None)
-            } else {
-                if reset {
-                    st.prev_la = [L::none(); K];
-                }
-                advance_side::<L, K, IDEAL, false>(&mut st, &cl, &demand, dx, None)
-            }
-        };
+        let at_end = if ROAD { road_step::<L, K, IDEAL>(cyc, j, &mut st, &cl) } else { thesis_step::<L, K, IDEAL>(cyc, j, &mut st, &cl) };
         if at_end {
-            st.prev_rb = [L::none(); K];
-            st.prev_la = [L::none(); K];
+            st.end_runs();
             j = cyc.idle_until[j];
         } else {
             j += 1;
         }
     }
-    let mut buf = [[0.0f64; MAX_LANES]; 7];
-    for k in 0..K {
-        let at = k * L::WIDTH;
-        let lanes = [st.theta[k], st.s_rb[k], st.s_la[k], st.n_rb[k], st.n_la[k], st.v2_rb[k], st.v2_la[k]];
-        for (b, v) in buf.iter_mut().zip(lanes) {
-            v.store(&mut b[at..]);
-        }
-    }
-    let [theta, s_rb, s_la, n_rb, n_la, v2_rb, v2_la] = buf;
-    for j in 0..lanes {
-        // E = ½ κ Σ(φ'² − φ²); κ = 2 / two_over_kappa, κ_LA = 2 / two_over_kappa_la
-        out[j] = Outcome {
-            e_rb_j: s_rb[j] / c[j].two_over_kappa,
-            e_la_j: s_la[j] / c[j].two_over_kappa_la,
-            theta_end_rad: theta[j] - c[j].theta0,
-            n_rb_engagements: n_rb[j] as u32,
-            n_la_engagements: n_la[j] as u32,
-            engage_v2_rb: v2_rb[j],
-            engage_v2_la: v2_la[j],
-        };
-    }
+    st.store(c, out);
 }
-

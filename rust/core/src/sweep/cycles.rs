@@ -38,20 +38,7 @@ pub(super) fn drive(
 ) -> Result<Driven> {
     let n = chunk.design_id.len();
     let column = |name: &str| chunk.float(name).expect("a design column");
-    // the rows simulated: all, or only the feasible ones, their mechanisms gathered; a
-    // space whose neighbours are not alike (a sample, a list) gathered in groups of alike
-    // designs for the kernel's blocks
-    let mut simulated: Option<Vec<usize>> = if wanted.feasible_only {
-        let s: Vec<usize> = (0..n).filter(|&i| chunk.violations[i] == 0).collect();
-        (s.len() < n).then_some(s)
-    } else {
-        None
-    };
-    if !ordered {
-        let mut rows = simulated.take().unwrap_or_else(|| (0..n).collect());
-        valid.0.group_alike(&mut rows);
-        simulated = Some(rows);
-    }
+    let simulated = simulated_rows(chunk, &valid, wanted.feasible_only, ordered);
     let (rbla, j_cs) = (column("rbla_mass_kg"), column("countershaft_inertia_kgm2"));
     let gathered = simulated.as_ref().map(|s| {
         let pick = |c: &[f64]| s.iter().map(|&i| c[i]).collect::<Vec<f64>>();
@@ -63,7 +50,6 @@ pub(super) fn drive(
         Some((mechanisms, [rbla, j_cs])) => (Valid(MechanismBatch::from_columns(mechanisms)), &rbla[..], &j_cs[..]),
     };
     let batch = &valid.0;
-    let m = batch.len();
     let for_cycle = |i: usize| ForCycle {
         mass_kg: batch.mass_kg[i],
         inertia_rb: batch.inertia_rb[i],
@@ -74,15 +60,63 @@ pub(super) fn drive(
         rb_efficiency: batch.rb_efficiency[i],
         release_efficiency: batch.release_efficiency[i],
     };
-    // the braking work each cycle offers each design, many designs at once
+    let offered = offered_work(ctx, batch.len(), &for_cycle);
+    let mut outs = Vec::with_capacity(ctx.cycles.len());
+    for cyc in &ctx.cycles {
+        let mut out = Outcomes::zeros(batch.len());
+        simulate_valid(&cyc.kernel, &valid, ctx.vehicle.chassis.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
+            Error::Cancelled => e,
+            _ => Error::arg("design", ids.get(0), &e.to_string()),
+        })?;
+        outs.push(out);
+    }
+    let (mut outcomes, mut run) = objectives(ctx, wanted, batch.len(), &for_cycle, &outs, &offered);
+    let engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements));
+    let Some(s) = &simulated else {
+        return Ok(Driven { outcomes, run, engagements: engagements.collect() });
+    };
+    // back to every row: NaN, and no engagement, where a design was not simulated
+    let spread_all = |cols: &mut Vec<Vec<f64>>, on: &[bool]| {
+        for (col, _) in cols.iter_mut().zip(on).filter(|(_, &on)| on) {
+            *col = spread_rows(col, s, n, f64::NAN);
+        }
+    };
+    for (cols, on) in outcomes.iter_mut().zip(&wanted.cycles) {
+        spread_all(cols, on);
+    }
+    spread_all(&mut run, &wanted.run);
+    let engagements = engagements.map(|(rb, la)| (spread_rows(&rb, s, n, 0), spread_rows(&la, s, n, 0))).collect();
+    Ok(Driven { outcomes, run, engagements })
+}
+
+/// The rows of a chunk the cycles run: all (None), or the feasible ones alone when only they
+/// are kept; a space whose neighbours are not alike (a sample, a list) in groups of alike
+/// designs for the kernel's blocks.
+fn simulated_rows(chunk: &Chunk, valid: &Valid<'_>, feasible_only: bool, ordered: bool) -> Option<Vec<usize>> {
+    let n = chunk.design_id.len();
+    let mut simulated: Option<Vec<usize>> = if feasible_only {
+        let s: Vec<usize> = (0..n).filter(|&i| chunk.violations[i] == 0).collect();
+        (s.len() < n).then_some(s)
+    } else {
+        None
+    };
+    if !ordered {
+        let mut rows = simulated.take().unwrap_or_else(|| (0..n).collect());
+        valid.0.group_alike(&mut rows);
+        simulated = Some(rows);
+    }
+    simulated
+}
+
+/// The braking work each cycle offers each of `m` designs, many designs at once.
+fn offered_work(ctx: &SweepContext, m: usize, for_cycle: &(impl Fn(usize) -> ForCycle + Sync)) -> Vec<Vec<f64>> {
     let (mass, m_rb): (Vec<f64>, Vec<f64>) = (0..m)
         .map(|i| {
             let d = for_cycle(i);
             (d.mass_kg, d.m_rb(ctx.vehicle.chassis.wheel_radius_m))
         })
         .unzip();
-    let offered: Vec<Vec<f64>> = ctx
-        .cycles
+    ctx.cycles
         .iter()
         .map(|cyc| {
             let mut out = vec![0.0; m];
@@ -91,17 +125,19 @@ pub(super) fn drive(
                 .for_each(|(o, (mass, m_rb))| braking_work_into(&cyc.kernel, mass, m_rb, o));
             out
         })
-        .collect();
-    let mut outs = Vec::with_capacity(ctx.cycles.len());
-    for cyc in &ctx.cycles {
-        let mut out = Outcomes::zeros(m);
-        simulate_valid(&cyc.kernel, &valid, ctx.vehicle.chassis.wheel_radius_m, ctx.policy, out.as_mut(), cancel).map_err(|e| match e {
-            Error::Cancelled => e,
-            _ => Error::arg("design", ids.get(0), &e.to_string()),
-        })?;
-        outs.push(out);
-    }
-    // the objectives block by block through reused row buffers, appended to the columns
+        .collect()
+}
+
+/// The wanted cycle and run columns of each of `m` designs from its outcome on each cycle
+/// (`outs`) and the braking work offered it, block by block through reused row buffers.
+fn objectives(
+    ctx: &SweepContext,
+    wanted: &Wanted,
+    m: usize,
+    for_cycle: &(impl Fn(usize) -> ForCycle + Sync),
+    outs: &[Outcomes],
+    offered: &[Vec<f64>],
+) -> (Vec<Vec<Vec<f64>>>, Vec<Vec<f64>>) {
     let runs = run_columns(&ctx.cycle_names());
     let run_cycles = RunCycle::of(&ctx.cycles);
     let columns = |on: &[bool]| on.iter().map(|&on| if on { Vec::with_capacity(m) } else { Vec::new() }).collect::<Vec<Vec<f64>>>();
@@ -139,22 +175,7 @@ pub(super) fn drive(
                 .for_each(|((col, c), _)| col.extend(run_rows.iter().map(c.value)));
         }
     }
-    let engagements = outs.into_iter().map(|o| (o.n_rb_engagements, o.n_la_engagements));
-    if let Some(s) = &simulated {
-        // back to every row: NaN, and no engagement, where a design was not simulated
-        let spread_all = |cols: &mut Vec<Vec<f64>>, on: &[bool]| {
-            for (col, _) in cols.iter_mut().zip(on).filter(|(_, &on)| on) {
-                *col = spread_rows(col, s, n, f64::NAN);
-            }
-        };
-        for (cols, on) in outcomes.iter_mut().zip(&wanted.cycles) {
-            spread_all(cols, on);
-        }
-        spread_all(&mut run, &wanted.run);
-        let engagements = engagements.map(|(rb, la)| (spread_rows(&rb, s, n, 0), spread_rows(&la, s, n, 0))).collect();
-        return Ok(Driven { outcomes, run, engagements });
-    }
-    Ok(Driven { outcomes, run, engagements: engagements.collect() })
+    (outcomes, run)
 }
 
 /// `values` of rows `at` (each at most once, in any order) of `n` rows, `fill` in the others.

@@ -31,7 +31,9 @@ struct Run<'a> {
 
 /// The designs `ids` evaluated into a chunk's design columns (the `wanted` ones, each
 /// check's margin if wanted); with them each design's mass, and whether every mechanism
-/// is one the kernel takes (checked while each design is in cache).
+/// is one the kernel takes (checked while each design is in cache). One body, over 80
+/// lines: each task writes a design's values into its rows of every column while the
+/// design is in cache, and the columns' slices are split among the tasks here.
 pub(super) fn evaluate_designs<S: Space>(
     space: &Typed<S>,
     ctx: &SweepContext,

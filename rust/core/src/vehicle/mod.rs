@@ -115,6 +115,36 @@ impl RoadLoad {
         !self.coastdown_a_n.is_nan() || !self.coastdown_b_n_per_mps.is_nan() || !self.coastdown_c_n_per_mps2.is_nan()
     }
 
+    /// A coast-down line, when given: all three coefficients, finite, A and C ≥ 0, and
+    /// A + B v + C v² ≥ 0 for every v ≥ 0.
+    pub fn validate_coastdown(&self) -> Result<()> {
+        if !self.has_coastdown() {
+            return Ok(());
+        }
+        let (a, b, c) = (self.coastdown_a_n, self.coastdown_b_n_per_mps, self.coastdown_c_n_per_mps2);
+        let given: Vec<&str> = [("coastdown_a_n", a), ("coastdown_b_n_per_mps", b), ("coastdown_c_n_per_mps2", c)]
+            .iter()
+            .filter(|(_, x)| !x.is_nan())
+            .map(|(n, _)| *n)
+            .collect();
+        if given.len() < 3 {
+            // the three coefficients of one coast-down line go together
+            let why = "the coast-down coefficients a, b and c go together: give all three or none";
+            return Err(Error::arg("vehicle", format!("only {}", given.join(", ")), why));
+        }
+        check_finite("vehicle.coastdown_a_n", a, false)?;
+        check_finite("vehicle.coastdown_c_n_per_mps2", c, false)?;
+        if !b.is_finite() {
+            return Err(Error::arg("vehicle.coastdown_b_n_per_mps", b, "must be finite"));
+        }
+        // A + B v + C v² ≥ 0 for every v ≥ 0: with B < 0 the minimum A − B²/4C must hold
+        if b < 0.0 && b * b > 4.0 * a * c {
+            let what = format!("A + B v + C v² turns negative near {:.1} m/s (B² > 4AC)", -b / (2.0 * c));
+            return Err(Error::arg("vehicle.coastdown_b_n_per_mps", b, &what));
+        }
+        Ok(())
+    }
+
     /// The road load per step at total mass m: F_road = m · per_kg + fixed (docs/model.md
     /// section 4), from C_rr and C_d A or from the coast-down line, whose A holds at
     /// `test_mass_kg` and scales with the mass (unused without a coast-down line).
@@ -318,30 +348,7 @@ impl Vehicle {
                 return Err(Error::arg(&format!("vehicle.{name}"), format!("{x:?}"), &format!("must lie in {lo}..{hi}")));
             }
         }
-        if self.road_load.has_coastdown() {
-            let (a, b, c) = (self.road_load.coastdown_a_n, self.road_load.coastdown_b_n_per_mps, self.road_load.coastdown_c_n_per_mps2);
-            let given: Vec<&str> = [("coastdown_a_n", a), ("coastdown_b_n_per_mps", b), ("coastdown_c_n_per_mps2", c)]
-                .iter()
-                .filter(|(_, x)| !x.is_nan())
-                .map(|(n, _)| *n)
-                .collect();
-            if given.len() < 3 {
-                // the three coefficients of one coast-down line go together
-                let why = "the coast-down coefficients a, b and c go together: give all three or none";
-                return Err(Error::arg("vehicle", format!("only {}", given.join(", ")), why));
-            }
-            check_finite("vehicle.coastdown_a_n", a, false)?;
-            check_finite("vehicle.coastdown_c_n_per_mps2", c, false)?;
-            if !b.is_finite() {
-                return Err(Error::arg("vehicle.coastdown_b_n_per_mps", b, "must be finite"));
-            }
-            // A + B v + C v² ≥ 0 for every v ≥ 0: with B < 0 the minimum A − B²/4C must hold
-            if b < 0.0 && b * b > 4.0 * a * c {
-                let what = format!("A + B v + C v² turns negative near {:.1} m/s (B² > 4AC)", -b / (2.0 * c));
-                return Err(Error::arg("vehicle.coastdown_b_n_per_mps", b, &what));
-            }
-        }
-        Ok(())
+        self.road_load.validate_coastdown()
     }
 
     /// The thesis fuel-economy metric (eqs. 5.5–5.6, docs/model.md section 7):

@@ -82,7 +82,7 @@ impl Vehicle {
     /// van with a 10-speed; the heavy ones (a transit bus, a refuse truck, a box truck) are
     /// built from public parameters, named at each. Gasoline engines carry the fitted [`GASOLINE`] calibration,
     /// diesels the assumed [`DIESEL`] one. `base_mpg` is each preset's own physical-model
-    /// UDDS figure.
+    /// UDDS figure. Over 80 lines: the list of presets, each with its sources beside it.
     pub fn presets() -> Vec<Vehicle> {
         let (gas, diesel) = (GASOLINE_KWH_PER_GAL, DIESEL_KWH_PER_GAL);
         // automatics and CVTs, all with torque converters

@@ -124,6 +124,7 @@ fn levels(t: SpringType) -> Vec<Vec<f64>> {
             "cord_length_m" => geom(0.1, 2.0, 4),
             "drum_radius_m" => geom(0.0254, 0.1524, 4),
             "axle_gear_rb_m" | "axle_gear_la_m" => geom(0.0508, 0.1524, 3),
+            "rope_parts" | "ropes" | "rope_material" => vec![if *p == "rope_material" { 0.0 } else { 1.0 }], // the thesis' one straight steel rope
             _ => geom(0.1, 10.0, 6), // ratios
         })
         .collect()

@@ -47,7 +47,7 @@ _SCALARS = (
 SPEC_KEYS = {"n", "method", "seed", "cycle", "vehicle", "model", "policy", "stress_model", "safety_factor", "keep", "objectives", "params", "space"}
 
 
-def read_toml(p: Path, what: str = "vehicle") -> dict[str, Any]:
+def read_toml(p: Path, what: str = "spec") -> dict[str, Any]:
     """A TOML file's table (a regular file of a sane size, a byte-order mark dropped); errors
     name the file."""
     text = read_user_text(p, what)

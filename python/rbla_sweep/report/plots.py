@@ -321,7 +321,8 @@ def calibration_figure(vehicle: str | Path) -> Figure:
     where two or more were fitted, each predicted by a fit on the others."""
     from ..problem.vehicles import load_vehicle
 
-    record = load_vehicle(Path(vehicle)).get("calibration")
+    calibrated = load_vehicle(Path(vehicle))
+    record = calibrated.get("calibration")
     if not isinstance(record, dict) or not isinstance(record.get("data"), list) or not record["data"]:
         raise ArgumentError(f"plot calibration: {str(vehicle)!r} has no [calibration] record (not a file rbla-sweep "
                             "calibrate wrote)")
@@ -341,6 +342,5 @@ def calibration_figure(vehicle: str | Path) -> Figure:
     ax.set_ylabel("predicted / measured − 1 (%)")
     ax.legend(fontsize=8, frameon=False)
     ax.grid(True, axis="y", lw=0.3, alpha=0.5)
-    name = read_toml(Path(vehicle)).get("name")
-    ax.set_title(f"calibration of {name if isinstance(name, str) else Path(vehicle).stem}", fontsize=10)
+    ax.set_title(f"calibration of {calibrated['name']}", fontsize=10)
     return fig

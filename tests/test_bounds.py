@@ -85,12 +85,10 @@ def test_a_best_design_stopped_by_the_vehicles_own_limit_is_named_and_not_warned
     # an elastomer grid of the sized space with one rope over 2 parts, on the default car
     # given an axle that takes gears of 64 mm and more: its best LA axle gear is the smallest
     # that axle takes
-    import tomli_w
+    from rbla_sweep.problem.vehicles import save_vehicle
 
     reeved = {**ELASTOMER, "rope_parts": D(values=(2,)), "ropes": D(values=(1,))}
-    car = tmp_path / "car.toml"
-    own = {k: v for k, v in rs.problem().vehicle.items() if v is not None and k != "duty_cycles"}
-    car.write_bytes(tomli_w.dumps({**own, "min_axle_gear_m": 0.064}).encode())
+    car = save_vehicle({**rs.problem().vehicle, "min_axle_gear_m": 0.064}, tmp_path / "car.toml", "the default car")
     r = rs.grid(1e5, space="sized", params=reeved, fatigue=False, vehicle=str(car))
     best = r.summary["bounds"]["fuel_saved_pct (max)"]
     floor = 0.064

@@ -5,7 +5,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'Design', 'DesignSpace', 'DESIGN_COLUMNS', 'GASOLINE_CALIBRATION', 'LIMIT_NAMES', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'Schema', 'SweepContext', 'THETA_LIMITS', 'Table', 'UNITS', 'VEHICLE_COMPONENTS', 'VEHICLE_FIELDS', '__version__', 'baseline', 'column_table', 'crowding', 'documented_schema', 'empty_table', 'fatigue_batch', 'fronts', 'launch', 'material_table', 'materials', 'nsga2_offspring', 'nsga2_survive', 'parse_cycle_csv', 'rainflow', 'required_columns', 'rope_materials', 'run_columns', 'search_batch', 'simd', 'simulate', 'spring_parameters', 'stop_all', 'table_columns', 'test_car', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_from_table', 'vehicle_from_toml', 'vehicle_preset', 'vehicle_presets', 'vehicle_to_toml']
+__all__ = ['ArgumentError', 'CHECKS', 'COMBINED_WEIGHTS', 'CYCLE_COLUMNS', 'CycleError', 'Design', 'DesignSpace', 'DESIGN_COLUMNS', 'GASOLINE_CALIBRATION', 'LIMIT_NAMES', 'PARAMETERS', 'RblaError', 'SPRING_TYPES', 'Schema', 'SweepContext', 'THETA_LIMITS', 'Table', 'UNITS', 'VEHICLE_COMPONENTS', 'VEHICLE_FIELDS', 'VEHICLE_RECORDS', '__version__', 'baseline', 'column_table', 'crowding', 'documented_schema', 'empty_table', 'fatigue_batch', 'fronts', 'launch', 'material_table', 'materials', 'nsga2_offspring', 'nsga2_survive', 'parse_cycle_csv', 'rainflow', 'required_columns', 'rope_materials', 'run_columns', 'search_batch', 'simd', 'simulate', 'spring_parameters', 'stop_all', 'table_columns', 'test_car', 'thesis_mpg', 'trace', 'validate_cycle', 'vehicle_from_table', 'vehicle_from_toml', 'vehicle_preset', 'vehicle_presets', 'vehicle_to_toml']
 
 __version__: str
 CHECKS: list[str]
@@ -13,6 +13,7 @@ DESIGN_COLUMNS: list[str]
 CYCLE_COLUMNS: list[str]
 COMBINED_WEIGHTS: list[tuple[str, float]]
 VEHICLE_COMPONENTS: list[tuple[str, list[str]]]
+VEHICLE_RECORDS: list[str]
 VEHICLE_FIELDS: list[str]
 UNITS: dict[str, float]
 GASOLINE_CALIBRATION: dict[str, float]

@@ -104,7 +104,7 @@ def shortfall_text(vehicle_name: str, cycle_name: str, s: Mapping[str, float]) -
 COMPONENTS: dict[str, tuple[str, ...]] = {c: tuple(keys) for c, keys in _core.VEHICLE_COMPONENTS}
 # the tables a vehicle file keeps and the model does not use: the record of a fit
 # (rbla-sweep calibrate) and of an import (rbla-sweep import-vehicle)
-RECORDS = ("calibration", "source")
+RECORDS: tuple[str, ...] = tuple(_core.VEHICLE_RECORDS)
 
 
 def _fields(v: Mapping[str, Any]) -> dict[str, Any]:

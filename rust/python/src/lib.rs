@@ -30,7 +30,7 @@ use pyo3::prelude::*;
 use rbla_core::feasibility::check_names;
 use rbla_core::columns::{COMBINED_WEIGHTS, CYCLE_COLUMNS, DESIGN_COLUMNS};
 use rbla_core::spring::{SpringType, ThetaLimit};
-use rbla_core::vehicle::file::{component_fields, COMPONENTS};
+use rbla_core::vehicle::file::{component_fields, COMPONENTS, RECORDS};
 use rbla_core::vehicle::VEHICLE_FIELDS;
 use rbla_core::units::{J_PER_KWH, KG_PER_LB, L_PER_GAL, MPS_PER_MPH, M_PER_MILE, N_PER_LBF, W_PER_HP};
 use rbla_core::PARAMETERS;
@@ -59,6 +59,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     // each component with its fields: the tables of a vehicle file
     let components: Vec<(&str, Vec<&str>)> = COMPONENTS.iter().map(|&c| (c, component_fields(c))).collect();
     m.add("VEHICLE_COMPONENTS", components)?;
+    m.add("VEHICLE_RECORDS", RECORDS.map(|(r, _)| r).to_vec())?;
     let units = [
         ("KG_PER_LB", KG_PER_LB),
         ("MPS_PER_MPH", MPS_PER_MPH),

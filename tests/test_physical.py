@@ -226,7 +226,7 @@ def test_vehicle_files_and_coastdown(tmp_path):
     typo = tmp_path / "typo.toml"
     typo.write_text("mass_kgs = 1.0\n")
     r = cli("grid", "--n", "100", "--vehicle", str(typo), "--out", str(tmp_path / "q"))
-    refused(r, "mass_kgs")
+    refused(r, "vehicle.mass_kgs: unknown key (did you mean mass_kg?)")
 
 
 @pytest.mark.slow

@@ -134,6 +134,13 @@ impl VehicleFile {
     }
 }
 
+/// " (did you mean K?)" for the known key K nearest a mistyped one (Jaro–Winkler similarity
+/// 0.9 or more: a letter or two off, or swapped), else "".
+fn meant<'a>(key: &str, known: impl Iterator<Item = &'a str>) -> String {
+    let near = known.map(|k| (strsim::jaro_winkler(key, k), k)).filter(|(x, _)| *x >= 0.9).max_by(|a, b| a.0.total_cmp(&b.0));
+    near.map_or(String::new(), |(_, k)| format!(" (did you mean {k}?)"))
+}
+
 /// A list of non-empty strings.
 fn duty_cycles(x: &Value) -> Option<Vec<String>> {
     let Value::Array(items) = x else { return None };
@@ -152,7 +159,10 @@ fn flat_fields(table: Table) -> Result<Vec<(String, Value)>> {
             };
             for (k, y) in fields {
                 if !keys.contains(&k.as_str()) {
-                    let home = Vehicle::component_of(&k).map_or(String::new(), |c| format!("; it belongs in {c}"));
+                    let home = match Vehicle::component_of(&k) {
+                        Some(c) => format!("; it belongs in {c}"),
+                        None => meant(&k, keys.iter().copied()),
+                    };
                     let why = format!("not a key of the {key}{home}; its keys: {}", keys.join(", "));
                     return Err(Error::arg(&format!("vehicle.{key}.{k}"), shown(&y), &why));
                 }
@@ -161,8 +171,10 @@ fn flat_fields(table: Table) -> Result<Vec<(String, Value)>> {
         } else if Vehicle::component_of(&key).is_some() {
             out.push((key, x));
         } else {
+            let top = ["name", "preset", "duty_cycles"].into_iter().chain(COMPONENTS).chain(RECORDS.map(|r| r.0));
             let why = format!(
-                "unknown key; a vehicle's keys: name, preset, duty_cycles, the tables {} and {} and their fields (rbla-sweep vehicles --keys)",
+                "unknown key{}; a vehicle's keys: name, preset, duty_cycles, the tables {} and {} and their fields (rbla-sweep vehicles --keys)",
+                meant(&key, top.chain(VEHICLE_FIELDS)),
                 COMPONENTS.join(", "),
                 RECORDS.map(|r| r.0).join(", ")
             );
@@ -243,6 +255,8 @@ mod tests {
             ("idle_rpm = 700.0\n[engine]\nidle_rpm = 600.0\n", &["vehicle.idle_rpm", "given twice"]),
             ("engine = 3\n", &["vehicle.engine", "must be a table"]),
             ("colour = 3\n", &["vehicle", "colour", "unknown key"]),
+            ("mass_kgs = 3\n", &["vehicle.mass_kgs", "unknown key (did you mean mass_kg?)"]),
+            ("[engine]\nidle_rmp = 600\n", &["vehicle.engine.idle_rmp", "did you mean idle_rpm?"]),
             ("mass_kg = \"heavy\"\n", &["vehicle.mass_kg", "must be a number"]),
             ("mass_kg = true\n", &["vehicle.mass_kg", "must be a number"]),
             ("mass_kg = nan\n", &["vehicle.mass_kg", "finite"]),

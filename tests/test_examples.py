@@ -140,3 +140,16 @@ def test_compare_outputs_lists_what_a_build_adds_at_any_depth_and_fails_what_it_
                        tmp_path / name / "pareto.parquet")
     assert compare_outputs.compare(tmp_path / "a", tmp_path / "b") == []
     assert compare_outputs.compare(tmp_path / "b", tmp_path / "a") != []  # an entry lost fails
+
+
+@pytest.mark.slow
+def test_refined_grid_finds_more_than_its_coarse_grid():
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "refine_grid.py"), "--coarse", "2e4", "--centres", "3",
+                        "--rounds", "2"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    best = [float(line.split("best ")[1].split(" %")[0]) for line in lines]
+    share = [float(line.split("% feasible")[0].rsplit(" ", 1)[1]) for line in lines]
+    assert lines[0].startswith("coarse grid:") and len(lines) == 3
+    # each round keeps the best so far and lays lattices where designs pass
+    assert best[0] < best[1] <= best[2] and share[0] < share[2]

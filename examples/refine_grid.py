@@ -1,0 +1,70 @@
+"""A grid refined around its best designs: a coarse lattice of the sized space, then rounds
+of small lattices (three levels per dimension: x / f, x, x f, with f shrinking from 2 by a
+square root each round; the categorical ones held) around the best feasible designs so far.
+
+This is how far a refined grid reaches on the default problem against the coarse grid of
+the same size and against ``rbla-sweep optimize`` (docs/optimize.md); ``rbla-sweep grid``
+itself lays one lattice. Designs that two lattices share are counted once.
+
+    python examples/refine_grid.py                 # coarse 2e5, 20 centres, 6 rounds
+    python examples/refine_grid.py --vehicle city-bus --cycle manhattan
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import polars as pl
+
+import rbla_sweep as rs
+
+CATEGORICAL = {"material", "rope_material"}
+WHOLE = {"n_springs", "rope_parts", "ropes"}
+
+
+def around(row: dict, parameters: list[str], levels: dict[str, list], f: float) -> dict[str, rs.Dimension]:
+    """The lattice around one design: x / f, x, x f in each dimension, within the space's range."""
+    dims = {"spring_type": rs.Dimension(values=(row["spring_type"],))}
+    for p in parameters:
+        x = row[p]
+        if p in CATEGORICAL:
+            dims[p] = rs.Dimension(values=(x,))
+            continue
+        lo, hi = min(levels[p]), max(levels[p])
+        vals = {min(hi, max(lo, v)) for v in (x / f, x, x * f)}
+        dims[p] = rs.Dimension(values=tuple(sorted({int(round(v)) for v in vals} if p in WHOLE else vals)))
+    return dims
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--coarse", type=float, default=2e5, help="designs of the coarse grid (default 2e5)")
+    ap.add_argument("--centres", type=int, default=20, help="best designs refined around each round (default 20)")
+    ap.add_argument("--rounds", type=int, default=6, help="rounds of refinement (default 6)")
+    ap.add_argument("--vehicle", default=None, help="as rbla-sweep grid's (default the Altima)")
+    ap.add_argument("--cycle", default=None, help="as rbla-sweep grid's (default the vehicle's duty cycles, else UDDS)")
+    args = ap.parse_args()
+    problem = rs.problem(**{k: x for k, x in (("vehicle", args.vehicle), ("cycle", args.cycle)) if x is not None})
+    coarse = rs.grid(n=args.coarse, fatigue=False, problem=problem)
+    grid = coarse.metadata["grid"]
+    key = ["spring_type", *sorted({p for ps in grid["parameters"].values() for p in ps})]
+    seen = coarse.designs
+    print(f"coarse grid: {seen.height:,} designs, {seen['feasible'].mean():.1%} feasible, "
+          f"best {seen.filter('feasible')['fuel_saved_pct'].max():.3f} % fuel saved")
+    f = 2.0
+    for k in range(args.rounds):
+        best = seen.filter("feasible").sort("fuel_saved_pct", descending=True).head(args.centres)
+        for row in best.iter_rows(named=True):
+            t = row["spring_type"]
+            dims = around(row, grid["parameters"][t], grid["levels"][t], f)
+            lattice = rs.grid(n=1e9, params=dims, fatigue=False, problem=problem)
+            seen = pl.concat([seen, lattice.designs], how="diagonal_relaxed").unique(subset=key, keep="first",
+                                                                                    maintain_order=True)
+        feasible = seen.filter("feasible")
+        print(f"round {k + 1} (f {f:.3g}): {seen.height:,} distinct designs, {feasible.height / seen.height:.1%} "
+              f"feasible, best {feasible['fuel_saved_pct'].max():.3f} % fuel saved")
+        f **= 0.5
+
+
+if __name__ == "__main__":
+    main()

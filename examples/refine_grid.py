@@ -22,15 +22,16 @@ CATEGORICAL = {"material", "rope_material"}
 WHOLE = {"n_springs", "rope_parts", "ropes"}
 
 
-def around(row: dict, parameters: list[str], levels: dict[str, list], f: float) -> dict[str, rs.Dimension]:
-    """The lattice around one design: x / f, x, x f in each dimension, within the space's range."""
+def around(row: dict, space: dict[str, rs.Dimension], f: float) -> dict[str, rs.Dimension]:
+    """The lattice around one design: x / f, x, x f in each dimension, within its type's
+    space (the problem's: ``Problem.type_spaces``)."""
     dims = {"spring_type": rs.Dimension(values=(row["spring_type"],))}
-    for p in parameters:
+    for p, dim in space.items():
         x = row[p]
-        if p in CATEGORICAL:
+        if p in CATEGORICAL or dim.values is not None:
             dims[p] = rs.Dimension(values=(x,))
             continue
-        lo, hi = min(levels[p]), max(levels[p])
+        lo, hi = dim.lo, dim.hi
         vals = {min(hi, max(lo, v)) for v in (x / f, x, x * f)}
         dims[p] = rs.Dimension(values=tuple(sorted({int(round(v)) for v in vals} if p in WHOLE else vals)))
     return dims
@@ -46,8 +47,8 @@ def main() -> None:
     args = ap.parse_args()
     problem = rs.problem(**{k: x for k, x in (("vehicle", args.vehicle), ("cycle", args.cycle)) if x is not None})
     coarse = rs.grid(n=args.coarse, fatigue=False, problem=problem)
-    grid = coarse.metadata["grid"]
-    key = ["spring_type", *sorted({p for ps in grid["parameters"].values() for p in ps})]
+    spaces = problem.type_spaces()
+    key = ["spring_type", *sorted({p for space in spaces.values() for p in space})]
     seen = coarse.designs
     print(f"coarse grid: {seen.height:,} designs, {seen['feasible'].mean():.1%} feasible, "
           f"best {seen.filter('feasible')['fuel_saved_pct'].max():.3f} % fuel saved")
@@ -56,7 +57,7 @@ def main() -> None:
         best = seen.filter("feasible").sort("fuel_saved_pct", descending=True).head(args.centres)
         for row in best.iter_rows(named=True):
             t = row["spring_type"]
-            dims = around(row, grid["parameters"][t], grid["levels"][t], f)
+            dims = around(row, spaces[t], f)
             lattice = rs.grid(n=1e9, params=dims, fatigue=False, problem=problem)
             seen = pl.concat([seen, lattice.designs], how="diagonal_relaxed").unique(subset=key, keep="first",
                                                                                     maintain_order=True)

@@ -2,9 +2,11 @@
 of small lattices (three levels per dimension: x / f, x, x f, with f shrinking from 2 by a
 square root each round; the categorical ones held) around the best feasible designs so far.
 
-This is how far a refined grid reaches on the default problem against the coarse grid of
-the same size and against ``rbla-sweep optimize`` (docs/optimize.md); ``rbla-sweep grid``
-itself lays one lattice. Designs that two lattices share are counted once.
+It prints, round by round, the distinct designs laid so far (a design two lattices share
+counted once), the share that pass every check and the best fuel saved: how far a refined
+grid reaches on a problem, against the coarse grid and against ``rbla-sweep optimize``
+(docs/optimize.md, "A grid refined around its best designs"). ``rbla-sweep grid`` itself
+lays one lattice.
 
     python examples/refine_grid.py                 # coarse 2e5, 20 centres, 6 rounds
     python examples/refine_grid.py --vehicle city-bus --cycle manhattan

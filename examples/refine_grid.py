@@ -57,12 +57,9 @@ def main() -> None:
     f = 2.0
     for k in range(args.rounds):
         best = seen.filter("feasible").sort("fuel_saved_pct", descending=True).head(args.centres)
-        for row in best.iter_rows(named=True):
-            t = row["spring_type"]
-            dims = around(row, spaces[t], f)
-            lattice = rs.grid(n=1e9, params=dims, fatigue=False, problem=problem)
-            seen = pl.concat([seen, lattice.designs], how="diagonal_relaxed").unique(subset=key, keep="first",
-                                                                                    maintain_order=True)
+        lattices = [rs.grid(n=1e9, params=around(row, spaces[row["spring_type"]], f), fatigue=False,
+                            problem=problem).designs for row in best.iter_rows(named=True)]
+        seen = pl.concat([seen, *lattices], how="diagonal_relaxed").unique(subset=key, keep="first", maintain_order=True)
         feasible = seen.filter("feasible")
         print(f"round {k + 1} (f {f:.3g}): {seen.height:,} distinct designs, {feasible.height / seen.height:.1%} "
               f"feasible, best {feasible['fuel_saved_pct'].max():.3f} % fuel saved")
